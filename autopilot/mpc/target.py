@@ -1,0 +1,48 @@
+"""What a leg asks of the controller, and what the controller reports back."""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from autopilot.states import NU, NX
+
+
+@dataclass
+class Target:
+    """The set point, weights and bounds of the current leg (SI / radians).
+
+    Attributes
+    ----------
+    x_sp : (12,) array
+        Set point of every state; only the states with ``q > 0`` matter.
+    q : (12,) array
+        Q weights per state (SPEC eq. 41's Q(i,i)); 0 leaves a state free.
+    r : (4,) array
+        R weights per input (SPEC eq. 32's R(i,i)).
+    x_typ : (12,) array
+        Typical deviations (SPEC eq. 41), in the state's own units (radians
+        for angles). Must be positive wherever ``q > 0``.
+    u_min, u_max, udot_min, udot_max : (4,) arrays or None
+        Input and input-rate bound overrides; None keeps the controller's.
+    x_min, x_max : (12,) arrays or None
+        State bound overrides (use -inf/+inf for unbounded); None keeps the
+        controller's.
+    """
+
+    x_sp: np.ndarray
+    q: np.ndarray
+    r: np.ndarray = field(default_factory=lambda: np.full(NU, 0.1))
+    x_typ: np.ndarray | None = None
+    u_min: np.ndarray | None = None
+    u_max: np.ndarray | None = None
+    udot_min: np.ndarray | None = None
+    udot_max: np.ndarray | None = None
+    x_min: np.ndarray | None = None
+    x_max: np.ndarray | None = None
+
+    def __post_init__(self):
+        self.x_sp = np.asarray(self.x_sp, dtype=float).reshape(NX)
+        self.q = np.asarray(self.q, dtype=float).reshape(NX)
+        self.r = np.asarray(self.r, dtype=float).reshape(NU)
+        if self.x_typ is not None:
+            self.x_typ = np.asarray(self.x_typ, dtype=float).reshape(NX)
