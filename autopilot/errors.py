@@ -29,4 +29,5 @@ class PlantHealthError(Exception):
         self.t_s = float(t_s)
         self.cause = cause
         self.detail = detail
-        super().__init__(f"plant health: {cause} at t = {self.t_s:.2f} s" + (f": {detail}" if detail else ""))
+        msg = f"plant health: {cause} at t = {self.t_s:.2f} s"
+        super().__init__(msg + (f": {detail}" if detail else ""))

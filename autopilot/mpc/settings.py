@@ -1,0 +1,181 @@
+"""INL-MPC settings (defaults: the paper's, SPEC section 6) and per-step diagnostics."""
+
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+from autopilot import limits
+from autopilot.errors import AutopilotError
+from autopilot.states import NX, STATE_INDEX
+
+
+def _default_x_typ() -> np.ndarray:
+    """Typical deviations of SPEC section 4, in state units (radians for angles).
+
+    vt 5 m/s, alpha 1 deg, beta 1 deg, phi 5 deg, psi 5 deg, h 100 m are the
+    paper's (Sec. 5). The paper gives none for theta, p, q, r, xN, yE; this project's
+    documented defaults are theta 5 deg, p/q/r 5 deg/s, xN/yE 100 m.
+    """
+    d = {"vt": 5.0, "alpha": np.radians(1.0), "beta": np.radians(1.0),
+         "phi": np.radians(5.0), "theta": np.radians(5.0), "psi": np.radians(5.0),
+         "p": np.radians(5.0), "q": np.radians(5.0), "r": np.radians(5.0),
+         "xN": 100.0, "yE": 100.0, "h": 100.0}
+    out = np.empty(NX)
+    for name, v in d.items():
+        out[STATE_INDEX[name]] = v
+    return out
+
+
+def _default_x_bounds():
+    lo = np.full(NX, -np.inf)
+    hi = np.full(NX, np.inf)
+    for name, (a, b) in limits.STATE_BOUNDS.items():
+        lo[STATE_INDEX[name]] = a
+        hi[STATE_INDEX[name]] = b
+    return lo, hi
+
+
+@dataclass
+class MPCSettings:
+    """Every INL-MPC setting; the defaults are the paper's (SPEC section 6).
+
+    Attributes
+    ----------
+    dt_s : float
+        Control period dT, s (paper: 0.5).
+    hp, hc : int
+        Prediction and control horizons in steps (paper: 20, 17).
+    max_iter : int
+        Iterations of Table 1 per control step (paper: 3).
+    tol : float
+        Convergence tolerance on max |du| over the plan, each input scaled by its
+        bound range (SPEC section 5).
+    substeps : int
+        RK4 sub-steps per dT in the rollout.
+    initial_plan : str
+        ``"shift"`` (previous plan shifted by one) or ``"hold"`` (u0 held, the paper's).
+    qp_form : str
+        ``"condensed"`` (the paper's, eq. 34-40) or ``"sparse"`` (states as variables).
+    u_min, u_max, udot_min, udot_max : (4,) arrays
+        Input and input-rate bounds (hard).
+    x_min, x_max : (12,) arrays
+        State bounds (soft, through slacks); +-inf where unbounded.
+    x_typ : (12,) array
+        Default typical deviations for eq. 41 (radians for angles).
+    slack_weight : float
+        Penalty on the state-bound slacks (slacks measured in typical deviations).
+    osqp_eps_abs, osqp_eps_rel : float
+        OSQP tolerances.
+    osqp_max_iter : int
+        OSQP iteration limit per QP.
+    osqp_polish : bool
+        Whether OSQP polishes its solution.
+    """
+
+    dt_s: float = 0.5
+    hp: int = 20
+    hc: int = 17
+    max_iter: int = 3
+    tol: float = 1e-2
+    substeps: int = 4
+    initial_plan: str = "shift"
+    qp_form: str = "condensed"
+    u_min: np.ndarray = field(default_factory=lambda: limits.U_MIN.copy())
+    u_max: np.ndarray = field(default_factory=lambda: limits.U_MAX.copy())
+    udot_min: np.ndarray = field(default_factory=lambda: limits.UDOT_MIN.copy())
+    udot_max: np.ndarray = field(default_factory=lambda: limits.UDOT_MAX.copy())
+    x_min: np.ndarray = field(default_factory=lambda: _default_x_bounds()[0])
+    x_max: np.ndarray = field(default_factory=lambda: _default_x_bounds()[1])
+    x_typ: np.ndarray = field(default_factory=_default_x_typ)
+    slack_weight: float = 1e4
+    osqp_eps_abs: float = 1e-4
+    osqp_eps_rel: float = 1e-4
+    osqp_max_iter: int = 4000
+    osqp_polish: bool = True
+
+    def __post_init__(self):
+        for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ"):
+            setattr(self, name, np.asarray(getattr(self, name), dtype=float).copy())
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise AutopilotError naming the first setting that is out of range."""
+        def bad(name, allowed):
+            raise AutopilotError(f"controller setting '{name}' = {getattr(self, name)!r}: "
+                                 f"allowed {allowed}")
+        if not (self.dt_s > 0):
+            bad("dt_s", "a positive number of seconds")
+        if int(self.hp) != self.hp or self.hp < 1:
+            bad("hp", "an integer >= 1")
+        if int(self.hc) != self.hc or not 1 <= self.hc <= self.hp:
+            bad("hc", f"an integer from 1 to hp = {self.hp}")
+        if int(self.max_iter) != self.max_iter or self.max_iter < 1:
+            bad("max_iter", "an integer >= 1")
+        if not (self.tol > 0):
+            bad("tol", "a positive number")
+        if int(self.substeps) != self.substeps or self.substeps < 1:
+            bad("substeps", "an integer >= 1")
+        if self.initial_plan not in ("shift", "hold"):
+            bad("initial_plan", "'shift' or 'hold'")
+        if self.qp_form not in ("condensed", "sparse"):
+            bad("qp_form", "'condensed' or 'sparse'")
+        if np.any(self.u_min > self.u_max):
+            bad("u_min", "u_min <= u_max for every input")
+        if np.any(self.udot_min > 0) or np.any(self.udot_max < 0):
+            bad("udot_max", "udot_min <= 0 <= udot_max for every input")
+        if np.any(self.x_min > self.x_max):
+            bad("x_min", "x_min <= x_max for every state")
+        if np.any(~(self.x_typ > 0)):
+            bad("x_typ", "positive typical deviations")
+        self.hp, self.hc, self.max_iter, self.substeps = (
+            int(self.hp), int(self.hc), int(self.max_iter), int(self.substeps))
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        """Names of every setting, for validating user overrides."""
+        return tuple(f.name for f in fields(cls))
+
+
+@dataclass
+class StepDiagnostics:
+    """What one controller step did (all times in milliseconds of wall time).
+
+    Attributes
+    ----------
+    iterations : int
+        Iterations of Table 1 used.
+    norms : list of float
+        The convergence norm after each iteration.
+    qp_status : str
+        OSQP's status of the last QP ("solved", ...).
+    qp_iter : int
+        OSQP iterations of the last QP (sum over the step in ``qp_iter_total``).
+    cost : float
+        Value of the QP cost at the returned plan (without its constant).
+    x_pred : (hp+1, 12) array
+        Nonlinear rollout of the returned plan from x0.
+    u_plan : (hp, 4) array
+        The plan U_p* (u^1 .. u^hp).
+    slack_max : float
+        Largest state-bound slack, in typical deviations (0 when no bound binds).
+    fallback : bool
+        True when no QP solved and the previous plan's next control was used.
+    t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
+        Wall time split; the total covers the whole step, all iterations.
+    """
+
+    iterations: int = 0
+    norms: list = field(default_factory=list)
+    qp_status: str = ""
+    qp_iter: int = 0
+    qp_iter_total: int = 0
+    cost: float = float("nan")
+    x_pred: np.ndarray | None = None
+    u_plan: np.ndarray | None = None
+    slack_max: float = 0.0
+    fallback: bool = False
+    t_rollout_ms: float = 0.0
+    t_linearize_ms: float = 0.0
+    t_condense_ms: float = 0.0
+    t_qp_ms: float = 0.0
+    t_total_ms: float = 0.0
