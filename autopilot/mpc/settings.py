@@ -88,10 +88,12 @@ class MPCSettings:
     x_max: np.ndarray = field(default_factory=lambda: _default_x_bounds()[1])
     x_typ: np.ndarray = field(default_factory=_default_x_typ)
     slack_weight: float = 1e4
-    osqp_eps_abs: float = 1e-4
-    osqp_eps_rel: float = 1e-4
+    osqp_eps_abs: float = 1e-5
+    osqp_eps_rel: float = 1e-5
     osqp_max_iter: int = 4000
-    osqp_polish: bool = True
+    # Off by default: OSQP 1.x prints "Polishing not needed ..." to stdout on every
+    # solve with no active constraint, whatever `verbose` says (osqp/osqp issue 785).
+    osqp_polish: bool = False
 
     def __post_init__(self):
         for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ"):

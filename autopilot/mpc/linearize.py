@@ -1,0 +1,139 @@
+"""Rollout, linearization along a trajectory, exact ZOH discretization, stacking.
+
+SPEC section 2 (paper Sec. 3, eqs. 14-16 and A.1-A.3).  Shapes: hp stages,
+n states, m inputs.  ``X`` holds x^0 .. x^hp (hp+1 rows); ``U`` holds
+u^1 .. u^hp, where u^(k+1) acts on interval k (from x^k to x^(k+1)).
+"""
+
+import numpy as np
+from scipy.linalg import expm
+
+
+def rk4_rollout(f, x0, U, dt, substeps):
+    """Integrate ``x' = f(x, u)`` with RK4 under a piecewise-constant plan.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x, u) -> x_dot`` on a single point (1-D arrays); called
+        ``4 * substeps * len(U)`` times, sequentially.
+    x0 : (n,) array
+        Initial state.
+    U : (hp, m) array
+        Plan; row k is held over interval k.
+    dt : float
+        Interval length, s.
+    substeps : int
+        RK4 steps per interval (h = dt / substeps).
+
+    Returns
+    -------
+    X : (hp+1, n) array
+        x^0 .. x^hp.
+    """
+    hp = len(U)
+    X = np.empty((hp + 1, len(x0)))
+    X[0] = x0
+    h = dt / substeps
+    x = np.asarray(x0, dtype=float)
+    for k in range(hp):
+        u = U[k]
+        for _ in range(substeps):
+            k1 = f(x, u)
+            k2 = f(x + 0.5 * h * k1, u)
+            k3 = f(x + 0.5 * h * k2, u)
+            k4 = f(x + h * k3, u)
+            x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        X[k + 1] = x
+    return X
+
+
+def affine_terms(f_batch, A, B, X, U):
+    """d^k = f(x^k, u^(k+1)) - A^k x^k - B^k u^(k+1) for all stages (SPEC sec. 2)."""
+    F = f_batch(X, U)
+    return F - np.einsum("kij,kj->ki", A, X) - np.einsum("kij,kj->ki", B, U)
+
+
+def discretize(A, B, dt):
+    """Exact zero-order-hold discretization of every stage at once (eqs. 14-15).
+
+    One matrix exponential per stage of the augmented matrix
+    ``[[A, I], [0, 0]] * dt``, whose top blocks are ``At = expm(A dt)`` and
+    ``Gt = integral_0^dt expm(A s) ds``; then ``Bt = Gt B``.
+
+    Parameters
+    ----------
+    A : (hp, n, n) array
+    B : (hp, n, m) array
+    dt : float
+
+    Returns
+    -------
+    At : (hp, n, n) array
+    Bt : (hp, n, m) array
+    Gt : (hp, n, n) array
+    """
+    hp, n, _ = A.shape
+    M = np.zeros((hp, 2 * n, 2 * n))
+    M[:, :n, :n] = A * dt
+    M[:, :n, n:] = np.eye(n) * dt
+    E = expm(M)  # scipy's expm works on a stack of matrices
+    At = E[:, :n, :n]
+    Gt = E[:, :n, n:]
+    Bt = Gt @ B
+    return At, Bt, Gt
+
+
+def free_response(At, Gt, D, x0):
+    """P x0 + Hg D without forming P or Hg: the prediction under U = 0.
+
+    Returns the (hp, n) stack x_free^1 .. x_free^hp.
+    """
+    hp, n, _ = At.shape
+    W = np.empty((hp, n))
+    w = x0
+    for k in range(hp):
+        w = At[k] @ w + Gt[k] @ D[k]
+        W[k] = w
+    return W
+
+
+def input_response(At, Bt):
+    """Hu as a block array: ``Hu[i, j]`` is the (n, m) block mapping u^(j+1) to x^(i+1).
+
+    Hu block (i, j), j <= i: At^i .. At^(j+1) Bt^j; zero above the diagonal
+    (eq. A.2).  Built row by row, each row one batched product over its blocks.
+
+    Returns
+    -------
+    Hu : (hp, hp, n, m) array
+    """
+    hp, n, m = Bt.shape
+    Hu = np.zeros((hp, hp, n, m))
+    Hu[0, 0] = Bt[0]
+    for i in range(1, hp):
+        Hu[i, :i] = At[i] @ Hu[i - 1, :i]
+        Hu[i, i] = Bt[i]
+    return Hu
+
+
+def prediction_matrices(At, Bt, Gt):
+    """The paper's stacked prediction matrices X = P x0 + Hu U + Hg D (eq. 16, A.1-A.3).
+
+    Returns
+    -------
+    P : (hp*n, n) array
+    Hu : (hp*n, hp*m) array
+    Hg : (hp*n, hp*n) array
+    """
+    hp, n, m = Bt.shape
+    P = np.empty((hp, n, n))
+    acc = np.eye(n)
+    for k in range(hp):
+        acc = At[k] @ acc
+        P[k] = acc
+    Hu = input_response(At, Bt)
+    Hg = input_response(At, Gt)
+    return (P.reshape(hp * n, n),
+            Hu.transpose(0, 2, 1, 3).reshape(hp * n, hp * m),
+            Hg.transpose(0, 2, 1, 3).reshape(hp * n, hp * n))

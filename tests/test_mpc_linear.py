@@ -1,0 +1,207 @@
+"""INL-MPC's linear algebra against its definitions (SPEC sections 2-4), on LTI systems."""
+
+import numpy as np
+from scipy.linalg import expm
+from scipy.optimize import nnls
+
+from autopilot.mpc import INLMPC, MPCSettings, Target
+from autopilot.mpc.linearize import (
+    discretize,
+    free_response,
+    input_response,
+    prediction_matrices,
+    rk4_rollout,
+)
+from autopilot.states import NU, NX
+
+
+class LinearModel:
+    """x' = A x + B u + c: a 12-state, 4-input affine plant in the model interface."""
+
+    def __init__(self, A, B, c=None):
+        self.A, self.B = A, B
+        self.c = np.zeros(len(A)) if c is None else c
+
+    def f(self, x, u):
+        return x @ self.A.T + u @ self.B.T + self.c
+
+    def jacobians(self, X, U):
+        n = len(X)
+        return (np.broadcast_to(self.A, (n,) + self.A.shape).copy(),
+                np.broadcast_to(self.B, (n,) + self.B.shape).copy())
+
+
+def random_system(seed, n=NX, m=NU):
+    rng = np.random.default_rng(seed)
+    A = 0.4 * rng.normal(size=(n, n)) - 1.2 * np.eye(n)
+    B = 0.5 * rng.normal(size=(n, m))
+    return A, B, rng
+
+
+def test_discretization_matches_fine_integration():
+    """At, Gt agree with an RK4 integration of x' = A x + d at 1e-4 s steps to 1e-8."""
+    A, B, rng = random_system(1)
+    hp, dt = 3, 0.5
+    As = np.stack([A, A + 0.1 * rng.normal(size=A.shape), A - 0.2 * np.eye(NX)])
+    Bs = np.stack([B] * hp)
+    At, Bt, Gt = discretize(As, Bs, dt)
+    n_fine = 5000
+    h = dt / n_fine
+    for k in range(hp):
+        # Columns of At: free response of unit initial states; of Gt: response to a
+        # constant unit disturbance from rest.
+        Xa = np.eye(NX)
+        Xg = np.zeros((NX, NX))
+        Ak = As[k]
+        for _ in range(n_fine):
+            for Xs, dist in ((Xa, 0.0), (Xg, 1.0)):
+                k1 = Ak @ Xs + dist * np.eye(NX)
+                k2 = Ak @ (Xs + 0.5 * h * k1) + dist * np.eye(NX)
+                k3 = Ak @ (Xs + 0.5 * h * k2) + dist * np.eye(NX)
+                k4 = Ak @ (Xs + h * k3) + dist * np.eye(NX)
+                Xs += (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
+        np.testing.assert_allclose(At[k], Xa, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(Gt[k], Xg, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(Bt[k], Gt[k] @ Bs[k], rtol=1e-12, atol=1e-14)
+
+
+def test_stacked_prediction_equals_stage_by_stage_stepping():
+    """P x0 + Hu U + Hg D equals stepping x+ = At x + Bt u + Gt d (1e-9 relative)."""
+    A, B, rng = random_system(2)
+    hp, dt = 20, 0.5
+    As = A + 0.05 * rng.normal(size=(hp, NX, NX))
+    Bs = B + 0.05 * rng.normal(size=(hp, NX, NU))
+    At, Bt, Gt = discretize(As, Bs, dt)
+    x0 = rng.normal(size=NX)
+    U = rng.normal(size=(hp, NU))
+    D = rng.normal(size=(hp, NX))
+    P, Hu, Hg = prediction_matrices(At, Bt, Gt)
+    X_stacked = (P @ x0 + Hu @ U.reshape(-1) + Hg @ D.reshape(-1)).reshape(hp, NX)
+    x = x0.copy()
+    X_step = np.empty((hp, NX))
+    for k in range(hp):
+        x = At[k] @ x + Bt[k] @ U[k] + Gt[k] @ D[k]
+        X_step[k] = x
+    scale = np.max(np.abs(X_step))
+    np.testing.assert_allclose(X_stacked, X_step, rtol=0, atol=1e-9 * scale)
+    # The controller's fast path (no P, Hg formed) is the same prediction.
+    fast = free_response(At, Gt, D, x0) + np.einsum("ijnm,jm->in", input_response(At, Bt), U)
+    np.testing.assert_allclose(fast, X_step, rtol=0, atol=1e-9 * scale)
+    # Hu is block lower triangular with Bt on the diagonal.
+    Hu_b = Hu.reshape(hp, NX, hp, NU)
+    assert np.all(Hu_b[0, :, 1:, :] == 0.0)
+    np.testing.assert_array_equal(Hu_b[5, :, 5, :], Bt[5])
+
+
+def test_rk4_rollout_converges_on_a_linear_system():
+    """The rollout of x' = A x + B u under a held plan matches the exact ZOH solution."""
+    A, B, rng = random_system(3)
+    model = LinearModel(A, B)
+    x0 = rng.normal(size=NX)
+    U = rng.normal(size=(10, NU))
+    X = rk4_rollout(model.f, x0, U, 0.5, 20)
+    At, Bt, _ = discretize(np.stack([A] * 10), np.stack([B] * 10), 0.5)
+    x = x0
+    for k in range(10):
+        x = At[k] @ x + Bt[k] @ U[k]
+        np.testing.assert_allclose(X[k + 1], x, atol=1e-6)
+
+
+def _unconstrained_settings(hp=12, hc=9, big=50.0, rate=1e3, polish=False):
+    inf = np.full(NX, np.inf)
+    return MPCSettings(hp=hp, hc=hc, x_min=-inf, x_max=inf,
+                       u_min=np.full(NU, -big), u_max=np.full(NU, big),
+                       udot_min=np.full(NU, -rate), udot_max=np.full(NU, rate),
+                       osqp_eps_abs=1e-7, osqp_eps_rel=1e-7, osqp_polish=polish)
+
+
+def _reference_qp(model, s, x0, u0, target):
+    """The condensed QP in Uc built independently: X = Phi x0 + Gamma Uc by brute force.
+
+    Returns the Hessian Hq and gradient gq of J(Uc) = 1/2 Uc'Hq Uc + gq'Uc + const.
+    """
+    hp, hc, dt = s.hp, s.hc, s.dt_s
+    # ZOH by Van Loan's block [[A, B], [0, 0]] (a different augmented matrix).
+    M = np.zeros((NX + NU, NX + NU))
+    M[:NX, :NX], M[:NX, NX:] = model.A * dt, model.B * dt
+    E = expm(M)
+    Ad, Bd = E[:NX, :NX], E[:NX, NX:]
+
+    def simulate(Uc):
+        x, out = x0.copy(), []
+        for k in range(hp):
+            x = Ad @ x + Bd @ Uc[min(k, hc - 1)]
+            out.append(x)
+        return np.concatenate(out)
+
+    nc = hc * NU
+    base = simulate(np.zeros((hc, NU)))
+    Gam = np.column_stack([simulate(np.eye(nc)[j].reshape(hc, NU)) - base for j in range(nc)])
+    x_typ = s.x_typ if target.x_typ is None else target.x_typ
+    qt = target.q * dt / np.maximum(np.abs(x0 - target.x_sp), x_typ) ** 2  # eq. 41
+    Qb = np.diag(np.tile(qt, hp))
+    Rb = np.diag(np.tile(target.r / dt, hc))  # eq. 32; du = 0 past hc
+    Ec = np.eye(nc) - np.eye(nc, k=-NU)
+    u0vec = np.zeros(nc)
+    u0vec[:NU] = -u0
+    err0 = base - np.tile(target.x_sp, hp)
+    Hq = 2 * (Gam.T @ Qb @ Gam + Ec.T @ Rb @ Ec)
+    gq = 2 * (Gam.T @ Qb @ err0 + Ec.T @ Rb @ u0vec)
+    return Hq, gq, Ec
+
+
+def _target(rng):
+    q = np.zeros(NX)
+    q[[0, 2, 3, 11]] = [10.0, 1.0, 1.0, 10.0]
+    return Target(x_sp=rng.normal(size=NX), q=q, r=np.full(NU, 0.1),
+                  x_typ=np.full(NX, 0.5))
+
+
+def test_plan_equals_closed_form_unconstrained_solution():
+    A, B, rng = random_system(4)
+    model = LinearModel(A, B)
+    s = _unconstrained_settings()
+    ctrl = INLMPC(model, s)
+    x0, u0 = rng.normal(size=NX), 0.1 * rng.normal(size=NU)
+    target = _target(rng)
+    u, diag = ctrl.step(x0, u0, target)
+    assert diag.qp_status == "solved" and not diag.fallback
+    Hq, gq, _ = _reference_qp(model, s, x0, u0, target)
+    Uc_ref = np.linalg.solve(Hq, -gq).reshape(s.hc, NU)
+    u_range = s.u_max - s.u_min
+    err = np.max(np.abs(diag.u_plan[:s.hc] - Uc_ref) / u_range)
+    assert err < 1e-4, err
+    assert np.max(np.abs(Uc_ref)) > 0.05 * 50  # the answer is not trivially near zero
+    np.testing.assert_allclose(u, diag.u_plan[0])
+
+
+def test_plan_with_active_bounds_satisfies_kkt():
+    """Tight input and rate bounds bind; the plan satisfies the QP's KKT conditions."""
+    A, B, rng = random_system(5)
+    model = LinearModel(A, B)
+    s = _unconstrained_settings(big=1.0, rate=0.6, polish=True)
+    ctrl = INLMPC(model, s)
+    x0, u0 = rng.normal(size=NX), np.zeros(NU)
+    target = _target(rng)
+    target.x_sp = 3.0 * target.x_sp
+    _, diag = ctrl.step(x0, u0, target)
+    assert diag.qp_status == "solved"
+    Hq, gq, Ec = _reference_qp(model, s, x0, u0, target)
+    Uc = diag.u_plan[:s.hc].reshape(-1)
+    nc, dt = len(Uc), s.dt_s
+    u0vec = np.zeros(nc)
+    u0vec[:NU] = -u0
+    # G Uc <= h: box and rate constraints of SPEC sec. 3.
+    G = np.vstack([np.eye(nc), -np.eye(nc), Ec / dt, -Ec / dt])
+    h = np.concatenate([np.tile(s.u_max, s.hc), -np.tile(s.u_min, s.hc),
+                        np.tile(s.udot_max, s.hc) - u0vec / dt,
+                        -np.tile(s.udot_min, s.hc) + u0vec / dt])
+    slack = h - G @ Uc
+    tol = 1e-4 * 2.0  # 1e-4 of the input range
+    assert np.all(slack > -tol), slack.min()  # primal feasibility
+    active = slack < 1e-4
+    assert active.sum() >= 5  # the bounds really bind
+    grad = Hq @ Uc + gq
+    lam, _ = nnls(G[active].T, -grad)  # dual feasibility: lambda >= 0 by construction
+    resid = grad + G[active].T @ lam
+    assert np.max(np.abs(resid)) < 1e-4 * max(1.0, np.max(np.abs(gq))), np.max(np.abs(resid))
