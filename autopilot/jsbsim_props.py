@@ -1,0 +1,120 @@
+"""JSBSim property names used by the project, each spelled exactly once.
+
+Every name below is a node of JSBSim's property tree (JSBSim 1.3.3, stock c172p).
+Other modules (the plant, the comparison tool, a c172x baseline) import these
+constants instead of writing the strings inline.  Units are those of JSBSim and
+are part of the names (``-ft``, ``-fps``, ``-rad``, ``-deg``, ``-psf``).
+Source: shared/REFERENCE-jsbsim-c172p.md ("Commanding the surfaces", "The 12 states",
+"Initial condition, engine, trim", "Wind and turbulence") and the JSBSim property
+catalogue (``fdm.query_property_catalog``).
+"""
+
+# --- initial conditions (read by run_ic) ------------------------------------------
+IC_H_SL_FT = "ic/h-sl-ft"
+IC_VT_FPS = "ic/vt-fps"
+IC_PSI_TRUE_DEG = "ic/psi-true-deg"
+IC_GAMMA_DEG = "ic/gamma-deg"
+IC_U_FPS = "ic/u-fps"
+IC_V_FPS = "ic/v-fps"
+IC_W_FPS = "ic/w-fps"
+IC_PHI_RAD = "ic/phi-rad"
+IC_THETA_RAD = "ic/theta-rad"
+IC_PSI_TRUE_RAD = "ic/psi-true-rad"
+IC_P_RAD_SEC = "ic/p-rad_sec"
+IC_Q_RAD_SEC = "ic/q-rad_sec"
+IC_R_RAD_SEC = "ic/r-rad_sec"
+IC_LAT_GEOD_DEG = "ic/lat-geod-deg"
+IC_LONG_GC_DEG = "ic/long-gc-deg"
+
+# --- simulation control --------------------------------------------------------------
+SIM_DT = "simulation/dt"
+SIM_DO_SIMPLE_TRIM = "simulation/do_simple_trim"
+SIM_RANDOMSEED = "simulation/randomseed"
+#: freezing these two models holds the airframe still while the engine settles
+#: (REFERENCE: Propulsion, "freeze the airframe")
+SIM_PROPAGATE_ENABLED = "simulation/models/FGPropagate/enabled"
+SIM_ACCELERATIONS_ENABLED = "simulation/models/FGAccelerations/enabled"
+
+# --- flight controls: commands (normalized) ----------------------------------------
+FCS_THROTTLE_CMD_NORM = "fcs/throttle-cmd-norm"
+FCS_ELEVATOR_CMD_NORM = "fcs/elevator-cmd-norm"
+FCS_AILERON_CMD_NORM = "fcs/aileron-cmd-norm"
+FCS_RUDDER_CMD_NORM = "fcs/rudder-cmd-norm"
+FCS_PITCH_TRIM_CMD_NORM = "fcs/pitch-trim-cmd-norm"
+FCS_ROLL_TRIM_CMD_NORM = "fcs/roll-trim-cmd-norm"
+FCS_YAW_TRIM_CMD_NORM = "fcs/yaw-trim-cmd-norm"
+FCS_MIXTURE_CMD_NORM = "fcs/mixture-cmd-norm"
+
+# --- flight controls: positions (read back) ------------------------------------------
+FCS_THROTTLE_POS_NORM = "fcs/throttle-pos-norm"
+FCS_ELEVATOR_POS_DEG = "fcs/elevator-pos-deg"
+FCS_LEFT_AILERON_POS_DEG = "fcs/left-aileron-pos-deg"
+FCS_RUDDER_POS_DEG = "fcs/rudder-pos-deg"
+
+# --- propulsion ------------------------------------------------------------------------
+PROP_MAGNETO_CMD = "propulsion/magneto_cmd"
+#: write -1 to start every engine; reads 1 while engine 0 runs, 0 when it has stopped
+PROP_SET_RUNNING = "propulsion/set-running"
+PROP_ENGINE_RUNNING = "propulsion/engine/set-running"
+PROP_ENGINE_RPM = "propulsion/engine/engine-rpm"
+PROP_THRUST_LBS = "propulsion/engine/thrust-lbs"
+
+# --- the 12 states (REFERENCE: The 12 states) -------------------------------------
+VT_FPS = "velocities/vt-fps"
+ALPHA_RAD = "aero/alpha-rad"
+BETA_RAD = "aero/beta-rad"
+PHI_RAD = "attitude/phi-rad"
+THETA_RAD = "attitude/theta-rad"
+PSI_RAD = "attitude/psi-rad"
+P_RAD_SEC = "velocities/p-rad_sec"
+Q_RAD_SEC = "velocities/q-rad_sec"
+R_RAD_SEC = "velocities/r-rad_sec"
+#: signed north/east distance from the initial-condition position (use these, not the
+#: unsigned position/distance-from-start-*-mt)
+NORTH_FROM_START_FT = "position/from-start-neu-n-ft"
+EAST_FROM_START_FT = "position/from-start-neu-e-ft"
+H_SL_M = "position/h-sl-meters"
+H_AGL_FT = "position/h-agl-ft"
+
+# --- velocities and accelerations --------------------------------------------------
+#: body-axis velocity relative to the ground (ECEF), ft/s
+U_FPS = "velocities/u-fps"
+V_FPS = "velocities/v-fps"
+W_FPS = "velocities/w-fps"
+#: body-axis velocity relative to the air, ft/s
+U_AERO_FPS = "velocities/u-aero-fps"
+V_AERO_FPS = "velocities/v-aero-fps"
+W_AERO_FPS = "velocities/w-aero-fps"
+#: NED velocity relative to the ground, ft/s
+V_NORTH_FPS = "velocities/v-north-fps"
+V_EAST_FPS = "velocities/v-east-fps"
+V_DOWN_FPS = "velocities/v-down-fps"
+#: body-frame time derivative of the ground-relative body velocity, ft/s^2
+UDOT_FT_SEC2 = "accelerations/udot-ft_sec2"
+VDOT_FT_SEC2 = "accelerations/vdot-ft_sec2"
+WDOT_FT_SEC2 = "accelerations/wdot-ft_sec2"
+#: body-frame time derivative of the body rates p, q, r, rad/s^2
+PDOT_RAD_SEC2 = "accelerations/pdot-rad_sec2"
+QDOT_RAD_SEC2 = "accelerations/qdot-rad_sec2"
+RDOT_RAD_SEC2 = "accelerations/rdot-rad_sec2"
+ALPHADOT_RAD_SEC = "aero/alphadot-rad_sec"
+BETADOT_RAD_SEC = "aero/betadot-rad_sec"
+
+# --- atmosphere, wind and turbulence (REFERENCE: Wind and turbulence) ------------------
+ATM_P_PSF = "atmosphere/P-psf"
+WIND_NORTH_FPS = "atmosphere/wind-north-fps"
+WIND_EAST_FPS = "atmosphere/wind-east-fps"
+WIND_DOWN_FPS = "atmosphere/wind-down-fps"
+TURB_TYPE = "atmosphere/turb-type"
+TURB_MILSPEC_SEVERITY = "atmosphere/turbulence/milspec/severity"
+
+#: atmosphere/turb-type values (JSBSim FGWinds::tType)
+TURB_TYPE_NONE = 0
+TURB_TYPE_MILSPEC_DRYDEN = 3
+
+#: the properties a c172x baseline uses (systems/c172ap.xml; c172x only)
+AP_ATTITUDE_HOLD = "ap/attitude_hold"
+AP_HEADING_HOLD = "ap/heading_hold"
+AP_HEADING_SETPOINT_DEG = "ap/heading_setpoint"
+AP_ALTITUDE_HOLD = "ap/altitude_hold"
+AP_ALTITUDE_SETPOINT_FT = "ap/altitude_setpoint"
