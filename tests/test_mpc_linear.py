@@ -1,6 +1,7 @@
 """INL-MPC's linear algebra against its definitions (SPEC sections 2-4), on LTI systems."""
 
 import numpy as np
+import pytest
 from scipy.linalg import expm
 from scipy.optimize import nnls
 
@@ -205,3 +206,32 @@ def test_plan_with_active_bounds_satisfies_kkt():
     lam, _ = nnls(G[active].T, -grad)  # dual feasibility: lambda >= 0 by construction
     resid = grad + G[active].T @ lam
     assert np.max(np.abs(resid)) < 1e-4 * max(1.0, np.max(np.abs(gq))), np.max(np.abs(resid))
+
+
+@pytest.mark.parametrize("bounded", [False, True])
+def test_sparse_and_condensed_forms_give_the_same_plan(bounded):
+    """The two QP forms are one problem: plans agree to 1e-4 of each input's range."""
+    A, B, rng = random_system(6)
+    model = LinearModel(A, B)
+    x0, u0 = rng.normal(size=NX), np.zeros(NU)
+    target = _target(rng)
+    target.x_sp = 2.0 * target.x_sp
+    plans = {}
+    for form in ("condensed", "sparse"):
+        s = _unconstrained_settings(big=2.0, rate=1.0)
+        s.qp_form = form
+        if bounded:  # a soft state bound that binds
+            s.x_max = np.full(NX, np.inf)
+            s.x_max[0] = x0[0] + 0.05
+            s.x_min = np.full(NX, -np.inf)
+        _, diag = INLMPC(model, s).step(x0, u0, target)
+        assert diag.qp_status == "solved"
+        plans[form] = diag
+    rng_u = 4.0
+    err = np.max(np.abs(plans["sparse"].u_plan - plans["condensed"].u_plan)) / rng_u
+    assert err < 1e-4, err
+    np.testing.assert_allclose(plans["sparse"].x_pred, plans["condensed"].x_pred, atol=1e-3)
+    if bounded:
+        assert plans["condensed"].slack_max > 0
+        np.testing.assert_allclose(plans["sparse"].slack_max, plans["condensed"].slack_max,
+                                   rtol=1e-2, atol=1e-4)

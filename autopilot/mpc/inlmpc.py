@@ -14,17 +14,11 @@ import time
 
 import numpy as np
 
-from autopilot.mpc.linearize import (
-    affine_terms,
-    discretize,
-    free_response,
-    input_response,
-    rk4_rollout,
-)
-from autopilot.mpc.qp import CondensedQP, control_horizon_map, rate_matrix
+from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
+from autopilot.mpc.qp import FORMS, StageData
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
-from autopilot.states import NU, PSI, wrap_pi
+from autopilot.states import NU, NX, PSI, wrap_pi
 
 
 def _ms(t0, t1):
@@ -119,26 +113,15 @@ class INLMPC:
         rt = target.r * dt**-1  # eq. 32
 
         ib = np.flatnonzero(np.isfinite(x_min) | np.isfinite(x_max))
-        nb = len(ib)
-        key = (hp, hc, nb)
+        key = (s.qp_form, hp, hc, tuple(ib))
         if key not in self._qp:
-            self._qp[key] = CondensedQP(hp, hc, m, nb, dict(
+            self._qp[key] = FORMS[s.qp_form](hp, hc, NX, m, ib, dict(
                 verbose=False, eps_abs=s.osqp_eps_abs, eps_rel=s.osqp_eps_rel,
-                max_iter=s.osqp_max_iter, polishing=s.osqp_polish, warm_starting=True))
+                max_iter=s.osqp_max_iter, polishing=s.osqp_polish, warm_starting=True),
+                s.slack_weight)
         qp = self._qp[key]
-
-        tmap = control_horizon_map(hp, hc, m)
-        E = rate_matrix(hc, m)
-        S = np.tile(u_range, hc)
-        rt_stack = np.tile(rt, hc)
-        Esc = E * S  # E S (scale columns)
-
-        # Constant parts of the constraint bounds.
-        nc = hc * m
-        r0_vec = np.zeros(nc)
-        r0_vec[:m] = -u0  # U_0 of SPEC sec. 3
-        rate_lo = np.tile(ud_min * dt, hc)
-        rate_hi = np.tile(ud_max * dt, hc)
+        qt_full = np.zeros(NX)
+        qt_full[iq] = qt
 
         U = self.initial_plan(u0, u_min, u_max)
         best = None
@@ -150,77 +133,25 @@ class INLMPC:
             A, B = self.model.jacobians(Xk, U)
             D = affine_terms(self.model.f, A, B, Xk, U)
             At, Bt, Gt = discretize(A, B, dt)
+            # The linear prediction under the plan it was linearized along (eq. 16).
+            X_ref = free_response(At, Gt, D, x0, Bt, U)
             t2 = time.perf_counter()
-
-            W = free_response(At, Gt, D, x0)             # P x0 + Hg D, (hp, n)
-            Hu = input_response(At, Bt)                  # (hp, hp, n, m)
-            Hc = Hu[:, :hc].copy()                       # Hu T: stages past hc
-            Hc[:, hc - 1] += Hu[:, hc:].sum(axis=1)      # repeat the last free block
-            Uc_ref = U[:hc].reshape(-1)
-            U_ref_plan = U[tmap]                         # T Uc_ref as a plan
-            X_ref = W + np.einsum("ijnm,jm->in", Hu, U_ref_plan)  # linear prediction
-
-            # Cost: states with q > 0.
-            Gq = Hc[:, :, iq, :].transpose(0, 2, 1, 3).reshape(hp * len(iq), nc) * S
-            e0 = (X_ref[:, iq] - x_sp[iq]).reshape(-1)
-            qt_stack = np.tile(qt, hp)
-            GtQ = Gq.T * qt_stack
-            du0 = E @ Uc_ref + r0_vec
-            H = GtQ @ Gq + (Esc.T * rt_stack) @ Esc
-            g = 2.0 * (GtQ @ e0 + (Esc.T * rt_stack) @ du0)
-
-            nz = nc + nb
-            Phess = np.zeros((nz, nz))
-            Phess[:nc, :nc] = 2.0 * H
-            q = np.zeros(nz)
-            q[:nc] = g
-            if nb:
-                Phess[nc:, nc:] = 2.0 * s.slack_weight * np.eye(nb)
-                q[nc:] = s.slack_weight
-                typ_b = x_typ[ib]
-                Gb = Hc[:, :, ib, :].transpose(0, 2, 1, 3).reshape(hp * nb, nc) * S
-                Gb = Gb / np.tile(typ_b, hp)[:, None]
-                xb = (X_ref[:, ib] / typ_b).reshape(-1)
-                lo_b = np.tile(x_min[ib] / typ_b, hp) - xb
-                hi_b = np.tile(x_max[ib] / typ_b, hp) - xb
-                A_state = np.vstack([Gb, Gb])
-            else:
-                A_state = np.zeros((0, nc))
-                lo_b = hi_b = np.zeros(0)
-            l_vec = np.concatenate([
-                (np.tile(u_min, hc) - Uc_ref) / S,
-                (rate_lo - du0) / S,
-                lo_b, np.full(hp * nb, -np.inf), np.zeros(nb)])
-            u_vec = np.concatenate([
-                (np.tile(u_max, hc) - Uc_ref) / S,
-                (rate_hi - du0) / S,
-                np.full(hp * nb, np.inf), hi_b, np.full(nb, np.inf)])
-            t3 = time.perf_counter()
-
-            warm = np.zeros(nz)
-            z, status, qp_iters = qp.solve(Phess, q, A_state, l_vec, u_vec, warm_x=warm)
-            t4 = time.perf_counter()
+            res = qp.solve(StageData(At, Bt, X_ref, U, u0, x_sp, qt_full, rt, x_typ,
+                                     u_min, u_max, ud_min, ud_max, x_min, x_max, ib, dt))
             diag.t_rollout_ms += _ms(t0, t1)
             diag.t_linearize_ms += _ms(t1, t2)
-            diag.t_condense_ms += _ms(t2, t3)
-            diag.t_qp_ms += _ms(t3, t4)
-            diag.qp_status = status
-            diag.qp_iter = qp_iters
-            diag.qp_iter_total += qp_iters
+            diag.t_condense_ms += res.t_build_ms
+            diag.t_qp_ms += res.t_solve_ms
+            diag.qp_status = res.status
+            diag.qp_iter = res.iters
+            diag.qp_iter_total += res.iters
             diag.iterations = it + 1
-            if z is None:
+            if res.U is None:
                 break
-            delta = z[:nc]
-            Uc_new = Uc_ref + S * delta
-            U_new = Uc_new.reshape(hc, m)[tmap]
-            norm = float(np.max(np.abs(U_new - U) / u_range))
+            norm = float(np.max(np.abs(res.U - U) / u_range))
             diag.norms.append(norm)
-            e = e0 + Gq @ delta
-            du = du0 + Esc @ delta
-            cost = float(e @ (qt_stack * e) + du @ (rt_stack * du))
-            X_lin = X_ref + np.einsum("ijnm,jm->in", Hu, (S * delta).reshape(hc, m)[tmap])
-            best = (U_new, cost, X_lin, float(np.max(z[nc:], initial=0.0)))
-            U = U_new
+            best = res
+            U = res.U
             if norm <= s.tol:
                 break
 
@@ -230,7 +161,8 @@ class INLMPC:
             self.plan = np.tile(u, (hp, 1)) if self.plan is None else np.vstack(
                 [self.plan[1:], self.plan[-1:]])
         else:
-            U_best, diag.cost, X_lin, diag.slack_max = best
+            U_best, X_lin = best.U, best.X_lin
+            diag.cost, diag.slack_max = best.cost, best.slack_max
             # The plan honours the hard bounds up to OSQP's tolerance; clip the
             # residue so the applied control is inside them exactly.
             u = np.clip(U_best[0], u_min, u_max)

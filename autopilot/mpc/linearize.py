@@ -84,16 +84,20 @@ def discretize(A, B, dt):
     return At, Bt, Gt
 
 
-def free_response(At, Gt, D, x0):
-    """P x0 + Hg D without forming P or Hg: the prediction under U = 0.
+def free_response(At, Gt, D, x0, Bt=None, U=None):
+    """P x0 + Hg D (+ Hu U) without forming P, Hg or Hu: stepping the stages.
 
-    Returns the (hp, n) stack x_free^1 .. x_free^hp.
+    With ``Bt`` and ``U`` it is the whole linear prediction of eq. 16 under the plan
+    U; without, the response to U = 0.  Returns the (hp, n) stack x^1 .. x^hp.
     """
     hp, n, _ = At.shape
     W = np.empty((hp, n))
+    c = np.einsum("kij,kj->ki", Gt, D)
+    if Bt is not None:
+        c += np.einsum("kij,kj->ki", Bt, U)
     w = x0
     for k in range(hp):
-        w = At[k] @ w + Gt[k] @ D[k]
+        w = At[k] @ w + c[k]
         W[k] = w
     return W
 

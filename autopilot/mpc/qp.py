@@ -1,137 +1,353 @@
-"""The condensed QP of SPEC sections 3-4 in OSQP's form, with a fixed sparsity pattern.
+"""The QP of SPEC sections 3-4 in OSQP's form: condensed (the paper's) or sparse.
 
-Decision variables are corrections to a reference plan, scaled by each input's
-bound range, plus one slack per bounded state (in units of that state's typical
-deviation):
+Both forms solve the same problem.  Decision variables are corrections to the
+reference plan ``U_ref`` (the plan the trajectory was linearized along), scaled by
+each input's bound range, so the warm start is zero and throttle (0..1) and
+surfaces (degrees) weigh alike:
 
-    Uc = Uc_ref + S delta,       z = [delta (hc*m), s (nb)]
+    Uc = Uc_ref + S delta
 
-so that the warm start is delta = 0 and the Hessian is not dominated by the
-units of the inputs (throttle 0..1 against surfaces in degrees).  The state
-bounds are soft (rows scaled by the typical deviation):
+State bounds are soft, with one slack per bounded state ``b`` in units of its
+typical deviation and the exact-penalty cost ``w_s (s_b^2 + s_b)``:
 
-    (X_k,b - x_min_b) / x_typ_b + s_b >= 0,   (X_k,b - x_max_b) / x_typ_b - s_b <= 0,
-    s_b >= 0, with cost  w_s (s_b^2 + s_b).
+    (X_k,b - x_min_b) / x_typ_b + s_b >= 0,   (X_k,b - x_max_b) / x_typ_b - s_b <= 0.
 
-The rows' and the Hessian's sparsity pattern depend only on (hp, hc, m, number of
-bounded states), so one OSQP instance is set up per shape and updated in place.
+* condensed: z = [delta, s]; the states are eliminated through X = X_ref + Hu T S delta
+  (eq. 34-40).  Dense, (hc*m + nb) variables, cost growing as hp^2..hp^3.
+* sparse: z = [xi, delta, s] with xi^k = (x^k - X_ref^k) / x_typ the scaled state
+  corrections, tied by xi^(k+1) = At~ xi^k + Bt~ delta_(T k) as equality rows.
+  Banded, cost growing linearly in hp.
+
+Each form keeps the sparsity pattern of P and A fixed for its shape, so one OSQP
+instance is set up once and then updated in place (values only).
 """
+
+import time
+from dataclasses import dataclass
 
 import numpy as np
 import osqp
 import scipy.sparse as sp
 
 
-def control_horizon_map(hp, hc, m):
+def control_horizon_map(hp, hc):
     """T of eq. 37-40 as an index map: plan stage k uses free block min(k, hc-1)."""
     return np.minimum(np.arange(hp), hc - 1)
 
 
 def rate_matrix(hc, m):
-    """E of SPEC sec. 3 restricted to the control horizon: (hc*m, hc*m) bidiagonal."""
+    """E of SPEC sec. 3 over the control horizon: (hc*m, hc*m), I on, -I below the diagonal."""
     nc = hc * m
     return np.eye(nc) - np.eye(nc, k=-m)
 
 
-class CondensedQP:
-    """One OSQP problem for a fixed shape, rebuilt numerically each iteration.
+@dataclass
+class StageData:
+    """Everything a QP form needs from one linearization (SI / radians).
 
-    Parameters
-    ----------
-    hp, hc, m : int
-        Prediction horizon, control horizon, number of inputs.
-    nb : int
-        Number of bounded states (rows of soft state constraints per stage x 2).
-    osqp_settings : dict
-        Passed to ``OSQP.setup``.
+    ``At, Bt``: (hp, n, n), (hp, n, m) discrete stage matrices.  ``X_ref``: (hp, n),
+    x^1..x^hp, the linear prediction under ``U_ref`` (hp, m).  ``qt``: (n,) eq. 41
+    weights (0 for unweighted states); ``rt``: (m,) eq. 32 weights.  ``ib``: indices
+    of bounded states.
     """
 
-    def __init__(self, hp, hc, m, nb, osqp_settings):
-        self.hp, self.hc, self.m, self.nb = hp, hc, m, nb
-        self.nc = hc * m
-        self.nz = self.nc + nb
-        nc, nz = self.nc, self.nz
-        # Row blocks: box (nc), rate (nc), state lower (hp*nb), state upper (hp*nb),
-        # slack >= 0 (nb).
-        self.n_rows = 2 * nc + 2 * hp * nb + nb
-        mask = np.zeros((self.n_rows, nz), dtype=bool)
-        mask[:nc, :nc] = np.eye(nc, dtype=bool)
-        mask[nc:2 * nc, :nc] = rate_matrix(hc, m) != 0
-        r0 = 2 * nc
-        if nb:
-            mask[r0:r0 + 2 * hp * nb, :nc] = True
-            stage_slack = np.tile(np.eye(nb, dtype=bool), (hp, 1))
-            mask[r0:r0 + hp * nb, nc:] = stage_slack
-            mask[r0 + hp * nb:r0 + 2 * hp * nb, nc:] = stage_slack
-            mask[r0 + 2 * hp * nb:, nc:] = np.eye(nb, dtype=bool)
-        self._a_mask_f = mask.flatten(order="F")
-        self._p_mask_f = np.triu(np.ones((nz, nz), dtype=bool)).flatten(order="F")
-        self.A = np.zeros((self.n_rows, nz))
-        self.A[:nc, :nc] = np.eye(nc)
-        self.A[nc:2 * nc, :nc] = rate_matrix(hc, m)
-        if nb:
-            self.A[r0:r0 + hp * nb, nc:] = np.tile(np.eye(nb), (hp, 1))
-            self.A[r0 + hp * nb:r0 + 2 * hp * nb, nc:] = -np.tile(np.eye(nb), (hp, 1))
-            self.A[r0 + 2 * hp * nb:, nc:] = np.eye(nb)
-        self._mask = mask
+    At: np.ndarray
+    Bt: np.ndarray
+    X_ref: np.ndarray
+    U_ref: np.ndarray
+    u0: np.ndarray
+    x_sp: np.ndarray
+    qt: np.ndarray
+    rt: np.ndarray
+    x_typ: np.ndarray
+    u_min: np.ndarray
+    u_max: np.ndarray
+    udot_min: np.ndarray
+    udot_max: np.ndarray
+    x_min: np.ndarray
+    x_max: np.ndarray
+    ib: np.ndarray
+    dt: float
+
+
+@dataclass
+class QPResult:
+    """A solved QP: the new plan, its linear prediction, and bookkeeping."""
+
+    U: np.ndarray | None          # (hp, m) new plan, None when not solved
+    X_lin: np.ndarray | None      # (hp, n) linear prediction x^1..x^hp under U
+    cost: float
+    slack_max: float
+    status: str
+    iters: int
+    t_build_ms: float
+    t_solve_ms: float
+
+
+class _Pattern:
+    """A sparse matrix with a fixed pattern given as blocks of (row, col) triplets.
+
+    Values are supplied per update as one concatenated vector in the order the
+    blocks were added; they are permuted into CSC order once per update.
+    """
+
+    def __init__(self, shape):
+        self.shape = shape
+        self._rows, self._cols = [], []
+
+    def add(self, rows, cols):
+        self._rows.append(np.asarray(rows, dtype=np.int64).ravel())
+        self._cols.append(np.asarray(cols, dtype=np.int64).ravel())
+
+    def add_dense(self, r0, c0, nr, nc):
+        """A dense nr x nc block at (r0, c0); its values come row-major."""
+        rr, cc = np.meshgrid(np.arange(nr), np.arange(nc), indexing="ij")
+        self.add(r0 + rr, c0 + cc)
+
+    def freeze(self):
+        rows = np.concatenate(self._rows) if self._rows else np.zeros(0, np.int64)
+        cols = np.concatenate(self._cols) if self._cols else np.zeros(0, np.int64)
+        self.order = np.lexsort((rows, cols))
+        self.indices = rows[self.order]
+        self.indptr = np.concatenate(([0], np.cumsum(np.bincount(cols, minlength=self.shape[1]))))
+        self.nnz = len(rows)
+        if len(np.unique(cols * self.shape[0] + rows)) != self.nnz:
+            raise ValueError("QP pattern has duplicate entries")
+
+    def data(self, values):
+        return np.asarray(values, dtype=float)[self.order]
+
+    def csc(self, values):
+        return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
+
+
+class _OSQPForm:
+    """Shared OSQP life cycle: set up once, update values in place, warm start."""
+
+    def __init__(self, osqp_settings):
         self.settings = dict(osqp_settings)
         self.solver = None
         self.y = None
 
-    @staticmethod
-    def _csc(data, mask_f, shape):
-        """CSC matrix of the pattern ``mask_f`` (column-major flat) holding ``data``.
-
-        Built from the pattern directly so explicit zeros stay stored: OSQP's
-        in-place updates need the pattern fixed at setup.
-        """
-        mask = mask_f.reshape(shape, order="F")
-        indptr = np.concatenate(([0], np.cumsum(mask.sum(axis=0))))
-        indices = np.nonzero(mask.T)[1]  # row indices, column by column
-        return sp.csc_matrix((data, indices, indptr), shape=shape)
-
-    def solve(self, Phess, q, A_state, l, u, warm_x=None):
-        """Solve min 1/2 z'Pz + q'z s.t. l <= A z <= u; A's state rows given.
-
-        Parameters
-        ----------
-        Phess : (nz, nz) array
-            Full symmetric Hessian (only its upper triangle is passed to OSQP).
-        q : (nz,) array
-        A_state : (2*hp*nb, nc) array
-            The dense state-constraint rows (lower block then upper block).
-        l, u : (n_rows,) arrays
-        warm_x : (nz,) array or None
-
-        Returns
-        -------
-        z : (nz,) array or None
-            Solution, or None when OSQP did not return "solved".
-        status : str
-        iters : int
-        """
-        nc, nb, hp = self.nc, self.nb, self.hp
-        if nb:
-            self.A[2 * nc:2 * nc + 2 * hp * nb, :nc] = A_state
-        Px = Phess.flatten(order="F")[self._p_mask_f]
-        Ax = self.A.flatten(order="F")[self._a_mask_f]
+    def _solve(self, Pvals, q, Avals, l, u, x_warm):
         if self.solver is None:
-            P_csc = self._csc(Px, self._p_mask_f, (self.nz, self.nz))
-            A_csc = self._csc(Ax, self._a_mask_f, self.A.shape)
             self.solver = osqp.OSQP()
-            self.solver.setup(P_csc, q, A_csc, l, u, **self.settings)
+            self.solver.setup(self.P.csc(Pvals), q, self.A.csc(Avals), l, u, **self.settings)
         else:
-            self.solver.update(Px=Px, Ax=Ax, q=q, l=l, u=u)
-        if warm_x is not None:
-            self.solver.warm_start(x=warm_x, y=self.y)
+            self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
+        self.solver.warm_start(x=x_warm, y=self.y)
         try:
             res = self.solver.solve(raise_error=False)
-        except Exception as exc:  # OSQP raising on a bad problem: a fallback, not a crash
+        except Exception as exc:  # a numerical failure is a fallback, never a crash
+            self.y = None
             return None, f"error: {exc}", 0
         status = str(res.info.status)
-        iters = int(res.info.iter)
         if status != "solved" or res.x is None or not np.all(np.isfinite(res.x)):
             self.y = None
-            return None, status, iters
+            return None, status, int(res.info.iter)
         self.y = res.y.copy()
-        return res.x.copy(), status, iters
+        return res.x.copy(), status, int(res.info.iter)
+
+
+def _input_rows(d: StageData, hc, S):
+    """Bounds of the box and rate rows (in delta), shared by both forms."""
+    m = len(d.u0)
+    Uc_ref = d.U_ref[:hc].reshape(-1)
+    du0 = rate_matrix(hc, m) @ Uc_ref
+    du0[:m] -= d.u0
+    box_l = (np.tile(d.u_min, hc) - Uc_ref) / S
+    box_u = (np.tile(d.u_max, hc) - Uc_ref) / S
+    rate_l = (np.tile(d.udot_min * d.dt, hc) - du0) / S
+    rate_u = (np.tile(d.udot_max * d.dt, hc) - du0) / S
+    return du0, box_l, box_u, rate_l, rate_u
+
+
+class CondensedQP(_OSQPForm):
+    """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)]."""
+
+    def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight):
+        super().__init__(osqp_settings)
+        self.ib = np.asarray(ib, dtype=np.int64)
+        nb = len(self.ib)
+        self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, nb
+        self.w_s = slack_weight
+        nc = hc * m
+        self.nc, self.nz = nc, nc + nb
+        self.n_rows = 2 * nc + 2 * hp * nb + nb
+        self.P = _Pattern((self.nz, self.nz))
+        iu, ju = np.triu_indices(nc)
+        self.P.add(iu, ju)
+        self.P.add(nc + np.arange(nb), nc + np.arange(nb))
+        self.P.freeze()
+        self._iu, self._ju = iu, ju
+        self.A = _Pattern((self.n_rows, self.nz))
+        E = rate_matrix(hc, m)
+        er, ec = np.nonzero(E)
+        self._E_vals = E[er, ec]
+        self.A.add(np.arange(nc), np.arange(nc))
+        self.A.add(nc + er, ec)
+        r0 = 2 * nc
+        self.A.add_dense(r0, 0, 2 * hp * nb, nc)
+        kk, bb = np.meshgrid(np.arange(hp), np.arange(nb), indexing="ij")
+        srows = (kk * nb + bb).ravel()
+        self.A.add(r0 + srows, nc + bb.ravel())
+        self.A.add(r0 + hp * nb + srows, nc + bb.ravel())
+        self.A.add(r0 + 2 * hp * nb + np.arange(nb), nc + np.arange(nb))
+        self.A.freeze()
+        self._tmap = control_horizon_map(hp, hc)
+
+    def solve(self, d: StageData) -> QPResult:
+        t0 = time.perf_counter()
+        hp, hc, n, m, nb, nc = self.hp, self.hc, self.n, self.m, self.nb, self.nc
+        S_m = d.u_max - d.u_min
+        S = np.tile(S_m, hc)
+        # Hu (eq. A.2) as blocks Hu[i, j]: u^(j+1) -> x^(i+1); then T folds stages >= hc.
+        Hu = np.zeros((hp, hp, n, m))
+        Hu[0, 0] = d.Bt[0]
+        for i in range(1, hp):
+            Hu[i, :i] = d.At[i] @ Hu[i - 1, :i]
+            Hu[i, i] = d.Bt[i]
+        Hc = Hu[:, :hc].copy()
+        Hc[:, hc - 1] += Hu[:, hc:].sum(axis=1)
+        iq = np.flatnonzero(d.qt > 0)
+        Gq = Hc[:, :, iq, :].transpose(0, 2, 1, 3).reshape(hp * len(iq), nc) * S
+        e0 = (d.X_ref[:, iq] - d.x_sp[iq]).reshape(-1)
+        qt_stack = np.tile(d.qt[iq], hp)
+        rt_stack = np.tile(d.rt, hc)
+        du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
+        Esc = rate_matrix(hc, m) * S
+        GtQ = Gq.T * qt_stack
+        EtR = Esc.T * rt_stack
+        H2 = 2.0 * (GtQ @ Gq + EtR @ Esc)             # OSQP's P = 2 H (eq. 34-36)
+        q = np.empty(self.nz)
+        q[:nc] = 2.0 * (GtQ @ e0 + EtR @ du0)
+        q[nc:] = self.w_s
+        Pvals = np.concatenate([H2[self._iu, self._ju], np.full(nb, 2.0 * self.w_s)])
+        if nb:
+            typ_b = d.x_typ[d.ib]
+            Gb = (Hc[:, :, d.ib, :].transpose(0, 2, 1, 3).reshape(hp * nb, nc) * S
+                  / np.tile(typ_b, hp)[:, None])
+            xb = (d.X_ref[:, d.ib] / typ_b).reshape(-1)
+            lo_b = np.tile(d.x_min[d.ib] / typ_b, hp) - xb
+            hi_b = np.tile(d.x_max[d.ib] / typ_b, hp) - xb
+            Gb_vals = np.concatenate([Gb.ravel(), Gb.ravel()])
+        else:
+            Gb_vals = lo_b = hi_b = np.zeros(0)
+        Avals = np.concatenate([np.ones(nc), self._E_vals, Gb_vals,
+                                np.ones(hp * nb), -np.ones(hp * nb), np.ones(nb)])
+        inf = np.full(hp * nb, np.inf)
+        l = np.concatenate([box_l, rate_l, lo_b, -inf, np.zeros(nb)])
+        u = np.concatenate([box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
+        t1 = time.perf_counter()
+        z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
+        t2 = time.perf_counter()
+        if z is None:
+            return QPResult(None, None, float("nan"), 0.0, status, iters,
+                            (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+        delta = z[:nc]
+        e = e0 + Gq @ delta
+        du = du0 + Esc @ delta
+        cost = float(e @ (qt_stack * e) + du @ (rt_stack * du))
+        dU = (S * delta).reshape(hc, m)[self._tmap]
+        X_lin = d.X_ref + np.einsum("ijnm,jm->in", Hu, dU)
+        return QPResult(d.U_ref + dU, X_lin, cost, float(np.max(z[nc:], initial=0.0)),
+                        status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+
+
+class SparseQP(_OSQPForm):
+    """The same QP with the scaled state corrections as variables: [xi, delta, s]."""
+
+    def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight):
+        super().__init__(osqp_settings)
+        self.ib = np.asarray(ib, dtype=np.int64)
+        nb = len(self.ib)
+        self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, nb
+        self.w_s = slack_weight
+        nc, nxi = hc * m, hp * n
+        self.nc, self.nxi, self.nz = nc, nxi, nxi + nc + nb
+        cu, cs = nxi, nxi + nc
+        self._tmap = tmap = control_horizon_map(hp, hc)
+        E = rate_matrix(hc, m)
+        # P: diagonal on xi (zeros kept for unweighted states), E'RE band, slack diag.
+        self.P = _Pattern((self.nz, self.nz))
+        self.P.add(np.arange(nxi), np.arange(nxi))
+        band = np.triu((np.abs(E.T) @ np.abs(E)) > 0)
+        bi, bj = np.nonzero(band)
+        self._bi, self._bj = bi, bj
+        self.P.add(cu + bi, cu + bj)
+        self.P.add(cs + np.arange(nb), cs + np.arange(nb))
+        self.P.freeze()
+        # A rows: dynamics (nxi), box (nc), rate (nc), state lo/hi (2 hp nb), slack (nb).
+        n_rows = nxi + 2 * nc + 2 * hp * nb + nb
+        self.n_rows = n_rows
+        self.A = _Pattern((n_rows, self.nz))
+        self.A.add(np.arange(nxi), np.arange(nxi))                    # -xi^(k+1)
+        for k in range(1, hp):                                         # At~ xi^k
+            self.A.add_dense(k * n, (k - 1) * n, n, n)
+        for k in range(hp):                                            # Bt~ delta_(T k)
+            self.A.add_dense(k * n, cu + tmap[k] * m, n, m)
+        r = nxi
+        self.A.add(r + np.arange(nc), cu + np.arange(nc))
+        er, ec = np.nonzero(E)
+        self._E_vals = E[er, ec]
+        self.A.add(r + nc + er, cu + ec)
+        r += 2 * nc
+        kk, bb = np.meshgrid(np.arange(hp), np.arange(nb), indexing="ij")
+        rows = (kk * nb + bb).ravel()
+        xi_cols = (kk * n + self.ib[bb]).ravel()
+        for r_side, sign_rows in ((r, rows), (r + hp * nb, rows)):
+            self.A.add(r_side + sign_rows, xi_cols)
+            self.A.add(r_side + sign_rows, cs + bb.ravel())
+        self.A.add(r + 2 * hp * nb + np.arange(nb), cs + np.arange(nb))
+        self.A.freeze()
+
+    def solve(self, d: StageData) -> QPResult:
+        t0 = time.perf_counter()
+        hp, hc, n, m, nb, nc, nxi = self.hp, self.hc, self.n, self.m, self.nb, self.nc, self.nxi
+        S_m = d.u_max - d.u_min
+        S = np.tile(S_m, hc)
+        typ = d.x_typ
+        At_s = d.At[1:] * typ[None, None, :] / typ[None, :, None]
+        Bt_s = d.Bt * S_m[None, None, :] / typ[None, :, None]
+        du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
+        Esc = rate_matrix(hc, m) * S
+        rt_stack = np.tile(d.rt, hc)
+        EtRE2 = 2.0 * (Esc.T * rt_stack) @ Esc
+        qt_t = np.tile(d.qt * typ**2, hp)
+        e0 = (d.X_ref - d.x_sp).reshape(-1)
+        Pvals = np.concatenate([2.0 * qt_t, EtRE2[self._bi, self._bj], np.full(nb, 2.0 * self.w_s)])
+        q = np.empty(self.nz)
+        q[:nxi] = 2.0 * np.tile(d.qt * typ, hp) * e0
+        q[nxi:nxi + nc] = 2.0 * (Esc.T * rt_stack) @ du0
+        q[nxi + nc:] = self.w_s
+        if nb:
+            typ_b = typ[d.ib]
+            xb = (d.X_ref[:, d.ib] / typ_b).reshape(-1)
+            lo_b = np.tile(d.x_min[d.ib] / typ_b, hp) - xb
+            hi_b = np.tile(d.x_max[d.ib] / typ_b, hp) - xb
+        else:
+            lo_b = hi_b = np.zeros(0)
+        ones_s = np.ones(hp * nb)
+        Avals = np.concatenate([-np.ones(nxi), At_s.ravel(), Bt_s.ravel(), np.ones(nc),
+                                self._E_vals, ones_s, ones_s, ones_s, -ones_s, np.ones(nb)])
+        inf = np.full(hp * nb, np.inf)
+        zeros = np.zeros(nxi)
+        l = np.concatenate([zeros, box_l, rate_l, lo_b, -inf, np.zeros(nb)])
+        u = np.concatenate([zeros, box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
+        t1 = time.perf_counter()
+        z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
+        t2 = time.perf_counter()
+        if z is None:
+            return QPResult(None, None, float("nan"), 0.0, status, iters,
+                            (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+        xi, delta = z[:nxi], z[nxi:nxi + nc]
+        dX = xi.reshape(hp, n) * typ
+        e = e0 + dX.reshape(-1)
+        du = du0 + Esc @ delta
+        cost = float(e @ (np.tile(d.qt, hp) * e) + du @ (rt_stack * du))
+        dU = (S * delta).reshape(hc, m)[self._tmap]
+        return QPResult(d.U_ref + dU, d.X_ref + dX, cost, float(np.max(z[nxi + nc:], initial=0.0)),
+                        status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+
+
+FORMS = {"condensed": CondensedQP, "sparse": SparseQP}
