@@ -5,7 +5,7 @@ import pytest
 from scipy.linalg import expm
 from scipy.optimize import nnls
 
-from autopilot.mpc import INLMPC, MPCSettings, Target
+from autopilot.mpc import INLMPC, LinearMPC, MPCSettings, Target
 from autopilot.mpc.linearize import (
     discretize,
     free_response,
@@ -235,3 +235,17 @@ def test_sparse_and_condensed_forms_give_the_same_plan(bounded):
         assert plans["condensed"].slack_max > 0
         np.testing.assert_allclose(plans["sparse"].slack_max, plans["condensed"].slack_max,
                                    rtol=1e-2, atol=1e-4)
+
+
+def test_linear_mpc_equals_inl_mpc_on_an_affine_plant():
+    """On an affine plant linearizing once is exact, so LinearMPC's plan is INL-MPC's."""
+    A, B, rng = random_system(7)
+    model = LinearModel(A, B, c=0.3 * rng.normal(size=NX))
+    x0, u0 = rng.normal(size=NX), np.zeros(NU)
+    target = _target(rng)
+    s1, s2 = _unconstrained_settings(big=2.0, rate=1.0), _unconstrained_settings(big=2.0, rate=1.0)
+    _, d_inl = INLMPC(model, s1).step(x0, u0, target)
+    lmpc = LinearMPC(model, rng.normal(size=NX), rng.normal(size=NU), s2)
+    _, d_lin = lmpc.step(x0, u0, target)
+    assert d_lin.iterations == 1
+    assert np.max(np.abs(d_lin.u_plan - d_inl.u_plan)) / 4.0 < 1e-4

@@ -127,19 +127,12 @@ class INLMPC:
         best = None
         for it in range(s.max_iter):
             t0 = time.perf_counter()
-            X = rk4_rollout(self._f1, x0, U, dt, s.substeps)
-            t1 = time.perf_counter()
-            Xk = X[:-1]
-            A, B = self.model.jacobians(Xk, U)
-            D = affine_terms(self.model.f, A, B, Xk, U)
-            At, Bt, Gt = discretize(A, B, dt)
-            # The linear prediction under the plan it was linearized along (eq. 16).
-            X_ref = free_response(At, Gt, D, x0, Bt, U)
+            At, Bt, X_ref, t_roll = self._linearize(x0, U, dt)
             t2 = time.perf_counter()
             res = qp.solve(StageData(At, Bt, X_ref, U, u0, x_sp, qt_full, rt, x_typ,
                                      u_min, u_max, ud_min, ud_max, x_min, x_max, ib, dt))
-            diag.t_rollout_ms += _ms(t0, t1)
-            diag.t_linearize_ms += _ms(t1, t2)
+            diag.t_rollout_ms += t_roll
+            diag.t_linearize_ms += _ms(t0, t2) - t_roll
             diag.t_condense_ms += res.t_build_ms
             diag.t_qp_ms += res.t_solve_ms
             diag.qp_status = res.status
@@ -172,6 +165,23 @@ class INLMPC:
             diag.u_plan = U_best.copy()
         diag.t_total_ms = _ms(t_start, time.perf_counter())
         return u, diag
+
+    def _linearize(self, x0, U, dt):
+        """Steps 3-4 of Table 1: roll out, linearize along the rollout, discretize.
+
+        Returns At, Bt, the linear prediction X_ref (x^1..x^hp) under U, and the
+        rollout's share of the wall time in ms.
+        """
+        t0 = time.perf_counter()
+        X = rk4_rollout(self._f1, x0, U, dt, self.s.substeps)
+        t1 = time.perf_counter()
+        Xk = X[:-1]
+        A, B = self.model.jacobians(Xk, U)
+        D = affine_terms(self.model.f, A, B, Xk, U)
+        At, Bt, Gt = discretize(A, B, dt)
+        # The linear prediction under the plan it was linearized along (eq. 16).
+        X_ref = free_response(At, Gt, D, x0, Bt, U)
+        return At, Bt, X_ref, _ms(t0, t1)
 
     def _fallback(self, u0, u_min, u_max, ud_min, ud_max):
         dt = self.s.dt_s
