@@ -1,0 +1,126 @@
+"""Generic flat-earth 12-state rigid-body equations (Stevens & Lewis, SPEC eq. 4).
+
+Independent of the aircraft: the aircraft supplies the body-axis force and the
+moment about the CG, each as an affine function of alpha_dot,
+
+    F = F0 + F1 * alpha_dot,   M = M0 + M1 * alpha_dot,
+
+plus the engine's angular momentum h_eng along the body x axis.  Because the
+alpha_dot terms (CLadot, Cmadot) make x_dot = f(x, u) implicit in alpha_dot, and
+alpha_dot enters the u_b', w_b' rows (hence the alpha' row) linearly, the implicit
+equation alpha' = a0 + a1 alpha' is solved in closed form: alpha' = a0 / (1 - a1).
+
+Inertia coefficients c1..c9 follow Stevens & Lewis eq. 2.4-6 (with Jxz); the h_eng
+terms follow S&L eq. 2.4-5 with the rotor spinning about body x:
+p' += c4 q h_eng, q' -= c7 r h_eng, r' += c9 q h_eng.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class InertiaCoefficients:
+    """Stevens & Lewis c1..c9 (eq. 2.4-6) from Jx, Jy, Jz, Jxz (kg m^2)."""
+
+    c1: float
+    c2: float
+    c3: float
+    c4: float
+    c5: float
+    c6: float
+    c7: float
+    c8: float
+    c9: float
+
+    @classmethod
+    def from_inertia(cls, jx, jy, jz, jxz):
+        """Build c1..c9 from the body-axis inertia (S-L sign of Jxz = +int x z dm)."""
+        gam = jx * jz - jxz * jxz
+        return cls(
+            c1=((jy - jz) * jz - jxz * jxz) / gam,
+            c2=(jx - jy + jz) * jxz / gam,
+            c3=jz / gam,
+            c4=jxz / gam,
+            c5=(jz - jx) / jy,
+            c6=jxz / jy,
+            c7=1.0 / jy,
+            c8=(jx * (jx - jy) + jxz * jxz) / gam,
+            c9=jx / gam,
+        )
+
+
+def eom(ops, x, fm, mass_kg, c, g_mps2):
+    """State derivative of the 12-state flat-earth model.
+
+    Parameters
+    ----------
+    ops : namespace
+        ``autopilot.model.ops.SCALAR`` or ``NUMPY``.
+    x : sequence of 12 floats or arrays
+        [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] (SI, rad).
+    fm : tuple
+        (Fx0, Fy0, Fz0, Fx1, Fy1, Fz1, L0, M0, N0, L1, M1, N1, h_eng): body forces (N)
+        and moments about the CG (N m) at alpha_dot = 0 and their derivatives with
+        respect to alpha_dot, and the engine angular momentum along body x (kg m^2/s).
+    mass_kg : float
+    c : InertiaCoefficients
+    g_mps2 : float
+        Gravitational acceleration.
+
+    Returns
+    -------
+    xdot : list of 12
+        State derivative.
+    acc : tuple of 7
+        (udot, vdot, wdot, pdot, qdot, rdot, alpha_dot): body accelerations (m/s^2),
+        angular accelerations (rad/s^2) and the solved alpha_dot (rad/s).
+    """
+    vt, alpha, beta, phi, theta, psi, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8]
+    fx0, fy0, fz0, fx1, fy1, fz1, l0, m0, n0, l1, m1, n1, h_eng = fm
+    ca, sa = ops.cos(alpha), ops.sin(alpha)
+    cb, sb = ops.cos(beta), ops.sin(beta)
+    cph, sph = ops.cos(phi), ops.sin(phi)
+    cth, sth = ops.cos(theta), ops.sin(theta)
+    cps, sps = ops.cos(psi), ops.sin(psi)
+    ub = vt * ca * cb
+    vb = vt * sb
+    wb = vt * sa * cb
+    inv_m = 1.0 / mass_kg
+    # translational accelerations at alpha_dot = 0, and their alpha_dot sensitivity
+    ud0 = r * vb - q * wb - g_mps2 * sth + fx0 * inv_m
+    vd0 = -r * ub + p * wb + g_mps2 * sph * cth + fy0 * inv_m
+    wd0 = q * ub - p * vb + g_mps2 * cph * cth + fz0 * inv_m
+    ud1 = fx1 * inv_m
+    vd1 = fy1 * inv_m
+    wd1 = fz1 * inv_m
+    den = ub * ub + wb * wb
+    a0 = (ub * wd0 - wb * ud0) / den
+    a1 = (ub * wd1 - wb * ud1) / den
+    adot = a0 / (1.0 - a1)
+    ud = ud0 + ud1 * adot
+    vd = vd0 + vd1 * adot
+    wd = wd0 + wd1 * adot
+    lm = l0 + l1 * adot
+    mm = m0 + m1 * adot
+    nm = n0 + n1 * adot
+    vtd = (ub * ud + vb * vd + wb * wd) / vt
+    betad = (vd * vt - vb * vtd) / (vt * vt * cb)
+    # kinematics (S-L eq. 1.4-4)
+    qs_rc = q * sph + r * cph
+    phid = p + (sth / cth) * qs_rc
+    thetad = q * cph - r * sph
+    psid = qs_rc / cth
+    # moments (S-L eq. 2.4-5 with the rotor's h_eng along body x)
+    pd = (c.c1 * r + c.c2 * p + c.c4 * h_eng) * q + c.c3 * lm + c.c4 * nm
+    qd = (c.c5 * p - c.c7 * h_eng) * r - c.c6 * (p * p - r * r) + c.c7 * mm
+    rd = (c.c8 * p - c.c2 * r + c.c9 * h_eng) * q + c.c4 * lm + c.c9 * nm
+    # navigation: [xN', yE', -h'] = B^T [u, v, w] (S-L eq. 1.4-10)
+    xnd = (ub * cth * cps + vb * (sph * sth * cps - cph * sps)
+           + wb * (cph * sth * cps + sph * sps))
+    yed = (ub * cth * sps + vb * (sph * sth * sps + cph * cps)
+           + wb * (cph * sth * sps - sph * cps))
+    hd = ub * sth - vb * sph * cth - wb * cph * cth
+    xdot = [vtd, adot, betad, phid, thetad, psid, pd, qd, rd, xnd, yed, hd]
+    return xdot, (ud, vd, wd, pd, qd, rd, adot)

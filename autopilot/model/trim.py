@@ -1,0 +1,137 @@
+"""Trim of the c172 model: straight and level flight, and steady coordinated turns.
+
+Definition (the same as JSBSim's full trim): zero sideslip (beta = 0) and zero
+flight-path angle; in straight flight the bank angle phi is free, so the small side
+force of the rudder needed against the propeller's yaw is balanced by a slight bank
+(a fraction of a degree) and the propeller torque by aileron.  A coordinated turn
+is a steady level turn with beta = 0 at a given bank angle: the body rates are the
+turn rate's components p = -w sin(theta), q = w sin(phi) cos(theta),
+r = w cos(phi) cos(theta).
+
+Solved with ``scipy.optimize.least_squares`` on the derivative residuals; a result
+whose residual is not ~0, or whose controls sit at their limits, raises
+``autopilot.errors.AutopilotError``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..errors import AutopilotError
+from ..limits import PHYSICAL_U_MAX, PHYSICAL_U_MIN
+
+# residual scales: vt' (m/s^2), alpha', beta' (rad/s), p', q', r' (rad/s^2), h' (m/s)
+_RES_SCALE = np.array([1.0, 0.1, 0.1, 1.0, 1.0, 1.0, 10.0])
+_TOL = 1e-9
+
+
+def _state(vt, h, psi, alpha, phi, theta, w):
+    st, ct = math.sin(theta), math.cos(theta)
+    p = -w * st
+    q = w * math.sin(phi) * ct
+    r = w * math.cos(phi) * ct
+    return np.array([vt, alpha, 0.0, phi, theta, psi, p, q, r, 0.0, 0.0, h])
+
+
+def _solve(model, vt_mps, h_m, psi_rad, phi_fixed, what):
+    if not (vt_mps > 0.0):
+        raise AutopilotError(f"trim: vt_mps must be positive, got {vt_mps}")
+    turning = phi_fixed is not None
+
+    def unpack(z):
+        thtl, de, da, dr, alpha, theta, third = z
+        if turning:
+            phi, w = phi_fixed, third
+        else:
+            phi, w = third, 0.0
+        return _state(vt_mps, h_m, psi_rad, alpha, phi, theta, w), np.array([thtl, de, da, dr])
+
+    def resid(z):
+        x, u = unpack(z)
+        xd = model.f_scalar(x.tolist(), u.tolist())
+        return np.array([xd[0], xd[1], xd[2], xd[6], xd[7], xd[8], xd[11]]) * _RES_SCALE
+
+    g = model.data.g
+    w0 = g * math.tan(phi_fixed) / vt_mps if turning else 0.0
+    z0 = np.array([0.6, 0.0, 0.0, 0.0, 0.05, 0.05, w0])
+    lo = np.concatenate([[0.0], PHYSICAL_U_MIN[1:], [-0.1, -0.5, -1.0]])
+    hi = np.concatenate([[1.0], PHYSICAL_U_MAX[1:], [0.36, 0.8, 1.0]])
+    best = None
+    for start in (z0, np.array([0.9, -5.0, 0.0, 0.0, 0.15, 0.15, w0])):
+        sol = least_squares(resid, start, bounds=(lo, hi), xtol=1e-14, ftol=1e-14,
+                            gtol=1e-14, max_nfev=400)
+        if best is None or sol.cost < best.cost:
+            best = sol
+        if math.sqrt(2.0 * sol.cost) < _TOL:
+            break
+    res = math.sqrt(2.0 * best.cost)
+    if res > 1e-6:
+        x, u = unpack(best.x)
+        raise AutopilotError(
+            f"trim: no {what} trim at vt = {vt_mps:g} m/s, h = {h_m:g} m (best residual "
+            f"{res:.2g}: thtl {u[0]:.2f}, de {u[1]:.1f} deg, alpha "
+            f"{math.degrees(x[1]):.1f} deg); the c172p trims between about 25 and 60 m/s "
+            f"with thtl 0..1, de {PHYSICAL_U_MIN[1]:.0f}..{PHYSICAL_U_MAX[1]:.0f} deg")
+    return unpack(best.x)
+
+
+def trim(model, vt_mps=45.0, h_m=1000.0, psi_rad=0.0):
+    """Straight and level trim (beta = 0, gamma = 0, phi free).
+
+    Parameters
+    ----------
+    model : C172Model
+    vt_mps : float
+        True airspeed, m/s.
+    h_m : float
+        Altitude, m.
+    psi_rad : float, optional
+        Heading, rad.
+
+    Returns
+    -------
+    x : ndarray (12,)
+    u : ndarray (4,) [thtl, de_deg, da_deg, dr_deg]
+
+    Raises
+    ------
+    AutopilotError
+        When no trim exists within the control limits (e.g. below stall speed).
+    """
+    return _solve(model, float(vt_mps), float(h_m), float(psi_rad), None, "straight-and-level")
+
+
+def trim_turn(model, vt_mps=45.0, h_m=1000.0, phi_rad=None, bank_deg=None, psi_rad=0.0):
+    """Steady, level, coordinated (beta = 0) turn at bank phi.
+
+    Parameters
+    ----------
+    model : C172Model
+    vt_mps, h_m : float
+        True airspeed (m/s), altitude (m).
+    phi_rad, bank_deg : float
+        Bank angle, give one of them (positive: right turn).
+    psi_rad : float, optional
+        Heading at the returned instant.
+
+    Returns
+    -------
+    x : ndarray (12,)
+        With p, q, r of the steady turn; psi' = turn rate = g tan(phi) / vt nearly.
+    u : ndarray (4,)
+
+    Raises
+    ------
+    AutopilotError
+        When no trim exists.
+    """
+    if (phi_rad is None) == (bank_deg is None):
+        raise AutopilotError("trim_turn: give exactly one of phi_rad or bank_deg")
+    phi = float(phi_rad) if phi_rad is not None else math.radians(float(bank_deg))
+    if not abs(phi) < math.radians(75.0):
+        raise AutopilotError(f"trim_turn: bank must be within +-75 deg, got "
+                             f"{math.degrees(phi):.1f} deg")
+    return _solve(model, float(vt_mps), float(h_m), float(psi_rad), phi, "coordinated-turn")
