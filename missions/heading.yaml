@@ -1,0 +1,18 @@
+# The paper's second experiment (SPEC section 6): heading change 0 -> 90 deg holding
+# 1000 m and 45 m/s. Paper weights, R, bounds and rates.
+mission: heading
+description: "Paper experiment 2: 90 deg heading change at constant altitude and speed"
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3}   # SPEC section 6
+bounds:                                                 # SPEC section 6
+  inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
+  rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
+  states: {vt_mps: [10, 76], alpha_deg: [-16, 16], beta_deg: [-15, 15], h_m: [0, 4000]}
+legs:
+  - name: heading-change
+    setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: 90, h_m: 1000}
+    q: {vt_mps: 10, beta_deg: 1, psi_deg: 1, h_m: 10}
+    r: 0.1
+    end:
+      duration_s: 120
+      settled: {tolerances: {psi_deg: 1}, for_s: 10}   # measured and reported only

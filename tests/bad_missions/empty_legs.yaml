@@ -1,0 +1,4 @@
+# expect: legs: is an empty list
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs: []

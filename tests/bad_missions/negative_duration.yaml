@@ -1,0 +1,8 @@
+# expect: legs[0].end.duration_s: -5 is out of range; allowed: > 0 and <= 3600 s
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: a
+    setpoints: {h_m: 1200}
+    q: {h_m: 10}
+    end: {duration_s: -5}

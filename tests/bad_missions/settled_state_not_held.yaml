@@ -1,0 +1,10 @@
+# expect: legs[0].end.settled.tolerances.phi_deg: unknown key; allowed: h_m
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: a
+    setpoints: {h_m: 1200}
+    q: {h_m: 10}
+    end:
+      settled: {tolerances: {phi_deg: 1}, for_s: 10}
+      max_s: 60

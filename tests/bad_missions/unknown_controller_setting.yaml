@@ -1,0 +1,9 @@
+# expect: controller.horizon: unknown controller setting; allowed: dt_s, hp, hc
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+controller: {horizon: 20}
+legs:
+  - name: a
+    setpoints: {vt_mps: 45, h_m: 1200}
+    q: {vt_mps: 10, h_m: 10}
+    end: {duration_s: 10}
