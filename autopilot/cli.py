@@ -1,11 +1,264 @@
-"""The ``autopilot`` command line."""
+"""The ``autopilot`` command line: ``autopilot fly MISSION``, ``autopilot plot DIR``.
 
+Subcommands register themselves with :func:`register` (a name, a one-line help, a
+function that adds arguments to its parser and a function that runs it and returns
+the exit code). Adding ``compare``, ``bench`` or ``duel`` is one ``register`` call
+at the bottom of this file; heavy imports belong inside the run function so that
+``autopilot --help`` and error paths stay fast.
+
+Exit codes: 0 ok, 2 user error (one line on stderr, no traceback), 3 the flight
+ended on a plant-health event (log kept), 130 interrupted (log kept).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
 import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from autopilot.errors import AutopilotError
+
+EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
+DEFAULT_FLIGHTGEAR = ("localhost", 5550)
+
+
+@dataclass
+class Command:
+    """A subcommand: ``configure(parser)`` adds its arguments, ``run(args)`` -> exit code."""
+
+    name: str
+    help: str
+    configure: object
+    run: object
+
+
+COMMANDS: dict[str, Command] = {}
+
+
+def register(name: str, help: str, configure, run) -> None:
+    """Add a subcommand to ``autopilot``.
+
+    Parameters
+    ----------
+    name : str
+        Subcommand name (``"fly"``).
+    help : str
+        One-line description for ``autopilot --help``.
+    configure : callable
+        ``configure(parser)`` adds the subcommand's arguments to an argparse parser.
+    run : callable
+        ``run(args) -> int`` does the work and returns the exit code; raises
+        :class:`AutopilotError` for user errors.
+    """
+    if name in COMMANDS:
+        raise ValueError(f"subcommand {name!r} is already registered")
+    COMMANDS[name] = Command(name, help, configure, run)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as one line and exit code 2."""
+
+    def error(self, message):
+        raise AutopilotError(f"{self.prog}: {message}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full parser with every registered subcommand."""
+    parser = _Parser(prog="autopilot",
+                     description="INL-MPC autopilot flying JSBSim's Cessna 172 (c172p).")
+    from autopilot import __version__
+
+    parser.add_argument("--version", action="version", version=f"autopilot {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for cmd in COMMANDS.values():
+        p = sub.add_parser(cmd.name, help=cmd.help, description=cmd.help)
+        cmd.configure(p)
+        p.set_defaults(_run=cmd.run)
+    return parser
 
 
 def main(argv=None) -> int:
-    print("autopilot: not implemented yet", file=sys.stderr)
-    return 2
+    """Entry point of the ``autopilot`` console script; returns the exit code."""
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if getattr(args, "_run", None) is None:
+            parser.print_help(sys.stderr)
+            return EXIT_USER_ERROR
+        return int(args._run(args))
+    except AutopilotError as exc:
+        print(f"autopilot: error: {_one_line(str(exc))}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except KeyboardInterrupt:
+        print("autopilot: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+# ---------------------------------------------------------------------------------
+# fly
+# ---------------------------------------------------------------------------------
+
+def parse_hostport(text: str) -> tuple[str, int]:
+    """``"HOST:PORT"``, ``"HOST"`` or ``":PORT"`` -> (host, port); defaults localhost:5550."""
+    host, port = DEFAULT_FLIGHTGEAR
+    m = re.fullmatch(r"\s*([A-Za-z0-9_.\-]*)\s*(?::\s*(\d+))?\s*", text or "")
+    if not m:
+        raise AutopilotError(f"--flightgear {text!r}: allowed HOST:PORT, e.g. localhost:5550")
+    if m.group(1):
+        host = m.group(1)
+    if m.group(2):
+        port = int(m.group(2))
+        if not 1 <= port <= 65535:
+            raise AutopilotError(f"--flightgear {text!r}: port {port} out of range; "
+                                 "allowed 1..65535")
+    return host, port
+
+
+def _configure_fly(p: argparse.ArgumentParser) -> None:
+    p.add_argument("mission", metavar="MISSION", help="mission YAML file (missions/*.yaml)")
+    p.add_argument("--out", metavar="DIR", help="run directory "
+                   "(default runs/<mission>-<timestamp>/); must not hold a flight already")
+    p.add_argument("--no-plots", action="store_true", help="don't draw plots at the end")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
+    p.add_argument("--seed", type=int, metavar="N", help="turbulence seed (overrides the file)")
+    p.add_argument("--plant-log", action="store_true",
+                   help="also write JSBSim's own CSV at full rate (DIR/plant.csv)")
+    p.add_argument("--flightgear", nargs="?", const="localhost:5550", metavar="HOST:PORT",
+                   help="stream to FlightGear over UDP (default localhost:5550)")
+
+
+class ProgressBar:
+    """A one-line progress bar on a terminal stream (stderr)."""
+
+    def __init__(self, stream, width: int = 30):
+        self.stream = stream
+        self.width = width
+        self._last = -1.0
+
+    def __call__(self, t_s, total_s, leg_index, leg_name):
+        """Redraw at most every 2 s of mission time."""
+        if t_s - self._last < 2.0 and t_s > 0:
+            return
+        self._last = t_s
+        frac = min(1.0, t_s / total_s) if total_s > 0 else 0.0
+        n = int(round(frac * self.width))
+        bar = "#" * n + "." * (self.width - n)
+        self.stream.write(f"\r[{bar}] t = {t_s:6.1f} s  leg {leg_index + 1}: {leg_name:<20.20}")
+        self.stream.flush()
+
+    def finish(self):
+        """End the bar's line."""
+        if self._last >= 0:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def results_table(summary: dict) -> str:
+    """The per-leg results table printed at the end of ``autopilot fly``."""
+    lines = []
+    head = (f"{'leg':<18} {'ended by':<12} {'dur s':>6} {'settled':>8} {'fb':>3} "
+            f"{'mpc ms med/max':>15}  held states: max|dev| / steady err")
+    lines.append(head)
+    lines.append("-" * len(head))
+    for leg in summary.get("legs", []):
+        settled = leg.get("settled")
+        s_txt = "-" if settled is None else (f"{leg['settled_at_s']:.1f}s" if settled
+                                              else "no")
+        ms = leg.get("mpc_ms", {})
+        ms_txt = f"{ms.get('median', float('nan')):.0f}/{ms.get('max', float('nan')):.0f}"
+        dur = leg.get("duration_s")
+        states = "  ".join(
+            f"{k} {v['max_abs_dev']:.2f}/{v['steady_state_error']:+.2f}"
+            for k, v in leg.get("states", {}).items())
+        lines.append(f"{leg['name'][:18]:<18} {leg.get('ended_by', ''):<12} "
+                     f"{(dur if dur is not None else float('nan')):6.1f} {s_txt:>8} "
+                     f"{leg.get('fallbacks', 0):3d} {ms_txt:>15}  {states}")
+    return "\n".join(lines)
+
+
+def _default_out(mission_name: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    out = Path("runs") / f"{mission_name}-{stamp}"
+    k = 1
+    while out.exists():
+        k += 1
+        out = Path("runs") / f"{mission_name}-{stamp}-{k}"
+    return out
+
+
+def _check_out_dir(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise AutopilotError(f"--out {out}: exists and is not a directory; allowed: a new "
+                             "or empty directory")
+    if out.is_dir() and ((out / "flight.csv").exists() or (out / "summary.json").exists()):
+        raise AutopilotError(f"--out {out}: already holds a flight (flight.csv); allowed: a "
+                             "new or empty directory, so no earlier run is overwritten")
+
+
+def _run_fly(args) -> int:
+    from autopilot.mission import load_mission
+
+    if args.seed is not None and not 0 <= args.seed <= 2**31 - 1:
+        raise AutopilotError(f"--seed {args.seed}: allowed an integer 0..{2**31 - 1}")
+    mission = load_mission(args.mission, seed=args.seed)  # validates before anything flies
+    fg = parse_hostport(args.flightgear) if args.flightgear is not None else None
+    out = Path(args.out) if args.out else _default_out(mission.name)
+    _check_out_dir(out)
+
+    from autopilot.flight import fly
+
+    show = not args.quiet
+    bar = ProgressBar(sys.stderr) if show and sys.stderr.isatty() else None
+    extra = {"cli": {"mission": args.mission, "out": str(out), "seed": args.seed,
+                     "plant_log": args.plant_log, "flightgear": args.flightgear}}
+    try:
+        result = fly(mission, out, plots=not args.no_plots, progress=bar,
+                     plant_log=args.plant_log, flightgear=fg, extra=extra)
+    except KeyboardInterrupt:
+        if bar:
+            bar.finish()
+        print(f"autopilot: interrupted; the log so far is in {out}/", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    if bar:
+        bar.finish()
+    if show:
+        print(results_table(result.summary))
+        print(f"\n{mission.name}: {result.status}"
+              + (f" ({result.reason})" if result.reason else "")
+              + f"; {result.summary.get('steps', 0)} steps in {result.wall_s:.1f} s wall; "
+              f"log in {out}/")
+    if result.status == "plant_health":
+        print(f"autopilot: flight ended early: {result.reason}; log kept in {out}/",
+              file=sys.stderr)
+    return result.exit_code
+
+
+# ---------------------------------------------------------------------------------
+# plot
+# ---------------------------------------------------------------------------------
+
+def _configure_plot(p: argparse.ArgumentParser) -> None:
+    p.add_argument("run_dir", metavar="DIR", help="a run directory written by 'autopilot fly'")
+
+
+def _run_plot(args) -> int:
+    from autopilot.plots import plot_run
+
+    for path in plot_run(args.run_dir):
+        print(path)
+    return EXIT_OK
+
+
+register("fly", "fly a mission headless with INL-MPC and JSBSim in the loop",
+         _configure_fly, _run_fly)
+register("plot", "redraw the plots of a run from its flight log", _configure_plot, _run_plot)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,199 @@
+"""The closed loop of one mission run (DESIGN.md, "The flow").
+
+::
+
+    x = plant.reset(initial condition)            (trimmed)
+    every dT:  x = plant.state()
+               leg = sequencer.update(t, x)        (None: mission over)
+               u, diag = controller.step(x, u_prev, leg.target)
+               plant.apply(u); log.record(t, x, u, ...); plant.advance(dT)
+
+The controller is injected: anything with ``step(x, u_prev, target) -> (u, diag)``
+flies (:func:`make_controller` builds the project's INL-MPC). The plant never knows
+what controls it; the controller never touches JSBSim.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from autopilot.errors import PlantHealthError
+from autopilot.flightlog import FlightLog
+from autopilot.mission import Mission, Sequencer
+from autopilot.mpc.settings import MPCSettings
+
+#: exit codes of ``autopilot fly`` (missions issue)
+EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
+
+
+def make_controller(settings: MPCSettings):
+    """The project's controller: INL-MPC on the Stevens-Lewis c172 model.
+
+    Parameters
+    ----------
+    settings : MPCSettings
+
+    Returns
+    -------
+    autopilot.mpc.INLMPC
+    """
+    from autopilot.model import C172Model
+    from autopilot.mpc import INLMPC
+
+    return INLMPC(C172Model(), settings)
+
+
+def make_plant(run_dir=None):
+    """The project's plant: JSBSim's stock c172p (:class:`autopilot.plant.C172Plant`)."""
+    from autopilot.plant import C172Plant
+
+    return C172Plant(run_dir=run_dir)
+
+
+@dataclass
+class FlightResult:
+    """How a flight ended.
+
+    Attributes
+    ----------
+    status : str
+        ``"complete"``, ``"plant_health"`` (the log is kept) or ``"interrupted"``.
+    reason : str
+        Why it ended early; empty when complete.
+    out_dir : Path
+    summary : dict
+        The final ``summary.json``.
+    wall_s : float
+        Wall time of the whole loop.
+    """
+
+    status: str
+    reason: str
+    out_dir: Path
+    summary: dict = field(default_factory=dict)
+    wall_s: float = 0.0
+
+    @property
+    def exit_code(self) -> int:
+        """0 complete, 3 plant-health end, 130 interrupted."""
+        return {"complete": EXIT_OK, "plant_health": EXIT_PLANT_HEALTH}.get(
+            self.status, EXIT_INTERRUPTED)
+
+
+def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool = True,
+        progress=None, plant_log: bool = False, flightgear: tuple | None = None,
+        extra: dict | None = None, stop_after_s: float | None = None) -> FlightResult:
+    """Fly a mission headless and leave ``flight.csv``, ``summary.json`` and plots.
+
+    Parameters
+    ----------
+    mission : Mission
+        A validated mission (:func:`autopilot.mission.load_mission`).
+    out_dir : str or Path
+        Run directory; created.
+    controller : object, optional
+        ``step(x, u_prev, target) -> (u, diag)``; default :func:`make_controller`.
+    plant : object, optional
+        A ``C172Plant``-like plant; default :func:`make_plant`.
+    plots : bool
+        Draw the plots into ``out_dir/plots`` at the end.
+    progress : callable, optional
+        Called as ``progress(t_s, total_s, leg_index, leg_name)`` every step.
+    plant_log : bool
+        Also write JSBSim's own CSV at full rate to ``out_dir/plant.csv``.
+    flightgear : (str, int), optional
+        Stream the flight to FlightGear at (host, port) over UDP.
+    extra : dict, optional
+        Added to the summary's top level.
+    stop_after_s : float, optional
+        End the flight (as interrupted) after this much mission time; for tests and
+        quick looks.
+
+    Returns
+    -------
+    FlightResult
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Re-raised after the log and an incomplete summary are written.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    settings = mission.settings
+    if controller is None:
+        controller = make_controller(settings)
+    if plant is None:
+        plant = make_plant(run_dir=out_dir / ".jsbsim")
+    if plant_log:
+        plant.enable_csv_log(out_dir / "plant.csv")
+    if flightgear is not None:
+        plant.enable_flightgear(flightgear[0], int(flightgear[1]))
+
+    x = plant.reset(**mission.initial.plant_kwargs())
+    u = np.asarray(plant.trim_controls(), dtype=float)
+    info = {"trim_controls": u.tolist(), **(extra or {})}
+    log = FlightLog(out_dir, mission, extra=info)
+    seq = Sequencer(mission)
+    total_s = mission.longest_s
+    status, reason = "complete", ""
+    t_wall0 = time.perf_counter()
+    t_s = float(plant.t_s)
+    try:
+        while True:
+            t_s = float(plant.t_s)
+            x = plant.state()
+            n_before = len(seq.records)
+            active = seq.update(t_s, x)
+            if len(seq.records) != n_before and n_before > 0:
+                log.write_summary(seq.records, status="running")
+            if active is None:
+                break
+            if stop_after_s is not None and t_s >= stop_after_s - 1e-9:
+                status, reason = "interrupted", f"stopped at t = {t_s:.1f} s (stop_after_s)"
+                break
+            t0 = time.perf_counter()
+            u_new, diag = controller.step(x, u, active.target)
+            mpc_ms = (time.perf_counter() - t0) * 1e3
+            u = np.asarray(u_new, dtype=float)
+            plant.apply(u)
+            log.record(t_s, active.index, x, u, diag, mpc_ms,
+                       seq.records[-1].x_sp)
+            if progress is not None:
+                progress(t_s, total_s, active.index, active.leg.name)
+            plant.advance(settings.dt_s)
+    except PlantHealthError as exc:
+        status, reason = "plant_health", str(exc)
+        t_s = exc.t_s
+    except KeyboardInterrupt:
+        seq.stop(float(plant.t_s), "interrupted")
+        log.close()
+        log.write_summary(seq.records, status="interrupted",
+                          reason=f"interrupted (Ctrl-C) at t = {plant.t_s:.1f} s",
+                          extra={"wall_s": time.perf_counter() - t_wall0})
+        raise
+    except BaseException as exc:
+        seq.stop(float(plant.t_s), "error")
+        log.close()
+        log.write_summary(seq.records, status="error", reason=f"{type(exc).__name__}: {exc}",
+                          extra={"wall_s": time.perf_counter() - t_wall0})
+        raise
+    wall_s = time.perf_counter() - t_wall0
+    if status != "complete":
+        seq.stop(t_s, status)
+    log.close()
+    sim_s = float(plant.t_s)
+    summary = log.write_summary(seq.records, status=status, reason=reason, extra={
+        "wall_s": wall_s, "real_time_factor": (sim_s / wall_s if wall_s > 0 else None)})
+    if plots and log.rows:
+        from autopilot.plots import plot_run
+
+        summary["plots"] = [p.name for p in plot_run(out_dir)]
+        log.write_summary(seq.records, status=status, reason=reason,
+                          extra={"plots": summary["plots"]})
+    return FlightResult(status=status, reason=reason, out_dir=out_dir, summary=summary,
+                        wall_s=wall_s)

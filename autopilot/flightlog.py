@@ -1,0 +1,357 @@
+"""The flight log: ``flight.csv`` written row by row, ``summary.json`` and its metrics.
+
+The CSV is flushed after every row and the summary is rewritten (atomically) at the
+start, at every leg switch and at the end, so a crash or Ctrl-C leaves a valid CSV up
+to that moment and a summary marked incomplete.
+
+Columns (units in the names; angles in degrees, psi in [0, 360))::
+
+    t_s, leg, vt_mps, alpha_deg, beta_deg, phi_deg, theta_deg, psi_deg, p_dps, q_dps,
+    r_dps, xN_m, yE_m, h_m, thtl, de_deg, da_deg, dr_deg, mpc_ms, mpc_iters, qp_status,
+    fallback, <state>_sp_<unit> for every state any leg holds
+
+A row holds the plant's state at ``t_s`` and the controls applied from ``t_s`` on;
+``mpc_ms`` is the wall time of that whole controller step (all iterations).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from autopilot.mission import (
+    STATE_KEY_OF,
+    LegRecord,
+    Mission,
+    make_target,
+    setpoint_column,
+)
+from autopilot.states import INPUT_NAMES, STATE_NAMES, to_user_units, wrap_pi
+
+STATE_COLUMNS = tuple(STATE_KEY_OF[n] for n in STATE_NAMES)
+INPUT_COLUMNS = ("thtl", "de_deg", "da_deg", "dr_deg")
+BASE_COLUMNS = ("t_s", "leg") + STATE_COLUMNS + INPUT_COLUMNS + (
+    "mpc_ms", "mpc_iters", "qp_status", "fallback")
+
+#: rows used for the steady-state error: the leg's last 20 s (missions issue)
+STEADY_WINDOW_S = 20.0
+#: a held state counts as stepped (and gets an overshoot) when its initial error
+#: exceeds this fraction of its typical deviation
+STEP_FRACTION_OF_TYPICAL = 0.1
+#: slack on bound checks, in the bound's units (floating-point round-off)
+BOUND_SLACK = 1e-6
+
+
+def setpoint_columns(mission: Mission) -> tuple[str, ...]:
+    """The set-point columns of a mission's log, in state order."""
+    held = set()
+    for leg in mission.legs:
+        held.update(leg.held_states)
+    return tuple(setpoint_column(n) for n in STATE_NAMES if n in held)
+
+
+def _json_safe(obj):
+    """Arrays to lists and non-finite floats to None, recursively (strict JSON)."""
+    if isinstance(obj, dict):
+        return {str(k): _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _json_safe(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
+def write_json_atomic(path: Path, data) -> None:
+    """Write JSON to ``path`` through a temporary file and a rename."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(_json_safe(data), indent=2, allow_nan=False) + "\n")
+    os.replace(tmp, path)
+
+
+class FlightLog:
+    """Writes one flight's ``flight.csv`` and ``summary.json`` into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        Run directory (created).
+    mission : Mission
+    extra : dict, optional
+        Anything else for the summary's top level (command line, versions, ...).
+    """
+
+    def __init__(self, out_dir, mission: Mission, extra: dict | None = None):
+        self.dir = Path(out_dir)
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.mission = mission
+        self.csv_path = self.dir / "flight.csv"
+        self.summary_path = self.dir / "summary.json"
+        self.sp_columns = setpoint_columns(mission)
+        self.columns = BASE_COLUMNS + self.sp_columns
+        self._file = open(self.csv_path, "w", newline="", encoding="utf-8")  # noqa: SIM115
+        self._writer = csv.writer(self._file)
+        self._writer.writerow(self.columns)
+        self._file.flush()
+        self.rows: list[list] = []
+        self.extra = dict(extra or {})
+        self.status = "running"
+        self.write_summary([], status="running")
+
+    def record(self, t_s: float, leg_index: int, x, u, diag, mpc_ms: float,
+               x_sp_user: dict) -> None:
+        """Append one control step's row and flush it to disk.
+
+        Parameters
+        ----------
+        t_s : float
+            Mission time of the state.
+        leg_index : int
+        x : (12,) array
+            Plant state at ``t_s`` (SI, radians).
+        u : (4,) array
+            Controls applied from ``t_s`` on.
+        diag : StepDiagnostics
+        mpc_ms : float
+            Wall time of the whole controller step.
+        x_sp_user : dict
+            Set-point column -> value in user units, for the leg's held states.
+        """
+        xs = [float(to_user_units(n, x[i])) for i, n in enumerate(STATE_NAMES)]
+        i_psi = STATE_NAMES.index("psi")
+        xs[i_psi] %= 360.0
+        if round(xs[i_psi], 9) >= 360.0:  # 359.9999999999 must not print as 360.0
+            xs[i_psi] = 0.0
+        row = [round(float(t_s), 6), int(leg_index)] + xs + [float(v) for v in u] + [
+            float(mpc_ms), int(diag.iterations), str(diag.qp_status), int(bool(diag.fallback))]
+        row += [x_sp_user.get(c, "") for c in self.sp_columns]
+        self._writer.writerow([_cell(v) for v in row])
+        self._file.flush()
+        self.rows.append(row)
+
+    def close(self) -> None:
+        """Close the CSV file."""
+        if not self._file.closed:
+            self._file.close()
+
+    def write_summary(self, records: list[LegRecord], status: str, reason: str = "",
+                      extra: dict | None = None) -> dict:
+        """Rewrite ``summary.json`` with per-leg metrics from the rows so far.
+
+        Parameters
+        ----------
+        records : list of LegRecord
+            The sequencer's leg records.
+        status : str
+            ``"running"``, ``"complete"``, ``"plant_health"``, ``"interrupted"`` or
+            ``"error"``.
+        reason : str
+            Why the flight ended, when not complete.
+        extra : dict, optional
+            Added to the summary's top level.
+
+        Returns
+        -------
+        dict
+            The summary as written.
+        """
+        self.status = status
+        self.extra.update(extra or {})
+        data = columns_from_rows(self.columns, self.rows)
+        summary = build_summary(self.mission, records, data, status, reason, self.extra)
+        write_json_atomic(self.summary_path, summary)
+        return summary
+
+
+def _cell(v):
+    if isinstance(v, float):
+        return "nan" if not math.isfinite(v) else repr(round(v, 9))
+    return v
+
+
+def columns_from_rows(columns, rows) -> dict:
+    """Column name -> numpy array (strings for ``qp_status``)."""
+    out = {}
+    for j, name in enumerate(columns):
+        vals = [r[j] for r in rows]
+        if name == "qp_status":
+            out[name] = np.array(vals, dtype=object)
+        else:
+            out[name] = np.array([np.nan if v == "" else float(v) for v in vals], dtype=float)
+    return out
+
+
+def read_log(path) -> dict:
+    """Read a ``flight.csv`` back into column arrays (see :func:`columns_from_rows`).
+
+    A last line cut off mid-write (a killed process) is dropped.
+    """
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        rows = [r for r in reader if len(r) == len(header)]
+    return columns_from_rows(header, rows)
+
+
+# ---------------------------------------------------------------------------------
+# Metrics
+# ---------------------------------------------------------------------------------
+
+def _state_error(name: str, values_user, sp_user):
+    err = np.asarray(values_user, dtype=float) - np.asarray(sp_user, dtype=float)
+    if name == "psi":
+        err = np.degrees(wrap_pi(np.radians(err)))
+    return err
+
+
+def overshoot(err) -> float | None:
+    """How far past the set point the state went after first crossing it.
+
+    Parameters
+    ----------
+    err : array
+        State minus set point over the leg (heading wrapped).
+
+    Returns
+    -------
+    float or None
+        0 if it never crossed; None for an empty series.
+    """
+    err = np.asarray(err, dtype=float)
+    if err.size == 0:
+        return None
+    s0 = np.sign(err[0])
+    if s0 == 0:
+        s0 = np.sign(err[np.nonzero(err)[0][0]]) if np.any(err) else 1.0
+    crossed = np.nonzero(np.sign(err) != s0)[0]
+    if crossed.size == 0:
+        return 0.0
+    past = -s0 * err[crossed[0]:]
+    return float(max(0.0, np.max(past)))
+
+
+def leg_metrics(mission: Mission, rec: LegRecord, data: dict) -> dict:
+    """Metrics of one leg from the log columns (user units).
+
+    Returns
+    -------
+    dict
+        duration, settled and when, and per held state: overshoot, maximum absolute
+        deviation, steady-state error (mean over the last 20 s); control effort (sum of
+        |du| per input), bound violations, fallbacks, MPC step time statistics.
+    """
+    leg = mission.legs[rec.index]
+    settings = mission.settings
+    t = data.get("t_s", np.zeros(0))
+    sel = data["leg"] == rec.index if t.size else np.zeros(0, dtype=bool)
+    idx = np.nonzero(sel)[0]
+    out = {"index": rec.index, "name": rec.name, "t_start_s": rec.t_start_s,
+           "t_end_s": rec.t_end_s, "ended_by": rec.ended_by or "running",
+           "duration_s": (None if rec.t_end_s is None else rec.t_end_s - rec.t_start_s),
+           "settled": rec.settled, "settled_at_s": rec.settled_at_s, "steps": int(idx.size),
+           "setpoints": rec.x_sp}
+    if leg.end.settled is not None:
+        out["settled_condition"] = {
+            "tolerances": {STATE_KEY_OF[n]: float(to_user_units(n, v))
+                           for n, v in leg.end.settled.tolerances.items()},
+            "for_s": leg.end.settled.for_s}
+    if idx.size == 0:
+        return out
+    tl = t[idx]
+    states = {}
+    typ = dict(zip(STATE_NAMES, settings.x_typ, strict=True))
+    typ.update(leg.typical)
+    for n in leg.held_states:
+        col, spcol = STATE_KEY_OF[n], setpoint_column(n)
+        err = _state_error(n, data[col][idx], data[spcol][idx])
+        last = tl >= tl[-1] - STEADY_WINDOW_S + 1e-9
+        stepped = abs(err[0]) > STEP_FRACTION_OF_TYPICAL * float(to_user_units(n, typ[n]))
+        states[col] = {
+            "setpoint": float(data[spcol][idx][0]),
+            "initial_error": float(err[0]),
+            "overshoot": overshoot(err) if stepped else None,
+            "max_abs_dev": float(np.max(np.abs(err))),
+            "steady_state_error": float(np.mean(err[last])),
+        }
+    out["states"] = states
+
+    # controls: effort, bounds and rates (the first du is from the previous row)
+    u = np.column_stack([data[c] for c in INPUT_COLUMNS])
+    first = idx[0]
+    u_prev = u[first - 1] if first > 0 else u[first]
+    du = np.diff(np.vstack([u_prev, u[idx]]), axis=0)
+    dt = settings.dt_s
+    tgt = make_target(  # the leg's bounds in force
+        leg, np.zeros(len(STATE_NAMES)), settings)
+    u_min = tgt.u_min if tgt.u_min is not None else settings.u_min
+    u_max = tgt.u_max if tgt.u_max is not None else settings.u_max
+    ud_min = tgt.udot_min if tgt.udot_min is not None else settings.udot_min
+    ud_max = tgt.udot_max if tgt.udot_max is not None else settings.udot_max
+    x_min = tgt.x_min if tgt.x_min is not None else settings.x_min
+    x_max = tgt.x_max if tgt.x_max is not None else settings.x_max
+    ub = u[idx]
+    rate = du / dt
+    viol = {}
+    for j, col in enumerate(INPUT_COLUMNS):
+        viol[col] = int(np.sum((ub[:, j] < u_min[j] - BOUND_SLACK)
+                               | (ub[:, j] > u_max[j] + BOUND_SLACK)))
+        viol[col + "_rate"] = int(np.sum((rate[:, j] < ud_min[j] - BOUND_SLACK)
+                                         | (rate[:, j] > ud_max[j] + BOUND_SLACK)))
+    for i, n in enumerate(STATE_NAMES):
+        if math.isfinite(x_min[i]) or math.isfinite(x_max[i]):
+            col = STATE_KEY_OF[n]
+            lo, hi = float(to_user_units(n, x_min[i])), float(to_user_units(n, x_max[i]))
+            v = data[col][idx]
+            viol[col] = int(np.sum((v < lo - BOUND_SLACK) | (v > hi + BOUND_SLACK)))
+    out["control_effort"] = {INPUT_COLUMNS[j]: float(np.sum(np.abs(du[:, j])))
+                             for j in range(len(INPUT_NAMES))}
+    out["max_abs_rate"] = {INPUT_COLUMNS[j]: float(np.max(np.abs(rate[:, j])))
+                           for j in range(len(INPUT_NAMES))}
+    out["bound_violations"] = viol
+    out["bound_violations_total"] = int(sum(viol.values()))
+    out["fallbacks"] = int(np.nansum(data["fallback"][idx]))
+    ms = data["mpc_ms"][idx]
+    it = data["mpc_iters"][idx]
+    out["mpc_ms"] = {"median": float(np.median(ms)), "p95": float(np.percentile(ms, 95)),
+                     "max": float(np.max(ms))}
+    out["mpc_iters"] = {"mean": float(np.mean(it)), "max": int(np.max(it))}
+    status = data["qp_status"][idx]
+    out["qp_not_solved"] = int(sum(1 for s in status if s != "solved"))
+    return out
+
+
+def build_summary(mission: Mission, records, data: dict, status: str, reason: str = "",
+                  extra: dict | None = None) -> dict:
+    """The whole ``summary.json`` content."""
+    settings = {k: getattr(mission.settings, k) for k in mission.settings.field_names()}
+    t = data.get("t_s", np.zeros(0))
+    ms = data.get("mpc_ms", np.zeros(0))
+    summary = {
+        "mission": mission.name,
+        "mission_file": mission.path,
+        "description": mission.description,
+        "status": status,
+        "complete": status == "complete",
+        "reason": reason,
+        "initial": asdict(mission.initial),
+        "controller_overrides": mission.overrides,
+        "settings": settings,
+        "steps": int(t.size),
+        "t_end_s": float(t[-1] + mission.settings.dt_s) if t.size else 0.0,
+        "mpc_ms_total": float(np.sum(ms)) if ms.size else 0.0,
+        "legs": [leg_metrics(mission, r, data) for r in records],
+    }
+    summary.update(extra or {})
+    return summary
