@@ -23,6 +23,9 @@ IC_PSI_TRUE_RAD = "ic/psi-true-rad"
 IC_P_RAD_SEC = "ic/p-rad_sec"
 IC_Q_RAD_SEC = "ic/q-rad_sec"
 IC_R_RAD_SEC = "ic/r-rad_sec"
+IC_VW_MAG_FPS = "ic/vw-mag-fps"
+#: the direction the IC's horizontal wind blows toward, degrees true
+IC_VW_DIR_DEG = "ic/vw-dir-deg"
 IC_LAT_GEOD_DEG = "ic/lat-geod-deg"
 IC_LONG_GC_DEG = "ic/long-gc-deg"
 
@@ -30,6 +33,8 @@ IC_LONG_GC_DEG = "ic/long-gc-deg"
 SIM_DT = "simulation/dt"
 SIM_DO_SIMPLE_TRIM = "simulation/do_simple_trim"
 SIM_RANDOMSEED = "simulation/randomseed"
+#: seeds the turbulence generator itself (FGWinds); reproducible across resets
+ATM_RANDOMSEED = "atmosphere/randomseed"
 #: freezing these two models holds the airframe still while the engine settles
 #: (REFERENCE: Propulsion, "freeze the airframe")
 SIM_PROPAGATE_ENABLED = "simulation/models/FGPropagate/enabled"

@@ -130,26 +130,35 @@ class C172Plant:
     """
 
     def __init__(self, aircraft: str = "c172p", run_dir=None, lean_mixture: bool = True):
-        # REFERENCE: Quiet start -- logger at FATAL before FGFDMExec, then debug level 0.
-        jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
-        self._fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
-        self._fdm.set_debug_level(0)
-        if not self._fdm.load_model(aircraft):
-            raise AutopilotError(f"cannot load JSBSim aircraft {aircraft!r} from "
-                                 f"{jsbsim.get_default_root_dir()}")
         self.aircraft = aircraft
         self.lean_mixture = bool(lean_mixture)
         self._run_dir = Path(run_dir) if run_dir is not None else Path(
             tempfile.mkdtemp(prefix="autopilot-plant-"))
         self._run_dir.mkdir(parents=True, exist_ok=True)
-        self._pm = self._fdm.get_property_manager()
-        self._nodes: dict[str, object] = {}
-        self.dt_s = float(self._fdm.get_delta_t())
         self.last_clipped: tuple[str, ...] = ()
         self._u = np.zeros(NU)
         self._u_trim = np.zeros(NU)
         self._pos_offset_m = np.zeros(2)
         self._fresh_derivs = False
+        self._directives: list[Path] = []
+        self._turbulence_used = False
+        self._build_fdm()
+
+    def _build_fdm(self) -> None:
+        """Build a fresh FGFDMExec with the model, cached nodes and output directives."""
+        # REFERENCE: Quiet start -- logger at FATAL before FGFDMExec, then debug level 0.
+        jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
+        self._fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+        self._fdm.set_debug_level(0)
+        if not self._fdm.load_model(self.aircraft):
+            raise AutopilotError(f"cannot load JSBSim aircraft {self.aircraft!r} from "
+                                 f"{jsbsim.get_default_root_dir()}")
+        self._pm = self._fdm.get_property_manager()
+        self._nodes: dict[str, object] = {}
+        self.dt_s = float(self._fdm.get_delta_t())
+        self._turbulence_used = False
+        for directive in self._directives:
+            self._load_output(directive, remember=False)
         self._state_nodes = [self._node(n) for n in (
             jp.VT_FPS, jp.ALPHA_RAD, jp.BETA_RAD, jp.PHI_RAD, jp.THETA_RAD, jp.PSI_RAD,
             jp.P_RAD_SEC, jp.Q_RAD_SEC, jp.R_RAD_SEC, jp.NORTH_FROM_START_FT,
@@ -222,7 +231,9 @@ class C172Plant:
             MIL-spec (Dryden) severity 0..7; 0 is no turbulence.  Off during the trim.
         seed : int or None
             Turbulence random seed; None means 1 (JSBSim's unseeded run equals seed 1,
-            REFERENCE: Wind and turbulence).
+            REFERENCE: Wind and turbulence).  Known limitation: only the first
+            turbulent flight of a C172Plant reproduces from its seed; JSBSim's Dryden
+            filter state survives run_ic, so use a fresh C172Plant per seeded run.
 
         Returns
         -------
@@ -242,11 +253,11 @@ class C172Plant:
             raise AutopilotError(f"cannot trim {what}: h must be at least {MIN_H_AGL_M} m")
         fdm = self._fdm
         self._set_freeze(False)
-        # Wind first: the IC turns airspeed into ground speed with the wind set now.
-        wn, we, wd = (float(w) * M_TO_FT for w in wind_ned_mps)
-        self.set(jp.WIND_NORTH_FPS, wn)
-        self.set(jp.WIND_EAST_FPS, we)
-        self.set(jp.WIND_DOWN_FPS, wd)
+        # run_ic overwrites the atmosphere's wind with the IC's wind (measured), and
+        # JSBSim's full trim fails with any IC wind (measured, 5 m/s head or cross), so
+        # the trim is done in still air and the steady wind is switched on after it:
+        # a wind then starts as a step (a short transient), not as a trimmed state.
+        self.set(jp.IC_VW_MAG_FPS, 0.0)
         self.set(jp.TURB_TYPE, jp.TURB_TYPE_NONE)  # REFERENCE: turbulence off for the trim
         self.set(jp.TURB_MILSPEC_SEVERITY, 0)
         self.set(jp.IC_H_SL_FT, h_m * M_TO_FT)
@@ -255,8 +266,11 @@ class C172Plant:
         self.set(jp.IC_GAMMA_DEG, gamma_deg)
         for n in (jp.IC_PHI_RAD, jp.IC_P_RAD_SEC, jp.IC_Q_RAD_SEC, jp.IC_R_RAD_SEC):
             self.set(n, 0.0)
-        for n in self._trim_nodes:
+        # Neutral commands: the trim moves throttle, pitch trim, aileron and rudder but
+        # never elevator-cmd-norm, so a deflection left from the last flight would stay.
+        for n in self._cmd_nodes[1:] + self._trim_nodes:
             n.set_double_value(0.0)
+        self._cmd_nodes[0].set_double_value(0.5)
         fdm.run_ic()
         self._pos_offset_m[:] = 0.0
         # REFERENCE: Initial condition, engine, trim -- start the engine, one run(), trim.
@@ -270,6 +284,7 @@ class C172Plant:
         except (jsbsim.TrimFailureError, RuntimeError) as exc:
             raise AutopilotError(f"cannot trim {what}: JSBSim full trim failed ({exc})"
                                  ) from exc
+        self.set_wind(wind_ned_mps)  # adds the vertical wind the IC cannot hold
         # Fold the trim tabs into the surface commands: apply() owns the deflection.
         u_trim = self.controls()
         lo, hi = limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX
@@ -285,9 +300,10 @@ class C172Plant:
         self._pos_offset_m[:] = -self.state()[[XN, YE]]
         fdm.set_sim_time(0.0)
         if severity > 0:
-            self.set(jp.SIM_RANDOMSEED, 1 if seed is None else int(seed))
+            self.set(jp.ATM_RANDOMSEED, 1 if seed is None else int(seed))
             self.set(jp.TURB_TYPE, jp.TURB_TYPE_MILSPEC_DRYDEN)
             self.set(jp.TURB_MILSPEC_SEVERITY, severity)
+            self._turbulence_used = True
         self._fresh_derivs = False
         x = self.state()
         self._check_health(x)
@@ -442,9 +458,10 @@ class C172Plant:
         if not 0 <= severity <= 7:
             raise AutopilotError(f"turbulence severity = {severity}: allowed 0..7")
         if seed is not None:
-            self.set(jp.SIM_RANDOMSEED, int(seed))
+            self.set(jp.ATM_RANDOMSEED, int(seed))
         self.set(jp.TURB_TYPE, jp.TURB_TYPE_MILSPEC_DRYDEN if severity else jp.TURB_TYPE_NONE)
         self.set(jp.TURB_MILSPEC_SEVERITY, severity)
+        self._turbulence_used = self._turbulence_used or severity > 0
         self._fresh_derivs = False
 
     # ------------------------------------------------------------------ model comparison
@@ -509,7 +526,13 @@ class C172Plant:
             self._update_mixture()
             run()
         self._set_freeze(False)
+        # run_ic once more (it keeps the settled rpm, REFERENCE: Propulsion): FGPropagate's
+        # multi-step integrators restart their derivative history here.  Without it, the
+        # first step after a settle mixes in the derivative of the unsettled engine
+        # (measured: a 0.35 m/s^2 kick in vt_dot after a 1965 -> 2389 rpm settle).
+        self._fdm.run_ic()
         self._fdm.set_sim_time(t0)
+        self._fresh_derivs = False
         self._evaluate_derivatives()
         return self.state()
 
@@ -619,10 +642,13 @@ class C172Plant:
                                    host=host, port=int(port), rate_hz=f"{float(rate_hz):g}")
         self._load_output(directive)
 
-    def _load_output(self, directive: Path) -> None:
+    def _load_output(self, directive: Path, remember: bool = True) -> None:
+        """Load an output directive file (kept to re-load on a rebuilt FGFDMExec)."""
         if not self._fdm.set_output_directive(str(directive)):
             raise AutopilotError(f"JSBSim rejected the output directive {directive}")
         self._fdm.enable_output()
+        if remember:
+            self._directives.append(directive)
 
 
 __all__ = ["ACCEL_NAMES", "C172Plant", "sl_to_jsbsim_cmd"]

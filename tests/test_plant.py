@@ -1,0 +1,239 @@
+"""Tests of autopilot.plant.C172Plant against real JSBSim (no mocks).
+
+Expected figures are REFERENCE measurements (shared/REFERENCE-jsbsim-c172p.md,
+"Initial condition, engine, trim", "Signs") unless said otherwise.
+"""
+
+import math
+import socket
+
+import numpy as np
+import pytest
+
+from autopilot import jsbsim_props as jp
+from autopilot import limits
+from autopilot.errors import AutopilotError, PlantHealthError
+from autopilot.plant import C172Plant
+from autopilot.states import (
+    ALPHA,
+    DA,
+    DE,
+    DR,
+    PSI,
+    THTL,
+    VT,
+    XN,
+    YE,
+    H,
+    P,
+    Q,
+    R,
+    wrap_pi,
+)
+
+
+@pytest.fixture(scope="module")
+def plant():
+    """One plant shared by the tests (a reset costs ~5 ms, building one ~5 ms)."""
+    return C172Plant()
+
+
+@pytest.fixture(scope="module")
+def trim45(plant):
+    """The 45 m/s, 1000 m trim: (x, u)."""
+    x = plant.reset(h_m=1000.0, vt_mps=45.0)
+    return x, plant.trim_controls()
+
+
+def test_trim_matches_reference_with_mixture_at_one():
+    # REFERENCE's trim table was measured with the mixture held at 1.
+    rich = C172Plant(lean_mixture=False)
+    x = rich.reset(h_m=1000.0, vt_mps=45.0)
+    u = rich.trim_controls()
+    assert u[THTL] == pytest.approx(0.636, abs=0.01)
+    assert u[DE] == pytest.approx(1.84, abs=0.1)
+    assert math.degrees(x[ALPHA]) == pytest.approx(2.08, abs=0.05)
+
+
+def test_trim_leaned_mixture(trim45):
+    # With the mixture leaned to P/2117 (c172x rule) the IO-320 gives a little less
+    # power at 1000 m, so the trim needs more throttle (measured here: 0.6532).
+    x, u = trim45
+    assert u[THTL] == pytest.approx(0.653, abs=0.01)
+    assert u[DE] == pytest.approx(1.84, abs=0.1)
+    assert math.degrees(x[ALPHA]) == pytest.approx(2.08, abs=0.05)
+    assert x[VT] == pytest.approx(45.0, abs=1e-3)
+    assert x[H] == pytest.approx(1000.0, abs=0.01)
+    assert x[XN] == 0.0 and x[YE] == 0.0
+
+
+def test_trim_holds_for_30_s_and_heading_0_flies_north(plant):
+    x0 = plant.reset(h_m=1000.0, vt_mps=45.0, psi_deg=0.0)
+    u = plant.trim_controls()
+    plant.apply(u)
+    x1 = plant.advance(30.0)
+    assert abs(x1[H] - x0[H]) < 2.0
+    assert abs(x1[VT] - x0[VT]) < 0.2
+    assert plant.t_s == pytest.approx(30.0, abs=1e-6)
+    # heading 0: +xN at about 45 m/s ground speed, no sideways drift
+    assert x1[XN] == pytest.approx(30 * 45.0, rel=0.01)
+    assert abs(x1[YE]) < 5.0
+    assert abs(wrap_pi(x1[PSI] - x0[PSI])) < math.radians(1.0)
+    assert 0.0 <= x1[PSI] < 2 * math.pi
+
+
+def test_heading_90_flies_east(plant):
+    plant.reset(psi_deg=90.0)
+    x = plant.advance(10.0)
+    assert x[YE] == pytest.approx(450.0, rel=0.02)
+    assert abs(x[XN]) < 5.0
+    assert x[PSI] == pytest.approx(math.pi / 2, abs=math.radians(1.0))
+
+
+def test_h_follows_a_climb(plant):
+    x0 = plant.reset(gamma_deg=3.0)
+    x = plant.advance(10.0)
+    # 45 m/s * sin(3 deg) * 10 s = 23.6 m
+    assert x[H] - x0[H] == pytest.approx(23.6, abs=2.0)
+
+
+@pytest.mark.parametrize("index, values", [
+    (DE, [-limits.ELEVATOR_DEG_PER_CMD_NEG, -12.0, -0.5, 0.5, 12.0,
+          limits.ELEVATOR_DEG_PER_CMD_POS]),
+    (DA, [-limits.AILERON_DEG_PER_CMD_POS, -7.0, -0.5, 0.5, 7.0,
+          limits.AILERON_DEG_PER_CMD_NEG]),
+    (DR, [-limits.RUDDER_DEG_PER_CMD, -8.0, -0.5, 0.5, 8.0, limits.RUDDER_DEG_PER_CMD]),
+])
+def test_deflections_read_back(plant, trim45, index, values):
+    plant.reset()
+    u0 = plant.trim_controls()
+    for value in values:
+        u = u0.copy()
+        u[index] = value
+        assert plant.apply(u) == ()
+        plant.advance(plant.dt_s)  # c172p has no actuator lag: one step reaches it
+        got = plant.controls()
+        assert got[index] == pytest.approx(value, abs=0.05)
+        assert got[THTL] == pytest.approx(u0[THTL], abs=1e-9)
+
+
+def test_command_past_the_range_is_clipped_and_reported(plant):
+    plant.reset()
+    clipped = plant.apply([1.3, 40.0, -40.0, 30.0])
+    assert clipped == ("thtl", "de", "da", "dr")
+    assert plant.last_clipped == clipped
+    plant.advance(plant.dt_s)
+    np.testing.assert_allclose(plant.controls(), [1.0, limits.ELEVATOR_DEG_PER_CMD_POS,
+                                                  -limits.AILERON_DEG_PER_CMD_POS,
+                                                  limits.RUDDER_DEG_PER_CMD], atol=0.05)
+    assert plant.apply([0.5, -40.0, 40.0, -30.0]) == ("de", "da", "dr")
+    plant.advance(plant.dt_s)
+    np.testing.assert_allclose(plant.controls()[1:], [-limits.ELEVATOR_DEG_PER_CMD_NEG,
+                                                      limits.AILERON_DEG_PER_CMD_NEG,
+                                                      -limits.RUDDER_DEG_PER_CMD], atol=0.05)
+
+
+@pytest.mark.parametrize("index, rate", [(DE, Q), (DA, P), (DR, R)])
+def test_stevens_lewis_signs(plant, index, rate):
+    # S-L: +de nose down (q < 0), +da left roll (p < 0), +dr nose left (r < 0)
+    plant.reset()
+    u = plant.trim_controls()
+    u[index] += 2.0
+    x = plant.advance(0.5, u)
+    assert x[rate] < -0.01
+
+
+def test_turbulence_reproducible_from_seed(plant):
+    def fly(seed):
+        fresh = C172Plant()  # one seeded turbulent flight per plant (see reset docs)
+        fresh.reset(turbulence_severity=3, seed=seed)
+        return fresh.advance(5.0)
+
+    a, b, c = fly(7), fly(7), fly(8)
+    np.testing.assert_array_equal(a, b)
+    assert np.max(np.abs(a - c)) > 1e-3
+    plant.reset()
+    calm = plant.advance(5.0)
+    assert abs(a[P] - calm[P]) + abs(a[Q] - calm[Q]) > 1e-3
+
+
+def test_steady_wind_drifts_the_track(plant):
+    # The wind starts after the still-air trim (see reset docs): a 5 m/s wind toward
+    # the east pushes the track east and the c172p weathervanes west, into the wind.
+    plant.reset(psi_deg=0.0, wind_ned_mps=(0.0, 5.0, 0.0))
+    assert plant.get(jp.WIND_EAST_FPS) * 0.3048 == pytest.approx(5.0, abs=1e-9)
+    x = plant.advance(10.0)
+    assert x[YE] > 5.0
+    assert wrap_pi(x[PSI]) < -math.radians(2.0)
+
+
+def test_untrimmable_condition_raises_autopilot_error(plant):
+    with pytest.raises(AutopilotError, match=r"cannot trim c172p at vt = 15\.0 m/s, h = 1000 m"):
+        plant.reset(vt_mps=15.0)
+
+
+def test_engine_stop_raises_health_error(plant):
+    plant.reset()
+    plant.stop_engine()
+    with pytest.raises(PlantHealthError) as info:
+        plant.advance(1.0)
+    assert info.value.cause == "engine"
+    assert info.value.t_s < 0.1
+
+
+def test_ground_contact_raises_health_error(plant):
+    plant.reset(h_m=60.0)
+    u = plant.trim_controls()
+    u[DE] += 8.0  # nose down
+    with pytest.raises(PlantHealthError) as info:
+        plant.advance(30.0, u)
+    assert info.value.cause == "ground"
+    assert plant.get(jp.H_AGL_FT) * 0.3048 < 10.0
+
+
+def test_set_state_round_trip_and_derivative(plant):
+    plant.reset()
+    plant.advance(2.0)
+    t_before = plant.t_s
+    x = np.array([50.0, 0.05, 0.03, 0.3, 0.1, 1.0, 0.05, -0.1, 0.08, 120.0, -340.0, 1500.0])
+    got = plant.set_state(x, [0.8, 1.0, -2.0, 3.0], settle_s=3.0)
+    np.testing.assert_allclose(got, x, atol=1e-7)
+    assert plant.t_s == pytest.approx(t_before, abs=1e-9)
+    # the engine settled at the new throttle (trim rpm is 1966)
+    assert plant.get(jp.PROP_ENGINE_RPM) > 2200.0
+    acc = plant.accelerations()
+    xdot = plant.state_derivative()
+    # reading the derivatives moves neither the state nor the clock
+    np.testing.assert_allclose(plant.state(), x, atol=1e-7)
+    assert plant.t_s == pytest.approx(t_before, abs=1e-9)
+    assert xdot[P] == acc[3] and xdot[Q] == acc[4] and xdot[R] == acc[5]
+    # JSBSim's own alpha-dot agrees with the one computed from udot, wdot
+    assert xdot[ALPHA] == pytest.approx(plant.get(jp.ALPHADOT_RAD_SEC), abs=1e-6)
+    # one JSBSim step moves the state as the derivative says (first-order accuracy)
+    x1 = plant.advance(plant.dt_s)
+    fd = (x1 - x) / plant.dt_s
+    fd[PSI] = wrap_pi(x1[PSI] - x[PSI]) / plant.dt_s
+    np.testing.assert_allclose(fd, xdot, atol=0.01)
+
+
+def test_csv_log_and_flightgear_udp(tmp_path):
+    plant = C172Plant(run_dir=tmp_path)
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", 0))
+    sock.settimeout(2.0)
+    try:
+        port = sock.getsockname()[1]
+        csv_path = plant.enable_csv_log(tmp_path / "flight.csv")
+        plant.enable_flightgear(host="127.0.0.1", port=port, rate_hz=60)
+        plant.reset()
+        plant.advance(1.0)
+        packet, _ = sock.recvfrom(65536)
+    finally:
+        sock.close()
+    assert len(packet) > 100  # FGNetFDM is several hundred bytes
+    del plant
+    lines = csv_path.read_text().splitlines()
+    header = lines[0].split(",")  # listed properties appear as /fdm/jsbsim/<name>
+    assert "/fdm/jsbsim/" + jp.VT_FPS in header
+    assert "/fdm/jsbsim/" + jp.FCS_ELEVATOR_POS_DEG in header
+    assert len(lines) >= 1 + 120  # 1 s at 120 Hz
