@@ -145,7 +145,7 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     t_s = float(plant.t_s)
     try:
         while True:
-            t_s = float(plant.t_s)
+            t_s = round(float(plant.t_s), 6)  # JSBSim sums 1/120 s steps
             x = plant.state()
             n_before = len(seq.records)
             active = seq.update(t_s, x)

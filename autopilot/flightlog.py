@@ -242,8 +242,18 @@ def overshoot(err) -> float | None:
     return float(max(0.0, np.max(past)))
 
 
-def leg_metrics(mission: Mission, rec: LegRecord, data: dict) -> dict:
+def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> dict:
     """Metrics of one leg from the log columns (user units).
+
+    Parameters
+    ----------
+    mission : Mission
+    rec : LegRecord
+    data : dict
+        Log columns (:func:`columns_from_rows`).
+    u_start : (4,) array, optional
+        Controls before the first row (the trim); the first row's du is taken from
+        them, so the first step's rate counts too.
 
     Returns
     -------
@@ -290,7 +300,10 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict) -> dict:
     # controls: effort, bounds and rates (the first du is from the previous row)
     u = np.column_stack([data[c] for c in INPUT_COLUMNS])
     first = idx[0]
-    u_prev = u[first - 1] if first > 0 else u[first]
+    if first > 0:
+        u_prev = u[first - 1]
+    else:
+        u_prev = u[first] if u_start is None else np.asarray(u_start, dtype=float)
     du = np.diff(np.vstack([u_prev, u[idx]]), axis=0)
     dt = settings.dt_s
     tgt = make_target(  # the leg's bounds in force
@@ -351,7 +364,8 @@ def build_summary(mission: Mission, records, data: dict, status: str, reason: st
         "steps": int(t.size),
         "t_end_s": float(t[-1] + mission.settings.dt_s) if t.size else 0.0,
         "mpc_ms_total": float(np.sum(ms)) if ms.size else 0.0,
-        "legs": [leg_metrics(mission, r, data) for r in records],
+        "legs": [leg_metrics(mission, r, data, (extra or {}).get("trim_controls"))
+                 for r in records],
     }
     summary.update(extra or {})
     return summary

@@ -29,9 +29,9 @@ legs:
     setpoints: {vt_mps: 45, beta_deg: 0, phi_deg: 15, h_m: 1500}
     q: {vt_mps: 10, beta_deg: 1, phi_deg: 1, h_m: 10}
     r: 0.1
-    end:
-      settled: {tolerances: {phi_deg: 1, h_m: 3}, for_s: 10}
-      max_s: 90
+    end:   # held 30 s in the band: about a quarter circle at 15 deg bank
+      settled: {tolerances: {phi_deg: 1, h_m: 3}, for_s: 30}
+      max_s: 120
   - name: level-off
     setpoints: {vt_mps: 45, beta_deg: 0, phi_deg: 0, h_m: 1500}
     q: {vt_mps: 10, beta_deg: 10, phi_deg: 10, h_m: 10}

@@ -1,0 +1,200 @@
+"""Flight log, summary and plots from short real flights (JSBSim + INL-MPC), plus the
+log's behaviour when a flight is interrupted or killed mid-way, and metric units."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from autopilot.flight import fly
+from autopilot.flightlog import BASE_COLUMNS, overshoot, read_log
+from autopilot.mission import load_mission
+from autopilot.plots import PLOT_FILES
+
+SHORT_CLIMB = """
+mission: short-climb
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: climb
+    setpoints: {vt_mps: 45, beta_deg: 0, phi_deg: 0, psi_deg: 0, h_m: 1100}
+    q: {vt_mps: 10, beta_deg: 10, phi_deg: 10, psi_deg: 10, h_m: 10}
+    end: {duration_s: 12}
+  - name: turn-right
+    setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: "+30", h_m: 1100}
+    q: {vt_mps: 10, beta_deg: 1, psi_deg: 1, h_m: 10}
+    end: {duration_s: 8}
+"""
+
+LONG_LEG = """
+mission: long
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: hold
+    setpoints: {vt_mps: 45, h_m: 1000}
+    q: {vt_mps: 10, h_m: 10}
+    end: {duration_s: 600}
+"""
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    base = tmp_path_factory.mktemp("short")
+    path = base / "short.yaml"
+    path.write_text(SHORT_CLIMB)
+    mission = load_mission(path)
+    result = fly(mission, base / "run")
+    return mission, result, base / "run"
+
+
+def test_csv_has_the_issue_columns_and_one_row_per_step(short_run):
+    _, _, run = short_run
+    with open(run / "flight.csv", newline="") as f:
+        header = next(csv.reader(f))
+    assert tuple(header[:len(BASE_COLUMNS)]) == BASE_COLUMNS
+    assert header[len(BASE_COLUMNS):] == ["vt_sp_mps", "beta_sp_deg", "phi_sp_deg",
+                                          "psi_sp_deg", "h_sp_m"]
+    log = read_log(run / "flight.csv")
+    np.testing.assert_allclose(log["t_s"], np.arange(40) * 0.5)
+    assert list(log["leg"][:24]) == [0] * 24 and list(log["leg"][24:]) == [1] * 16
+
+
+def test_row_values_are_in_user_units(short_run):
+    _, _, run = short_run
+    log = read_log(run / "flight.csv")
+    assert np.all((log["psi_deg"] >= 0) & (log["psi_deg"] < 360))
+    assert log["h_m"][0] == pytest.approx(1000.0, abs=0.5)
+    assert log["vt_mps"][0] == pytest.approx(45.0, abs=0.05)
+    assert 1.5 < log["alpha_deg"][0] < 2.6  # trim alpha 2.08 deg (REFERENCE)
+    assert np.all((log["thtl"] >= 0) & (log["thtl"] <= 1))
+    assert np.all(log["mpc_ms"] > 0) and np.all(log["mpc_iters"] >= 1)
+    assert set(np.unique(log["fallback"])) <= {0.0, 1.0}
+    # set points: leg 0 holds psi 0, leg 1 heading +30 from the heading then; phi only
+    # on leg 0 (empty cells on leg 1)
+    assert np.all(log["h_sp_m"] == 1100.0)
+    assert np.all(np.isnan(log["phi_sp_deg"][24:])) and np.all(log["phi_sp_deg"][:24] == 0)
+    psi_start = log["psi_deg"][24]
+    assert log["psi_sp_deg"][24] == pytest.approx((psi_start + 30.0) % 360.0, abs=1e-6)
+
+
+def test_summary_metrics_per_leg(short_run):
+    mission, result, run = short_run
+    s = json.loads((run / "summary.json").read_text())
+    assert s["status"] == "complete" and s["complete"] is True
+    assert s["mission"] == "short-climb" and s["steps"] == 40
+    assert s["settings"]["hp"] == 20 and s["settings"]["udot_max"] == [0.2, 2.0, 2.0, 2.0]
+    assert s["settings"]["x_max"][1] == pytest.approx(np.radians(16))
+    a, b = s["legs"]
+    assert (a["name"], a["ended_by"], a["duration_s"]) == ("climb", "duration", 12.0)
+    assert (b["name"], b["t_start_s"], b["duration_s"]) == ("turn-right", 12.0, 8.0)
+    assert a["settled"] is None
+    log = read_log(run / "flight.csv")
+    h0 = log["h_m"][:24]
+    assert a["states"]["h_m"]["max_abs_dev"] == pytest.approx(np.max(np.abs(h0 - 1100)))
+    assert a["states"]["h_m"]["steady_state_error"] == pytest.approx(
+        np.mean(h0[log["t_s"][:24] >= 11.5 - 20 + 1e-9] - 1100))
+    assert a["states"]["h_m"]["overshoot"] == 0.0  # 100 m in 12 s: never crossed
+    assert a["states"]["vt_mps"]["overshoot"] is None  # held, not stepped
+    u = np.column_stack([log[c] for c in ("thtl", "de_deg", "da_deg", "dr_deg")])
+    du = np.diff(np.vstack([s["trim_controls"], u[:24]]), axis=0)
+    assert a["control_effort"]["de_deg"] == pytest.approx(np.sum(np.abs(du[:, 1])))
+    assert a["fallbacks"] == 0 and a["bound_violations_total"] == 0
+    ms = log["mpc_ms"][:24]
+    assert a["mpc_ms"]["median"] == pytest.approx(np.median(ms))
+    assert a["mpc_ms"]["max"] == pytest.approx(np.max(ms))
+    assert a["mpc_ms"]["p95"] <= a["mpc_ms"]["max"]
+
+
+def test_plots_written_non_empty_and_redrawn(short_run, capsys):
+    _, result, run = short_run
+    files = sorted(p.name for p in (run / "plots").glob("*.png"))
+    assert files == sorted(PLOT_FILES)
+    for name in PLOT_FILES:
+        data = (run / "plots" / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+    (run / "plots" / "mpc.png").unlink()
+    from autopilot.cli import main
+
+    assert main(["plot", str(run)]) == 0
+    assert (run / "plots" / "mpc.png").stat().st_size > 10_000
+    assert capsys.readouterr().out.count(".png") == len(PLOT_FILES)
+
+
+def test_overshoot_definition():
+    assert overshoot(np.array([-10.0, -5.0, -1.0, 2.0, 3.5, 1.0, -0.5])) == 3.5
+    assert overshoot(np.array([-10.0, -5.0, -1.0, -0.1])) == 0.0
+    assert overshoot(np.array([8.0, 2.0, -1.5, 0.3])) == 1.5
+
+
+class _InterruptAfter:
+    """Wraps the real controller and raises KeyboardInterrupt at step n (test only)."""
+
+    def __init__(self, inner, n):
+        self.inner, self.n, self.k = inner, n, 0
+
+    def step(self, x, u_prev, target):
+        self.k += 1
+        if self.k > self.n:
+            raise KeyboardInterrupt
+        return self.inner.step(x, u_prev, target)
+
+
+def test_keyboard_interrupt_leaves_readable_log_and_incomplete_summary(tmp_path):
+    from autopilot.flight import make_controller
+
+    path = tmp_path / "long.yaml"
+    path.write_text(LONG_LEG)
+    mission = load_mission(path)
+    ctrl = _InterruptAfter(make_controller(mission.settings), 7)
+    with pytest.raises(KeyboardInterrupt):
+        fly(mission, tmp_path / "run", controller=ctrl)
+    log = read_log(tmp_path / "run" / "flight.csv")
+    assert log["t_s"].size == 7
+    s = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert s["status"] == "interrupted" and s["complete"] is False
+    assert s["legs"][0]["ended_by"] == "interrupted" and s["legs"][0]["steps"] == 7
+
+
+def _start_cli(args, cwd):
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    return subprocess.Popen([sys.executable, "-m", "autopilot.cli", *args], cwd=cwd,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env)
+
+
+def _wait_rows(csv_path, n, proc, timeout_s=90):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout_s:
+        if csv_path.exists() and csv_path.read_text().count("\n") > n:
+            return
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.2)
+    raise AssertionError("flight did not get going")
+
+
+@pytest.mark.parametrize("sig, code, status", [(signal.SIGINT, 130, "interrupted"),
+                                               (signal.SIGKILL, -9, "running")])
+def test_signal_mid_flight_leaves_valid_csv(tmp_path, sig, code, status):
+    path = tmp_path / "long.yaml"
+    path.write_text(LONG_LEG)
+    run = tmp_path / "run"
+    proc = _start_cli(["fly", str(path), "--out", str(run), "--quiet"], tmp_path)
+    _wait_rows(run / "flight.csv", 10, proc)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == code
+    assert "Traceback" not in err
+    log = read_log(run / "flight.csv")
+    n = log["t_s"].size
+    assert n >= 10
+    np.testing.assert_allclose(log["t_s"], np.arange(n) * 0.5)
+    assert np.all(np.isfinite(log["h_m"]))
+    s = json.loads((run / "summary.json").read_text())
+    assert s["status"] == status and s["complete"] is False
+    if sig == signal.SIGINT:
+        assert s["steps"] == n and "interrupted" in err
