@@ -35,7 +35,7 @@ IN = 0.0254                # m per inch (exact)
 LB = 0.45359237            # kg per lbm (exact)
 SLUG = 14.593902937        # kg per slug (JSBSim FGJSBBase: slugtolb * lbtokg)
 SLUGFT2 = SLUG * FT * FT   # kg m^2 per slug ft^2
-P_SL_PSF = 2116.228        # ISA sea-level pressure, psf (1976 US standard atmosphere)
+P_SL_PSF = 2117.0     # psf: the plant's mixture reference (autopilot/plant.py, after c172x)
 
 OUT = Path(__file__).resolve().parent.parent / "autopilot" / "model" / "c172.yaml"
 
@@ -186,7 +186,7 @@ def measure_engine_rpm(thtl_bp, u_bp, h_bp) -> dict:
 
     The airframe is frozen (FGPropagate and FGAccelerations disabled) at zero alpha
     and beta, so the axial air speed equals the true airspeed; the engine runs until
-    the rpm changes by less than 1e-3 rpm per 1/120 s step.  Mixture = P/P_SL.
+    the rpm changes by less than 0.005 rpm in 0.5 s.  Mixture = P/P_SL.
     """
     import jsbsim
 
@@ -218,11 +218,16 @@ def measure_engine_rpm(thtl_bp, u_bp, h_bp) -> dict:
             row = []
             for t in thtl_bp:
                 fdm["fcs/throttle-cmd-norm"] = t
-                last = rpm_node.get_double_value()
-                for _ in range(6000):
+                # the manifold-pressure lag makes the rpm start slowly: run 3 s first,
+                # then 0.5 s blocks until a block changes the rpm by < 0.005
+                for _ in range(360):
                     fdm.run()
+                last = rpm_node.get_double_value()
+                for _ in range(100):
+                    for _ in range(60):
+                        fdm.run()
                     now = rpm_node.get_double_value()
-                    if abs(now - last) < 1e-3:
+                    if abs(now - last) < 0.005:
                         break
                     last = now
                 row.append(round(now, 3))

@@ -41,8 +41,9 @@ Deliberate simplifications (what the model leaves out of JSBSim's c172p):
   clamped at their ends as JSBSim does;
 * no propeller tip-Mach corrections (CT_MACH/CP_MACH are 1 below tip Mach 0.85, which
   the c172p never reaches);
-* ISA atmosphere, no wind or turbulence; constant gravity g (``g_mps2``), flat,
-  non-rotating earth (JSBSim: WGS84 gravity, rotating earth: ~0.03 m/s^2);
+* ISA atmosphere, no wind or turbulence; constant gravity g (``g_mps2``, the plant's
+  effective value at latitude 0), flat, non-rotating earth (no Coriolis, no change of
+  g with height or latitude: < 0.01 m/s^2 over the envelope at the equator);
 * the propeller's induced velocity uses the steady thrust, the inflow of the propwash
   is the body-axis u at the CG (as JSBSim does).
 """
@@ -83,7 +84,10 @@ class ModelOptions:
     moment_transfer : bool
         Aero forces act at the aero reference point, not at the CG.
     g_mps2 : float
-        Gravitational acceleration (standard gravity by default).
+        Gravitational acceleration.  Default: the plant's effective gravity where it
+        flies (JSBSim 1.3.3 WGS84 gravity at latitude 0, 1000 m: 32.18870 ft/s^2 =
+        9.81111 m/s^2 (measured, accelerations/gravity-ft_sec2), less the earth-rotation
+        centrifugal term omega_E^2 r = 0.03392 m/s^2); 9.80665 is standard gravity.
     """
 
     alpha_dot: bool = True
@@ -93,7 +97,7 @@ class ModelOptions:
     p_factor: bool = True
     thrust_offset: bool = True
     moment_transfer: bool = True
-    g_mps2: float = 9.80665
+    g_mps2: float = 9.7772
 
 
 def load_data(path: Path = DATA_FILE) -> dict:

@@ -73,8 +73,9 @@ def _solve(model, vt_mps, h_m, psi_rad, phi_fixed, what):
         raise AutopilotError(
             f"trim: no {what} trim at vt = {vt_mps:g} m/s, h = {h_m:g} m (best residual "
             f"{res:.2g}: thtl {u[0]:.2f}, de {u[1]:.1f} deg, alpha "
-            f"{math.degrees(x[1]):.1f} deg); the c172p trims between about 25 and 60 m/s "
-            f"with thtl 0..1, de {PHYSICAL_U_MIN[1]:.0f}..{PHYSICAL_U_MAX[1]:.0f} deg")
+            f"{math.degrees(x[1]):.1f} deg) within the limits "
+            f"thtl 0..1, de {PHYSICAL_U_MIN[1]:.0f}..{PHYSICAL_U_MAX[1]:.0f} deg, alpha below "
+            f"the CLmax angle")
     return unpack(best.x)
 
 

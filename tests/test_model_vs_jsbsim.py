@@ -1,0 +1,79 @@
+"""The model against the real JSBSim c172p: trim, linear modes, accelerations."""
+
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from autopilot.model import C172Model
+from autopilot.plant import C172Plant
+
+TOOL = Path(__file__).resolve().parent.parent / "tools" / "model_vs_plant.py"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return C172Model()
+
+
+@pytest.fixture(scope="module")
+def plant_trim():
+    plant = C172Plant()
+    x = plant.reset(h_m=1000.0, vt_mps=45.0)
+    return plant, x, plant.trim_controls()
+
+
+def test_trim_matches_jsbsim(model, plant_trim):
+    _, xp, up = plant_trim
+    x, u = model.trim(vt_mps=45.0, h_m=1000.0)
+    assert abs(u[0] - up[0]) < 0.02
+    assert abs(u[1] - up[1]) < 0.3
+    assert abs(math.degrees(x[1] - xp[1])) < 0.2
+    # and against REFERENCE's published JSBSim trim (mixture-independent parts)
+    assert abs(u[1] - 1.84) < 0.3 and abs(math.degrees(x[1]) - 2.08) < 0.2
+
+
+def _jsbsim_modes(plant):
+    import jsbsim
+
+    lin = jsbsim.FGLinearization(plant.fdm)
+    names = list(lin.x_names)
+    keep = [i for i, n in enumerate(names)
+            if n not in ("Rpm0", "Psi", "Latitude", "Longitude", "Alt")]
+    A = np.asarray(lin.system_matrix)[np.ix_(keep, keep)]
+    return np.linalg.eigvals(A)
+
+
+def test_modes_match_jsbsim_linearization(model, plant_trim):
+    plant, _, _ = plant_trim
+    lam_j = _jsbsim_modes(plant)
+    x, u = model.trim(vt_mps=45.0, h_m=1000.0)
+    md = model.modes(x, u)
+    for name in ("short_period", "phugoid", "dutch_roll", "roll"):
+        ours = md[name]
+        theirs = lam_j[np.argmin(np.abs(lam_j - ours))]
+        assert abs(abs(ours) - abs(theirs)) < 0.10 * abs(theirs), (name, ours, theirs)
+        assert np.sign(ours.real) == np.sign(theirs.real), name
+    spiral_j = lam_j[np.argmin(np.abs(lam_j - md["spiral"]))]
+    assert abs(md["spiral"].real - spiral_j.real) < 0.01
+    # the REFERENCE figures for the same condition
+    assert abs(md["short_period"] - (-3.61 + 4.68j)) < 0.1 * abs(-3.61 + 4.68j)
+    assert abs(md["roll"].real + 5.73) < 0.573
+
+
+def test_accelerations_match_jsbsim_over_envelope(model):
+    spec = importlib.util.spec_from_file_location("model_vs_plant", TOOL)
+    mvp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mvp)
+    X, U = mvp.sample_states(200, seed=3)
+    A_plant = mvp.plant_accelerations(X, U)
+    stats = mvp.compare(model, X, U, A_plant)
+    for c in ("udot", "vdot", "wdot"):
+        assert stats[c]["median"] < 0.1 and stats[c]["p95"] < 0.5, (c, stats[c])
+    for c in ("pdot", "qdot", "rdot"):
+        assert stats[c]["median"] < 0.02 and stats[c]["p95"] < 0.1, (c, stats[c])
+    # the guards are not vacuous: dropping the alpha-dot terms breaks the pitch guard
+    no_adot = mvp.compare(C172Model(alpha_dot=False), X, U, A_plant)
+    assert no_adot["qdot"]["median"] > 0.02
