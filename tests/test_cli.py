@@ -1,0 +1,159 @@
+"""``autopilot fly`` / ``autopilot plot`` end to end: output, exit codes, run directories,
+JSBSim's own CSV log and the FlightGear UDP stream."""
+
+import json
+import socket
+
+import numpy as np
+import pytest
+
+from autopilot import cli, flight
+from autopilot.flightlog import read_log
+from autopilot.mpc.settings import StepDiagnostics
+
+TINY = """
+mission: tiny
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: hold
+    setpoints: {vt_mps: 45, beta_deg: 0, phi_deg: 0, psi_deg: 0, h_m: 1000}
+    q: {vt_mps: 10, beta_deg: 10, phi_deg: 10, psi_deg: 10, h_m: 10}
+    end: {duration_s: 3}
+"""
+
+LOW = """
+mission: low
+initial: {h_m: 150, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: low-hold
+    setpoints: {vt_mps: 45, h_m: 150}
+    q: {vt_mps: 10, h_m: 10}
+    end: {duration_s: 120}
+"""
+
+
+@pytest.fixture
+def tiny(tmp_path):
+    p = tmp_path / "tiny.yaml"
+    p.write_text(TINY)
+    return p
+
+
+def test_fly_writes_run_dir_and_prints_table(tiny, tmp_path, capsys):
+    run = tmp_path / "run"
+    rc = cli.main(["fly", str(tiny), "--out", str(run), "--no-plots"])
+    cap = capsys.readouterr()
+    assert rc == 0
+    assert cap.err == ""  # not a terminal: no progress bar
+    lines = cap.out.splitlines()
+    assert lines[0].startswith("leg ") and "ended by" in lines[0]
+    assert lines[2].startswith("hold ") and "duration" in lines[2]
+    assert "tiny: complete" in cap.out
+    assert read_log(run / "flight.csv")["t_s"].size == 6
+    assert not (run / "plots").exists()
+    s = json.loads((run / "summary.json").read_text())
+    assert s["cli"]["mission"] == str(tiny) and s["status"] == "complete"
+
+
+def test_quiet_prints_nothing_and_default_out_is_runs(tiny, tmp_path, capsys,
+                                                      monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["fly", str(tiny), "--quiet", "--no-plots"]) == 0
+    cap = capsys.readouterr()
+    assert cap.out == "" and cap.err == ""
+    (run,) = (tmp_path / "runs").iterdir()
+    assert run.name.startswith("tiny-") and (run / "flight.csv").is_file()
+
+
+def test_out_dir_holding_a_flight_is_refused_and_kept(tiny, tmp_path, capsys):
+    run = tmp_path / "run"
+    assert cli.main(["fly", str(tiny), "--out", str(run), "--quiet", "--no-plots"]) == 0
+    before = (run / "flight.csv").read_bytes()
+    rc = cli.main(["fly", str(tiny), "--out", str(run), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "already holds a flight" in err[0]
+    assert (run / "flight.csv").read_bytes() == before
+
+
+def test_progress_bar_only_on_a_terminal():
+    import io
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    stream = Tty()
+    bar = cli.ProgressBar(stream, width=10)
+    bar(0.0, 100.0, 0, "climb")
+    bar(50.0, 100.0, 0, "climb")
+    bar.finish()
+    text = stream.getvalue()
+    assert "[..........] t =    0.0 s  leg 1: climb" in text
+    assert "[#####.....] t =   50.0 s" in text and text.endswith("\n")
+
+
+class _Dive:
+    """Test-only controller: throttle idle, elevator full nose-down (to hit the ground)."""
+
+    def step(self, x, u_prev, target):
+        u = np.array([0.0, 20.0, 0.0, 0.0])
+        return u, StepDiagnostics(iterations=1, qp_status="solved")
+
+
+def test_plant_health_end_exits_3_and_keeps_log(tmp_path, capsys, monkeypatch):
+    p = tmp_path / "low.yaml"
+    p.write_text(LOW)
+    monkeypatch.setattr(flight, "make_controller", lambda settings: _Dive())
+    run = tmp_path / "run"
+    rc = cli.main(["fly", str(p), "--out", str(run)])
+    cap = capsys.readouterr()
+    assert rc == 3
+    assert "flight ended early: plant health: ground" in cap.err
+    s = json.loads((run / "summary.json").read_text())
+    assert s["status"] == "plant_health" and s["complete"] is False
+    assert "ground" in s["reason"]
+    assert s["legs"][0]["ended_by"] == "plant_health"
+    log = read_log(run / "flight.csv")
+    assert 2 <= log["t_s"].size < 240 and log["h_m"][-1] < 60.0
+    assert len(list((run / "plots").glob("*.png"))) == 5
+
+
+def test_plant_log_writes_jsbsim_csv_at_full_rate(tiny, tmp_path):
+    run = tmp_path / "run"
+    assert cli.main(["fly", str(tiny), "--out", str(run), "--quiet", "--no-plots",
+                     "--plant-log"]) == 0
+    lines = (run / "plant.csv").read_text().splitlines()
+    # 3 s at 120 Hz (plus the header and JSBSim's first sample)
+    assert 340 <= len(lines) - 1 <= 370, len(lines)
+
+
+def test_flightgear_stream_reaches_loopback(tiny, tmp_path):
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", 0))
+    sock.settimeout(2.0)
+    port = sock.getsockname()[1]
+    try:
+        assert cli.main(["fly", str(tiny), "--out", str(tmp_path / "run"), "--quiet",
+                         "--no-plots", "--flightgear", f"127.0.0.1:{port}"]) == 0
+        packets = []
+        try:
+            while len(packets) < 50:
+                packets.append(sock.recv(65536))
+        except TimeoutError:
+            pass
+    finally:
+        sock.close()
+    assert len(packets) >= 50
+    assert len({len(pk) for pk in packets}) == 1 and len(packets[0]) > 100
+
+
+def test_parse_hostport_defaults():
+    assert cli.parse_hostport("localhost:5550") == ("localhost", 5550)
+    assert cli.parse_hostport(":6000") == ("localhost", 6000)
+    assert cli.parse_hostport("10.0.0.2") == ("10.0.0.2", 5550)
+
+
+def test_subcommands_register_once():
+    assert {"fly", "plot"} <= set(cli.COMMANDS)
+    with pytest.raises(ValueError):
+        cli.register("fly", "again", lambda p: None, lambda a: 0)
