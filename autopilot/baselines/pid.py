@@ -1,0 +1,366 @@
+"""A classical cascaded autopilot (the ``pid`` baseline of issue 8).
+
+The structure is the one general-aviation and airliner autopilots fly today:
+
+* **autothrottle**: airspeed error -> throttle (PI);
+* **pitch**: altitude error -> climb-rate command (P, clipped) -> pitch-attitude
+  command (PI on the climb-rate error, clipped) -> elevator (P on pitch error with
+  pitch-rate damping, plus a turn compensation 1/cos(phi) - 1);
+* **roll**: heading error -> bank command (P, clipped at ``phi_max_deg``) or a bank
+  set point directly -> aileron (PI on bank error with roll-rate damping);
+* **yaw**: turn coordinator / yaw damper on the rudder: sideslip -> rudder (PI) and
+  yaw rate minus the coordinated-turn yaw rate g sin(phi) cos(theta) / vt -> rudder.
+
+It runs at the same control period as the MPC (``settings.dt_s``, 0.5 s by default),
+because the flight runner calls every controller once per dT and the plant holds u over
+dT: there is no faster inner loop to hide in.  Every output is rate-limited to
+``udot * dt`` from the previous control and clipped to the same input bounds as the MPC
+(``autopilot.limits`` U_MIN/U_MAX, UDOT_MIN/UDOT_MAX, or the leg's overrides).
+Integrators use conditional integration (anti-windup): an integrator step is undone when
+the output it feeds was limited (by a bound or a rate) in the direction it pushes.
+
+Engagement is bumpless: at the first step after :meth:`PIDAutopilot.reset` every
+integrator is synchronised so that the output equals ``u_prev`` (the trim controls the
+flight starts with) and the pitch reference is the pitch attitude at engagement.
+
+Signs (``autopilot.states``, Stevens-Lewis): +de noses down, +da rolls left, +dr yaws
+left.  So a bank error to the right (phi < phi_cmd) gives da < 0 and a nose-up pitch
+error gives de < 0.
+
+Gains are in user units (degrees, m, m/s) with the units in their names, loaded from
+``autopilot/baselines/pid_gains.yaml`` which ``tools/tune_pid.py`` writes.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from autopilot.errors import AutopilotError
+from autopilot.mpc.settings import MPCSettings, StepDiagnostics
+from autopilot.mpc.target import Target
+from autopilot.states import (
+    ALPHA,
+    BETA,
+    DA,
+    DE,
+    DR,
+    PHI,
+    PSI,
+    THETA,
+    THTL,
+    VT,
+    H,
+    P,
+    Q,
+    R,
+    wrap_pi,
+)
+
+#: the tuned gains (written by tools/tune_pid.py)
+DEFAULT_GAINS_FILE = Path(__file__).resolve().with_name("pid_gains.yaml")
+
+#: standard gravity, m/s^2 (for the coordinated-turn yaw rate)
+G0_MPS2 = 9.80665
+
+
+@dataclass
+class PIDGains:
+    """Gains and limits of :class:`PIDAutopilot`, in user units (names carry them).
+
+    Attributes
+    ----------
+    thtl_per_mps : float
+        Throttle per m/s of airspeed error (proportional).
+    thtl_per_m : float
+        Throttle per m/s*s of integrated airspeed error (integral), 1/m.
+    hdot_per_h_per_s : float
+        Climb-rate command per m of altitude error, 1/s.
+    hdot_max_mps : float
+        Climb/descent-rate command limit, m/s.
+    theta_deg_per_hdot_mps : float
+        Pitch command per m/s of climb-rate error, deg/(m/s) (proportional).
+    theta_deg_per_m : float
+        Pitch command per m of integrated climb-rate error, deg/m (integral).
+    theta_max_dev_deg : float
+        Pitch command limit around the pitch attitude at engagement, deg.
+    de_per_theta : float
+        Elevator deg per deg of pitch error (pitch above command -> +de, nose down).
+    de_per_q_dps : float
+        Elevator deg per deg/s of pitch rate (damping).
+    de_turn_deg : float
+        Up elevator added per unit of (1/cos(phi) - 1), deg (turn compensation).
+    phi_per_psi : float
+        Bank command deg per deg of heading error.
+    phi_max_deg : float
+        Bank command limit in heading hold, deg.
+    da_per_phi : float
+        Aileron deg per deg of bank error (phi above command -> +da, left roll).
+    da_per_phi_s : float
+        Aileron deg per deg*s of integrated bank error (integral), 1/s.
+    da_per_p_dps : float
+        Aileron deg per deg/s of roll rate (damping).
+    dr_per_beta : float
+        Rudder deg per deg of sideslip error (beta above set point -> -dr, nose right).
+    dr_per_beta_s : float
+        Rudder deg per deg*s of integrated sideslip error (integral), 1/s.
+    dr_per_r_dps : float
+        Rudder deg per deg/s of yaw rate beyond the coordinated-turn rate (yaw damper).
+    """
+
+    thtl_per_mps: float = 0.05
+    thtl_per_m: float = 0.005
+    hdot_per_h_per_s: float = 0.1
+    hdot_max_mps: float = 4.0
+    theta_deg_per_hdot_mps: float = 0.6
+    theta_deg_per_m: float = 0.1
+    theta_max_dev_deg: float = 12.0
+    de_per_theta: float = 2.0
+    de_per_q_dps: float = 1.0
+    de_turn_deg: float = 5.0
+    phi_per_psi: float = 1.0
+    phi_max_deg: float = 30.0
+    da_per_phi: float = 0.5
+    da_per_phi_s: float = 0.05
+    da_per_p_dps: float = 0.3
+    dr_per_beta: float = 1.0
+    dr_per_beta_s: float = 0.1
+    dr_per_r_dps: float = 0.5
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The gain names, in declaration order."""
+        return tuple(f.name for f in fields(cls))
+
+    @classmethod
+    def from_dict(cls, data: dict, shown: str = "<gains>") -> PIDGains:
+        """Build gains from a mapping, rejecting unknown or non-finite entries.
+
+        Raises
+        ------
+        autopilot.errors.AutopilotError
+            Naming ``shown``, the key and what is allowed.
+        """
+        if not isinstance(data, dict):
+            raise AutopilotError(f"{shown}: 'gains' must be a mapping of gain name to "
+                                 f"number; allowed names: {', '.join(cls.names())}")
+        out = {}
+        for k, v in data.items():
+            if k not in cls.names():
+                raise AutopilotError(f"{shown}: unknown gain {k!r}; allowed: "
+                                     f"{', '.join(cls.names())}")
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise AutopilotError(f"{shown}: gain {k!r} = {v!r}; allowed: a finite number")
+            out[k] = float(v)
+        return cls(**out)
+
+    @classmethod
+    def load(cls, path=DEFAULT_GAINS_FILE) -> PIDGains:
+        """Read the ``gains:`` mapping of a gains file (``pid_gains.yaml``)."""
+        path = Path(path)
+        try:
+            data = yaml.safe_load(path.read_text())
+        except OSError as exc:
+            raise AutopilotError(f"{path}: cannot read PID gains ({exc.strerror}); "
+                                 "run tools/tune_pid.py to write them") from None
+        if not isinstance(data, dict) or "gains" not in data:
+            raise AutopilotError(f"{path}: no 'gains' mapping; allowed: the file "
+                                 "tools/tune_pid.py writes")
+        return cls.from_dict(data["gains"], shown=str(path))
+
+    def to_dict(self) -> dict:
+        """Gain name -> value."""
+        return asdict(self)
+
+
+def climb_rate_mps(x) -> float:
+    """Rate of climb h_dot from the 12-state vector (still air), m/s.
+
+    Stevens-Lewis eq. 2.3-? navigation equation: h_dot = u sin(theta) - v sin(phi)
+    cos(theta) - w cos(phi) cos(theta) with (u, v, w) = vt (cos a cos b, sin b, sin a cos b).
+    """
+    vt, a, b, phi, th = x[VT], x[ALPHA], x[BETA], x[PHI], x[THETA]
+    u = vt * math.cos(a) * math.cos(b)
+    v = vt * math.sin(b)
+    w = vt * math.sin(a) * math.cos(b)
+    return (u * math.sin(th) - v * math.sin(phi) * math.cos(th)
+            - w * math.cos(phi) * math.cos(th))
+
+
+class PIDAutopilot:
+    """Classical cascaded autopilot with the interface of :class:`autopilot.mpc.INLMPC`.
+
+    Parameters
+    ----------
+    settings : MPCSettings, optional
+        Only ``dt_s`` and the input bounds ``u_min, u_max, udot_min, udot_max`` are used
+        (the MPC's defaults: the paper's bounds and rates).
+    gains : PIDGains, optional
+        Default: :meth:`PIDGains.load` of ``autopilot/baselines/pid_gains.yaml``.
+
+    Attributes
+    ----------
+    last : dict
+        The inner commands of the last step (``hdot_cmd_mps``, ``theta_cmd_deg``,
+        ``phi_cmd_deg``, ``mode_lat``) and which outputs were limited.
+
+    Notes
+    -----
+    What it holds is decided by the target's Q weights: ``q[psi] > 0`` -> heading hold;
+    else ``q[phi] > 0`` -> bank hold at ``x_sp[phi]``; else wings level.  ``q[vt] > 0`` ->
+    airspeed by throttle, else the throttle is held.  ``q[h] > 0`` -> altitude hold, else
+    zero climb rate.  The rudder always drives beta to ``x_sp[beta]`` (0 if unweighted).
+    """
+
+    name = "pid"
+
+    def __init__(self, settings: MPCSettings | None = None, gains: PIDGains | None = None):
+        self.s = settings if settings is not None else MPCSettings()
+        self.g = gains if gains is not None else PIDGains.load()
+        self.last: dict = {}
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the integrators; the next step engages bumplessly at ``u_prev``."""
+        self._engaged = False
+        self._i_thtl = 0.0      # throttle (absolute, includes trim)
+        self._i_theta = 0.0     # rad, pitch-command offset from theta_ref
+        self._i_da = 0.0        # deg (absolute, includes trim)
+        self._i_dr = 0.0        # deg (absolute, includes trim)
+        self._theta_ref = 0.0   # rad
+        self._de_ref = 0.0      # deg
+
+    def _engage(self, x, u_prev) -> None:
+        self._i_thtl = float(u_prev[THTL])
+        self._i_theta = 0.0
+        self._i_da = float(u_prev[DA])
+        self._i_dr = float(u_prev[DR])
+        self._theta_ref = float(x[THETA])
+        self._de_ref = float(u_prev[DE])
+        self._engaged = True
+
+    def step(self, x, u_prev, target: Target):
+        """One control step: the controls to hold over the next dT.
+
+        Parameters
+        ----------
+        x : (12,) array
+            Plant state (SI, radians).
+        u_prev : (4,) array
+            The controls held over the last dT (rate limits are taken from it).
+        target : autopilot.mpc.Target
+
+        Returns
+        -------
+        u : (4,) array
+            [thtl, de_deg, da_deg, dr_deg], inside the bounds and the rate bounds.
+        diag : StepDiagnostics
+            ``iterations`` 0, ``qp_status`` ``"pid"``, ``t_total_ms``.
+        """
+        t0 = time.perf_counter()
+        x = np.asarray(x, dtype=float)
+        u_prev = np.asarray(u_prev, dtype=float)
+        if not self._engaged:
+            self._engage(x, u_prev)
+        g, dt = self.g, float(self.s.dt_s)
+        u_min = self.s.u_min if target.u_min is None else target.u_min
+        u_max = self.s.u_max if target.u_max is None else target.u_max
+        ud_min = self.s.udot_min if target.udot_min is None else target.udot_min
+        ud_max = self.s.udot_max if target.udot_max is None else target.udot_max
+        lo = np.maximum(u_min, u_prev + ud_min * dt)
+        hi = np.minimum(u_max, u_prev + ud_max * dt)
+        lo = np.minimum(lo, hi)  # u_prev outside the bounds: move toward them at max rate
+        q, sp = target.q, target.x_sp
+        u = u_prev.copy()
+        limited = {}
+
+        def limit(j, raw):
+            val = float(min(max(raw, lo[j]), hi[j]))
+            return val, raw - val  # excess > 0: wanted more than allowed
+
+        # ---- airspeed -> throttle (PI) ------------------------------------------
+        if q[VT] > 0:
+            e_v = float(sp[VT] - x[VT])
+            d_i = g.thtl_per_m * e_v * dt
+            raw = self._i_thtl + d_i + g.thtl_per_mps * e_v
+            u[THTL], excess = limit(THTL, raw)
+            if excess * d_i > 0:   # anti-windup: the limit stops the direction it pushes
+                d_i = 0.0
+            self._i_thtl += d_i
+            limited["thtl"] = excess != 0
+        else:
+            u[THTL] = float(min(max(u_prev[THTL], lo[THTL]), hi[THTL]))
+
+        # ---- altitude -> climb rate -> pitch -> elevator ---------------------------
+        hdot = climb_rate_mps(x)
+        if q[H] > 0:
+            hdot_cmd = g.hdot_per_h_per_s * float(sp[H] - x[H])
+            hdot_cmd = min(max(hdot_cmd, -g.hdot_max_mps), g.hdot_max_mps)
+        else:
+            hdot_cmd = 0.0
+        e_hd = hdot_cmd - hdot
+        th_lim = math.radians(g.theta_max_dev_deg)
+        d_ith = math.radians(g.theta_deg_per_m) * e_hd * dt
+        th_off_raw = self._i_theta + d_ith + math.radians(g.theta_deg_per_hdot_mps) * e_hd
+        th_off = min(max(th_off_raw, -th_lim), th_lim)
+        theta_cmd = self._theta_ref + th_off
+        phi = float(x[PHI])
+        turn = 1.0 / max(math.cos(phi), 0.5) - 1.0
+        raw = (self._de_ref + g.de_per_theta * math.degrees(float(x[THETA]) - theta_cmd)
+               + g.de_per_q_dps * math.degrees(float(x[Q])) - g.de_turn_deg * turn)
+        u[DE], excess = limit(DE, raw)
+        # more pitch command needs less de: the elevator limit stops the pitch integrator
+        # when it is limited on the side the integrator pushes toward
+        if (th_off_raw - th_off) * d_ith > 0 or (-excess) * d_ith > 0:
+            d_ith = 0.0
+        self._i_theta += d_ith
+        limited["de"] = excess != 0
+
+        # ---- heading -> bank -> aileron -------------------------------------------
+        if q[PSI] > 0:
+            e_psi = math.degrees(wrap_pi(float(sp[PSI] - x[PSI])))
+            phi_cmd_deg = min(max(g.phi_per_psi * e_psi, -g.phi_max_deg), g.phi_max_deg)
+            mode_lat = "heading"
+        elif q[PHI] > 0:
+            phi_cmd_deg = math.degrees(float(sp[PHI]))
+            mode_lat = "bank"
+        else:
+            phi_cmd_deg = 0.0
+            mode_lat = "wings-level"
+        e_phi = math.degrees(phi) - phi_cmd_deg   # > 0: banked too far right -> +da
+        d_ia = g.da_per_phi_s * e_phi * dt
+        raw = self._i_da + d_ia + g.da_per_phi * e_phi + g.da_per_p_dps * math.degrees(
+            float(x[P]))
+        u[DA], excess = limit(DA, raw)
+        if excess * d_ia > 0:
+            d_ia = 0.0
+        self._i_da += d_ia
+        limited["da"] = excess != 0
+
+        # ---- turn coordinator / yaw damper -----------------------------------------
+        beta_sp = float(sp[BETA]) if q[BETA] > 0 else 0.0
+        e_beta = math.degrees(float(x[BETA]) - beta_sp)  # > 0: nose left of path -> -dr
+        r_turn = G0_MPS2 * math.sin(phi) * math.cos(float(x[THETA])) / max(float(x[VT]), 1.0)
+        d_ir = -g.dr_per_beta_s * e_beta * dt
+        raw = (self._i_dr + d_ir - g.dr_per_beta * e_beta
+               + g.dr_per_r_dps * math.degrees(float(x[R]) - r_turn))
+        u[DR], excess = limit(DR, raw)
+        if excess * d_ir > 0:
+            d_ir = 0.0
+        self._i_dr += d_ir
+        limited["dr"] = excess != 0
+
+        self.last = {"hdot_cmd_mps": hdot_cmd, "hdot_mps": hdot,
+                     "theta_cmd_deg": math.degrees(theta_cmd), "phi_cmd_deg": phi_cmd_deg,
+                     "mode_lat": mode_lat, "limited": limited}
+        diag = StepDiagnostics(iterations=0, qp_status="pid",
+                               t_total_ms=(time.perf_counter() - t0) * 1e3)
+        return u, diag
+
+
+__all__ = ["DEFAULT_GAINS_FILE", "PIDAutopilot", "PIDGains", "climb_rate_mps"]
