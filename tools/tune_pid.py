@@ -22,6 +22,7 @@ control step of duration dT::
 
     J = sum dT * [ c(e_vt / 1 m/s) + c(e_h / 10 m) + c(e_psi / 5 deg)  (heading legs)
                  + c(e_phi / 2 deg) (bank legs) + c(beta / 1 deg) ],  c(z) = min(|z|, 3)^2
+        + BANK_WEIGHT * sum dT * (max(0, |phi| - phi_max_deg - 5 deg) / 1 deg)^2  (all legs)
         + EFFORT_WEIGHT * sum_j sum_k |du_jk| / (udot_max_j * dT)
         + 1e6 if the flight did not complete
 
@@ -51,6 +52,9 @@ ERROR_SCALE = {"vt_mps": 1.0, "h_m": 10.0, "psi_deg": 5.0, "phi_deg": 2.0,
                "beta_deg": 1.0}
 #: normalized errors beyond this many scales cost the same
 ERROR_CAP = 3.0
+#: weight of banking beyond the PID's own bank limit + 5 deg (a roll limit cycle)
+BANK_WEIGHT = 10.0
+BANK_MARGIN_DEG = 5.0
 #: weight of the control effort term (per rate-limited step of movement)
 EFFORT_WEIGHT = 0.5
 #: cost of a flight that did not complete
@@ -61,7 +65,8 @@ SIGNIFICANT_DIGITS = 4
 FIXED = ("hdot_max_mps", "phi_max_deg", "theta_max_dev_deg")
 
 
-def flight_cost(mission, data: dict, complete: bool) -> tuple[float, dict]:
+def flight_cost(mission, data: dict, complete: bool,
+                phi_max_deg: float = 30.0) -> tuple[float, dict]:
     """The tuning cost of one flight log.
 
     Parameters
@@ -70,6 +75,8 @@ def flight_cost(mission, data: dict, complete: bool) -> tuple[float, dict]:
     data : dict
         Log columns (:func:`autopilot.flightlog.read_log`).
     complete : bool
+    phi_max_deg : float
+        The PID's bank limit (the bank-excess term starts 5 deg beyond it).
 
     Returns
     -------
@@ -94,6 +101,9 @@ def flight_cost(mission, data: dict, complete: bool) -> tuple[float, dict]:
                 err = (err + 180.0) % 360.0 - 180.0
             z = np.minimum(np.abs(err) / ERROR_SCALE[col], ERROR_CAP)
             terms[col] = terms.get(col, 0.0) + float(dt * np.sum(z ** 2))
+    phi_lim = phi_max_deg + BANK_MARGIN_DEG
+    excess = np.maximum(0.0, np.abs(data["phi_deg"]) - phi_lim)
+    terms["bank_excess"] = BANK_WEIGHT * float(dt * np.sum(excess ** 2))
     u = np.column_stack([data[c] for c in ("thtl", "de_deg", "da_deg", "dr_deg")])
     du = np.abs(np.diff(u, axis=0))
     step = np.asarray(mission.settings.udot_max, dtype=float) * dt
@@ -111,7 +121,7 @@ def evaluate(mission, gains, work_dir: Path) -> tuple[float, dict]:
     ctl = PIDAutopilot(mission.settings, gains)
     res = fly(mission, work_dir, controller=ctl, plots=False)
     data = read_log(work_dir / "flight.csv")
-    return flight_cost(mission, data, res.status == "complete")
+    return flight_cost(mission, data, res.status == "complete", gains.phi_max_deg)
 
 
 def round_gain(value: float) -> float:
@@ -219,7 +229,7 @@ def main(argv=None) -> int:
             f"{k} {v:.3f}" for k, v in terms.items()))
         return 0
     t0 = time.perf_counter()
-    gains, cost, terms, n_eval = tune(mission, PIDGains(), sweeps=args.sweeps)
+    gains, cost, terms, n_eval = tune(mission, PIDGains(), sweeps=args.sweeps)  # from defaults
     wall = time.perf_counter() - t0
     write_gains(args.out, gains, cost, terms, n_eval, args.sweeps, wall)
     print(f"J = {cost:.4f} after {n_eval} flights in {wall:.0f} s; wrote {args.out}")

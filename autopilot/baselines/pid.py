@@ -127,7 +127,7 @@ class PIDGains:
     phi_max_deg: float = 30.0
     da_per_phi: float = 0.5
     da_per_phi_s: float = 0.05
-    da_per_p_dps: float = 0.3
+    da_per_p_dps: float = 0.6
     dr_per_beta: float = 1.0
     dr_per_beta_s: float = 0.1
     dr_per_r_dps: float = 0.5

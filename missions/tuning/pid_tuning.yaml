@@ -1,11 +1,12 @@
 # Tuning mission of the `pid` baseline (issue 8): flown ONLY by tools/tune_pid.py, never
 # one of the compared missions. Different set points from the paper's: start at
 # 50 m/s (not 45), climb 300 m (not 500), a 60 deg heading change (not 90), a 20 deg
-# bank (not 15), then a descent with a speed change. Paper bounds and rates (SPEC
+# bank (not 15), then a descent with a speed change and a -45 deg heading change at
+# 42 m/s (the roll loop must not limit-cycle at low speed either). Paper bounds and rates (SPEC
 # section 6), so the gains are tuned against the same limits the MPC flies with.
 # Fixed leg durations, so every candidate gain set is scored over the same windows.
 mission: pid-tuning
-description: "PID tuning: climb 1000->1300 m at 50 m/s, +60 deg heading, 20 deg bank, descent to 1150 m at 42 m/s"
+description: "PID tuning: climb 1000->1300 m at 50 m/s, +60 deg heading, 20 deg bank, descent to 1150 m at 42 m/s, -45 deg heading"
 initial: {h_m: 1000, vt_mps: 50, psi_deg: 0}
 controller: {dt_s: 0.5}
 bounds:                                                 # SPEC section 6
@@ -29,3 +30,7 @@ legs:
     setpoints: {vt_mps: 42, beta_deg: 0, phi_deg: 0, h_m: 1150}
     q: {vt_mps: 10, beta_deg: 10, phi_deg: 10, h_m: 10}
     end: {duration_s: 120}
+  - name: heading-minus-45-slow
+    setpoints: {vt_mps: 42, beta_deg: 0, psi_deg: "-45", h_m: 1150}
+    q: {vt_mps: 10, beta_deg: 1, psi_deg: 1, h_m: 10}
+    end: {duration_s: 50}
