@@ -220,10 +220,14 @@ def test_sparse_and_condensed_forms_give_the_same_plan(bounded):
     for form in ("condensed", "sparse"):
         s = _unconstrained_settings(big=2.0, rate=1.0)
         s.qp_form = form
-        if bounded:  # a soft state bound that binds
+        if bounded:  # a soft state bound between x0 and the set point: it binds
             s.x_max = np.full(NX, np.inf)
-            s.x_max[0] = x0[0] + 0.05
             s.x_min = np.full(NX, -np.inf)
+            mid = x0[0] + 0.3 * (target.x_sp[0] - x0[0])
+            if target.x_sp[0] > x0[0]:
+                s.x_max[0] = mid
+            else:
+                s.x_min[0] = mid
         _, diag = INLMPC(model, s).step(x0, u0, target)
         assert diag.qp_status == "solved"
         plans[form] = diag
@@ -249,3 +253,18 @@ def test_linear_mpc_equals_inl_mpc_on_an_affine_plant():
     _, d_lin = lmpc.step(x0, u0, target)
     assert d_lin.iterations == 1
     assert np.max(np.abs(d_lin.u_plan - d_inl.u_plan)) / 4.0 < 1e-4
+
+
+def test_batched_zoh_equals_expm_of_the_augmented_matrix():
+    """The scaled-and-squared batch equals scipy's expm of [[A, I], [0, 0]] dt to 1e-12."""
+    from autopilot.mpc.linearize import discretize_reference
+
+    rng = np.random.default_rng(8)
+    # Stiff and fast stages too: norms up to ~60 1/s, like the c172's alpha/q rows.
+    As = np.stack([s * rng.normal(size=(NX, NX)) for s in (0.1, 1.0, 5.0, 15.0)])
+    Bs = rng.normal(size=(4, NX, NU))
+    At, Bt, Gt = discretize(As, Bs, 0.5)
+    At_r, Bt_r, Gt_r = discretize_reference(As, Bs, 0.5)
+    for got, ref in ((At, At_r), (Gt, Gt_r), (Bt, Bt_r)):
+        scale = np.max(np.abs(ref), axis=(1, 2), keepdims=True)
+        assert np.max(np.abs(got - ref) / scale) < 1e-12

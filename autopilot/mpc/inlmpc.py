@@ -14,7 +14,13 @@ import time
 
 import numpy as np
 
-from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
+from autopilot.mpc.linearize import (
+    affine_terms,
+    discretize,
+    free_response,
+    rk4_rollout,
+    rk4_rollout_scalar,
+)
 from autopilot.mpc.qp import FORMS, StageData
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
@@ -47,7 +53,11 @@ class INLMPC:
         self.model = model
         self.s = settings if settings is not None else MPCSettings()
         self.s.validate()
-        self._f1 = getattr(model, "f_single", model.f)
+        f_scalar = getattr(model, "f_scalar", None)
+        if f_scalar is not None:  # the model's fast single-point path (lists of floats)
+            self._rollout = lambda x0, U, dt, n: rk4_rollout_scalar(f_scalar, x0, U, dt, n)
+        else:
+            self._rollout = lambda x0, U, dt, n: rk4_rollout(model.f, x0, U, dt, n)
         self._qp = {}
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
 
@@ -118,12 +128,15 @@ class INLMPC:
             self._qp[key] = FORMS[s.qp_form](hp, hc, NX, m, ib, dict(
                 verbose=False, eps_abs=s.osqp_eps_abs, eps_rel=s.osqp_eps_rel,
                 max_iter=s.osqp_max_iter, polishing=s.osqp_polish, warm_starting=True),
-                s.slack_weight)
+                s.slack_weight, eps_refine=s.osqp_eps_refine,
+                screen_margin=s.state_screen_margin)
         qp = self._qp[key]
         qt_full = np.zeros(NX)
         qt_full[iq] = qt
 
         U = self.initial_plan(u0, u_min, u_max)
+        if self.s.initial_plan == "shift":
+            qp.shift()
         best = None
         for it in range(s.max_iter):
             t0 = time.perf_counter()
@@ -173,7 +186,7 @@ class INLMPC:
         rollout's share of the wall time in ms.
         """
         t0 = time.perf_counter()
-        X = rk4_rollout(self._f1, x0, U, dt, self.s.substeps)
+        X = self._rollout(x0, U, dt, self.s.substeps)
         t1 = time.perf_counter()
         Xk = X[:-1]
         A, B = self.model.jacobians(Xk, U)

@@ -48,18 +48,55 @@ def rk4_rollout(f, x0, U, dt, substeps):
     return X
 
 
+def rk4_rollout_scalar(f, x0, U, dt, substeps):
+    """``rk4_rollout`` on plain Python floats, for a model with a scalar fast path.
+
+    The rollout is sequential and its points are 12-vectors, where numpy's per-call
+    overhead dominates; ``f(x_list, u_list) -> list`` (e.g. ``C172Model.f_scalar``)
+    and list arithmetic make it several times faster (measured in tools/bench.py).
+    Same arithmetic as ``rk4_rollout``; the results agree to rounding.
+    """
+    hp = len(U)
+    X = np.empty((hp + 1, len(x0)))
+    X[0] = x0
+    h = dt / substeps
+    h2, h6 = 0.5 * h, h / 6.0
+    x = [float(v) for v in x0]
+    rng = range(len(x))
+    for k in range(hp):
+        u = [float(v) for v in U[k]]
+        for _ in range(substeps):
+            k1 = f(x, u)
+            k2 = f([x[i] + h2 * k1[i] for i in rng], u)
+            k3 = f([x[i] + h2 * k2[i] for i in rng], u)
+            k4 = f([x[i] + h * k3[i] for i in rng], u)
+            x = [x[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) for i in rng]
+        X[k + 1] = x
+    return X
+
+
 def affine_terms(f_batch, A, B, X, U):
     """d^k = f(x^k, u^(k+1)) - A^k x^k - B^k u^(k+1) for all stages (SPEC sec. 2)."""
     F = f_batch(X, U)
     return F - np.einsum("kij,kj->ki", A, X) - np.einsum("kij,kj->ki", B, U)
 
 
+#: Taylor degree of the scaled ZOH series; with ||A h||_1 <= 1/2 the truncation is
+#: below (1/2)^(K+1) / (K+1)! ~ 2e-14 for K = 12.
+_ZOH_TAYLOR_DEGREE = 12
+
+
 def discretize(A, B, dt):
     """Exact zero-order-hold discretization of every stage at once (eqs. 14-15).
 
-    One matrix exponential per stage of the augmented matrix
-    ``[[A, I], [0, 0]] * dt``, whose top blocks are ``At = expm(A dt)`` and
-    ``Gt = integral_0^dt expm(A s) ds``; then ``Bt = Gt B``.
+    At = expm(A dt) and Gt = integral_0^dt expm(A s) ds are the top blocks of
+    expm([[A, I], [0, 0]] dt) (SPEC sec. 2); Bt = Gt B.  They are computed for all
+    stages together by scaling and squaring on the n x n blocks: a Taylor series of
+    Gt(h) for h = dt / 2^s small enough that ||A h||_1 <= 1/2, then s doublings
+    Gt(2h) = (I + At(h)) Gt(h), At(2h) = At(h)^2.  This is the same matrix
+    exponential as the augmented form (a test checks it against scipy's expm to
+    1e-12), but batched numpy matmuls over the stages make it ~100x faster than
+    scipy.linalg.expm on a stack of 2n x 2n matrices.
 
     Parameters
     ----------
@@ -73,15 +110,40 @@ def discretize(A, B, dt):
     Bt : (hp, n, m) array
     Gt : (hp, n, n) array
     """
+    A = np.asarray(A, dtype=float)
     hp, n, _ = A.shape
-    M = np.zeros((hp, 2 * n, 2 * n))
-    M[:, :n, :n] = A * dt
-    M[:, :n, n:] = np.eye(n) * dt
-    E = expm(M)  # scipy's expm works on a stack of matrices
-    At = E[:, :n, :n]
-    Gt = E[:, :n, n:]
+    norm = float(np.max(np.abs(A).sum(axis=1))) * dt  # max 1-norm over the stages
+    s = max(0, int(np.ceil(np.log2(norm / 0.5)))) if norm > 0.5 else 0
+    h = dt / 2.0**s
+    Ah = A * h
+    eye = np.eye(n)
+    K = _ZOH_TAYLOR_DEGREE
+    # Horner: Sigma = sum_{k=0..K} (A h)^k / (k+1)!, so Gt(h) = h Sigma, At(h) = I + A h Sigma.
+    inv_fact = 1.0 / np.cumprod(np.arange(1, K + 2, dtype=float))  # 1/1!, 1/2!, ..., 1/(K+1)!
+    Sig = np.broadcast_to(eye * inv_fact[K], (hp, n, n)).copy()
+    for k in range(K - 1, -1, -1):
+        Sig = Ah @ Sig
+        Sig += eye * inv_fact[k]
+    Gt = Sig * h
+    At = eye + Ah @ Sig
+    for _ in range(s):
+        Gt = Gt + At @ Gt
+        At = At @ At
     Bt = Gt @ B
     return At, Bt, Gt
+
+
+def discretize_reference(A, B, dt):
+    """Eqs. 14-15 by the definition: scipy's expm of [[A, I], [0, 0]] dt, stage by stage."""
+    hp, n, _ = A.shape
+    At, Gt = np.empty_like(A), np.empty_like(A)
+    for k in range(hp):
+        M = np.zeros((2 * n, 2 * n))
+        M[:n, :n] = A[k] * dt
+        M[:n, n:] = np.eye(n) * dt
+        E = expm(M)
+        At[k], Gt[k] = E[:n, :n], E[:n, n:]
+    return At, Gt @ B, Gt
 
 
 def free_response(At, Gt, D, x0, Bt=None, U=None):

@@ -124,29 +124,113 @@ class _Pattern:
 class _OSQPForm:
     """Shared OSQP life cycle: set up once, update values in place, warm start."""
 
-    def __init__(self, osqp_settings):
+    def __init__(self, osqp_settings, eps_refine=1e-5):
         self.settings = dict(osqp_settings)
+        self.eps_refine = eps_refine
         self.solver = None
         self.y = None
+        self._shift_idx = None  # row permutation that moves the duals one stage on
+
+    def shift(self):
+        """Move the stored duals one stage along the horizon (a new control step).
+
+        The previous step's plan is shifted by one stage to start the new step, so
+        the multipliers of its constraints are shifted the same way; the last stage
+        keeps its own.  Within a step (Table 1's iterations) duals are reused as
+        they are.
+        """
+        if self.y is not None and self._shift_idx is not None:
+            self.y = self.y[self._shift_idx]
+
+    @staticmethod
+    def _stage_shift(n_blocks, block, offset):
+        """Indices taking block k+1 to block k (last block kept) for rows at offset."""
+        src = np.minimum(np.arange(n_blocks) + 1, n_blocks - 1)
+        return (offset + src[:, None] * block + np.arange(block)[None, :]).ravel()
 
     def _solve(self, Pvals, q, Avals, l, u, x_warm):
+        """Solve with OSQP: coarse ADMM plus polishing, refined only when needed.
+
+        ADMM converges slowly on the condensed Hessian (cond ~ 1e8 with the paper's
+        weights), but it identifies the active set long before it converges.  So
+        the solve runs to ``eps_abs/eps_rel`` (coarse) with OSQP's polishing, which
+        solves the KKT system of the guessed active set exactly.  When polishing did
+        not succeed, the same solver continues from its iterate with a tolerance ten
+        times finer, polishing again, down to ``eps_refine`` (warm-started, no
+        re-setup), then returns to the coarse settings.  Returns (z, status, iters).
+        """
         if self.solver is None:
             self.solver = osqp.OSQP()
             self.solver.setup(self.P.csc(Pvals), q, self.A.csc(Avals), l, u, **self.settings)
         else:
             self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
         self.solver.warm_start(x=x_warm, y=self.y)
+        iters = 0
         try:
             res = self.solver.solve(raise_error=False)
+            iters = int(res.info.iter)
+            polishing = bool(self.settings.get("polishing"))
+            if polishing and int(res.info.status_polish) != 1:
+                # Tighten step by step from the current iterate, polishing each time,
+                # until a polish succeeds (or the finest tolerance is reached).
+                eps = self.settings["eps_abs"]
+                try:
+                    while int(res.info.status_polish) != 1 and eps > self.eps_refine:
+                        eps = max(eps * 0.1, self.eps_refine)
+                        self.solver.update_settings(eps_abs=eps, eps_rel=eps)
+                        res = self.solver.solve(raise_error=False)
+                        iters += int(res.info.iter)
+                finally:
+                    self.solver.update_settings(eps_abs=self.settings["eps_abs"],
+                                                eps_rel=self.settings["eps_rel"])
         except Exception as exc:  # a numerical failure is a fallback, never a crash
             self.y = None
-            return None, f"error: {exc}", 0
+            return None, f"error: {exc}", iters
         status = str(res.info.status)
         if status != "solved" or res.x is None or not np.all(np.isfinite(res.x)):
             self.y = None
-            return None, status, int(res.info.iter)
+            return None, status, iters
         self.y = res.y.copy()
-        return res.x.copy(), status, int(res.info.iter)
+        return res.x.copy(), status, iters
+
+
+class _ScreenedStateRows:
+    """Lazy soft state-bound rows: only rows near their bound are handed to OSQP.
+
+    The dense state-bound rows almost never bind (vt 10..76 m/s, h 0..4000 m), yet
+    they slow ADMM by an order of magnitude.  A row whose reference prediction is
+    more than ``margin`` typical deviations inside its bound is relaxed to +-inf
+    (OSQP then treats it as loose); after the solve every relaxed row is checked at
+    the solution, and any that is violated is switched back on and the QP solved
+    again.  A solution of the relaxed QP that satisfies every relaxed row is optimal
+    for the full QP, so the answer is the full QP's.
+    """
+
+    def __init__(self, margin, max_rounds=4):
+        self.margin = margin
+        self.max_rounds = max_rounds
+
+    def solve(self, form, Pvals, q, Avals, l, u, r0, n_rows, row_values, z_warm):
+        """``row_values(z)`` gives A[r0:r0+n_rows] @ z; returns (z, status, iters)."""
+        lo, hi = l[r0:r0 + n_rows], u[r0:r0 + n_rows]
+        # At the warm start (z = 0) the row value is 0: lo <= 0 <= hi when feasible.
+        keep = (lo > -self.margin) | (hi < self.margin)
+        total = 0
+        for _ in range(self.max_rounds):
+            l2, u2 = l.copy(), u.copy()
+            l2[r0:r0 + n_rows] = np.where(keep, lo, -np.inf)
+            u2[r0:r0 + n_rows] = np.where(keep, hi, np.inf)
+            z, status, iters = form._solve(Pvals, q, Avals, l2, u2, z_warm)
+            total += iters
+            if z is None:
+                return z, status, total
+            v = row_values(z)
+            bad = ~keep & ((v < lo - 1e-6) | (v > hi + 1e-6))
+            if not bad.any():
+                return z, status, total
+            keep |= bad
+        z, status, iters = form._solve(Pvals, q, Avals, l, u, z_warm)
+        return z, status, total + iters
 
 
 def _input_rows(d: StageData, hc, S):
@@ -165,9 +249,18 @@ def _input_rows(d: StageData, hc, S):
 class CondensedQP(_OSQPForm):
     """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)]."""
 
-    def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight):
-        super().__init__(osqp_settings)
-        self.ib = np.asarray(ib, dtype=np.int64)
+    def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight, eps_refine=1e-5,
+                 screen_margin=3.0):
+        ib = np.asarray(ib, dtype=np.int64)
+        osqp_settings = dict(osqp_settings)
+        if len(ib) == 0 and osqp_settings.get("polishing"):
+            # Without slack rows (always active at s = 0) a solve can end with an empty
+            # active set, where OSQP 1.x prints "Polishing not needed" to stdout
+            # whatever `verbose` says (osqp/osqp issue 785): solve tightly instead.
+            osqp_settings.update(polishing=False, eps_abs=eps_refine, eps_rel=eps_refine)
+        super().__init__(osqp_settings, eps_refine)
+        self.screen = _ScreenedStateRows(screen_margin)
+        self.ib = ib
         nb = len(self.ib)
         self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, nb
         self.w_s = slack_weight
@@ -195,6 +288,10 @@ class CondensedQP(_OSQPForm):
         self.A.add(r0 + 2 * hp * nb + np.arange(nb), nc + np.arange(nb))
         self.A.freeze()
         self._tmap = control_horizon_map(hp, hc)
+        self._shift_idx = np.concatenate([
+            self._stage_shift(hc, m, 0), self._stage_shift(hc, m, nc),
+            self._stage_shift(hp, nb, r0), self._stage_shift(hp, nb, r0 + hp * nb),
+            r0 + 2 * hp * nb + np.arange(nb)])
 
     def solve(self, d: StageData) -> QPResult:
         t0 = time.perf_counter()
@@ -239,7 +336,18 @@ class CondensedQP(_OSQPForm):
         l = np.concatenate([box_l, rate_l, lo_b, -inf, np.zeros(nb)])
         u = np.concatenate([box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
         t1 = time.perf_counter()
-        z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
+        if nb:
+            slack_rows = np.tile(np.eye(nb), (hp, 1))  # row (k, b) -> slack b
+
+            def row_values(z):
+                v = Gb @ z[:nc]
+                sv = slack_rows @ z[nc:]
+                return np.concatenate([v + sv, v - sv])
+
+            z, status, iters = self.screen.solve(self, Pvals, q, Avals, l, u, 2 * nc,
+                                                 2 * hp * nb, row_values, np.zeros(self.nz))
+        else:
+            z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
         t2 = time.perf_counter()
         if z is None:
             return QPResult(None, None, float("nan"), 0.0, status, iters,
@@ -257,9 +365,18 @@ class CondensedQP(_OSQPForm):
 class SparseQP(_OSQPForm):
     """The same QP with the scaled state corrections as variables: [xi, delta, s]."""
 
-    def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight):
-        super().__init__(osqp_settings)
-        self.ib = np.asarray(ib, dtype=np.int64)
+    def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight, eps_refine=1e-5,
+                 screen_margin=3.0):
+        ib = np.asarray(ib, dtype=np.int64)
+        osqp_settings = dict(osqp_settings)
+        if len(ib) == 0 and osqp_settings.get("polishing"):
+            # Without slack rows (always active at s = 0) a solve can end with an empty
+            # active set, where OSQP 1.x prints "Polishing not needed" to stdout
+            # whatever `verbose` says (osqp/osqp issue 785): solve tightly instead.
+            osqp_settings.update(polishing=False, eps_abs=eps_refine, eps_rel=eps_refine)
+        super().__init__(osqp_settings, eps_refine)
+        self.screen = _ScreenedStateRows(screen_margin)
+        self.ib = ib
         nb = len(self.ib)
         self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, nb
         self.w_s = slack_weight
@@ -300,6 +417,10 @@ class SparseQP(_OSQPForm):
             self.A.add(r_side + sign_rows, cs + bb.ravel())
         self.A.add(r + 2 * hp * nb + np.arange(nb), cs + np.arange(nb))
         self.A.freeze()
+        self._shift_idx = np.concatenate([
+            self._stage_shift(hp, n, 0), self._stage_shift(hc, m, nxi),
+            self._stage_shift(hc, m, nxi + nc), self._stage_shift(hp, nb, r),
+            self._stage_shift(hp, nb, r + hp * nb), r + 2 * hp * nb + np.arange(nb)])
 
     def solve(self, d: StageData) -> QPResult:
         t0 = time.perf_counter()
@@ -335,7 +456,18 @@ class SparseQP(_OSQPForm):
         l = np.concatenate([zeros, box_l, rate_l, lo_b, -inf, np.zeros(nb)])
         u = np.concatenate([zeros, box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
         t1 = time.perf_counter()
-        z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
+        if nb:
+            kk = np.repeat(np.arange(hp), nb)
+            xi_idx = kk * n + np.tile(self.ib, hp)
+            s_idx = nxi + nc + np.tile(np.arange(nb), hp)
+
+            def row_values(z):
+                return np.concatenate([z[xi_idx] + z[s_idx], z[xi_idx] - z[s_idx]])
+
+            z, status, iters = self.screen.solve(self, Pvals, q, Avals, l, u, nxi + 2 * nc,
+                                                 2 * hp * nb, row_values, np.zeros(self.nz))
+        else:
+            z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
         t2 = time.perf_counter()
         if z is None:
             return QPResult(None, None, float("nan"), 0.0, status, iters,

@@ -65,11 +65,17 @@ class MPCSettings:
     slack_weight : float
         Penalty on the state-bound slacks (slacks measured in typical deviations).
     osqp_eps_abs, osqp_eps_rel : float
-        OSQP tolerances.
+        OSQP's (coarse) tolerances, used together with polishing.
+    osqp_eps_refine : float
+        Tolerance OSQP continues to when polishing does not succeed.
     osqp_max_iter : int
-        OSQP iteration limit per QP.
+        OSQP iteration limit per solve.
     osqp_polish : bool
-        Whether OSQP polishes its solution.
+        Whether OSQP polishes its solution (solves the KKT system of the active set).
+    state_screen_margin : float
+        State-bound rows whose reference is farther than this many typical
+        deviations inside the bound are left out of the QP until the solution
+        violates them (then they are added and the QP solved again).
     """
 
     dt_s: float = 0.5
@@ -88,12 +94,13 @@ class MPCSettings:
     x_max: np.ndarray = field(default_factory=lambda: _default_x_bounds()[1])
     x_typ: np.ndarray = field(default_factory=_default_x_typ)
     slack_weight: float = 1e4
-    osqp_eps_abs: float = 1e-5
-    osqp_eps_rel: float = 1e-5
+    # Coarse ADMM + polishing, refined when polishing fails: see mpc/qp.py _solve.
+    osqp_eps_abs: float = 1e-3
+    osqp_eps_rel: float = 1e-3
+    osqp_eps_refine: float = 1e-5
     osqp_max_iter: int = 4000
-    # Off by default: OSQP 1.x prints "Polishing not needed ..." to stdout on every
-    # solve with no active constraint, whatever `verbose` says (osqp/osqp issue 785).
-    osqp_polish: bool = False
+    osqp_polish: bool = True
+    state_screen_margin: float = 3.0
 
     def __post_init__(self):
         for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ"):
@@ -115,6 +122,13 @@ class MPCSettings:
             bad("max_iter", "an integer >= 1")
         if not (self.tol > 0):
             bad("tol", "a positive number")
+        for name in ("osqp_eps_abs", "osqp_eps_rel", "osqp_eps_refine", "slack_weight"):
+            if not (getattr(self, name) > 0):
+                bad(name, "a positive number")
+        if int(self.osqp_max_iter) != self.osqp_max_iter or self.osqp_max_iter < 1:
+            bad("osqp_max_iter", "an integer >= 1")
+        if not (self.state_screen_margin >= 0):
+            bad("state_screen_margin", "a number >= 0 (0 keeps every state-bound row)")
         if int(self.substeps) != self.substeps or self.substeps < 1:
             bad("substeps", "an integer >= 1")
         if self.initial_plan not in ("shift", "hold"):
