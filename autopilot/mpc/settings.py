@@ -51,7 +51,9 @@ class MPCSettings:
         Convergence tolerance on max |du| over the plan, each input scaled by its
         bound range (SPEC section 5).
     substeps : int
-        RK4 sub-steps per dT in the rollout.
+        RK4 sub-steps per dT in the rollout.  3 (h = 1/6 s, lambda h = -0.96 for the
+        c172's roll mode) keeps the integration error an order of magnitude below
+        the model-plant mismatch (tests/test_mpc_c172.py measures it); 1 is unstable.
     initial_plan : str
         ``"shift"`` (previous plan shifted by one) or ``"hold"`` (u0 held, the paper's).
     qp_form : str
@@ -83,7 +85,7 @@ class MPCSettings:
     hc: int = 17
     max_iter: int = 3
     tol: float = 1e-2
-    substeps: int = 4
+    substeps: int = 3
     initial_plan: str = "shift"
     qp_form: str = "condensed"
     u_min: np.ndarray = field(default_factory=lambda: limits.U_MIN.copy())

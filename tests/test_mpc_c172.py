@@ -1,0 +1,172 @@
+"""INL-MPC on the controller's own C172 model (issue 4's acceptance, no JSBSim).
+
+Flying the model with itself as the plant separates controller faults from
+model-plant mismatch.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from autopilot.model import C172Model
+from autopilot.mpc import INLMPC, MPCSettings, Target
+from autopilot.mpc.linearize import rk4_rollout_scalar
+from autopilot.states import BETA, DA, DE, NU, NX, PHI, PSI, STATE_NAMES, THTL, VT, H
+
+MODEL = C172Model()
+X_TRIM, U_TRIM = MODEL.trim(vt_mps=45.0, h_m=1000.0)
+
+
+def paper_target(maneuver):
+    """SPEC section 6's set points and Q weights; R = 0.1 on every input."""
+    x_sp = np.zeros(NX)
+    x_sp[VT], x_sp[H] = 45.0, 1000.0
+    q = np.zeros(NX)
+    if maneuver == "climb":
+        x_sp[H] = 1500.0
+        q[[VT, BETA, PHI, PSI, H]] = 10.0
+    elif maneuver == "heading":
+        x_sp[PSI] = math.radians(90.0)
+        q[[VT, BETA, PSI, H]] = [10.0, 1.0, 1.0, 10.0]
+    elif maneuver == "turn":
+        x_sp[PHI] = math.radians(15.0)
+        q[[VT, BETA, PHI, H]] = [10.0, 1.0, 1.0, 10.0]
+    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1))
+
+
+def fly_model(target, seconds, x0=X_TRIM, u0=U_TRIM, settings=None):
+    """Closed loop with the model as the plant (RK4, 16 sub-steps per dT)."""
+    ctrl = INLMPC(MODEL, settings or MPCSettings())
+    dt = ctrl.s.dt_s
+    x, u = x0.copy(), u0.copy()
+    xs, us, diags = [x], [], []
+    for _ in range(int(round(seconds / dt))):
+        u_new, diag = ctrl.step(x, u, target)
+        x = rk4_rollout_scalar(MODEL.f_scalar, x, u_new[None, :], dt, 16)[-1]
+        u = u_new
+        xs.append(x)
+        us.append(u)
+        diags.append(diag)
+    return np.array(xs), np.array(us), diags, ctrl.s
+
+
+@pytest.fixture(scope="module")
+def first_climb_step():
+    ctrl = INLMPC(MODEL, MPCSettings())
+    u, diag = ctrl.step(X_TRIM, U_TRIM, paper_target("climb"))
+    return ctrl, u, diag
+
+
+def test_rollout_substeps_are_accurate_enough():
+    """The default RK4 sub-step against a 64-sub-step reference over the 10 s horizon.
+
+    From a rolling, pitching state under an aileron/elevator doublet plan the
+    default (3 sub-steps of 1/6 s: lambda h = -0.96 for the roll mode) stays within
+    0.005 m/s, 0.05 deg, 0.25 deg/s and 0.05 m of the reference (measured: 0.0019,
+    0.035, 0.18, 0.017), an order of magnitude below the model-plant mismatch
+    (issue 3: p95 qdot 0.06 rad/s^2, i.e. ~1.7 deg/s over one dT); one sub-step
+    of 0.5 s (lambda h = -2.9, past RK4's stability limit) is off by degrees.
+    """
+    x0 = X_TRIM.copy()
+    x0[6], x0[7] = 0.3, 0.1  # p, q (rad/s)
+    U = np.tile(U_TRIM, (20, 1))
+    U[2:6, DA] += 8.0
+    U[6:10, DA] -= 8.0
+    U[4:8, DE] -= 3.0
+    U[:, THTL] = 0.9
+    ref = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, 64)
+    got = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, MPCSettings().substeps)
+    err = np.abs(got - ref)
+    assert err[:, VT].max() < 0.005
+    assert np.degrees(err[:, 1:6].max()) < 0.05   # angles, deg
+    assert np.degrees(err[:, 6:9].max()) < 0.25   # rates, deg/s
+    assert err[:, 9:].max() < 0.05
+    one = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, 1)
+    assert not np.all(np.isfinite(one)) or np.degrees(np.abs(one - ref)[:, 6:9].max()) > 10.0
+
+
+def test_first_climb_plan_linear_prediction_matches_rollout(first_climb_step):
+    """After the iterations, the plan's linear prediction and nonlinear rollout agree.
+
+    At 10 s (the end of the horizon) within 2 m in h and 0.5 m/s in vt.
+    """
+    _, _, diag = first_climb_step
+    X_nl = rk4_rollout_scalar(MODEL.f_scalar, X_TRIM, diag.u_plan, 0.5, 64)
+    diff = X_nl[-1] - diag.x_pred[-1]
+    assert abs(diff[H]) < 2.0, dict(zip(STATE_NAMES, diff, strict=True))
+    assert abs(diff[VT]) < 0.5, dict(zip(STATE_NAMES, diff, strict=True))
+    assert np.degrees(np.abs(diff[1:6])).max() < 1.0
+
+
+def test_first_climb_plan_climbs_within_every_bound(first_climb_step):
+    ctrl, u, diag = first_climb_step
+    s = ctrl.s
+    assert diag.qp_status == "solved" and not diag.fallback
+    assert 1 <= diag.iterations <= s.max_iter
+    h = diag.x_pred[:, H]
+    assert h[-1] - h[0] > 30.0  # climbs over the horizon
+    assert np.all(np.diff(h[4:]) > 0)
+    assert diag.u_plan[:, THTL].max() > U_TRIM[THTL] + 0.05  # throttle rises
+    assert u[THTL] > U_TRIM[THTL]
+    tol = 1e-6
+    U = diag.u_plan
+    assert np.all(U >= s.u_min - tol) and np.all(U <= s.u_max + tol)
+    rates = np.diff(np.vstack([U_TRIM, U]), axis=0) / s.dt_s
+    assert np.all(rates >= s.udot_min - tol) and np.all(rates <= s.udot_max + tol)
+    # Only the first hc stages are free; the rest repeat u^hc (eq. 37-40).
+    np.testing.assert_array_equal(U[s.hc:], np.tile(U[s.hc - 1], (s.hp - s.hc, 1)))
+
+
+def test_heading_set_point_across_north_turns_the_short_way():
+    """350 -> 20 deg: the plan banks right and the heading increases through north."""
+    x0 = X_TRIM.copy()
+    x0[PSI] = math.radians(350.0)
+    target = paper_target("heading")
+    target.x_sp[PSI] = math.radians(20.0)
+    _, diag = INLMPC(MODEL, MPCSettings()).step(x0, U_TRIM, target)
+    assert diag.x_pred[:, PHI].max() > math.radians(3.0)   # right bank
+    assert diag.x_pred[-1, PSI] > x0[PSI] + math.radians(5.0)  # towards 380 deg == 20 deg
+
+
+def _assert_inputs_within_bounds(us, s, u_first):
+    tol = 1e-9
+    assert np.all(us >= s.u_min - tol) and np.all(us <= s.u_max + tol)
+    rates = np.diff(np.vstack([u_first, us]), axis=0) / s.dt_s
+    assert np.all(rates >= s.udot_min - tol) and np.all(rates <= s.udot_max + tol)
+
+
+def test_closed_loop_on_own_model_climb():
+    xs, us, diags, s = fly_model(paper_target("climb"), 150.0)
+    t = np.arange(len(xs)) * s.dt_s
+    reached = np.flatnonzero(xs[:, H] >= 1500.0 - 1.0)
+    assert len(reached) and t[reached[0]] < 120.0
+    after = t >= t[reached[0]] + 30.0
+    assert np.abs(xs[after, H] - 1500.0).max() < 3.0
+    assert np.abs(xs[:, VT] - 45.0).max() < 1.5
+    assert np.degrees(np.abs(xs[:, PHI])).max() < 2.0
+    assert not any(d.fallback for d in diags)
+    _assert_inputs_within_bounds(us, s, U_TRIM)
+
+
+def test_closed_loop_on_own_model_heading_change():
+    xs, us, diags, s = fly_model(paper_target("heading"), 60.0)
+    t = np.arange(len(xs)) * s.dt_s
+    err = np.degrees(np.abs(xs[:, PSI] - math.radians(90.0)))
+    assert np.all(err[t >= 30.0] < 1.0)
+    assert np.abs(xs[:, H] - 1000.0).max() < 10.0
+    assert np.abs(xs[:, VT] - 45.0).max() < 1.0
+    assert not any(d.fallback for d in diags)
+    _assert_inputs_within_bounds(us, s, U_TRIM)
+
+
+def test_closed_loop_on_own_model_coordinated_turn():
+    xs, us, diags, s = fly_model(paper_target("turn"), 60.0)
+    t = np.arange(len(xs)) * s.dt_s
+    err = np.degrees(np.abs(xs[:, PHI] - math.radians(15.0)))
+    assert np.all(err[t >= 15.0] < 1.0)
+    assert np.abs(xs[:, H] - 1000.0).max() < 3.0
+    assert np.abs(xs[:, VT] - 45.0).max() < 1.0
+    assert np.degrees(np.abs(xs[:, BETA])).max() < 0.5
+    assert not any(d.fallback for d in diags)
+    _assert_inputs_within_bounds(us, s, U_TRIM)
