@@ -19,6 +19,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from autopilot import compare as _compare
+from autopilot import duel as _duel
 from autopilot.errors import AutopilotError
 
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -132,6 +134,8 @@ def _configure_fly(p: argparse.ArgumentParser) -> None:
                    help="also write JSBSim's own CSV at full rate (DIR/plant.csv)")
     p.add_argument("--flightgear", nargs="?", const="localhost:5550", metavar="HOST:PORT",
                    help="stream to FlightGear over UDP (default localhost:5550)")
+    p.add_argument("--controller", default="inl-mpc", metavar="NAME",
+                   help="inl-mpc (default), lmpc, pid or jsbsim-ap (see 'autopilot duel')")
 
 
 class ProgressBar:
@@ -207,19 +211,29 @@ def _run_fly(args) -> int:
 
     if args.seed is not None and not 0 <= args.seed <= 2**31 - 1:
         raise AutopilotError(f"--seed {args.seed}: allowed an integer 0..{2**31 - 1}")
+    from autopilot.duel import CONTROLLERS
+
+    if args.controller not in CONTROLLERS:
+        raise AutopilotError(f"--controller {args.controller!r}: allowed "
+                             f"{', '.join(CONTROLLERS)}")
     mission = load_mission(args.mission, seed=args.seed)  # validates before anything flies
     fg = parse_hostport(args.flightgear) if args.flightgear is not None else None
     out = Path(args.out) if args.out else _default_out(mission.name)
     _check_out_dir(out)
 
+    from autopilot.duel import make_named_controller
     from autopilot.flight import fly
+
+    controller, plant = make_named_controller(args.controller, mission, run_dir=out / ".jsbsim")
 
     show = not args.quiet
     bar = ProgressBar(sys.stderr) if show and sys.stderr.isatty() else None
     extra = {"cli": {"mission": args.mission, "out": str(out), "seed": args.seed,
-                     "plant_log": args.plant_log, "flightgear": args.flightgear}}
+                     "plant_log": args.plant_log, "flightgear": args.flightgear,
+                     "controller": args.controller}}
     try:
-        result = fly(mission, out, plots=not args.no_plots, progress=bar,
+        result = fly(mission, out, controller=controller, plant=plant,
+                     plots=not args.no_plots, progress=bar,
                      plant_log=args.plant_log, flightgear=fg, extra=extra)
     except KeyboardInterrupt:
         if bar:
@@ -259,6 +273,9 @@ def _run_plot(args) -> int:
 register("fly", "fly a mission headless with INL-MPC and JSBSim in the loop",
          _configure_fly, _run_fly)
 register("plot", "redraw the plots of a run from its flight log", _configure_plot, _run_plot)
+register("compare", "measure where the prediction model and JSBSim disagree (5 parts)",
+         _compare.configure_cli, _compare.run_cli)
+register("duel", _duel.HELP, _duel.configure, _duel.run)
 
 
 if __name__ == "__main__":

@@ -157,3 +157,25 @@ def test_subcommands_register_once():
     assert {"fly", "plot"} <= set(cli.COMMANDS)
     with pytest.raises(ValueError):
         cli.register("fly", "again", lambda p: None, lambda a: 0)
+
+
+@pytest.mark.parametrize("name", ["pid", "lmpc", "jsbsim-ap"])
+def test_fly_with_a_named_baseline_controller(tiny, tmp_path, name, capsys):
+    """``autopilot fly --controller NAME`` flies the mission with that controller."""
+    out = tmp_path / f"run-{name}"
+    assert cli.main(["fly", str(tiny), "--out", str(out), "--no-plots", "--quiet",
+                     "--controller", name]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["cli"]["controller"] == name
+    log = read_log(out / "flight.csv")
+    assert len(log["t_s"]) == 6  # 3 s at dT = 0.5 s
+    assert np.all(np.isfinite(log["h_m"]))
+    assert np.abs(log["h_m"] - 1000.0).max() < 5.0
+
+
+def test_fly_with_an_unknown_controller_is_a_user_error(tiny, tmp_path, capsys):
+    out = tmp_path / "never"
+    assert cli.main(["fly", str(tiny), "--out", str(out), "--controller", "autoland"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--controller 'autoland'" in err and "pid" in err
+    assert not out.exists()
