@@ -5,9 +5,9 @@ The structure is the one general-aviation and airliner autopilots fly today:
 * **autothrottle**: airspeed error -> throttle (PI);
 * **pitch**: altitude error -> climb-rate command (P, clipped) -> pitch-attitude
   command (PI on the climb-rate error, clipped) -> elevator (P on pitch error with
-  pitch-rate damping, plus a turn compensation 1/cos(phi) - 1);
+  filtered pitch-rate damping, plus a turn compensation 1/cos(phi) - 1);
 * **roll**: heading error -> bank command (P, clipped at ``phi_max_deg``) or a bank
-  set point directly -> aileron (PI on bank error with roll-rate damping);
+  set point directly -> aileron (PI on bank error with filtered roll-rate damping);
 * **yaw**: turn coordinator / yaw damper on the rudder: sideslip -> rudder (PI) and
   yaw rate minus the coordinated-turn yaw rate g sin(phi) cos(theta) / vt -> rudder.
 
@@ -19,9 +19,24 @@ dT: there is no faster inner loop to hide in.  Every output is rate-limited to
 Integrators use conditional integration (anti-windup): an integrator step is undone when
 the output it feeds was limited (by a bound or a rate) in the direction it pushes.
 
+Discrete-time design.  At dT = 0.5 s the c172p's roll subsidence (time constant
+about 0.18 s at 45 m/s) and its short period (about 5.9 rad/s, damping 0.6) are over
+within one hold: a body rate sampled at the next step is, to first order, a static
+gain times the surface held over the last one (about 3.9 deg/s of roll rate per deg
+of aileron).  Rate feedback ``k * p`` then closes a loop with a pole near
+``-k * 3.9`` on the negative real axis of the z-plane: above ``k`` of about 0.26
+it alternates sign every step and grows until the 1 deg-per-step rate limit turns it
+into a limit cycle.  So the body-rate feedbacks (p, q, r) go through a first-order
+low-pass filter with time constant ``rate_filter_tau_s`` (backward Euler, unit DC
+gain, gain ``a / (2 - a)`` at the Nyquist frequency, ``a = dT / (tau + dT)``), and
+the damping gains are kept inside the range where the closed loop of the
+controller's own linear model, discretized with an exact ZOH at dT, has no
+oscillatory poles near z = -1 (``closed_loop_poles`` in ``tools/tune_pid.py``).
+
 Engagement is bumpless: at the first step after :meth:`PIDAutopilot.reset` every
 integrator is synchronised so that the output equals ``u_prev`` (the trim controls the
-flight starts with) and the pitch reference is the pitch attitude at engagement.
+flight starts with), the pitch reference is the pitch attitude at engagement and the
+rate filters start at the measured body rates.
 
 Signs (``autopilot.states``, Stevens-Lewis): +de noses down, +da rolls left, +dr yaws
 left.  So a bank error to the right (phi < phi_cmd) gives da < 0 and a nose-up pitch
@@ -111,6 +126,9 @@ class PIDGains:
         Rudder deg per deg*s of integrated sideslip error (integral), 1/s.
     dr_per_r_dps : float
         Rudder deg per deg/s of yaw rate beyond the coordinated-turn rate (yaw damper).
+    rate_filter_tau_s : float
+        Time constant of the first-order low-pass filter on the body rates p, q, r
+        before their damping gains, s (0: no filter).
     """
 
     thtl_per_mps: float = 0.05
@@ -120,17 +138,18 @@ class PIDGains:
     theta_deg_per_hdot_mps: float = 0.6
     theta_deg_per_m: float = 0.1
     theta_max_dev_deg: float = 12.0
-    de_per_theta: float = 2.0
-    de_per_q_dps: float = 1.0
+    de_per_theta: float = 1.0
+    de_per_q_dps: float = 0.1
     de_turn_deg: float = 5.0
     phi_per_psi: float = 1.0
     phi_max_deg: float = 30.0
-    da_per_phi: float = 0.5
+    da_per_phi: float = 0.3
     da_per_phi_s: float = 0.05
-    da_per_p_dps: float = 0.6
-    dr_per_beta: float = 1.0
+    da_per_p_dps: float = 0.05
+    dr_per_beta: float = 0.5
     dr_per_beta_s: float = 0.1
-    dr_per_r_dps: float = 0.5
+    dr_per_r_dps: float = 0.3
+    rate_filter_tau_s: float = 0.5
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
@@ -234,6 +253,26 @@ class PIDAutopilot:
         self._i_dr = 0.0        # deg (absolute, includes trim)
         self._theta_ref = 0.0   # rad
         self._de_ref = 0.0      # deg
+        self._pqr_f = np.zeros(3)  # rad/s, filtered body rates p, q, r
+
+    #: names of :meth:`controller_state`'s entries, in order
+    STATE_NAMES = ("i_thtl", "i_theta_rad", "i_da_deg", "i_dr_deg", "p_f_rps", "q_f_rps",
+                   "r_f_rps")
+
+    def controller_state(self) -> np.ndarray:
+        """The dynamic state: integrators and rate filters, in :data:`STATE_NAMES` order.
+
+        With :meth:`set_controller_state` it lets an analysis treat one :meth:`step`
+        as the map (x_k, c_k) -> (u_k, c_k+1).
+        """
+        return np.array([self._i_thtl, self._i_theta, self._i_da, self._i_dr,
+                         *self._pqr_f])
+
+    def set_controller_state(self, c) -> None:
+        """Set the state :meth:`controller_state` returns (of an engaged controller)."""
+        c = np.asarray(c, dtype=float)
+        self._i_thtl, self._i_theta, self._i_da, self._i_dr = (float(v) for v in c[:4])
+        self._pqr_f = c[4:7].copy()
 
     def _engage(self, x, u_prev) -> None:
         self._i_thtl = float(u_prev[THTL])
@@ -242,6 +281,7 @@ class PIDAutopilot:
         self._i_dr = float(u_prev[DR])
         self._theta_ref = float(x[THETA])
         self._de_ref = float(u_prev[DE])
+        self._pqr_f = np.array([x[P], x[Q], x[R]], dtype=float)
         self._engaged = True
 
     def step(self, x, u_prev, target: Target):
@@ -278,6 +318,10 @@ class PIDAutopilot:
         q, sp = target.q, target.x_sp
         u = u_prev.copy()
         limited = {}
+        # first-order low-pass on the body rates (unit DC gain, backward Euler)
+        a_f = dt / (max(g.rate_filter_tau_s, 0.0) + dt)
+        self._pqr_f = self._pqr_f + a_f * (np.array([x[P], x[Q], x[R]]) - self._pqr_f)
+        p_f, q_f, r_f = (float(v) for v in self._pqr_f)
 
         def limit(j, raw):
             val = float(min(max(raw, lo[j]), hi[j]))
@@ -312,7 +356,7 @@ class PIDAutopilot:
         phi = float(x[PHI])
         turn = 1.0 / max(math.cos(phi), 0.5) - 1.0
         raw = (self._de_ref + g.de_per_theta * math.degrees(float(x[THETA]) - theta_cmd)
-               + g.de_per_q_dps * math.degrees(float(x[Q])) - g.de_turn_deg * turn)
+               + g.de_per_q_dps * math.degrees(q_f) - g.de_turn_deg * turn)
         u[DE], excess = limit(DE, raw)
         # more pitch command needs less de: the elevator limit stops the pitch integrator
         # when it is limited on the side the integrator pushes toward
@@ -334,8 +378,7 @@ class PIDAutopilot:
             mode_lat = "wings-level"
         e_phi = math.degrees(phi) - phi_cmd_deg   # > 0: banked too far right -> +da
         d_ia = g.da_per_phi_s * e_phi * dt
-        raw = self._i_da + d_ia + g.da_per_phi * e_phi + g.da_per_p_dps * math.degrees(
-            float(x[P]))
+        raw = self._i_da + d_ia + g.da_per_phi * e_phi + g.da_per_p_dps * math.degrees(p_f)
         u[DA], excess = limit(DA, raw)
         if excess * d_ia > 0:
             d_ia = 0.0
@@ -348,7 +391,7 @@ class PIDAutopilot:
         r_turn = G0_MPS2 * math.sin(phi) * math.cos(float(x[THETA])) / max(float(x[VT]), 1.0)
         d_ir = -g.dr_per_beta_s * e_beta * dt
         raw = (self._i_dr + d_ir - g.dr_per_beta * e_beta
-               + g.dr_per_r_dps * math.degrees(float(x[R]) - r_turn))
+               + g.dr_per_r_dps * math.degrees(r_f - r_turn))
         u[DR], excess = limit(DR, raw)
         if excess * d_ir > 0:
             d_ir = 0.0
