@@ -117,7 +117,8 @@ def test_outputs_respect_bounds_and_rate_bounds():
             x = trim_state(vt=rng.uniform(30, 65), h=rng.uniform(500, 2000),
                            phi=rng.uniform(-0.8, 0.8), psi=rng.uniform(0, 2 * math.pi),
                            beta=rng.uniform(-0.2, 0.2), p=rng.uniform(-0.5, 0.5),
-                           q=rng.uniform(-0.5, 0.5), r=rng.uniform(-0.5, 0.5))
+                           q=rng.uniform(-0.5, 0.5), r=rng.uniform(-0.5, 0.5),
+                           theta=rng.uniform(-0.6, 0.6))  # pitch errors to reach de bounds
         u_new, _ = pid.step(x, u, tgt)
         assert np.all(u_new >= limits.U_MIN - 1e-12) and np.all(u_new <= limits.U_MAX + 1e-12)
         assert np.all(np.abs(u_new - u) <= limits.UDOT_MAX * s.dt_s + 1e-12)
@@ -231,3 +232,59 @@ def test_bank_legs_hold_the_bank(duel):
         # and the heading leg ended near 30 deg
         head = (d["leg"] == 0) & (d["t_s"] >= 30.0) & (d["t_s"] < 35.0)
         assert np.all(np.abs(d["psi_deg"][head] - 30.0) < 3.0), name
+
+
+def _flip_fraction(u_deg, min_step_deg=0.01):
+    """Share of consecutive control steps whose du changes sign (both |du| > min)."""
+    du = np.diff(u_deg)
+    big = np.abs(du) > min_step_deg
+    flips = (du[1:] * du[:-1] < 0) & big[1:] & big[:-1]
+    return float(np.sum(flips)) / max(du.size - 1, 1)
+
+
+def test_pid_does_not_chatter_on_a_short_flight(tmp_path):
+    """The 0.5 s rate-loop limit cycle (de 1.32/2.32 deg every step) must not come back.
+
+    With the old gains de flipped direction on 72-83 % and da on 94-99 % of the steps
+    of the paper missions, and the surfaces moved 470-1150 deg per mission.
+    """
+    from autopilot.flight import fly
+    from autopilot.flightlog import read_log
+
+    path = tmp_path / "short.yaml"
+    path.write_text(SHORT_MISSION)
+    mission = load_mission(path)
+    res = fly(mission, tmp_path / "pid", controller=PIDAutopilot(mission.settings),
+              plots=False)
+    assert res.status == "complete"
+    d = read_log(tmp_path / "pid" / "flight.csv")
+    for col in ("de_deg", "da_deg", "dr_deg"):
+        assert _flip_fraction(d[col]) < 0.2, col
+    # sum |du| over 60 s: a +30 deg heading change and a 15 deg bank need tens of
+    # degrees of surface motion, not hundreds
+    effort = sum(float(np.sum(np.abs(np.diff(d[c])))) for c in ("de_deg", "da_deg", "dr_deg"))
+    assert effort < 60.0
+    # and no pitch-rate limit cycle: q stays small once the heading leg has settled
+    late = (d["leg"] == 0) & (d["t_s"] >= 25.0)
+    assert np.max(np.abs(d["q_dps"][late])) < 0.5
+
+
+def test_shipped_gains_pass_the_discrete_pole_gate():
+    """The analytic check of tools/tune_pid.py: stable, no fast alternating poles."""
+    import importlib.util
+    from pathlib import Path
+
+    tool = Path(__file__).resolve().parent.parent / "tools" / "tune_pid.py"
+    spec = importlib.util.spec_from_file_location("tune_pid", tool)
+    tune_pid = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tune_pid)
+    m = tune_pid.gate(PIDGains.load())
+    assert m["ok"], m
+    # the previous gains (pitch-attitude gain 4, unfiltered rate damping) are the
+    # chatter: a real pole far outside the unit circle on the negative axis
+    old = PIDGains(de_per_theta=4.0, de_per_q_dps=1.0, da_per_p_dps=0.2751,
+                   rate_filter_tau_s=0.0)
+    poles = tune_pid.closed_loop_poles(old)
+    worst = poles[np.argmax(np.abs(poles))]
+    assert abs(worst) > 2.0 and worst.real < 0
+    assert not tune_pid.gate(old)["ok"]
