@@ -19,6 +19,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from autopilot import bench as _bench
 from autopilot import compare as _compare
 from autopilot import duel as _duel
 from autopilot.errors import AutopilotError
@@ -275,6 +276,8 @@ register("fly", "fly a mission headless with INL-MPC and JSBSim in the loop",
 register("plot", "redraw the plots of a run from its flight log", _configure_plot, _run_plot)
 register("compare", "measure where the prediction model and JSBSim disagree (5 parts)",
          _compare.configure_cli, _compare.run_cli)
+register("bench", "time the controller: step time, real-time factor, growth with hp",
+         _bench.configure_cli, _bench.run_cli)
 register("duel", _duel.HELP, _duel.configure, _duel.run)
 
 

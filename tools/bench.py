@@ -1,0 +1,14 @@
+"""Benchmarks of issue 7; the same as ``autopilot bench`` (see :mod:`autopilot.bench`).
+
+Usage::
+
+    /work/venv/bin/python tools/bench.py                 # full: bench.json in runs/bench
+    /work/venv/bin/python tools/bench.py --quick --out /tmp/b
+"""
+
+import sys
+
+from autopilot.bench import main
+
+if __name__ == "__main__":
+    sys.exit(main())
