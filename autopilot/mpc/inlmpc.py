@@ -50,9 +50,16 @@ class INLMPC:
     """
 
     def __init__(self, model, settings: MPCSettings | None = None):
-        self.model = model
         self.s = settings if settings is not None else MPCSettings()
         self.s.validate()
+        if self.s.engine_lag_s > 0 and getattr(model, "nx", NX) == NX:
+            from autopilot.model.engine_lag import EngineLagModel
+
+            model = EngineLagModel(model, self.s.engine_lag_s)
+        self.model = model
+        self.nx = getattr(model, "nx", NX)  # 12, or 13 with the engine-lag state
+        self._observe = getattr(model, "observe", None)
+        self._obs = None
         f_scalar = getattr(model, "f_scalar", None)
         if f_scalar is not None:  # the model's fast single-point path (lists of floats)
             self._rollout = lambda x0, U, dt, n: rk4_rollout_scalar(f_scalar, x0, U, dt, n)
@@ -62,9 +69,17 @@ class INLMPC:
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
 
     def reset(self):
-        """Forget the previous plan and OSQP's warm start (a new flight)."""
+        """Forget the previous plan, OSQP's warm start and any observer (a new flight)."""
         self.plan = None
         self._qp = {}
+        self._obs = None
+
+    def _pad(self, v, fill):
+        """A 12-state vector extended to the model's state (extra states get ``fill``)."""
+        v = np.asarray(v, dtype=float)
+        if len(v) == self.nx:
+            return v
+        return np.concatenate([v, np.full(self.nx - len(v), fill)])
 
     # ------------------------------------------------------------------ bounds
     def _bounds(self, target: Target):
@@ -110,28 +125,32 @@ class INLMPC:
         u_min, u_max, ud_min, ud_max, x_min, x_max = self._bounds(target)
         u0 = np.clip(np.asarray(u_prev, dtype=float), u_min, u_max)
         u_range = np.maximum(u_max - u_min, 1e-9)
+        if self._observe is not None:  # states the controller infers, e.g. engine lag
+            x0, self._obs = self._observe(x0, u0, dt, self._obs)
+        x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
 
         # Heading: move the set point to the branch nearest the current heading
         # (SPEC sec. 4), so the linear-in-psi error term turns the short way.
-        x_sp = target.x_sp.copy()
+        x_sp = self._pad(target.x_sp, 0.0).copy()
         x_sp[PSI] = x0[PSI] + wrap_pi(x_sp[PSI] - x0[PSI])
 
         # Eq. 41 weights, fixed for the whole step from the current state x^0.
-        x_typ = s.x_typ if target.x_typ is None else target.x_typ
-        iq = np.flatnonzero(target.q > 0)
-        qt = target.q[iq] * dt / np.maximum(np.abs(x0[iq] - x_sp[iq]), x_typ[iq]) ** 2
+        x_typ = self._pad(s.x_typ if target.x_typ is None else target.x_typ, 1.0)
+        q_w = self._pad(target.q, 0.0)
+        iq = np.flatnonzero(q_w > 0)
+        qt = q_w[iq] * dt / np.maximum(np.abs(x0[iq] - x_sp[iq]), x_typ[iq]) ** 2
         rt = target.r * dt**-1  # eq. 32
 
         ib = np.flatnonzero(np.isfinite(x_min) | np.isfinite(x_max))
         key = (s.qp_form, hp, hc, tuple(ib))
         if key not in self._qp:
-            self._qp[key] = FORMS[s.qp_form](hp, hc, NX, m, ib, dict(
+            self._qp[key] = FORMS[s.qp_form](hp, hc, self.nx, m, ib, dict(
                 verbose=False, eps_abs=s.osqp_eps_abs, eps_rel=s.osqp_eps_rel,
                 max_iter=s.osqp_max_iter, polishing=s.osqp_polish, warm_starting=True),
                 s.slack_weight, eps_refine=s.osqp_eps_refine,
                 screen_margin=s.state_screen_margin)
         qp = self._qp[key]
-        qt_full = np.zeros(NX)
+        qt_full = np.zeros(self.nx)
         qt_full[iq] = qt
 
         U = self.initial_plan(u0, u_min, u_max)
@@ -174,7 +193,7 @@ class INLMPC:
             u = np.clip(U_best[0], u_min, u_max)
             u = np.clip(u, u0 + ud_min * dt, u0 + ud_max * dt)
             self.plan = U_best
-            diag.x_pred = np.vstack([x0, X_lin])
+            diag.x_pred = np.vstack([x0, X_lin])[:, :NX]  # the paper's 12 states
             diag.u_plan = U_best.copy()
         diag.t_total_ms = _ms(t_start, time.perf_counter())
         return u, diag

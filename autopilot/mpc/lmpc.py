@@ -31,8 +31,9 @@ class LinearMPC(INLMPC):
         settings = settings if settings is not None else MPCSettings()
         settings.max_iter = 1
         super().__init__(model, settings)
-        x_trim = np.asarray(x_trim, dtype=float)
+        model = self.model  # with the engine-lag state when settings ask for it
         u_trim = np.asarray(u_trim, dtype=float)
+        x_trim = self._pad(x_trim, u_trim[0])  # a trimmed engine: thtl_eff = thtl
         A, B = model.jacobians(x_trim[None, :], u_trim[None, :])
         f0 = np.asarray(model.f(x_trim, u_trim), dtype=float)
         d = f0 - A[0] @ x_trim - B[0] @ u_trim

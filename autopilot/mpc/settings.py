@@ -74,6 +74,11 @@ class MPCSettings:
         OSQP iteration limit per solve.
     osqp_polish : bool
         Whether OSQP polishes its solution (solves the KKT system of the active set).
+    engine_lag_s : float
+        0 (default) predicts with the paper's 12-state model.  A positive value adds
+        the engine's response to throttle as a 13th state, a first-order lag with
+        this time constant (``autopilot.model.engine_lag``); the c172p measures
+        ~1.3 s.
     state_screen_margin : float
         State-bound rows whose reference is farther than this many typical
         deviations inside the bound are left out of the QP until the solution
@@ -103,6 +108,7 @@ class MPCSettings:
     osqp_max_iter: int = 4000
     osqp_polish: bool = True
     state_screen_margin: float = 3.0
+    engine_lag_s: float = 0.0
 
     def __post_init__(self):
         for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ"):
@@ -129,6 +135,8 @@ class MPCSettings:
                 bad(name, "a positive number")
         if int(self.osqp_max_iter) != self.osqp_max_iter or self.osqp_max_iter < 1:
             bad("osqp_max_iter", "an integer >= 1")
+        if not (self.engine_lag_s >= 0):
+            bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
         if not (self.state_screen_margin >= 0):
             bad("state_screen_margin", "a number >= 0 (0 keeps every state-bound row)")
         if int(self.substeps) != self.substeps or self.substeps < 1:

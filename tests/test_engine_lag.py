@@ -1,0 +1,88 @@
+"""The optional engine-lag state: its algebra, its observer, and what it buys in flight."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from autopilot import cli
+from autopilot.flightlog import read_log
+from autopilot.model import C172Model
+from autopilot.model.engine_lag import THTL_EFF, EngineLagModel
+from autopilot.mpc import INLMPC, MPCSettings
+
+BASE = C172Model()
+LAG = EngineLagModel(BASE, 1.3)
+
+
+def _point(seed):
+    rng = np.random.default_rng(seed)
+    x, u = BASE.trim(vt_mps=45.0, h_m=1000.0)
+    x = x + rng.normal(scale=[1, 0.02, 0.02, 0.1, 0.02, 0.1, 0.05, 0.05, 0.05, 10, 10, 20])
+    return np.append(x, 0.55), u + rng.normal(scale=[0.05, 1, 1, 1])
+
+
+def test_lagged_throttle_drives_the_engine_and_relaxes_to_the_command():
+    x13, u = _point(1)
+    f13 = LAG.f(x13, u)
+    u_eff = u.copy()
+    u_eff[0] = x13[THTL_EFF]
+    np.testing.assert_array_equal(f13[:12], BASE.f(x13[:12], u_eff))
+    assert f13[THTL_EFF] == pytest.approx((u[0] - 0.55) / 1.3)
+    np.testing.assert_allclose(LAG.f_scalar(x13.tolist(), u.tolist()), f13, rtol=1e-12)
+    X = np.stack([_point(s)[0] for s in range(5)])
+    U = np.stack([_point(s)[1] for s in range(5)])
+    np.testing.assert_allclose(LAG.f(X, U)[2], LAG.f(X[2], U[2]), rtol=1e-12, atol=1e-12)
+
+
+def test_augmented_jacobians_equal_central_differences():
+    x13, u = _point(2)
+    A, B = LAG.jacobians(x13, u)
+    for j in range(13):
+        h = 1e-6 * max(1.0, abs(x13[j]))
+        e = np.zeros(13)
+        e[j] = h
+        col = (LAG.f(x13 + e, u) - LAG.f(x13 - e, u)) / (2 * h)
+        np.testing.assert_allclose(A[0, :, j], col, rtol=1e-5, atol=1e-7)
+    for j in range(4):
+        h = 1e-5 * max(1.0, abs(u[j]))
+        e = np.zeros(4)
+        e[j] = h
+        col = (LAG.f(x13, u + e) - LAG.f(x13, u - e)) / (2 * h)
+        np.testing.assert_allclose(B[0, :, j], col, rtol=1e-5, atol=1e-7)
+    assert B[0, 12, 0] == pytest.approx(1 / 1.3) and np.all(B[0, :12, 0] == 0)
+
+
+def test_observer_is_the_exact_lag_of_the_commands():
+    x12 = BASE.trim()[0]
+    x, mem = LAG.observe(x12, np.array([0.6, 0, 0, 0]), 0.5, None)
+    assert x[THTL_EFF] == 0.6  # a settled engine at the first step
+    x, mem = LAG.observe(x12, np.array([1.0, 0, 0, 0]), 0.5, mem)
+    assert x[THTL_EFF] == pytest.approx(1.0 - 0.4 * math.exp(-0.5 / 1.3))
+
+
+def test_controller_uses_the_13_state_model_only_when_asked():
+    assert INLMPC(BASE, MPCSettings()).nx == 12
+    assert INLMPC(BASE, MPCSettings(engine_lag_s=1.3)).nx == 13
+
+
+def test_engine_lag_removes_the_level_off_oscillation_in_flight(tmp_path, capsys):
+    """The paper's climb on JSBSim: with the lag state, airspeed settles after level-off.
+
+    Measured (85..200 s): airspeed std 0.055 m/s and peak-to-peak 0.37 m/s with the
+    12-state model, 0.001 and 0.016 m/s with the engine-lag state; the altitude
+    overshoot falls from 2.6 m to 2.1 m.
+    """
+    out = tmp_path / "lag"
+    assert cli.main(["fly", "missions/climb-engine-lag.yaml", "--out", str(out),
+                     "--no-plots", "--quiet"]) == 0
+    log = read_log(out / "flight.csv")
+    t = log["t_s"]
+    after = (t >= 85.0) & (t < 200.0)
+    assert log["vt_mps"][after].std() < 0.01
+    assert np.ptp(log["thtl"][after]) < 0.05
+    leg = json.loads((out / "summary.json").read_text())["legs"][0]
+    assert leg["settled"] and leg["fallbacks"] == 0
+    assert leg["states"]["h_m"]["overshoot"] < 5.0
+    assert leg["bound_violations_total"] == 0
