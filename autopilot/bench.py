@@ -423,7 +423,7 @@ def part_profile(mission: Path, work: Path, seconds: float, top: int = 18) -> di
     return {"what": f"cProfile of INLMPC.step over {mission.stem}'s first {seconds:g} s "
                     "(JSBSim in the loop, paper settings); per-step averages; profiling "
                     "inflates Python-level code",
-            "steps": n, "step_ms_unprofiled_equivalent": stats(run["mpc_ms"]),
+            "steps": n, "step_ms_profiled": stats(run["mpc_ms"]),
             "top_by_tottime": by_tot, "key_functions": key_funcs,
             "osqp_native": sorted(osqp_native, key=lambda e: -e["tottime_ms_per_step"])[:6]}
 
