@@ -169,3 +169,21 @@ def test_single_point_f_is_fast(model):
         model.f(x, u)
     per_call = (time.perf_counter() - t0) / 500
     assert per_call < 100e-6   # ~12 us measured; generous for a shared machine
+
+
+@pytest.mark.parametrize("thtl", [0.0, 1.0])
+def test_throttle_jacobian_at_the_throttle_bounds_is_the_inside_slope(thtl):
+    """At throttle 0 and 1 (where the MPC sits for long stretches) d f / d thtl is the
+    one-sided slope from inside the range, not half of it (the rpm table's throttle
+    axis extrapolates instead of clamping)."""
+    m = C172Model()
+    x, u = m.trim(vt_mps=45.0, h_m=1200.0)
+    u = u.copy()
+    u[0] = thtl
+    _, B = m.jacobians(x, u)
+    h = 1e-4
+    inside = u.copy()
+    inside[0] = thtl + h if thtl == 0.0 else thtl - h
+    one_sided = (m.f(x, inside) - m.f(x, u)) / (inside[0] - thtl)
+    np.testing.assert_allclose(B[:, 0], one_sided, rtol=1e-2, atol=1e-6)  # halved: 50 %
+    assert abs(B[0, 0]) > 0.0

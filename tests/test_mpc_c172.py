@@ -170,3 +170,32 @@ def test_closed_loop_on_own_model_coordinated_turn():
     assert np.degrees(np.abs(xs[:, BETA])).max() < 0.5
     assert not any(d.fallback for d in diags)
     _assert_inputs_within_bounds(us, s, U_TRIM)
+
+
+def _surface_effort(us):
+    return np.abs(np.diff(us[:, 1:], axis=0)).sum(axis=0)
+
+
+def test_line_search_stops_plan_cycling_in_a_descent_at_idle():
+    """1500 -> 1200 m at 45 m/s: throttle sits at idle, where the thrust map is flat.
+
+    Table 1 without the line search cycles between two extreme plans there (throttle
+    0 <-> 0.2 and the elevator alternating every step). Measured on the own model,
+    90 s: surface effort (sum |du|) de/da/dr 62/12/5.5 deg without, 10.8/1.0/0.8 deg
+    with; the airspeed excursion 2.5 m/s without, 1.44 m/s with.
+    """
+    x0, u0 = MODEL.trim(vt_mps=45.0, h_m=1500.0)
+    target = paper_target("climb")
+    target.x_sp[H] = 1200.0
+    runs = {}
+    for ls in (False, True):
+        xs, us, diags, s = fly_model(target, 90.0, x0=x0, u0=u0,
+                                     settings=MPCSettings(line_search=ls))
+        assert not any(d.fallback for d in diags)
+        _assert_inputs_within_bounds(us, s, u0)
+        runs[ls] = (xs, us)
+    effort_off, effort_on = _surface_effort(runs[False][1]), _surface_effort(runs[True][1])
+    assert effort_on[0] < 0.5 * effort_off[0]  # elevator
+    vt_dev = {ls: np.abs(runs[ls][0][:, VT] - 45.0).max() for ls in runs}
+    assert vt_dev[True] < vt_dev[False]
+    assert np.abs(runs[True][0][-1, H] - 1200.0) < 50.0  # still descending to 1200 m

@@ -152,7 +152,7 @@ class C172Data:
         self.g = float(opts.g_mps2)
         self.ct = Table1(pr["C_THRUST"]["x"], pr["C_THRUST"]["y"])
         self.cp = Table1(pr["C_POWER"]["x"], pr["C_POWER"]["y"])
-        self.rpm = Table3(en["h_m"], en["u_mps"], en["thtl"], en["rpm"])
+        self.rpm = Table3(en["h_m"], en["u_mps"], en["thtl"], en["rpm"], extrapolate_c=True)
         for name in ("CDo", "CDDe", "CDbeta", "CYdr", "CLDe", "CLadot", "CLq", "Clp", "ClDa",
                      "Cldr", "Cmo", "Cmalpha", "Cmq", "Cmadot", "Cmde", "Cnp", "Cnr", "Cnda",
                      "Cndr"):

@@ -49,17 +49,23 @@ class Table3:
         Breakpoints of the three axes (strictly increasing).
     v : nested sequence, shape (len(a), len(b), len(c))
         Values.
+    extrapolate_c : bool
+        Extrapolate linearly past the ends of the third axis instead of clamping.
+        For the rpm table's throttle axis: the controller sits on the throttle
+        bounds 0 and 1 for long stretches, and a clamped table there would halve
+        the central-difference derivative d rpm / d throttle (one side flat).
     """
 
-    def __init__(self, a, b, c, v):
+    def __init__(self, a, b, c, v, extrapolate_c=False):
+        self.extrapolate_c = bool(extrapolate_c)
         self.axes = [[float(t) for t in ax] for ax in (a, b, c)]
         self.v = np.asarray(v, dtype=float)
         self.vl = self.v.tolist()
         self.axes_a = [np.asarray(ax) for ax in self.axes]
 
 
-def _locate(xs, x):
-    """Cell index and fraction of x in breakpoints xs, clamped (scalar)."""
+def _locate(xs, x, extrapolate=False):
+    """Cell index and fraction of x in breakpoints xs, clamped unless extrapolating."""
     n = len(xs)
     i = bisect_right(xs, x) - 1
     if i < 0:
@@ -67,6 +73,8 @@ def _locate(xs, x):
     elif i > n - 2:
         i = n - 2
     t = (x - xs[i]) / (xs[i + 1] - xs[i])
+    if extrapolate:
+        return i, t
     if t < 0.0:
         t = 0.0
     elif t > 1.0:
@@ -88,7 +96,7 @@ def _interp3_scalar(tab, a, b, c):
     ax, bx, cx = tab.axes
     i, ta = _locate(ax, a)
     j, tb = _locate(bx, b)
-    k, tc = _locate(cx, c)
+    k, tc = _locate(cx, c, tab.extrapolate_c)
     v = tab.vl
     v0, v1 = v[i], v[i + 1]
     c00 = v0[j][k] + (v0[j][k + 1] - v0[j][k]) * tc
@@ -100,11 +108,11 @@ def _interp3_scalar(tab, a, b, c):
     return c0 + (c1 - c0) * ta
 
 
-def _locate_np(xs, x):
+def _locate_np(xs, x, extrapolate=False):
     n = xs.shape[0]
     i = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, n - 2)
-    t = np.clip((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0, 1.0)
-    return i, t
+    t = (x - xs[i]) / (xs[i + 1] - xs[i])
+    return i, (t if extrapolate else np.clip(t, 0.0, 1.0))
 
 
 def _interp1_np(tab, x):
@@ -119,7 +127,7 @@ def _interp3_np(tab, a, b, c):
     ax, bx, cx = tab.axes_a
     i, ta = _locate_np(ax, a)
     j, tb = _locate_np(bx, b)
-    k, tc = _locate_np(cx, c)
+    k, tc = _locate_np(cx, c, tab.extrapolate_c)
     v = tab.v
 
     def edge(ii, jj):

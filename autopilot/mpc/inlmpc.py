@@ -10,6 +10,7 @@ Each control step:
    ``max_iter`` iterations are used; apply the plan's first control.
 """
 
+import dataclasses
 import time
 
 import numpy as np
@@ -67,6 +68,7 @@ class INLMPC:
             self._rollout = lambda x0, U, dt, n: rk4_rollout(model.f, x0, U, dt, n)
         self._qp = {}
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
+        self._uses_rollout = True  # LinearMPC predicts with fixed matrices only
 
     def reset(self):
         """Forget the previous plan, OSQP's warm start and any observer (a new flight)."""
@@ -156,15 +158,31 @@ class INLMPC:
         U = self.initial_plan(u0, u_min, u_max)
         if self.s.initial_plan == "shift":
             qp.shift()
-        best = None
+
+        def nl_cost(X, U_plan):
+            """The QP's cost evaluated on a nonlinear rollout (for the line search)."""
+            e = X[1:, iq] - x_sp[iq]
+            du = np.diff(np.vstack([u0, U_plan]), axis=0)
+            J = float(np.sum(e * e * qt) + np.sum(du * du * rt))
+            if len(ib):
+                viol = np.maximum(X[1:, ib] - x_max[ib], x_min[ib] - X[1:, ib]) / x_typ[ib]
+                sb = np.maximum(viol.max(axis=0), 0.0)
+                J += float(s.slack_weight * np.sum(sb * sb + sb))
+            return J
+
+        t0 = time.perf_counter()
+        X = self._rollout(x0, U, dt, s.substeps) if self._uses_rollout else None
+        line_search = s.line_search and self._uses_rollout
+        J_U = nl_cost(X, U) if line_search else float("nan")
+        diag.t_rollout_ms += _ms(t0, time.perf_counter())
+        best = X_lin = None
         for it in range(s.max_iter):
-            t0 = time.perf_counter()
-            At, Bt, X_ref, t_roll = self._linearize(x0, U, dt)
+            t1 = time.perf_counter()
+            At, Bt, X_ref = self._linearize(x0, X, U, dt)
             t2 = time.perf_counter()
             res = qp.solve(StageData(At, Bt, X_ref, U, u0, x_sp, qt_full, rt, x_typ,
                                      u_min, u_max, ud_min, ud_max, x_min, x_max, ib, dt))
-            diag.t_rollout_ms += t_roll
-            diag.t_linearize_ms += _ms(t0, t2) - t_roll
+            diag.t_linearize_ms += _ms(t1, t2)
             diag.t_condense_ms += res.t_build_ms
             diag.t_qp_ms += res.t_solve_ms
             diag.qp_status = res.status
@@ -174,10 +192,43 @@ class INLMPC:
             if res.U is None:
                 break
             norm = float(np.max(np.abs(res.U - U) / u_range))
-            diag.norms.append(norm)
-            best = res
-            U = res.U
-            if norm <= s.tol:
+            if norm <= s.tol or not line_search:
+                diag.norms.append(norm)
+                best, U = res, res.U
+                if norm <= s.tol or it == s.max_iter - 1:
+                    break
+                if self._uses_rollout:
+                    t3 = time.perf_counter()
+                    X = self._rollout(x0, U, dt, s.substeps)
+                    diag.t_rollout_ms += _ms(t3, time.perf_counter())
+                continue
+            # Line search on the nonlinear model: take the QP's step if it lowers the
+            # nonlinear cost, else halve it (a blend of two feasible plans is
+            # feasible).  Without it the paper's iteration can cycle between two
+            # extreme plans, e.g. throttle at idle in a descent (README, "Beyond the
+            # paper").
+            t3 = time.perf_counter()
+            tries = []
+            alpha = 1.0
+            for _ in range(s.line_search_halvings + 1):
+                U_try = U + alpha * (res.U - U)
+                X_try = self._rollout(x0, U_try, dt, s.substeps)
+                tries.append((nl_cost(X_try, U_try), alpha, U_try, X_try))
+                if tries[-1][0] <= J_U:
+                    break
+                alpha *= 0.5
+            # The first step that lowers the cost; if none does, the least bad of
+            # the damped steps (never none: a stale plan would not react at all).
+            J_try, alpha, U_try, X_try = (tries[-1] if tries[-1][0] <= J_U
+                                          else min(tries, key=lambda t: t[0]))
+            diag.t_rollout_ms += _ms(t3, time.perf_counter())
+            diag.step_sizes.append(alpha)
+            step = alpha * (res.U - U)
+            diag.norms.append(float(np.max(np.abs(step) / u_range)))
+            X_lin = X_ref + alpha * (res.X_lin - X_ref)  # the prediction is affine in U
+            U, X, J_U = U_try, X_try, J_try
+            best = dataclasses.replace(res, U=U, X_lin=X_lin)
+            if diag.norms[-1] <= s.tol:
                 break
 
         if best is None:
@@ -188,6 +239,7 @@ class INLMPC:
         else:
             U_best, X_lin = best.U, best.X_lin
             diag.cost, diag.slack_max = best.cost, best.slack_max
+            diag.cost_nonlinear = J_U
             # The plan honours the hard bounds up to OSQP's tolerance; clip the
             # residue so the applied control is inside them exactly.
             u = np.clip(U_best[0], u_min, u_max)
@@ -198,22 +250,18 @@ class INLMPC:
         diag.t_total_ms = _ms(t_start, time.perf_counter())
         return u, diag
 
-    def _linearize(self, x0, U, dt):
-        """Steps 3-4 of Table 1: roll out, linearize along the rollout, discretize.
+    def _linearize(self, x0, X, U, dt):
+        """Step 4 of Table 1: linearize along the rollout X of plan U, discretize.
 
-        Returns At, Bt, the linear prediction X_ref (x^1..x^hp) under U, and the
-        rollout's share of the wall time in ms.
+        Returns At, Bt and the linear prediction X_ref (x^1..x^hp) under U.
         """
-        t0 = time.perf_counter()
-        X = self._rollout(x0, U, dt, self.s.substeps)
-        t1 = time.perf_counter()
         Xk = X[:-1]
         A, B = self.model.jacobians(Xk, U)
         D = affine_terms(self.model.f, A, B, Xk, U)
         At, Bt, Gt = discretize(A, B, dt)
         # The linear prediction under the plan it was linearized along (eq. 16).
         X_ref = free_response(At, Gt, D, x0, Bt, U)
-        return At, Bt, X_ref, _ms(t0, t1)
+        return At, Bt, X_ref
 
     def _fallback(self, u0, u_min, u_max, ud_min, ud_max):
         dt = self.s.dt_s

@@ -31,6 +31,7 @@ class LinearMPC(INLMPC):
         settings = settings if settings is not None else MPCSettings()
         settings.max_iter = 1
         super().__init__(model, settings)
+        self._uses_rollout = False  # the nonlinear model is used once, here, and never again
         model = self.model  # with the engine-lag state when settings ask for it
         u_trim = np.asarray(u_trim, dtype=float)
         x_trim = self._pad(x_trim, u_trim[0])  # a trimmed engine: thtl_eff = thtl
@@ -45,6 +46,6 @@ class LinearMPC(INLMPC):
         self._D = np.repeat(d[None, :], hp, axis=0)
         self.x_trim, self.u_trim = x_trim, u_trim
 
-    def _linearize(self, x0, U, dt):
+    def _linearize(self, x0, X, U, dt):
         X_ref = free_response(self._At, self._Gt, self._D, x0, self._Bt, U)
-        return self._At, self._Bt, X_ref, 0.0
+        return self._At, self._Bt, X_ref

@@ -187,7 +187,10 @@ class _OSQPForm:
             self.y = None
             return None, f"error: {exc}", iters
         status = str(res.info.status)
-        if status != "solved" or res.x is None or not np.all(np.isfinite(res.x)):
+        # "solved inaccurate": the iteration limit came first but the residuals meet
+        # ten times the tolerance (1e-4 at the finest); a usable plan, reported as such.
+        if (status not in ("solved", "solved inaccurate") or res.x is None
+                or not np.all(np.isfinite(res.x))):
             self.y = None
             return None, status, iters
         self.y = res.y.copy()

@@ -74,6 +74,13 @@ class MPCSettings:
         OSQP iteration limit per solve.
     osqp_polish : bool
         Whether OSQP polishes its solution (solves the KKT system of the active set).
+    line_search : bool
+        Accept each QP's plan only if it lowers the cost evaluated on the nonlinear
+        rollout, halving the step otherwise (up to ``line_search_halvings`` times).
+        Not in the paper; without it Table 1's iteration can cycle between two
+        extreme plans (measured in a descent at idle: README).
+    line_search_halvings : int
+        How many times a step may be halved before the current plan is kept.
     engine_lag_s : float
         0 (default) predicts with the paper's 12-state model.  A positive value adds
         the engine's response to throttle as a 13th state, a first-order lag with
@@ -109,6 +116,8 @@ class MPCSettings:
     osqp_polish: bool = True
     state_screen_margin: float = 3.0
     engine_lag_s: float = 0.0
+    line_search: bool = True
+    line_search_halvings: int = 2
 
     def __post_init__(self):
         for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ"):
@@ -135,6 +144,10 @@ class MPCSettings:
                 bad(name, "a positive number")
         if int(self.osqp_max_iter) != self.osqp_max_iter or self.osqp_max_iter < 1:
             bad("osqp_max_iter", "an integer >= 1")
+        if (int(self.line_search_halvings) != self.line_search_halvings
+                or self.line_search_halvings < 0):
+            bad("line_search_halvings", "an integer >= 0")
+        self.line_search = bool(self.line_search)
         if not (self.engine_lag_s >= 0):
             bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
         if not (self.state_screen_margin >= 0):
@@ -184,6 +197,12 @@ class StepDiagnostics:
         The plan U_p* (u^1 .. u^hp).
     slack_max : float
         Largest state-bound slack, in typical deviations (0 when no bound binds).
+    cost_nonlinear : float
+        The cost of the applied plan evaluated on the nonlinear rollout (with the
+        line search; NaN without).
+    step_sizes : list of float
+        The line search's step per iteration that needed it (1, 0.5, 0.25; 0: no step
+        lowered the cost and the current plan was kept).
     fallback : bool
         True when no QP solved and the previous plan's next control was used.
     t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
@@ -199,6 +218,8 @@ class StepDiagnostics:
     x_pred: np.ndarray | None = None
     u_plan: np.ndarray | None = None
     slack_max: float = 0.0
+    cost_nonlinear: float = float("nan")
+    step_sizes: list = field(default_factory=list)
     fallback: bool = False
     t_rollout_ms: float = 0.0
     t_linearize_ms: float = 0.0
