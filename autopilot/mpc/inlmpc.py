@@ -63,9 +63,10 @@ class INLMPC:
         self._obs = None
         f_scalar = getattr(model, "f_scalar", None)
         if f_scalar is not None:  # the model's fast single-point path (lists of floats)
-            self._rollout = lambda x0, U, dt, n: rk4_rollout_scalar(f_scalar, x0, U, dt, n)
+            self._integrate = lambda x0, U, dt, n, F: rk4_rollout_scalar(f_scalar, x0, U, dt,
+                                                                         n, F)
         else:
-            self._rollout = lambda x0, U, dt, n: rk4_rollout(model.f, x0, U, dt, n)
+            self._integrate = lambda x0, U, dt, n, F: rk4_rollout(model.f, x0, U, dt, n, F)
         self._qp = {}
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
         self._uses_rollout = True  # LinearMPC predicts with fixed matrices only
@@ -173,7 +174,7 @@ class INLMPC:
         t0 = time.perf_counter()
         X = self._rollout(x0, U, dt, s.substeps) if self._uses_rollout else None
         line_search = s.line_search and self._uses_rollout
-        J_U = nl_cost(X, U) if line_search else float("nan")
+        J_U = nl_cost(X[0], U) if line_search else float("nan")
         diag.t_rollout_ms += _ms(t0, time.perf_counter())
         best = X_lin = None
         for it in range(s.max_iter):
@@ -213,7 +214,7 @@ class INLMPC:
             for _ in range(s.line_search_halvings + 1):
                 U_try = U + alpha * (res.U - U)
                 X_try = self._rollout(x0, U_try, dt, s.substeps)
-                tries.append((nl_cost(X_try, U_try), alpha, U_try, X_try))
+                tries.append((nl_cost(X_try[0], U_try), alpha, U_try, X_try))
                 if tries[-1][0] <= J_U:
                     break
                 alpha *= 0.5
@@ -250,14 +251,20 @@ class INLMPC:
         diag.t_total_ms = _ms(t_start, time.perf_counter())
         return u, diag
 
-    def _linearize(self, x0, X, U, dt):
-        """Step 4 of Table 1: linearize along the rollout X of plan U, discretize.
+    def _rollout(self, x0, U, dt, substeps):
+        """Step 3 of Table 1: the nonlinear rollout X of plan U, with f(x^k, u^(k+1))."""
+        F = np.empty((len(U), self.nx))
+        return self._integrate(x0, U, dt, substeps, F), F
+
+    def _linearize(self, x0, XF, U, dt):
+        """Step 4 of Table 1: linearize along the rollout (X, F) of plan U, discretize.
 
         Returns At, Bt and the linear prediction X_ref (x^1..x^hp) under U.
         """
+        X, F = XF
         Xk = X[:-1]
         A, B = self.model.jacobians(Xk, U)
-        D = affine_terms(self.model.f, A, B, Xk, U)
+        D = affine_terms(self.model.f, A, B, Xk, U, F)
         At, Bt, Gt = discretize(A, B, dt)
         # The linear prediction under the plan it was linearized along (eq. 16).
         X_ref = free_response(At, Gt, D, x0, Bt, U)

@@ -9,7 +9,7 @@ import numpy as np
 from scipy.linalg import expm
 
 
-def rk4_rollout(f, x0, U, dt, substeps):
+def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
     """Integrate ``x' = f(x, u)`` with RK4 under a piecewise-constant plan.
 
     Parameters
@@ -25,6 +25,9 @@ def rk4_rollout(f, x0, U, dt, substeps):
         Interval length, s.
     substeps : int
         RK4 steps per interval (h = dt / substeps).
+    F_out : (hp, n) array, optional
+        Filled with f(x^k, u^(k+1)), the first RK4 stage of each interval: the
+        linearization's affine term needs exactly these (SPEC sec. 2).
 
     Returns
     -------
@@ -38,8 +41,10 @@ def rk4_rollout(f, x0, U, dt, substeps):
     x = np.asarray(x0, dtype=float)
     for k in range(hp):
         u = U[k]
-        for _ in range(substeps):
+        for j in range(substeps):
             k1 = f(x, u)
+            if j == 0 and F_out is not None:
+                F_out[k] = k1
             k2 = f(x + 0.5 * h * k1, u)
             k3 = f(x + 0.5 * h * k2, u)
             k4 = f(x + h * k3, u)
@@ -48,7 +53,7 @@ def rk4_rollout(f, x0, U, dt, substeps):
     return X
 
 
-def rk4_rollout_scalar(f, x0, U, dt, substeps):
+def rk4_rollout_scalar(f, x0, U, dt, substeps, F_out=None):
     """``rk4_rollout`` on plain Python floats, for a model with a scalar fast path.
 
     The rollout is sequential and its points are 12-vectors, where numpy's per-call
@@ -65,8 +70,10 @@ def rk4_rollout_scalar(f, x0, U, dt, substeps):
     rng = range(len(x))
     for k in range(hp):
         u = [float(v) for v in U[k]]
-        for _ in range(substeps):
+        for j in range(substeps):
             k1 = f(x, u)
+            if j == 0 and F_out is not None:
+                F_out[k] = k1
             k2 = f([x[i] + h2 * k1[i] for i in rng], u)
             k3 = f([x[i] + h2 * k2[i] for i in rng], u)
             k4 = f([x[i] + h * k3[i] for i in rng], u)
@@ -75,9 +82,13 @@ def rk4_rollout_scalar(f, x0, U, dt, substeps):
     return X
 
 
-def affine_terms(f_batch, A, B, X, U):
-    """d^k = f(x^k, u^(k+1)) - A^k x^k - B^k u^(k+1) for all stages (SPEC sec. 2)."""
-    F = f_batch(X, U)
+def affine_terms(f_batch, A, B, X, U, F=None):
+    """d^k = f(x^k, u^(k+1)) - A^k x^k - B^k u^(k+1) for all stages (SPEC sec. 2).
+
+    ``F``, when given, holds f(x^k, u^(k+1)) already (from the rollout).
+    """
+    if F is None:
+        F = f_batch(X, U)
     return F - np.einsum("kij,kj->ki", A, X) - np.einsum("kij,kj->ki", B, U)
 
 

@@ -46,6 +46,6 @@ class LinearMPC(INLMPC):
         self._D = np.repeat(d[None, :], hp, axis=0)
         self.x_trim, self.u_trim = x_trim, u_trim
 
-    def _linearize(self, x0, X, U, dt):
+    def _linearize(self, x0, XF, U, dt):
         X_ref = free_response(self._At, self._Gt, self._D, x0, self._Bt, U)
         return self._At, self._Bt, X_ref

@@ -213,12 +213,22 @@ class _ScreenedStateRows:
         self.margin = margin
         self.max_rounds = max_rounds
 
-    def solve(self, form, Pvals, q, Avals, l, u, r0, n_rows, row_values, z_warm):
+    def near(self, lo, hi):
+        """Rows whose bound is within the margin of the reference (row value 0)."""
+        return (lo > -self.margin) | (hi < self.margin)
+
+    @staticmethod
+    def violated(v, lo, hi):
+        """Rows whose value at a solution breaks their bound."""
+        return (v < lo - 1e-6) | (v > hi + 1e-6)
+
+    def solve(self, form, Pvals, q, Avals, l, u, r0, n_rows, row_values, z_warm,
+              keep=None, iters0=0):
         """``row_values(z)`` gives A[r0:r0+n_rows] @ z; returns (z, status, iters)."""
         lo, hi = l[r0:r0 + n_rows], u[r0:r0 + n_rows]
         # At the warm start (z = 0) the row value is 0: lo <= 0 <= hi when feasible.
-        keep = (lo > -self.margin) | (hi < self.margin)
-        total = 0
+        keep = self.near(lo, hi) if keep is None else keep
+        total = iters0
         for _ in range(self.max_rounds):
             l2, u2 = l.copy(), u.copy()
             l2[r0:r0 + n_rows] = np.where(keep, lo, -np.inf)
@@ -227,8 +237,7 @@ class _ScreenedStateRows:
             total += iters
             if z is None:
                 return z, status, total
-            v = row_values(z)
-            bad = ~keep & ((v < lo - 1e-6) | (v > hi + 1e-6))
+            bad = ~keep & self.violated(row_values(z), lo, hi)
             if not bad.any():
                 return z, status, total
             keep |= bad
@@ -295,6 +304,28 @@ class CondensedQP(_OSQPForm):
             self._stage_shift(hc, m, 0), self._stage_shift(hc, m, nc),
             self._stage_shift(hp, nb, r0), self._stage_shift(hp, nb, r0 + hp * nb),
             r0 + 2 * hp * nb + np.arange(nb)])
+        # The same QP without the dense state-bound rows, for the common case where
+        # every one of them is screened out: its KKT factorization is a fraction of
+        # the full one's.  The slack rows stay (s = 0 with a nonzero multiplier, so
+        # the active set is never empty; see the note on osqp issue 785 above).
+        self._free = None
+        if nb:
+            free = _OSQPForm(osqp_settings, eps_refine)
+            free.P = self.P
+            free.A = _Pattern((2 * nc + nb, self.nz))
+            free.A.add(np.arange(nc), np.arange(nc))
+            free.A.add(nc + er, ec)
+            free.A.add(2 * nc + np.arange(nb), nc + np.arange(nb))
+            free.A.freeze()
+            free._shift_idx = np.concatenate([
+                self._stage_shift(hc, m, 0), self._stage_shift(hc, m, nc),
+                2 * nc + np.arange(nb)])
+            self._free = free
+
+    def shift(self):
+        super().shift()
+        if self._free is not None:
+            self._free.shift()
 
     def solve(self, d: StageData) -> QPResult:
         t0 = time.perf_counter()
@@ -347,8 +378,23 @@ class CondensedQP(_OSQPForm):
                 sv = slack_rows @ z[nc:]
                 return np.concatenate([v + sv, v - sv])
 
-            z, status, iters = self.screen.solve(self, Pvals, q, Avals, l, u, 2 * nc,
-                                                 2 * hp * nb, row_values, np.zeros(self.nz))
+            r0, nr = 2 * nc, 2 * hp * nb
+            lo_s, hi_s = l[r0:r0 + nr], u[r0:r0 + nr]
+            keep = self.screen.near(lo_s, hi_s)
+            z, iters = None, 0
+            if not keep.any():  # every state row screened out: the small instance
+                z, status, iters = self._free._solve(
+                    Pvals, q, np.concatenate([np.ones(nc), self._E_vals, np.ones(nb)]),
+                    np.concatenate([box_l, rate_l, np.zeros(nb)]),
+                    np.concatenate([box_u, rate_u, np.full(nb, np.inf)]), np.zeros(self.nz))
+                if z is not None:
+                    bad = self.screen.violated(row_values(z), lo_s, hi_s)
+                    if bad.any():
+                        keep, z = bad, None
+            if z is None:
+                z, status, iters = self.screen.solve(self, Pvals, q, Avals, l, u, r0, nr,
+                                                     row_values, np.zeros(self.nz),
+                                                     keep=keep, iters0=iters)
         else:
             z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
         t2 = time.perf_counter()
