@@ -132,6 +132,33 @@ def parse_hostport(text: str) -> tuple[str, int]:
     return host, port
 
 
+def parse_settings(items) -> dict:
+    """``--set NAME=VALUE`` items as a dict; VALUE is read as a YAML scalar."""
+    import yaml
+
+    from autopilot.mpc.settings import MPCSettings
+
+    out = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise AutopilotError(f"--set {item!r}: allowed NAME=VALUE, e.g. "
+                                 "--set engine_lag_s=1.3")
+        if name not in MPCSettings.field_names():
+            raise AutopilotError(f"--set {name}: unknown controller setting; allowed: "
+                                 f"{', '.join(MPCSettings.field_names())}")
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            value = None
+        if not isinstance(value, (bool, int, float, str)):
+            raise AutopilotError(f"--set {item!r}: the value must be a number, true/false "
+                                 "or a word")
+        out[name] = value
+    return out
+
+
 def _configure_fly(p: argparse.ArgumentParser) -> None:
     p.add_argument("mission", metavar="MISSION", help="mission YAML file (missions/*.yaml)")
     p.add_argument("--out", metavar="DIR", help="run directory "
@@ -145,6 +172,9 @@ def _configure_fly(p: argparse.ArgumentParser) -> None:
                    help="stream to FlightGear over UDP (default localhost:5550)")
     p.add_argument("--controller", default="inl-mpc", metavar="NAME",
                    help="inl-mpc (default), lmpc, pid or jsbsim-ap (see 'autopilot duel')")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   dest="settings", help="override a controller setting of the mission, "
+                   "e.g. --set engine_lag_s=1.3 (repeatable; see docs/missions.md)")
 
 
 class ProgressBar:
@@ -225,7 +255,9 @@ def _run_fly(args) -> int:
     if args.controller not in CONTROLLERS:
         raise AutopilotError(f"--controller {args.controller!r}: allowed "
                              f"{', '.join(CONTROLLERS)}")
-    mission = load_mission(args.mission, seed=args.seed)  # validates before anything flies
+    overrides = parse_settings(args.settings)
+    mission = load_mission(args.mission, seed=args.seed,  # validates before anything flies
+                           controller_overrides=overrides)
     fg = parse_hostport(args.flightgear) if args.flightgear is not None else None
     out = Path(args.out) if args.out else _default_out(mission.name)
     _check_out_dir(out)
@@ -239,7 +271,7 @@ def _run_fly(args) -> int:
     bar = ProgressBar(sys.stderr) if show and sys.stderr.isatty() else None
     extra = {"cli": {"mission": args.mission, "out": str(out), "seed": args.seed,
                      "plant_log": args.plant_log, "flightgear": args.flightgear,
-                     "controller": args.controller}}
+                     "controller": args.controller, "set": overrides}}
     try:
         result = fly(mission, out, controller=controller, plant=plant,
                      plots=not args.no_plots, progress=bar,

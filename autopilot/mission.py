@@ -420,7 +420,8 @@ _LEG_REQUIRED = ("name", "setpoints", "q", "end")
 _LEG_OPTIONAL = ("r", "typical", "bounds")
 
 
-def load_mission(path, *, seed: int | None = None) -> Mission:
+def load_mission(path, *, seed: int | None = None,
+                 controller_overrides: dict | None = None) -> Mission:
     """Read, safely parse and fully validate a mission file.
 
     Parameters
@@ -429,6 +430,9 @@ def load_mission(path, *, seed: int | None = None) -> Mission:
         The mission YAML file.
     seed : int, optional
         Turbulence seed overriding the file's (the CLI's ``--seed``).
+    controller_overrides : dict, optional
+        Controller settings overriding the file's ``controller:`` section (the CLI's
+        ``--set NAME=VALUE``); validated like the file's.
 
     Returns
     -------
@@ -441,6 +445,13 @@ def load_mission(path, *, seed: int | None = None) -> Mission:
     """
     shown = str(path)
     data = _read_yaml(Path(path), shown)
+    if controller_overrides and isinstance(data, dict):
+        # Overrides from the command line (autopilot fly --set NAME=VALUE) win over the
+        # file's controller: section and are validated with it.
+        data = dict(data)
+        base = data.get("controller")
+        data["controller"] = {**(base if isinstance(base, dict) else {}),
+                              **controller_overrides}
     return parse_mission(data, shown, seed=seed)
 
 

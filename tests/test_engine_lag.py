@@ -75,14 +75,30 @@ def test_engine_lag_removes_the_level_off_oscillation_in_flight(tmp_path, capsys
     overshoot falls from 2.6 m to 2.1 m.
     """
     out = tmp_path / "lag"
-    assert cli.main(["fly", "missions/climb-engine-lag.yaml", "--out", str(out),
-                     "--no-plots", "--quiet"]) == 0
+    assert cli.main(["fly", "missions/climb.yaml", "--set", "engine_lag_s=1.3",
+                     "--out", str(out), "--no-plots", "--quiet"]) == 0
     log = read_log(out / "flight.csv")
     t = log["t_s"]
     after = (t >= 85.0) & (t < 200.0)
     assert log["vt_mps"][after].std() < 0.01
     assert np.ptp(log["thtl"][after]) < 0.05
-    leg = json.loads((out / "summary.json").read_text())["legs"][0]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["cli"]["set"] == {"engine_lag_s": 1.3}
+    leg = summary["legs"][0]
     assert leg["settled"] and leg["fallbacks"] == 0
     assert leg["states"]["h_m"]["overshoot"] < 5.0
     assert leg["bound_violations_total"] == 0
+
+
+@pytest.mark.parametrize("item, expect", [
+    ("engine_lag_s", "allowed NAME=VALUE"),
+    ("lag=1", "--set lag: unknown controller setting"),
+    ("engine_lag_s=[1, 2]", "must be a number"),
+    ("engine_lag_s=-1", "controller.engine_lag_s"),
+])
+def test_bad_set_overrides_are_one_line_errors(item, expect, tmp_path, capsys):
+    out = tmp_path / "never"
+    assert cli.main(["fly", "missions/climb.yaml", "--set", item, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and expect in err, err
+    assert not out.exists()
