@@ -1,0 +1,68 @@
+"""Model against plant: ``autopilot compare [--log DIR] [--out DIR]`` (issue 6).
+
+The work is in :mod:`autopilot.compare.core` (the five parts, the summary, the table)
+and :mod:`autopilot.compare.plots`; this package module holds only the command-line
+hooks, so ``autopilot --help`` does not import numpy, the model or JSBSim.  Names of
+``core`` are reachable from here too (``autopilot.compare.run_compare``), imported on
+first use.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from autopilot.errors import AutopilotError
+
+
+def __getattr__(name):
+    """Forward ``autopilot.compare.<name>`` to :mod:`autopilot.compare.core` lazily."""
+    if name.startswith("__"):
+        raise AttributeError(name)
+    import importlib
+
+    core = importlib.import_module("autopilot.compare.core")
+    try:
+        return getattr(core, name)
+    except AttributeError:
+        raise AttributeError(f"module 'autopilot.compare' has no attribute {name!r}") from None
+
+
+# ---------------------------------------------------------------------------------
+# CLI
+# ---------------------------------------------------------------------------------
+
+def configure_cli(p) -> None:
+    """Add ``autopilot compare``'s arguments to an argparse parser."""
+    p.add_argument("--log", metavar="DIR", default=None,
+                   help="a run directory written by 'autopilot fly' (default: fly "
+                        "missions/tour.yaml first, into OUT/flight)")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="output directory (default runs/compare-YYYYmmdd-HHMMSS)")
+    p.add_argument("--samples", type=int, default=200,
+                   help="seeded envelope states for the derivative mismatch (default 200)")
+    p.add_argument("--seed", type=int, default=3, help="their seed (default 3)")
+    p.add_argument("--starts", type=int, default=300,
+                   help="at most this many start states along the log (default 300)")
+
+
+def run_cli(args) -> int:
+    """Run ``autopilot compare``; prints the table and returns 0 (guard results are in it)."""
+    if args.samples < 1:
+        raise AutopilotError(f"--samples {args.samples}: allowed an integer >= 1")
+    if args.starts < 1:
+        raise AutopilotError(f"--starts {args.starts}: allowed an integer >= 1")
+    if args.out:
+        out = Path(args.out)
+    else:
+        out = Path("runs") / f"compare-{time.strftime('%Y%m%d-%H%M%S')}"
+    from autopilot.compare.core import format_table, run_compare
+
+    summary = run_compare(out, args.log, n_envelope=args.samples, seed=args.seed,
+                          max_starts=args.starts)
+    print(format_table(summary))
+    print(f"\nwrote {out / 'summary.json'} and {len(summary.get('plots', []))} plots in "
+          f"{out / 'plots'}/ in {summary['wall_s']:.0f} s")
+    return 0
+
+
