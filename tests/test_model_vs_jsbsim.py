@@ -1,16 +1,13 @@
 """The model against the real JSBSim c172p: trim, linear modes, accelerations."""
 
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from autopilot.compare import core as cmp
 from autopilot.model import C172Model
 from autopilot.plant import C172Plant
-
-TOOL = Path(__file__).resolve().parent.parent / "tools" / "model_vs_plant.py"
 
 
 @pytest.fixture(scope="module")
@@ -36,14 +33,8 @@ def test_trim_matches_jsbsim(model, plant_trim):
 
 
 def _jsbsim_modes(plant):
-    import jsbsim
-
-    lin = jsbsim.FGLinearization(plant.fdm)
-    names = list(lin.x_names)
-    keep = [i for i, n in enumerate(names)
-            if n not in ("Rpm0", "Psi", "Latitude", "Longitude", "Alt")]
-    A = np.asarray(lin.system_matrix)[np.ix_(keep, keep)]
-    return np.linalg.eigvals(A)
+    # the compare module's FGLinearization at a fresh 45 m/s trim, 8-state submatrix
+    return cmp.jsbsim_modes(plant, 45.0)["eigenvalues"]
 
 
 def test_modes_match_jsbsim_linearization(model, plant_trim):
@@ -64,16 +55,15 @@ def test_modes_match_jsbsim_linearization(model, plant_trim):
 
 
 def test_accelerations_match_jsbsim_over_envelope(model):
-    spec = importlib.util.spec_from_file_location("model_vs_plant", TOOL)
-    mvp = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mvp)
-    X, U = mvp.sample_states(200, seed=3)
-    A_plant = mvp.plant_accelerations(X, U)
-    stats = mvp.compare(model, X, U, A_plant)
-    for c in ("udot", "vdot", "wdot"):
+    X, U = cmp.sample_states(200, seed=3)
+    plant = C172Plant()
+    plant.reset(h_m=1000.0, vt_mps=45.0)
+    A_plant, _ = cmp.plant_derivatives(plant, X, U)
+    stats = cmp.derivative_stats(model, X, U, A_plant)["accelerations"]
+    for c in ("udot_mps2", "vdot_mps2", "wdot_mps2"):
         assert stats[c]["median"] < 0.1 and stats[c]["p95"] < 0.5, (c, stats[c])
-    for c in ("pdot", "qdot", "rdot"):
+    for c in ("pdot_radps2", "qdot_radps2", "rdot_radps2"):
         assert stats[c]["median"] < 0.02 and stats[c]["p95"] < 0.1, (c, stats[c])
     # the guards are not vacuous: dropping the alpha-dot terms breaks the pitch guard
-    no_adot = mvp.compare(C172Model(alpha_dot=False), X, U, A_plant)
-    assert no_adot["qdot"]["median"] > 0.02
+    no_adot = cmp.derivative_stats(C172Model(alpha_dot=False), X, U, A_plant)["accelerations"]
+    assert no_adot["qdot_radps2"]["median"] > 0.02
