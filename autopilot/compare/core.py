@@ -539,6 +539,9 @@ def jsbsim_modes(plant, vt_mps: float, h_m: float = TRIM_H_M) -> dict:
     Modes at 45 m/s), Vt is converted from ft/s to m/s (a similarity transform: the
     eigenvalues do not change), and the remaining 8 states, which are in the order of
     ``autopilot.model.modes.MODE_STATES``, go through the same labelling as the model.
+    FGLinearization leaves JSBSim's integration suspended; it is resumed here.  Use a
+    plant that has not been through ``set_state`` (its reset would keep that state's
+    sideslip, see docs/compare.md).
 
     Returns
     -------
