@@ -23,6 +23,7 @@ IC_PSI_TRUE_RAD = "ic/psi-true-rad"
 IC_P_RAD_SEC = "ic/p-rad_sec"
 IC_Q_RAD_SEC = "ic/q-rad_sec"
 IC_R_RAD_SEC = "ic/r-rad_sec"
+IC_BETA_RAD = "ic/beta-rad"
 IC_VW_MAG_FPS = "ic/vw-mag-fps"
 #: the direction the IC's horizontal wind blows toward, degrees true
 IC_VW_DIR_DEG = "ic/vw-dir-deg"
@@ -123,3 +124,8 @@ AP_HEADING_HOLD = "ap/heading_hold"
 AP_HEADING_SETPOINT_DEG = "ap/heading_setpoint"
 AP_ALTITUDE_HOLD = "ap/altitude_hold"
 AP_ALTITUDE_SETPOINT_FT = "ap/altitude_setpoint"
+
+#: 1 stops the fuel burn (mass, CG and inertia stay at the loading the model uses)
+PROP_FUEL_FREEZE = "propulsion/fuel_freeze"
+#: fuel on board, lbs
+PROP_TOTAL_FUEL_LBS = "propulsion/total-fuel-lbs"

@@ -260,12 +260,19 @@ class C172Plant:
         self.set(jp.IC_VW_MAG_FPS, 0.0)
         self.set(jp.TURB_TYPE, jp.TURB_TYPE_NONE)  # REFERENCE: turbulence off for the trim
         self.set(jp.TURB_MILSPEC_SEVERITY, 0)
+        # Straight flight: a set_state before may have left sideslip (ic/v-fps), bank
+        # and rates in the initial condition, which ic/vt-fps alone would keep
+        # (measured: a 35 m/s reset after an envelope state trimmed at -8 deg beta).
+        # Zeroed first: JSBSim turns the heading when beta changes after psi is set.
+        # Alpha is left to the trim (zeroing it as well changed what FGLinearization
+        # returned after a later trim: phugoid 0.48j instead of 0.275j, measured).
+        for n in (jp.IC_BETA_RAD, jp.IC_PHI_RAD, jp.IC_P_RAD_SEC, jp.IC_Q_RAD_SEC,
+                  jp.IC_R_RAD_SEC):
+            self.set(n, 0.0)
         self.set(jp.IC_H_SL_FT, h_m * M_TO_FT)
         self.set(jp.IC_VT_FPS, vt_mps * M_TO_FT)
         self.set(jp.IC_PSI_TRUE_DEG, psi_deg)
         self.set(jp.IC_GAMMA_DEG, gamma_deg)
-        for n in (jp.IC_PHI_RAD, jp.IC_P_RAD_SEC, jp.IC_Q_RAD_SEC, jp.IC_R_RAD_SEC):
-            self.set(n, 0.0)
         # Neutral commands: the trim moves throttle, pitch trim, aileron and rudder but
         # never elevator-cmd-norm, so a deflection left from the last flight would stay.
         for n in self._cmd_nodes[1:] + self._trim_nodes:
@@ -521,10 +528,16 @@ class C172Plant:
         self._fdm.run_ic()
         self._pos_offset_m[:] = (x[XN], x[YE])
         self._set_freeze(True)
+        # No fuel burn while the engine settles: repeated set_state calls would
+        # otherwise lighten the aircraft (measured over one compare run: 0.09 m/s^2
+        # of vertical acceleration at trim), away from the loading the model uses.
+        fuel_frozen = self.get(jp.PROP_FUEL_FREEZE)
+        self.set(jp.PROP_FUEL_FREEZE, 1)
         run = self._fdm.run
         for _ in range(max(0, int(round(settle_s / self.dt_s)))):
             self._update_mixture()
             run()
+        self.set(jp.PROP_FUEL_FREEZE, fuel_frozen)
         self._set_freeze(False)
         # run_ic once more (it keeps the settled rpm, REFERENCE: Propulsion): FGPropagate's
         # multi-step integrators restart their derivative history here.  Without it, the

@@ -16,9 +16,11 @@ from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.plant import C172Plant
 from autopilot.states import (
     ALPHA,
+    BETA,
     DA,
     DE,
     DR,
+    PHI,
     PSI,
     THTL,
     VT,
@@ -237,3 +239,32 @@ def test_csv_log_and_flightgear_udp(tmp_path):
     assert "/fdm/jsbsim/" + jp.VT_FPS in header
     assert "/fdm/jsbsim/" + jp.FCS_ELEVATOR_POS_DEG in header
     assert len(lines) >= 1 + 120  # 1 s at 120 Hz
+
+
+def test_reset_after_set_state_is_a_fresh_straight_trim():
+    """set_state leaves sideslip, bank and rates in JSBSim's initial condition; a
+    reset afterwards must still trim straight and level, as on a fresh plant."""
+    fresh = C172Plant()
+    x_fresh = fresh.reset(h_m=1000.0, vt_mps=35.0)
+    plant = C172Plant()
+    x = plant.reset(h_m=1000.0, vt_mps=45.0)
+    odd = x.copy()
+    odd[BETA], odd[PHI], odd[P], odd[R] = np.radians(8.0), np.radians(-30.0), 0.2, -0.1
+    plant.set_state(odd, plant.trim_controls(), settle_s=1.0)
+    x_again = plant.reset(h_m=1000.0, vt_mps=35.0)
+    assert abs(np.degrees(x_again[BETA])) < 0.05
+    assert abs(np.degrees(x_again[PHI])) < 0.5
+    np.testing.assert_allclose(plant.trim_controls(), fresh.trim_controls(), atol=1e-3)
+    np.testing.assert_allclose(x_again[:9], x_fresh[:9], atol=1e-4)
+
+
+def test_set_state_settles_the_engine_without_burning_fuel():
+    plant = C172Plant()
+    x = plant.reset(h_m=1000.0, vt_mps=45.0)
+    fuel0 = plant.get(jp.PROP_TOTAL_FUEL_LBS)
+    for _ in range(5):
+        plant.set_state(x, plant.trim_controls(), settle_s=3.0)
+    assert plant.get(jp.PROP_TOTAL_FUEL_LBS) == fuel0
+    assert plant.get(jp.PROP_FUEL_FREEZE) == 0  # the flight itself still burns fuel
+    plant.advance(10.0)
+    assert plant.get(jp.PROP_TOTAL_FUEL_LBS) < fuel0

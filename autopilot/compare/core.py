@@ -32,11 +32,13 @@ from pathlib import Path
 
 import numpy as np
 
+from autopilot import jsbsim_props as jp
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.flightlog import INPUT_COLUMNS, read_log, write_json_atomic
 from autopilot.limits import U_MAX, U_MIN
 from autopilot.mission import STATE_KEY_OF
 from autopilot.model import C172Model, ModelOptions
+from autopilot.mpc.linearize import rk4_rollout, rk4_rollout_scalar
 from autopilot.mpc.settings import MPCSettings
 from autopilot.states import (
     NX,
@@ -46,12 +48,6 @@ from autopilot.states import (
     to_user_units,
     wrap_pi,
 )
-
-try:  # the scalar fast path the controller uses when present
-    from autopilot.mpc.linearize import rk4_rollout_scalar as _rollout_scalar
-except ImportError:  # pragma: no cover - older linearize.py
-    _rollout_scalar = None
-from autopilot.mpc.linearize import rk4_rollout
 
 #: the body accelerations compared in part 1, with their units
 ACCEL_KEYS = ("udot_mps2", "vdot_mps2", "wdot_mps2", "pdot_radps2", "qdot_radps2",
@@ -85,7 +81,6 @@ FT_TO_M = 0.3048
 #: FGPropulsion's switch that stops fuel burn (JSBSim property catalogue).  Every
 #: set_state settle runs the engine for SETTLE_S seconds: measured, 200 envelope states
 #: burned enough fuel to move wdot at trim by 0.024 m/s^2 (0.09 after a whole compare).
-FUEL_FREEZE = "propulsion/fuel_freeze"
 
 #: engine settling time at each state, s (REFERENCE: Propulsion, thrust t95 ~ 3 s; 4 s
 #: as tools/model_vs_plant.py used for the model issue's numbers)
@@ -135,8 +130,8 @@ def switchable_options() -> tuple[str, ...]:
 
 def _rollout(model, x0, U, dt_s, substeps):
     """The controller's own RK4 rollout (the scalar fast path when available)."""
-    if _rollout_scalar is not None and hasattr(model, "f_scalar"):
-        return _rollout_scalar(model.f_scalar, x0, U, dt_s, substeps)
+    if hasattr(model, "f_scalar"):
+        return rk4_rollout_scalar(model.f_scalar, x0, U, dt_s, substeps)
     return rk4_rollout(model.f, x0, U, dt_s, substeps)
 
 
@@ -280,7 +275,7 @@ def freeze_fuel(plant) -> None:
     ----------
     plant : C172Plant
     """
-    plant.set(FUEL_FREEZE, 1)
+    plant.set(jp.PROP_FUEL_FREEZE, 1)
 
 
 def plant_derivatives(plant, X, U, settle_s: float = SETTLE_S):
@@ -539,9 +534,7 @@ def jsbsim_modes(plant, vt_mps: float, h_m: float = TRIM_H_M) -> dict:
     Modes at 45 m/s), Vt is converted from ft/s to m/s (a similarity transform: the
     eigenvalues do not change), and the remaining 8 states, which are in the order of
     ``autopilot.model.modes.MODE_STATES``, go through the same labelling as the model.
-    FGLinearization leaves JSBSim's integration suspended; it is resumed here.  Use a
-    plant that has not been through ``set_state`` (its reset would keep that state's
-    sideslip, see docs/compare.md).
+    FGLinearization leaves JSBSim's integration suspended; it is resumed here.
 
     Returns
     -------
@@ -736,10 +729,9 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     pred["worst_at_horizon"] = {"state": worst, **at_h[worst]}
     timings["prediction_s"] = time.perf_counter() - t0
 
-    # parts 4 and 3 trim a plant that has never been through set_state: C172Plant.reset
-    # keeps the initial condition's sideslip that set_state wrote (measured: after an
-    # envelope state, reset(1000 m, 35 m/s) trimmed at beta = -8 deg, and
-    # FGLinearization then did not return)
+    # parts 4 and 3 trim a plant of their own, one that has never been through
+    # set_state (C172Plant.reset once kept the sideslip set_state wrote, and
+    # FGLinearization then did not return; reset now clears it, tests/test_plant.py)
     plant = C172Plant(run_dir=out_dir / ".jsbsim-trim")
     freeze_fuel(plant)
     t0 = time.perf_counter()
