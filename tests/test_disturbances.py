@@ -1,0 +1,61 @@
+"""Flying in wind and turbulence: missions/tour-gusty.yaml on JSBSim, real INL-MPC.
+
+The controller's model knows nothing of the wind or the turbulence; it sees only the
+plant's air-relative state each step. These tests check that it keeps flying the
+tour there, and that a seeded turbulent flight is reproducible.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from autopilot.flight import fly
+from autopilot.flightlog import read_log
+from autopilot.mission import load_mission
+
+MISSION = Path(__file__).resolve().parent.parent / "missions" / "tour-gusty.yaml"
+
+
+@pytest.fixture(scope="module")
+def gusty(tmp_path_factory):
+    out = tmp_path_factory.mktemp("gusty") / "run"
+    mission = load_mission(MISSION)
+    result = fly(mission, out, plots=False)
+    return result, read_log(out / "flight.csv"), json.loads((out / "summary.json").read_text())
+
+
+def test_rough_air_tour_completes_every_leg_in_order(gusty):
+    result, log, summary = gusty
+    assert result.status == "complete"
+    assert [leg["name"] for leg in summary["legs"]] == [
+        "climb", "heading-change", "coordinated-turn", "level-off"]
+    assert all(leg["settled"] for leg in summary["legs"])
+    assert sum(leg["fallbacks"] for leg in summary["legs"]) == 0
+    assert sum(leg["bound_violations_total"] for leg in summary["legs"]) == 0
+
+
+def test_rough_air_tour_holds_altitude_speed_and_sideslip(gusty):
+    """Measured (seed 7): |h - 1500| <= 20 m after the climb settles, |vt - 45| <= 6.1
+    m/s, |beta| <= 2.8 deg, with turbulence sigma ~1.5 m/s."""
+    _, log, summary = gusty
+    t_climbed = summary["legs"][0]["t_end_s"]
+    after = log["t_s"] >= t_climbed
+    assert np.abs(log["h_m"][after] - 1500.0).max() < 40.0
+    assert np.abs(log["vt_mps"] - 45.0).max() < 8.0
+    assert np.abs(log["beta_deg"]).max() < 5.0
+    assert np.all(log["mpc_iters"] <= 3)
+
+
+def test_same_seed_flies_the_same_flight(tmp_path):
+    """Two flights of the same seeded mission write identical states and controls."""
+    mission = load_mission(MISSION)
+    mission.legs = mission.legs[:1]  # the climb is enough to compare
+    logs = []
+    for k in range(2):
+        out = tmp_path / f"run{k}"
+        fly(mission, out, plots=False)
+        logs.append(read_log(out / "flight.csv"))
+    for col in ("h_m", "vt_mps", "beta_deg", "phi_deg", "thtl", "de_deg", "da_deg"):
+        np.testing.assert_array_equal(logs[0][col], logs[1][col])
