@@ -396,6 +396,9 @@ class C172Model:
     # -- Jacobians -------------------------------------------------------------------
     #: relative central-difference step (error ~ step^2 f''' + eps/step ~ 1e-10)
     fd_step = 1e-5
+    #: the columns of [x, u] perturbed: all but xN and yE, on which f does not depend
+    #: (flat earth, ISA by altitude only), so their Jacobian columns are exactly zero
+    _fd_columns = np.array([i for i in range(16) if i not in (9, 10)])
 
     def jacobians(self, X, U):
         """Jacobians A = df/dx and B = df/du on a batch, by batched central differences.
@@ -423,16 +426,19 @@ class C172Model:
         X = np.broadcast_to(X, (n, 12))
         U = np.broadcast_to(U, (n, 4))
         Z = np.concatenate([X, U], axis=1)                       # (n, 16)
-        step = self.fd_step * np.maximum(1.0, np.abs(Z))          # (n, 16)
-        E = np.eye(16)
-        dZ = step[:, :, None] * E[None, :, :]                     # (n, 16, 16)
+        cols = self._fd_columns                                   # (k,) perturbed
+        k = len(cols)
+        step = self.fd_step * np.maximum(1.0, np.abs(Z[:, cols]))  # (n, k)
+        dZ = np.zeros((n, k, 16))
+        dZ[:, np.arange(k), cols] = step
         Zp = (Z[:, None, :] + dZ).reshape(-1, 16)
         Zm = (Z[:, None, :] - dZ).reshape(-1, 16)
         Zall = np.concatenate([Zp, Zm], axis=0)
         F = self.f(Zall[:, :12], Zall[:, 12:])
-        fp, fm = F[: n * 16].reshape(n, 16, 12), F[n * 16:].reshape(n, 16, 12)
-        h2 = np.diagonal((Zp - Zm).reshape(n, 16, 16), axis1=1, axis2=2)  # 2 h as rounded
-        J = ((fp - fm) / h2[:, :, None]).transpose(0, 2, 1)        # (n, 12, 16)
+        fp, fm = F[: n * k].reshape(n, k, 12), F[n * k:].reshape(n, k, 12)
+        h2 = (Zp - Zm).reshape(n, k, 16)[:, np.arange(k), cols]  # 2 h as rounded
+        J = np.zeros((n, 12, 16))
+        J[:, :, cols] = ((fp - fm) / h2[:, :, None]).transpose(0, 2, 1)
         A, B = J[:, :, :12], J[:, :, 12:]
         if single:
             return A[0], B[0]
