@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from autopilot.errors import AutopilotError
 from autopilot.mission import (
     STATE_KEY_OF,
     LegRecord,
@@ -203,6 +204,44 @@ def read_log(path) -> dict:
         header = next(reader)
         rows = [r for r in reader if len(r) == len(header)]
     return columns_from_rows(header, rows)
+
+
+def read_run_log(run_dir, label: str = "") -> dict:
+    """Read ``flight.csv`` of a run directory, or raise one line saying what is wrong.
+
+    Parameters
+    ----------
+    run_dir : str or Path
+        A directory written by ``autopilot fly``.
+    label : str
+        Prefix naming where the path came from in messages (e.g. ``"--log "``).
+
+    Returns
+    -------
+    dict
+        The log's columns (:func:`read_log`), with at least one row.
+
+    Raises
+    ------
+    AutopilotError
+        If the directory or its flight.csv is missing, unreadable or empty.
+    """
+    run_dir = Path(run_dir)
+    csv_path = run_dir / "flight.csv"
+    allowed = "allowed: a run directory written by 'autopilot fly'"
+    if not run_dir.is_dir():
+        raise AutopilotError(f"{label}{run_dir}: no such directory; {allowed}")
+    if not csv_path.is_file():
+        raise AutopilotError(f"{label}{run_dir}: has no flight.csv; {allowed}")
+    try:
+        data = read_log(csv_path)
+    except (StopIteration, ValueError, KeyError, UnicodeDecodeError) as exc:
+        raise AutopilotError(f"{label}{csv_path}: not a flight log ({type(exc).__name__}); "
+                             "allowed: a flight.csv written by 'autopilot fly'") from None
+    if "t_s" not in data or data["t_s"].size == 0:
+        raise AutopilotError(f"{label}{csv_path}: has no rows; allowed: a flight log with "
+                             "at least one control step")
+    return data
 
 
 # ---------------------------------------------------------------------------------

@@ -18,8 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from autopilot.errors import AutopilotError  # noqa: E402
-from autopilot.flightlog import read_log  # noqa: E402
+from autopilot.flightlog import read_run_log  # noqa: E402
 
 PLOT_FILES = ("altitude_airspeed.png", "ground_track.png", "controls.png",
               "attitude.png", "mpc.png")
@@ -28,21 +27,7 @@ _BOUND_STYLE = {"color": "0.4", "linestyle": ":", "linewidth": 1.0}
 
 
 def _load(run_dir: Path):
-    csv_path = run_dir / "flight.csv"
-    if not run_dir.is_dir():
-        raise AutopilotError(f"{run_dir}: no such run directory; allowed: a directory "
-                             "written by 'autopilot fly'")
-    if not csv_path.is_file():
-        raise AutopilotError(f"{run_dir}: has no flight.csv; allowed: a directory written "
-                             "by 'autopilot fly'")
-    try:
-        data = read_log(csv_path)
-    except (StopIteration, ValueError, KeyError, UnicodeDecodeError) as exc:
-        raise AutopilotError(f"{csv_path}: not a flight log ({type(exc).__name__}); "
-                             "allowed: a flight.csv written by 'autopilot fly'") from None
-    if "t_s" not in data or data["t_s"].size == 0:
-        raise AutopilotError(f"{csv_path}: has no rows to plot; allowed: a flight log "
-                             "with at least one control step")
+    data = read_run_log(run_dir)
     summary = {}
     s_path = run_dir / "summary.json"
     if s_path.is_file():

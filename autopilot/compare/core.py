@@ -34,7 +34,7 @@ import numpy as np
 
 from autopilot import jsbsim_props as jp
 from autopilot.errors import AutopilotError, PlantHealthError
-from autopilot.flightlog import INPUT_COLUMNS, read_log, write_json_atomic
+from autopilot.flightlog import INPUT_COLUMNS, read_run_log, write_json_atomic
 from autopilot.limits import U_MAX, U_MIN
 from autopilot.mission import STATE_KEY_OF
 from autopilot.model import C172Model, ModelOptions
@@ -176,17 +176,7 @@ def load_log(log_dir) -> dict:
     """
     log_dir = Path(log_dir)
     csv_path = log_dir / "flight.csv"
-    if not log_dir.is_dir():
-        raise AutopilotError(f"--log {log_dir}: no such directory; allowed: a run "
-                             "directory written by 'autopilot fly'")
-    if not csv_path.is_file():
-        raise AutopilotError(f"--log {log_dir}: has no flight.csv; allowed: a run "
-                             "directory written by 'autopilot fly'")
-    try:
-        data = read_log(csv_path)
-    except (StopIteration, ValueError, UnicodeDecodeError) as exc:
-        raise AutopilotError(f"--log {csv_path}: not a flight log ({type(exc).__name__}); "
-                             "allowed: a flight.csv written by 'autopilot fly'") from None
+    data = read_run_log(log_dir, "--log ")
     need = ("t_s",) + STATE_KEYS + INPUT_COLUMNS
     missing = [c for c in need if c not in data]
     if missing:

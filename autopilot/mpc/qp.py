@@ -258,8 +258,24 @@ def _input_rows(d: StageData, hc, S):
     return du0, box_l, box_u, rate_l, rate_u
 
 
-class CondensedQP(_OSQPForm):
-    """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)]."""
+class _QPForm(_OSQPForm):
+    """What both QP forms share: shape, bounded states, slack weight, row screening.
+
+    Parameters
+    ----------
+    hp, hc, n, m : int
+        Prediction horizon, control horizon, states, inputs.
+    ib : array of int
+        The bounded states (one slack each).
+    osqp_settings : dict
+        Passed to ``OSQP.setup``.
+    slack_weight : float
+        w_s of the slack cost w_s (s^2 + s).
+    eps_refine : float
+        The finest tolerance of the refinement (see ``_OSQPForm._solve``).
+    screen_margin : float
+        See ``_ScreenedStateRows``.
+    """
 
     def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight, eps_refine=1e-5,
                  screen_margin=3.0):
@@ -273,11 +289,19 @@ class CondensedQP(_OSQPForm):
         super().__init__(osqp_settings, eps_refine)
         self.screen = _ScreenedStateRows(screen_margin)
         self.ib = ib
-        nb = len(self.ib)
-        self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, nb
+        self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, len(ib)
         self.w_s = slack_weight
-        nc = hc * m
-        self.nc, self.nz = nc, nc + nb
+        self.nc = hc * m
+
+
+class CondensedQP(_QPForm):
+    """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)]."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        hp, hc, m, nb, nc = self.hp, self.hc, self.m, self.nb, self.nc
+        osqp_settings, eps_refine = self.settings, self.eps_refine
+        self.nz = nc + nb
         self.n_rows = 2 * nc + 2 * hp * nb + nb
         self.P = _Pattern((self.nz, self.nz))
         iu, ju = np.triu_indices(nc)
@@ -411,26 +435,14 @@ class CondensedQP(_OSQPForm):
                         status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)
 
 
-class SparseQP(_OSQPForm):
+class SparseQP(_QPForm):
     """The same QP with the scaled state corrections as variables: [xi, delta, s]."""
 
-    def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight, eps_refine=1e-5,
-                 screen_margin=3.0):
-        ib = np.asarray(ib, dtype=np.int64)
-        osqp_settings = dict(osqp_settings)
-        if len(ib) == 0 and osqp_settings.get("polishing"):
-            # Without slack rows (always active at s = 0) a solve can end with an empty
-            # active set, where OSQP 1.x prints "Polishing not needed" to stdout
-            # whatever `verbose` says (osqp/osqp issue 785): solve tightly instead.
-            osqp_settings.update(polishing=False, eps_abs=eps_refine, eps_rel=eps_refine)
-        super().__init__(osqp_settings, eps_refine)
-        self.screen = _ScreenedStateRows(screen_margin)
-        self.ib = ib
-        nb = len(self.ib)
-        self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, nb
-        self.w_s = slack_weight
-        nc, nxi = hc * m, hp * n
-        self.nc, self.nxi, self.nz = nc, nxi, nxi + nc + nb
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        hp, hc, n, m, nb, nc = self.hp, self.hc, self.n, self.m, self.nb, self.nc
+        nxi = hp * n
+        self.nxi, self.nz = nxi, nxi + nc + nb
         cu, cs = nxi, nxi + nc
         self._tmap = tmap = control_horizon_map(hp, hc)
         E = rate_matrix(hc, m)
