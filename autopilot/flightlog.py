@@ -230,7 +230,7 @@ def read_run_log(run_dir, label: str = "") -> dict:
     csv_path = run_dir / "flight.csv"
     allowed = "allowed: a run directory written by 'autopilot fly'"
     if not run_dir.is_dir():
-        raise AutopilotError(f"{label}{run_dir}: no such directory; {allowed}")
+        raise AutopilotError(f"{label}{run_dir}: no such run directory; {allowed}")
     if not csv_path.is_file():
         raise AutopilotError(f"{label}{run_dir}: has no flight.csv; {allowed}")
     try:

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from autopilot import cli
+from autopilot.errors import AutopilotError
 from autopilot.flightlog import read_log
 from autopilot.model import C172Model
 from autopilot.model.engine_lag import THTL_EFF, EngineLagModel
@@ -62,32 +63,51 @@ def test_observer_is_the_exact_lag_of_the_commands():
     assert x[THTL_EFF] == pytest.approx(1.0 - 0.4 * math.exp(-0.5 / 1.3))
 
 
-def test_controller_uses_the_13_state_model_only_when_asked():
-    assert INLMPC(BASE, MPCSettings()).nx == 12
-    assert INLMPC(BASE, MPCSettings(engine_lag_s=1.3)).nx == 13
+def test_controller_predicts_with_the_engine_lag_state_by_default():
+    assert MPCSettings().engine_lag_s == 1.3
+    assert INLMPC(BASE, MPCSettings()).nx == 13
+    assert INLMPC(BASE, MPCSettings(engine_lag_s=0.0)).nx == 12  # the paper's 12 states
 
 
-def test_engine_lag_removes_the_level_off_oscillation_in_flight(tmp_path, capsys):
-    """The paper's climb on JSBSim: with the lag state, airspeed settles after level-off.
+def test_engine_lag_on_a_model_without_an_engine_is_a_clear_error():
+    class Plain:
+        def f(self, x, u):
+            return np.zeros_like(x)
 
-    Measured (85..200 s): airspeed std 0.055 m/s and peak-to-peak 0.37 m/s with the
-    12-state model, 0.001 and 0.016 m/s with the engine-lag state; the altitude
-    overshoot falls from 2.6 m to 2.1 m.
+        def jacobians(self, X, U):
+            return np.zeros((len(X), 12, 12)), np.zeros((len(X), 12, 4))
+
+    with pytest.raises(AutopilotError, match="engine_lag_s.*no throttle-driven engine"):
+        INLMPC(Plain(), MPCSettings())
+    assert INLMPC(Plain(), MPCSettings(engine_lag_s=0.0)).nx == 12
+
+
+def _fly_heading(tmp_path, *extra):
+    out = tmp_path / ("run" + "".join(extra).replace("=", "-"))
+    assert cli.main(["fly", "missions/heading.yaml", "--out", str(out), "--no-plots",
+                     "--quiet", *extra]) == 0
+    return read_log(out / "flight.csv"), json.loads((out / "summary.json").read_text())
+
+
+def test_engine_lag_removes_the_throttle_oscillation_in_flight(tmp_path, capsys):
+    """The paper's heading change on JSBSim, after the turn (40..120 s).
+
+    Measured: with the paper's 12-state model (``--set engine_lag_s=0``) throttle and
+    airspeed keep oscillating (period ~5 s: throttle peak-to-peak 0.11, airspeed 0.29
+    m/s) and most steps need a second Table 1 iteration (1.85 a step); with the
+    default engine-lag state both are still (peak-to-peak < 0.001) at 1.15 iterations.
     """
-    out = tmp_path / "lag"
-    assert cli.main(["fly", "missions/climb.yaml", "--set", "engine_lag_s=1.3",
-                     "--out", str(out), "--no-plots", "--quiet"]) == 0
-    log = read_log(out / "flight.csv")
-    t = log["t_s"]
-    after = (t >= 85.0) & (t < 200.0)
-    assert log["vt_mps"][after].std() < 0.01
-    assert np.ptp(log["thtl"][after]) < 0.05
-    summary = json.loads((out / "summary.json").read_text())
-    assert summary["cli"]["set"] == {"engine_lag_s": 1.3}
-    leg = summary["legs"][0]
-    assert leg["settled"] and leg["fallbacks"] == 0
-    assert leg["states"]["h_m"]["overshoot"] < 5.0
-    assert leg["bound_violations_total"] == 0
+    runs = {lag: _fly_heading(tmp_path, "--set", f"engine_lag_s={lag}") for lag in (0, 1.3)}
+    assert runs[0][1]["cli"]["set"] == {"engine_lag_s": 0}
+    p2p = {}
+    for lag, (log, summary) in runs.items():
+        after = log["t_s"] >= 40.0
+        p2p[lag] = (np.ptp(log["thtl"][after]), np.ptp(log["vt_mps"][after]))
+        leg = summary["legs"][0]
+        assert leg["fallbacks"] == 0 and leg["bound_violations_total"] == 0
+    assert p2p[0][0] > 0.05 and p2p[0][1] > 0.2     # the 12-state model oscillates
+    assert p2p[1.3][0] < 0.02 and p2p[1.3][1] < 0.05  # the lag state settles
+    assert runs[1.3][0]["mpc_iters"].mean() < runs[0][0]["mpc_iters"].mean()
 
 
 @pytest.mark.parametrize("item, expect", [

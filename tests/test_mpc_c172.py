@@ -1,7 +1,8 @@
 """INL-MPC on the controller's own C172 model (issue 4's acceptance, no JSBSim).
 
 Flying the model with itself as the plant separates controller faults from
-model-plant mismatch.
+model-plant mismatch. The plant here is the 12-state model, so the controller
+predicts with it too (``engine_lag_s = 0``): model and plant are the same.
 """
 
 import math
@@ -35,9 +36,14 @@ def paper_target(maneuver):
     return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1))
 
 
+def own(**kw):
+    """Settings for flying the 12-state model with itself (no engine-lag state)."""
+    return MPCSettings(engine_lag_s=0.0, **kw)
+
+
 def fly_model(target, seconds, x0=X_TRIM, u0=U_TRIM, settings=None):
     """Closed loop with the model as the plant (RK4, 16 sub-steps per dT)."""
-    ctrl = INLMPC(MODEL, settings or MPCSettings())
+    ctrl = INLMPC(MODEL, settings or own())
     dt = ctrl.s.dt_s
     x, u = x0.copy(), u0.copy()
     xs, us, diags = [x], [], []
@@ -53,7 +59,7 @@ def fly_model(target, seconds, x0=X_TRIM, u0=U_TRIM, settings=None):
 
 @pytest.fixture(scope="module")
 def first_climb_step():
-    ctrl = INLMPC(MODEL, MPCSettings())
+    ctrl = INLMPC(MODEL, own())
     u, diag = ctrl.step(X_TRIM, U_TRIM, paper_target("climb"))
     return ctrl, u, diag
 
@@ -124,7 +130,7 @@ def test_heading_set_point_across_north_turns_the_short_way():
     x0[PSI] = math.radians(350.0)
     target = paper_target("heading")
     target.x_sp[PSI] = math.radians(20.0)
-    _, diag = INLMPC(MODEL, MPCSettings()).step(x0, U_TRIM, target)
+    _, diag = INLMPC(MODEL, own()).step(x0, U_TRIM, target)
     assert diag.x_pred[:, PHI].max() > math.radians(3.0)   # right bank
     assert diag.x_pred[-1, PSI] > x0[PSI] + math.radians(5.0)  # towards 380 deg == 20 deg
 
@@ -190,7 +196,7 @@ def test_line_search_stops_plan_cycling_in_a_descent_at_idle():
     runs = {}
     for ls in (False, True):
         xs, us, diags, s = fly_model(target, 90.0, x0=x0, u0=u0,
-                                     settings=MPCSettings(line_search=ls))
+                                     settings=own(line_search=ls))
         assert not any(d.fallback for d in diags)
         _assert_inputs_within_bounds(us, s, u0)
         runs[ls] = (xs, us)

@@ -113,7 +113,8 @@ def _unconstrained_settings(hp=12, hc=9, big=50.0, rate=1e3, polish=False):
     return MPCSettings(hp=hp, hc=hc, x_min=-inf, x_max=inf,
                        u_min=np.full(NU, -big), u_max=np.full(NU, big),
                        udot_min=np.full(NU, -rate), udot_max=np.full(NU, rate),
-                       osqp_eps_abs=1e-7, osqp_eps_rel=1e-7, osqp_polish=polish)
+                       osqp_eps_abs=1e-7, osqp_eps_rel=1e-7, osqp_polish=polish,
+                       engine_lag_s=0.0)
 
 
 def _reference_qp(model, s, x0, u0, target):

@@ -307,6 +307,8 @@ class C172Model:
 
     nx = 12
     nu = 4
+    #: u[0] drives an engine whose lag ``autopilot.model.engine_lag`` can add
+    has_engine = True
 
     def __init__(self, options: ModelOptions | None = None, data_path=DATA_FILE, **overrides):
         opts = options or ModelOptions()

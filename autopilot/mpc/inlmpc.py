@@ -15,6 +15,7 @@ import time
 
 import numpy as np
 
+from autopilot.errors import AutopilotError
 from autopilot.mpc.linearize import (
     affine_terms,
     discretize,
@@ -54,6 +55,11 @@ class INLMPC:
         self.s = settings if settings is not None else MPCSettings()
         self.s.validate()
         if self.s.engine_lag_s > 0 and getattr(model, "nx", NX) == NX:
+            if not getattr(model, "has_engine", False):
+                raise AutopilotError(
+                    f"controller setting 'engine_lag_s' = {self.s.engine_lag_s!r}: the "
+                    f"model {type(model).__name__} has no throttle-driven engine; allowed "
+                    "0 for it (engine_lag_s applies to C172Model)")
             from autopilot.model.engine_lag import EngineLagModel
 
             model = EngineLagModel(model, self.s.engine_lag_s)

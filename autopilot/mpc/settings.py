@@ -82,10 +82,14 @@ class MPCSettings:
     line_search_halvings : int
         How many times a step may be halved before the current plan is kept.
     engine_lag_s : float
-        0 (default) predicts with the paper's 12-state model.  A positive value adds
-        the engine's response to throttle as a 13th state, a first-order lag with
-        this time constant (``autopilot.model.engine_lag``); the c172p measures
-        ~1.3 s.
+        The engine's response to throttle as a 13th model state, a first-order lag
+        with this time constant (``autopilot.model.engine_lag``; Stevens & Lewis's
+        F-16 model carries a power lag the same way).  Default 1.3 s, measured on the
+        c172p (throttle steps: t63 1.45-1.57 s, least-squares first-order fit
+        1.2-1.3 s).  0 predicts with the paper's 12-state model, whose instant thrust
+        leaves a lightly damped airspeed/throttle oscillation on JSBSim (README,
+        "Beyond the paper").  Needs a model with a throttle-driven engine
+        (``C172Model``); other models take 0.
     state_screen_margin : float
         State-bound rows whose reference is farther than this many typical
         deviations inside the bound are left out of the QP until the solution
@@ -115,7 +119,7 @@ class MPCSettings:
     osqp_max_iter: int = 4000
     osqp_polish: bool = True
     state_screen_margin: float = 3.0
-    engine_lag_s: float = 0.0
+    engine_lag_s: float = 1.3
     line_search: bool = True
     line_search_halvings: int = 2
 
