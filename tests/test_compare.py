@@ -118,7 +118,12 @@ def test_every_simplification_is_measured_and_the_guards_can_fail(result):
     _, s = result
     simp = s["simplifications"]
     assert set(simp["options"]) == {"alpha_dot", "propwash", "prop_torque", "gyroscopic",
-                                    "p_factor", "thrust_offset", "moment_transfer"}
+                                    "p_factor", "thrust_offset", "moment_transfer",
+                                    "engine_lag"}
+    # the controller's engine-lag state matters for the prediction only
+    lag = simp["options"]["engine_lag"]
+    assert lag["cost"]["derivatives"] == 0.0 and lag["cost"]["modes"] == 0.0
+    assert lag["cost"]["prediction"] > 0.0
     # REFERENCE: Cmadot is ~37 % of the pitch damping, so without alpha-dot the envelope
     # derivative guard fails and the short period moves
     assert simp["options"]["alpha_dot"]["score"]["derivatives"] > 1.0

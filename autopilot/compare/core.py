@@ -398,16 +398,34 @@ def plant_predictions(plant, log: dict, starts, n_steps: int, settle_s: float = 
     return out
 
 
-def model_predictions(model, log: dict, starts, n_steps: int, substeps: int) -> np.ndarray:
+def model_predictions(model, log: dict, starts, n_steps: int, substeps: int,
+                      engine_lag_s: float = 0.0) -> np.ndarray:
     """The controller's rollout from each start state under the logged controls.
+
+    With ``engine_lag_s`` > 0 the rollout is the controller's 13-state model
+    (``autopilot.model.engine_lag``): its effective throttle at each start is what the
+    controller's observer would hold there, the lag run over the logged throttle from
+    the first row (taken as settled).
 
     Returns
     -------
     numpy.ndarray, shape (len(starts), n_steps + 1, 12)
     """
     dt = log["dt_s"]
-    return np.stack([_rollout(model, log["x"][i], log["u"][i:i + n_steps], dt, substeps)
-                     for i in starts])
+    if engine_lag_s <= 0:
+        return np.stack([_rollout(model, log["x"][i], log["u"][i:i + n_steps], dt, substeps)
+                         for i in starts])
+    from autopilot.model.engine_lag import EngineLagModel
+
+    lag = EngineLagModel(model, engine_lag_s)
+    thtl = log["u"][:, 0]
+    decay = math.exp(-dt / engine_lag_s)
+    eff = np.empty(len(thtl))
+    eff[0] = thtl[0]
+    for k in range(len(thtl) - 1):
+        eff[k + 1] = thtl[k] + (eff[k] - thtl[k]) * decay
+    return np.stack([_rollout(lag, np.append(log["x"][i], eff[i]), log["u"][i:i + n_steps],
+                              dt, substeps)[:, :NX] for i in starts])
 
 
 def prediction_stats(X_model, X_ref) -> dict:
@@ -695,7 +713,8 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     # part 2
     t0 = time.perf_counter()
     Xp = plant_predictions(plant, log, starts, n_steps)
-    Xm = model_predictions(full, log, starts, n_steps, settings.substeps)
+    Xm = model_predictions(full, log, starts, n_steps, settings.substeps,
+                           settings.engine_lag_s)
     X_log = np.stack([log["x"][i:i + n_steps + 1] for i in starts])
     pred = prediction_stats(Xm, Xp)
     typ = _x_typ_user()
@@ -704,9 +723,12 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
         "lookahead_s": look_s, "n_starts": int(starts.size),
         "start_t_s": log["t_s"][starts].tolist(), "dt_s": log["dt_s"],
         "substeps": settings.substeps, "horizon_s": look_s[-1],
+        "engine_lag_s": settings.engine_lag_s,
         "plant_vs_log": prediction_stats(Xp, X_log), "x_typ": typ,
         "method": ("From each start row the logged controls of the next hp rows are "
                    "held, each for its dT, and fed to the controller's RK4 rollout "
+                   "(its default model: with the engine-lag state, observed from the "
+                   "logged throttle) "
                    "and to JSBSim put at the logged state by C172Plant.set_state; "
                    "errors are model minus JSBSim. plant_vs_log is JSBSim "
                    "re-initialized against the flown log itself: what the "
@@ -749,8 +771,8 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     for name, m in ablated.items():
         d_env = derivative_stats(m, Xe, Ue, acc_e)
         d_log = derivative_stats(m, Xl, Ul, acc_l)
-        p = prediction_stats(model_predictions(m, log, starts, n_steps, settings.substeps),
-                             Xp)
+        p = prediction_stats(model_predictions(m, log, starts, n_steps, settings.substeps,
+                                               settings.engine_lag_s), Xp)
         md = [{"vt_mps": vt, **mode_comparison(model_modes_at(m, vt), jsb[vt])}
               for vt in MODE_TRIMS_MPS]
         score = {"derivatives": derivative_guard(d_env)["score"],
@@ -763,6 +785,18 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
             "prediction_rms_at_horizon": {k: p["rms"][k][-1] for k in STATE_KEYS},
             "modes": md, "score": score,
             "cost": {k: score[k] - base[k] for k in base}}
+    if settings.engine_lag_s > 0:
+        # The controller's engine-lag state (not a ModelOptions switch): at a settled
+        # engine it changes neither the derivatives nor the modes, only the prediction.
+        p = prediction_stats(model_predictions(full, log, starts, n_steps,
+                                               settings.substeps), Xp)
+        score = dict(base, prediction=prediction_score(p, typ))
+        simp["engine_lag"] = {
+            "prediction_rms_at_horizon": {k: p["rms"][k][-1] for k in STATE_KEYS},
+            "score": score, "cost": {k: score[k] - base[k] for k in base},
+            "note": "the controller's 13th state (MPCSettings.engine_lag_s); off = the "
+                    "paper's 12-state model; derivatives and modes are at a settled "
+                    "engine, where it changes nothing"}
     costliest = {part: max(simp, key=lambda n, part=part: simp[n]["cost"][part])
                  for part in base}
     timings["simplifications_s"] = time.perf_counter() - t0
