@@ -347,11 +347,25 @@ class CondensedQP(_QPForm):
             self._free = free
 
     def shift(self):
+        """Shift the duals of both OSQP instances one stage (see ``_OSQPForm.shift``)."""
         super().shift()
         if self._free is not None:
             self._free.shift()
 
     def solve(self, d: StageData) -> QPResult:
+        """Condense one linearization into the QP, solve it, and map the answer back.
+
+        Parameters
+        ----------
+        d : StageData
+            The stage matrices, reference plan and prediction, weights and bounds.
+
+        Returns
+        -------
+        QPResult
+            The new plan and its linear prediction, or ``U = None`` when OSQP did not
+            return a usable solution.
+        """
         t0 = time.perf_counter()
         hp, hc, n, m, nb, nc = self.hp, self.hc, self.n, self.m, self.nb, self.nc
         S_m = d.u_max - d.u_min
@@ -484,6 +498,19 @@ class SparseQP(_QPForm):
             self._stage_shift(hp, nb, r + hp * nb), r + 2 * hp * nb + np.arange(nb)])
 
     def solve(self, d: StageData) -> QPResult:
+        """Condense one linearization into the QP, solve it, and map the answer back.
+
+        Parameters
+        ----------
+        d : StageData
+            The stage matrices, reference plan and prediction, weights and bounds.
+
+        Returns
+        -------
+        QPResult
+            The new plan and its linear prediction, or ``U = None`` when OSQP did not
+            return a usable solution.
+        """
         t0 = time.perf_counter()
         hp, hc, n, m, nb, nc, nxi = self.hp, self.hc, self.n, self.m, self.nb, self.nc, self.nxi
         S_m = d.u_max - d.u_min
