@@ -169,3 +169,24 @@ def test_short_log_and_existing_summary_are_refused(tmp_path, capsys):
     (done / "summary.json").write_text("{}")
     assert cli.main(["compare", "--log", str(run), "--out", str(done)]) == 2
     assert "already holds a summary.json" in capsys.readouterr().err
+
+
+def test_cli_exit_code_says_whether_the_guards_pass(result, tmp_path, capsys, monkeypatch):
+    """0 when the model meets its guards (a real short run), 1 when it does not."""
+    out, _ = result
+    flight = out.parent / "flight"
+    assert cli.main(["compare", "--log", str(flight), "--out", str(tmp_path / "ok"),
+                     "--samples", "10", "--starts", "2"]) == 0
+    assert "guards (model issue): all pass" in capsys.readouterr().out
+    # The same command on a summary whose guards fail (as a regressed model's would).
+    real = core.run_compare
+
+    def regressed(*args, **kwargs):
+        summary = real(*args, **kwargs)
+        summary["guards_ok"] = False
+        return summary
+
+    monkeypatch.setattr(core, "run_compare", regressed)
+    assert cli.main(["compare", "--log", str(flight), "--out", str(tmp_path / "bad"),
+                     "--samples", "10", "--starts", "2"]) == 1
+    assert "fails the model issue's guards" in capsys.readouterr().err

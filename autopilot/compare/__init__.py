@@ -9,6 +9,7 @@ first use.
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -47,7 +48,11 @@ def configure_cli(p) -> None:
 
 
 def run_cli(args) -> int:
-    """Run ``autopilot compare``; prints the table and returns 0 (guard results are in it)."""
+    """Run ``autopilot compare``; prints the table.
+
+    Returns 0 when the model meets the model issue's guards and 1 when it does not
+    (a model regression), so scripts and CI can act on it; 2 is a user error.
+    """
     if args.samples < 1:
         raise AutopilotError(f"--samples {args.samples}: allowed an integer >= 1")
     if args.starts < 1:
@@ -63,6 +68,10 @@ def run_cli(args) -> int:
     print(format_table(summary))
     print(f"\nwrote {out / 'summary.json'} and {len(summary.get('plots', []))} plots in "
           f"{out / 'plots'}/ in {summary['wall_s']:.0f} s")
+    if not summary["guards_ok"]:
+        print("autopilot compare: the model fails the model issue's guards (see the table)",
+              file=sys.stderr)
+        return 1
     return 0
 
 
