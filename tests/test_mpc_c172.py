@@ -205,3 +205,18 @@ def test_line_search_stops_plan_cycling_in_a_descent_at_idle():
     vt_dev = {ls: np.abs(runs[ls][0][:, VT] - 45.0).max() for ls in runs}
     assert vt_dev[True] < vt_dev[False]
     assert np.abs(runs[True][0][-1, H] - 1200.0) < 50.0  # still descending to 1200 m
+
+
+def test_time_budget_cuts_iterations_and_keeps_a_valid_plan():
+    """The first climb step needs maxIter = 3 iterations; a 1 ms budget stops after the
+    first (which always runs), flags it, and still returns a plan inside every bound."""
+    target = paper_target("climb")
+    _, free = INLMPC(MODEL, own()).step(X_TRIM, U_TRIM, target)
+    assert free.iterations == 3 and not free.budget_stop
+    ctrl = INLMPC(MODEL, own(time_budget_ms=1.0))
+    u, diag = ctrl.step(X_TRIM, U_TRIM, target)
+    assert diag.budget_stop and diag.iterations == 1 and not diag.fallback
+    s = ctrl.s
+    assert np.all(u >= s.u_min) and np.all(u <= s.u_max)
+    assert np.all(np.abs(u - U_TRIM) <= s.udot_max * s.dt_s + 1e-9)
+    assert u[THTL] > U_TRIM[THTL]  # it still climbs

@@ -183,8 +183,15 @@ class INLMPC:
         J_U = nl_cost(X[0], U) if line_search else float("nan")
         diag.t_rollout_ms += _ms(t0, time.perf_counter())
         best = X_lin = None
+        budget_s = s.time_budget_ms * 1e-3
+        t_prev = None  # start of the last iteration: its length estimates the next one's
         for it in range(s.max_iter):
             t1 = time.perf_counter()
+            if (budget_s > 0 and t_prev is not None and best is not None
+                    and t1 - t_start + (t1 - t_prev) > budget_s):
+                diag.budget_stop = True  # another iteration would overrun the budget
+                break
+            t_prev = t1
             At, Bt, X_ref = self._linearize(x0, X, U, dt)
             t2 = time.perf_counter()
             res = qp.solve(StageData(At, Bt, X_ref, U, u0, x_sp, qt_full, rt, x_typ,
@@ -217,10 +224,16 @@ class INLMPC:
             t3 = time.perf_counter()
             tries = []
             alpha = 1.0
+            t_try = 0.0
             for _ in range(s.line_search_halvings + 1):
+                t4 = time.perf_counter()
+                if tries and budget_s > 0 and t4 - t_start + t_try > budget_s:
+                    diag.budget_stop = True  # no time for a smaller step: the best tried
+                    break
                 U_try = U + alpha * (res.U - U)
                 X_try = self._rollout(x0, U_try, dt, s.substeps)
                 tries.append((nl_cost(X_try[0], U_try), alpha, U_try, X_try))
+                t_try = time.perf_counter() - t4
                 if tries[-1][0] <= J_U:
                     break
                 alpha *= 0.5

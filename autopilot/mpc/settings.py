@@ -81,6 +81,11 @@ class MPCSettings:
         extreme plans (measured in a descent at idle: README).
     line_search_halvings : int
         How many times a step may be halved before the current plan is kept.
+    time_budget_ms : float
+        0 (default): no budget, the paper's iteration.  A positive value stops a step's
+        iterations (and line-search halvings) when the next one, estimated by the
+        last, would end past this many ms of wall time; the best plan so far is
+        applied and ``budget_stop`` is flagged.  The first iteration always runs.
     engine_lag_s : float
         The engine's response to throttle as a 13th model state, a first-order lag
         with this time constant (``autopilot.model.engine_lag``; Stevens & Lewis's
@@ -119,6 +124,7 @@ class MPCSettings:
     osqp_max_iter: int = 4000
     osqp_polish: bool = True
     state_screen_margin: float = 3.0
+    time_budget_ms: float = 0.0
     engine_lag_s: float = 1.3
     line_search: bool = True
     line_search_halvings: int = 2
@@ -152,6 +158,8 @@ class MPCSettings:
                 or self.line_search_halvings < 0):
             bad("line_search_halvings", "an integer >= 0")
         self.line_search = bool(self.line_search)
+        if not (self.time_budget_ms >= 0):
+            bad("time_budget_ms", "a number of ms >= 0 (0: no budget)")
         if not (self.engine_lag_s >= 0):
             bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
         if not (self.state_screen_margin >= 0):
@@ -209,6 +217,8 @@ class StepDiagnostics:
         lowered the cost and the current plan was kept).
     fallback : bool
         True when no QP solved and the previous plan's next control was used.
+    budget_stop : bool
+        True when ``time_budget_ms`` cut the step's iterations short.
     t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
         Wall time split; the total covers the whole step, all iterations.
     """
@@ -225,6 +235,7 @@ class StepDiagnostics:
     cost_nonlinear: float = float("nan")
     step_sizes: list = field(default_factory=list)
     fallback: bool = False
+    budget_stop: bool = False
     t_rollout_ms: float = 0.0
     t_linearize_ms: float = 0.0
     t_condense_ms: float = 0.0
