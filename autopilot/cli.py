@@ -187,6 +187,7 @@ class ProgressBar:
 
     def __call__(self, t_s, total_s, leg_index, leg_name):
         """Redraw at most every 2 s of mission time."""
+        self._latest = (t_s, total_s, leg_index, leg_name)
         if t_s - self._last < 2.0 and t_s > 0:
             return
         self._last = t_s
@@ -196,8 +197,12 @@ class ProgressBar:
         self.stream.write(f"\r[{bar}] t = {t_s:6.1f} s  leg {leg_index + 1}: {leg_name:<20.20}")
         self.stream.flush()
 
-    def finish(self):
-        """End the bar's line."""
+    def finish(self, complete: bool = False):
+        """End the bar's line; a completed flight fills it (legs can end early)."""
+        if complete and getattr(self, "_latest", None) is not None:
+            t_s, _, leg_index, leg_name = self._latest
+            self._last = -1.0
+            self(t_s, t_s, leg_index, leg_name)
         if self._last >= 0:
             self.stream.write("\n")
             self.stream.flush()
@@ -282,7 +287,7 @@ def _run_fly(args) -> int:
         print(f"autopilot: interrupted; the log so far is in {out}/", file=sys.stderr)
         return EXIT_INTERRUPTED
     if bar:
-        bar.finish()
+        bar.finish(complete=result.status == "complete")
     if show:
         print(results_table(result.summary))
         print(f"\n{mission.name}: {result.status}"

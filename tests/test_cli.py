@@ -90,6 +90,14 @@ def test_progress_bar_only_on_a_terminal():
     text = stream.getvalue()
     assert "[..........] t =    0.0 s  leg 1: climb" in text
     assert "[#####.....] t =   50.0 s" in text and text.endswith("\n")
+    # A mission whose legs settle early ends complete: the bar is filled at the end.
+    stream = Tty()
+    bar = cli.ProgressBar(stream, width=10)
+    bar(0.0, 570.0, 0, "climb")
+    bar(158.5, 570.0, 3, "level-off")
+    bar.finish(complete=True)
+    assert stream.getvalue().rstrip("\n").endswith("[##########] t =  158.5 s  leg 4: "
+                                                    "level-off           ")
 
 
 class _Dive:
