@@ -1,8 +1,10 @@
-"""Flying in wind and turbulence: missions/tour-gusty.yaml on JSBSim, real INL-MPC.
+"""Missions beyond the paper's three, on JSBSim with the real INL-MPC.
 
-The controller's model knows nothing of the wind or the turbulence; it sees only the
-plant's air-relative state each step. These tests check that it keeps flying the
-tour there, and that a seeded turbulent flight is reproducible.
+- missions/tour-gusty.yaml: wind and turbulence. The controller's model knows nothing
+  of either; it sees only the plant's air-relative state each step. These tests check
+  that it keeps flying the tour there, and that a seeded turbulent flight is
+  reproducible.
+- missions/heading-bank30.yaml: a user's soft state bound (bank angle) is honoured.
 """
 
 import json
@@ -59,3 +61,19 @@ def test_same_seed_flies_the_same_flight(tmp_path):
         logs.append(read_log(out / "flight.csv"))
     for col in ("h_m", "vt_mps", "beta_deg", "phi_deg", "thtl", "de_deg", "da_deg"):
         np.testing.assert_array_equal(logs[0][col], logs[1][col])
+
+
+def test_a_soft_bank_bound_limits_the_heading_change(tmp_path):
+    """missions/heading-bank30.yaml: the paper's heading change banks to ~45 deg; with a
+    +-30 deg soft bound on phi it banks to 30.0 deg and still reaches 90 deg (measured:
+    max |phi| 30.01 deg, within 1 deg of 90 from 16.5 s instead of 15.5 s)."""
+    mission = load_mission(MISSION.parent / "heading-bank30.yaml")
+    out = tmp_path / "run"
+    result = fly(mission, out, plots=False)
+    log = read_log(out / "flight.csv")
+    assert result.status == "complete"
+    assert np.abs(log["phi_deg"]).max() < 30.5
+    late = log["t_s"] >= 30.0
+    assert np.abs(log["psi_deg"][late] - 90.0).max() < 1.0
+    assert np.abs(log["h_m"] - 1000.0).max() < 10.0
+    assert log["fallback"].sum() == 0

@@ -1,0 +1,23 @@
+# The paper's heading change (missions/heading.yaml) with one addition: a soft state
+# bound of +-30 deg on the bank angle. The paper weights no bank angle in this
+# maneuver, so the controller banks to ~45 deg to turn fastest; a bound in the
+# mission's bounds.states section is how a user limits it. Like the paper's bounds it
+# is soft (a slack in typical deviations with a large penalty), so a linearization
+# error can never make the QP infeasible.
+mission: heading-bank30
+description: "Paper experiment 2 with a 30 deg bank limit (a soft state bound)"
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3}   # SPEC section 6
+bounds:                                                 # SPEC section 6
+  inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
+  rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
+  states: {vt_mps: [10, 76], alpha_deg: [-16, 16], beta_deg: [-15, 15], h_m: [0, 4000],
+          phi_deg: [-30, 30]}   # the only change: a bank limit
+legs:
+  - name: heading-change
+    setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: 90, h_m: 1000}
+    q: {vt_mps: 10, beta_deg: 1, psi_deg: 1, h_m: 10}
+    r: 0.1
+    end:
+      duration_s: 120
+      settled: {tolerances: {psi_deg: 1}, for_s: 10}   # measured and reported only
