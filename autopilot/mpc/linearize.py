@@ -6,7 +6,6 @@ u^1 .. u^hp, where u^(k+1) acts on interval k (from x^k to x^(k+1)).
 """
 
 import numpy as np
-from scipy.linalg import expm
 
 
 def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
@@ -146,6 +145,8 @@ def discretize(A, B, dt):
 
 def discretize_reference(A, B, dt):
     """Eqs. 14-15 by the definition: scipy's expm of [[A, I], [0, 0]] dt, stage by stage."""
+    from scipy.linalg import expm  # only the reference needs it (and it costs 0.16 s)
+
     hp, n, _ = A.shape
     At, Gt = np.empty_like(A), np.empty_like(A)
     for k in range(hp):
