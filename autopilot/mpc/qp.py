@@ -293,6 +293,22 @@ class _QPForm(_OSQPForm):
         self.w_s = slack_weight
         self.nc = hc * m
 
+    def solve(self, d: "StageData") -> "QPResult":
+        """Condense one linearization into the QP, solve it, and map the answer back.
+
+        Parameters
+        ----------
+        d : StageData
+            The stage matrices, reference plan and prediction, weights and bounds.
+
+        Returns
+        -------
+        QPResult
+            The new plan and its linear prediction, or ``U = None`` when OSQP did not
+            return a usable solution.
+        """
+        raise NotImplementedError
+
 
 class CondensedQP(_QPForm):
     """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)]."""
@@ -353,19 +369,7 @@ class CondensedQP(_QPForm):
             self._free.shift()
 
     def solve(self, d: StageData) -> QPResult:
-        """Condense one linearization into the QP, solve it, and map the answer back.
-
-        Parameters
-        ----------
-        d : StageData
-            The stage matrices, reference plan and prediction, weights and bounds.
-
-        Returns
-        -------
-        QPResult
-            The new plan and its linear prediction, or ``U = None`` when OSQP did not
-            return a usable solution.
-        """
+        """The condensed form of ``_QPForm.solve``: states eliminated, dense in delta."""
         t0 = time.perf_counter()
         hp, hc, n, m, nb, nc = self.hp, self.hc, self.n, self.m, self.nb, self.nc
         S_m = d.u_max - d.u_min
@@ -498,19 +502,7 @@ class SparseQP(_QPForm):
             self._stage_shift(hp, nb, r + hp * nb), r + 2 * hp * nb + np.arange(nb)])
 
     def solve(self, d: StageData) -> QPResult:
-        """Condense one linearization into the QP, solve it, and map the answer back.
-
-        Parameters
-        ----------
-        d : StageData
-            The stage matrices, reference plan and prediction, weights and bounds.
-
-        Returns
-        -------
-        QPResult
-            The new plan and its linear prediction, or ``U = None`` when OSQP did not
-            return a usable solution.
-        """
+        """The sparse form of ``_QPForm.solve``: scaled state corrections as variables."""
         t0 = time.perf_counter()
         hp, hc, n, m, nb, nc, nxi = self.hp, self.hc, self.n, self.m, self.nb, self.nc, self.nxi
         S_m = d.u_max - d.u_min
