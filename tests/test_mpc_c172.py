@@ -220,3 +220,20 @@ def test_time_budget_cuts_iterations_and_keeps_a_valid_plan():
     assert np.all(u >= s.u_min) and np.all(u <= s.u_max)
     assert np.all(np.abs(u - U_TRIM) <= s.udot_max * s.dt_s + 1e-9)
     assert u[THTL] > U_TRIM[THTL]  # it still climbs
+
+
+def test_step_never_raises_on_a_non_finite_state():
+    """A NaN state (a plant gone wrong) is a flagged fallback, not an exception."""
+    ctrl = INLMPC(MODEL, own())
+    target = paper_target("climb")
+    u1, d1 = ctrl.step(X_TRIM, U_TRIM, target)
+    assert not d1.fallback
+    bad = X_TRIM.copy()
+    bad[VT] = np.nan
+    u2, d2 = ctrl.step(bad, u1, target)
+    assert d2.fallback and "non-finite" in d2.qp_status
+    s = ctrl.s
+    assert np.all(np.isfinite(u2))
+    assert np.all(np.abs(u2 - u1) <= s.udot_max * s.dt_s + 1e-9)
+    np.testing.assert_allclose(u2, np.clip(d1.u_plan[1], u1 - s.udot_max * s.dt_s,
+                                           u1 + s.udot_max * s.dt_s))

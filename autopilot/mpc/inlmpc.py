@@ -127,6 +127,27 @@ class INLMPC:
         diag : StepDiagnostics
         """
         t_start = time.perf_counter()
+        x0 = np.asarray(x0, dtype=float)
+        u_prev = np.asarray(u_prev, dtype=float)
+        if np.all(np.isfinite(x0)) and np.all(np.isfinite(u_prev)):
+            try:
+                return self._step(x0, u_prev, target, t_start)
+            except (ArithmeticError, ValueError, IndexError, np.linalg.LinAlgError) as exc:
+                status = f"error: {type(exc).__name__}: {exc}"
+        else:
+            status = "invalid input: non-finite state or control"
+        # Never raise in flight: the previous plan's next control, within the bounds.
+        diag = StepDiagnostics(qp_status=status, fallback=True)
+        u_min, u_max, ud_min, ud_max, _, _ = self._bounds(target)
+        u0 = np.clip(np.nan_to_num(u_prev, nan=0.0), u_min, u_max)
+        u = self._fallback(u0, u_min, u_max, ud_min, ud_max)
+        if self.plan is not None:
+            self.plan = np.vstack([self.plan[1:], self.plan[-1:]])
+        diag.t_total_ms = _ms(t_start, time.perf_counter())
+        return u, diag
+
+    def _step(self, x0, u_prev, target: Target, t_start):
+        """``step`` on finite inputs (may raise on a numerical failure; step catches it)."""
         s = self.s
         hp, hc, m, dt = s.hp, s.hc, NU, s.dt_s
         diag = StepDiagnostics()
