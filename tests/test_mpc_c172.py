@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from autopilot.errors import AutopilotError
 from autopilot.model import C172Model
 from autopilot.mpc import INLMPC, MPCSettings, Target
 from autopilot.mpc.linearize import rk4_rollout_scalar
@@ -237,3 +238,41 @@ def test_step_never_raises_on_a_non_finite_state():
     assert np.all(np.abs(u2 - u1) <= s.udot_max * s.dt_s + 1e-9)
     np.testing.assert_allclose(u2, np.clip(d1.u_plan[1], u1 - s.udot_max * s.dt_s,
                                            u1 + s.udot_max * s.dt_s))
+
+
+def test_a_fixed_input_is_held_not_a_fallback():
+    """A leg may fix an input (u_min = u_max: throttle at idle for a glide)."""
+    target = paper_target("climb")
+    target.x_sp[H] = 900.0
+    target.u_min = np.array([0.0, -20.0, -15.0, -15.0])
+    target.u_max = np.array([0.0, 20.0, 20.0, 15.0])
+    ctrl = INLMPC(MODEL, own())
+    x, u = X_TRIM.copy(), np.array([0.0, U_TRIM[1], U_TRIM[2], U_TRIM[3]])
+    for _ in range(6):
+        u_new, diag = ctrl.step(x, u, target)
+        assert not diag.fallback, diag.qp_status
+        assert u_new[THTL] == 0.0
+        x = rk4_rollout_scalar(MODEL.f_scalar, x, u_new[None, :], 0.5, 8)[-1]
+        u = u_new
+
+
+def test_a_failing_first_osqp_setup_is_a_fallback_and_the_controller_recovers():
+    """A state OSQP cannot even set up from (vt ~ 0: non-finite QP data) must not
+    raise, nor break the controller for the steps after it."""
+    ctrl = INLMPC(MODEL, own())
+    target = paper_target("climb")
+    crazy = X_TRIM.copy()
+    crazy[VT] = 1e-3
+    u, diag = ctrl.step(crazy, U_TRIM, target)
+    assert diag.fallback and np.all(np.isfinite(u))
+    u, diag = ctrl.step(X_TRIM, U_TRIM, target)
+    assert not diag.fallback and diag.qp_status == "solved"
+
+
+@pytest.mark.parametrize("field, value", [("x_sp", np.nan), ("q", -1.0), ("x_typ", 0.0)])
+def test_a_target_that_would_poison_the_qp_is_refused(field, value):
+    kw = {"x_sp": np.zeros(NX), "q": np.ones(NX), "x_typ": np.ones(NX)}
+    kw[field] = kw[field].copy()
+    kw[field][0] = value
+    with pytest.raises(AutopilotError, match=f"controller target '{field}'"):
+        Target(**kw)

@@ -23,7 +23,7 @@ from autopilot.mpc.linearize import (
     rk4_rollout,
     rk4_rollout_scalar,
 )
-from autopilot.mpc.qp import FORMS, StageData
+from autopilot.mpc.qp import FORMS, StageData, input_scale
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
 from autopilot.states import NU, NX, PSI, wrap_pi
@@ -132,7 +132,7 @@ class INLMPC:
         if np.all(np.isfinite(x0)) and np.all(np.isfinite(u_prev)):
             try:
                 return self._step(x0, u_prev, target, t_start)
-            except (ArithmeticError, ValueError, IndexError, np.linalg.LinAlgError) as exc:
+            except Exception as exc:  # never raise in flight: a flagged fallback instead
                 status = f"error: {type(exc).__name__}: {exc}"
         else:
             status = "invalid input: non-finite state or control"
@@ -154,7 +154,7 @@ class INLMPC:
         x0 = np.asarray(x0, dtype=float).copy()
         u_min, u_max, ud_min, ud_max, x_min, x_max = self._bounds(target)
         u0 = np.clip(np.asarray(u_prev, dtype=float), u_min, u_max)
-        u_range = np.maximum(u_max - u_min, 1e-9)
+        u_range = input_scale(u_min, u_max)  # the convergence norm's unit per input
         if self._observe is not None:  # states the controller infers, e.g. engine lag
             x0, self._obs = self._observe(x0, u0, dt, self._obs)
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)

@@ -159,20 +159,29 @@ class _OSQPForm:
         times finer, polishing again, down to ``eps_refine`` (warm-started, no
         re-setup), then returns to the coarse settings.  Returns (z, status, iters).
         """
-        if self.solver is None:
-            self.solver = osqp.OSQP()
-            self.solver.setup(self.P.csc(Pvals), q, self.A.csc(Avals), l, u, **self.settings)
-        else:
-            self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
-        self.solver.warm_start(x=x_warm, y=self.y)
+        if not (np.all(np.isfinite(Pvals)) and np.all(np.isfinite(q))
+                and np.all(np.isfinite(Avals)) and not np.any(np.isnan(l))
+                and not np.any(np.isnan(u))):
+            return None, "invalid QP data: non-finite values", 0
         iters = 0
+        usable = ("solved", "solved inaccurate")
         try:
+            if self.solver is None:
+                solver = osqp.OSQP()
+                solver.setup(self.P.csc(Pvals), q, self.A.csc(Avals), l, u, **self.settings)
+                self.solver = solver  # only once set up: a failed setup is retried next time
+            else:
+                self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
+            self.solver.warm_start(x=x_warm, y=self.y)
             res = self.solver.solve(raise_error=False)
             iters = int(res.info.iter)
             polishing = bool(self.settings.get("polishing"))
             if polishing and int(res.info.status_polish) != 1:
                 # Tighten step by step from the current iterate, polishing each time,
-                # until a polish succeeds (or the finest tolerance is reached).
+                # until a polish succeeds (or the finest tolerance is reached).  The
+                # coarse answer is kept in case the refinement does not end solved.
+                coarse = (str(res.info.status), res.x.copy(), res.y.copy()) \
+                    if res.x is not None else None
                 eps = self.settings["eps_abs"]
                 try:
                     while int(res.info.status_polish) != 1 and eps > self.eps_refine:
@@ -183,14 +192,17 @@ class _OSQPForm:
                 finally:
                     self.solver.update_settings(eps_abs=self.settings["eps_abs"],
                                                 eps_rel=self.settings["eps_rel"])
+                if str(res.info.status) not in usable and coarse and coarse[0] in usable:
+                    status, x, y = coarse
+                    self.y = y
+                    return x, status + " (coarse)", iters
         except Exception as exc:  # a numerical failure is a fallback, never a crash
             self.y = None
-            return None, f"error: {exc}", iters
+            return None, f"error: {type(exc).__name__}: {exc}", iters
         status = str(res.info.status)
         # "solved inaccurate": the iteration limit came first but the residuals meet
         # ten times the tolerance (1e-4 at the finest); a usable plan, reported as such.
-        if (status not in ("solved", "solved inaccurate") or res.x is None
-                or not np.all(np.isfinite(res.x))):
+        if status not in usable or res.x is None or not np.all(np.isfinite(res.x)):
             self.y = None
             return None, status, iters
         self.y = res.y.copy()
@@ -243,6 +255,16 @@ class _ScreenedStateRows:
             keep |= bad
         z, status, iters = form._solve(Pvals, q, Avals, l, u, z_warm)
         return z, status, total + iters
+
+
+def input_scale(u_min, u_max):
+    """Each input's bound range, the unit of its decision variable; 1 for a fixed input.
+
+    A leg may fix an input (u_min = u_max, e.g. throttle at idle for a glide): its
+    range is 0, and scaling by it would make 0/0 box rows and an all-zero column.
+    """
+    rng = np.asarray(u_max, dtype=float) - np.asarray(u_min, dtype=float)
+    return np.where(rng > 1e-9, rng, 1.0)
 
 
 def _input_rows(d: StageData, hc, S):
@@ -372,7 +394,7 @@ class CondensedQP(_QPForm):
         """The condensed form of ``_QPForm.solve``: states eliminated, dense in delta."""
         t0 = time.perf_counter()
         hp, hc, n, m, nb, nc = self.hp, self.hc, self.n, self.m, self.nb, self.nc
-        S_m = d.u_max - d.u_min
+        S_m = input_scale(d.u_min, d.u_max)
         S = np.tile(S_m, hc)
         # Hu (eq. A.2) as blocks Hu[i, j]: u^(j+1) -> x^(i+1); then T folds stages >= hc.
         Hu = np.zeros((hp, hp, n, m))
@@ -505,7 +527,7 @@ class SparseQP(_QPForm):
         """The sparse form of ``_QPForm.solve``: scaled state corrections as variables."""
         t0 = time.perf_counter()
         hp, hc, n, m, nb, nc, nxi = self.hp, self.hc, self.n, self.m, self.nb, self.nc, self.nxi
-        S_m = d.u_max - d.u_min
+        S_m = input_scale(d.u_min, d.u_max)
         S = np.tile(S_m, hc)
         typ = d.x_typ
         At_s = d.At[1:] * typ[None, None, :] / typ[None, :, None]

@@ -98,7 +98,8 @@ class MPCSettings:
     state_screen_margin : float
         State-bound rows whose reference is farther than this many typical
         deviations inside the bound are left out of the QP until the solution
-        violates them (then they are added and the QP solved again).
+        violates them (then they are added and the QP solved again).  The answer is
+        the full QP's for any margin; it only changes how often rows are added.
     """
 
     dt_s: float = 0.5
@@ -163,7 +164,7 @@ class MPCSettings:
         if not (self.engine_lag_s >= 0):
             bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
         if not (self.state_screen_margin >= 0):
-            bad("state_screen_margin", "a number >= 0 (0 keeps every state-bound row)")
+            bad("state_screen_margin", "a number >= 0")
         if int(self.substeps) != self.substeps or self.substeps < 1:
             bad("substeps", "an integer >= 1")
         if self.initial_plan not in ("shift", "hold"):
@@ -202,9 +203,11 @@ class StepDiagnostics:
     qp_iter : int
         OSQP iterations of the last QP (sum over the step in ``qp_iter_total``).
     cost : float
-        Value of the QP cost at the returned plan (without its constant).
+        The last QP's cost at its optimum (state and rate terms, without the slack
+        penalty).
     x_pred : (hp+1, 12) array
-        Nonlinear rollout of the returned plan from x0.
+        The linear prediction (eq. 16) of the returned plan from x0; for a damped
+        line-search step, the same blend of the QP's prediction and the reference.
     u_plan : (hp, 4) array
         The plan U_p* (u^1 .. u^hp).
     slack_max : float
@@ -213,8 +216,9 @@ class StepDiagnostics:
         The cost of the applied plan evaluated on the nonlinear rollout (with the
         line search; NaN without).
     step_sizes : list of float
-        The line search's step per iteration that needed it (1, 0.5, 0.25; 0: no step
-        lowered the cost and the current plan was kept).
+        The line search's step per iteration that needed it (1, 0.5, 0.25). If no
+        step lowered the nonlinear cost, the least bad of them is taken anyway
+        (holding a stale plan would not react at all).
     fallback : bool
         True when no QP solved and the previous plan's next control was used.
     budget_stop : bool

@@ -4,6 +4,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from autopilot.errors import AutopilotError
 from autopilot.states import NU, NX
 
 
@@ -46,3 +47,26 @@ class Target:
         self.r = np.asarray(self.r, dtype=float).reshape(NU)
         if self.x_typ is not None:
             self.x_typ = np.asarray(self.x_typ, dtype=float).reshape(NX)
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise AutopilotError naming the first field that would poison the QP.
+
+        A NaN set point or weight would silently drop a state from the cost, and a
+        zero typical deviation would make an infinite weight or switch a bound off.
+        """
+        def bad(name, allowed):
+            raise AutopilotError(f"controller target '{name}' = {getattr(self, name)!r}: "
+                                 f"allowed {allowed}")
+        if not np.all(np.isfinite(self.x_sp)):
+            bad("x_sp", "finite set points")
+        if not np.all(np.isfinite(self.q)) or np.any(self.q < 0):
+            bad("q", "finite weights >= 0")
+        if not np.all(np.isfinite(self.r)) or np.any(self.r < 0):
+            bad("r", "finite weights >= 0")
+        if self.x_typ is not None and not np.all(self.x_typ > 0):
+            bad("x_typ", "positive typical deviations (no NaN)")
+        for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max"):
+            v = getattr(self, name)
+            if v is not None and np.any(np.isnan(np.asarray(v, dtype=float))):
+                bad(name, "numbers or +-inf (no NaN)")
