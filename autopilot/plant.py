@@ -227,6 +227,7 @@ class C172Plant:
             Flight-path angle, degrees (positive climbing).
         wind_ned_mps : sequence of 3 float
             Steady wind (north, east, down), m/s, the direction the air moves toward.
+            The aircraft starts trimmed relative to the air (``_start_in_wind``).
         turbulence_severity : int
             MIL-spec (Dryden) severity 0..7; 0 is no turbulence.  Off during the trim.
         seed : int or None
@@ -255,8 +256,9 @@ class C172Plant:
         self._set_freeze(False)
         # run_ic overwrites the atmosphere's wind with the IC's wind (measured), and
         # JSBSim's full trim fails with any IC wind (measured, 5 m/s head or cross), so
-        # the trim is done in still air and the steady wind is switched on after it:
-        # a wind then starts as a step (a short transient), not as a trimmed state.
+        # the trim is done in still air; a steady wind is then added by re-starting
+        # from the trimmed air-relative state with the ground velocity shifted by the
+        # wind (see _start_in_wind): in uniform wind that state is still trimmed.
         self.set(jp.IC_VW_MAG_FPS, 0.0)
         self.set(jp.TURB_TYPE, jp.TURB_TYPE_NONE)  # REFERENCE: turbulence off for the trim
         self.set(jp.TURB_MILSPEC_SEVERITY, 0)
@@ -291,7 +293,6 @@ class C172Plant:
         except (jsbsim.TrimFailureError, RuntimeError) as exc:
             raise AutopilotError(f"cannot trim {what}: JSBSim full trim failed ({exc})"
                                  ) from exc
-        self.set_wind(wind_ned_mps)  # adds the vertical wind the IC cannot hold
         # Fold the trim tabs into the surface commands: apply() owns the deflection.
         u_trim = self.controls()
         lo, hi = limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX
@@ -302,6 +303,8 @@ class C172Plant:
                                  f"range {lo.tolist()}..{hi.tolist()}")
         self.apply(u_trim)
         self._u_trim = self._u.copy()
+        if np.any(np.asarray(wind_ned_mps, dtype=float) != 0.0):
+            self._start_in_wind(wind_ned_mps)
         # xN, yE count from the trimmed position; the flight's clock starts at 0.
         self._pos_offset_m[:] = 0.0
         self._pos_offset_m[:] = -self.state()[[XN, YE]]
@@ -447,6 +450,46 @@ class C172Plant:
         self.set(jp.PROP_MAGNETO_CMD, 0)
 
     # ------------------------------------------------------------------ disturbances
+    def _start_in_wind(self, wind_ned_mps) -> None:
+        """Re-start the trimmed still-air state with a steady wind, still trimmed.
+
+        In uniform wind the aircraft's dynamics depend on the air-relative state only,
+        so the still-air trim stays a trim if the ground velocity is shifted by the
+        wind.  JSBSim's ic/u,v,w-fps are earth-relative body velocities: they get
+        the trimmed air-relative body velocity plus the wind in body axes (S-L eq.
+        1.4-10), with the wind in the IC; run_ic keeps the settled rpm (REFERENCE:
+        Propulsion).  Measured: a 5.8 m/s wind then holds vt 45.00 m/s and h 1000.0 m
+        for 10 s, where switching the wind on as a step swung vt 41-50 m/s and h +38 m.
+        """
+        x = self.state()
+        w_fps = np.asarray(wind_ned_mps, dtype=float) * M_TO_FT
+        cph, sph = math.cos(x[PHI]), math.sin(x[PHI])
+        cth, sth = math.cos(x[THETA]), math.sin(x[THETA])
+        cps, sps = math.cos(x[PSI]), math.sin(x[PSI])
+        ned_to_body = np.array([
+            [cth * cps, cth * sps, -sth],
+            [sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth],
+            [cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth]])
+        vt_fps = x[VT] * M_TO_FT
+        ca, sa = math.cos(x[ALPHA]), math.sin(x[ALPHA])
+        cb, sb = math.cos(x[BETA]), math.sin(x[BETA])
+        v_ground = (np.array([vt_fps * ca * cb, vt_fps * sb, vt_fps * sa * cb])
+                    + ned_to_body @ w_fps)
+        self.set(jp.IC_VW_NORTH_FPS, w_fps[0])
+        self.set(jp.IC_VW_EAST_FPS, w_fps[1])
+        self.set(jp.IC_VW_DOWN_FPS, w_fps[2])
+        self.set(jp.IC_PHI_RAD, x[PHI])
+        self.set(jp.IC_THETA_RAD, x[THETA])
+        self.set(jp.IC_PSI_TRUE_RAD, x[PSI])
+        self.set(jp.IC_U_FPS, v_ground[0])
+        self.set(jp.IC_V_FPS, v_ground[1])
+        self.set(jp.IC_W_FPS, v_ground[2])
+        for n in (jp.IC_P_RAD_SEC, jp.IC_Q_RAD_SEC, jp.IC_R_RAD_SEC):
+            self.set(n, 0.0)
+        self._fdm.run_ic()
+        self.set_wind(wind_ned_mps)  # the atmosphere's wind as asked, vertical included
+        self.apply(self._u_trim)
+
     def set_wind(self, wind_ned_mps) -> None:
         """Set the steady wind (north, east, down), m/s, toward which the air moves."""
         wn, we, wd = (float(w) * M_TO_FT for w in wind_ned_mps)

@@ -39,8 +39,8 @@ def test_rough_air_tour_completes_every_leg_in_order(gusty):
 
 
 def test_rough_air_tour_holds_altitude_speed_and_sideslip(gusty):
-    """Measured (seed 7): |h - 1500| <= 18.4 m after the climb settles, |vt - 45| <=
-    6.1 m/s, |beta| <= 3.0 deg, with turbulence sigma ~1.5 m/s."""
+    """Measured (seed 7, starting trimmed in the wind): |h - 1500| <= 14.7 m after the
+    climb settles, |vt - 45| <= 4.9 m/s, |beta| <= 4.3 deg, turbulence sigma ~1.5 m/s."""
     _, log, summary = gusty
     t_climbed = summary["legs"][0]["t_end_s"]
     after = log["t_s"] >= t_climbed

@@ -159,14 +159,21 @@ def test_turbulence_reproducible_from_seed(plant):
     assert abs(a[P] - calm[P]) + abs(a[Q] - calm[Q]) > 1e-3
 
 
-def test_steady_wind_drifts_the_track(plant):
-    # The wind starts after the still-air trim (see reset docs): a 5 m/s wind toward
-    # the east pushes the track east and the c172p weathervanes west, into the wind.
-    plant.reset(psi_deg=0.0, wind_ned_mps=(0.0, 5.0, 0.0))
-    assert plant.get(jp.WIND_EAST_FPS) * 0.3048 == pytest.approx(5.0, abs=1e-9)
-    x = plant.advance(10.0)
-    assert x[YE] > 5.0
-    assert wrap_pi(x[PSI]) < -math.radians(2.0)
+@pytest.mark.parametrize("wind", [(0.0, 5.0, 0.0), (-5.0, 3.0, 0.0), (10.0, 0.0, 0.0)])
+def test_reset_in_steady_wind_is_trimmed_and_drifts_with_the_air(plant, wind):
+    """The aircraft starts trimmed in the wind (air-relative state of the still-air
+    trim, ground velocity shifted by the wind): airspeed, height and heading hold while
+    the track drifts with the air. Switching the wind on as a step instead swung the
+    airspeed 41..50 m/s and the height +38 m over 10 s (measured)."""
+    plant.reset(psi_deg=0.0, wind_ned_mps=wind)
+    assert plant.get(jp.WIND_NORTH_FPS) * 0.3048 == pytest.approx(wind[0], abs=1e-9)
+    assert plant.get(jp.WIND_EAST_FPS) * 0.3048 == pytest.approx(wind[1], abs=1e-9)
+    xs = np.array([plant.advance(0.5) for _ in range(20)])
+    assert np.abs(xs[:, VT] - 45.0).max() < 0.05
+    assert np.abs(xs[:, H] - 1000.0).max() < 0.2
+    assert abs(math.degrees(wrap_pi(xs[-1, PSI]))) < 0.1
+    assert xs[-1, YE] == pytest.approx(10.0 * wind[1], abs=0.5)        # drifts east
+    assert xs[-1, XN] == pytest.approx(10.0 * (45.0 + wind[0]), abs=1.0)
 
 
 def test_untrimmable_condition_raises_autopilot_error(plant):
