@@ -249,9 +249,18 @@ def read_run_log(run_dir, label: str = "") -> dict:
 # ---------------------------------------------------------------------------------
 
 def _state_error(name: str, values_user, sp_user):
+    """State minus set point in user units; for psi a continuous series.
+
+    The heading error is wrapped to (-180, 180] and then unwrapped along the leg
+    (shifted by a whole turn so that its last sample keeps the wrapped value): a
+    change that starts at exactly 180 deg would otherwise jump from +180 to -179
+    on the first sample and count as an overshoot of ~180 deg.
+    """
     err = np.asarray(values_user, dtype=float) - np.asarray(sp_user, dtype=float)
-    if name == "psi":
-        err = np.degrees(wrap_pi(np.radians(err)))
+    if name == "psi" and err.size:
+        wrapped = np.degrees(wrap_pi(np.radians(err)))
+        err = np.degrees(np.unwrap(np.radians(wrapped)))
+        err += wrapped[-1] - err[-1]
     return err
 
 

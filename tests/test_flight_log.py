@@ -198,3 +198,18 @@ def test_signal_mid_flight_leaves_valid_csv(tmp_path, sig, code, status):
     assert s["status"] == status and s["complete"] is False
     if sig == signal.SIGINT:
         assert s["steps"] == n and "interrupted" in err
+
+
+def test_heading_overshoot_of_a_180_degree_change():
+    """0 -> 180 deg turning right: the wrapped error starts at +180 and the next sample
+    wraps to about -179; the metric must follow the continuous error (found by
+    review: it reported 179.9 deg for a real overshoot of 1.5 deg)."""
+    from autopilot.flightlog import _state_error
+
+    psi = np.array([0.0, 10.0, 60.0, 120.0, 170.0, 181.5, 180.5, 180.0])
+    err = _state_error("psi", psi, np.full(psi.size, 180.0))
+    assert overshoot(err) == pytest.approx(1.5)
+    assert err[-1] == pytest.approx(0.0) and err[0] == pytest.approx(-180.0)
+    # across north (350 -> 20 deg) the error stays continuous too
+    psi = np.array([350.0, 355.0, 2.0, 15.0, 21.0, 20.0])
+    assert overshoot(_state_error("psi", psi, np.full(psi.size, 20.0))) == pytest.approx(1.0)
