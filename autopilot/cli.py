@@ -241,13 +241,25 @@ def _default_out(mission_name: str) -> Path:
     return out
 
 
-def _check_out_dir(out: Path) -> None:
+def check_out_dir(out: Path, holds=("flight.csv", "summary.json"), what="a flight") -> None:
+    """Refuse an output directory that would overwrite results, or cannot be made.
+
+    Creates the directory (and its parents) so an unwritable place is a one-line
+    error before anything flies.
+    """
     if out.exists() and not out.is_dir():
         raise AutopilotError(f"--out {out}: exists and is not a directory; allowed: a new "
                              "or empty directory")
-    if out.is_dir() and ((out / "flight.csv").exists() or (out / "summary.json").exists()):
-        raise AutopilotError(f"--out {out}: already holds a flight (flight.csv); allowed: a "
+    if out.is_dir() and any((out / name).exists() for name in holds):
+        raise AutopilotError(f"--out {out}: already holds {what} ({holds[0]}); allowed: a "
                              "new or empty directory, so no earlier run is overwritten")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise AutopilotError(f"--out {out}: cannot create it ({exc.strerror or exc}); "
+                             "allowed: a directory that can be written") from None
+
+
 
 
 def _run_fly(args) -> int:
@@ -265,7 +277,7 @@ def _run_fly(args) -> int:
                            controller_overrides=overrides)
     fg = parse_hostport(args.flightgear) if args.flightgear is not None else None
     out = Path(args.out) if args.out else _default_out(mission.name)
-    _check_out_dir(out)
+    check_out_dir(out)
 
     from autopilot.duel import make_named_controller
     from autopilot.flight import fly

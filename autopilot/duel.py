@@ -412,9 +412,11 @@ def run(args) -> int:
         out = Path(args.out)
     else:
         out = Path("runs") / f"duel-{mission.name}-{time.strftime('%Y%m%d-%H%M%S')}"
-    if out.exists() and (out / "duel.json").exists():
-        raise AutopilotError(f"--out {out}: already holds a duel (duel.json); allowed: a new "
-                             "or empty directory")
+    from autopilot.cli import check_out_dir
+
+    check_out_dir(out, ("duel.json",), "a duel")
+    for name in names:  # an interrupted duel leaves its controllers' flights behind
+        check_out_dir(out / name)
     log = None if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
     result = run_duel(mission, out, names, plots=args.plots, log=log)
     print(result["table"])

@@ -240,7 +240,12 @@ class _MissionLoader(yaml.SafeLoader):
 def _construct_number(loader, node):
     text = loader.construct_scalar(node)
     if node.tag.endswith(":int"):
-        value = float(yaml.SafeLoader.construct_yaml_int(loader, node))
+        try:
+            value = float(yaml.SafeLoader.construct_yaml_int(loader, node))
+        except OverflowError:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"the integer {str(text)[:20]}... is too large",
+                node.start_mark) from None
     else:
         value = yaml.SafeLoader.construct_yaml_float(loader, node)
     if str(text).strip()[:1] in "+-" and math.isfinite(value):
@@ -272,15 +277,31 @@ _MissionLoader.add_constructor("tag:yaml.org,2002:float", _construct_number)
 _MissionLoader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
 
 
+#: JSBSim's integration rate, Hz (REFERENCE: default dt 1/120 s)
+JSBSIM_RATE_HZ = 120
+#: the longest prediction horizon a mission may ask for (the QP grows as hp^1.2..2)
+MAX_HP = 400
+
+#: a mission file is a few kB; anything past this is not one (and /dev/zero never ends)
+MAX_MISSION_BYTES = 1 << 20
+
+
 def _read_yaml(path: Path, shown: str):
-    if not path.exists():
-        raise AutopilotError(f"{shown}: no such file; allowed: a mission YAML file")
-    if path.is_dir():
-        raise AutopilotError(f"{shown}: is a directory; allowed: a mission YAML file")
+    allowed = "allowed: a mission YAML file"
     try:
+        if not path.exists():
+            raise AutopilotError(f"{shown}: no such file; {allowed}")
+        if path.is_dir():
+            raise AutopilotError(f"{shown}: is a directory; {allowed}")
+        if not path.is_file():  # a FIFO or a device would block or never end
+            raise AutopilotError(f"{shown}: is not a regular file; {allowed}")
+        if path.stat().st_size > MAX_MISSION_BYTES:
+            raise AutopilotError(f"{shown}: is {path.stat().st_size} bytes; allowed: a "
+                                 f"mission YAML file of at most {MAX_MISSION_BYTES} bytes")
         raw = path.read_bytes()
     except OSError as exc:
-        raise AutopilotError(f"{shown}: cannot read ({exc.strerror})") from None
+        raise AutopilotError(f"{shown}: cannot read ({exc.strerror or exc}); "
+                             f"{allowed}") from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -341,7 +362,7 @@ class _Checker:
 
     def integer(self, value, keypath, lo=None, hi=None):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-                float(value) != int(value):
+                not math.isfinite(value) or float(value) != int(value):
             self.fail(keypath, f"is {_kind(value)}; allowed: an integer{_range(lo, hi)}")
         v = int(value)
         if (lo is not None and v < lo) or (hi is not None and v > hi):
@@ -611,12 +632,22 @@ def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
         kwargs["x_min"], kwargs["x_max"] = _apply_bounds(base.x_min, base.x_max, xb,
                                                          STATE_NAMES)
     try:
-        return MPCSettings(**kwargs)
+        settings = MPCSettings(**kwargs)
     except AutopilotError as exc:
         m = re.search(r"setting '(\w+)'", str(exc))
         key = m.group(1) if m else ""
         keypath = "bounds" if key in _ARRAY_SETTINGS else _join("controller", key)
         c.fail(keypath, str(exc))
+    # The plant holds each control for whole JSBSim steps of 1/120 s (REFERENCE: Quiet
+    # start, default dt): a control period that is not a multiple of it would make the
+    # controller's dT and the flown one differ.
+    steps = settings.dt_s * JSBSIM_RATE_HZ
+    if abs(steps - round(steps)) > 1e-6 or not 1 <= round(steps) <= 5 * JSBSIM_RATE_HZ:
+        c.fail("controller.dt_s", f"{settings.dt_s:g} s; allowed: a whole number of "
+               f"JSBSim steps (1/{JSBSIM_RATE_HZ} s), from 1/{JSBSIM_RATE_HZ} s to 5 s")
+    if settings.hp > MAX_HP:
+        c.fail("controller.hp", f"{settings.hp}; allowed: 1 to {MAX_HP}")
+    return settings
 
 
 def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
