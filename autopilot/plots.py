@@ -18,7 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from autopilot.flightlog import read_run_log  # noqa: E402
+from autopilot.errors import AutopilotError  # noqa: E402
+from autopilot.flightlog import BASE_COLUMNS, read_run_log  # noqa: E402
 
 PLOT_FILES = ("altitude_airspeed.png", "ground_track.png", "controls.png",
               "attitude.png", "mpc.png")
@@ -28,6 +29,11 @@ _BOUND_STYLE = {"color": "0.4", "linestyle": ":", "linewidth": 1.0}
 
 def _load(run_dir: Path):
     data = read_run_log(run_dir)
+    missing = [c for c in BASE_COLUMNS if c not in data]
+    if missing:
+        raise AutopilotError(f"{run_dir / 'flight.csv'}: missing columns "
+                             f"{', '.join(missing)}; allowed: a flight.csv written by "
+                             "'autopilot fly'")
     summary = {}
     s_path = run_dir / "summary.json"
     if s_path.is_file():
@@ -35,6 +41,8 @@ def _load(run_dir: Path):
             summary = json.loads(s_path.read_text())
         except (ValueError, UnicodeDecodeError):
             summary = {}
+    if not isinstance(summary, dict):  # a foreign summary.json: plot without it
+        summary = {}
     return data, summary
 
 

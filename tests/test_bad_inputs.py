@@ -56,3 +56,12 @@ def test_duel_refuses_to_overwrite_an_interrupted_duels_flights(tmp_path, capsys
                       "--out", str(out)], capsys)
     assert code == 2 and "already holds a flight" in err
     assert (out / "pid" / "flight.csv").read_text() == "precious"
+
+
+def test_plot_of_a_foreign_csv_names_the_missing_columns(tmp_path, capsys):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "flight.csv").write_text("t_s,leg,vt_mps\n0,0,45\n0.5,0,45\n")
+    (run / "summary.json").write_text("[1, 2]")
+    code, err = _run(["plot", str(run)], capsys)
+    assert code == 2 and "missing columns" in err and "h_m" in err and "\n" not in err
