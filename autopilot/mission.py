@@ -468,11 +468,18 @@ def load_mission(path, *, seed: int | None = None,
     data = _read_yaml(Path(path), shown)
     if controller_overrides and isinstance(data, dict):
         # Overrides from the command line (autopilot fly --set NAME=VALUE) win over the
-        # file's controller: section and are validated with it.
+        # file's controller: section and are validated with it (the file's own
+        # section first, so --set cannot hide a broken one).
+        parse_mission(data, shown, seed=seed)
         data = dict(data)
-        base = data.get("controller")
-        data["controller"] = {**(base if isinstance(base, dict) else {}),
-                              **controller_overrides}
+        data["controller"] = {**(data.get("controller") or {}), **controller_overrides}
+        try:
+            return parse_mission(data, shown, seed=seed)
+        except AutopilotError as exc:
+            msg = str(exc)
+            for key in controller_overrides:  # say where the bad value came from
+                msg = msg.replace(f": controller.{key}:", f": controller.{key} (--set):")
+            raise AutopilotError(msg) from None
     return parse_mission(data, shown, seed=seed)
 
 

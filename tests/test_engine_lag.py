@@ -114,7 +114,7 @@ def test_engine_lag_removes_the_throttle_oscillation_in_flight(tmp_path, capsys)
     ("engine_lag_s", "allowed NAME=VALUE"),
     ("lag=1", "--set lag: unknown controller setting"),
     ("engine_lag_s=[1, 2]", "must be a number"),
-    ("engine_lag_s=-1", "controller.engine_lag_s"),
+    ("engine_lag_s=-1", "controller.engine_lag_s (--set)"),
 ])
 def test_bad_set_overrides_are_one_line_errors(item, expect, tmp_path, capsys):
     out = tmp_path / "never"
