@@ -29,6 +29,8 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
+from autopilot.mpc.linearize import input_response
+
 
 def control_horizon_map(hp, hc):
     """T of eq. 37-40 as an index map: plan stage k uses free block min(k, hc-1)."""
@@ -82,6 +84,12 @@ class QPResult:
     iters: int
     t_build_ms: float
     t_solve_ms: float
+
+    @classmethod
+    def failed(cls, status, iters, t0, t1, t2):
+        """No usable solution: the status and the timings (perf_counter stamps)."""
+        return cls(None, None, float("nan"), 0.0, status, iters,
+                   (t1 - t0) * 1e3, (t2 - t1) * 1e3)
 
 
 class _Pattern:
@@ -271,7 +279,8 @@ def _input_rows(d: StageData, hc, S):
     """Bounds of the box and rate rows (in delta), shared by both forms."""
     m = len(d.u0)
     Uc_ref = d.U_ref[:hc].reshape(-1)
-    du0 = rate_matrix(hc, m) @ Uc_ref
+    du0 = Uc_ref.copy()            # E Uc_ref + U_0: each stage minus the one before,
+    du0[m:] -= Uc_ref[:-m]         # the first minus u^0
     du0[:m] -= d.u0
     box_l = (np.tile(d.u_min, hc) - Uc_ref) / S
     box_u = (np.tile(d.u_max, hc) - Uc_ref) / S
@@ -314,6 +323,9 @@ class _QPForm(_OSQPForm):
         self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, len(ib)
         self.w_s = slack_weight
         self.nc = hc * m
+        self._E = rate_matrix(hc, m)  # constant for the shape
+        #: the slack (bounded state) of each state-bound row, rows ordered (stage, b)
+        self._slack_of_row = np.tile(np.arange(len(ib)), hp)
 
     def solve(self, d: "StageData") -> "QPResult":
         """Condense one linearization into the QP, solve it, and map the answer back.
@@ -348,7 +360,7 @@ class CondensedQP(_QPForm):
         self.P.freeze()
         self._iu, self._ju = iu, ju
         self.A = _Pattern((self.n_rows, self.nz))
-        E = rate_matrix(hc, m)
+        E = self._E
         er, ec = np.nonzero(E)
         self._E_vals = E[er, ec]
         self.A.add(np.arange(nc), np.arange(nc))
@@ -393,15 +405,11 @@ class CondensedQP(_QPForm):
     def solve(self, d: StageData) -> QPResult:
         """The condensed form of ``_QPForm.solve``: states eliminated, dense in delta."""
         t0 = time.perf_counter()
-        hp, hc, n, m, nb, nc = self.hp, self.hc, self.n, self.m, self.nb, self.nc
+        hp, hc, m, nb, nc = self.hp, self.hc, self.m, self.nb, self.nc
         S_m = input_scale(d.u_min, d.u_max)
         S = np.tile(S_m, hc)
         # Hu (eq. A.2) as blocks Hu[i, j]: u^(j+1) -> x^(i+1); then T folds stages >= hc.
-        Hu = np.zeros((hp, hp, n, m))
-        Hu[0, 0] = d.Bt[0]
-        for i in range(1, hp):
-            Hu[i, :i] = d.At[i] @ Hu[i - 1, :i]
-            Hu[i, i] = d.Bt[i]
+        Hu = input_response(d.At, d.Bt)
         Hc = Hu[:, :hc].copy()
         Hc[:, hc - 1] += Hu[:, hc:].sum(axis=1)
         iq = np.flatnonzero(d.qt > 0)
@@ -410,7 +418,7 @@ class CondensedQP(_QPForm):
         qt_stack = np.tile(d.qt[iq], hp)
         rt_stack = np.tile(d.rt, hc)
         du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
-        Esc = rate_matrix(hc, m) * S
+        Esc = self._E * S
         GtQ = Gq.T * qt_stack
         EtR = Esc.T * rt_stack
         H2 = 2.0 * (GtQ @ Gq + EtR @ Esc)             # OSQP's P = 2 H (eq. 34-36)
@@ -435,11 +443,11 @@ class CondensedQP(_QPForm):
         u = np.concatenate([box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
         t1 = time.perf_counter()
         if nb:
-            slack_rows = np.tile(np.eye(nb), (hp, 1))  # row (k, b) -> slack b
+            slack_of_row = self._slack_of_row
 
             def row_values(z):
                 v = Gb @ z[:nc]
-                sv = slack_rows @ z[nc:]
+                sv = z[nc:][slack_of_row]
                 return np.concatenate([v + sv, v - sv])
 
             r0, nr = 2 * nc, 2 * hp * nb
@@ -463,8 +471,7 @@ class CondensedQP(_QPForm):
             z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
         t2 = time.perf_counter()
         if z is None:
-            return QPResult(None, None, float("nan"), 0.0, status, iters,
-                            (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+            return QPResult.failed(status, iters, t0, t1, t2)
         delta = z[:nc]
         e = e0 + Gq @ delta
         du = du0 + Esc @ delta
@@ -485,7 +492,7 @@ class SparseQP(_QPForm):
         self.nxi, self.nz = nxi, nxi + nc + nb
         cu, cs = nxi, nxi + nc
         self._tmap = tmap = control_horizon_map(hp, hc)
-        E = rate_matrix(hc, m)
+        E = self._E
         # P: diagonal on xi (zeros kept for unweighted states), E'RE band, slack diag.
         self.P = _Pattern((self.nz, self.nz))
         self.P.add(np.arange(nxi), np.arange(nxi))
@@ -533,7 +540,7 @@ class SparseQP(_QPForm):
         At_s = d.At[1:] * typ[None, None, :] / typ[None, :, None]
         Bt_s = d.Bt * S_m[None, None, :] / typ[None, :, None]
         du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
-        Esc = rate_matrix(hc, m) * S
+        Esc = self._E * S
         rt_stack = np.tile(d.rt, hc)
         EtRE2 = 2.0 * (Esc.T * rt_stack) @ Esc
         qt_t = np.tile(d.qt * typ**2, hp)
@@ -559,9 +566,8 @@ class SparseQP(_QPForm):
         u = np.concatenate([zeros, box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
         t1 = time.perf_counter()
         if nb:
-            kk = np.repeat(np.arange(hp), nb)
-            xi_idx = kk * n + np.tile(self.ib, hp)
-            s_idx = nxi + nc + np.tile(np.arange(nb), hp)
+            xi_idx = np.repeat(np.arange(hp), nb) * n + self.ib[self._slack_of_row]
+            s_idx = nxi + nc + self._slack_of_row
 
             def row_values(z):
                 return np.concatenate([z[xi_idx] + z[s_idx], z[xi_idx] - z[s_idx]])
@@ -572,8 +578,7 @@ class SparseQP(_QPForm):
             z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
         t2 = time.perf_counter()
         if z is None:
-            return QPResult(None, None, float("nan"), 0.0, status, iters,
-                            (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+            return QPResult.failed(status, iters, t0, t1, t2)
         xi, delta = z[:nxi], z[nxi:nxi + nc]
         dX = xi.reshape(hp, n) * typ
         e = e0 + dX.reshape(-1)
