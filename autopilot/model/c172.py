@@ -357,12 +357,19 @@ class C172Model:
             A 1-D x takes the scalar (math-module) path; a 2-D x one vectorized numpy
             evaluation over the whole batch.
         """
+        return self._evaluate(x, u, 0)
+
+    def _evaluate(self, x, u, which):
+        """Output ``which`` of ``_eval`` (0: x_dot, 1: accelerations) on a point or batch.
+
+        A single point takes the scalar (math-module) path, a batch one numpy call.
+        """
         x = np.asarray(x, dtype=float)
         u = np.asarray(u, dtype=float)
         if x.ndim == 1 and u.ndim == 1:
-            return np.array(self._eval(_ops.SCALAR, x.tolist(), u.tolist())[0])
-        xdot = self._batch(x, u)[0]
-        return np.stack(np.broadcast_arrays(*xdot), axis=-1)
+            return np.array(self._eval(_ops.SCALAR, x.tolist(), u.tolist())[which])
+        out = self._batch(x, u)[which]
+        return np.stack(np.broadcast_arrays(*out), axis=-1)
 
     def _batch(self, x, u):
         x = np.atleast_2d(x)
@@ -382,12 +389,7 @@ class C172Model:
             udot.. being d/dt of the body velocity components (not accelerometer
             readings).
         """
-        x = np.asarray(x, dtype=float)
-        u = np.asarray(u, dtype=float)
-        if x.ndim == 1 and u.ndim == 1:
-            return np.array(self._eval(_ops.SCALAR, x.tolist(), u.tolist())[1])
-        acc = self._batch(x, u)[1]
-        return np.stack(np.broadcast_arrays(*acc), axis=-1)
+        return self._evaluate(x, u, 1)
 
     def propulsion(self, x, u):
         """Propeller rpm, thrust (N), shaft power (W) and induced velocity at (x, u)."""

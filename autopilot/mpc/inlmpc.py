@@ -141,8 +141,6 @@ class INLMPC:
         u_min, u_max, ud_min, ud_max, _, _ = self._bounds(target)
         u0 = np.clip(np.nan_to_num(u_prev, nan=0.0), u_min, u_max)
         u = self._fallback(u0, u_min, u_max, ud_min, ud_max)
-        if self.plan is not None:
-            self.plan = np.vstack([self.plan[1:], self.plan[-1:]])
         diag.t_total_ms = _ms(t_start, time.perf_counter())
         return u, diag
 
@@ -275,8 +273,6 @@ class INLMPC:
         if best is None:
             diag.fallback = True
             u = self._fallback(u0, u_min, u_max, ud_min, ud_max)
-            self.plan = np.tile(u, (hp, 1)) if self.plan is None else np.vstack(
-                [self.plan[1:], self.plan[-1:]])
         else:
             U_best, X_lin = best.U, best.X_lin
             diag.cost, diag.slack_max = best.cost, best.slack_max
@@ -311,9 +307,15 @@ class INLMPC:
         return At, Bt, X_ref
 
     def _fallback(self, u0, u_min, u_max, ud_min, ud_max):
+        """The previous plan's next control within the bounds and rates; shifts the plan."""
         dt = self.s.dt_s
         u = self.plan[1] if self.plan is not None and len(self.plan) > 1 else u0
         u = np.clip(u, u_min, u_max)
-        return np.clip(u, np.maximum(u0 + ud_min * dt, u_min), np.minimum(u0 + ud_max * dt, u_max))
+        u = np.clip(u, np.maximum(u0 + ud_min * dt, u_min), np.minimum(u0 + ud_max * dt, u_max))
+        if self.plan is None:
+            self.plan = np.tile(u, (self.s.hp, 1))
+        else:
+            self.plan = np.vstack([self.plan[1:], self.plan[-1:]])
+        return u
 
 
