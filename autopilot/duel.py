@@ -412,7 +412,7 @@ def run(args) -> int:
         out = Path(args.out)
     else:
         out = Path("runs") / f"duel-{mission.name}-{time.strftime('%Y%m%d-%H%M%S')}"
-    from autopilot.cli import check_out_dir
+    from autopilot.flightlog import check_out_dir
 
     check_out_dir(out, ("duel.json",), "a duel")
     for name in names:  # an interrupted duel leaves its controllers' flights behind

@@ -206,6 +206,25 @@ def read_log(path) -> dict:
     return columns_from_rows(header, rows)
 
 
+def check_out_dir(out: Path, holds=("flight.csv", "summary.json"), what="a flight") -> None:
+    """Refuse an output directory that would overwrite results, or cannot be made.
+
+    Creates the directory (and its parents) so an unwritable place is a one-line
+    error before anything flies.
+    """
+    if out.exists() and not out.is_dir():
+        raise AutopilotError(f"--out {out}: exists and is not a directory; allowed: a new "
+                             "or empty directory")
+    if out.is_dir() and any((out / name).exists() for name in holds):
+        raise AutopilotError(f"--out {out}: already holds {what} ({holds[0]}); allowed: a "
+                             "new or empty directory, so no earlier run is overwritten")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise AutopilotError(f"--out {out}: cannot create it ({exc.strerror or exc}); "
+                             "allowed: a directory that can be written") from None
+
+
 def read_run_log(run_dir, label: str = "") -> dict:
     """Read ``flight.csv`` of a run directory, or raise one line saying what is wrong.
 
