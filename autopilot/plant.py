@@ -450,18 +450,13 @@ class C172Plant:
         self.set(jp.PROP_MAGNETO_CMD, 0)
 
     # ------------------------------------------------------------------ disturbances
-    def _start_in_wind(self, wind_ned_mps) -> None:
-        """Re-start the trimmed still-air state with a steady wind, still trimmed.
+    def _write_ic_motion(self, x, wind_ned_mps):
+        """Write x's attitude, body velocity and rates into JSBSim's initial condition.
 
-        In uniform wind the aircraft's dynamics depend on the air-relative state only,
-        so the still-air trim stays a trim if the ground velocity is shifted by the
-        wind.  JSBSim's ic/u,v,w-fps are earth-relative body velocities: they get
-        the trimmed air-relative body velocity plus the wind in body axes (S-L eq.
-        1.4-10), with the wind in the IC; run_ic keeps the settled rpm (REFERENCE:
-        Propulsion).  Measured: a 5.8 m/s wind then holds vt 45.00 m/s and h 1000.0 m
-        for 10 s, where switching the wind on as a step swung vt 41-50 m/s and h +38 m.
+        JSBSim's ic/u,v,w-fps are earth-relative body velocities (measured): they get
+        x's air-relative body velocity plus the wind in body axes (S-L eq. 1.4-10).
+        Returns the wind in ft/s (NED) for the caller's IC wind.
         """
-        x = self.state()
         w_fps = np.asarray(wind_ned_mps, dtype=float) * M_TO_FT
         cph, sph = math.cos(x[PHI]), math.sin(x[PHI])
         cth, sth = math.cos(x[THETA]), math.sin(x[THETA])
@@ -475,17 +470,34 @@ class C172Plant:
         cb, sb = math.cos(x[BETA]), math.sin(x[BETA])
         v_ground = (np.array([vt_fps * ca * cb, vt_fps * sb, vt_fps * sa * cb])
                     + ned_to_body @ w_fps)
-        self.set(jp.IC_VW_NORTH_FPS, w_fps[0])
-        self.set(jp.IC_VW_EAST_FPS, w_fps[1])
-        self.set(jp.IC_VW_DOWN_FPS, w_fps[2])
         self.set(jp.IC_PHI_RAD, x[PHI])
         self.set(jp.IC_THETA_RAD, x[THETA])
         self.set(jp.IC_PSI_TRUE_RAD, x[PSI])
         self.set(jp.IC_U_FPS, v_ground[0])
         self.set(jp.IC_V_FPS, v_ground[1])
         self.set(jp.IC_W_FPS, v_ground[2])
-        for n in (jp.IC_P_RAD_SEC, jp.IC_Q_RAD_SEC, jp.IC_R_RAD_SEC):
-            self.set(n, 0.0)
+        self.set(jp.IC_P_RAD_SEC, x[P])
+        self.set(jp.IC_Q_RAD_SEC, x[Q])
+        self.set(jp.IC_R_RAD_SEC, x[R])
+        return w_fps
+
+    def _start_in_wind(self, wind_ned_mps) -> None:
+        """Re-start the trimmed still-air state with a steady wind, still trimmed.
+
+        In uniform wind the aircraft's dynamics depend on the air-relative state only,
+        so the still-air trim stays a trim if the ground velocity is shifted by the
+        wind.  JSBSim's ic/u,v,w-fps are earth-relative body velocities: they get
+        the trimmed air-relative body velocity plus the wind in body axes (S-L eq.
+        1.4-10), with the wind in the IC; run_ic keeps the settled rpm (REFERENCE:
+        Propulsion).  Measured: a 5.8 m/s wind then holds vt 45.00 m/s and h 1000.0 m
+        for 10 s, where switching the wind on as a step swung vt 41-50 m/s and h +38 m.
+        """
+        x = self.state()
+        x[P] = x[Q] = x[R] = 0.0
+        w_fps = self._write_ic_motion(x, wind_ned_mps)
+        self.set(jp.IC_VW_NORTH_FPS, w_fps[0])
+        self.set(jp.IC_VW_EAST_FPS, w_fps[1])
+        self.set(jp.IC_VW_DOWN_FPS, w_fps[2])
         self._fdm.run_ic()
         self.set_wind(wind_ned_mps)  # the atmosphere's wind as asked, vertical included
         self.apply(self._u_trim)
@@ -552,21 +564,9 @@ class C172Plant:
         """
         x = np.asarray(x, dtype=float).reshape(NX)
         t0 = self.t_s
-        vt_fps = x[VT] * M_TO_FT
-        ca, sa = math.cos(x[ALPHA]), math.sin(x[ALPHA])
-        cb, sb = math.cos(x[BETA]), math.sin(x[BETA])
         self._set_freeze(False)
         self.set(jp.IC_H_SL_FT, x[H] * M_TO_FT)
-        self.set(jp.IC_PHI_RAD, x[PHI])
-        self.set(jp.IC_THETA_RAD, x[THETA])
-        self.set(jp.IC_PSI_TRUE_RAD, x[PSI])
-        # ic/u-fps, v-fps, w-fps are air-relative body velocities (FGInitialCondition)
-        self.set(jp.IC_U_FPS, vt_fps * ca * cb)
-        self.set(jp.IC_V_FPS, vt_fps * sb)
-        self.set(jp.IC_W_FPS, vt_fps * sa * cb)
-        self.set(jp.IC_P_RAD_SEC, x[P])
-        self.set(jp.IC_Q_RAD_SEC, x[Q])
-        self.set(jp.IC_R_RAD_SEC, x[R])
+        self._write_ic_motion(x, (0.0, 0.0, 0.0))
         self.apply(u)
         self._fdm.run_ic()
         self._pos_offset_m[:] = (x[XN], x[YE])
