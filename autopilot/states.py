@@ -18,7 +18,6 @@ VT, ALPHA, BETA, PHI, THETA, PSI, P, Q, R, XN, YE, H = range(NX)
 THTL, DE, DA, DR = range(NU)
 
 STATE_INDEX = {name: i for i, name in enumerate(STATE_NAMES)}
-INPUT_INDEX = {name: i for i, name in enumerate(INPUT_NAMES)}
 
 #: which states are angles (stored in radians, shown to users in degrees)
 ANGLE_STATES = frozenset({"alpha", "beta", "phi", "theta", "psi"})
