@@ -1,0 +1,111 @@
+"""Print the INL-MPC figures of issue 4 that no command of the CLI prints.
+
+    python tools/mpc_figures.py        (about 11 s)
+
+All of it runs on the controller's own C172 model (no JSBSim), with the paper's
+settings and engine_lag_s = 0, since the plant here is the 12-state model itself:
+
+1. the first climb step: iterations, the plan's climb and throttle, and the nonlinear
+   rollout of the plan minus its linear prediction at 10 s, per state;
+2. the RK4 rollout's error against a 64-sub-step reference for 1, 2, 3 (default),
+   4 and 8 sub-steps, in a doublet from a rolling, pitching state;
+3. the closed loop with the model as the plant: the paper's climb, heading change
+   and turn;
+4. the QP's accuracy: the applied controls of a 60 s closed-loop climb against the
+   same loop solved with OSQP to eps 1e-8 without polishing or screening.
+
+tests/test_mpc_c172.py asserts bounds on each of these.
+"""
+
+import math
+
+import numpy as np
+
+from autopilot.model import C172Model
+from autopilot.mpc import INLMPC, MPCSettings, Target
+from autopilot.mpc.linearize import rk4_rollout_scalar
+from autopilot.states import ANGLE_STATES, BETA, DA, DE, H, NU, NX, PHI, PSI, STATE_NAMES, VT
+
+MODEL = C172Model()
+X0, U0 = MODEL.trim(vt_mps=45.0, h_m=1000.0)
+
+
+def target(maneuver):
+    """SPEC section 6's set points and Q weights, R = 0.1."""
+    x_sp = np.zeros(NX)
+    x_sp[VT], x_sp[H] = 45.0, 1000.0
+    q = np.zeros(NX)
+    if maneuver == "climb":
+        x_sp[H] = 1500.0
+        q[[VT, BETA, PHI, PSI, H]] = 10.0
+    elif maneuver == "heading":
+        x_sp[PSI] = math.radians(90.0)
+        q[[VT, BETA, PSI, H]] = [10.0, 1.0, 1.0, 10.0]
+    else:
+        x_sp[PHI] = math.radians(15.0)
+        q[[VT, BETA, PHI, H]] = [10.0, 1.0, 1.0, 10.0]
+    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1))
+
+
+def fly(tgt, seconds, **settings):
+    ctrl = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0, **settings))
+    x, u, xs, us = X0.copy(), U0.copy(), [X0.copy()], []
+    for _ in range(int(seconds / ctrl.s.dt_s)):
+        u, _ = ctrl.step(x, u, tgt)
+        x = rk4_rollout_scalar(MODEL.f_scalar, x, u[None, :], ctrl.s.dt_s, 16)[-1]
+        xs.append(x)
+        us.append(u)
+    return np.array(xs), np.array(us)
+
+
+def main():
+    # 1. the first climb step
+    _, d = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0)).step(X0, U0, target("climb"))
+    diff = rk4_rollout_scalar(MODEL.f_scalar, X0, d.u_plan, 0.5, 64)[-1] - d.x_pred[-1]
+    print(f"1. first climb step: {d.iterations} iterations, plan climbs "
+          f"{d.x_pred[-1, H] - X0[H]:.1f} m, throttle {U0[0]:.3f} -> "
+          f"{d.u_plan[:, 0].max():.3f}; nonlinear - linear at 10 s:")
+    print("   " + "  ".join(
+        f"{n} {math.degrees(v) if n in ANGLE_STATES or n in 'pqr' else v:+.3f}"
+        for n, v in zip(STATE_NAMES, diff, strict=True)))
+    # 2. rollout sub-steps
+    x0 = X0.copy()
+    x0[6], x0[7] = 0.3, 0.1
+    U = np.tile(U0, (20, 1))
+    U[2:6, DA] += 8.0
+    U[6:10, DA] -= 8.0
+    U[4:8, DE] -= 3.0
+    U[:, 0] = 0.9
+    ref = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, 64)
+    print("2. rollout error against 64 sub-steps (vt m/s, angles deg, rates deg/s, pos m):")
+    for n in (1, 2, 3, 4, 8):
+        e = np.abs(rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, n) - ref)
+        print(f"   {n} sub-steps: {e[:, 0].max():.4f}  {np.degrees(e[:, 1:6].max()):.4f}  "
+              f"{np.degrees(e[:, 6:9].max()):.4f}  {e[:, 9:].max():.3f}")
+    # 3. closed loop on the own model
+    t = np.arange(301) * 0.5
+    xs, _ = fly(target("climb"), 150.0)
+    i = np.flatnonzero(xs[:, H] >= 1499.0)[0]
+    print(f"3. climb: 1499 m at {t[i]:.1f} s, then |h - 1500| <= "
+          f"{np.abs(xs[t[:len(xs)] >= t[i] + 30, H] - 1500).max():.2f} m, "
+          f"max |dvt| {np.abs(xs[:, VT] - 45).max():.2f} m/s")
+    xs, _ = fly(target("heading"), 60.0)
+    e = np.degrees(np.abs(xs[:, PSI] - math.pi / 2))
+    print(f"   heading: within 1 deg from {t[np.flatnonzero(e >= 1)[-1] + 1]:.1f} s, "
+          f"max |dh| {np.abs(xs[:, H] - 1000).max():.2f} m")
+    xs, _ = fly(target("turn"), 60.0)
+    e = np.degrees(np.abs(xs[:, PHI] - math.radians(15)))
+    print(f"   turn: within 1 deg from {t[np.flatnonzero(e >= 1)[-1] + 1]:.1f} s, "
+          f"max |dh| {np.abs(xs[:, H] - 1000).max():.2f} m, max |beta| "
+          f"{np.degrees(np.abs(xs[:, BETA])).max():.3f} deg")
+    # 4. QP accuracy
+    _, u_default = fly(target("climb"), 60.0)
+    _, u_tight = fly(target("climb"), 60.0, osqp_polish=False, osqp_eps_abs=1e-8,
+                     osqp_eps_rel=1e-8, osqp_max_iter=200000, state_screen_margin=1e9)
+    rng = MPCSettings().u_max - MPCSettings().u_min
+    print(f"4. applied controls, default QP solve vs eps 1e-8: max "
+          f"{np.max(np.abs(u_default - u_tight) / rng):.1e} of each input's range")
+
+
+if __name__ == "__main__":
+    main()
