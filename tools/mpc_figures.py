@@ -24,7 +24,7 @@ import numpy as np
 from autopilot.model import C172Model
 from autopilot.mpc import INLMPC, MPCSettings, Target
 from autopilot.mpc.linearize import rk4_rollout_scalar
-from autopilot.states import ANGLE_STATES, BETA, DA, DE, H, NU, NX, PHI, PSI, STATE_NAMES, VT
+from autopilot.states import ANGLE_STATES, BETA, DA, DE, NU, NX, PHI, PSI, STATE_NAMES, VT, H
 
 MODEL = C172Model()
 X0, U0 = MODEL.trim(vt_mps=45.0, h_m=1000.0)
