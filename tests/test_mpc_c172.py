@@ -14,27 +14,11 @@ from autopilot.errors import AutopilotError
 from autopilot.model import C172Model
 from autopilot.mpc import INLMPC, MPCSettings, Target
 from autopilot.mpc.linearize import rk4_rollout_scalar
-from autopilot.states import BETA, DA, DE, NU, NX, PHI, PSI, STATE_NAMES, THTL, VT, H
+from autopilot.mpc.target import paper_target
+from autopilot.states import BETA, DA, DE, NX, PHI, PSI, STATE_NAMES, THTL, VT, H
 
 MODEL = C172Model()
 X_TRIM, U_TRIM = MODEL.trim(vt_mps=45.0, h_m=1000.0)
-
-
-def paper_target(maneuver):
-    """SPEC section 6's set points and Q weights; R = 0.1 on every input."""
-    x_sp = np.zeros(NX)
-    x_sp[VT], x_sp[H] = 45.0, 1000.0
-    q = np.zeros(NX)
-    if maneuver == "climb":
-        x_sp[H] = 1500.0
-        q[[VT, BETA, PHI, PSI, H]] = 10.0
-    elif maneuver == "heading":
-        x_sp[PSI] = math.radians(90.0)
-        q[[VT, BETA, PSI, H]] = [10.0, 1.0, 1.0, 10.0]
-    elif maneuver == "turn":
-        x_sp[PHI] = math.radians(15.0)
-        q[[VT, BETA, PHI, H]] = [10.0, 1.0, 1.0, 10.0]
-    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1))
 
 
 def own(**kw):

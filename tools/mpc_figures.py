@@ -22,32 +22,17 @@ import math
 import numpy as np
 
 from autopilot.model import C172Model
-from autopilot.mpc import INLMPC, MPCSettings, Target
+from autopilot.mpc import INLMPC, MPCSettings
 from autopilot.mpc.linearize import rk4_rollout_scalar
-from autopilot.states import ANGLE_STATES, BETA, DA, DE, NU, NX, PHI, PSI, STATE_NAMES, VT, H
+from autopilot.mpc.target import paper_target
+from autopilot.states import ANGLE_STATES, BETA, DA, DE, PHI, PSI, STATE_NAMES, VT, H
 
 MODEL = C172Model()
 X0, U0 = MODEL.trim(vt_mps=45.0, h_m=1000.0)
 
 
-def target(maneuver):
-    """SPEC section 6's set points and Q weights, R = 0.1."""
-    x_sp = np.zeros(NX)
-    x_sp[VT], x_sp[H] = 45.0, 1000.0
-    q = np.zeros(NX)
-    if maneuver == "climb":
-        x_sp[H] = 1500.0
-        q[[VT, BETA, PHI, PSI, H]] = 10.0
-    elif maneuver == "heading":
-        x_sp[PSI] = math.radians(90.0)
-        q[[VT, BETA, PSI, H]] = [10.0, 1.0, 1.0, 10.0]
-    else:
-        x_sp[PHI] = math.radians(15.0)
-        q[[VT, BETA, PHI, H]] = [10.0, 1.0, 1.0, 10.0]
-    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1))
-
-
 def fly(tgt, seconds, **settings):
+    """Closed loop with the model as the plant (RK4, 16 sub-steps per dT)."""
     ctrl = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0, **settings))
     x, u, xs, us = X0.copy(), U0.copy(), [X0.copy()], []
     for _ in range(int(seconds / ctrl.s.dt_s)):
@@ -60,7 +45,7 @@ def fly(tgt, seconds, **settings):
 
 def main():
     # 1. the first climb step
-    _, d = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0)).step(X0, U0, target("climb"))
+    _, d = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0)).step(X0, U0, paper_target("climb"))
     diff = rk4_rollout_scalar(MODEL.f_scalar, X0, d.u_plan, 0.5, 64)[-1] - d.x_pred[-1]
     print(f"1. first climb step: {d.iterations} iterations, plan climbs "
           f"{d.x_pred[-1, H] - X0[H]:.1f} m, throttle {U0[0]:.3f} -> "
@@ -84,23 +69,23 @@ def main():
               f"{np.degrees(e[:, 6:9].max()):.4f}  {e[:, 9:].max():.3f}")
     # 3. closed loop on the own model
     t = np.arange(301) * 0.5
-    xs, _ = fly(target("climb"), 150.0)
+    xs, _ = fly(paper_target("climb"), 150.0)
     i = np.flatnonzero(xs[:, H] >= 1499.0)[0]
     print(f"3. climb: 1499 m at {t[i]:.1f} s, then |h - 1500| <= "
           f"{np.abs(xs[t[:len(xs)] >= t[i] + 30, H] - 1500).max():.2f} m, "
           f"max |dvt| {np.abs(xs[:, VT] - 45).max():.2f} m/s")
-    xs, _ = fly(target("heading"), 60.0)
+    xs, _ = fly(paper_target("heading"), 60.0)
     e = np.degrees(np.abs(xs[:, PSI] - math.pi / 2))
     print(f"   heading: within 1 deg from {t[np.flatnonzero(e >= 1)[-1] + 1]:.1f} s, "
           f"max |dh| {np.abs(xs[:, H] - 1000).max():.2f} m")
-    xs, _ = fly(target("turn"), 60.0)
+    xs, _ = fly(paper_target("turn"), 60.0)
     e = np.degrees(np.abs(xs[:, PHI] - math.radians(15)))
     print(f"   turn: within 1 deg from {t[np.flatnonzero(e >= 1)[-1] + 1]:.1f} s, "
           f"max |dh| {np.abs(xs[:, H] - 1000).max():.2f} m, max |beta| "
           f"{np.degrees(np.abs(xs[:, BETA])).max():.3f} deg")
     # 4. QP accuracy
-    _, u_default = fly(target("climb"), 60.0)
-    _, u_tight = fly(target("climb"), 60.0, osqp_polish=False, osqp_eps_abs=1e-8,
+    _, u_default = fly(paper_target("climb"), 60.0)
+    _, u_tight = fly(paper_target("climb"), 60.0, osqp_polish=False, osqp_eps_abs=1e-8,
                      osqp_eps_rel=1e-8, osqp_max_iter=200000, state_screen_margin=1e9)
     rng = MPCSettings().u_max - MPCSettings().u_min
     print(f"4. applied controls, default QP solve vs eps 1e-8: max "

@@ -1,11 +1,12 @@
-"""What a leg asks of the controller, and what the controller reports back."""
+"""What a leg asks of the controller, and the paper's three maneuvers as targets."""
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from autopilot.errors import AutopilotError
-from autopilot.states import NU, NX
+from autopilot.states import BETA, NU, NX, PHI, PSI, VT, H
 
 
 @dataclass
@@ -70,3 +71,34 @@ class Target:
             v = getattr(self, name)
             if v is not None and np.any(np.isnan(np.asarray(v, dtype=float))):
                 bad(name, "numbers or +-inf (no NaN)")
+
+
+def paper_target(maneuver: str) -> Target:
+    """SPEC section 6's set point and Q weights for one of the paper's maneuvers.
+
+    Parameters
+    ----------
+    maneuver : str
+        ``"climb"`` (to 1500 m), ``"heading"`` (to 90 deg) or ``"turn"`` (15 deg bank),
+        all at 45 m/s from 1000 m; R = 0.1 on every input, the paper's typical
+        deviations.
+
+    Returns
+    -------
+    Target
+    """
+    x_sp = np.zeros(NX)
+    x_sp[VT], x_sp[H] = 45.0, 1000.0
+    q = np.zeros(NX)
+    if maneuver == "climb":
+        x_sp[H] = 1500.0
+        q[[VT, BETA, PHI, PSI, H]] = 10.0
+    elif maneuver == "heading":
+        x_sp[PSI] = math.radians(90.0)
+        q[[VT, BETA, PSI, H]] = [10.0, 1.0, 1.0, 10.0]
+    elif maneuver == "turn":
+        x_sp[PHI] = math.radians(15.0)
+        q[[VT, BETA, PHI, H]] = [10.0, 1.0, 1.0, 10.0]
+    else:
+        raise ValueError(f"maneuver {maneuver!r}: allowed 'climb', 'heading', 'turn'")
+    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1))
