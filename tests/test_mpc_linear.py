@@ -269,3 +269,18 @@ def test_batched_zoh_equals_expm_of_the_augmented_matrix():
     for got, ref in ((At, At_r), (Gt, Gt_r), (Bt, Bt_r)):
         scale = np.max(np.abs(ref), axis=(1, 2), keepdims=True)
         assert np.max(np.abs(got - ref) / scale) < 1e-12
+
+
+def test_a_ctrl_c_that_osqp_caught_is_raised_again():
+    """OSQP handles SIGINT while it iterates and returns status OSQP_SIGINT; the
+    controller must hand the interrupt back, not treat it as a failed QP."""
+    import types
+
+    import osqp
+
+    from autopilot.mpc.qp import _solve_once
+
+    info = types.SimpleNamespace(status_val=int(osqp.SolverStatus.OSQP_SIGINT))
+    solver = types.SimpleNamespace(solve=lambda raise_error: types.SimpleNamespace(info=info))
+    with pytest.raises(KeyboardInterrupt):
+        _solve_once(solver)

@@ -22,6 +22,7 @@ Each form keeps the sparsity pattern of P and A fixed for its shape, so one OSQP
 instance is set up once and then updated in place (values only).
 """
 
+import signal
 import time
 from dataclasses import dataclass
 
@@ -129,6 +130,31 @@ class _Pattern:
         return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
 
 
+#: block SIGINT around OSQP's solve where the platform can (POSIX)
+_BLOCK_SIGINT = hasattr(signal, "pthread_sigmask")
+
+
+def _solve_once(solver):
+    """One OSQP solve that cannot swallow a Ctrl-C.
+
+    OSQP installs its own SIGINT handler while it iterates: a Ctrl-C then either
+    ends the solve with status OSQP_SIGINT or, arriving after its last check, is lost
+    (found as a flaky interrupted-flight test: the flight flew on to the end). So
+    SIGINT is blocked during the solve and delivered to Python right after it, and an
+    OSQP_SIGINT status is raised as KeyboardInterrupt as well.
+    """
+    if _BLOCK_SIGINT:
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        res = solver.solve(raise_error=False)
+    finally:
+        if _BLOCK_SIGINT:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+    if int(res.info.status_val) == int(osqp.SolverStatus.OSQP_SIGINT):
+        raise KeyboardInterrupt
+    return res
+
+
 class _OSQPForm:
     """Shared OSQP life cycle: set up once, update values in place, warm start."""
 
@@ -181,7 +207,7 @@ class _OSQPForm:
             else:
                 self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
             self.solver.warm_start(x=x_warm, y=self.y)
-            res = self.solver.solve(raise_error=False)
+            res = _solve_once(self.solver)
             iters = int(res.info.iter)
             polishing = bool(self.settings.get("polishing"))
             if polishing and int(res.info.status_polish) != 1:
@@ -195,7 +221,7 @@ class _OSQPForm:
                     while int(res.info.status_polish) != 1 and eps > self.eps_refine:
                         eps = max(eps * 0.1, self.eps_refine)
                         self.solver.update_settings(eps_abs=eps, eps_rel=eps)
-                        res = self.solver.solve(raise_error=False)
+                        res = _solve_once(self.solver)
                         iters += int(res.info.iter)
                 finally:
                     self.solver.update_settings(eps_abs=self.settings["eps_abs"],
