@@ -82,6 +82,11 @@ class StepRecorder:
         self.profiler = profiler
         self.rows: list[dict] = []
 
+    def prepare(self, x, u_prev, target):
+        """Forward the controller's pre-flight preparation (not a step: not recorded)."""
+        prepare = getattr(self.inner, "prepare", None)
+        return prepare(x, u_prev, target) if prepare is not None else None
+
     def step(self, x, u_prev, target):
         """Forward to the wrapped controller and record its diagnostics."""
         if self.profiler is not None:
@@ -410,7 +415,7 @@ def part_profile(mission: Path, work: Path, seconds: float, top: int = 18) -> di
                         "tottime_ms_per_step": tt * 1e3 / n,
                         "cumtime_ms_per_step": ct * 1e3 / n})
     by_tot = sorted(entries, key=lambda e: -e["tottime_ms_per_step"])[:top]
-    wanted = ("step", "_linearize", "rk4_rollout_scalar", "f_scalar", "jacobians",
+    wanted = ("step", "_linearize", "rollout", "_rollout", "jacobians", "_jacobians",
               "affine_terms", "discretize", "free_response", "solve", "_solve", "shift")
     key_funcs = sorted((e for e in entries
                         if e["function"].split("(")[-1].rstrip(")") in wanted

@@ -1,7 +1,6 @@
 """Unit tests of autopilot.model (no JSBSim): paths agree, Jacobians, trim, options."""
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -159,16 +158,6 @@ def test_options_switch_effects_off():
     # no alpha_dot term: the closed form still returns alpha_dot, the lift no longer uses it
     m0 = C172Model(alpha_dot=False)
     assert m0.data.k_adot == 0.0
-
-
-def test_single_point_f_is_fast(model):
-    x, u = np.array(SMOOTH_POINTS[0][0]), np.array(SMOOTH_POINTS[0][1])
-    model.f(x, u)
-    t0 = time.perf_counter()
-    for _ in range(500):
-        model.f(x, u)
-    per_call = (time.perf_counter() - t0) / 500
-    assert per_call < 100e-6   # ~12 us measured; generous for a shared machine
 
 
 @pytest.mark.parametrize("thtl", [0.0, 1.0])

@@ -13,7 +13,6 @@ import pytest
 from autopilot.errors import AutopilotError
 from autopilot.model import C172Model
 from autopilot.mpc import INLMPC, MPCSettings, Target
-from autopilot.mpc.linearize import rk4_rollout_scalar
 from autopilot.mpc.target import paper_target
 from autopilot.states import BETA, DA, DE, NX, PHI, PSI, STATE_NAMES, THTL, VT, H
 
@@ -34,7 +33,7 @@ def fly_model(target, seconds, x0=X_TRIM, u0=U_TRIM, settings=None):
     xs, us, diags = [x], [], []
     for _ in range(int(round(seconds / dt))):
         u_new, diag = ctrl.step(x, u, target)
-        x = rk4_rollout_scalar(MODEL.f_scalar, x, u_new[None, :], dt, 16)[-1]
+        x = MODEL.rollout(x, u_new[None, :], dt, 16)[0][-1]
         u = u_new
         xs.append(x)
         us.append(u)
@@ -66,14 +65,14 @@ def test_rollout_substeps_are_accurate_enough():
     U[6:10, DA] -= 8.0
     U[4:8, DE] -= 3.0
     U[:, THTL] = 0.9
-    ref = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, 64)
-    got = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, MPCSettings().substeps)
+    ref = MODEL.rollout(x0, U, 0.5, 64)[0]
+    got = MODEL.rollout(x0, U, 0.5, MPCSettings().substeps)[0]
     err = np.abs(got - ref)
     assert err[:, VT].max() < 0.005
     assert np.degrees(err[:, 1:6].max()) < 0.05   # angles, deg
     assert np.degrees(err[:, 6:9].max()) < 0.25   # rates, deg/s
     assert err[:, 9:].max() < 0.05
-    one = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, 1)
+    one = MODEL.rollout(x0, U, 0.5, 1)[0]
     assert not np.all(np.isfinite(one)) or np.degrees(np.abs(one - ref)[:, 6:9].max()) > 10.0
 
 
@@ -83,7 +82,7 @@ def test_first_climb_plan_linear_prediction_matches_rollout(first_climb_step):
     At 10 s (the end of the horizon) within 2 m in h and 0.5 m/s in vt.
     """
     _, _, diag = first_climb_step
-    X_nl = rk4_rollout_scalar(MODEL.f_scalar, X_TRIM, diag.u_plan, 0.5, 64)
+    X_nl = MODEL.rollout(X_TRIM, diag.u_plan, 0.5, 64)[0]
     diff = X_nl[-1] - diag.x_pred[-1]
     assert abs(diff[H]) < 2.0, dict(zip(STATE_NAMES, diff, strict=True))
     assert abs(diff[VT]) < 0.5, dict(zip(STATE_NAMES, diff, strict=True))
@@ -236,7 +235,7 @@ def test_a_fixed_input_is_held_not_a_fallback():
         u_new, diag = ctrl.step(x, u, target)
         assert not diag.fallback, diag.qp_status
         assert u_new[THTL] == 0.0
-        x = rk4_rollout_scalar(MODEL.f_scalar, x, u_new[None, :], 0.5, 8)[-1]
+        x = MODEL.rollout(x, u_new[None, :], 0.5, 8)[0][-1]
         u = u_new
 
 

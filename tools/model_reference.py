@@ -56,15 +56,12 @@ def main(argv=None):
     lag = EngineLagModel(m, 1.3)
     X13 = np.column_stack([X, np.clip(U[:, 0] + 0.1 * np.sin(np.arange(N_POINTS)), 0, 1)])
     A13, B13 = lag.jacobians(X13[:N_JAC], U[:N_JAC])
-    # a rollout of a varying plan from a trim, as the controller does it
-    from autopilot.mpc.linearize import rk4_rollout_scalar
-
+    # a rollout of a varying plan from a trim, as the controller does it (at 27ad909:
+    # the list-arithmetic RK4 on f_scalar; since then the model's compiled rollout)
     x_trim, u_trim = m.trim(45.0, 1000.0)
     rng = np.random.default_rng(SEED + 1)
     plan = u_trim + rng.uniform(-1, 1, (20, 4)) * [0.1, 2.0, 2.0, 2.0]
-    F_roll = np.empty((20, 13))
-    X_roll = rk4_rollout_scalar(lag.f_scalar, np.append(x_trim, u_trim[0]), plan, 0.5, 3,
-                                F_roll)
+    X_roll, F_roll = lag.rollout(np.append(x_trim, u_trim[0]), plan, 0.5, 3)
     data = dict(
         X=X, U=U, F=m.f(X, U),
         F_scalar=np.array([m.f_scalar(x.tolist(), u.tolist()) for x, u in zip(X, U, strict=True)]),

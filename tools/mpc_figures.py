@@ -23,7 +23,6 @@ import numpy as np
 
 from autopilot.model import C172Model
 from autopilot.mpc import INLMPC, MPCSettings
-from autopilot.mpc.linearize import rk4_rollout_scalar
 from autopilot.mpc.target import paper_target
 from autopilot.states import ANGLE_STATES, BETA, DA, DE, PHI, PSI, STATE_NAMES, VT, H
 
@@ -37,7 +36,7 @@ def fly(tgt, seconds, **settings):
     x, u, xs, us = X0.copy(), U0.copy(), [X0.copy()], []
     for _ in range(int(seconds / ctrl.s.dt_s)):
         u, _ = ctrl.step(x, u, tgt)
-        x = rk4_rollout_scalar(MODEL.f_scalar, x, u[None, :], ctrl.s.dt_s, 16)[-1]
+        x = MODEL.rollout(x, u[None, :], ctrl.s.dt_s, 16)[0][-1]
         xs.append(x)
         us.append(u)
     return np.array(xs), np.array(us)
@@ -46,7 +45,7 @@ def fly(tgt, seconds, **settings):
 def main():
     # 1. the first climb step
     _, d = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0)).step(X0, U0, paper_target("climb"))
-    diff = rk4_rollout_scalar(MODEL.f_scalar, X0, d.u_plan, 0.5, 64)[-1] - d.x_pred[-1]
+    diff = MODEL.rollout(X0, d.u_plan, 0.5, 64)[0][-1] - d.x_pred[-1]
     print(f"1. first climb step: {d.iterations} iterations, plan climbs "
           f"{d.x_pred[-1, H] - X0[H]:.1f} m, throttle {U0[0]:.3f} -> "
           f"{d.u_plan[:, 0].max():.3f}; nonlinear - linear at 10 s:")
@@ -61,10 +60,10 @@ def main():
     U[6:10, DA] -= 8.0
     U[4:8, DE] -= 3.0
     U[:, 0] = 0.9
-    ref = rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, 64)
+    ref = MODEL.rollout(x0, U, 0.5, 64)[0]
     print("2. rollout error against 64 sub-steps (vt m/s, angles deg, rates deg/s, pos m):")
     for n in (1, 2, 3, 4, 8):
-        e = np.abs(rk4_rollout_scalar(MODEL.f_scalar, x0, U, 0.5, n) - ref)
+        e = np.abs(MODEL.rollout(x0, U, 0.5, n)[0] - ref)
         print(f"   {n} sub-steps: {e[:, 0].max():.4f}  {np.degrees(e[:, 1:6].max()):.4f}  "
               f"{np.degrees(e[:, 6:9].max()):.4f}  {e[:, 9:].max():.3f}")
     # 3. closed loop on the own model

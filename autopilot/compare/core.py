@@ -38,7 +38,7 @@ from autopilot.flightlog import INPUT_COLUMNS, read_run_log, write_json_atomic
 from autopilot.limits import U_MAX, U_MIN
 from autopilot.mission import STATE_KEY_OF
 from autopilot.model import C172Model, ModelOptions
-from autopilot.mpc.linearize import rk4_rollout, rk4_rollout_scalar
+from autopilot.mpc.linearize import rk4_rollout
 from autopilot.mpc.settings import MPCSettings
 from autopilot.states import (
     NX,
@@ -129,9 +129,9 @@ def switchable_options() -> tuple[str, ...]:
 
 
 def _rollout(model, x0, U, dt_s, substeps):
-    """The controller's own RK4 rollout (the scalar fast path when available)."""
-    if hasattr(model, "f_scalar"):
-        return rk4_rollout_scalar(model.f_scalar, x0, U, dt_s, substeps)
+    """The controller's own RK4 rollout (the model's compiled one when it has it)."""
+    if hasattr(model, "rollout"):
+        return model.rollout(x0, U, dt_s, substeps)[0]
     return rk4_rollout(model.f, x0, U, dt_s, substeps)
 
 

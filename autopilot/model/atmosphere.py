@@ -1,16 +1,16 @@
-"""ISA (1976 US Standard Atmosphere) troposphere and lower stratosphere.
+"""ISA (1976 US Standard Atmosphere) troposphere and lower stratosphere, compiled.
 
-Written against an ops namespace (``autopilot.model.ops``) so the same formulas run
-on floats and on numpy arrays.  Altitude is geometric height above sea level; like
-JSBSim's FGStdAtmosphere1976 the layers are defined in geopotential height
-h_gp = R_E h / (R_E + h) with R_E = 6356766 m.  Valid below 20 km.
+Altitude is geometric height above sea level; like JSBSim's FGStdAtmosphere1976 the
+layers are defined in geopotential height h_gp = R_E h / (R_E + h) with
+R_E = 6356766 m.  Valid below 20 km.  ``atmosphere`` is a compiled function callable
+from Python with a float as well.
 """
 
 from __future__ import annotations
 
 import math
 
-from . import ops as _ops
+from .jit import jit
 
 # 1976 US Standard Atmosphere constants (NOAA-S/T 76-1562), as used by JSBSim's
 # FGStdAtmosphere1976 (JSBSim's gas constant Reng = 1716.56 ft lbf/(slug R)).
@@ -27,15 +27,14 @@ T11_K = T0_K + LAPSE_K_PER_M * H_TROPOPAUSE_M
 P11_PA = P0_PA * math.pow(T11_K / T0_K, _EXP_TROP)
 
 
-def atmosphere(h_m, ops=_ops.SCALAR):
+@jit
+def atmosphere(h_m):
     """Air density, pressure, temperature and speed of sound at altitude h.
 
     Parameters
     ----------
-    h_m : float or ndarray
+    h_m : float
         Geometric altitude above sea level, m.
-    ops : namespace, optional
-        ``ops.SCALAR`` for floats (default) or ``ops.NUMPY`` for arrays.
 
     Returns
     -------
@@ -46,11 +45,12 @@ def atmosphere(h_m, ops=_ops.SCALAR):
     """
     hg = R_EARTH_GP_M * h_m / (R_EARTH_GP_M + h_m)
     t_trop = T0_K + LAPSE_K_PER_M * hg
-    trop = hg < H_TROPOPAUSE_M
-    T = ops.where(trop, t_trop, T11_K)
-    p_trop = P0_PA * ops.pow(ops.where(trop, t_trop, T0_K) / T0_K, _EXP_TROP)
-    p_strat = P11_PA * ops.exp(-G0_MPS2 * (hg - H_TROPOPAUSE_M) / (R_AIR * T11_K))
-    p = ops.where(trop, p_trop, p_strat)
+    if hg < H_TROPOPAUSE_M:
+        T = t_trop
+        p = P0_PA * math.pow(t_trop / T0_K, _EXP_TROP)
+    else:
+        T = T11_K
+        p = P11_PA * math.exp(-G0_MPS2 * (hg - H_TROPOPAUSE_M) / (R_AIR * T11_K))
     rho = p / (R_AIR * T)
-    a = ops.sqrt(GAMMA_AIR * R_AIR * T)
+    a = math.sqrt(GAMMA_AIR * R_AIR * T)
     return rho, p, T, a

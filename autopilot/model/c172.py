@@ -1,9 +1,11 @@
-"""Forces and moments of JSBSim's stock Cessna 172 (c172p), for the controller's model.
+"""The controller's own model of JSBSim's stock Cessna 172 (c172p).
 
 Every number comes from ``c172.yaml``, generated from the installed jsbsim wheel by
-``tools/extract_c172_data.py`` (each entry names its source).  The aircraft part
-returns the body force and the moment about the CG as affine functions of alpha_dot
-(see ``autopilot.model.dynamics``) plus the propeller's angular momentum.
+``tools/extract_c172_data.py`` (each entry names its source).  The physics is one
+source, compiled with numba (``autopilot.model.forces`` for the c172's forces and
+moments, ``dynamics`` for the rigid body, ``atmosphere``, ``tables``), evaluated
+through ``kernels`` for single points, batches, the controller's rollout and its
+Jacobians alike.  ``C172Model`` is the Python face of it.
 
 Modelled (each approximation can be switched off through ``ModelOptions``):
 
@@ -50,14 +52,15 @@ Deliberate simplifications (what the model leaves out of JSBSim's c172p):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
+import numpy as np
 import yaml
 
-from .dynamics import InertiaCoefficients
-from .ops import Table1, Table3
+from . import kernels
+from .layout import K_ENGINE, pack
 
 DATA_FILE = Path(__file__).with_name("c172.yaml")
 
@@ -110,185 +113,98 @@ def load_data(path: Path = DATA_FILE) -> dict:
     return yaml.load(Path(path).read_text(), Loader=_SAFE_LOADER)  # noqa: S506 - safe
 
 
-def _struct_to_body(r, cg):
-    """JSBSim structural (x aft, y right, z up) point -> body vector from the CG."""
-    return (-(r[0] - cg[0]), r[1] - cg[1], -(r[2] - cg[2]))
+def _as_f64(a):
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
-class C172Data:
-    """Constants of the c172p, flattened to plain floats and tables for speed.
+class CompiledModel:
+    """What every model on the compiled kernels shares: f, rollout, Jacobians.
 
-    Parameters
-    ----------
-    raw : dict
-        Contents of c172.yaml.
-    opts : ModelOptions
+    A subclass sets ``K, I`` (the packed constants), ``nx`` and ``tau_s`` (0: the
+    12-state model; > 0: the engine-lag state, ``autopilot.model.engine_lag``).
     """
 
-    def __init__(self, raw: dict, opts: ModelOptions):
-        af, ae, pr, en = raw["airframe"], raw["aero"], raw["propeller"], raw["engine"]
-        v = {k: e["value"] for k, e in ae.items() if "value" in e}
-        self.S = af["S_m2"]["value"]
-        self.b = af["b_m"]["value"]
-        self.cbar = af["cbar_m"]["value"]
-        self.mass = af["mass_kg"]["value"]
-        self.jx, self.jy = af["Jx_kgm2"]["value"], af["Jy_kgm2"]["value"]
-        self.jz, self.jxz = af["Jz_kgm2"]["value"], af["Jxz_kgm2"]["value"]
-        self.c = InertiaCoefficients.from_inertia(self.jx, self.jy, self.jz, self.jxz)
-        cg = af["cg_m"]["value"]
-        rp = _struct_to_body(af["aero_rp_m"]["value"], cg) if opts.moment_transfer else (0, 0, 0)
-        self.rx, self.ry, self.rz = (float(t) for t in rp)
-        loc = pr["location_m"]["value"]
-        tl = _struct_to_body(loc, cg) if opts.thrust_offset else (0.0, 0.0, 0.0)
-        self.tx, self.ty, self.tz = (float(t) for t in tl)
-        self.sense = pr["sense"]["value"]
-        # FGPropeller shifts the acting point by factor * (w, v) with factor in inch per
-        # (ft/s) of tangential speed ratio: in SI the shift is p_factor * 0.0254 m/rad
-        self.kpf = self.sense * pr["p_factor"]["value"] * 0.0254 if opts.p_factor else 0.0
-        self.D = pr["diameter_m"]["value"]
-        self.D4 = self.D ** 4
-        self.D5 = self.D ** 5
-        self.disk_area = 0.25 * math.pi * self.D * self.D
-        self.ixx_prop = pr["ixx_kgm2"]["value"]
-        self.k_torque = 1.0 if opts.prop_torque else 0.0
-        self.k_gyro = 1.0 if opts.gyroscopic else 0.0
-        self.k_adot = 1.0 if opts.alpha_dot else 0.0
-        self.k_wash = 1.0 if opts.propwash else 0.0
-        self.g = float(opts.g_mps2)
-        self.ct = Table1(pr["C_THRUST"]["x"], pr["C_THRUST"]["y"])
-        self.cp = Table1(pr["C_POWER"]["x"], pr["C_POWER"]["y"])
-        self.rpm = Table3(en["h_m"], en["u_mps"], en["thtl"], en["rpm"], extrapolate_c=True)
-        for name in ("CDo", "CDDe", "CDbeta", "CYdr", "CLDe", "CLadot", "CLq", "Clp", "ClDa",
-                     "Cldr", "Cmo", "Cmalpha", "Cmq", "Cmadot", "Cmde", "Cnp", "Cnr", "Cnda",
-                     "Cndr"):
-            setattr(self, name, float(v[name]))
-        for name in ("CDwbh", "CYb", "CYp", "CYr", "CLwbh", "Clb", "Clr", "Cnb"):
-            setattr(self, "t_" + name, Table1(ae[name]["x"], ae[name]["y"]))
+    nx = 12
+    nu = 4
+    tau_s = 0.0
+    #: relative central-difference step (error ~ step^2 f''' + eps/step ~ 1e-10)
+    fd_step = 1e-5
+
+    def _pair(self, x, u):
+        """(x, u) as contiguous float64 batches of one length (u broadcast)."""
+        x = np.atleast_2d(_as_f64(x))
+        u = np.atleast_2d(_as_f64(u))
+        n = max(x.shape[0], u.shape[0])
+        if x.shape[0] != n:
+            x = _as_f64(np.broadcast_to(x, (n, x.shape[1])))
+        if u.shape[0] != n:
+            u = _as_f64(np.broadcast_to(u, (n, u.shape[1])))
+        return x, u
+
+    def f(self, x, u):
+        """State derivative x_dot = f(x, u).
+
+        Parameters
+        ----------
+        x : array_like, shape (nx,) or (N, nx)
+        u : array_like, shape (4,) or (N, 4)
+
+        Returns
+        -------
+        ndarray, shape (nx,) or (N, nx)
+            A single point for 1-D x and u, else one row per point (u broadcast).
+        """
+        x = _as_f64(x)
+        u = _as_f64(u)
+        if x.ndim == 1 and u.ndim == 1:
+            return kernels.f_point(x, u, self.tau_s, self.K, self.I)
+        x, u = self._pair(x, u)
+        return kernels.f_batch(x, u, self.tau_s, self.K, self.I)
+
+    def f_scalar(self, x, u):
+        """State derivative on plain Python sequences, as a list (trim and tools use it).
+
+        Parameters
+        ----------
+        x : sequence of nx float
+        u : sequence of 4 float
+
+        Returns
+        -------
+        list of nx float
+        """
+        return kernels.f_point(np.array(x, dtype=np.float64), np.array(u, dtype=np.float64),
+                               self.tau_s, self.K, self.I).tolist()
+
+    def rollout(self, x0, U, dt, substeps):
+        """RK4 rollout of plan U from x0 (step 3 of the paper's Table 1), compiled.
+
+        Parameters
+        ----------
+        x0 : (nx,) array
+        U : (hp, 4) array
+            Row k is held over interval k.
+        dt : float
+            Interval length, s.
+        substeps : int
+            RK4 steps per interval.
+
+        Returns
+        -------
+        X : (hp+1, nx) array
+            x^0 .. x^hp.
+        F : (hp, nx) array
+            f(x^k, u^(k+1)), the first RK4 stage of each interval.
+        """
+        return kernels.rollout(_as_f64(x0), _as_f64(U), float(dt), int(substeps),
+                               self.tau_s, self.K, self.I)
+
+    def _jacobians(self, X, U):
+        X, U = self._pair(X, U)
+        return kernels.jacobians(X, U, self.tau_s, self.fd_step, self.K, self.I)
 
 
-DEG = math.pi / 180.0
-
-
-def propulsion(ops, d: C172Data, thtl, ub, h, rho):
-    """Propeller rpm, thrust, power, induced velocity from the steady power balance.
-
-    Returns
-    -------
-    omega : prop angular speed, rad/s
-    thrust : N, along body x
-    power : shaft power absorbed by the propeller, W
-    v_ind : induced velocity at the disk, m/s (momentum theory, FGPropeller)
-    """
-    rpm = ops.interp3(d.rpm, h, ub, thtl)
-    n = rpm / 60.0
-    n_safe = ops.where(n > 0.01, n, 0.01)
-    J = ub / (n_safe * d.D)
-    thrust = ops.interp1(d.ct, J) * rho * n * n * d.D4
-    power = ops.interp1(d.cp, J) * rho * n_safe * n_safe * n_safe * d.D5
-    vsum = ub * ops.abs(ub) + 2.0 * thrust / (rho * d.disk_area)
-    root = 0.5 * ops.sqrt(ops.abs(vsum))
-    v_ind = -0.5 * ub + ops.where(vsum > 0.0, root, -root)
-    return 2.0 * math.pi * n_safe, thrust, power, v_ind
-
-
-def forces_moments(ops, d: C172Data, x, u, rho):
-    """Body forces and CG moments of the c172p, affine in alpha_dot.
-
-    Parameters
-    ----------
-    ops : namespace (``ops.SCALAR`` or ``ops.NUMPY``)
-    d : C172Data
-    x : sequence of 12 (floats or arrays)
-    u : sequence of 4: [thtl, de_deg, da_deg, dr_deg], Stevens-Lewis signs
-    rho : air density, kg/m^3
-
-    Returns
-    -------
-    tuple of 13
-        (Fx0, Fy0, Fz0, Fx1, Fy1, Fz1, L0, M0, N0, L1, M1, N1, h_eng), see
-        ``dynamics.eom``.
-    """
-    vt, alpha, beta, p, q, r, h = x[0], x[1], x[2], x[6], x[7], x[8], x[11]
-    thtl = u[0]
-    de = u[1] * DEG
-    da = u[2] * DEG
-    dr = u[3] * DEG
-    ail_left = -da  # JSBSim's left-aileron position: + = right roll; S-L +da = left roll
-    ca, sa = ops.cos(alpha), ops.sin(alpha)
-    cb, sb = ops.cos(beta), ops.sin(beta)
-    ub = vt * ca * cb
-    vb = vt * sb
-    wb = vt * sa * cb
-    qbar = 0.5 * rho * vt * vt
-    qs = qbar * d.S
-    b2v = d.b / (2.0 * vt)
-    c2v = d.cbar / (2.0 * vt)
-
-    omega, thrust, power, v_ind = propulsion(ops, d, thtl, ub, h, rho)
-    vw = ub + 2.0 * v_ind
-    wash = d.k_wash * (0.5 * rho * vw * vw) / qbar + (1.0 - d.k_wash)
-
-    # wind-axis coefficients (c172p.xml DRAG, SIDE, LIFT)
-    cd = (d.CDo + ops.interp1(d.t_CDwbh, alpha) + d.CDDe * ops.abs(de)
-          + d.CDbeta * ops.abs(beta))
-    cy = (ops.interp1(d.t_CYb, beta) + d.CYdr * dr
-          + b2v * (ops.interp1(d.t_CYp, alpha) * p + ops.interp1(d.t_CYr, alpha) * r))
-    cl = ops.interp1(d.t_CLwbh, alpha) + d.CLDe * de + d.CLq * c2v * q
-    cl1 = d.k_adot * d.CLadot * c2v          # per rad/s of alpha_dot
-    # body-axis moment coefficients about the aero reference point
-    croll = (ops.interp1(d.t_Clb, beta) + b2v * (d.Clp * p + ops.interp1(d.t_Clr, alpha) * r)
-             + d.ClDa * ail_left + d.Cldr * dr)
-    cm = d.Cmo + d.Cmalpha * alpha + d.Cmq * c2v * q + d.Cmde * wash * de
-    cm1 = d.k_adot * d.Cmadot * c2v
-    cn = (ops.interp1(d.t_Cnb, beta) + b2v * (d.Cnp * p + d.Cnr * r)
-          + d.Cnda * ail_left + d.Cndr * wash * dr)
-
-    # wind -> body (S-L eq. 2.3-2 transposed; JSBSim mTw2b): F_b = Tw2b (-D, Y, -L)
-    dd, yy, ll = -qs * cd, qs * cy, -qs * cl
-    fx = ca * cb * dd - ca * sb * yy - sa * ll
-    fy = sb * dd + cb * yy
-    fz = sa * cb * dd - sa * sb * yy + ca * ll
-    ll1 = -qs * cl1
-    fx1 = -sa * ll1
-    fz1 = ca * ll1
-    # moments at the aero reference point, moved to the CG: M_cg = M_rp + r_rp x F
-    rx, ry, rz = d.rx, d.ry, d.rz
-    la = qs * d.b * croll + ry * fz - rz * fy
-    ma = qs * d.cbar * cm + rz * fx - rx * fz
-    na = qs * d.b * cn + rx * fy - ry * fx
-    l1 = ry * fz1
-    m1 = qs * d.cbar * cm1 + rz * fx1 - rx * fz1
-    n1 = -ry * fx1
-
-    # propeller: thrust at the (P-factor shifted) thruster location, reaction torque
-    tang = ops.sqrt(vb * vb + wb * wb)
-    vax = ub + v_ind
-    tang_safe = ops.where(tang > 1e-9, tang, 1.0)
-    ang_per_tang = ops.where(tang > 1e-9, ops.atan2(tang, vax) / tang_safe, 1.0 / vax)
-    dy = d.kpf * ang_per_tang * wb           # structural y shift = body y shift
-    dz = -d.kpf * ang_per_tang * vb          # structural z shift (up) -> body z (down)
-    ty = d.ty + dy
-    tz = d.tz + dz
-    lp = -d.sense * d.k_torque * power / omega
-    mp = tz * thrust
-    np_ = -ty * thrust
-    h_eng = -d.sense * d.k_gyro * d.ixx_prop * omega
-
-    return (fx + thrust, fy, fz, fx1, 0.0 * fx1, fz1,
-            la + lp, ma + mp, na + np_, l1, m1, n1, h_eng)
-
-
-# ---------------------------------------------------------------------------------------
-# The model object: a pure function of (x, u)
-# ---------------------------------------------------------------------------------------
-import numpy as np  # noqa: E402
-
-from . import ops as _ops  # noqa: E402
-from .atmosphere import atmosphere  # noqa: E402
-from .dynamics import eom  # noqa: E402
-
-
-class C172Model:
+class C172Model(CompiledModel):
     """The controller's own Stevens-Lewis model of JSBSim's c172p.
 
     A pure function of (x, u): the object holds only constants fixed at construction
@@ -310,8 +226,6 @@ class C172Model:
     u = [thtl, de_deg, da_deg, dr_deg] in Stevens-Lewis signs (``autopilot.states``).
     """
 
-    nx = 12
-    nu = 4
     #: u[0] drives an engine whose lag ``autopilot.model.engine_lag`` can add
     has_engine = True
 
@@ -320,64 +234,28 @@ class C172Model:
         if overrides:
             opts = ModelOptions(**{**opts.__dict__, **overrides})
         self.options = opts
-        self.data = C172Data(load_data(data_path), opts)
+        self.K, self.I, named = pack(load_data(data_path), opts)
+        #: the packed constants by name (``data.g``, ``data.mass``, ``data.k_adot`` ...)
+        self.data = SimpleNamespace(**named)
 
-    # -- evaluation ------------------------------------------------------------------
-    def _eval(self, ops, x, u):
-        d = self.data
-        rho = atmosphere(x[11], ops)[0]
-        fm = forces_moments(ops, d, x, u, rho)
-        return eom(ops, x, fm, d.mass, d.c, d.g)
+    @property
+    def engine_running(self) -> bool:
+        """False for the stopped-engine copy made by ``with_engine(False)``."""
+        return bool(self.K[K_ENGINE] != 0.0)
 
-    def f_scalar(self, x, u):
-        """State derivative on plain Python sequences (the fast single-point path).
+    def with_engine(self, running: bool) -> C172Model:
+        """A copy of this model whose engine runs or is stopped (no thrust, torque, h_eng).
 
-        Parameters
-        ----------
-        x : sequence of 12 float
-        u : sequence of 4 float
-
-        Returns
-        -------
-        list of 12 float
+        The c172p's propeller stops with its engine (it does not windmill), so a stopped
+        engine removes the propeller's thrust, torque and angular momentum; the rpm
+        table still gives the inflow ratio (irrelevant without thrust).
         """
-        return self._eval(_ops.SCALAR, x, u)[0]
-
-    def f(self, x, u):
-        """State derivative x_dot = f(x, u).
-
-        Parameters
-        ----------
-        x : array_like, shape (12,) or (N, 12)
-        u : array_like, shape (4,) or (N, 4)
-
-        Returns
-        -------
-        ndarray, shape (12,) or (N, 12)
-            A 1-D x takes the scalar (math-module) path; a 2-D x one vectorized numpy
-            evaluation over the whole batch.
-        """
-        return self._evaluate(x, u, 0)
-
-    def _evaluate(self, x, u, which):
-        """Output ``which`` of ``_eval`` (0: x_dot, 1: accelerations) on a point or batch.
-
-        A single point takes the scalar (math-module) path, a batch one numpy call.
-        """
-        x = np.asarray(x, dtype=float)
-        u = np.asarray(u, dtype=float)
-        if x.ndim == 1 and u.ndim == 1:
-            return np.array(self._eval(_ops.SCALAR, x.tolist(), u.tolist())[which])
-        out = self._batch(x, u)[which]
-        return np.stack(np.broadcast_arrays(*out), axis=-1)
-
-    def _batch(self, x, u):
-        x = np.atleast_2d(x)
-        u = np.atleast_2d(u)
-        n = max(x.shape[0], u.shape[0])
-        x = np.broadcast_to(x, (n, 12))
-        u = np.broadcast_to(u, (n, 4))
-        return self._eval(_ops.NUMPY, list(x.T), list(u.T))
+        other = object.__new__(type(self))
+        other.__dict__.update(self.__dict__)
+        other.K = self.K.copy()
+        other.K[K_ENGINE] = 1.0 if running else 0.0
+        other.data = SimpleNamespace(**{**vars(self.data), "k_engine": other.K[K_ENGINE]})
+        return other
 
     def accelerations(self, x, u):
         """Body-axis accelerations the plant reports, for model-vs-plant comparison.
@@ -389,32 +267,28 @@ class C172Model:
             udot.. being d/dt of the body velocity components (not accelerometer
             readings).
         """
-        return self._evaluate(x, u, 1)
+        single = np.ndim(x) == 1 and np.ndim(u) == 1
+        X, U = self._pair(x, u)
+        out = kernels.accelerations_batch(X, U, self.K, self.I)
+        return out[0] if single else out
 
     def propulsion(self, x, u):
         """Propeller rpm, thrust (N), shaft power (W) and induced velocity at (x, u)."""
-        x = np.asarray(x, dtype=float)
-        u = np.asarray(u, dtype=float)
-        ub = x[..., 0] * np.cos(x[..., 1]) * np.cos(x[..., 2])
-        rho = atmosphere(x[..., 11], _ops.NUMPY)[0]
-        omega, thrust, power, v_ind = propulsion(_ops.NUMPY, self.data, u[..., 0], ub,
-                                                 x[..., 11], rho)
-        return {"rpm": omega * 60.0 / (2.0 * math.pi), "thrust_n": thrust, "power_w": power,
-                "v_induced_mps": v_ind}
-
-    # -- Jacobians -------------------------------------------------------------------
-    #: relative central-difference step (error ~ step^2 f''' + eps/step ~ 1e-10)
-    fd_step = 1e-5
-    #: the columns of [x, u] perturbed: all but xN and yE, on which f does not depend
-    #: (flat earth, ISA by altitude only), so their Jacobian columns are exactly zero
-    _fd_columns = np.array([i for i in range(16) if i not in (9, 10)])
+        single = np.ndim(x) == 1 and np.ndim(u) == 1
+        X, U = self._pair(x, u)
+        out = kernels.propulsion_batch(X, U, self.K, self.I)
+        if single:
+            out = out[0]
+        return {"rpm": out[..., 0] * 60.0 / (2.0 * np.pi), "thrust_n": out[..., 1],
+                "power_w": out[..., 2], "v_induced_mps": out[..., 3]}
 
     def jacobians(self, X, U):
-        """Jacobians A = df/dx and B = df/du on a batch, by batched central differences.
+        """Jacobians A = df/dx and B = df/du on a batch, by central differences (compiled).
 
-        All 2 x 16 perturbed copies of all N points go through ONE vectorized model
-        evaluation, so a single point and the same point inside a batch give
-        bit-identical results.
+        Every point is perturbed in every component of [x, u] except xN and yE (on which
+        f does not depend: flat earth, ISA by altitude only, so their columns are exactly
+        zero), by ``fd_step * max(1, |z|)``; a single point and the same point inside a
+        batch give bit-identical results.
 
         Parameters
         ----------
@@ -426,29 +300,8 @@ class C172Model:
         A : ndarray, shape (N, 12, 12) (or (12, 12) for 1-D inputs)
         B : ndarray, shape (N, 12, 4) (or (12, 4))
         """
-        X = np.asarray(X, dtype=float)
-        U = np.asarray(U, dtype=float)
-        single = X.ndim == 1 and U.ndim == 1
-        X = np.atleast_2d(X)
-        U = np.atleast_2d(U)
-        n = max(X.shape[0], U.shape[0])
-        X = np.broadcast_to(X, (n, 12))
-        U = np.broadcast_to(U, (n, 4))
-        Z = np.concatenate([X, U], axis=1)                       # (n, 16)
-        cols = self._fd_columns                                   # (k,) perturbed
-        k = len(cols)
-        step = self.fd_step * np.maximum(1.0, np.abs(Z[:, cols]))  # (n, k)
-        dZ = np.zeros((n, k, 16))
-        dZ[:, np.arange(k), cols] = step
-        Zp = (Z[:, None, :] + dZ).reshape(-1, 16)
-        Zm = (Z[:, None, :] - dZ).reshape(-1, 16)
-        Zall = np.concatenate([Zp, Zm], axis=0)
-        F = self.f(Zall[:, :12], Zall[:, 12:])
-        fp, fm = F[: n * k].reshape(n, k, 12), F[n * k:].reshape(n, k, 12)
-        h2 = (Zp - Zm).reshape(n, k, 16)[:, np.arange(k), cols]  # 2 h as rounded
-        J = np.zeros((n, 12, 16))
-        J[:, :, cols] = ((fp - fm) / h2[:, :, None]).transpose(0, 2, 1)
-        A, B = J[:, :, :12], J[:, :, 12:]
+        single = np.ndim(X) == 1 and np.ndim(U) == 1
+        A, B = self._jacobians(X, U)
         if single:
             return A[0], B[0]
         return A, B

@@ -1,4 +1,4 @@
-"""Generic flat-earth 12-state rigid-body equations (Stevens & Lewis, SPEC eq. 4).
+"""Generic flat-earth 12-state rigid-body equations (Stevens & Lewis, SPEC eq. 4), compiled.
 
 Independent of the aircraft: the aircraft supplies the body-axis force and the
 moment about the CG, each as an affine function of alpha_dot,
@@ -17,7 +17,11 @@ p' += c4 q h_eng, q' -= c7 r h_eng, r' += c9 q h_eng.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+from .jit import jit
+from .layout import C1, C2, C3, C4, C5, C6, C7, C8, C9, MASS, G
 
 
 @dataclass(frozen=True)
@@ -51,47 +55,43 @@ class InertiaCoefficients:
         )
 
 
-def eom(ops, x, fm, mass_kg, c, g_mps2):
+@jit
+def eom(x, fm, K, xd, acc):
     """State derivative of the 12-state flat-earth model.
 
     Parameters
     ----------
-    ops : namespace
-        ``autopilot.model.ops.SCALAR`` or ``NUMPY``.
-    x : sequence of 12 floats or arrays
+    x : float array, at least 12
         [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] (SI, rad).
-    fm : tuple
+    fm : tuple of 13 float
         (Fx0, Fy0, Fz0, Fx1, Fy1, Fz1, L0, M0, N0, L1, M1, N1, h_eng): body forces (N)
         and moments about the CG (N m) at alpha_dot = 0 and their derivatives with
         respect to alpha_dot, and the engine angular momentum along body x (kg m^2/s).
-    mass_kg : float
-    c : InertiaCoefficients
-    g_mps2 : float
-        Gravitational acceleration.
-
-    Returns
-    -------
-    xdot : list of 12
-        State derivative.
-    acc : tuple of 7
-        (udot, vdot, wdot, pdot, qdot, rdot, alpha_dot): body accelerations (m/s^2),
-        angular accelerations (rad/s^2) and the solved alpha_dot (rad/s).
+    K : float array
+        The model's constants (``autopilot.model.layout``): mass, g, c1..c9.
+    xd : float array, at least 12
+        Receives the state derivative in its first 12 entries.
+    acc : float array, 7
+        Receives (udot, vdot, wdot, pdot, qdot, rdot, alpha_dot): body accelerations
+        (m/s^2), angular accelerations (rad/s^2) and the solved alpha_dot (rad/s).
     """
-    vt, alpha, beta, phi, theta, psi, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8]
+    vt, alpha, beta, phi, theta, psi, p, q, r = (x[0], x[1], x[2], x[3], x[4], x[5],
+                                                  x[6], x[7], x[8])
     fx0, fy0, fz0, fx1, fy1, fz1, l0, m0, n0, l1, m1, n1, h_eng = fm
-    ca, sa = ops.cos(alpha), ops.sin(alpha)
-    cb, sb = ops.cos(beta), ops.sin(beta)
-    cph, sph = ops.cos(phi), ops.sin(phi)
-    cth, sth = ops.cos(theta), ops.sin(theta)
-    cps, sps = ops.cos(psi), ops.sin(psi)
+    g = K[G]
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cb, sb = math.cos(beta), math.sin(beta)
+    cph, sph = math.cos(phi), math.sin(phi)
+    cth, sth = math.cos(theta), math.sin(theta)
+    cps, sps = math.cos(psi), math.sin(psi)
     ub = vt * ca * cb
     vb = vt * sb
     wb = vt * sa * cb
-    inv_m = 1.0 / mass_kg
+    inv_m = 1.0 / K[MASS]
     # translational accelerations at alpha_dot = 0, and their alpha_dot sensitivity
-    ud0 = r * vb - q * wb - g_mps2 * sth + fx0 * inv_m
-    vd0 = -r * ub + p * wb + g_mps2 * sph * cth + fy0 * inv_m
-    wd0 = q * ub - p * vb + g_mps2 * cph * cth + fz0 * inv_m
+    ud0 = r * vb - q * wb - g * sth + fx0 * inv_m
+    vd0 = -r * ub + p * wb + g * sph * cth + fy0 * inv_m
+    wd0 = q * ub - p * vb + g * cph * cth + fz0 * inv_m
     ud1 = fx1 * inv_m
     vd1 = fy1 * inv_m
     wd1 = fz1 * inv_m
@@ -113,14 +113,17 @@ def eom(ops, x, fm, mass_kg, c, g_mps2):
     thetad = q * cph - r * sph
     psid = qs_rc / cth
     # moments (S-L eq. 2.4-5 with the rotor's h_eng along body x)
-    pd = (c.c1 * r + c.c2 * p + c.c4 * h_eng) * q + c.c3 * lm + c.c4 * nm
-    qd = (c.c5 * p - c.c7 * h_eng) * r - c.c6 * (p * p - r * r) + c.c7 * mm
-    rd = (c.c8 * p - c.c2 * r + c.c9 * h_eng) * q + c.c4 * lm + c.c9 * nm
+    c1, c2, c3, c4, c5 = K[C1], K[C2], K[C3], K[C4], K[C5]
+    c6, c7, c8, c9 = K[C6], K[C7], K[C8], K[C9]
+    pd = (c1 * r + c2 * p + c4 * h_eng) * q + c3 * lm + c4 * nm
+    qd = (c5 * p - c7 * h_eng) * r - c6 * (p * p - r * r) + c7 * mm
+    rd = (c8 * p - c2 * r + c9 * h_eng) * q + c4 * lm + c9 * nm
     # navigation: [xN', yE', -h'] = B^T [u, v, w] (S-L eq. 1.4-10)
     xnd = (ub * cth * cps + vb * (sph * sth * cps - cph * sps)
            + wb * (cph * sth * cps + sph * sps))
     yed = (ub * cth * sps + vb * (sph * sth * sps + cph * cps)
            + wb * (cph * sth * sps - sph * cps))
     hd = ub * sth - vb * sph * cth - wb * cph * cth
-    xdot = [vtd, adot, betad, phid, thetad, psid, pd, qd, rd, xnd, yed, hd]
-    return xdot, (ud, vd, wd, pd, qd, rd, adot)
+    xd[0], xd[1], xd[2], xd[3], xd[4], xd[5] = vtd, adot, betad, phid, thetad, psid
+    xd[6], xd[7], xd[8], xd[9], xd[10], xd[11] = pd, qd, rd, xnd, yed, hd
+    acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], acc[6] = ud, vd, wd, pd, qd, rd, adot

@@ -16,13 +16,7 @@ import time
 import numpy as np
 
 from autopilot.errors import AutopilotError
-from autopilot.mpc.linearize import (
-    affine_terms,
-    discretize,
-    free_response,
-    rk4_rollout,
-    rk4_rollout_scalar,
-)
+from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
 from autopilot.mpc.qp import FORMS, StageData, input_scale
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
@@ -67,12 +61,15 @@ class INLMPC:
         self.nx = getattr(model, "nx", NX)  # 12, or 13 with the engine-lag state
         self._observe = getattr(model, "observe", None)
         self._obs = None
-        f_scalar = getattr(model, "f_scalar", None)
-        if f_scalar is not None:  # the model's fast single-point path (lists of floats)
-            self._integrate = lambda x0, U, dt, n, F: rk4_rollout_scalar(f_scalar, x0, U, dt,
-                                                                         n, F)
+        rollout = getattr(model, "rollout", None)
+        if rollout is not None:  # the model's own compiled rollout: one call per plan
+            self._integrate = rollout
         else:
-            self._integrate = lambda x0, U, dt, n, F: rk4_rollout(model.f, x0, U, dt, n, F)
+            def integrate(x0, U, dt, n):
+                F = np.empty((len(U), self.nx))
+                return rk4_rollout(model.f, x0, U, dt, n, F), F
+
+            self._integrate = integrate
         self._qp = {}
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
         self._uses_rollout = True  # LinearMPC predicts with fixed matrices only
@@ -82,6 +79,29 @@ class INLMPC:
         self.plan = None
         self._qp = {}
         self._obs = None
+
+    def prepare(self, x0, u_prev, target: Target) -> StepDiagnostics:
+        """Do the first step's one-time work before the flight's clock starts.
+
+        The first step of a flight pays for loading the compiled model and setting up
+        OSQP (the problem's pattern, scaling and KKT factorization): a hundred ms and
+        more, where a step in flight takes one or two.  ``prepare`` runs a step at the
+        state, control and target the flight starts from, then forgets what it
+        computed (the plan, the observer, OSQP's iterate, duals and adapted rho), so
+        the flight's first step is the same computation as without it, only without
+        the set-up.  Call it after ``reset`` and before the first ``step``.
+
+        Returns
+        -------
+        StepDiagnostics
+            The diagnostics of the preparatory step (its control is not applied).
+        """
+        plan, obs = self.plan, self._obs
+        _, diag = self.step(x0, u_prev, target)
+        self.plan, self._obs = plan, obs
+        for qp in self._qp.values():
+            qp.forget()
+        return diag
 
     def _pad(self, v, fill):
         """A 12-state vector extended to the model's state (extra states get ``fill``)."""
@@ -289,8 +309,7 @@ class INLMPC:
 
     def _rollout(self, x0, U, dt, substeps):
         """Step 3 of Table 1: the nonlinear rollout X of plan U, with f(x^k, u^(k+1))."""
-        F = np.empty((len(U), self.nx))
-        return self._integrate(x0, U, dt, substeps, F), F
+        return self._integrate(x0, U, dt, substeps)
 
     def _linearize(self, x0, XF, U, dt):
         """Step 4 of Table 1: linearize along the rollout (X, F) of plan U, discretize.

@@ -11,6 +11,9 @@ import numpy as np
 def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
     """Integrate ``x' = f(x, u)`` with RK4 under a piecewise-constant plan.
 
+    The generic rollout for a model without its own compiled ``rollout``
+    (``C172Model.rollout`` is the same arithmetic, compiled).
+
     Parameters
     ----------
     f : callable
@@ -41,42 +44,13 @@ def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
     for k in range(hp):
         u = U[k]
         for j in range(substeps):
-            k1 = f(x, u)
+            k1 = np.asarray(f(x, u), dtype=float)
             if j == 0 and F_out is not None:
                 F_out[k] = k1
-            k2 = f(x + 0.5 * h * k1, u)
-            k3 = f(x + 0.5 * h * k2, u)
-            k4 = f(x + h * k3, u)
+            k2 = np.asarray(f(x + 0.5 * h * k1, u), dtype=float)
+            k3 = np.asarray(f(x + 0.5 * h * k2, u), dtype=float)
+            k4 = np.asarray(f(x + h * k3, u), dtype=float)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        X[k + 1] = x
-    return X
-
-
-def rk4_rollout_scalar(f, x0, U, dt, substeps, F_out=None):
-    """``rk4_rollout`` on plain Python floats, for a model with a scalar fast path.
-
-    The rollout is sequential and its points are 12-vectors, where numpy's per-call
-    overhead dominates; ``f(x_list, u_list) -> list`` (e.g. ``C172Model.f_scalar``)
-    and list arithmetic make it several times faster (measured in tools/bench.py).
-    Same arithmetic as ``rk4_rollout``; the results agree to rounding.
-    """
-    hp = len(U)
-    X = np.empty((hp + 1, len(x0)))
-    X[0] = x0
-    h = dt / substeps
-    h2, h6 = 0.5 * h, h / 6.0
-    x = [float(v) for v in x0]
-    rng = range(len(x))
-    for k in range(hp):
-        u = [float(v) for v in U[k]]
-        for j in range(substeps):
-            k1 = f(x, u)
-            if j == 0 and F_out is not None:
-                F_out[k] = k1
-            k2 = f([x[i] + h2 * k1[i] for i in rng], u)
-            k3 = f([x[i] + h2 * k2[i] for i in rng], u)
-            k4 = f([x[i] + h * k3[i] for i in rng], u)
-            x = [x[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) for i in rng]
         X[k + 1] = x
     return X
 

@@ -130,6 +130,9 @@ class _Pattern:
         return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
 
 
+#: OSQP's default ADMM step size rho (osqp_set_default_settings; OSQP 1.x docs)
+OSQP_DEFAULT_RHO = 0.1
+
 #: block SIGINT around OSQP's solve where the platform can (POSIX)
 _BLOCK_SIGINT = hasattr(signal, "pthread_sigmask")
 
@@ -164,6 +167,17 @@ class _OSQPForm:
         self.solver = None
         self.y = None
         self._shift_idx = None  # row permutation that moves the duals one stage on
+        self._fresh = False  # forget() was called: reset rho and duals at the next solve
+
+    def forget(self):
+        """Start the next solve as a freshly set-up solver would: iterate, duals and rho.
+
+        The set-up (pattern, scaling, factorization) is kept; only what a solve
+        leaves behind is reset, so a solver set up ahead of time (``INLMPC.prepare``)
+        gives the same first solution as one set up on the spot.
+        """
+        self.y = None
+        self._fresh = self.solver is not None
 
     def shift(self):
         """Move the stored duals one stage along the horizon (a new control step).
@@ -206,6 +220,10 @@ class _OSQPForm:
                 self.solver = solver  # only once set up: a failed setup is retried next time
             else:
                 self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
+            if self._fresh:  # as at set-up: OSQP's default rho, zero duals
+                self._fresh = False
+                self.solver.update_settings(rho=self.settings.get("rho", OSQP_DEFAULT_RHO))
+                self.y = np.zeros(len(l))
             self.solver.warm_start(x=x_warm, y=self.y)
             res = _solve_once(self.solver)
             iters = int(res.info.iter)
@@ -427,6 +445,12 @@ class CondensedQP(_QPForm):
         super().shift()
         if self._free is not None:
             self._free.shift()
+
+    def forget(self):
+        """Reset both OSQP instances' iterates (see ``_OSQPForm.forget``)."""
+        super().forget()
+        if self._free is not None:
+            self._free.forget()
 
     def solve(self, d: StageData) -> QPResult:
         """The condensed form of ``_QPForm.solve``: states eliminated, dense in delta."""
