@@ -98,6 +98,7 @@ class StepRecorder:
                 self.profiler.disable()
         row = {k: float(getattr(diag, k)) for k in SPLIT_KEYS + ("t_total_ms",)}
         row.update(iterations=int(diag.iterations), qp_iter_total=int(diag.qp_iter_total),
+                   qp_iters=[int(k) for k in diag.qp_iters],
                    fallback=bool(diag.fallback), qp_status=str(diag.qp_status))
         self.rows.append(row)
         return u, diag

@@ -73,23 +73,26 @@ class INLMPC:
         self._qp = {}
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
         self._uses_rollout = True  # LinearMPC predicts with fixed matrices only
+        self._same_instant = False  # the next step is at the instant of the last (prepare)
 
     def reset(self):
         """Forget the previous plan, OSQP's warm start and any observer (a new flight)."""
         self.plan = None
         self._qp = {}
         self._obs = None
+        self._same_instant = False
 
     def prepare(self, x0, u_prev, target: Target) -> StepDiagnostics:
         """Do the first step's one-time work before the flight's clock starts.
 
         The first step of a flight pays for loading the compiled model and setting up
-        OSQP (the problem's pattern, scaling and KKT factorization): a hundred ms and
-        more, where a step in flight takes one or two.  ``prepare`` runs a step at the
-        state, control and target the flight starts from, then forgets what it
-        computed (the plan, the observer, OSQP's iterate, duals and adapted rho), so
-        the flight's first step is the same computation as without it, only without
-        the set-up.  Call it after ``reset`` and before the first ``step``.
+        OSQP (the problem's pattern, scaling and KKT factorization), and its QPs start
+        from cold duals: tens to hundreds of ms, where a step in flight takes one or
+        two.  ``prepare`` runs a step at the state, control and target the flight
+        starts from, then forgets its plan and the observer's memory but keeps OSQP's
+        set-up and duals: the flight's first step solves the same QPs from the same
+        plan, warm-started (the same answers: OSQP's polishing makes them exact).
+        Call it after ``reset`` and before the first ``step``.
 
         Returns
         -------
@@ -99,8 +102,7 @@ class INLMPC:
         plan, obs = self.plan, self._obs
         _, diag = self.step(x0, u_prev, target)
         self.plan, self._obs = plan, obs
-        for qp in self._qp.values():
-            qp.forget()
+        self._same_instant = True  # the next step's duals are not shifted a stage
         return diag
 
     def _pad(self, v, fill):
@@ -194,15 +196,18 @@ class INLMPC:
         if key not in self._qp:
             self._qp[key] = FORMS[s.qp_form](hp, hc, self.nx, m, ib, dict(
                 verbose=False, eps_abs=s.osqp_eps_abs, eps_rel=s.osqp_eps_rel,
-                max_iter=s.osqp_max_iter, polishing=s.osqp_polish, warm_starting=True),
+                max_iter=s.osqp_max_iter, polishing=s.osqp_polish, warm_starting=True,
+                rho=s.osqp_rho, adaptive_rho_interval=s.osqp_adaptive_rho_interval),
                 s.slack_weight, eps_refine=s.osqp_eps_refine,
+                slack_linear=s.slack_linear_weight,
                 screen_margin=s.state_screen_margin)
         qp = self._qp[key]
         qt_full = np.zeros(self.nx)
         qt_full[iq] = qt
 
         U = self.initial_plan(u0, u_min, u_max)
-        if self.s.initial_plan == "shift":
+        same_instant, self._same_instant = self._same_instant, False
+        if self.s.initial_plan == "shift" and not same_instant:
             qp.shift()
 
         def nl_cost(X, U_plan):
@@ -213,7 +218,7 @@ class INLMPC:
             if len(ib):
                 viol = np.maximum(X[1:, ib] - x_max[ib], x_min[ib] - X[1:, ib]) / x_typ[ib]
                 sb = np.maximum(viol.max(axis=0), 0.0)
-                J += float(s.slack_weight * np.sum(sb * sb + sb))
+                J += float(np.sum(s.slack_weight * sb * sb + s.slack_linear_weight * sb))
             return J
 
         t0 = time.perf_counter()
@@ -241,6 +246,7 @@ class INLMPC:
             diag.qp_status = res.status
             diag.qp_iter = res.iters
             diag.qp_iter_total += res.iters
+            diag.qp_iters.append(res.iters)
             diag.iterations = it + 1
             if res.U is None:
                 break

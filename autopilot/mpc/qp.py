@@ -8,9 +8,19 @@ surfaces (degrees) weigh alike:
     Uc = Uc_ref + S delta
 
 State bounds are soft, with one slack per bounded state ``b`` in units of its
-typical deviation and the exact-penalty cost ``w_s (s_b^2 + s_b)``:
+typical deviation and the penalty ``w_q s_b^2 + w_l s_b`` (``slack_weight``,
+``slack_linear_weight``):
 
     (X_k,b - x_min_b) / x_typ_b + s_b >= 0,   (X_k,b - x_max_b) / x_typ_b - s_b <= 0.
+
+The linear term makes the penalty exact: while the bound can be held, the slack is 0
+and the plan is that of the hard-bounded QP, as long as w_l exceeds the bound's
+multipliers (measured <= 2.5 in all, e.g. <= 0.25 per stage of a bank limit).  It
+is also the multiplier of ``s_b >= 0`` whenever the bound holds, so it sets the
+range of the QP's duals: with w_l = 1e4 against row multipliers of 0.01..0.2, ADMM
+could not tell the active bound rows from noise, OSQP's polishing guessed wrong and
+a QP took thousands of iterations (issue 16); w_l = 100 keeps the penalty exact
+with 40x margin and the duals within four decades.
 
 * condensed: z = [delta, s]; the states are eliminated through X = X_ref + Hu T S delta
   (eq. 34-40).  Dense, (hc*m + nb) variables, cost growing as hp^2..hp^3.
@@ -199,13 +209,22 @@ class _OSQPForm:
     def _solve(self, Pvals, q, Avals, l, u, x_warm):
         """Solve with OSQP: coarse ADMM plus polishing, refined only when needed.
 
-        ADMM converges slowly on the condensed Hessian (cond ~ 1e8 with the paper's
-        weights), but it identifies the active set long before it converges.  So
-        the solve runs to ``eps_abs/eps_rel`` (coarse) with OSQP's polishing, which
-        solves the KKT system of the guessed active set exactly.  When polishing did
-        not succeed, the same solver continues from its iterate with a tolerance ten
-        times finer, polishing again, down to ``eps_refine`` (warm-started, no
-        re-setup), then returns to the coarse settings.  Returns (z, status, iters).
+        ADMM converges slowly on the condensed Hessian (cond ~ 1e7 with the paper's
+        weights: an aileron step moves the bank, weighted at 5 deg, far more than
+        the throttle moves speed or height), but it identifies the active set long
+        before it converges.  So the solve runs to ``eps_abs/eps_rel`` (coarse) with
+        OSQP's polishing, which solves the KKT system of the guessed active set
+        exactly; the polished answer is accepted only if it is a certified optimum
+        (``_is_kkt_point``: feasible, and every multiplier of the sign of the bound
+        it holds), since at a coarse tolerance a wrongly guessed active set can pass
+        OSQP's own residual test.  Otherwise the same solver continues from its
+        iterate with a tolerance ten times finer, polishing again, down to
+        ``eps_refine`` (warm-started, no re-setup), then returns to the coarse
+        settings.  A degenerate active set (e.g. the throttle ramping from 0 to 1 at
+        its rate limit reaches 1 exactly at a stage boundary: two active rows fix
+        one input) defeats polishing; the refined ADMM iterate is then the answer
+        (measured within 3e-6 of each input's range of an eps 1e-8 solve).
+        Returns (z, status, iters).
         """
         if not (np.all(np.isfinite(Pvals)) and np.all(np.isfinite(q))
                 and np.all(np.isfinite(Avals)) and not np.any(np.isnan(l))
@@ -220,15 +239,23 @@ class _OSQPForm:
                 self.solver = solver  # only once set up: a failed setup is retried next time
             else:
                 self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
-            if self._fresh:  # as at set-up: OSQP's default rho, zero duals
-                self._fresh = False
+                # Every QP starts from the configured rho: OSQP keeps the rho it
+                # adapted to in the last solve (a refinement can leave it far off),
+                # and a stale rho cost the descent at idle up to 2000 more iterations.
                 self.solver.update_settings(rho=self.settings.get("rho", OSQP_DEFAULT_RHO))
+            if self._fresh:  # as at set-up: zero duals
+                self._fresh = False
                 self.y = np.zeros(len(l))
             self.solver.warm_start(x=x_warm, y=self.y)
             res = _solve_once(self.solver)
             iters = int(res.info.iter)
             polishing = bool(self.settings.get("polishing"))
-            if polishing and int(res.info.status_polish) != 1:
+            A = self.A.csc(Avals) if polishing else None
+
+            def polished(res):
+                return (int(res.info.status_polish) == 1
+                        and _is_kkt_point(A, res.x, res.y, l, u))
+            if polishing and not polished(res):
                 # Tighten step by step from the current iterate, polishing each time,
                 # until a polish succeeds (or the finest tolerance is reached).  The
                 # coarse answer is kept in case the refinement does not end solved.
@@ -236,7 +263,7 @@ class _OSQPForm:
                     if res.x is not None else None
                 eps = self.settings["eps_abs"]
                 try:
-                    while int(res.info.status_polish) != 1 and eps > self.eps_refine:
+                    while not polished(res) and eps > self.eps_refine:
                         eps = max(eps * 0.1, self.eps_refine)
                         self.solver.update_settings(eps_abs=eps, eps_rel=eps)
                         res = _solve_once(self.solver)
@@ -259,6 +286,25 @@ class _OSQPForm:
             return None, status, iters
         self.y = res.y.copy()
         return res.x.copy(), status, iters
+
+
+def _is_kkt_point(A, z, y, l, u, tol=1e-6):
+    """Whether OSQP's (z, y) is a certified optimum of its QP (given P z + q + A'y = 0).
+
+    Polishing solves the stationarity equations of the active set it guessed
+    exactly; the point is then optimal if it is primal feasible and every multiplier
+    has the sign of the bound its row holds (y > 0 only at u, y < 0 only at l).
+    Tolerances are relative to the row values.
+    """
+    if z is None or y is None:
+        return False
+    Az = A @ z
+    slack = tol * np.maximum(1.0, np.abs(Az))
+    if np.any(Az < l - slack) or np.any(Az > u + slack):
+        return False
+    y_tol = 1e-9 * max(1.0, float(np.max(np.abs(y), initial=0.0)))
+    return not (np.any((y > y_tol) & (Az < u - slack))
+                or np.any((y < -y_tol) & (Az > l + slack)))
 
 
 class _ScreenedStateRows:
@@ -320,16 +366,39 @@ def input_scale(u_min, u_max):
 
 
 def _input_rows(d: StageData, hc, S):
-    """Bounds of the box and rate rows (in delta), shared by both forms."""
+    """Bounds of the box and rate rows (in delta), shared by both forms.
+
+    Rows the others imply are left out (their bound set to +-inf), which does not
+    change the feasible set: a box bound that the rate bounds cannot reach from u^0
+    by stage k (u^0 + (k+1) udot_max dT <= u_max, ties included), and the rate rows
+    of an input whose box is narrower than one rate step.  Keeping them made the QP
+    degenerate exactly where it is common: a throttle ramping from idle at its rate
+    limit reaches full throttle exactly at a stage (1.0 = 10 x 0.2 x 0.5), two active
+    rows then fix one input, and OSQP's polishing fails on the singular KKT system
+    (a descent at idle took up to 8000 OSQP iterations per QP; issue 16).
+    """
     m = len(d.u0)
     Uc_ref = d.U_ref[:hc].reshape(-1)
     du0 = Uc_ref.copy()            # E Uc_ref + U_0: each stage minus the one before,
     du0[m:] -= Uc_ref[:-m]         # the first minus u^0
     du0[:m] -= d.u0
-    box_l = (np.tile(d.u_min, hc) - Uc_ref) / S
-    box_u = (np.tile(d.u_max, hc) - Uc_ref) / S
+    u_min, u_max = np.tile(d.u_min, hc), np.tile(d.u_max, hc)
+    box_l = (u_min - Uc_ref) / S
+    box_u = (u_max - Uc_ref) / S
     rate_l = (np.tile(d.udot_min * d.dt, hc) - du0) / S
     rate_u = (np.tile(d.udot_max * d.dt, hc) - du0) / S
+    # reach of the rate bounds from u^0 at each stage k: u^0 + (k+1) udot dT
+    steps = np.repeat(np.arange(1, hc + 1), m)
+    reach_hi = np.tile(d.u0, hc) + steps * np.tile(d.udot_max * d.dt, hc)
+    reach_lo = np.tile(d.u0, hc) + steps * np.tile(d.udot_min * d.dt, hc)
+    tie = 1e-9 * np.maximum(1.0, np.abs(u_max - u_min))
+    box_u = np.where(reach_hi <= u_max + tie, np.inf, box_u)
+    box_l = np.where(reach_lo >= u_min - tie, -np.inf, box_l)
+    narrow = np.tile((d.u_max - d.u_min <= d.udot_max * d.dt + 1e-12)
+                     & (d.u_min - d.u_max >= d.udot_min * d.dt - 1e-12), hc)
+    first = np.arange(hc * m) < m     # the first stage's rate is from u^0, which is inside
+    rate_u = np.where(narrow & ~first, np.inf, rate_u)
+    rate_l = np.where(narrow & ~first, -np.inf, rate_l)
     return du0, box_l, box_u, rate_l, rate_u
 
 
@@ -345,7 +414,9 @@ class _QPForm(_OSQPForm):
     osqp_settings : dict
         Passed to ``OSQP.setup``.
     slack_weight : float
-        w_s of the slack cost w_s (s^2 + s).
+        w_q of the slack penalty w_q s^2 + w_l s.
+    slack_linear : float
+        w_l of the slack penalty (see the module docstring).
     eps_refine : float
         The finest tolerance of the refinement (see ``_OSQPForm._solve``).
     screen_margin : float
@@ -353,19 +424,19 @@ class _QPForm(_OSQPForm):
     """
 
     def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight, eps_refine=1e-5,
-                 screen_margin=3.0):
+                 screen_margin=3.0, slack_linear=100.0):
         ib = np.asarray(ib, dtype=np.int64)
-        osqp_settings = dict(osqp_settings)
-        if len(ib) == 0 and osqp_settings.get("polishing"):
-            # Without slack rows (always active at s = 0) a solve can end with an empty
-            # active set, where OSQP 1.x prints "Polishing not needed" to stdout
-            # whatever `verbose` says (osqp/osqp issue 785): solve tightly instead.
-            osqp_settings.update(polishing=False, eps_abs=eps_refine, eps_rel=eps_refine)
-        super().__init__(osqp_settings, eps_refine)
+        super().__init__(dict(osqp_settings), eps_refine)
         self.screen = _ScreenedStateRows(screen_margin)
         self.ib = ib
         self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, len(ib)
+        # One slack per bounded state, and one even when none is bounded: a slack's
+        # row s >= 0 is always active at s = 0, so the active set is never empty; with
+        # an empty one OSQP 1.x prints "Polishing not needed" to stdout whatever
+        # `verbose` says (osqp/osqp issue 785).
+        self.ns = max(self.nb, 1)
         self.w_s = slack_weight
+        self.w_l = slack_linear
         self.nc = hc * m
         self._E = rate_matrix(hc, m)  # constant for the shape
         #: the slack (bounded state) of each state-bound row, rows ordered (stage, b)
@@ -388,69 +459,105 @@ class _QPForm(_OSQPForm):
         raise NotImplementedError
 
 
+class _RowSet(_OSQPForm):
+    """One OSQP instance of the condensed QP holding some of its state-bound rows.
+
+    ``pairs`` are (j, side) with j the index of a bounded state (in ``ib``) and side
+    0 for its lower, 1 for its upper bound; the instance has the box and rate rows,
+    the hp rows of each pair (one per stage) and the nb slack rows, in that order.
+    """
+
+    def __init__(self, form, pairs, osqp_settings, eps_refine):
+        super().__init__(osqp_settings, eps_refine)
+        hp, hc, m, nc, ns = form.hp, form.hc, form.m, form.nc, form.ns
+        self.pairs = tuple(pairs)
+        self.P = form.P
+        self.A = _Pattern((2 * nc + hp * len(self.pairs) + ns, form.nz))
+        self.A.add(np.arange(nc), np.arange(nc))
+        self.A.add(nc + form._er, form._ec)
+        r = 2 * nc
+        for j, _side in self.pairs:
+            self.A.add_dense(r, 0, hp, nc)
+            self.A.add(r + np.arange(hp), np.full(hp, nc + j))
+            r += hp
+        self.A.add(r + np.arange(ns), nc + np.arange(ns))
+        self.A.freeze()
+        self.n_rows = self.A.shape[0]
+        self.nz = form.nz
+        self._shift_idx = np.concatenate(
+            [self._stage_shift(hc, m, 0), self._stage_shift(hc, m, nc)]
+            + [self._stage_shift(hp, 1, 2 * nc + k * hp) for k in range(len(self.pairs))]
+            + [r + np.arange(ns)])
+        #: the control step this instance last solved in (stale duals are dropped)
+        self.last_step = -2
+
+
 class CondensedQP(_QPForm):
-    """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)]."""
+    """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)].
+
+    The state-bound rows are dense (each is a row of Hu: hp * nc entries per bound)
+    and, with the paper's wide bounds, almost never bind; yet every OSQP iteration
+    and every KKT factorization pays for all of them.  So the QP is handed to OSQP
+    with only the rows of the (state, side) pairs near their bound: one instance per
+    set of pairs, set up once and cached (``_RowSet``).  A pair is near when some
+    stage of the reference prediction is within ``screen_margin`` typical deviations
+    of the bound; after the solve every left-out row is checked at the solution, and
+    if one is violated its pair is added and the QP solved again.  A solution that
+    satisfies the rows left out is optimal for the whole QP, so the answer is the
+    full QP's.  A bank limit in a turn thus costs hp rows, not 2 hp nb (issue 16).
+    """
+
+    #: cached row-set instances at most (each holds an OSQP workspace)
+    MAX_ROW_SETS = 16
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        hp, hc, m, nb, nc = self.hp, self.hc, self.m, self.nb, self.nc
-        osqp_settings, eps_refine = self.settings, self.eps_refine
-        self.nz = nc + nb
-        self.n_rows = 2 * nc + 2 * hp * nb + nb
+        hp, nb, ns, nc = self.hp, self.nb, self.ns, self.nc
+        self.nz = nc + ns
+        self.n_rows = 2 * nc + 2 * hp * nb + ns      # the whole QP's rows
         self.P = _Pattern((self.nz, self.nz))
         iu, ju = np.triu_indices(nc)
         self.P.add(iu, ju)
-        self.P.add(nc + np.arange(nb), nc + np.arange(nb))
+        self.P.add(nc + np.arange(ns), nc + np.arange(ns))
         self.P.freeze()
         self._iu, self._ju = iu, ju
-        self.A = _Pattern((self.n_rows, self.nz))
-        E = self._E
-        er, ec = np.nonzero(E)
-        self._E_vals = E[er, ec]
-        self.A.add(np.arange(nc), np.arange(nc))
-        self.A.add(nc + er, ec)
-        r0 = 2 * nc
-        self.A.add_dense(r0, 0, 2 * hp * nb, nc)
-        kk, bb = np.meshgrid(np.arange(hp), np.arange(nb), indexing="ij")
-        srows = (kk * nb + bb).ravel()
-        self.A.add(r0 + srows, nc + bb.ravel())
-        self.A.add(r0 + hp * nb + srows, nc + bb.ravel())
-        self.A.add(r0 + 2 * hp * nb + np.arange(nb), nc + np.arange(nb))
-        self.A.freeze()
-        self._tmap = control_horizon_map(hp, hc)
-        self._shift_idx = np.concatenate([
-            self._stage_shift(hc, m, 0), self._stage_shift(hc, m, nc),
-            self._stage_shift(hp, nb, r0), self._stage_shift(hp, nb, r0 + hp * nb),
-            r0 + 2 * hp * nb + np.arange(nb)])
-        # The same QP without the dense state-bound rows, for the common case where
-        # every one of them is screened out: its KKT factorization is a fraction of
-        # the full one's.  The slack rows stay (s = 0 with a nonzero multiplier, so
-        # the active set is never empty; see the note on osqp issue 785 above).
-        self._free = None
-        if nb:
-            free = _OSQPForm(osqp_settings, eps_refine)
-            free.P = self.P
-            free.A = _Pattern((2 * nc + nb, self.nz))
-            free.A.add(np.arange(nc), np.arange(nc))
-            free.A.add(nc + er, ec)
-            free.A.add(2 * nc + np.arange(nb), nc + np.arange(nb))
-            free.A.freeze()
-            free._shift_idx = np.concatenate([
-                self._stage_shift(hc, m, 0), self._stage_shift(hc, m, nc),
-                2 * nc + np.arange(nb)])
-            self._free = free
+        er, ec = np.nonzero(self._E)
+        self._er, self._ec, self._E_vals = er, ec, self._E[er, ec]
+        self._tmap = control_horizon_map(hp, self.hc)
+        self._sets: dict[tuple, _RowSet] = {}
+        self._step = 0
+        #: pairs whose rows came within the margin at the last solution: carried over
+        #: as part of the next QP's guess (the active-set guess of the last QP)
+        self._hot: set = set()
+        self.A = _Pattern((self.n_rows, self.nz))   # for reporting the full size only
+        self.A.nnz = 2 * nc + len(er) + 2 * hp * nb * (nc + 1) + ns
+
+    def _instance(self, pairs) -> _RowSet:
+        """The cached instance for a set of pairs (set up at its first solve)."""
+        key = tuple(sorted(pairs))
+        inst = self._sets.get(key)
+        if inst is None:
+            if len(self._sets) >= self.MAX_ROW_SETS:  # drop the least recently used
+                del self._sets[min(self._sets, key=lambda k: self._sets[k].last_step)]
+            inst = _RowSet(self, key, self.settings, self.eps_refine)
+            self._sets[key] = inst
+        if inst.last_step < self._step - 1:
+            inst.forget()   # its duals belong to another flight phase
+        inst.last_step = self._step
+        return inst
 
     def shift(self):
-        """Shift the duals of both OSQP instances one stage (see ``_OSQPForm.shift``)."""
-        super().shift()
-        if self._free is not None:
-            self._free.shift()
+        """A new control step: shift the duals of the instances in use one stage."""
+        self._step += 1
+        for inst in self._sets.values():
+            if inst.last_step == self._step - 1:
+                inst.shift()
 
     def forget(self):
-        """Reset both OSQP instances' iterates (see ``_OSQPForm.forget``)."""
-        super().forget()
-        if self._free is not None:
-            self._free.forget()
+        """Reset every instance's iterate (see ``_OSQPForm.forget``)."""
+        self._hot = set()
+        for inst in self._sets.values():
+            inst.forget()
 
     def solve(self, d: StageData) -> QPResult:
         """The condensed form of ``_QPForm.solve``: states eliminated, dense in delta."""
@@ -474,51 +581,55 @@ class CondensedQP(_QPForm):
         H2 = 2.0 * (GtQ @ Gq + EtR @ Esc)             # OSQP's P = 2 H (eq. 34-36)
         q = np.empty(self.nz)
         q[:nc] = 2.0 * (GtQ @ e0 + EtR @ du0)
-        q[nc:] = self.w_s
-        Pvals = np.concatenate([H2[self._iu, self._ju], np.full(nb, 2.0 * self.w_s)])
+        q[nc:] = self.w_l
+        ns = self.ns
+        Pvals = np.concatenate([H2[self._iu, self._ju], np.full(ns, 2.0 * self.w_s)])
+        pairs = []
         if nb:
             typ_b = d.x_typ[d.ib]
-            Gb = (Hc[:, :, d.ib, :].transpose(0, 2, 1, 3).reshape(hp * nb, nc) * S
-                  / np.tile(typ_b, hp)[:, None])
-            xb = (d.X_ref[:, d.ib] / typ_b).reshape(-1)
-            lo_b = np.tile(d.x_min[d.ib] / typ_b, hp) - xb
-            hi_b = np.tile(d.x_max[d.ib] / typ_b, hp) - xb
-            Gb_vals = np.concatenate([Gb.ravel(), Gb.ravel()])
-        else:
-            Gb_vals = lo_b = hi_b = np.zeros(0)
-        Avals = np.concatenate([np.ones(nc), self._E_vals, Gb_vals,
-                                np.ones(hp * nb), -np.ones(hp * nb), np.ones(nb)])
-        inf = np.full(hp * nb, np.inf)
-        l = np.concatenate([box_l, rate_l, lo_b, -inf, np.zeros(nb)])
-        u = np.concatenate([box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
+            # Gb[j]: the hp rows of bounded state j (stage k: x^(k+1)_b / typ_b vs delta)
+            Gb = (Hc[:, :, d.ib, :].transpose(2, 0, 1, 3).reshape(nb, hp, nc)
+                  * S / typ_b[:, None, None])
+            xb = d.X_ref[:, d.ib].T / typ_b[:, None]              # (nb, hp)
+            lo_b = (d.x_min[d.ib] / typ_b)[:, None] - xb           # rows lo: Gb z + s >= lo
+            hi_b = (d.x_max[d.ib] / typ_b)[:, None] - xb           # rows hi: Gb z - s <= hi
+            margin = self.screen.margin
+            pairs = [(j, 0) for j in range(nb) if np.any(lo_b[j] > -margin)]
+            pairs += [(j, 1) for j in range(nb) if np.any(hi_b[j] < margin)]
+            pairs += [pr for pr in self._hot if pr not in pairs]
         t1 = time.perf_counter()
-        if nb:
-            slack_of_row = self._slack_of_row
-
-            def row_values(z):
-                v = Gb @ z[:nc]
-                sv = z[nc:][slack_of_row]
-                return np.concatenate([v + sv, v - sv])
-
-            r0, nr = 2 * nc, 2 * hp * nb
-            lo_s, hi_s = l[r0:r0 + nr], u[r0:r0 + nr]
-            keep = self.screen.near(lo_s, hi_s)
-            z, iters = None, 0
-            if not keep.any():  # every state row screened out: the small instance
-                z, status, iters = self._free._solve(
-                    Pvals, q, np.concatenate([np.ones(nc), self._E_vals, np.ones(nb)]),
-                    np.concatenate([box_l, rate_l, np.zeros(nb)]),
-                    np.concatenate([box_u, rate_u, np.full(nb, np.inf)]), np.zeros(self.nz))
-                if z is not None:
-                    bad = self.screen.violated(row_values(z), lo_s, hi_s)
-                    if bad.any():
-                        keep, z = bad, None
-            if z is None:
-                z, status, iters = self.screen.solve(self, Pvals, q, Avals, l, u, r0, nr,
-                                                     row_values, np.zeros(self.nz),
-                                                     keep=keep, iters0=iters)
-        else:
-            z, status, iters = self._solve(Pvals, q, Avals, l, u, np.zeros(self.nz))
+        z, status, iters = None, "", 0
+        for _ in range(2 * nb + 1):
+            inst = self._instance(pairs)
+            Avals = [np.ones(nc), self._E_vals]
+            lo_rows, hi_rows = [box_l, rate_l], [box_u, rate_u]
+            for j, side in inst.pairs:
+                Avals += [Gb[j].ravel(), np.full(hp, -1.0 if side else 1.0)]
+                lo_rows.append(np.full(hp, -np.inf) if side else lo_b[j])
+                hi_rows.append(hi_b[j] if side else np.full(hp, np.inf))
+            Avals.append(np.ones(ns))
+            lo_rows.append(np.zeros(ns))
+            hi_rows.append(np.full(ns, np.inf))
+            z, status, it = inst._solve(Pvals, q, np.concatenate(Avals),
+                                        np.concatenate(lo_rows), np.concatenate(hi_rows),
+                                        np.zeros(self.nz))
+            iters += it
+            if z is None or not nb:
+                break
+            v = Gb @ z[:nc]                                        # (nb, hp)
+            sl = z[nc:, None]
+            tol = 1e-6
+            bad = [(j, 0) for j in range(nb) if (j, 0) not in inst.pairs
+                   and np.any(v[j] + sl[j] < lo_b[j] - tol)]
+            bad += [(j, 1) for j in range(nb) if (j, 1) not in inst.pairs
+                    and np.any(v[j] - sl[j] > hi_b[j] + tol)]
+            if not bad:
+                margin = self.screen.margin
+                self._hot = ({(j, 0) for j in range(nb) if np.any(v[j] + sl[j] - lo_b[j] < margin)}
+                             | {(j, 1) for j in range(nb)
+                                if np.any(hi_b[j] - v[j] + sl[j] < margin)})
+                break
+            pairs = list(inst.pairs) + bad
         t2 = time.perf_counter()
         if z is None:
             return QPResult.failed(status, iters, t0, t1, t2)
@@ -537,9 +648,9 @@ class SparseQP(_QPForm):
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        hp, hc, n, m, nb, nc = self.hp, self.hc, self.n, self.m, self.nb, self.nc
+        hp, hc, n, m, nb, ns, nc = self.hp, self.hc, self.n, self.m, self.nb, self.ns, self.nc
         nxi = hp * n
-        self.nxi, self.nz = nxi, nxi + nc + nb
+        self.nxi, self.nz = nxi, nxi + nc + ns
         cu, cs = nxi, nxi + nc
         self._tmap = tmap = control_horizon_map(hp, hc)
         E = self._E
@@ -550,10 +661,10 @@ class SparseQP(_QPForm):
         bi, bj = np.nonzero(band)
         self._bi, self._bj = bi, bj
         self.P.add(cu + bi, cu + bj)
-        self.P.add(cs + np.arange(nb), cs + np.arange(nb))
+        self.P.add(cs + np.arange(ns), cs + np.arange(ns))
         self.P.freeze()
-        # A rows: dynamics (nxi), box (nc), rate (nc), state lo/hi (2 hp nb), slack (nb).
-        n_rows = nxi + 2 * nc + 2 * hp * nb + nb
+        # A rows: dynamics (nxi), box (nc), rate (nc), state lo/hi (2 hp nb), slack (ns).
+        n_rows = nxi + 2 * nc + 2 * hp * nb + ns
         self.n_rows = n_rows
         self.A = _Pattern((n_rows, self.nz))
         self.A.add(np.arange(nxi), np.arange(nxi))                    # -xi^(k+1)
@@ -573,17 +684,18 @@ class SparseQP(_QPForm):
         for r_side, sign_rows in ((r, rows), (r + hp * nb, rows)):
             self.A.add(r_side + sign_rows, xi_cols)
             self.A.add(r_side + sign_rows, cs + bb.ravel())
-        self.A.add(r + 2 * hp * nb + np.arange(nb), cs + np.arange(nb))
+        self.A.add(r + 2 * hp * nb + np.arange(ns), cs + np.arange(ns))
         self.A.freeze()
         self._shift_idx = np.concatenate([
             self._stage_shift(hp, n, 0), self._stage_shift(hc, m, nxi),
             self._stage_shift(hc, m, nxi + nc), self._stage_shift(hp, nb, r),
-            self._stage_shift(hp, nb, r + hp * nb), r + 2 * hp * nb + np.arange(nb)])
+            self._stage_shift(hp, nb, r + hp * nb), r + 2 * hp * nb + np.arange(ns)])
 
     def solve(self, d: StageData) -> QPResult:
         """The sparse form of ``_QPForm.solve``: scaled state corrections as variables."""
         t0 = time.perf_counter()
         hp, hc, n, m, nb, nc, nxi = self.hp, self.hc, self.n, self.m, self.nb, self.nc, self.nxi
+        ns = self.ns
         S_m = input_scale(d.u_min, d.u_max)
         S = np.tile(S_m, hc)
         typ = d.x_typ
@@ -595,11 +707,11 @@ class SparseQP(_QPForm):
         EtRE2 = 2.0 * (Esc.T * rt_stack) @ Esc
         qt_t = np.tile(d.qt * typ**2, hp)
         e0 = (d.X_ref - d.x_sp).reshape(-1)
-        Pvals = np.concatenate([2.0 * qt_t, EtRE2[self._bi, self._bj], np.full(nb, 2.0 * self.w_s)])
+        Pvals = np.concatenate([2.0 * qt_t, EtRE2[self._bi, self._bj], np.full(ns, 2.0 * self.w_s)])
         q = np.empty(self.nz)
         q[:nxi] = 2.0 * np.tile(d.qt * typ, hp) * e0
         q[nxi:nxi + nc] = 2.0 * (Esc.T * rt_stack) @ du0
-        q[nxi + nc:] = self.w_s
+        q[nxi + nc:] = self.w_l
         if nb:
             typ_b = typ[d.ib]
             xb = (d.X_ref[:, d.ib] / typ_b).reshape(-1)
@@ -609,11 +721,11 @@ class SparseQP(_QPForm):
             lo_b = hi_b = np.zeros(0)
         ones_s = np.ones(hp * nb)
         Avals = np.concatenate([-np.ones(nxi), At_s.ravel(), Bt_s.ravel(), np.ones(nc),
-                                self._E_vals, ones_s, ones_s, ones_s, -ones_s, np.ones(nb)])
+                                self._E_vals, ones_s, ones_s, ones_s, -ones_s, np.ones(ns)])
         inf = np.full(hp * nb, np.inf)
         zeros = np.zeros(nxi)
-        l = np.concatenate([zeros, box_l, rate_l, lo_b, -inf, np.zeros(nb)])
-        u = np.concatenate([zeros, box_u, rate_u, inf, hi_b, np.full(nb, np.inf)])
+        l = np.concatenate([zeros, box_l, rate_l, lo_b, -inf, np.zeros(ns)])
+        u = np.concatenate([zeros, box_u, rate_u, inf, hi_b, np.full(ns, np.inf)])
         t1 = time.perf_counter()
         if nb:
             xi_idx = np.repeat(np.arange(hp), nb) * n + self.ib[self._slack_of_row]

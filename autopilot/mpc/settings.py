@@ -65,7 +65,13 @@ class MPCSettings:
     x_typ : (12,) array
         Default typical deviations for eq. 41 (radians for angles).
     slack_weight : float
-        Penalty on the state-bound slacks (slacks measured in typical deviations).
+        Quadratic penalty w_q on the state-bound slacks (slacks measured in typical
+        deviations): w_q s^2 + w_l s.
+    slack_linear_weight : float
+        Linear penalty w_l on the slacks: it makes the soft bound exact (no slack
+        while the bound can be held) as long as it exceeds the bound's multipliers
+        (measured <= 2.5); larger values widen the range of the QP's duals and slow
+        OSQP down (``autopilot/mpc/qp.py``).
     osqp_eps_abs, osqp_eps_rel : float
         OSQP's (coarse) tolerances, used together with polishing.
     osqp_eps_refine : float
@@ -74,6 +80,13 @@ class MPCSettings:
         OSQP iteration limit per solve.
     osqp_polish : bool
         Whether OSQP polishes its solution (solves the KKT system of the active set).
+    osqp_rho : float
+        OSQP's ADMM step size at the start of every QP (OSQP's default 0.1).
+    osqp_adaptive_rho_interval : int
+        OSQP iterations between its adaptations of rho.  OSQP's own default (0)
+        adapts after a fraction of the set-up's wall time, which makes the iterates,
+        and so the last digits of a plan, depend on the machine's speed; a fixed
+        interval keeps a flight reproducible.
     line_search : bool
         Accept each QP's plan only if it lowers the cost evaluated on the nonlinear
         rollout, halving the step otherwise (up to ``line_search_halvings`` times).
@@ -118,12 +131,18 @@ class MPCSettings:
     x_max: np.ndarray = field(default_factory=lambda: _default_x_bounds()[1])
     x_typ: np.ndarray = field(default_factory=_default_x_typ)
     slack_weight: float = 1e4
-    # Coarse ADMM + polishing, refined when polishing fails: see mpc/qp.py _solve.
-    osqp_eps_abs: float = 1e-3
-    osqp_eps_rel: float = 1e-3
-    osqp_eps_refine: float = 1e-5
+    slack_linear_weight: float = 100.0
+    # Coarse ADMM + certified polishing, refined when polishing fails (mpc/qp.py _solve):
+    # measured on a bank limit, a descent at idle and a 180 deg reversal with a bank
+    # limit, the applied controls stay within 2e-6 of each input's range of an
+    # eps 1e-8 solve at the same steps (autopilot bench, part "constrained").
+    osqp_eps_abs: float = 1e-2
+    osqp_eps_rel: float = 1e-2
+    osqp_eps_refine: float = 1e-4
     osqp_max_iter: int = 4000
     osqp_polish: bool = True
+    osqp_rho: float = 0.1
+    osqp_adaptive_rho_interval: int = 25
     state_screen_margin: float = 3.0
     time_budget_ms: float = 0.0
     engine_lag_s: float = 1.3
@@ -150,11 +169,17 @@ class MPCSettings:
             bad("max_iter", "an integer >= 1")
         if not (self.tol > 0):
             bad("tol", "a positive number")
-        for name in ("osqp_eps_abs", "osqp_eps_rel", "osqp_eps_refine", "slack_weight"):
+        for name in ("osqp_eps_abs", "osqp_eps_rel", "osqp_eps_refine", "slack_weight",
+                     "slack_linear_weight"):
             if not (getattr(self, name) > 0):
                 bad(name, "a positive number")
         if int(self.osqp_max_iter) != self.osqp_max_iter or self.osqp_max_iter < 1:
             bad("osqp_max_iter", "an integer >= 1")
+        if not (self.osqp_rho > 0):
+            bad("osqp_rho", "a positive number")
+        if (int(self.osqp_adaptive_rho_interval) != self.osqp_adaptive_rho_interval
+                or self.osqp_adaptive_rho_interval < 1):
+            bad("osqp_adaptive_rho_interval", "an integer >= 1")
         if (int(self.line_search_halvings) != self.line_search_halvings
                 or self.line_search_halvings < 0):
             bad("line_search_halvings", "an integer >= 0")
@@ -201,7 +226,8 @@ class StepDiagnostics:
     qp_status : str
         OSQP's status of the last QP ("solved", ...).
     qp_iter : int
-        OSQP iterations of the last QP (sum over the step in ``qp_iter_total``).
+        OSQP iterations of the last QP (sum over the step in ``qp_iter_total``, one
+        entry per QP solved in ``qp_iters``).
     cost : float
         The last QP's cost at its optimum (state and rate terms, without the slack
         penalty).
@@ -232,6 +258,7 @@ class StepDiagnostics:
     qp_status: str = ""
     qp_iter: int = 0
     qp_iter_total: int = 0
+    qp_iters: list = field(default_factory=list)
     cost: float = float("nan")
     x_pred: np.ndarray | None = None
     u_plan: np.ndarray | None = None
