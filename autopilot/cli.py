@@ -170,11 +170,44 @@ def _configure_fly(p: argparse.ArgumentParser) -> None:
                    help="also write JSBSim's own CSV at full rate (DIR/plant.csv)")
     p.add_argument("--flightgear", nargs="?", const="localhost:5550", metavar="HOST:PORT",
                    help="stream to FlightGear over UDP (default localhost:5550)")
+    p.add_argument("--realtime", nargs="?", const=1.0, type=_factor_arg, metavar="FACTOR",
+                   help="pace the flight to FACTOR times real time (default 1; the "
+                   "flight is the same); --flightgear implies 1 unless given")
     p.add_argument("--controller", default="inl-mpc", metavar="NAME",
                    help="inl-mpc (default), lmpc, pid or jsbsim-ap (see 'autopilot duel')")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    dest="settings", help="override a controller setting of the mission, "
                    "e.g. --set engine_lag_s=1.3 (repeatable; see docs/missions.md)")
+
+
+def _factor_arg(text: str) -> float:
+    from autopilot.pacing import parse_factor
+
+    try:
+        return parse_factor(text)
+    except ValueError as exc:  # argparse prints it as "argument --realtime: ..."
+        raise argparse.ArgumentTypeError(f"{exc} (write MISSION before --realtime)") \
+            from None
+
+
+def pace_factor(realtime: float | None, flightgear) -> float | None:
+    """The pace of a flight: ``--realtime`` if given, else 1.0 with ``--flightgear``.
+
+    Parameters
+    ----------
+    realtime : float or None
+        ``--realtime`` FACTOR (None: not given).
+    flightgear : object or None
+        ``--flightgear`` (None: not given).
+
+    Returns
+    -------
+    float or None
+        Times real time; None for an unpaced flight.
+    """
+    if realtime is not None:
+        return float(realtime)
+    return 1.0 if flightgear is not None else None
 
 
 class ProgressBar:
@@ -258,6 +291,7 @@ def _run_fly(args) -> int:
     mission = load_mission(args.mission, seed=args.seed,  # validates before anything flies
                            controller_overrides=overrides)
     fg = parse_hostport(args.flightgear) if args.flightgear is not None else None
+    realtime = pace_factor(args.realtime, fg)
     out = Path(args.out) if args.out else _default_out(mission.name)
     check_out_dir(out)
 
@@ -270,11 +304,13 @@ def _run_fly(args) -> int:
     bar = ProgressBar(sys.stderr) if show and sys.stderr.isatty() else None
     extra = {"cli": {"mission": args.mission, "out": str(out), "seed": args.seed,
                      "plant_log": args.plant_log, "flightgear": args.flightgear,
-                     "controller": args.controller, "set": overrides}}
+                     "controller": args.controller, "set": overrides,
+                     "realtime": realtime}}
     try:
         result = fly(mission, out, controller=controller, plant=plant,
                      plots=not args.no_plots, progress=bar,
-                     plant_log=args.plant_log, flightgear=fg, extra=extra)
+                     plant_log=args.plant_log, flightgear=fg, extra=extra,
+                     realtime=realtime)
     except KeyboardInterrupt:
         if bar:
             bar.finish()

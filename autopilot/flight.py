@@ -7,6 +7,7 @@
                leg = sequencer.update(t, x)        (None: mission over)
                u, diag = controller.step(x, u_prev, leg.target)
                plant.apply(u); log.record(t, x, u, ...); plant.advance(dT)
+                                                   (paced to wall time with --realtime)
 
 The controller is injected: anything with ``step(x, u_prev, target) -> (u, diag)``
 flies (:func:`make_controller` builds the project's INL-MPC). The plant never knows
@@ -25,6 +26,7 @@ from autopilot.errors import PlantHealthError
 from autopilot.flightlog import FlightLog
 from autopilot.mission import Mission, Sequencer
 from autopilot.mpc.settings import MPCSettings
+from autopilot.pacing import Pacer
 
 #: exit codes of ``autopilot fly`` (missions issue)
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -86,7 +88,8 @@ class FlightResult:
 
 def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool = True,
         progress=None, plant_log: bool = False, flightgear: tuple | None = None,
-        extra: dict | None = None, stop_after_s: float | None = None) -> FlightResult:
+        extra: dict | None = None, stop_after_s: float | None = None,
+        realtime: float | None = None) -> FlightResult:
     """Fly a mission headless and leave ``flight.csv``, ``summary.json`` and plots.
 
     Parameters
@@ -112,6 +115,9 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     stop_after_s : float, optional
         End the flight (as interrupted) after this much mission time; for tests and
         quick looks.
+    realtime : float, optional
+        Pace the loop to this many times real time (:class:`autopilot.pacing.Pacer`;
+        the flight is the same, only slower); None runs as fast as it can.
 
     Returns
     -------
@@ -122,6 +128,7 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     KeyboardInterrupt
         Re-raised after the log and an incomplete summary are written.
     """
+    pacer = Pacer(realtime)  # a bad factor is refused before anything is written
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     settings = mission.settings
@@ -142,6 +149,7 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     total_s = mission.longest_s
     status, reason = "complete", ""
     t_wall0 = time.perf_counter()
+    pacer.start()
     t_s = float(plant.t_s)
     try:
         while True:
@@ -165,7 +173,7 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
                        seq.records[-1].x_sp)
             if progress is not None:
                 progress(t_s, total_s, active.index, active.leg.name)
-            plant.advance(settings.dt_s)
+            pacer.advance(plant, settings.dt_s)
     except PlantHealthError as exc:
         status, reason = "plant_health", str(exc)
         t_s = exc.t_s
@@ -174,13 +182,15 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
         log.close()
         log.write_summary(seq.records, status="interrupted",
                           reason=f"interrupted (Ctrl-C) at t = {plant.t_s:.1f} s",
-                          extra={"wall_s": time.perf_counter() - t_wall0})
+                          extra={"wall_s": time.perf_counter() - t_wall0,
+                                 "realtime": pacer.report()})
         raise
     except BaseException as exc:
         seq.stop(float(plant.t_s), "error")
         log.close()
         log.write_summary(seq.records, status="error", reason=f"{type(exc).__name__}: {exc}",
-                          extra={"wall_s": time.perf_counter() - t_wall0})
+                          extra={"wall_s": time.perf_counter() - t_wall0,
+                                 "realtime": pacer.report()})
         raise
     wall_s = time.perf_counter() - t_wall0
     if status != "complete":
@@ -188,7 +198,8 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     log.close()
     sim_s = float(plant.t_s)
     summary = log.write_summary(seq.records, status=status, reason=reason, extra={
-        "wall_s": wall_s, "real_time_factor": (sim_s / wall_s if wall_s > 0 else None)})
+        "wall_s": wall_s, "real_time_factor": (sim_s / wall_s if wall_s > 0 else None),
+        "realtime": pacer.report()})
     if plots and log.rows:
         from autopilot.plots import plot_run
 

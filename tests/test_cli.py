@@ -141,8 +141,10 @@ def test_flightgear_stream_reaches_loopback(tiny, tmp_path):
     sock.settimeout(2.0)
     port = sock.getsockname()[1]
     try:
+        # --flightgear alone paces to real time (tests/test_realtime.py); 30x keeps it short
         assert cli.main(["fly", str(tiny), "--out", str(tmp_path / "run"), "--quiet",
-                         "--no-plots", "--flightgear", f"127.0.0.1:{port}"]) == 0
+                         "--no-plots", "--flightgear", f"127.0.0.1:{port}",
+                         "--realtime", "30"]) == 0
         packets = []
         try:
             while len(packets) < 50:

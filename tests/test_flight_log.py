@@ -177,13 +177,15 @@ def _wait_rows(csv_path, n, proc, timeout_s=90):
     raise AssertionError("flight did not get going")
 
 
-@pytest.mark.parametrize("sig, code, status", [(signal.SIGINT, 130, "interrupted"),
-                                               (signal.SIGKILL, -9, "running")])
-def test_signal_mid_flight_leaves_valid_csv(tmp_path, sig, code, status):
+@pytest.mark.parametrize("sig, code, status, pace", [
+    (signal.SIGINT, 130, "interrupted", []), (signal.SIGKILL, -9, "running", []),
+    # paced, the loop sleeps ~98 % of the time: Ctrl-C lands in the sleep
+    (signal.SIGINT, 130, "interrupted", ["--realtime", "4"])])
+def test_signal_mid_flight_leaves_valid_csv(tmp_path, sig, code, status, pace):
     path = tmp_path / "long.yaml"
     path.write_text(LONG_LEG)
     run = tmp_path / "run"
-    proc = _start_cli(["fly", str(path), "--out", str(run), "--quiet"], tmp_path)
+    proc = _start_cli(["fly", str(path), "--out", str(run), "--quiet", *pace], tmp_path)
     _wait_rows(run / "flight.csv", 10, proc)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
@@ -198,6 +200,8 @@ def test_signal_mid_flight_leaves_valid_csv(tmp_path, sig, code, status):
     assert s["status"] == status and s["complete"] is False
     if sig == signal.SIGINT:
         assert s["steps"] == n and "interrupted" in err
+    if pace:
+        assert s["realtime"]["factor"] == 4.0 and s["realtime"]["steps"] >= n - 1
 
 
 def test_heading_overshoot_of_a_180_degree_change():
