@@ -346,9 +346,26 @@ def _run_plot(args) -> int:
     return EXIT_OK
 
 
+# ---------------------------------------------------------------------------------
+# check
+# ---------------------------------------------------------------------------------
+
+def _configure_check(p: argparse.ArgumentParser) -> None:
+    p.add_argument("files", nargs="+", metavar="MISSION",
+                   help="mission YAML files (missions/*.yaml); stops at the first broken one")
+
+
+def _run_check(args) -> int:
+    from autopilot.check import run_cli
+
+    return run_cli(args)
+
+
 register("fly", "fly a mission headless with INL-MPC and JSBSim in the loop",
          _configure_fly, _run_fly)
 register("plot", "redraw the plots of a run from its flight log", _configure_plot, _run_plot)
+register("check", "validate mission files without flying; print what each leg flies",
+         _configure_check, _run_check)
 register("compare", "measure where the prediction model and JSBSim disagree (5 parts)",
          _compare.configure_cli, _compare.run_cli)
 register("bench", "time the controller: step time, real-time factor, growth with hp",

@@ -1,0 +1,297 @@
+"""``autopilot check FILE [FILE ...]``: validate files without flying and show what flies.
+
+Each file goes through the same loader ``autopilot fly`` uses, so a broken file gets
+exactly the one-line error ``fly`` would give (exit 2, at the first broken file). A
+valid mission is printed leg by leg as the controller will get it: set points, Q and
+R weights, typical deviations of the held states, the input, rate and state bounds
+in force (after the defaults, the mission's and the leg's bounds and the c172p's
+physical ranges are applied, exactly as :func:`autopilot.mission.make_target` builds
+them) and the end condition.
+
+What kind a file is, is decided by :data:`FILE_KINDS` from its parsed top level; a
+new kind (a campaign file) is one more entry there.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from autopilot import limits
+from autopilot.mission import (
+    INPUT_KEY_OF,
+    RATE_KEY_OF,
+    STATE_KEY_OF,
+    Mission,
+    _read_yaml,  # the loader's own safe reader: a broken file fails as in `fly`
+    load_mission,
+    make_target,
+)
+from autopilot.states import INPUT_NAMES, STATE_INDEX, STATE_NAMES, to_user_units
+
+
+def _g(v: float) -> str:
+    return f"{float(v):g}"
+
+
+def _state_value(name: str, v_si: float) -> float:
+    """SI/radians back to the file's units, without the round trip's last-digit noise."""
+    return round(float(to_user_units(name, v_si)), 9)
+
+
+def _bounds_in_force(mission: Mission, leg_index: int) -> dict:
+    """The leg's bounds as the controller gets them, in user units, keyed like files."""
+    settings = mission.settings
+    leg = mission.legs[leg_index]
+    tgt = make_target(leg, np.zeros(len(STATE_NAMES)), settings)
+
+    def pick(name):
+        v = getattr(tgt, name)
+        return np.asarray(getattr(settings, name) if v is None else v, dtype=float)
+
+    u_lo, u_hi = pick("u_min"), pick("u_max")
+    r_lo, r_hi = pick("udot_min"), pick("udot_max")
+    x_lo, x_hi = pick("x_min"), pick("x_max")
+    inputs, rates, states = {}, {}, {}
+    for j, n in enumerate(INPUT_NAMES):
+        cut = []  # which ends are the c172p's physical range rather than a chosen bound
+        for end, v, phys, paper in (("min", u_lo[j], limits.PHYSICAL_U_MIN[j],
+                                     limits.PAPER_U_MIN[j]),
+                                    ("max", u_hi[j], limits.PHYSICAL_U_MAX[j],
+                                     limits.PAPER_U_MAX[j])):
+            inside_paper = limits.PAPER_U_MIN[j] < phys < limits.PAPER_U_MAX[j]
+            if v == phys and (inside_paper or v != paper):
+                cut.append(end)
+        inputs[INPUT_KEY_OF[n]] = {"min": float(u_lo[j]), "max": float(u_hi[j]),
+                                   "c172p_limit": cut,
+                                   "leg": n in leg.u_bounds}
+        rates[RATE_KEY_OF[n]] = {"min": float(r_lo[j]), "max": float(r_hi[j]),
+                                 "leg": n in leg.udot_bounds}
+    for i, n in enumerate(STATE_NAMES):
+        if math.isfinite(x_lo[i]) or math.isfinite(x_hi[i]):
+            states[STATE_KEY_OF[n]] = {"min": _state_value(n, x_lo[i]),
+                                       "max": _state_value(n, x_hi[i]),
+                                       "leg": n in leg.x_bounds}
+    return {"inputs": inputs, "rates": rates, "states": states}
+
+
+def _end_description(mission: Mission, leg) -> dict:
+    end = leg.end
+    dt = mission.settings.dt_s
+    out = {}
+    if end.duration_s is not None:
+        out["duration_s"] = end.duration_s
+        # the sequencer looks at whole control periods (Sequencer.EPS_S of slack)
+        out["flown_s"] = math.ceil((end.duration_s - 1e-6) / dt) * dt
+    if end.settled is not None:
+        out["settled"] = {
+            "tolerances": {STATE_KEY_OF[n]: _state_value(n, v)
+                           for n, v in end.settled.tolerances.items()},
+            "for_s": end.settled.for_s, "ends_leg": end.ends_on_settled}
+    if end.max_s is not None:
+        out["max_s"] = end.max_s
+    return out
+
+
+def describe_mission(mission: Mission) -> dict:
+    """What a validated mission will fly, leg by leg, in user units.
+
+    Parameters
+    ----------
+    mission : Mission
+        From :func:`autopilot.mission.load_mission`.
+
+    Returns
+    -------
+    dict
+        ``name``, ``path``, ``description``, ``initial``, ``controller`` (every scalar
+        setting in force), ``overrides`` (the file's ``controller:`` section),
+        ``longest_s``, and ``legs``: per leg ``name``, ``setpoints`` (a relative heading
+        as ``{"relative_deg": D}``), ``q``, ``r``, ``typical`` (held states),
+        ``bounds`` (``inputs`` / ``rates`` / ``states``: ``min``, ``max``, ``leg`` when
+        the leg overrides it, and for inputs ``c172p_limit``: the ends set by the
+        aircraft's physical range) and ``end``.
+    """
+    s = mission.settings
+    legs = []
+    for k, leg in enumerate(mission.legs):
+        sp = {}
+        for n in leg.held_states:
+            sp[STATE_KEY_OF[n]] = (_state_value(n, leg.setpoints[n]) if n in leg.setpoints
+                                   else {"relative_deg": _state_value(n, leg.psi_relative_rad)})
+        typ = np.array(s.x_typ, dtype=float)
+        for n, v in leg.typical.items():
+            typ[STATE_INDEX[n]] = v
+        legs.append({
+            "name": leg.name, "setpoints": sp,
+            "q": {STATE_KEY_OF[n]: leg.q[n] for n in leg.held_states},
+            "r": {INPUT_KEY_OF[n]: float(leg.r[j]) for j, n in enumerate(INPUT_NAMES)},
+            "typical": {STATE_KEY_OF[n]: _state_value(n, typ[STATE_INDEX[n]])
+                        for n in leg.held_states},
+            "bounds": _bounds_in_force(mission, k),
+            "end": _end_description(mission, leg)})
+    scalars = {n: getattr(s, n) for n in s.field_names()
+               if not isinstance(getattr(s, n), np.ndarray)}
+    return {"name": mission.name, "path": mission.path, "description": mission.description,
+            "initial": dict(vars(mission.initial)), "controller": scalars,
+            "overrides": dict(mission.overrides), "longest_s": mission.longest_s,
+            "legs": legs}
+
+
+def _pairs(d: dict, fmt=_g) -> str:
+    return ", ".join(f"{k} {fmt(v)}" for k, v in d.items())
+
+
+def _setting_text(v) -> str:
+    if isinstance(v, bool):
+        return str(v).lower()
+    return _g(v) if isinstance(v, (int, float)) else str(v)
+
+
+def _setpoint_text(v) -> str:
+    if isinstance(v, dict):
+        return f"{v['relative_deg']:+g} (from the heading at the leg's start)"
+    return _g(v)
+
+
+def _bound_text(b: dict) -> str:
+    text = f"{_g(b['min'])}..{_g(b['max'])}" if math.isfinite(b["min"]) and \
+        math.isfinite(b["max"]) else (f">= {_g(b['min'])}" if math.isfinite(b["min"])
+                                      else f"<= {_g(b['max'])}")
+    notes = []
+    cut = b.get("c172p_limit") or []
+    if cut:
+        notes.append("the c172p's " + ("range" if len(cut) == 2 else
+                                        {"min": "minimum", "max": "maximum"}[cut[0]]))
+    if b.get("leg"):
+        notes.append("this leg")
+    return text + (f" ({'; '.join(notes)})" if notes else "")
+
+
+def _end_text(end: dict) -> str:
+    parts = []
+    if "duration_s" in end:
+        t = f"after {_g(end['duration_s'])} s"
+        if abs(end["flown_s"] - end["duration_s"]) > 1e-9:
+            t += f" (flown: {_g(end['flown_s'])} s, whole control periods)"
+        parts.append(t)
+    st = end.get("settled")
+    if st:
+        band = ", ".join(f"{k} within {_g(v)}" for k, v in st["tolerances"].items())
+        if st["ends_leg"]:
+            parts.append(f"when settled ({band} for {_g(st['for_s'])} s), at the latest "
+                         f"after {_g(end['max_s'])} s (then marked not settled)")
+        else:
+            parts.append(f"settling ({band} for {_g(st['for_s'])} s) is measured, it "
+                         "does not end the leg")
+    return "; ".join(parts)
+
+
+def format_mission(desc: dict) -> str:
+    """The text ``autopilot check`` prints for a mission (:func:`describe_mission`).
+
+    Parameters
+    ----------
+    desc : dict
+
+    Returns
+    -------
+    str
+    """
+    ini, c = desc["initial"], desc["controller"]
+    n = len(desc["legs"])
+    lines = [f"{desc['path']}: valid mission '{desc['name']}', {n} leg{'s' * (n != 1)}, "
+             f"at most {_g(desc['longest_s'])} s"]
+    if desc["description"]:
+        lines.append(f"  {desc['description']}")
+    wind = ", ".join(_g(v) for v in ini["wind_ned_mps"])
+    turb = ("off" if not ini["turbulence_severity"] else
+            f"severity {ini['turbulence_severity']}, seed {ini['seed']}")
+    lines.append(f"  initial     h_m {_g(ini['h_m'])}, vt_mps {_g(ini['vt_mps'])}, psi_deg "
+                 f"{_g(ini['psi_deg'])}; wind_ned_mps [{wind}]; turbulence {turb}")
+    shown = ("dt_s", "hp", "hc", "max_iter", "engine_lag_s", "line_search", "qp_form",
+             "time_budget_ms")
+    lines.append("  controller  " + _pairs({k: c[k] for k in shown}, _setting_text)
+                 + "; set in the file: "
+                 + (_pairs(desc["overrides"], _setting_text) or "nothing"))
+    for k, leg in enumerate(desc["legs"]):
+        b = leg["bounds"]
+        lines += [
+            f"  leg {k + 1} '{leg['name']}'",
+            "    set points  " + _pairs(leg["setpoints"], _setpoint_text),
+            "    Q           " + _pairs(leg["q"]),
+            "    R           " + _pairs(leg["r"]),
+            "    typical     " + _pairs(leg["typical"]),
+            "    inputs      " + _pairs(b["inputs"], _bound_text),
+            "    rates       " + _pairs(b["rates"], _bound_text),
+            "    states      " + (_pairs(b["states"], _bound_text) or "unbounded"),
+            "    ends        " + _end_text(leg["end"]),
+        ]
+    return "\n".join(lines)
+
+
+def _is_mission(data) -> bool:
+    return True  # the fallback: whatever else it is, the mission loader says what is wrong
+
+
+def check_mission(path) -> str:
+    """Validate a mission file with ``autopilot fly``'s loader; the report text.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    autopilot.errors.AutopilotError
+        The same one line ``autopilot fly`` gives for the file.
+    """
+    return format_mission(describe_mission(load_mission(path)))
+
+
+#: file kinds ``autopilot check`` knows: (name, recognizes(parsed top level), check(path)
+#: -> report text), tried in order; the mission loader is the fallback and stays last.
+#: A campaign file (top-level ``campaign:``) is one entry before it.
+FILE_KINDS = [("mission", _is_mission, check_mission)]
+
+
+def check_file(path) -> str:
+    """Validate one file of any known kind (:data:`FILE_KINDS`); the report text.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    autopilot.errors.AutopilotError
+        One line naming the file, the key path and what is allowed.
+    """
+    data = _read_yaml(Path(path), str(path))
+    for _, recognizes, check in FILE_KINDS:
+        if recognizes(data):
+            return check(path)
+    raise AssertionError("FILE_KINDS ends with the mission fallback")  # pragma: no cover
+
+
+def run_cli(args) -> int:
+    """Run ``autopilot check``: 0 when every file is valid; stops at the first broken one.
+
+    A broken file raises :class:`autopilot.errors.AutopilotError` (exit 2), after the
+    reports of the files before it are printed.
+    """
+    for k, path in enumerate(args.files):
+        if k:
+            print()
+        print(check_file(path), flush=True)
+    return 0
