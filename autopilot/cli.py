@@ -335,13 +335,27 @@ def _run_fly(args) -> int:
 # ---------------------------------------------------------------------------------
 
 def _configure_plot(p: argparse.ArgumentParser) -> None:
-    p.add_argument("run_dir", metavar="DIR", help="a run directory written by 'autopilot fly'")
+    p.add_argument("run_dirs", nargs="+", metavar="DIR",
+                   help="run directories written by 'autopilot fly'; two or more are "
+                   "overlaid on the same axes")
+    p.add_argument("--out", metavar="DIR", help="where the plots go (one run: default "
+                   "DIR/plots; several: default runs/overlay-<timestamp>/); must not "
+                   "hold these plots already")
 
 
 def _run_plot(args) -> int:
-    from autopilot.plots import plot_run
+    from autopilot.flightlog import read_run_log
+    from autopilot.overlay import check_plot_out, plot_overlay
+    from autopilot.plots import PLOT_FILES, plot_run
 
-    for path in plot_run(args.run_dir):
+    if len(args.run_dirs) == 1:
+        if args.out:
+            read_run_log(args.run_dirs[0])  # a bad run is reported before --out is made
+            check_plot_out(Path(args.out), PLOT_FILES)
+        paths = plot_run(args.run_dirs[0], out_dir=args.out)
+    else:
+        paths = plot_overlay(args.run_dirs, args.out or _default_out("overlay"))
+    for path in paths:
         print(path)
     return EXIT_OK
 
@@ -363,7 +377,8 @@ def _run_check(args) -> int:
 
 register("fly", "fly a mission headless with INL-MPC and JSBSim in the loop",
          _configure_fly, _run_fly)
-register("plot", "redraw the plots of a run from its flight log", _configure_plot, _run_plot)
+register("plot", "redraw the plots of a run from its log, or overlay several runs",
+         _configure_plot, _run_plot)
 register("check", "validate mission files without flying; print what each leg flies",
          _configure_check, _run_check)
 register("compare", "measure where the prediction model and JSBSim disagree (5 parts)",

@@ -27,7 +27,25 @@ _SP_STYLE = {"color": "tab:red", "linestyle": "--", "linewidth": 1.2, "label": "
 _BOUND_STYLE = {"color": "0.4", "linestyle": ":", "linewidth": 1.0}
 
 
-def _load(run_dir: Path):
+def load_run(run_dir: Path):
+    """A run's log columns and its summary (``{}`` when missing or foreign).
+
+    Parameters
+    ----------
+    run_dir : Path
+        A directory written by ``autopilot fly``.
+
+    Returns
+    -------
+    data : dict
+        Column arrays (:func:`autopilot.flightlog.read_run_log`).
+    summary : dict
+
+    Raises
+    ------
+    AutopilotError
+        One line when the directory, its log or a column is missing.
+    """
     data = read_run_log(run_dir)
     missing = [c for c in BASE_COLUMNS if c not in data]
     if missing:
@@ -76,18 +94,20 @@ def _bounds(summary, key):
     return lo, hi
 
 
-def plot_run(run_dir) -> list[Path]:
+def plot_run(run_dir, out_dir=None) -> list[Path]:
     """Draw every plot of a run from its log.
 
     Parameters
     ----------
     run_dir : str or Path
         A directory with ``flight.csv`` (written by ``autopilot fly``).
+    out_dir : str or Path, optional
+        Where the PNGs go (default ``run_dir/plots``).
 
     Returns
     -------
     list of Path
-        The PNG files written (``run_dir/plots/*.png``).
+        The PNG files written (``out_dir/*.png``).
 
     Raises
     ------
@@ -95,8 +115,8 @@ def plot_run(run_dir) -> list[Path]:
         If the directory or its log is missing or unreadable.
     """
     run_dir = Path(run_dir)
-    data, summary = _load(run_dir)
-    out = run_dir / "plots"
+    data, summary = load_run(run_dir)
+    out = run_dir / "plots" if out_dir is None else Path(out_dir)
     out.mkdir(exist_ok=True)
     t = data["t_s"]
     written = []
