@@ -8,8 +8,9 @@ changes what is flown (same steps, same controls, same JSBSim steps).
 Each control period is advanced in a few chunks of whole JSBSim steps, each about one
 display frame (1/60 s) of wall time, with a sleep after each: the FlightGear packets
 (60 per simulated second, ``C172Plant.enable_flightgear``) then leave evenly instead
-of in one burst per control period. Within a period a chunk that falls behind does not
-sleep (the controller's own step uses the start of the period). A period whose work
+of in one burst per control period. The controller's step takes its time from the
+start of each period; the chunks behind their time then follow without sleeping until
+the period is back on schedule. A period whose work
 (controller step, logging, plant advance) takes longer than dT / FACTOR is *late*:
 it is counted, and the schedule restarts from the moment it ended, so a late period
 is never made up by running faster than FACTOR afterwards.
