@@ -148,14 +148,13 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     seq = Sequencer(mission)
     total_s = mission.longest_s
     status, reason = "complete", ""
-    t_wall0 = time.perf_counter()
-    pacer.start()
     t_s = float(plant.t_s)
     first = seq.update(round(t_s, 6), x)
     if first is not None and hasattr(controller, "prepare"):
         # the first step's one-time work (compiled code, OSQP set-up), before the clock
         controller.prepare(x, u, first.target)
     t_wall0 = time.perf_counter()
+    pacer.start()
     try:
         while True:
             t_s = round(float(plant.t_s), 6)  # JSBSim sums 1/120 s steps
