@@ -38,7 +38,7 @@ legs:
   - name: hold
     setpoints: {vt_mps: 45, h_m: 1000}
     q: {vt_mps: 10, h_m: 10}
-    end: {duration_s: 600}
+    end: {duration_s: 3600}   # long enough to be mid-flight at ~300x real time
 """
 
 
