@@ -145,10 +145,9 @@ def test_state_bound_rows_enter_per_state_and_side(margin):
 
 def test_a_polished_point_is_accepted_only_with_the_signs_of_an_optimum():
     # min (z - 2)^2 s.t. z <= 1: the optimum z = 1 holds the upper bound, y = 2 > 0
-    A = sp.csc_matrix([[1.0]])
-    lo, hi = np.array([-np.inf]), np.array([1.0])
-    assert _is_kkt_point(A, np.array([1.0]), np.array([2.0]), lo, hi)
-    assert not _is_kkt_point(A, np.array([1.0]), np.array([-2.0]), lo, hi)  # wrong sign
-    assert not _is_kkt_point(A, np.array([1.5]), np.array([0.0]), lo, hi)   # infeasible
-    assert not _is_kkt_point(A, np.array([0.5]), np.array([1.0]), lo, hi)   # y off-bound
-    assert not _is_kkt_point(A, None, None, lo, hi)
+    lo, hi = np.array([-np.inf]), np.array([1.0])                      # A = [1]: Az = z
+    assert _is_kkt_point(np.array([1.0]), np.array([2.0]), lo, hi)
+    assert not _is_kkt_point(np.array([1.0]), np.array([-2.0]), lo, hi)  # wrong sign
+    assert not _is_kkt_point(np.array([1.5]), np.array([0.0]), lo, hi)   # infeasible
+    assert not _is_kkt_point(np.array([0.5]), np.array([1.0]), lo, hi)   # y off-bound
+    assert not _is_kkt_point(None, None, lo, hi)

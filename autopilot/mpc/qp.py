@@ -126,6 +126,7 @@ class _Pattern:
     def freeze(self):
         rows = np.concatenate(self._rows) if self._rows else np.zeros(0, np.int64)
         cols = np.concatenate(self._cols) if self._cols else np.zeros(0, np.int64)
+        self.rows, self.cols = rows, cols   # in the order the values come
         self.order = np.lexsort((rows, cols))
         self.indices = rows[self.order]
         self.indptr = np.concatenate(([0], np.cumsum(np.bincount(cols, minlength=self.shape[1]))))
@@ -138,6 +139,11 @@ class _Pattern:
 
     def csc(self, values):
         return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
+
+    def matvec(self, values, z):
+        """The matrix (values in the order added) times z, without building it."""
+        return np.bincount(self.rows, weights=np.asarray(values) * z[self.cols],
+                           minlength=self.shape[0])
 
 
 #: OSQP's default ADMM step size rho (osqp_set_default_settings; OSQP 1.x docs)
@@ -250,11 +256,10 @@ class _OSQPForm:
             res = _solve_once(self.solver)
             iters = int(res.info.iter)
             polishing = bool(self.settings.get("polishing"))
-            A = self.A.csc(Avals) if polishing else None
 
             def polished(res):
-                return (int(res.info.status_polish) == 1
-                        and _is_kkt_point(A, res.x, res.y, l, u))
+                return (int(res.info.status_polish) == 1 and res.x is not None
+                        and _is_kkt_point(self.A.matvec(Avals, res.x), res.y, l, u))
             if polishing and not polished(res):
                 # Tighten step by step from the current iterate, polishing each time,
                 # until a polish succeeds (or the finest tolerance is reached).  The
@@ -288,17 +293,16 @@ class _OSQPForm:
         return res.x.copy(), status, iters
 
 
-def _is_kkt_point(A, z, y, l, u, tol=1e-6):
+def _is_kkt_point(Az, y, l, u, tol=1e-6):
     """Whether OSQP's (z, y) is a certified optimum of its QP (given P z + q + A'y = 0).
 
     Polishing solves the stationarity equations of the active set it guessed
     exactly; the point is then optimal if it is primal feasible and every multiplier
     has the sign of the bound its row holds (y > 0 only at u, y < 0 only at l).
-    Tolerances are relative to the row values.
+    ``Az`` is A z; tolerances are relative to the row values.
     """
-    if z is None or y is None:
+    if Az is None or y is None:
         return False
-    Az = A @ z
     slack = tol * np.maximum(1.0, np.abs(Az))
     if np.any(Az < l - slack) or np.any(Az > u + slack):
         return False
