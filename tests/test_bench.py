@@ -87,10 +87,21 @@ def test_quick_bench_writes_complete_finite_json(quick_report):
     assert "profile" not in r
 
 
+def test_quick_bench_checks_the_plans_with_a_bank_limit_binding(quick_report):
+    """Part 5 (issue 16): the first 30 s of heading-bank30, where the 30 deg bank limit
+    binds; every applied control against a twin's eps 1e-8 solve of the same step."""
+    (name, c), = quick_report["constrained"]["missions"].items()
+    assert name == "heading-bank30" and c["steps"] == 60 and c["fallbacks"] == 0
+    assert c["u_vs_eps1e-8_of_range"]["max"] < 1e-4        # measured 1.9e-6; floor 1e-3
+    assert c["plan_bound_excess_of_range"] < 1e-6          # the plan honours box and rates
+    assert c["osqp_iter_per_qp"]["p99"] <= 300             # measured 155 (was 3780)
+    assert c["qps"] >= c["steps"]
+
+
 def test_table_prints_every_part(quick_report):
     text = bench.format_table(quick_report)
     for needle in ("machine:", "1. per step", "2. real-time factor", "fitted exponent",
-                   "condensed", "sparse"):
+                   "condensed", "sparse", "5. bounds binding", "heading-bank30"):
         assert needle in text
 
 
@@ -106,6 +117,7 @@ def test_fit_exponent_recovers_a_power_law():
     (["--missions", "no-such-mission"], "--missions"),
     (["--missions", "climb,climb"], "twice"),
     (["--missions", ","], "--missions"),
+    (["--constrained", "no-such-mission"], "--constrained"),
 ])
 def test_bad_input_is_one_line_exit_2(argv, needle, capsys, tmp_path):
     assert cli.main(["bench", "--out", str(tmp_path / "b")] + argv) == 2
