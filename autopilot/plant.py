@@ -501,6 +501,13 @@ class C172Plant:
         self._fdm.run_ic()
         self.set_wind(wind_ned_mps)  # the atmosphere's wind as asked, vertical included
         self.apply(self._u_trim)
+        # run_ic leaves the air-relative outputs (vt, alpha, beta: JSBSim's FGAuxiliary)
+        # of the still-air state: measured in an 8 m/s crosswind, the first state read
+        # beta -10.1 deg and vt 45.7 m/s, in an 8 m/s headwind vt 37.0 m/s, where the
+        # aircraft flies at 45.0 m/s and 0 deg.  One pass with integration suspended
+        # computes them for the wind without moving the aircraft.
+        self._fresh_derivs = False
+        self._evaluate_derivatives()
 
     def set_wind(self, wind_ned_mps) -> None:
         """Set the steady wind (north, east, down), m/s, toward which the air moves."""

@@ -77,3 +77,32 @@ def test_a_soft_bank_bound_limits_the_heading_change(tmp_path):
     assert np.abs(log["psi_deg"][late] - 90.0).max() < 1.0
     assert np.abs(log["h_m"] - 1000.0).max() < 10.0
     assert log["fallback"].sum() == 0
+
+
+WIND_START = """
+mission: wind-start
+initial: {{h_m: 1200, vt_mps: 45, psi_deg: 30, wind_ned_mps: [{n}, {e}, 0]}}
+legs:
+  - name: hold
+    setpoints: {{vt_mps: 45, beta_deg: 0, h_m: 1200}}
+    q: {{vt_mps: 10, beta_deg: 1, h_m: 10}}
+    end: {{duration_s: 5}}
+"""
+
+
+@pytest.mark.parametrize("wind", ["head", "tail", "cross"])
+def test_a_wind_start_logs_the_air_relative_trim_first(tmp_path, wind):
+    """Issue 12: the first row in a steady 8 m/s wind is the trim relative to the air
+    (measured before the fix: beta -10.1 deg and vt 45.7 m/s in a crosswind, vt 37.0 /
+    53.0 m/s in a head / tail wind; after it 0.000 deg and 45.000 m/s)."""
+    import math
+
+    psi = math.radians(30.0)
+    toward = {"head": psi + math.pi, "tail": psi, "cross": psi + math.pi / 2}[wind]
+    path = tmp_path / "wind.yaml"
+    path.write_text(WIND_START.format(n=8 * math.cos(toward), e=8 * math.sin(toward)))
+    fly(load_mission(path), tmp_path / "run", plots=False)
+    log = read_log(tmp_path / "run" / "flight.csv")
+    assert abs(log["beta_deg"][0]) <= 0.1 and abs(log["vt_mps"][0] - 45.0) <= 0.05
+    # and it stays trimmed: the controller had nothing to correct
+    assert np.abs(log["beta_deg"]).max() <= 0.1 and np.abs(log["vt_mps"] - 45.0).max() <= 0.05
