@@ -207,8 +207,9 @@ def test_time_budget_cuts_iterations_and_keeps_a_valid_plan():
 
 
 def test_step_never_raises_on_a_non_finite_state():
-    """A NaN state (a plant gone wrong) is a flagged fallback, not an exception."""
-    ctrl = INLMPC(MODEL, own())
+    """A NaN state (a plant gone wrong) that the estimator may not replace (sensor checks
+    off, or the very first step) is a flagged fallback, not an exception."""
+    ctrl = INLMPC(MODEL, own(sensor_checks=False))
     target = paper_target("climb")
     u1, d1 = ctrl.step(X_TRIM, U_TRIM, target)
     assert not d1.fallback
@@ -221,6 +222,25 @@ def test_step_never_raises_on_a_non_finite_state():
     assert np.all(np.abs(u2 - u1) <= s.udot_max * s.dt_s + 1e-9)
     np.testing.assert_allclose(u2, np.clip(d1.u_plan[1], u1 - s.udot_max * s.dt_s,
                                            u1 + s.udot_max * s.dt_s))
+    first = INLMPC(MODEL, own())             # nothing to predict from yet
+    assert first.step(bad, U_TRIM, target)[1].fallback
+
+
+def test_a_nan_measurement_is_flown_on_the_models_prediction():
+    """With the sensor checks (default) a NaN airspeed is replaced by the model's
+    prediction from the last estimate: a normal step, flagged, the same control as with
+    the true airspeed to within the prediction's error."""
+    target = paper_target("climb")
+    ctrl, ref = INLMPC(MODEL, own()), INLMPC(MODEL, own())
+    u1, _ = ctrl.step(X_TRIM, U_TRIM, target)
+    ref.step(X_TRIM, U_TRIM, target)
+    x_next = MODEL.rollout(X_TRIM, u1[None, :], 0.5, 3)[0][-1]
+    bad = x_next.copy()
+    bad[VT] = np.nan
+    u2, d2 = ctrl.step(bad, u1, target)
+    u_ref, _ = ref.step(x_next, u1, target)
+    assert not d2.fallback and d2.sensor_flags == {"vt": "nan"}
+    np.testing.assert_allclose(u2, u_ref, atol=1e-6)
 
 
 def test_a_fixed_input_is_held_not_a_fallback():

@@ -16,11 +16,12 @@ import time
 import numpy as np
 
 from autopilot.errors import AutopilotError
+from autopilot.mpc.estimator import StateEstimator
 from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
 from autopilot.mpc.qp import FORMS, StageData, input_scale
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
-from autopilot.states import NU, NX, PSI, wrap_pi
+from autopilot.states import INPUT_NAMES, NU, NX, PSI, THTL, wrap_pi
 
 
 def _ms(t0, t1):
@@ -61,15 +62,11 @@ class INLMPC:
         self.nx = getattr(model, "nx", NX)  # 12, or 13 with the engine-lag state
         self._observe = getattr(model, "observe", None)
         self._obs = None
-        rollout = getattr(model, "rollout", None)
-        if rollout is not None:  # the model's own compiled rollout: one call per plan
-            self._integrate = rollout
-        else:
-            def integrate(x0, U, dt, n):
-                F = np.empty((len(U), self.nx))
-                return rk4_rollout(model.f, x0, U, dt, n, F), F
-
-            self._integrate = integrate
+        self._fixed: dict[int, float] = {}  # inputs stuck at a value (announced jams)
+        self.solver_failing = False  # an injected solver fault: every QP fails
+        self.estimator = StateEstimator(model, self.s.dt_s, self.s.substeps,
+                                        air_data_gain=self.s.air_data_gain,
+                                        checks=self.s.sensor_checks)
         self._qp = {}
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
         self._uses_rollout = True  # LinearMPC predicts with fixed matrices only
@@ -81,6 +78,7 @@ class INLMPC:
         self._qp = {}
         self._obs = None
         self._same_instant = False
+        self.estimator.reset()
 
     def prepare(self, x0, u_prev, target: Target) -> StepDiagnostics:
         """Do the first step's one-time work before the flight's clock starts.
@@ -99,9 +97,10 @@ class INLMPC:
         StepDiagnostics
             The diagnostics of the preparatory step (its control is not applied).
         """
-        plan, obs = self.plan, self._obs
+        plan, obs, est = self.plan, self._obs, self.estimator.state()
         _, diag = self.step(x0, u_prev, target)
         self.plan, self._obs = plan, obs
+        self.estimator.restore(est)
         self._same_instant = True  # the next step's duals are not shifted a stage
         return diag
 
@@ -116,9 +115,52 @@ class INLMPC:
     def _bounds(self, target: Target):
         s = self.s
         pick = lambda over, default: default if over is None else np.asarray(over, float)  # noqa: E731
-        return (pick(target.u_min, s.u_min), pick(target.u_max, s.u_max),
+        u_min, u_max = pick(target.u_min, s.u_min).copy(), pick(target.u_max, s.u_max).copy()
+        for i, value in self._fixed.items():   # a jammed input is where it is stuck
+            u_min[i] = u_max[i] = value
+        return (u_min, u_max,
                 pick(target.udot_min, s.udot_min), pick(target.udot_max, s.udot_max),
                 pick(target.x_min, s.x_min), pick(target.x_max, s.x_max))
+
+    # ------------------------------------------------------------------ faults
+    def announce(self, kind: str, input_index: int | None = None,
+                 value: float | None = None) -> str:
+        """Tell the controller of a failure it must fly with (a detected fault).
+
+        Parameters
+        ----------
+        kind : str
+            ``"engine"``: the engine has stopped; the controller's model loses its
+            propeller (``with_engine(False)``: no thrust, torque or angular momentum)
+            and the throttle is fixed at 0.  ``"jam"``: input ``input_index`` is
+            stuck at ``value`` (S-L units); the controller plans with it fixed there
+            and flies with the others.  ``"unjam"``: that input moves again.
+        input_index : int, optional
+            For ``jam`` and ``unjam``: the input (``autopilot.states`` THTL, DE, DA,
+            DR).
+        value : float, optional
+            For ``jam``: where the input is stuck.
+
+        Returns
+        -------
+        str
+            What the controller changed, for the flight's events.
+        """
+        if kind == "engine":
+            with_engine = getattr(self.model, "with_engine", None)
+            if with_engine is not None:
+                self.model = with_engine(False)
+                self.estimator.model = self.model
+            self._fixed[THTL] = 0.0
+            return "model without engine thrust; throttle fixed at 0"
+        if kind == "jam":
+            self._fixed[int(input_index)] = float(value)
+            return f"{INPUT_NAMES[int(input_index)]} fixed at {float(value):g} in the plan"
+        if kind == "unjam":
+            self._fixed.pop(int(input_index), None)
+            return f"{INPUT_NAMES[int(input_index)]} free again"
+        raise ValueError(f"announce: unknown fault kind {kind!r}; allowed engine, jam, "
+                         "unjam")
 
     def initial_plan(self, u0, u_min, u_max):
         """Candidate plan of iteration 1: the previous plan shifted, or u^0 held."""
@@ -151,15 +193,27 @@ class INLMPC:
         t_start = time.perf_counter()
         x0 = np.asarray(x0, dtype=float)
         u_prev = np.asarray(u_prev, dtype=float)
+        if self.solver_failing:
+            return self._fail_step(u_prev, target, "solver fault (injected): no QP solved",
+                                   t_start)
+        flags = {}
+        if self.estimator.active and np.all(np.isfinite(u_prev)):
+            x0 = self.estimator.update(x0, u_prev)
+            flags = self.estimator.flags
         if np.all(np.isfinite(x0)) and np.all(np.isfinite(u_prev)):
             try:
-                return self._step(x0, u_prev, target, t_start)
+                u, diag = self._step(x0, u_prev, target, t_start)
+                diag.sensor_flags = flags
+                return u, diag
             except Exception as exc:  # never raise in flight: a flagged fallback instead
                 status = f"error: {type(exc).__name__}: {exc}"
         else:
             status = "invalid input: non-finite state or control"
-        # Never raise in flight: the previous plan's next control, within the bounds.
-        diag = StepDiagnostics(qp_status=status, fallback=True)
+        return self._fail_step(u_prev, target, status, t_start, flags)
+
+    def _fail_step(self, u_prev, target, status, t_start, flags=None):
+        """Never raise in flight: the previous plan's next control, within the bounds."""
+        diag = StepDiagnostics(qp_status=status, fallback=True, sensor_flags=flags or {})
         u_min, u_max, ud_min, ud_max, _, _ = self._bounds(target)
         u0 = np.clip(np.nan_to_num(u_prev, nan=0.0), u_min, u_max)
         u = self._fallback(u0, u_min, u_max, ud_min, ud_max)
@@ -177,6 +231,7 @@ class INLMPC:
         u_range = input_scale(u_min, u_max)  # the convergence norm's unit per input
         if self._observe is not None:  # states the controller infers, e.g. engine lag
             x0, self._obs = self._observe(x0, u0, dt, self._obs)
+        self.estimator.accept(x0)
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
 
         # Heading: move the set point to the branch nearest the current heading
@@ -315,7 +370,11 @@ class INLMPC:
 
     def _rollout(self, x0, U, dt, substeps):
         """Step 3 of Table 1: the nonlinear rollout X of plan U, with f(x^k, u^(k+1))."""
-        return self._integrate(x0, U, dt, substeps)
+        rollout = getattr(self.model, "rollout", None)
+        if rollout is not None:  # the model's own compiled rollout: one call per plan
+            return rollout(x0, U, dt, substeps)
+        F = np.empty((len(U), self.nx))
+        return rk4_rollout(self.model.f, x0, U, dt, substeps, F), F
 
     def _linearize(self, x0, XF, U, dt):
         """Step 4 of Table 1: linearize along the rollout (X, F) of plan U, discretize.

@@ -108,6 +108,14 @@ class MPCSettings:
         leaves a lightly damped airspeed/throttle oscillation on JSBSim (README,
         "Beyond the paper").  Needs a model with a throttle-driven engine
         (``C172Model``); other models take 0.
+    air_data_gain : float
+        The state estimator's blending gain for vt, alpha and beta: the estimate is
+        prediction + gain x (measurement - prediction), the prediction being the
+        model's over one period (``autopilot.mpc.estimator``).  1: the measurement
+        as is (the paper's).
+    sensor_checks : bool
+        Replace a non-finite, jumping or frozen measurement by the model's prediction
+        until it agrees again (``autopilot.mpc.estimator``).
     state_screen_margin : float
         State-bound rows whose reference is farther than this many typical
         deviations inside the bound are left out of the QP until the solution
@@ -144,6 +152,8 @@ class MPCSettings:
     osqp_rho: float = 0.1
     osqp_adaptive_rho_interval: int = 25
     state_screen_margin: float = 3.0
+    air_data_gain: float = 1.0
+    sensor_checks: bool = True
     time_budget_ms: float = 0.0
     engine_lag_s: float = 1.3
     line_search: bool = True
@@ -188,6 +198,9 @@ class MPCSettings:
             bad("time_budget_ms", "a number of ms >= 0 (0: no budget)")
         if not (self.engine_lag_s >= 0):
             bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
+        if not (0 < self.air_data_gain <= 1):
+            bad("air_data_gain", "a number > 0 and <= 1 (1: no filtering)")
+        self.sensor_checks = bool(self.sensor_checks)
         if not (self.state_screen_margin >= 0):
             bad("state_screen_margin", "a number >= 0")
         if int(self.substeps) != self.substeps or self.substeps < 1:
@@ -249,6 +262,9 @@ class StepDiagnostics:
         True when no QP solved and the previous plan's next control was used.
     budget_stop : bool
         True when ``time_budget_ms`` cut the step's iterations short.
+    sensor_flags : dict of str to str
+        States the estimator did not take as measured, and why (``nan``, ``jump``,
+        ``frozen``): they were flown on the model's prediction.
     t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
         Wall time split; the total covers the whole step, all iterations.
     """
@@ -267,6 +283,7 @@ class StepDiagnostics:
     step_sizes: list = field(default_factory=list)
     fallback: bool = False
     budget_stop: bool = False
+    sensor_flags: dict = field(default_factory=dict)
     t_rollout_ms: float = 0.0
     t_linearize_ms: float = 0.0
     t_condense_ms: float = 0.0

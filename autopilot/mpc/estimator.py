@@ -1,0 +1,161 @@
+"""What the controller takes the state to be: the measurement, checked against its model.
+
+Each control step the estimator predicts the state from its last estimate with the
+controller's own model under the control that was applied (one RK4 interval, the
+rollout's arithmetic), then looks at the measurement state by state:
+
+* a non-finite value, a jump the model cannot explain (more than ``JUMP_LIMIT``
+  from the prediction) or a frozen value (bit-identical to the last sample while the
+  model says the state moved) is not used: the state is flown on the prediction until
+  the measurement agrees with it again (at most ``max_blind_s``, after which the
+  measurement is trusted again, so a real disturbance the model missed cannot leave
+  the controller blind);
+* the air-data states (vt, alpha, beta), which gusts move faster than the aircraft
+  can follow, are blended: prediction + ``air_data_gain`` x (measurement -
+  prediction), a first-order filter with the model as its predictor (gain 1: the
+  measurement as it is, the paper's).  In rough air the controller then stops
+  chasing gusts it cannot beat; in calm air the innovation is the model-plant
+  mismatch (~0.01 m/s per step) and the filter changes nothing that shows.
+
+The other states are used as measured.  A 13-state model (engine lag) has its 13th
+state from the controller's own observer, not from here.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from autopilot.states import ALPHA, BETA, NX, PSI, STATE_NAMES, VT, wrap_pi
+
+#: largest difference between a measurement and the model's 0.5 s prediction that is
+#: still plausible, per state (SI, rad): several times what severity-3 turbulence and
+#: the model-plant mismatch produce in one control period (measured innovations in
+#: missions/tour-gusty.yaml: vt <= 2.1 m/s, alpha <= 1.6 deg, beta <= 1.9 deg,
+#: h <= 0.6 m, attitude <= 1.2 deg, rates <= 6 deg/s)
+JUMP_LIMIT = np.array([8.0, math.radians(8.0), math.radians(8.0), math.radians(10.0),
+                       math.radians(10.0), math.radians(10.0), math.radians(40.0),
+                       math.radians(40.0), math.radians(40.0), 60.0, 60.0, 15.0])
+#: a frozen measurement is noticed when the model says the state moved by more than
+#: this since the last sample (SI, rad: 0.01 m/s, 0.01 deg, 0.05 deg/s, 0.05 m)
+FREEZE_MOTION = np.array([0.01] + [math.radians(0.01)] * 5 + [math.radians(0.05)] * 3
+                         + [0.05] * 3)
+AIR_DATA = (VT, ALPHA, BETA)
+#: more states than this suspect at once (jumping or frozen) means the estimate is
+#: off, not that many sensors failed together: then the measurement is taken as it is
+MAX_SUSPECT = 2
+
+
+class StateEstimator:
+    """Sensor checks and the air-data filter in front of INL-MPC.
+
+    Parameters
+    ----------
+    model : object
+        The controller's model (``rollout(x0, U, dt, substeps)``), 12 or 13 states.
+    dt_s : float
+        The control period.
+    substeps : int
+        RK4 sub-steps of the prediction (the controller's rollout setting).
+    air_data_gain : float
+        Blending gain of vt, alpha, beta (1: measurement as is).
+    checks : bool
+        Whether implausible measurements are replaced by the prediction.
+    max_blind_s : float
+        The longest a state is flown on the prediction alone.
+    """
+
+    def __init__(self, model, dt_s, substeps, air_data_gain=1.0, checks=True,
+                 max_blind_s=20.0):
+        self.model = model
+        self.dt_s = float(dt_s)
+        self.substeps = int(substeps)
+        self.gain = np.ones(NX)
+        self.gain[list(AIR_DATA)] = float(air_data_gain)
+        self.checks = bool(checks)
+        self.max_blind_s = float(max_blind_s)
+        self.reset()
+
+    def reset(self):
+        """Forget the last estimate (a new flight)."""
+        self._x = None          # last estimate, the model's state (12 or 13)
+        self._raw = None        # last measurement as received
+        self._blind_s = np.zeros(NX)
+        self.flags: dict[str, str] = {}
+
+    @property
+    def active(self) -> bool:
+        """Whether the estimator does anything (a filter or checks)."""
+        return self.checks or bool(np.any(self.gain != 1.0))
+
+    def update(self, x_meas, u_applied) -> np.ndarray:
+        """The 12-state estimate for this step from the measurement.
+
+        Parameters
+        ----------
+        x_meas : (12,) array
+            The measurement (may hold NaN).
+        u_applied : (4,) array
+            The control held over the last period.
+
+        Returns
+        -------
+        (12,) array
+            The estimate; ``flags`` then names the states not used as measured and
+            why (``nan``, ``jump``, ``frozen``).
+        """
+        x_meas = np.asarray(x_meas, dtype=float)
+        self.flags = {}
+        if self._x is None:
+            if not np.all(np.isfinite(x_meas)):
+                return x_meas   # nothing to predict from: the controller falls back
+            self._raw = x_meas.copy()
+            return x_meas.copy()
+        pred = self.model.rollout(self._x, np.asarray(u_applied, dtype=float)[None, :],
+                                  self.dt_s, self.substeps)[0][-1][:NX]
+        if not np.all(np.isfinite(pred)):   # nothing to compare with: as measured
+            self._raw = x_meas.copy()
+            return x_meas.copy()
+        innov = x_meas - pred
+        innov[PSI] = wrap_pi(innov[PSI]) if math.isfinite(innov[PSI]) else innov[PSI]
+        blended = pred + self.gain * np.where(np.isfinite(innov), innov, 0.0)
+        est = np.where(self.gain == 1.0, x_meas, blended)   # gain 1: exactly as measured
+        if self.checks:
+            moved = np.abs(pred - self._x[:NX]) > FREEZE_MOTION
+            why = {}
+            for i in range(NX):
+                if not math.isfinite(x_meas[i]):
+                    why[i] = "nan"
+                elif abs(innov[i]) > JUMP_LIMIT[i]:
+                    why[i] = "jump"
+                elif x_meas[i] == self._raw[i] and moved[i]:
+                    why[i] = "frozen"
+            if sum(w != "nan" for w in why.values()) > MAX_SUSPECT:
+                # the estimate is off (a disturbance the model did not see, a restart),
+                # not that many sensors at once: take the measurement as it is
+                why = {i: w for i, w in why.items() if w == "nan"}
+            for i in range(NX):
+                if i in why and self._blind_s[i] < self.max_blind_s:
+                    est[i] = pred[i]
+                    self._blind_s[i] += self.dt_s
+                    self.flags[STATE_NAMES[i]] = why[i]
+                else:
+                    self._blind_s[i] = 0.0
+        elif not np.all(np.isfinite(x_meas)):
+            est = x_meas.copy()  # unchecked: a NaN reaches the controller (fallback)
+        self._raw = x_meas.copy()
+        return est
+
+    def state(self):
+        """What ``update`` depends on, for ``restore`` (INLMPC.prepare)."""
+        return (None if self._x is None else self._x.copy(),
+                None if self._raw is None else self._raw.copy(), self._blind_s.copy())
+
+    def restore(self, saved):
+        """Go back to a ``state()``."""
+        self._x, self._raw, self._blind_s = saved
+
+    def accept(self, x_model):
+        """Record the model-state estimate the controller used (the next prediction's start)."""
+        self._x = np.asarray(x_model, dtype=float).copy()
