@@ -1,0 +1,162 @@
+"""How an autopilot should fly any mission: the envelope criteria, judged from a log.
+
+Issue 12's floors for a mission a user writes with set points only.  Every leg is
+classified by what its set points ask, against the state at the leg's start:
+
+* **level** (holds ``h``, set point within 1 m of the altitude at the start):
+  |h - h_sp| <= 15 m at all times, through speed changes, heading changes and turns;
+* **no bank set point**: |phi| <= 30 deg (the 25 deg default limit plus overshoot);
+* **heading change** (holds ``psi``, |change| > 2 deg): within 1 deg of the set point
+  from at most |change| / (4 deg/s) + 15 s on; overshoot <= 1.5 deg;
+* **speed change** (holds ``vt``, change > 1 m/s): within 1 m/s from at most 30 s on;
+  overshoot <= 0.5 m/s;
+* **climb or descent** (holds ``h``, change > 15 m): altitude overshoot <= 3 m and
+  |vt - vt_sp| <= 2 m/s;
+* every leg: |beta| <= 1 deg, no fallback, at most ``max_iter`` iterations a step.
+
+In rough air (turbulence in the mission) the bands widen by :data:`ROUGH_AIR`, the
+bands the gusts themselves exceed (measured: severity 3 moves h by ~10 m and beta by
+~3 deg with no control at all); a steady wind changes nothing, since the controller
+flies relative to the air.  :func:`judge` returns every measured figure with its
+floor; ``autopilot check`` and the tests read it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from autopilot.flightlog import overshoot
+from autopilot.mission import Mission, setpoint_column
+
+#: floors in calm air and a steady wind (issue 12)
+CALM = {"level_h_m": 15.0, "bank_deg": 30.0, "heading_tol_deg": 1.0,
+        "heading_rate_dps": 4.0, "heading_extra_s": 15.0, "heading_overshoot_deg": 1.5,
+        "speed_tol_mps": 1.0, "speed_within_s": 30.0, "speed_overshoot_mps": 0.5,
+        "climb_overshoot_m": 3.0, "climb_dvt_mps": 2.0, "beta_deg": 1.0}
+#: the same floors in turbulence (the gusts alone exceed the calm-air bands)
+ROUGH_AIR = {"level_h_m": 30.0, "bank_deg": 40.0, "heading_tol_deg": 5.0,
+             "heading_rate_dps": 4.0, "heading_extra_s": 30.0,
+             "heading_overshoot_deg": 8.0, "speed_tol_mps": 4.0, "speed_within_s": 45.0,
+             "speed_overshoot_mps": 4.0, "climb_overshoot_m": 15.0, "climb_dvt_mps": 6.0,
+             "beta_deg": 6.0}
+
+
+@dataclass
+class Check:
+    """One measured figure against its floor."""
+
+    leg: str
+    what: str
+    measured: float
+    floor: float
+    unit: str = ""
+
+    @property
+    def ok(self) -> bool:
+        """True when the figure meets its floor (a NaN never does)."""
+        return bool(self.measured <= self.floor)
+
+    def __str__(self):
+        mark = "ok  " if self.ok else "FAIL"
+        return (f"{mark} {self.leg}: {self.what} {self.measured:.2f} (floor "
+                f"{self.floor:g}{(' ' + self.unit) if self.unit else ''})")
+
+
+@dataclass
+class Verdict:
+    """Every check of a flown mission."""
+
+    checks: list = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        """True when every check passes."""
+        return all(c.ok for c in self.checks)
+
+    def failures(self) -> list:
+        """The checks that did not pass."""
+        return [c for c in self.checks if not c.ok]
+
+
+def _wrap_deg(a):
+    return (np.asarray(a, dtype=float) + 180.0) % 360.0 - 180.0
+
+
+def _settle_time(t, err, tol) -> float:
+    """Time from t[0] after which |err| <= tol holds to the end (inf if never)."""
+    outside = np.flatnonzero(np.abs(err) > tol)
+    if outside.size == 0:
+        return 0.0
+    k = outside[-1] + 1
+    return float(t[k] - t[0]) if k < len(t) else math.inf
+
+
+def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict:
+    """The envelope criteria of every leg of a flown mission.
+
+    Parameters
+    ----------
+    mission : Mission
+    log : dict
+        ``flight.csv`` columns (:func:`autopilot.flightlog.read_log`).
+    rough_air : bool, optional
+        Use the rough-air floors; default: when the mission has turbulence.
+
+    Returns
+    -------
+    Verdict
+    """
+    if rough_air is None:
+        rough_air = mission.initial.turbulence_severity > 0
+    f = ROUGH_AIR if rough_air else CALM
+    v = Verdict()
+    t_all = log["t_s"]
+    for index, leg in enumerate(mission.legs):
+        sel = np.flatnonzero(log["leg"] == index)
+        if sel.size == 0:
+            continue
+        t = t_all[sel]
+        name = leg.name
+        def add(what, measured, floor, unit="", name=name):
+            v.checks.append(Check(name, what, float(measured), float(floor), unit))
+        held = leg.held_states
+        sp = {n: log[setpoint_column(n)][sel] for n in held}
+        start = sel[0]
+        if "h" in held:
+            change = abs(sp["h"][0] - log["h_m"][start])
+            err_h = log["h_m"][sel] - sp["h"]
+            if change <= 1.0:
+                add("level |h - h_sp| max", np.max(np.abs(err_h)), f["level_h_m"], "m")
+            elif change > 15.0:
+                add("climb/descent h overshoot", overshoot(err_h), f["climb_overshoot_m"],
+                    "m")
+                if "vt" in held:
+                    add("climb/descent |vt - vt_sp| max",
+                        np.max(np.abs(log["vt_mps"][sel] - sp["vt"])), f["climb_dvt_mps"],
+                        "m/s")
+        if "phi" not in held:
+            add("|phi| max (no bank set point)", np.max(np.abs(log["phi_deg"][sel])),
+                f["bank_deg"], "deg")
+        if "psi" in held:
+            err = _wrap_deg(log["psi_deg"][sel] - sp["psi"])
+            err = np.degrees(np.unwrap(np.radians(err)))
+            change = abs(err[0])
+            if change > 2.0:
+                allowed = change / f["heading_rate_dps"] + f["heading_extra_s"]
+                add(f"heading within {f['heading_tol_deg']:g} deg after (s)",
+                    _settle_time(t, err, f["heading_tol_deg"]), allowed, "s")
+                add("heading overshoot", overshoot(err), f["heading_overshoot_deg"], "deg")
+        if "vt" in held:
+            err = log["vt_mps"][sel] - sp["vt"]
+            if abs(err[0]) > 1.0 and not ("h" in held and abs(
+                    sp["h"][0] - log["h_m"][start]) > 15.0):
+                add(f"speed within {f['speed_tol_mps']:g} m/s after (s)",
+                    _settle_time(t, err, f["speed_tol_mps"]), f["speed_within_s"], "s")
+                add("speed overshoot", overshoot(err), f["speed_overshoot_mps"], "m/s")
+        add("|beta| max", np.max(np.abs(log["beta_deg"][sel])), f["beta_deg"], "deg")
+        add("fallbacks", np.nansum(log["fallback"][sel]), 0)
+        add("iterations max", np.max(log["mpc_iters"][sel]), mission.settings.max_iter)
+    return v
