@@ -18,26 +18,39 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from autopilot import limits
 from autopilot.errors import AutopilotError
 from autopilot.mpc.settings import MPCSettings
-from autopilot.mpc.target import Target
+from autopilot.sequencer import (  # noqa: F401 - the sequencer's names, as before
+    ActiveLeg,
+    LegRecord,
+    Sequencer,
+    apply_bounds,
+    make_target,
+    setpoint_column,
+    state_errors,
+)
 from autopilot.states import (
     INPUT_NAMES,
     INPUT_USER_UNIT,
     NU,
-    NX,
-    PSI,
     STATE_INDEX,
     STATE_NAMES,
     STATE_USER_UNIT,
     from_user_units,
     to_user_units,
     wrap_2pi,
-    wrap_pi,
 )
+from autopilot.yamldoc import MAX_DOC_BYTES as MAX_MISSION_BYTES  # noqa: F401
+from autopilot.yamldoc import Checker as _Checker
+from autopilot.yamldoc import SignedNumber
+from autopilot.yamldoc import fmt as _fmt
+from autopilot.yamldoc import join as _join
+from autopilot.yamldoc import kind as _kind
+from autopilot.yamldoc import names as _names
+from autopilot.yamldoc import range_text as _range  # noqa: F401
+from autopilot.yamldoc import read_yaml as _read_yaml
 
 # ---------------------------------------------------------------------------------
 # User-facing key names (the unit is part of the key)
@@ -220,215 +233,22 @@ class Mission:
 
 
 # ---------------------------------------------------------------------------------
-# Safe YAML
+# Limits of the file
 # ---------------------------------------------------------------------------------
-
-class SignedNumber(float):
-    """A number written with an explicit sign (``+90``, ``-45``) in the YAML source.
-
-    Behaves as a float; the heading set point reads the sign as "relative".
-    """
-
-
-class _MissionLoader(yaml.SafeLoader):
-    """yaml.SafeLoader that rejects duplicate keys and remembers explicit signs.
-
-    Being a SafeLoader, no tag can construct a Python object.
-    """
-
-
-def _construct_number(loader, node):
-    text = loader.construct_scalar(node)
-    if node.tag.endswith(":int"):
-        try:
-            value = float(yaml.SafeLoader.construct_yaml_int(loader, node))
-        except OverflowError:
-            raise yaml.constructor.ConstructorError(
-                None, None, f"the integer {str(text)[:20]}... is too large",
-                node.start_mark) from None
-    else:
-        value = yaml.SafeLoader.construct_yaml_float(loader, node)
-    if str(text).strip()[:1] in "+-" and math.isfinite(value):
-        return SignedNumber(value)
-    if node.tag.endswith(":int"):
-        return int(value)
-    return value
-
-
-def _construct_mapping(loader, node, deep=False):
-    loader.flatten_mapping(node)
-    out = {}
-    for key_node, value_node in node.value:
-        key = loader.construct_object(key_node, deep=deep)
-        try:
-            hash(key)
-        except TypeError:
-            raise yaml.constructor.ConstructorError(
-                None, None, "found an unhashable key", key_node.start_mark) from None
-        if key in out:
-            raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key {key!r}", key_node.start_mark)
-        out[key] = loader.construct_object(value_node, deep=deep)
-    return out
-
-
-_MissionLoader.add_constructor("tag:yaml.org,2002:int", _construct_number)
-_MissionLoader.add_constructor("tag:yaml.org,2002:float", _construct_number)
-_MissionLoader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
-
 
 #: JSBSim's integration rate, Hz (REFERENCE: default dt 1/120 s)
 JSBSIM_RATE_HZ = 120
 #: the longest prediction horizon a mission may ask for (the QP grows as hp^1.2..2)
 MAX_HP = 400
 
-#: a mission file is a few kB; anything past this is not one (and /dev/zero never ends)
-MAX_MISSION_BYTES = 1 << 20
-
-
-def _read_yaml(path: Path, shown: str):
-    allowed = "allowed: a mission YAML file"
-    try:
-        if not path.exists():
-            raise AutopilotError(f"{shown}: no such file; {allowed}")
-        if path.is_dir():
-            raise AutopilotError(f"{shown}: is a directory; {allowed}")
-        if not path.is_file():  # a FIFO or a device would block or never end
-            raise AutopilotError(f"{shown}: is not a regular file; {allowed}")
-        if path.stat().st_size > MAX_MISSION_BYTES:
-            raise AutopilotError(f"{shown}: is {path.stat().st_size} bytes; allowed: a "
-                                 f"mission YAML file of at most {MAX_MISSION_BYTES} bytes")
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise AutopilotError(f"{shown}: cannot read ({exc.strerror or exc}); "
-                             f"{allowed}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise AutopilotError(f"{shown}: byte {exc.start} is not UTF-8; "
-                             "allowed: a UTF-8 text file") from None
-    try:
-        data = yaml.load(text, Loader=_MissionLoader)  # noqa: S506 - a SafeLoader
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
-        problem = " ".join(str(exc.problem or exc.context or "invalid YAML").split())
-        raise AutopilotError(f"{shown}: {where}YAML error: {problem}; "
-                             "allowed: plain YAML mappings, lists, numbers and "
-                             "strings (no tags)") from None
-    except yaml.YAMLError as exc:
-        raise AutopilotError(f"{shown}: YAML error: {' '.join(str(exc).split())}") from None
-    return data
-
-
 # ---------------------------------------------------------------------------------
-# Validation helpers
+# Helpers
 # ---------------------------------------------------------------------------------
-
-class _Checker:
-    """Builds one-line errors ``<file>: <key path>: <message>``."""
-
-    def __init__(self, shown: str):
-        self.shown = shown
-
-    def fail(self, keypath: str, message: str):
-        raise AutopilotError(f"{self.shown}: {keypath}: {message}")
-
-    def mapping(self, value, keypath, required=(), optional=()):
-        if not isinstance(value, dict):
-            self.fail(keypath, f"is {_kind(value)}; allowed: a mapping with keys "
-                      f"{_names(tuple(required) + tuple(optional))}")
-        allowed = tuple(required) + tuple(optional)
-        for key in value:
-            if key not in allowed:
-                self.fail(_join(keypath, key), f"unknown key; allowed: {_names(allowed)}")
-        for key in required:
-            if key not in value:
-                self.fail(_join(keypath, key), "missing; this key is required")
-        return value
-
-    def number(self, value, keypath, lo=None, hi=None, unit="", lo_open=False):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(keypath, f"is {_kind(value)}; allowed: a number{_range(lo, hi, unit)}")
-        v = float(value)
-        if not math.isfinite(v):
-            self.fail(keypath, f"{value!r} is not finite; allowed: a number"
-                      f"{_range(lo, hi, unit)}")
-        if (lo is not None and (v < lo or (lo_open and v <= lo))) or (hi is not None
-                                                                      and v > hi):
-            self.fail(keypath, f"{_fmt(v)} is out of range; allowed: "
-                      f"{_range(lo, hi, unit, lo_open).strip(' ,')}")
-        return v
-
-    def integer(self, value, keypath, lo=None, hi=None):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-                not math.isfinite(value) or float(value) != int(value):
-            self.fail(keypath, f"is {_kind(value)}; allowed: an integer{_range(lo, hi)}")
-        v = int(value)
-        if (lo is not None and v < lo) or (hi is not None and v > hi):
-            self.fail(keypath, f"{v} is out of range; allowed: {_range(lo, hi).strip(' ,')}")
-        return v
-
-    def string(self, value, keypath):
-        if not isinstance(value, str) or not value.strip():
-            self.fail(keypath, f"is {_kind(value)}; allowed: a non-empty string")
-        return value
-
-    def pair(self, value, keypath, unit=""):
-        if not isinstance(value, (list, tuple)) or len(value) != 2:
-            self.fail(keypath, f"is {_kind(value)}; allowed: a list [min, max]"
-                      + (f" in {unit}" if unit else ""))
-        lo = self.number(value[0], f"{keypath}[0]", unit=unit)
-        hi = self.number(value[1], f"{keypath}[1]", unit=unit)
-        if lo > hi:
-            self.fail(keypath, f"min {_fmt(lo)} > max {_fmt(hi)}; allowed: [min, max] "
-                      "with min <= max")
-        return lo, hi
-
-
-def _kind(value) -> str:
-    if value is None:
-        return "empty"
-    if isinstance(value, bool):
-        return f"the boolean {str(value).lower()}"
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, (list, tuple)):
-        return "a list"
-    if isinstance(value, str):
-        return f"the string {value!r}"
-    if isinstance(value, (int, float)):
-        return f"the number {_fmt(float(value))}"
-    return f"a {type(value).__name__}"
-
-
-def _fmt(v: float) -> str:
-    return f"{v:g}"
-
-
-def _range(lo=None, hi=None, unit="", lo_open=False) -> str:
-    u = f" {unit}" if unit else ""
-    if lo is not None and hi is not None:
-        if lo_open:
-            return f" > {_fmt(lo)} and <= {_fmt(hi)}{u}"
-        return f" from {_fmt(lo)} to {_fmt(hi)}{u}"
-    if lo is not None:
-        return f" {'>' if lo_open else '>='} {_fmt(lo)}{u}"
-    if hi is not None:
-        return f" <= {_fmt(hi)}{u}"
-    return f" in {unit}" if unit else ""
-
-
-def _names(keys) -> str:
-    return ", ".join(str(k) for k in keys) if keys else "(none)"
-
-
-def _join(keypath: str, key) -> str:
-    return f"{keypath}.{key}" if keypath else str(key)
-
 
 def _unit_word(state: str) -> str:
     return {"mps": "m/s", "deg": "deg", "dps": "deg/s", "m": "m"}[STATE_USER_UNIT[state]]
+
+
 
 
 # ---------------------------------------------------------------------------------
@@ -618,25 +438,18 @@ def _parse_bounds(c: _Checker, raw, keypath):
     return u, udot, xb
 
 
-def _apply_bounds(base_lo, base_hi, overrides, names):
-    lo, hi = np.array(base_lo, dtype=float), np.array(base_hi, dtype=float)
-    for n, (a, b) in overrides.items():
-        lo[names.index(n)], hi[names.index(n)] = a, b
-    return lo, hi
-
-
 def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
     u, udot, xb = bounds
     base = MPCSettings()
     kwargs = dict(overrides)
     if u:
-        kwargs["u_min"], kwargs["u_max"] = _apply_bounds(base.u_min, base.u_max, u,
+        kwargs["u_min"], kwargs["u_max"] = apply_bounds(base.u_min, base.u_max, u,
                                                          INPUT_NAMES)
     if udot:
-        kwargs["udot_min"], kwargs["udot_max"] = _apply_bounds(base.udot_min, base.udot_max,
+        kwargs["udot_min"], kwargs["udot_max"] = apply_bounds(base.udot_min, base.udot_max,
                                                                udot, INPUT_NAMES)
     if xb:
-        kwargs["x_min"], kwargs["x_max"] = _apply_bounds(base.x_min, base.x_max, xb,
+        kwargs["x_min"], kwargs["x_max"] = apply_bounds(base.x_min, base.x_max, xb,
                                                          STATE_NAMES)
     try:
         settings = MPCSettings(**kwargs)
@@ -663,7 +476,7 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
     u_b, udot_b, x_b = ({}, {}, {})
     if raw.get("bounds") is not None:
         u_b, udot_b, x_b = _parse_bounds(c, raw["bounds"], f"{kp}.bounds")
-    x_lo, x_hi = _apply_bounds(settings.x_min, settings.x_max, x_b, STATE_NAMES)
+    x_lo, x_hi = apply_bounds(settings.x_min, settings.x_max, x_b, STATE_NAMES)
 
     # set points
     sp_raw = c.mapping(raw["setpoints"], f"{kp}.setpoints", (), tuple(STATE_KEYS))
@@ -802,208 +615,3 @@ def _parse_end(c: _Checker, raw, kp, held) -> EndCondition:
     return end
 
 
-# ---------------------------------------------------------------------------------
-# The sequencer
-# ---------------------------------------------------------------------------------
-
-@dataclass
-class ActiveLeg:
-    """A leg being flown: its resolved set points and the controller target.
-
-    Attributes
-    ----------
-    index : int
-    leg : Leg
-    t_start_s : float
-    x_sp : (12,) array
-        Absolute set points (state units); only ``held`` states matter.
-    held : tuple of str
-    target : Target
-    """
-
-    index: int
-    leg: Leg
-    t_start_s: float
-    x_sp: np.ndarray
-    held: tuple
-    target: Target
-
-
-@dataclass
-class LegRecord:
-    """What happened on a leg, for the summary.
-
-    Attributes
-    ----------
-    index, name : int, str
-    t_start_s, t_end_s : float
-        Mission time; ``t_end_s`` is None while the leg flies.
-    ended_by : str
-        ``"duration"``, ``"settled"``, ``"max_s"``; or how the flight stopped
-        (``"plant_health"``, ``"interrupted"``, ``"error"``).
-    settled : bool or None
-        None when the leg has no settled condition.
-    settled_at_s : float or None
-        Time since the leg's start when the named states entered the tolerance band
-        they then stayed in for ``for_s``.
-    x_sp : dict of str to float
-        Resolved set points in user units, keyed like log columns (``h_sp_m``).
-    """
-
-    index: int
-    name: str
-    t_start_s: float
-    t_end_s: float | None = None
-    ended_by: str = ""
-    settled: bool | None = None
-    settled_at_s: float | None = None
-    x_sp: dict = field(default_factory=dict)
-
-
-def setpoint_column(state: str) -> str:
-    """Log column of a state's set point, e.g. ``"h"`` -> ``"h_sp_m"``."""
-    return f"{state}_sp_{STATE_USER_UNIT[state]}"
-
-
-def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
-    """Build the controller target of a leg (SI, radians)."""
-    q = np.zeros(NX)
-    for n, w in leg.q.items():
-        q[STATE_INDEX[n]] = w
-    x_typ = None
-    if leg.typical:
-        x_typ = np.array(settings.x_typ, dtype=float)
-        for n, v in leg.typical.items():
-            x_typ[STATE_INDEX[n]] = v
-    kw = {}
-    if leg.u_bounds:
-        kw["u_min"], kw["u_max"] = _apply_bounds(settings.u_min, settings.u_max,
-                                                 leg.u_bounds, INPUT_NAMES)
-    if leg.udot_bounds:
-        kw["udot_min"], kw["udot_max"] = _apply_bounds(settings.udot_min, settings.udot_max,
-                                                       leg.udot_bounds, INPUT_NAMES)
-    if leg.x_bounds:
-        kw["x_min"], kw["x_max"] = _apply_bounds(settings.x_min, settings.x_max,
-                                                 leg.x_bounds, STATE_NAMES)
-    return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=np.array(leg.r, dtype=float),
-                  x_typ=x_typ, **kw)
-
-
-def state_errors(x: np.ndarray, x_sp: np.ndarray, states) -> dict:
-    """Errors x - x_sp of the named states, heading wrapped to (-pi, pi]."""
-    out = {}
-    for n in states:
-        i = STATE_INDEX[n]
-        e = float(x[i] - x_sp[i])
-        out[n] = float(wrap_pi(e)) if i == PSI else e
-    return out
-
-
-class Sequencer:
-    """Walks a mission's legs, switching on their end conditions.
-
-    Call :meth:`update` once per control step with the mission time and the plant
-    state; it returns the leg to fly from that time, or None when the mission is over.
-
-    Parameters
-    ----------
-    mission : Mission
-    """
-
-    #: slack on time comparisons, seconds (control steps are floating-point sums)
-    EPS_S = 1e-6
-
-    def __init__(self, mission: Mission):
-        self.mission = mission
-        self.records: list[LegRecord] = []
-        self.active: ActiveLeg | None = None
-        self.done = False
-        self._in_band_since: float | None = None
-
-    def update(self, t_s: float, x: np.ndarray) -> ActiveLeg | None:
-        """Advance the sequencer to time ``t_s`` with state ``x``.
-
-        Parameters
-        ----------
-        t_s : float
-            Mission time, seconds since the start of the first leg.
-        x : (12,) array
-            Plant state (SI, radians).
-
-        Returns
-        -------
-        ActiveLeg or None
-            The leg in force from ``t_s`` on; None once the last leg has ended.
-        """
-        if self.done:
-            return None
-        if self.active is None:
-            self._start(0, t_s, x)
-        # a leg may end the instant it starts only on an already-met zero-length hold;
-        # loop so consecutive legs that end at once are all recorded in order
-        while True:
-            ended_by = self._check_end(t_s, x)
-            if ended_by is None:
-                return self.active
-            self._finish(t_s, ended_by)
-            nxt = self.active.index + 1
-            if nxt >= len(self.mission.legs):
-                self.done = True
-                self.active = None
-                return None
-            self._start(nxt, t_s, x)
-
-    def stop(self, t_s: float, reason: str) -> None:
-        """End the flight early (plant health, interrupt): close the active leg."""
-        if self.active is not None and not self.done:
-            self._finish(t_s, reason)
-            self.active = None
-        self.done = True
-
-    # -- internals ---------------------------------------------------------------
-    def _start(self, index: int, t_s: float, x: np.ndarray) -> None:
-        leg = self.mission.legs[index]
-        x_sp = np.array(x, dtype=float)  # states without a set point: irrelevant (q=0)
-        for n, v in leg.setpoints.items():
-            x_sp[STATE_INDEX[n]] = v
-        if leg.psi_relative_rad is not None:
-            x_sp[PSI] = wrap_2pi(float(x[PSI]) + leg.psi_relative_rad)
-        held = leg.held_states
-        target = make_target(leg, x_sp, self.mission.settings)
-        self.active = ActiveLeg(index=index, leg=leg, t_start_s=float(t_s), x_sp=x_sp,
-                                held=held, target=target)
-        rec = LegRecord(index=index, name=leg.name, t_start_s=float(t_s),
-                        settled=(False if leg.end.settled is not None else None),
-                        x_sp={setpoint_column(n): float(to_user_units(n, x_sp[STATE_INDEX[n]]))
-                              for n in held})
-        self.records.append(rec)
-        self._in_band_since = None
-
-    def _check_end(self, t_s: float, x: np.ndarray) -> str | None:
-        a = self.active
-        end = a.leg.end
-        elapsed = t_s - a.t_start_s
-        rec = self.records[-1]
-        if end.settled is not None and not rec.settled:
-            errs = state_errors(x, a.x_sp, end.settled.tolerances)
-            inside = all(abs(errs[n]) <= tol for n, tol in end.settled.tolerances.items())
-            if not inside:
-                self._in_band_since = None
-            else:
-                if self._in_band_since is None:
-                    self._in_band_since = t_s
-                if t_s - self._in_band_since >= end.settled.for_s - self.EPS_S:
-                    rec.settled = True
-                    rec.settled_at_s = self._in_band_since - a.t_start_s
-                    if end.ends_on_settled:
-                        return "settled"
-        if end.duration_s is not None and elapsed >= end.duration_s - self.EPS_S:
-            return "duration"
-        if end.duration_s is None and elapsed >= end.max_s - self.EPS_S:
-            return "max_s"
-        return None
-
-    def _finish(self, t_s: float, ended_by: str) -> None:
-        rec = self.records[-1]
-        rec.t_end_s = float(t_s)
-        rec.ended_by = ended_by
