@@ -134,9 +134,8 @@ def parse_hostport(text: str) -> tuple[str, int]:
 
 def parse_settings(items) -> dict:
     """``--set NAME=VALUE`` items as a dict; VALUE is read as a YAML scalar."""
-    import yaml
-
     from autopilot.mpc.settings import MPCSettings
+    from autopilot.yamldoc import parse_yaml
 
     out = {}
     for item in items:
@@ -148,9 +147,9 @@ def parse_settings(items) -> dict:
         if name not in MPCSettings.field_names():
             raise AutopilotError(f"--set {name}: unknown controller setting; allowed: "
                                  f"{', '.join(MPCSettings.field_names())}")
-        try:
-            value = yaml.safe_load(text)
-        except yaml.YAMLError:
+        try:  # read like a value in a mission file (1e-4 is a number there too)
+            value = parse_yaml(text, f"--set {name}")
+        except AutopilotError:
             value = None
         if not isinstance(value, (bool, int, float, str)):
             raise AutopilotError(f"--set {item!r}: the value must be a number, true/false "

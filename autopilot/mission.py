@@ -51,6 +51,7 @@ from autopilot.yamldoc import kind as _kind
 from autopilot.yamldoc import names as _names
 from autopilot.yamldoc import range_text as _range  # noqa: F401
 from autopilot.yamldoc import read_yaml as _read_yaml
+from autopilot.yamldoc import show as _show
 
 # ---------------------------------------------------------------------------------
 # User-facing key names (the unit is part of the key)
@@ -240,6 +241,15 @@ class Mission:
 JSBSIM_RATE_HZ = 120
 #: the longest prediction horizon a mission may ask for (the QP grows as hp^1.2..2)
 MAX_HP = 400
+#: ranges of the other integer settings (MPCSettings checks hc <= hp): past these
+#: upper limits one control step would take minutes (each is >= 30x the paper's or the
+#: default: max_iter 3, substeps 3, OSQP's 4000 iterations, 2 halvings), so a larger
+#: value is a typo, not a wish
+_INT_SETTING_RANGE = {"hc": (1, MAX_HP), "max_iter": (1, 100), "substeps": (1, 100),
+                      "osqp_max_iter": (1, 10**6), "line_search_halvings": (0, 30)}
+#: the longest mission name: it names the run directory, <name>-<timestamp>, and a
+#: file name has at most 255 bytes
+MAX_NAME_CHARS = 100
 
 # ---------------------------------------------------------------------------------
 # Helpers
@@ -311,8 +321,11 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
                              f"{_names(_TOP_REQUIRED + _TOP_OPTIONAL)}")
     c.mapping(data, "", _TOP_REQUIRED, _TOP_OPTIONAL)
     name = c.string(data["mission"], "mission")
+    if len(name) > MAX_NAME_CHARS:
+        c.fail("mission", f"has {len(name)} characters; allowed: a name of at most "
+               f"{MAX_NAME_CHARS} characters (it names the run directory)")
     if not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
-        c.fail("mission", f"{name!r} has characters a directory name should not have; "
+        c.fail("mission", f"{_show(name)} has characters a directory name should not have; "
                "allowed: letters, digits, '_', '-', '.'")
     description = ""
     if data.get("description") is not None:
@@ -332,7 +345,8 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
     seen = {}
     for i, leg in enumerate(legs):
         if leg.name in seen:
-            c.fail(f"legs[{i}].name", f"{leg.name!r} is also the name of legs[{seen[leg.name]}]; "
+            c.fail(f"legs[{i}].name", f"{_show(leg.name)} is also the name of "
+                   f"legs[{seen[leg.name]}]; "
                    "allowed: a name unique within the mission")
         seen[leg.name] = i
     return Mission(name=name, path=shown, initial=initial, settings=settings, legs=legs,
@@ -389,7 +403,7 @@ def _parse_controller(c: _Checker, raw) -> dict:
                 c.fail(kp, f"is {_kind(value)}; allowed: true or false")
             out[key] = value
         elif isinstance(default, int):
-            out[key] = c.integer(value, kp)
+            out[key] = c.integer(value, kp, *_INT_SETTING_RANGE.get(key, (None, None)))
         elif isinstance(default, float):
             out[key] = c.number(value, kp)
         else:
@@ -454,19 +468,25 @@ def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
     try:
         settings = MPCSettings(**kwargs)
     except AutopilotError as exc:
-        m = re.search(r"setting '(\w+)'", str(exc))
-        key = m.group(1) if m else ""
-        keypath = "bounds" if key in _ARRAY_SETTINGS else _join("controller", key)
-        c.fail(keypath, str(exc))
+        # MPCSettings names the setting and echoes its value with repr(); the value is
+        # the user's (a 130-digit hc, a 5000-character qp_form), so it is shown again
+        # here the way every other message shows a user's value
+        m = re.fullmatch(r"controller setting '(\w+)' = .*: allowed (.*)", str(exc), re.S)
+        key, allowed = (m.group(1), m.group(2)) if m else ("", str(exc))
+        if key in _ARRAY_SETTINGS:
+            c.fail("bounds", f"are inconsistent; allowed: {allowed}")
+        c.fail(_join("controller", key), f"controller setting '{key}' = "
+               f"{_show(kwargs.get(key))}: allowed {allowed}")
     # The plant holds each control for whole JSBSim steps of 1/120 s (REFERENCE: Quiet
     # start, default dt): a control period that is not a multiple of it would make the
-    # controller's dT and the flown one differ.
+    # controller's dT and the flown one differ. (Range first: round(inf) raises.)
     steps = settings.dt_s * JSBSIM_RATE_HZ
-    if abs(steps - round(steps)) > 1e-6 or not 1 <= round(steps) <= 5 * JSBSIM_RATE_HZ:
-        c.fail("controller.dt_s", f"{settings.dt_s:g} s; allowed: a whole number of "
+    if not (math.isfinite(steps) and 1 - 1e-6 <= steps <= 5 * JSBSIM_RATE_HZ + 1e-6
+            and abs(steps - round(steps)) <= 1e-6):
+        c.fail("controller.dt_s", f"{_fmt(settings.dt_s)} s; allowed: a whole number of "
                f"JSBSim steps (1/{JSBSIM_RATE_HZ} s), from 1/{JSBSIM_RATE_HZ} s to 5 s")
     if settings.hp > MAX_HP:
-        c.fail("controller.hp", f"{settings.hp}; allowed: 1 to {MAX_HP}")
+        c.fail("controller.hp", f"{_fmt(settings.hp)}; allowed: 1 to {MAX_HP}")
     return settings
 
 
@@ -495,7 +515,7 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
             setpoints[n] = absolute
             continue
         if isinstance(value, str):
-            c.fail(kpk, f"is the string {value!r}; allowed: a number in {_unit_word(n)} "
+            c.fail(kpk, f"is {_kind(value)}; allowed: a number in {_unit_word(n)} "
                    "(only psi_deg may be relative, like '+90')")
         v = c.number(value, kpk, unit=_unit_word(n))
         v_si = float(from_user_units(n, v))
@@ -557,7 +577,7 @@ def _parse_heading(c: _Checker, value, kp):
     if isinstance(value, str):
         m = _RELATIVE_HEADING.match(value)
         if not m:
-            c.fail(kp, f"{value!r} is not a heading; {allowed}")
+            c.fail(kp, f"{_show(value)} is not a heading; {allowed}")
         rel = float(m.group(2)) * (1.0 if m.group(1) == "+" else -1.0)
     elif isinstance(value, SignedNumber):
         rel = float(value)

@@ -250,3 +250,22 @@ def test_target_carries_weights_and_leg_bounds():
     assert tgt.u_min[0] == 0.2 and tgt.u_max[0] == 0.9
     assert tgt.x_min[H] == 500 and tgt.x_max[H] == 2000
     assert tgt.x_typ is None
+
+
+def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
+    """YAML 1.1 (PyYAML) reads 1e-4 as a string; a mission file reads it as the number
+    the user wrote, in the file and in --set alike."""
+    from autopilot.cli import parse_settings
+
+    text = (MISSIONS / "climb.yaml").read_text().replace(
+        "controller: {dt_s: 0.5,",
+        "controller: {osqp_eps_abs: 1e-4, osqp_eps_rel: 2E-4, dt_s: 0.5,")
+    path = tmp_path / "m.yaml"
+    path.write_text(text)
+    m = load_mission(path)
+    assert (m.settings.osqp_eps_abs, m.settings.osqp_eps_rel) == (1e-4, 2e-4)
+    assert parse_settings(["osqp_eps_abs=1e-4", "qp_form=sparse"]) == {
+        "osqp_eps_abs": 1e-4, "qp_form": "sparse"}
+    m = load_mission(MISSIONS / "climb.yaml",
+                     controller_overrides=parse_settings(["osqp_eps_abs=1e-4"]))
+    assert m.settings.osqp_eps_abs == 1e-4

@@ -1,0 +1,10 @@
+# expect: controller.qp_form: controller setting 'qp_form' = 'densedensedensedense'...: allowed 'condensed' or 'sparse'
+# found by the fuzzer: the whole 1000-character value used to be echoed back
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+controller: {qp_form: densedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedensedense}
+legs:
+  - name: a
+    setpoints: {vt_mps: 45, h_m: 1200}
+    q: {vt_mps: 10, h_m: 10}
+    end: {duration_s: 10}
