@@ -141,7 +141,6 @@ class C172Plant:
         self._pos_offset_m = np.zeros(2)
         self._fresh_derivs = False
         self._directives: list[Path] = []
-        self._turbulence_used = False
         self._build_fdm()
 
     def _build_fdm(self) -> None:
@@ -156,7 +155,6 @@ class C172Plant:
         self._pm = self._fdm.get_property_manager()
         self._nodes: dict[str, object] = {}
         self.dt_s = float(self._fdm.get_delta_t())
-        self._turbulence_used = False
         for directive in self._directives:
             self._load_output(directive, remember=False)
         self._state_nodes = [self._node(n) for n in (
@@ -313,7 +311,6 @@ class C172Plant:
             self.set(jp.ATM_RANDOMSEED, 1 if seed is None else int(seed))
             self.set(jp.TURB_TYPE, jp.TURB_TYPE_MILSPEC_DRYDEN)
             self.set(jp.TURB_MILSPEC_SEVERITY, severity)
-            self._turbulence_used = True
         self._fresh_derivs = False
         x = self.state()
         self._check_health(x)
@@ -508,22 +505,6 @@ class C172Plant:
         self.set(jp.WIND_NORTH_FPS, wn)
         self.set(jp.WIND_EAST_FPS, we)
         self.set(jp.WIND_DOWN_FPS, wd)
-        self._fresh_derivs = False
-
-    def set_turbulence(self, severity: int, seed: int | None = None) -> None:
-        """Switch MIL-spec Dryden turbulence to ``severity`` (0 = off, 1..7).
-
-        ``seed`` (if given) reseeds JSBSim's generator: same seed, same gusts
-        (REFERENCE: Wind and turbulence).
-        """
-        severity = int(severity)
-        if not 0 <= severity <= 7:
-            raise AutopilotError(f"turbulence severity = {severity}: allowed 0..7")
-        if seed is not None:
-            self.set(jp.ATM_RANDOMSEED, int(seed))
-        self.set(jp.TURB_TYPE, jp.TURB_TYPE_MILSPEC_DRYDEN if severity else jp.TURB_TYPE_NONE)
-        self.set(jp.TURB_MILSPEC_SEVERITY, severity)
-        self._turbulence_used = self._turbulence_used or severity > 0
         self._fresh_derivs = False
 
     # ------------------------------------------------------------------ model comparison

@@ -25,7 +25,6 @@ How the plant is put into a state, and what that leaves unmatched, is in
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import time
 from pathlib import Path
@@ -916,11 +915,6 @@ def format_table(summary: dict) -> str:
     lines.append("")
     lines.append("guards (model issue): " + ("all pass" if summary["guards_ok"] else "FAIL"))
     return "\n".join(lines)
-
-
-def main_json(path) -> dict:
-    """Read a comparison's summary.json back (for tools and tests)."""
-    return json.loads(Path(path).read_text())
 
 
 __all__ = ["ACCEL_KEYS", "PLANT_INIT_NOTE", "XDOT_KEYS", "derivative_guard",
