@@ -1,9 +1,9 @@
 """Benchmarks of issue 7; the same as ``autopilot bench`` (see :mod:`autopilot.bench`).
 
-Usage::
+Usage, from the repository root with the package installed (``pip install -e .``)::
 
-    /work/venv/bin/python tools/bench.py                 # full: bench.json in runs/bench
-    /work/venv/bin/python tools/bench.py --quick --out /tmp/b
+    python tools/bench.py                 # full: bench.json in runs/bench
+    python tools/bench.py --quick --out /tmp/b
 """
 
 import sys

@@ -5,10 +5,10 @@ JSBSim c172p in the loop through the project's flight runner (:func:`autopilot.f
 ``missions/tuning/pid_tuning.yaml`` -- a mission that is NOT one of the compared ones
 (50 m/s, climb 300 m, +60 deg heading, 20 deg bank, descent with a speed change).
 
-Usage::
+Usage, from the repository root with the package installed (``pip install -e .``)::
 
-    /work/venv/bin/python tools/tune_pid.py            # tune, write pid_gains.yaml
-    /work/venv/bin/python tools/tune_pid.py --check    # score the gains in the file
+    python tools/tune_pid.py            # tune, write pid_gains.yaml
+    python tools/tune_pid.py --check    # score the gains in the file
 
 Method (deterministic; about 70 s and 93 flights on one core):
 
@@ -422,7 +422,7 @@ def write_gains(path: Path, gains, cost: float, terms: dict, counts: dict, sweep
     header = (
         "# Gains of the `pid` baseline (autopilot/baselines/pid.py), user units in the\n"
         "# names. WRITTEN BY tools/tune_pid.py -- do not edit by hand; reproduce with\n"
-        "#   /work/venv/bin/python tools/tune_pid.py\n"
+        "#   python tools/tune_pid.py   (from the repository root, package installed)\n"
         "# (deterministic: analytic pole gate, seeded Latin-hypercube start, coordinate\n"
         "# refinement on missions/tuning/pid_tuning.yaml, real JSBSim c172p in the loop).\n")
     margins = gate(gains)

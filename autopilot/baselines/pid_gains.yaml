@@ -1,6 +1,6 @@
 # Gains of the `pid` baseline (autopilot/baselines/pid.py), user units in the
 # names. WRITTEN BY tools/tune_pid.py -- do not edit by hand; reproduce with
-#   /work/venv/bin/python tools/tune_pid.py
+#   python tools/tune_pid.py   (from the repository root, package installed)
 # (deterministic: analytic pole gate, seeded Latin-hypercube start, coordinate
 # refinement on missions/tuning/pid_tuning.yaml, real JSBSim c172p in the loop).
 tool: tools/tune_pid.py
