@@ -72,5 +72,5 @@ def test_same_seed_in_two_processes_flies_the_same_flight(tmp_path):
             f"{k} {a[k]} vs {b[k]}" for k in a if a[k] != b[k])
     # another seed: other gusts, another flight (the states, not only the controls)
     assert len(other) == len(first)
-    differs = [i for i, (a, b) in enumerate(zip(first, other)) if a["h_m"] != b["h_m"]]
+    differs = [i for i, (a, b) in enumerate(zip(first, other, strict=True)) if a["h_m"] != b["h_m"]]
     assert len(differs) > len(first) // 2
