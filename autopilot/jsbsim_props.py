@@ -4,7 +4,7 @@ Every name below is a node of JSBSim's property tree (JSBSim 1.3.3, stock c172p)
 Other modules (the plant, the comparison tool, a c172x baseline) import these
 constants instead of writing the strings inline.  Units are those of JSBSim and
 are part of the names (``-ft``, ``-fps``, ``-rad``, ``-deg``, ``-psf``).
-Source: shared/REFERENCE-jsbsim-c172p.md ("Commanding the surfaces", "The 12 states",
+Source: docs/jsbsim-c172p.md ("Commanding the surfaces", "The 12 states",
 "Initial condition, engine, trim", "Wind and turbulence") and the JSBSim property
 catalogue (``fdm.query_property_catalog``).
 """
@@ -40,7 +40,7 @@ SIM_RANDOMSEED = "simulation/randomseed"
 #: seeds the turbulence generator itself (FGWinds); reproducible across resets
 ATM_RANDOMSEED = "atmosphere/randomseed"
 #: freezing these two models holds the airframe still while the engine settles
-#: (REFERENCE: Propulsion, "freeze the airframe")
+#: (docs/jsbsim-c172p.md, Propulsion, "freeze the airframe")
 SIM_PROPAGATE_ENABLED = "simulation/models/FGPropagate/enabled"
 SIM_ACCELERATIONS_ENABLED = "simulation/models/FGAccelerations/enabled"
 
@@ -68,7 +68,7 @@ PROP_ENGINE_RUNNING = "propulsion/engine/set-running"
 PROP_ENGINE_RPM = "propulsion/engine/engine-rpm"
 PROP_THRUST_LBS = "propulsion/engine/thrust-lbs"
 
-# --- the 12 states (REFERENCE: The 12 states) -------------------------------------
+# --- the 12 states (docs/jsbsim-c172p.md, The 12 states) ---------------------------
 VT_FPS = "velocities/vt-fps"
 ALPHA_RAD = "aero/alpha-rad"
 BETA_RAD = "aero/beta-rad"
@@ -109,7 +109,7 @@ RDOT_RAD_SEC2 = "accelerations/rdot-rad_sec2"
 ALPHADOT_RAD_SEC = "aero/alphadot-rad_sec"
 BETADOT_RAD_SEC = "aero/betadot-rad_sec"
 
-# --- atmosphere, wind and turbulence (REFERENCE: Wind and turbulence) ------------------
+# --- atmosphere, wind and turbulence (docs/jsbsim-c172p.md, Wind and turbulence) ---
 ATM_P_PSF = "atmosphere/P-psf"
 WIND_NORTH_FPS = "atmosphere/wind-north-fps"
 WIND_EAST_FPS = "atmosphere/wind-east-fps"

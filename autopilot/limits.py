@@ -10,7 +10,7 @@ import numpy as np
 
 # c172p's physical surface ranges in Stevens-Lewis signs. Source: JSBSim
 # aircraft/c172p/c172p.xml flight_control, scale factors measured in
-# shared/REFERENCE-jsbsim-c172p.md ("Commanding the surfaces"): elevator +22.9957 /
+# docs/jsbsim-c172p.md ("Commanding the surfaces"): elevator +22.9957 /
 # -27.9947 deg per unit command, left aileron +14.9972 / -19.9962, rudder +-15.9970.
 # S-L delta_a = -(left aileron), so S-L da runs from -14.9972 to +19.9962.
 ELEVATOR_DEG_PER_CMD_POS = 22.9957   # +1 cmd -> +23 deg (S-L +de, nose down)

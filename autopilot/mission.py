@@ -76,7 +76,7 @@ _ARRAY_SETTINGS = ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "
 
 _RELATIVE_HEADING = re.compile(r"^\s*([+-])\s*(\d+(?:\.\d*)?|\.\d+)\s*$")
 
-#: turbulence severities JSBSim's MIL-spec model accepts (REFERENCE, Wind and turbulence)
+#: turbulence severities JSBSim's MIL-spec model accepts (docs/jsbsim-c172p.md, Wind and turbulence)
 TURBULENCE_SEVERITIES = range(0, 8)
 
 
@@ -237,7 +237,7 @@ class Mission:
 # Limits of the file
 # ---------------------------------------------------------------------------------
 
-#: JSBSim's integration rate, Hz (REFERENCE: default dt 1/120 s)
+#: JSBSim's integration rate, Hz (docs/jsbsim-c172p.md, Quiet start)
 JSBSIM_RATE_HZ = 120
 #: the longest prediction horizon a mission may ask for (the QP grows as hp^1.2..2)
 MAX_HP = 400
@@ -477,8 +477,8 @@ def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
             c.fail("bounds", f"are inconsistent; allowed: {allowed}")
         c.fail(_join("controller", key), f"controller setting '{key}' = "
                f"{_show(kwargs.get(key))}: allowed {allowed}")
-    # The plant holds each control for whole JSBSim steps of 1/120 s (REFERENCE: Quiet
-    # start, default dt): a control period that is not a multiple of it would make the
+    # The plant holds each control for whole JSBSim steps of 1/120 s (docs/jsbsim-c172p.md,
+    # Quiet start): a control period that is not a multiple of it would make the
     # controller's dT and the flown one differ. (Range first: round(inf) raises.)
     steps = settings.dt_s * JSBSIM_RATE_HZ
     if not (math.isfinite(steps) and 1 - 1e-6 <= steps <= 5 * JSBSIM_RATE_HZ + 1e-6

@@ -5,8 +5,8 @@ x = [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] in SI and radians and
 u = [thtl, de_deg, da_deg, dr_deg] with Stevens-Lewis signs.  Conversion to JSBSim's
 normalized, asymmetric, sign-flipped commands lives here and nowhere else.
 
-Facts about JSBSim used below are from shared/REFERENCE-jsbsim-c172p.md (cited as
-"REFERENCE: <section>") or from the JSBSim aircraft files named in the comments.
+Facts about JSBSim used below are from docs/jsbsim-c172p.md (cited as
+"docs/jsbsim-c172p.md, <section>") or from the JSBSim aircraft files named in the comments.
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ ACCEL_NAMES = ("udot", "vdot", "wdot", "pdot", "qdot", "rdot")
 
 #: fixed-point passes used to make JSBSim's alpha-dot / beta-dot consistent with the
 #: accelerations it computes (JSBSim's FGAuxiliary takes alpha-dot from the previous
-#: pass's udot/wdot; REFERENCE: Aerodynamics, "alpha-dot").  Five passes converge to
+#: pass's udot/wdot; docs/jsbsim-c172p.md, Aerodynamics, "alpha-dot").  Five passes converge to
 #: < 1e-9 rad/s^2 at 45 m/s.
 _EVAL_PASSES = 5
 
@@ -82,7 +82,7 @@ def sl_to_jsbsim_cmd(u) -> np.ndarray:
 
     Notes
     -----
-    REFERENCE: Commanding the surfaces / Signs: elevator cmd = de/23 (de >= 0) or de/28;
+    docs/jsbsim-c172p.md, Commanding the surfaces / Signs: elevator cmd = de/23 (de >= 0) or de/28;
     aileron cmd = -da/15 (da <= 0) or -da/20 (da > 0); rudder cmd = dr/16, with the
     exact scale factors of autopilot.limits.
     """
@@ -118,8 +118,8 @@ class C172Plant:
         directory).
     lean_mixture : bool, optional
         True (default): the mixture follows P/P_SL as c172x's automatic mixture control
-        does (REFERENCE: Propulsion).  False: mixture held at 1 (over-rich with height);
-        this is how REFERENCE's trim table was measured.
+        does (docs/jsbsim-c172p.md, Propulsion).  False: mixture held at 1 (over-rich with height);
+        this is how docs/jsbsim-c172p.md's trim table was measured.
 
     Attributes
     ----------
@@ -145,7 +145,7 @@ class C172Plant:
 
     def _build_fdm(self) -> None:
         """Build a fresh FGFDMExec with the model, cached nodes and output directives."""
-        # REFERENCE: Quiet start -- logger at FATAL before FGFDMExec, then debug level 0.
+        # docs/jsbsim-c172p.md, Quiet start -- logger at FATAL before FGFDMExec, then debug level 0.
         jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
         self._fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
         self._fdm.set_debug_level(0)
@@ -180,7 +180,7 @@ class C172Plant:
 
     # ------------------------------------------------------------------ properties
     def _node(self, name: str):
-        """Cached property node for ``name`` (REFERENCE: Quiet start, cached nodes)."""
+        """Cached property node for ``name`` (docs/jsbsim-c172p.md, Quiet start, cached nodes)."""
         node = self._nodes.get(name)
         if node is None:
             node = self._pm.get_node(name)
@@ -230,7 +230,7 @@ class C172Plant:
             MIL-spec (Dryden) severity 0..7; 0 is no turbulence.  Off during the trim.
         seed : int or None
             Turbulence random seed; None means 1 (JSBSim's unseeded run equals seed 1,
-            REFERENCE: Wind and turbulence).  Known limitation: only the first
+            docs/jsbsim-c172p.md, Wind and turbulence).  Known limitation: only the first
             turbulent flight of a C172Plant reproduces from its seed; JSBSim's Dryden
             filter state survives run_ic, so use a fresh C172Plant per seeded run.
 
@@ -258,7 +258,8 @@ class C172Plant:
         # from the trimmed air-relative state with the ground velocity shifted by the
         # wind (see _start_in_wind): in uniform wind that state is still trimmed.
         self.set(jp.IC_VW_MAG_FPS, 0.0)
-        self.set(jp.TURB_TYPE, jp.TURB_TYPE_NONE)  # REFERENCE: turbulence off for the trim
+        self.set(jp.TURB_TYPE, jp.TURB_TYPE_NONE)  # off for the trim (docs/jsbsim-c172p.md,
+        # Wind and turbulence)
         self.set(jp.TURB_MILSPEC_SEVERITY, 0)
         # Straight flight: a set_state before may have left sideslip (ic/v-fps), bank
         # and rates in the initial condition, which ic/vt-fps alone would keep
@@ -280,7 +281,8 @@ class C172Plant:
         self._cmd_nodes[0].set_double_value(0.5)
         fdm.run_ic()
         self._pos_offset_m[:] = 0.0
-        # REFERENCE: Initial condition, engine, trim -- start the engine, one run(), trim.
+        # Start the engine, one run(), then trim (docs/jsbsim-c172p.md, Initial condition,
+        # engine, trim).
         self.set(jp.PROP_MAGNETO_CMD, 3)
         self.set(jp.PROP_SET_RUNNING, -1)  # note: this also resets the mixture cmd to 1
         self._update_mixture()
@@ -338,7 +340,7 @@ class C172Plant:
     def controls(self) -> np.ndarray:
         """Actual surface positions and throttle, [thtl, de_deg, da_deg, dr_deg] (S-L).
 
-        REFERENCE: Signs -- S-L readback is [throttle-pos-norm, elevator-pos-deg,
+        docs/jsbsim-c172p.md, Signs -- S-L readback is [throttle-pos-norm, elevator-pos-deg,
         -left-aileron-pos-deg, rudder-pos-deg].
         """
         thtl, de, left_ail, dr = (n.get_double_value() for n in self._pos_nodes)
@@ -418,7 +420,7 @@ class C172Plant:
     def _update_mixture(self) -> None:
         """Lean the mixture with altitude as c172x's automatic mixture control does.
 
-        REFERENCE: Propulsion -- mixture follows P/P_SL (JSBSim aircraft/c172x/c172x.xml,
+        docs/jsbsim-c172p.md, Propulsion -- mixture follows P/P_SL (JSBSim aircraft/c172x/c172x.xml,
         "Mixture control": P-psf / 2117, capped at 1).
         """
         if not self.lean_mixture:
@@ -485,7 +487,7 @@ class C172Plant:
         so the still-air trim stays a trim if the ground velocity is shifted by the
         wind.  JSBSim's ic/u,v,w-fps are earth-relative body velocities: they get
         the trimmed air-relative body velocity plus the wind in body axes (S-L eq.
-        1.4-10), with the wind in the IC; run_ic keeps the settled rpm (REFERENCE:
+        1.4-10), with the wind in the IC; run_ic keeps the settled rpm (docs/jsbsim-c172p.md,
         Propulsion).  Measured: a 5.8 m/s wind then holds vt 45.00 m/s and h 1000.0 m
         for 10 s, where switching the wind on as a step swung vt 41-50 m/s and h +38 m.
         """
@@ -519,7 +521,7 @@ class C172Plant:
         The airframe is set through JSBSim's initial condition (``run_ic``), then frozen
         (FGPropagate and FGAccelerations disabled) for ``settle_s`` seconds while the
         engine rpm settles at this throttle and airspeed, then released
-        (REFERENCE: Propulsion, "To put the plant in a state with a settled engine").
+        (docs/jsbsim-c172p.md, Propulsion, "To put the plant in a state with a settled engine").
         The wind and turbulence settings are kept.  xN, yE are kept as an offset
         (JSBSim's from-start origin stays at the last reset's position).
 
@@ -530,7 +532,8 @@ class C172Plant:
         u : array_like, shape (4,)
             Controls [thtl, de_deg, da_deg, dr_deg] (clipped as ``apply`` does).
         settle_s : float
-            Engine settling time, seconds (rpm time constant ~1.5 s, REFERENCE).
+            Engine settling time, seconds (rpm time constant ~1.5 s,
+            docs/jsbsim-c172p.md, Propulsion).
 
         Returns
         -------
@@ -563,9 +566,10 @@ class C172Plant:
             run()
         self.set(jp.PROP_FUEL_FREEZE, fuel_frozen)
         self._set_freeze(False)
-        # run_ic once more (it keeps the settled rpm, REFERENCE: Propulsion): FGPropagate's
-        # multi-step integrators restart their derivative history here.  Without it, the
-        # first step after a settle mixes in the derivative of the unsettled engine
+        # run_ic once more (it keeps the settled rpm, docs/jsbsim-c172p.md, Propulsion):
+        # FGPropagate's multi-step integrators restart their derivative history here.
+        # Without it, the first step after a settle mixes in the derivative of the
+        # unsettled engine
         # (measured: a 0.35 m/s^2 kick in vt_dot after a 1965 -> 2389 rpm settle).
         self._fdm.run_ic()
         self._fdm.set_sim_time(t0)

@@ -1,6 +1,6 @@
 # tour.yaml in rough air: a steady wind (the air moves toward N -5, E +3 m/s: 5.8 m/s)
 # and MIL-spec Dryden turbulence of
-# severity 3 (sigma ~1.5 m/s at 1000 m, REFERENCE), seeded so every run is the same.
+# severity 3 (sigma ~1.5 m/s at 1000 m, docs/jsbsim-c172p.md, Wind and turbulence), seeded so every run is the same.
 # Same legs, weights, bounds and rates as the tour; the settle bands are widened to
 # what rough air allows (h 20 m, heading and bank 5 deg), since the tour's 3 m band is
 # never held for 10 s in severity-3 turbulence.

@@ -18,7 +18,8 @@ from autopilot.mission import load_mission
 from autopilot.mpc import MPCSettings, Target
 from autopilot.states import DA, DE, DR, NX, STATE_INDEX, THETA, THTL, VT, H
 
-# c172p trim at 45 m/s, 1000 m (REFERENCE: trim table; theta = alpha = 2.085 deg)
+# c172p trim at 45 m/s, 1000 m (docs/jsbsim-c172p.md, Initial condition, engine, trim;
+# theta = alpha = 2.085 deg)
 U_TRIM = np.array([0.636, 1.84, -0.7, 0.0])
 
 

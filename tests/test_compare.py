@@ -69,9 +69,9 @@ def test_modes_agree_with_fglinearization_at_35_45_55(result):
 
 
 def test_jsbsim_modes_are_labelled_as_reference_measured(result):
-    # REFERENCE "Modes at 45 m/s": short period -3.61 +- 4.68j, Dutch roll -0.41 +- 2.04j,
-    # phugoid -0.024 +- 0.277j, roll -5.73, spiral -0.0105 -- the labelling of JSBSim's
-    # own matrix must land each of them under its name
+    # docs/jsbsim-c172p.md "Modes at 45 m/s": short period -3.61 +- 4.68j, Dutch roll
+    # -0.41 +- 2.04j, phugoid -0.024 +- 0.277j, roll -5.73, spiral -0.0105 -- the
+    # labelling of JSBSim's own matrix must land each of them under its name
     _, s = result
     m45 = s["modes"][1]
     want = {"short_period": -3.61 + 4.68j, "dutch_roll": -0.41 + 2.04j,
@@ -97,7 +97,7 @@ def test_prediction_starts_exact_and_stays_within_a_typical_deviation(result):
 
 
 def test_responses_move_both_sides_the_same_way(result):
-    # REFERENCE "Signs": +elevator gives q < 0 (nose down), +aileron (S-L) left roll,
+    # docs/jsbsim-c172p.md "Signs": +elevator gives q < 0 (nose down), +aileron (S-L) left roll,
     # +throttle speeds up and climbs; model and plant must both move, in the same direction
     _, s = result
     r = s["responses"]
@@ -109,7 +109,8 @@ def test_responses_move_both_sides_the_same_way(result):
         assert r["thtl"]["step"][side]["vt_mps"][int(np.argmin(np.abs(t - 5.0)))] > 0.5
         assert r["thtl"]["step"][side]["h_m"][-1] > 20.0, side   # and climbs
     assert r["de"]["step"]["rms_diff"]["q_dps"] < 0.2
-    # the model has no engine lag (REFERENCE: thrust t63 ~ 1.5 s): it speeds up first
+    # the model has no engine lag (docs/jsbsim-c172p.md, Propulsion: t63 ~ 1.5 s): it speeds
+    # up first
     thtl = r["thtl"]["step"]
     assert thtl["model"]["vt_mps"][k] > thtl["plant"]["vt_mps"][k] + 0.1
 
@@ -124,11 +125,12 @@ def test_every_simplification_is_measured_and_the_guards_can_fail(result):
     lag = simp["options"]["engine_lag"]
     assert lag["cost"]["derivatives"] == 0.0 and lag["cost"]["modes"] == 0.0
     assert lag["cost"]["prediction"] > 0.0
-    # REFERENCE: Cmadot is ~37 % of the pitch damping, so without alpha-dot the envelope
-    # derivative guard fails and the short period moves
+    # docs/jsbsim-c172p.md, Aerodynamics: Cmadot is ~37 % of the pitch damping, so without
+    # alpha-dot the envelope derivative guard fails and the short period moves
     assert simp["options"]["alpha_dot"]["score"]["derivatives"] > 1.0
     assert simp["options"]["alpha_dot"]["cost"]["modes"] > 0.0
-    # REFERENCE: prop torque ~0.11 rad/s^2 of roll at trim -- beyond the median guard
+    # docs/jsbsim-c172p.md, Propulsion: prop torque ~0.11 rad/s^2 of roll at trim -- beyond
+    # the median guard
     assert simp["options"]["prop_torque"]["derivatives_log"]["pdot_radps2"]["median"] > 0.02
     assert simp["base_score"]["derivatives"] < 1.0 and simp["base_score"]["modes"] < 1.0
     for part, name in simp["costliest"].items():

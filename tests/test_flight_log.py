@@ -70,7 +70,7 @@ def test_row_values_are_in_user_units(short_run):
     assert np.all((log["psi_deg"] >= 0) & (log["psi_deg"] < 360))
     assert log["h_m"][0] == pytest.approx(1000.0, abs=0.5)
     assert log["vt_mps"][0] == pytest.approx(45.0, abs=0.05)
-    assert 1.5 < log["alpha_deg"][0] < 2.6  # trim alpha 2.08 deg (REFERENCE)
+    assert 1.5 < log["alpha_deg"][0] < 2.6  # trim alpha 2.08 deg (docs/jsbsim-c172p.md, trim)
     assert np.all((log["thtl"] >= 0) & (log["thtl"] <= 1))
     assert np.all(log["mpc_ms"] > 0) and np.all(log["mpc_iters"] >= 1)
     assert set(np.unique(log["fallback"])) <= {0.0, 1.0}

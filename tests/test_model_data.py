@@ -30,7 +30,7 @@ def test_xml_data_matches_wheel(tool, committed):
     fresh = tool.extract_xml_data()
     for section in ("airframe", "aero", "propeller"):
         assert fresh[section] == committed[section], section
-    # spot values from REFERENCE (measured there)
+    # spot values from docs/jsbsim-c172p.md (measured there)
     af = committed["airframe"]
     assert af["mass_kg"]["value"] == pytest.approx(852.75, abs=0.01)
     assert af["S_m2"]["value"] == pytest.approx(16.165, abs=0.001)

@@ -28,7 +28,7 @@ def test_trim_matches_jsbsim(model, plant_trim):
     assert abs(u[0] - up[0]) < 0.02
     assert abs(u[1] - up[1]) < 0.3
     assert abs(math.degrees(x[1] - xp[1])) < 0.2
-    # and against REFERENCE's published JSBSim trim (mixture-independent parts)
+    # and against docs/jsbsim-c172p.md's published JSBSim trim (mixture-independent parts)
     assert abs(u[1] - 1.84) < 0.3 and abs(math.degrees(x[1]) - 2.08) < 0.2
 
 
@@ -49,7 +49,7 @@ def test_modes_match_jsbsim_linearization(model, plant_trim):
         assert np.sign(ours.real) == np.sign(theirs.real), name
     spiral_j = lam_j[np.argmin(np.abs(lam_j - md["spiral"]))]
     assert abs(md["spiral"].real - spiral_j.real) < 0.01
-    # the REFERENCE figures for the same condition
+    # the docs/jsbsim-c172p.md figures for the same condition
     assert abs(md["short_period"] - (-3.61 + 4.68j)) < 0.1 * abs(-3.61 + 4.68j)
     assert abs(md["roll"].real + 5.73) < 0.573
 

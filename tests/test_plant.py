@@ -1,7 +1,7 @@
 """Tests of autopilot.plant.C172Plant against real JSBSim (no mocks).
 
-Expected figures are REFERENCE measurements (shared/REFERENCE-jsbsim-c172p.md,
-"Initial condition, engine, trim", "Signs") unless said otherwise.
+Expected figures are the measurements in docs/jsbsim-c172p.md ("Initial condition,
+engine, trim", "Signs") unless said otherwise.
 """
 
 import math
@@ -48,7 +48,7 @@ def trim45(plant):
 
 
 def test_trim_matches_reference_with_mixture_at_one():
-    # REFERENCE's trim table was measured with the mixture held at 1.
+    # docs/jsbsim-c172p.md's trim table was measured with the mixture held at 1.
     rich = C172Plant(lean_mixture=False)
     x = rich.reset(h_m=1000.0, vt_mps=45.0)
     u = rich.trim_controls()

@@ -1,7 +1,7 @@
 """JSBSim's own c172x autopilot (``c172ap``) as the ``jsbsim-ap`` baseline (issue 8).
 
 JSBSim's stock c172p has no autopilot; only c172x loads ``systems/c172ap.xml``
-(REFERENCE: Stock autopilot).  So this baseline flies **a different airframe**: the
+(docs/jsbsim-c172p.md, Stock autopilot).  So this baseline flies **a different airframe**: the
 c172x (other mass, engine and an FCS with actuator lag and hysteresis), trimmed by the
 same :class:`autopilot.plant.C172Plant` code (``aircraft="c172x"``).  It is the
 reference of what a JSBSim user gets out of the box, not a like-for-like comparison.
@@ -12,7 +12,8 @@ How a leg is flown (c172ap has only altitude hold, heading hold and a wing level
   set point with the height above ground (``position/h-agl-ft``; c172ap.xml
   "fcs/altitude-error"), so the set point written is h_sp minus the terrain elevation
   under the aircraft, in ft.  The set point is written BEFORE the hold is engaged
-  (REFERENCE: otherwise it kicks the elevator).  A leg without an altitude set point
+  (docs/jsbsim-c172p.md, Stock autopilot: otherwise it kicks the elevator).  A leg without an
+  altitude set point
   holds the altitude at the leg's start.
 * **heading** (``q[psi] > 0``): ``ap/heading_hold`` with ``ap/heading_setpoint`` = psi_sp
   in degrees true.
@@ -26,7 +27,8 @@ How a leg is flown (c172ap has only altitude hold, heading hold and a wing level
 * **airspeed**: c172ap has no autothrottle.  The throttle is fixed per leg: the c172x
   trim throttle at the mission's initial condition, or full throttle (1.0) on a leg
   whose altitude set point is more than ``CLIMB_THRESHOLD_M`` above the altitude at
-  the leg's start (at trim throttle c172ap cannot climb 500 m: REFERENCE).
+  the leg's start (at trim throttle c172ap cannot climb 500 m: docs/jsbsim-c172p.md,
+  Stock autopilot).
 * **rudder**: c172ap has no yaw damper; the rudder stays at the c172x trim.
 
 The surfaces c172ap moves are not bounded by the paper's rate limits (the c172x
@@ -117,7 +119,8 @@ class C172xAutopilotPlant(C172Plant):
         heading_deg : float
             Heading set point, degrees true.
         """
-        # REFERENCE: set the set point BEFORE engaging, or it kicks the elevator
+        # set the set point BEFORE engaging, or it kicks the elevator (docs/jsbsim-c172p.md,
+        # Stock autopilot)
         self.set(jp.AP_ALTITUDE_SETPOINT_FT, altitude_m * M_TO_FT - self.terrain_ft())
         self.set(jp.AP_HEADING_SETPOINT_DEG, heading_deg % 360.0)
         self.set(jp.AP_ALTITUDE_HOLD, 1.0)

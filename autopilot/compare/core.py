@@ -14,7 +14,7 @@
    side's own trim (45 m/s, 1000 m), model and plant side by side;
 4. modes -- the model's eigenvalues against ``jsbsim.FGLinearization`` at trims of 35,
    45 and 55 m/s at 1000 m, on the submatrix without Rpm0, Psi, Latitude, Longitude
-   and Alt (REFERENCE: Modes at 45 m/s);
+   and Alt (docs/jsbsim-c172p.md, Modes at 45 m/s);
 5. simplifications -- parts 1, 2 and 4 again for a model with each ``ModelOptions``
    effect switched off, against the full model.
 
@@ -73,7 +73,7 @@ MODE_TRIMS_MPS = (35.0, 45.0, 55.0)
 TRIM_H_M = 1000.0
 RESPONSE_VT_MPS = 45.0
 
-#: FGLinearization states dropped before the eigenvalues (REFERENCE: Modes)
+#: FGLinearization states dropped before the eigenvalues (docs/jsbsim-c172p.md, Modes)
 JSBSIM_DROPPED_STATES = ("Rpm0", "Psi", "Latitude", "Longitude", "Alt")
 FT_TO_M = 0.3048
 
@@ -81,12 +81,13 @@ FT_TO_M = 0.3048
 #: set_state settle runs the engine for SETTLE_S seconds: measured, 200 envelope states
 #: burned enough fuel to move wdot at trim by 0.024 m/s^2 (0.09 after a whole compare).
 
-#: engine settling time at each state, s (REFERENCE: Propulsion, thrust t95 ~ 3 s; 4 s
+#: engine settling time at each state, s (docs/jsbsim-c172p.md, Propulsion, thrust t95 ~ 3 s; 4 s
 #: as tools/model_vs_plant.py used for the model issue's numbers)
 SETTLE_S = 4.0
 
 #: part 3: input, amplitude (S-L units: throttle fraction, surface degrees), doublet
-#: half-period in s (longer for throttle: its thrust lags with t63 ~ 1.5 s, REFERENCE)
+#: half-period in s (longer for throttle: its thrust lags with t63 ~ 1.5 s,
+#: docs/jsbsim-c172p.md, Propulsion)
 RESPONSE_INPUTS = (("thtl", 0.1, 2.0), ("de", 1.0, 1.0), ("da", 1.0, 1.0),
                    ("dr", 2.0, 1.0))
 RESPONSE_STATES = {"thtl": ("vt", "alpha", "theta", "h"), "de": ("vt", "alpha", "q", "theta"),
@@ -100,7 +101,7 @@ PLANT_INIT_NOTE = (
     "condition (h, phi, theta, psi, air-relative u/v/w from vt, alpha, beta, and p, q, "
     "r) through run_ic, then the airframe frozen (FGPropagate and FGAccelerations off) "
     f"for {SETTLE_S:g} s while the engine rpm settles at that throttle and airspeed, "
-    "then run_ic once more to restart the integrators (REFERENCE: Propulsion). "
+    "then run_ic once more to restart the integrators (docs/jsbsim-c172p.md, Propulsion). "
     "Unmatched: the engine rpm is the settled value, not the rpm the flight had (after "
     "a throttle change the real engine lags, t63 ~ 1.5 s); JSBSim's alpha-dot and "
     "beta-dot start from the converged derivative at that state, not from the flight's "
@@ -537,7 +538,7 @@ def jsbsim_modes(plant, vt_mps: float, h_m: float = TRIM_H_M) -> dict:
     """JSBSim's own linearization at a fresh trim, labelled like the model's modes.
 
     The plant is reset (trimmed) at (vt_mps, h_m) and ``jsbsim.FGLinearization`` taken
-    about it; states Rpm0, Psi, Latitude, Longitude and Alt are dropped (REFERENCE:
+    about it; states Rpm0, Psi, Latitude, Longitude and Alt are dropped (docs/jsbsim-c172p.md,
     Modes at 45 m/s), Vt is converted from ft/s to m/s (a similarity transform: the
     eigenvalues do not change), and the remaining 8 states, which are in the order of
     ``autopilot.model.modes.MODE_STATES``, go through the same labelling as the model.
