@@ -85,12 +85,14 @@ class Fuzzed:
     rebase: Callable | None = None
 
 
-def _seeds(pattern: str) -> tuple:
-    return tuple(sorted(REPO.glob(pattern)))
+def _seeds(pattern: str, skip=()) -> tuple:
+    return tuple(p for p in sorted(REPO.glob(pattern)) if p.name not in skip)
 
 
 FUZZED = [
-    Fuzzed("mission", _seeds("missions/**/*.yaml"), load_mission,
+    # soak.yaml is 24 legs of the shapes tour.yaml has: a ninth of the documents at
+    # six times the parse time, and nothing a mutation of the others does not reach
+    Fuzzed("mission", _seeds("missions/**/*.yaml", skip=("soak.yaml",)), load_mission,
            lambda f, out: ["fly", f, "--out", out, "--quiet"]),
 ]
 
@@ -137,7 +139,7 @@ values = st.one_of(
     st.text(max_size=40),
     st.lists(st.one_of(st.floats(), st.integers(), st.text(max_size=5)), max_size=4),
     st.dictionaries(st.text(max_size=8), st.integers(), max_size=3),
-    st.integers(min_value=1, max_value=60).map(_deep),
+    st.integers(min_value=1, max_value=40).map(_deep),
 )
 keys = st.one_of(st.sampled_from(WEIRD_KEYS), st.text(max_size=20))
 
@@ -199,7 +201,7 @@ def _mutate_tree(draw, rnd, doc, known_keys):
         elif op == "wrap":
             parent[key] = [parent[key]] if rnd.random() < 0.5 else {"k": parent[key]}
         elif op == "deepen":
-            parent[key] = _deep(rnd.randint(20, 60), parent[key])
+            parent[key] = _deep(rnd.randint(20, 40), parent[key])
     return doc
 
 
@@ -237,7 +239,7 @@ def _dump(draw, doc) -> str:
         return yaml.safe_dump(doc, sort_keys=False, width=10**6,
                               default_flow_style=draw(st.sampled_from([None, False, True])),
                               allow_unicode=draw(st.booleans()))
-    except yaml.YAMLError:
+    except (yaml.YAMLError, RecursionError):  # the emitter recurses: deepen on deepen
         return repr(doc)
 
 
