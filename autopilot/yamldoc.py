@@ -237,7 +237,10 @@ class Checker:
         """Check ``value`` is a finite number in [lo, hi] (lo excluded if lo_open)."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.fail(keypath, f"is {kind(value)}; allowed: a number{range_text(lo, hi, unit)}")
-        v = float(value)
+        try:  # a document built in Python (not read from YAML) may hold any int
+            v = float(value)
+        except OverflowError:
+            v = math.inf if value > 0 else -math.inf
         if not math.isfinite(v):
             self.fail(keypath, f"{fmt(v)} is not finite; allowed: a number"
                       f"{range_text(lo, hi, unit)}")
