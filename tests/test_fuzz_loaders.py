@@ -45,9 +45,10 @@ MIN_DOCUMENTS = 2000
 #: one example's deadline, seconds of wall time (a document loads in milliseconds; this
 #: is far above any honest load on 2 busy cores and far below a hang)
 DEADLINE_S = 5.0
-#: the cap on an error message after "<file>: ": the longest honest message lists the
-#: 19 controller settings a mission may set (~300 characters); 400 leaves room for a
-#: key path and still fits one line of a log or a CI report
+#: the cap on an error message after "<file>: ": the longest honest one lists the 19
+#: controller settings a mission may set (330 characters, "controller: is the string
+#: ...; allowed: a mapping of controller settings (dt_s, ...)"; the median is ~80);
+#: 400 leaves room for a deeper key path and still reads as one line of a log
 MAX_MESSAGE_CHARS = 400
 #: no number the user wrote is echoed back with more digits than this
 MAX_ECHOED_DIGITS = 20
