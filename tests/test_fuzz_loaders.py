@@ -90,6 +90,17 @@ def _seeds(pattern: str, skip=()) -> tuple:
     return tuple(p for p in sorted(REPO.glob(pattern)) if p.name not in skip)
 
 
+def _absolute(*keys):
+    """A ``rebase``: the top-level ``keys`` holding paths relative to the seed file
+    become absolute, so the mutated copy loads from the test's temporary directory."""
+    def rebase(doc, seed_path: Path):
+        for key in keys:
+            if isinstance(doc, dict) and isinstance(doc.get(key), str):
+                doc[key] = str((seed_path.parent / doc[key]).resolve())
+        return doc
+    return rebase
+
+
 FUZZED = [
     # soak.yaml is 24 legs of the shapes tour.yaml has: a ninth of the documents at
     # six times the parse time, and nothing a mutation of the others does not reach
