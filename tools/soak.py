@@ -15,7 +15,9 @@ Flies the mission in-process through the project's flight runner
 - **step time**: the controller's step (``mpc_ms`` of ``flight.csv``, all iterations)
   and the whole loop step (wall time between two control steps: plant, sequencer,
   controller, log), median over the first and the last ``--window-min`` minutes of
-  flight. Criterion: last / first <= 1.2 for the controller step.
+  flight. Criterion: last / first <= 1.2 for the controller step. The loop step's CPU
+  time (``time.process_time``) is reported too: on shared cores a change of load
+  moves wall times, not CPU times, so it tells a slower program from a busier machine.
 
 Like ``autopilot bench``: the machine, the load average before and after, CPU time over
 wall time (a ratio well below 1 means the flight waited for a CPU that other work held),
@@ -61,6 +63,7 @@ class Sampler:
     def __init__(self):
         self.t_s: list[float] = []
         self.wall: list[float] = []
+        self.cpu: list[float] = []
         self.rss: list[tuple[float, float]] = []
         self._next_rss_s = 0.0
 
@@ -68,6 +71,7 @@ class Sampler:
         """Record the wall clock at mission time ``t_s``; RSS every ``RSS_EVERY_S``."""
         self.t_s.append(float(t_s))
         self.wall.append(time.perf_counter())
+        self.cpu.append(time.process_time())
         if t_s >= self._next_rss_s - 1e-9:
             self.rss.append((float(t_s), rss_mb()))
             self._next_rss_s += RSS_EVERY_S
@@ -147,6 +151,9 @@ def soak(mission_path: Path, out: Path, window_min: float) -> dict:
     loop_ms = np.diff(sampler.wall) * 1e3  # step k: from its callback to the next one
     mpc = window_medians(t_csv, mpc_ms, window_s)
     loop = window_medians(sampler.t_s[:-1], loop_ms, window_s)
+    # CPU time per loop step: what the step costs whatever else the cores are doing
+    # (wall time also counts the waits for a CPU that colleagues' work holds)
+    loop_cpu = window_medians(sampler.t_s[:-1], np.diff(sampler.cpu) * 1e3, window_s)
     memory = memory_figures(sampler.rss, final_mb)
     memory["flight_log_rows_mb"] = log_rows_mb(rows)
     passed = {"rss_growth": memory["growth_mb"] <= MAX_RSS_GROWTH_MB,
@@ -159,7 +166,7 @@ def soak(mission_path: Path, out: Path, window_min: float) -> dict:
         "cpu_over_wall": cpu_s / wall_s if wall_s > 0 else None,
         "fallbacks": sum(int(r["fallback"]) for r in rows),
         "window_s": window_s, "memory": memory,
-        "controller_step_ms": mpc, "loop_step_ms": loop,
+        "controller_step_ms": mpc, "loop_step_ms": loop, "loop_step_cpu_ms": loop_cpu,
         "criteria": {"rss_growth_mb_max": MAX_RSS_GROWTH_MB,
                      "step_time_ratio_max": MAX_STEP_RATIO},
         "passed": passed, "all_passed": all(passed.values()),
@@ -199,7 +206,8 @@ def main(argv=None) -> int:
           f"{args.window_min:g} min) -> {c['last']['median']:.2f} ms (last): ratio "
           f"{c['ratio_median_last_over_first']:.3f} (criterion <= {MAX_STEP_RATIO:g}); "
           f"loop step {lp['first']['median']:.2f} -> {lp['last']['median']:.2f} ms, "
-          f"ratio {lp['ratio_median_last_over_first']:.3f}")
+          f"ratio {lp['ratio_median_last_over_first']:.3f}; loop step CPU time ratio "
+          f"{report['loop_step_cpu_ms']['ratio_median_last_over_first']:.3f}")
     print(f"load average before {report['loadavg_before']}, after {report['loadavg_after']}; "
           f"passed: {report['passed']}; {out / 'soak.json'}")
     return 0
