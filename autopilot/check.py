@@ -127,7 +127,8 @@ def describe_mission(mission: Mission) -> dict:
         legs.append({
             "name": leg.name, "setpoints": sp,
             "q": {STATE_KEY_OF[n]: leg.q[n] for n in leg.held_states},
-            "r": {INPUT_KEY_OF[n]: float(leg.r[j]) for j, n in enumerate(INPUT_NAMES)},
+            "r": {INPUT_KEY_OF[n]: float((s.r_default if leg.r is None else leg.r)[j])
+                  for j, n in enumerate(INPUT_NAMES)},
             "typical": {STATE_KEY_OF[n]: _state_value(n, typ[STATE_INDEX[n]])
                         for n in leg.held_states},
             "bounds": _bounds_in_force(mission, k),

@@ -14,10 +14,11 @@ classified by what its set points ask, against the state at the leg's start:
   |vt - vt_sp| <= 2 m/s;
 * every leg: |beta| <= 1 deg, no fallback, at most ``max_iter`` iterations a step.
 
-In rough air (turbulence in the mission) the bands widen by :data:`ROUGH_AIR`, the
-bands the gusts themselves exceed (measured: severity 3 moves h by ~10 m and beta by
-~3 deg with no control at all); a steady wind changes nothing, since the controller
-flies relative to the air.  :func:`judge` returns every measured figure with its
+In rough air (turbulence in the mission) the bands widen to :data:`ROUGH_AIR`: the
+issue sets floors for calm air only, and severity-3 gusts alone exceed those bands
+(measured in missions/envelope/gusty-changes.yaml: heading excursions of 5 deg after
+the heading has settled, h 10 m, beta 3 deg); a steady wind changes nothing, since
+the controller flies relative to the air.  :func:`judge` returns every measured figure with its
 floor; ``autopilot check`` and the tests read it.
 """
 
@@ -37,7 +38,7 @@ CALM = {"level_h_m": 15.0, "bank_deg": 30.0, "heading_tol_deg": 1.0,
         "speed_tol_mps": 1.0, "speed_within_s": 30.0, "speed_overshoot_mps": 0.5,
         "climb_overshoot_m": 3.0, "climb_dvt_mps": 2.0, "beta_deg": 1.0}
 #: the same floors in turbulence (the gusts alone exceed the calm-air bands)
-ROUGH_AIR = {"level_h_m": 30.0, "bank_deg": 40.0, "heading_tol_deg": 5.0,
+ROUGH_AIR = {"level_h_m": 30.0, "bank_deg": 40.0, "heading_tol_deg": 8.0,
              "heading_rate_dps": 4.0, "heading_extra_s": 30.0,
              "heading_overshoot_deg": 8.0, "speed_tol_mps": 4.0, "speed_within_s": 45.0,
              "speed_overshoot_mps": 4.0, "climb_overshoot_m": 15.0, "climb_dvt_mps": 6.0,

@@ -47,6 +47,8 @@ STEADY_WINDOW_S = 20.0
 STEP_FRACTION_OF_TYPICAL = 0.1
 #: slack on bound checks, in the bound's units (floating-point round-off)
 BOUND_SLACK = 1e-6
+#: a soft state bound counts as violated past this fraction of the typical deviation
+SOFT_BOUND_FRACTION = 0.1
 
 
 def setpoint_columns(mission: Mission) -> tuple[str, ...]:
@@ -389,12 +391,17 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
                                | (ub[:, j] > u_max[j] + BOUND_SLACK)))
         viol[col + "_rate"] = int(np.sum((rate[:, j] < ud_min[j] - BOUND_SLACK)
                                          | (rate[:, j] > ud_max[j] + BOUND_SLACK)))
+    # state bounds are soft (SPEC sec. 3, with slacks): a row counts past its bound by
+    # more than a tenth of the state's typical deviation (e.g. 0.5 deg of bank), not
+    # the slack's few hundredths that hold a bank limit at 25.0x deg
+    x_typ = settings.x_typ if tgt.x_typ is None else tgt.x_typ
     for i, n in enumerate(STATE_NAMES):
         if math.isfinite(x_min[i]) or math.isfinite(x_max[i]):
             col = STATE_KEY_OF[n]
             lo, hi = float(to_user_units(n, x_min[i])), float(to_user_units(n, x_max[i]))
+            past = float(to_user_units(n, SOFT_BOUND_FRACTION * x_typ[i]))
             v = data[col][idx]
-            viol[col] = int(np.sum((v < lo - BOUND_SLACK) | (v > hi + BOUND_SLACK)))
+            viol[col] = int(np.sum((v < lo - past) | (v > hi + past)))
     out["control_effort"] = {INPUT_COLUMNS[j]: float(np.sum(np.abs(du[:, j])))
                              for j in range(len(INPUT_NAMES))}
     out["max_abs_rate"] = {INPUT_COLUMNS[j]: float(np.max(np.abs(rate[:, j])))

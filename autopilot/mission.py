@@ -21,7 +21,7 @@ import numpy as np
 
 from autopilot import limits
 from autopilot.errors import AutopilotError
-from autopilot.mpc.settings import MPCSettings
+from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
 from autopilot.sequencer import (  # noqa: F401 - the sequencer's names, as before
     ActiveLeg,
     LegRecord,
@@ -34,7 +34,6 @@ from autopilot.sequencer import (  # noqa: F401 - the sequencer's names, as befo
 from autopilot.states import (
     INPUT_NAMES,
     INPUT_USER_UNIT,
-    NU,
     STATE_INDEX,
     STATE_NAMES,
     STATE_USER_UNIT,
@@ -72,7 +71,8 @@ RATE_KEY_OF = {n: k for k, n in RATE_KEYS.items()}
 
 #: MPCSettings fields a mission may not set under ``controller:`` (they are arrays
 #: in SI units; missions give them in user units under ``bounds:`` / ``typical:``)
-_ARRAY_SETTINGS = ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ")
+_ARRAY_SETTINGS = ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
+                   "r_default")
 
 _RELATIVE_HEADING = re.compile(r"^\s*([+-])\s*(\d+(?:\.\d*)?|\.\d+)\s*$")
 
@@ -174,8 +174,8 @@ class Leg:
         Heading set point relative to the heading at the start of the leg.
     q : dict of str to float
         State name -> Q weight (eq. 41's Q(i,i)); the other states get 0.
-    r : (4,) array
-        R weights per input (eq. 32).
+    r : (4,) array or None
+        R weights per input (eq. 32); None: the controller's ``r_default``.
     typical : dict of str to float
         State name -> typical deviation overriding the controller default.
     u_bounds, udot_bounds, x_bounds : dict of str to (float, float)
@@ -187,7 +187,7 @@ class Leg:
     setpoints: dict
     q: dict
     end: EndCondition
-    r: np.ndarray = field(default_factory=lambda: np.full(NU, 0.1))
+    r: np.ndarray | None = None
     psi_relative_rad: float | None = None
     typical: dict = field(default_factory=dict)
     u_bounds: dict = field(default_factory=dict)
@@ -267,8 +267,8 @@ def _unit_word(state: str) -> str:
 
 _TOP_REQUIRED = ("mission", "initial", "legs")
 _TOP_OPTIONAL = ("description", "controller", "bounds")
-_LEG_REQUIRED = ("name", "setpoints", "q", "end")
-_LEG_OPTIONAL = ("r", "typical", "bounds")
+_LEG_REQUIRED = ("name", "setpoints", "end")
+_LEG_OPTIONAL = ("q", "r", "typical", "bounds")
 
 
 def load_mission(path, *, seed: int | None = None,
@@ -528,22 +528,24 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
         setpoints[n] = v_si
     held = set(setpoints) | ({"psi"} if psi_rel is not None else set())
 
-    # Q weights: one per set point, no more, no fewer
-    q_raw = c.mapping(raw["q"], f"{kp}.q", (), tuple(STATE_KEY_OF[n] for n in STATE_NAMES
-                                                     if n in held))
+    # Q weights: for set points only; a set point without one gets the default
+    q_raw = {}
+    if "q" in raw:
+        q_raw = c.mapping(raw["q"], f"{kp}.q", (), tuple(STATE_KEY_OF[n]
+                                                         for n in STATE_NAMES if n in held))
     q = {}
     for key, value in q_raw.items():
         q[STATE_KEYS[key]] = c.number(value, f"{kp}.q.{key}", lo=0.0)
     for n in STATE_NAMES:
         if n in held and n not in q:
-            c.fail(f"{kp}.q.{STATE_KEY_OF[n]}", "missing; every set point needs a Q weight "
-                   "(0 leaves the state free)")
+            q[n] = DEFAULT_Q[n]
     if not any(w > 0 for w in q.values()):
         c.fail(f"{kp}.q", "every weight is 0; allowed: at least one positive Q weight")
 
-    # R weights: one number for all inputs, or one per input
-    r = np.full(NU, 0.1)
+    # R weights: one number for all inputs, or one per input (default: the controller's)
+    r = None
     if raw.get("r") is not None:
+        r = np.array(settings.r_default, dtype=float)
         rv = raw["r"]
         if isinstance(rv, dict):
             c.mapping(rv, f"{kp}.r", tuple(INPUT_KEYS), ())

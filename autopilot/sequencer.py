@@ -99,8 +99,33 @@ def setpoint_column(state: str) -> str:
     return f"{state}_sp_{STATE_USER_UNIT[state]}"
 
 
+#: a leg with a bank set point gets a bank limit at least this far beyond it, deg
+BANK_LIMIT_MARGIN_DEG = 5.0
+
+
+def bank_limit(leg: Leg, settings: MPCSettings) -> float | None:
+    """The default bank limit of a leg, rad (None: none applies).
+
+    ``settings.bank_limit_deg`` (0: none) for a leg whose mission and leg bound no
+    bank angle themselves; at least |bank set point| + 5 deg for a leg holding one.
+    """
+    i = STATE_INDEX["phi"]
+    explicit = (np.isfinite(settings.x_min[i]) or np.isfinite(settings.x_max[i])
+                or "phi" in leg.x_bounds)
+    if settings.bank_limit_deg <= 0 or explicit:
+        return None
+    lim = np.radians(settings.bank_limit_deg)
+    if "phi" in leg.setpoints:
+        lim = max(lim, abs(leg.setpoints["phi"]) + np.radians(BANK_LIMIT_MARGIN_DEG))
+    return float(lim)
+
+
 def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
-    """Build the controller target of a leg (SI, radians)."""
+    """Build the controller target of a leg (SI, radians).
+
+    The leg's own bounds override the mission's; a leg the mission and the leg leave
+    without a bank bound gets the default bank limit (:func:`bank_limit`).
+    """
     q = np.zeros(NX)
     for n, w in leg.q.items():
         q[STATE_INDEX[n]] = w
@@ -116,11 +141,15 @@ def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
     if leg.udot_bounds:
         kw["udot_min"], kw["udot_max"] = apply_bounds(settings.udot_min, settings.udot_max,
                                                        leg.udot_bounds, INPUT_NAMES)
-    if leg.x_bounds:
+    x_bounds = dict(leg.x_bounds)
+    lim = bank_limit(leg, settings)
+    if lim is not None:
+        x_bounds["phi"] = (-lim, lim)
+    if x_bounds:
         kw["x_min"], kw["x_max"] = apply_bounds(settings.x_min, settings.x_max,
-                                                 leg.x_bounds, STATE_NAMES)
-    return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=np.array(leg.r, dtype=float),
-                  x_typ=x_typ, **kw)
+                                                 x_bounds, STATE_NAMES)
+    r = None if leg.r is None else np.array(leg.r, dtype=float)
+    return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=r, x_typ=x_typ, **kw)
 
 
 def state_errors(x: np.ndarray, x_sp: np.ndarray, states) -> dict:

@@ -1,10 +1,13 @@
 # The paper's first experiment (SPEC section 6): climb 1000 m -> 1500 m at 45 m/s,
-# wings level, heading 0. Weights, R, bounds and rates are the paper's (the
-# controller defaults), written out here so the file says exactly what flies.
+# wings level, heading 0. Weights, R, typical deviations, bounds, rates and the
+# iteration's tolerance are the paper's, written out here where the controller's
+# defaults differ (MPCSettings.paper), so the file says exactly what flies.
 mission: climb
 description: "Paper experiment 1: climb from 1000 m to 1500 m at constant speed"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
-controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3}   # SPEC section 6
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
+             tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's
+             throttle_floor: false}                           # (MPCSettings.paper)
 bounds:                                                 # SPEC section 6
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
@@ -14,6 +17,7 @@ legs:
     setpoints: {vt_mps: 45, beta_deg: 0, phi_deg: 0, psi_deg: 0, h_m: 1500}
     q: {vt_mps: 10, beta_deg: 10, phi_deg: 10, psi_deg: 10, h_m: 10}
     r: 0.1
+    typical: {vt_mps: 5, h_m: 100}   # the paper's (SPEC section 4)
     end:
       duration_s: 300
       settled: {tolerances: {h_m: 3}, for_s: 10}   # measured and reported only

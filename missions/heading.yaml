@@ -3,7 +3,9 @@
 mission: heading
 description: "Paper experiment 2: 90 deg heading change at constant altitude and speed"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
-controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3}   # SPEC section 6
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
+             tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's
+             throttle_floor: false}                           # (MPCSettings.paper)
 bounds:                                                 # SPEC section 6
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
@@ -13,6 +15,7 @@ legs:
     setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: 90, h_m: 1000}
     q: {vt_mps: 10, beta_deg: 1, psi_deg: 1, h_m: 10}
     r: 0.1
+    typical: {vt_mps: 5, h_m: 100}   # the paper's (SPEC section 4)
     end:
       duration_s: 120
       settled: {tolerances: {psi_deg: 1}, for_s: 10}   # measured and reported only

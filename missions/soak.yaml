@@ -4,8 +4,8 @@
 # the first and the last 10 minutes fly the same maneuvers and their step times can
 # be compared: a 200 m climb, a +90 deg heading change, a 15 deg coordinated turn
 # (more than a circle) and a 200 m descent, 150 s each. Every leg lasts its duration
-# (3600 s in all); settling is measured and reported only. The paper's controller
-# settings, weights and bounds (SPEC section 6, the controller defaults).
+# (3600 s in all); settling is measured and reported only. Flown with the
+# controller's defaults.
 # The six blocks differ only in their leg names; keep them so.
 mission: soak
 description: "One hour in wind and severity-3 turbulence: six blocks of climb, heading change, turn, descent"

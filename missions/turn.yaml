@@ -4,7 +4,9 @@
 mission: turn
 description: "Paper experiment 3: coordinated 15 deg bank turn at constant altitude and speed"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
-controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3}   # SPEC section 6
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
+             tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's
+             throttle_floor: false}                           # (MPCSettings.paper)
 bounds:                                                 # SPEC section 6
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
@@ -14,6 +16,7 @@ legs:
     setpoints: {vt_mps: 45, beta_deg: 0, phi_deg: 15, h_m: 1000}
     q: {vt_mps: 10, beta_deg: 1, phi_deg: 1, h_m: 10}
     r: 0.1
+    typical: {vt_mps: 5, h_m: 100}   # the paper's (SPEC section 4)
     end:
       duration_s: 150
       settled: {tolerances: {phi_deg: 1}, for_s: 10}   # measured and reported only

@@ -174,6 +174,7 @@ SHORT_MISSION = """\
 mission: duel-short
 description: "test: +30 deg heading change, then a 15 deg bank"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+controller: {bank_limit_deg: 0}   # the PID banks to 30 deg: no soft bank bound to judge
 legs:
   - name: heading-30
     setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: 30, h_m: 1000}

@@ -109,7 +109,7 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert d["controller"]["hp"] == 30 and d["controller"]["dt_s"] == 0.5
     assert hold["setpoints"]["psi_deg"] == {"relative_deg": -30.0}
     assert hold["r"] == {"thtl": 0.2, "de_deg": 0.1, "da_deg": 0.1, "dr_deg": 0.3}
-    assert hold["typical"] == pytest.approx({"vt_mps": 5.0, "psi_deg": 5.0, "h_m": 50.0})
+    assert hold["typical"] == pytest.approx({"vt_mps": 2.5, "psi_deg": 5.0, "h_m": 50.0})
     de = hold["bounds"]["inputs"]["de_deg"]  # asked -40..40: the elevator's whole travel
     assert (de["min"], de["max"]) == (-limits.ELEVATOR_DEG_PER_CMD_NEG,
                                       limits.ELEVATOR_DEG_PER_CMD_POS)

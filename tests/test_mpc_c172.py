@@ -21,8 +21,8 @@ X_TRIM, U_TRIM = MODEL.trim(vt_mps=45.0, h_m=1000.0)
 
 
 def own(**kw):
-    """Settings for flying the 12-state model with itself (no engine-lag state)."""
-    return MPCSettings(engine_lag_s=0.0, **kw)
+    """The paper's settings for flying the 12-state model with itself (no engine lag)."""
+    return MPCSettings.paper(engine_lag_s=0.0, **kw)
 
 
 def fly_model(target, seconds, x0=X_TRIM, u0=U_TRIM, settings=None):

@@ -368,7 +368,14 @@ class PIDAutopilot:
         # ---- heading -> bank -> aileron -------------------------------------------
         if q[PSI] > 0:
             e_psi = math.degrees(wrap_pi(float(sp[PSI] - x[PSI])))
-            phi_cmd_deg = min(max(g.phi_per_psi * e_psi, -g.phi_max_deg), g.phi_max_deg)
+            # the bank limit: the gains' own, or the target's bank bound if tighter (the
+            # same bounds as the MPC's: a mission's default bank limit)
+            phi_hi, phi_lo = g.phi_max_deg, -g.phi_max_deg
+            if target.x_max is not None and math.isfinite(target.x_max[PHI]):
+                phi_hi = min(phi_hi, math.degrees(float(target.x_max[PHI])))
+            if target.x_min is not None and math.isfinite(target.x_min[PHI]):
+                phi_lo = max(phi_lo, math.degrees(float(target.x_min[PHI])))
+            phi_cmd_deg = min(max(g.phi_per_psi * e_psi, phi_lo), phi_hi)
             mode_lat = "heading"
         elif q[PHI] > 0:
             phi_cmd_deg = math.degrees(float(sp[PHI]))

@@ -282,6 +282,27 @@ class C172Model(CompiledModel):
         return {"rpm": out[..., 0] * 60.0 / (2.0 * np.pi), "thrust_n": out[..., 1],
                 "power_w": out[..., 2], "v_induced_mps": out[..., 3]}
 
+    #: throttle settings searched by ``least_thrust_throttle``
+    _THTL_GRID = np.linspace(0.0, 0.6, 121)
+
+    def least_thrust_throttle(self, vt_mps: float, h_m: float) -> float:
+        """The throttle at which the propeller gives the least thrust (most drag).
+
+        At high airspeed the c172p's propeller windmills near idle: its thrust is
+        negative and falls as the throttle opens (more rpm, more drag) until about
+        this throttle, then rises (measured on the model, which follows JSBSim's rpm
+        and CT tables: 0 up to 45 m/s, 0.16 at 55 m/s, 0.29 at 65 m/s, near 1000 m).
+        Below it, more throttle means less thrust; above it thrust rises with the
+        throttle.  0 when the thrust rises from idle on.
+        """
+        x = np.zeros(12)
+        x[0], x[11] = float(vt_mps), float(h_m)
+        X = np.tile(x, (len(self._THTL_GRID), 1))
+        U = np.zeros((len(self._THTL_GRID), 4))
+        U[:, 0] = self._THTL_GRID
+        thrust = kernels.propulsion_batch(X, U, self.K, self.I)[:, 1]
+        return float(self._THTL_GRID[int(np.argmin(thrust))])
+
     def jacobians(self, X, U):
         """Jacobians A = df/dx and B = df/du on a batch, by central differences (compiled).
 

@@ -2,12 +2,12 @@
 
 The Jacobian A is reduced to the 8 states [vt, alpha, theta, q, beta, phi, p, r]
 (dropping psi, xN, yE and h, the states JSBSim's FGLinearization comparison drops;
-see docs/jsbsim-c172p.md, "Modes at 45 m/s, 1000 m").  Each eigenvalue is labelled by where its eigenvector lives:
-longitudinal (vt, alpha, theta, q) or lateral (beta, phi, p, r), with the states
-scaled to typical sizes (5 m/s, 1 rad...) so units do not decide.  Longitudinal
-complex pairs: the faster is the short period, the slower the phugoid; the
-lateral complex pair is the Dutch roll; of the lateral real poles the fastest is
-the roll subsidence and the slowest the spiral.
+see docs/jsbsim-c172p.md, "Modes at 45 m/s, 1000 m"). Each eigenvalue is labelled by
+where its eigenvector lives: longitudinal (vt, alpha, theta, q) or lateral (beta,
+phi, p, r), with the states scaled to typical sizes (5 m/s, 1 rad...) so units do
+not decide. Longitudinal complex pairs: the faster is the short period, the slower
+the phugoid; the lateral complex pair is the Dutch roll; of the lateral real poles
+the fastest is the roll subsidence and the slowest the spiral.
 """
 
 from __future__ import annotations

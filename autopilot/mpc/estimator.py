@@ -147,6 +147,10 @@ class StateEstimator:
         self._raw = x_meas.copy()
         return est
 
+    def forget(self):
+        """Take the next measurement as it is (no prediction to check it against)."""
+        self._x = None
+
     def state(self):
         """What ``update`` depends on, for ``restore`` (INLMPC.prepare)."""
         return (None if self._x is None else self._x.copy(),

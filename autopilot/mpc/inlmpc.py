@@ -21,7 +21,7 @@ from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4
 from autopilot.mpc.qp import FORMS, StageData, input_scale
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
-from autopilot.states import INPUT_NAMES, NU, NX, PSI, THTL, wrap_pi
+from autopilot.states import INPUT_NAMES, NU, NX, PSI, THTL, VT, H, wrap_pi
 
 
 def _ms(t0, t1):
@@ -212,7 +212,12 @@ class INLMPC:
         return self._fail_step(u_prev, target, status, t_start, flags)
 
     def _fail_step(self, u_prev, target, status, t_start, flags=None):
-        """Never raise in flight: the previous plan's next control, within the bounds."""
+        """Never raise in flight: the previous plan's next control, within the bounds.
+
+        The estimator forgets its estimate: a state the controller could not plan from
+        is no basis for predicting the next one.
+        """
+        self.estimator.forget()
         diag = StepDiagnostics(qp_status=status, fallback=True, sensor_flags=flags or {})
         u_min, u_max, ud_min, ud_max, _, _ = self._bounds(target)
         u0 = np.clip(np.nan_to_num(u_prev, nan=0.0), u_min, u_max)
@@ -227,6 +232,11 @@ class INLMPC:
         diag = StepDiagnostics()
         x0 = np.asarray(x0, dtype=float).copy()
         u_min, u_max, ud_min, ud_max, x_min, x_max = self._bounds(target)
+        if s.throttle_floor and THTL not in self._fixed:
+            least = getattr(getattr(self.model, "base", self.model), "least_thrust_throttle",
+                            None)
+            if least is not None:   # below it the windmilling propeller gives more thrust
+                u_min[THTL] = min(max(u_min[THTL], least(x0[VT], x0[H])), u_max[THTL])
         u0 = np.clip(np.asarray(u_prev, dtype=float), u_min, u_max)
         u_range = input_scale(u_min, u_max)  # the convergence norm's unit per input
         if self._observe is not None:  # states the controller infers, e.g. engine lag
@@ -244,7 +254,7 @@ class INLMPC:
         q_w = self._pad(target.q, 0.0)
         iq = np.flatnonzero(q_w > 0)
         qt = q_w[iq] * dt / np.maximum(np.abs(x0[iq] - x_sp[iq]), x_typ[iq]) ** 2
-        rt = target.r * dt**-1  # eq. 32
+        rt = (s.r_default if target.r is None else target.r) * dt**-1  # eq. 32
 
         ib = np.flatnonzero(np.isfinite(x_min) | np.isfinite(x_max))
         key = (s.qp_form, hp, hc, tuple(ib))

@@ -1,4 +1,12 @@
-"""INL-MPC settings (defaults: the paper's, SPEC section 6) and per-step diagnostics."""
+"""INL-MPC settings and per-step diagnostics.
+
+The defaults are the paper's (SPEC section 6: dT, hp, hc, maxIter, bounds, rates)
+except where flying missions beyond the paper's three asked for more (issue 12,
+measured in README "Flying the whole envelope"): typical deviations of 2.5 m/s and
+30 m instead of 5 m/s and 100 m, R = 10 on the throttle (0.1 on the surfaces), a
+25 deg default bank limit, Table 1's tolerance 0.03 and the air-data filter.
+:meth:`MPCSettings.paper` gives the paper's settings; the paper's missions state them.
+"""
 
 from dataclasses import dataclass, field, fields
 
@@ -9,21 +17,50 @@ from autopilot.errors import AutopilotError
 from autopilot.states import NX, STATE_INDEX
 
 
-def _default_x_typ() -> np.ndarray:
+def _by_state(d: dict) -> np.ndarray:
+    out = np.empty(NX)
+    for name, v in d.items():
+        out[STATE_INDEX[name]] = v
+    return out
+
+
+def paper_x_typ() -> np.ndarray:
     """Typical deviations of SPEC section 4, in state units (radians for angles).
 
     vt 5 m/s, alpha 1 deg, beta 1 deg, phi 5 deg, psi 5 deg, h 100 m are the
     paper's (Sec. 5). The paper gives none for theta, p, q, r, xN, yE; this project's
     documented defaults are theta 5 deg, p/q/r 5 deg/s, xN/yE 100 m.
     """
-    d = {"vt": 5.0, "alpha": np.radians(1.0), "beta": np.radians(1.0),
-         "phi": np.radians(5.0), "theta": np.radians(5.0), "psi": np.radians(5.0),
-         "p": np.radians(5.0), "q": np.radians(5.0), "r": np.radians(5.0),
-         "xN": 100.0, "yE": 100.0, "h": 100.0}
-    out = np.empty(NX)
-    for name, v in d.items():
-        out[STATE_INDEX[name]] = v
-    return out
+    return _by_state({"vt": 5.0, "alpha": np.radians(1.0), "beta": np.radians(1.0),
+                      "phi": np.radians(5.0), "theta": np.radians(5.0),
+                      "psi": np.radians(5.0), "p": np.radians(5.0), "q": np.radians(5.0),
+                      "r": np.radians(5.0), "xN": 100.0, "yE": 100.0, "h": 100.0})
+
+
+def _default_x_typ() -> np.ndarray:
+    """The default typical deviations: the paper's with vt 2.5 m/s and h 30 m.
+
+    With the paper's 5 m/s and 100 m a level speed change 45 -> 58 m/s lost 33 m and
+    58 -> 38 m/s climbed 51 m (eq. 41 weighs a 33 m altitude error like a 1.6 m/s
+    speed error), and a descent let the speed run 9 m/s off (README, "Flying the
+    whole envelope").
+    """
+    x = paper_x_typ()
+    x[STATE_INDEX["vt"]], x[STATE_INDEX["h"]] = 2.5, 30.0
+    return x
+
+
+#: Q weight of a set point a leg gives no weight for (the paper's climb weighs vt, h
+#: 10, its heading change and turn weigh the heading and bank 1; beta 30 keeps the
+#: roll-out of a 30 deg turn at 55 m/s within 1 deg of sideslip, where 1 gave 1.9 deg
+#: and 10 gave 1.3 deg: missions/envelope/turn-30.yaml)
+DEFAULT_Q = {"vt": 10.0, "alpha": 1.0, "beta": 30.0, "phi": 1.0, "theta": 1.0,
+             "psi": 1.0, "p": 1.0, "q": 1.0, "r": 1.0, "xN": 1.0, "yE": 1.0, "h": 10.0}
+#: R weights per input when a leg gives none.  The paper's R = 0.1 for all four makes
+#: a change of the whole throttle range cost what a 1 deg surface change costs; in
+#: turbulence the throttle then swung at its rate limit after every gust (summed
+#: |dthrottle| 13 over missions/tour-gusty.yaml).  10 on the throttle: 2.3-4.
+DEFAULT_R = np.array([10.0, 0.1, 0.1, 0.1])
 
 
 def _default_x_bounds():
@@ -49,7 +86,9 @@ class MPCSettings:
         Iterations of Table 1 per control step (paper: 3).
     tol : float
         Convergence tolerance on max |du| over the plan, each input scaled by its
-        bound range (SPEC section 5).
+        bound range (SPEC section 5 suggests 0.01; default 0.03: in turbulence every
+        gust moved the plan by more than 1 % and Table 1 iterated 2-3 times a step
+        for nothing the next gust would not undo; the paper's missions state 0.01).
     substeps : int
         RK4 sub-steps per dT in the rollout.  3 (h = 1/6 s, lambda h = -0.96 for the
         c172's roll mode) keeps the integration error an order of magnitude below
@@ -63,7 +102,17 @@ class MPCSettings:
     x_min, x_max : (12,) arrays
         State bounds (soft, through slacks); +-inf where unbounded.
     x_typ : (12,) array
-        Default typical deviations for eq. 41 (radians for angles).
+        Default typical deviations for eq. 41 (radians for angles): the paper's, with
+        vt 2.5 m/s and h 30 m (``_default_x_typ``; ``paper_x_typ``).
+    r_default : (4,) array
+        R weights of a target that gives none (``DEFAULT_R``: throttle 10, surfaces 0.1;
+        the paper's is 0.1 on every input).
+    bank_limit_deg : float
+        A soft bound of +-this on the bank angle for every leg whose mission or leg
+        bounds no bank angle itself (a leg with a bank set point gets at least
+        |set point| + 5 deg); 0: none, the paper's.  General-aviation autopilots limit
+        heading-mode bank to 22-25 deg (Garmin GFC 700: 22 or 25 deg); the paper's
+        heading change banks to 45 deg, its 180 deg reversal to 59 deg.
     slack_weight : float
         Quadratic penalty w_q on the state-bound slacks (slacks measured in typical
         deviations): w_q s^2 + w_l s.
@@ -108,6 +157,15 @@ class MPCSettings:
         leaves a lightly damped airspeed/throttle oscillation on JSBSim (README,
         "Beyond the paper").  Needs a model with a throttle-driven engine
         (``C172Model``); other models take 0.
+    throttle_floor : bool
+        Raise the throttle's lower bound to the throttle of least thrust at the
+        current airspeed and altitude (``C172Model.least_thrust_throttle``: 0 up to
+        45 m/s, 0.16 at 55 m/s).  Below it the windmilling propeller's thrust rises as
+        the throttle closes, so a linearizing controller at idle sees "more throttle,
+        less thrust" and stays there: measured in a 3200 -> 900 m descent at 55 m/s,
+        it let the aircraft sink through the target altitude with the throttle at 0.
+        The floor is the setting of most drag, so no descent capability is lost.
+        False: the paper's 0..1.
     air_data_gain : float
         The state estimator's blending gain for vt, alpha and beta: the estimate is
         prediction + gain x (measurement - prediction), the prediction being the
@@ -127,7 +185,7 @@ class MPCSettings:
     hp: int = 20
     hc: int = 17
     max_iter: int = 3
-    tol: float = 1e-2
+    tol: float = 0.03
     substeps: int = 3
     initial_plan: str = "shift"
     qp_form: str = "condensed"
@@ -138,6 +196,8 @@ class MPCSettings:
     x_min: np.ndarray = field(default_factory=lambda: _default_x_bounds()[0])
     x_max: np.ndarray = field(default_factory=lambda: _default_x_bounds()[1])
     x_typ: np.ndarray = field(default_factory=_default_x_typ)
+    r_default: np.ndarray = field(default_factory=lambda: DEFAULT_R.copy())
+    bank_limit_deg: float = 25.0
     slack_weight: float = 1e4
     slack_linear_weight: float = 100.0
     # Coarse ADMM + certified polishing, refined when polishing fails (mpc/qp.py _solve):
@@ -152,7 +212,8 @@ class MPCSettings:
     osqp_rho: float = 0.1
     osqp_adaptive_rho_interval: int = 25
     state_screen_margin: float = 3.0
-    air_data_gain: float = 1.0
+    throttle_floor: bool = True
+    air_data_gain: float = 0.3
     sensor_checks: bool = True
     time_budget_ms: float = 0.0
     engine_lag_s: float = 1.3
@@ -160,7 +221,8 @@ class MPCSettings:
     line_search_halvings: int = 2
 
     def __post_init__(self):
-        for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ"):
+        for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
+                     "r_default"):
             setattr(self, name, np.asarray(getattr(self, name), dtype=float).copy())
         self.validate()
 
@@ -198,9 +260,14 @@ class MPCSettings:
             bad("time_budget_ms", "a number of ms >= 0 (0: no budget)")
         if not (self.engine_lag_s >= 0):
             bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
+        if not (0 <= self.bank_limit_deg <= 60):
+            bad("bank_limit_deg", "0 (no default bank limit) or a bank angle up to 60 deg")
+        if self.r_default.shape != (4,) or np.any(~(self.r_default > 0)):
+            bad("r_default", "four positive R weights")
         if not (0 < self.air_data_gain <= 1):
             bad("air_data_gain", "a number > 0 and <= 1 (1: no filtering)")
         self.sensor_checks = bool(self.sensor_checks)
+        self.throttle_floor = bool(self.throttle_floor)
         if not (self.state_screen_margin >= 0):
             bad("state_screen_margin", "a number >= 0")
         if int(self.substeps) != self.substeps or self.substeps < 1:
@@ -219,6 +286,19 @@ class MPCSettings:
             bad("x_typ", "positive typical deviations")
         self.hp, self.hc, self.max_iter, self.substeps = (
             int(self.hp), int(self.hc), int(self.max_iter), int(self.substeps))
+
+    @classmethod
+    def paper(cls, **overrides) -> "MPCSettings":
+        """The paper's settings (SPEC section 6) where the project's defaults differ.
+
+        Typical deviations and R = 0.1 on every input as the paper's, no default bank
+        limit, Table 1's tolerance 0.01, no air-data filtering, the throttle's whole
+        0..1 (the missions in
+        ``missions/{climb,heading,turn}.yaml`` state the same in their files).
+        """
+        base = dict(x_typ=paper_x_typ(), r_default=np.full(4, 0.1), bank_limit_deg=0.0,
+                    tol=0.01, air_data_gain=1.0, throttle_floor=False)
+        return cls(**{**base, **overrides})
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:

@@ -1,7 +1,7 @@
 """What a leg asks of the controller, and the paper's three maneuvers as targets."""
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,8 +19,9 @@ class Target:
         Set point of every state; only the states with ``q > 0`` matter.
     q : (12,) array
         Q weights per state (SPEC eq. 41's Q(i,i)); 0 leaves a state free.
-    r : (4,) array
-        R weights per input (SPEC eq. 32's R(i,i)).
+    r : (4,) array or None
+        R weights per input (SPEC eq. 32's R(i,i)); None: the controller's
+        ``r_default``.
     x_typ : (12,) array
         Typical deviations (SPEC eq. 41), in the state's own units (radians
         for angles). Must be positive wherever ``q > 0``.
@@ -33,7 +34,7 @@ class Target:
 
     x_sp: np.ndarray
     q: np.ndarray
-    r: np.ndarray = field(default_factory=lambda: np.full(NU, 0.1))
+    r: np.ndarray | None = None
     x_typ: np.ndarray | None = None
     u_min: np.ndarray | None = None
     u_max: np.ndarray | None = None
@@ -45,7 +46,8 @@ class Target:
     def __post_init__(self):
         self.x_sp = np.asarray(self.x_sp, dtype=float).reshape(NX)
         self.q = np.asarray(self.q, dtype=float).reshape(NX)
-        self.r = np.asarray(self.r, dtype=float).reshape(NU)
+        if self.r is not None:
+            self.r = np.asarray(self.r, dtype=float).reshape(NU)
         if self.x_typ is not None:
             self.x_typ = np.asarray(self.x_typ, dtype=float).reshape(NX)
         self.validate()
@@ -63,7 +65,7 @@ class Target:
             bad("x_sp", "finite set points")
         if not np.all(np.isfinite(self.q)) or np.any(self.q < 0):
             bad("q", "finite weights >= 0")
-        if not np.all(np.isfinite(self.r)) or np.any(self.r < 0):
+        if self.r is not None and (not np.all(np.isfinite(self.r)) or np.any(self.r < 0)):
             bad("r", "finite weights >= 0")
         if self.x_typ is not None and not np.all(self.x_typ > 0):
             bad("x_typ", "positive typical deviations (no NaN)")
@@ -81,7 +83,8 @@ def paper_target(maneuver: str) -> Target:
     maneuver : str
         ``"climb"`` (to 1500 m), ``"heading"`` (to 90 deg) or ``"turn"`` (15 deg bank),
         all at 45 m/s from 1000 m; R = 0.1 on every input, the paper's typical
-        deviations.
+        deviations (given here: the controller's defaults differ, see
+        ``MPCSettings.paper``).
 
     Returns
     -------
@@ -101,4 +104,6 @@ def paper_target(maneuver: str) -> Target:
         q[[VT, BETA, PHI, H]] = [10.0, 1.0, 1.0, 10.0]
     else:
         raise ValueError(f"maneuver {maneuver!r}: allowed 'climb', 'heading', 'turn'")
-    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1))
+    from autopilot.mpc.settings import paper_x_typ
+
+    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1), x_typ=paper_x_typ())

@@ -1,0 +1,53 @@
+"""Issue 12: missions written with set points only fly like an autopilot, over the envelope.
+
+Every file in missions/envelope/ (speed changes, climbs and descents, heading changes
+up to 180 deg and across north, climbing turns, 20-30 deg turns, 100-3500 m,
+35-60 m/s, steady winds to 10 m/s from any direction, severity-3 turbulence) gives
+set points only: Q, R, typical deviations, bounds and bank limit are the
+controller's defaults.  Each is flown once, on JSBSim with INL-MPC, and judged by
+autopilot.envelope (the issue's floors; wider bands in turbulence).
+"""
+
+from pathlib import Path
+
+import pytest
+
+from autopilot.envelope import judge
+from autopilot.flight import fly
+from autopilot.flightlog import read_log
+from autopilot.mission import load_mission
+from autopilot.yamldoc import read_yaml
+
+pytestmark = pytest.mark.slow
+
+ENVELOPE = sorted((Path(__file__).resolve().parent.parent / "missions" / "envelope")
+                  .glob("*.yaml"))
+
+
+def test_the_family_covers_the_envelope():
+    assert len(ENVELOPE) >= 12
+    missions = [load_mission(p) for p in ENVELOPE]
+    vts = [m.initial.vt_mps for m in missions] + [
+        leg.setpoints["vt"] for m in missions for leg in m.legs if "vt" in leg.setpoints]
+    hs = [m.initial.h_m for m in missions]
+    assert min(vts) <= 38 and max(vts) >= 55 and min(hs) <= 300 and max(hs) >= 3000
+    assert any(max(abs(w) for w in m.initial.wind_ned_mps) >= 7 for m in missions)
+    assert any(m.initial.turbulence_severity >= 3 for m in missions)
+
+
+@pytest.mark.parametrize("path", ENVELOPE, ids=[p.stem for p in ENVELOPE])
+def test_set_points_only(path):
+    """The files give no weights, typical deviations or bank bounds: the defaults fly."""
+    for leg in read_yaml(path, str(path), "a mission YAML file")["legs"]:
+        assert not {"q", "r", "typical"} & set(leg), leg["name"]
+        assert "phi_deg" not in leg.get("bounds", {}).get("states", {})
+
+
+@pytest.mark.parametrize("path", ENVELOPE, ids=[p.stem for p in ENVELOPE])
+def test_envelope_mission_meets_every_floor(path, tmp_path):
+    mission = load_mission(path)
+    result = fly(mission, tmp_path / "run", plots=False)
+    assert result.status == "complete", result.reason
+    verdict = judge(mission, read_log(tmp_path / "run" / "flight.csv"))
+    assert verdict.checks
+    assert verdict.ok, "\n".join(str(c) for c in verdict.failures())
