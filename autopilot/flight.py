@@ -134,7 +134,7 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     if flightgear is not None:
         plant.enable_flightgear(flightgear[0], int(flightgear[1]))
 
-    x = plant.reset(**mission.initial.plant_kwargs())
+    x = plant.reset(**mission.plant_kwargs())
     u = np.asarray(plant.trim_controls(), dtype=float)
     info = {"trim_controls": u.tolist(), **(extra or {})}
     log = FlightLog(out_dir, mission, extra=info)

@@ -426,6 +426,7 @@ def build_summary(mission: Mission, records, data: dict, status: str, reason: st
         "complete": status == "complete",
         "reason": reason,
         "initial": asdict(mission.initial),
+        "plant": asdict(mission.plant),
         "controller_overrides": mission.overrides,
         "settings": settings,
         "steps": int(t.size),

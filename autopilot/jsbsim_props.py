@@ -132,3 +132,23 @@ AP_ALTITUDE_SETPOINT_FT = "ap/altitude_setpoint"
 PROP_FUEL_FREEZE = "propulsion/fuel_freeze"
 #: fuel on board, lbs
 PROP_TOTAL_FUEL_LBS = "propulsion/total-fuel-lbs"
+
+# --- mass and balance (docs/jsbsim-c172p.md, "Loading") ------------------------------
+#: total weight (empty + point masses + fuel), lbs
+INERTIA_WEIGHT_LBS = "inertia/weight-lbs"
+#: the CG in JSBSim's structural frame (x aft, y right, z up), inches
+INERTIA_CG_X_IN = "inertia/cg-x-in"
+INERTIA_CG_Y_IN = "inertia/cg-y-in"
+INERTIA_CG_Z_IN = "inertia/cg-z-in"
+INERTIA_IYY_SLUGS_FT2 = "inertia/iyy-slugs_ft2"
+#: point masses, indexed: ``pointmass(POINTMASS_WEIGHT_LBS, i)``; writable in flight,
+#: effective after the next run()
+POINTMASS_WEIGHT_LBS = "inertia/pointmass-weight-lbs"
+POINTMASS_X_IN = "inertia/pointmass-location-X-inches"
+POINTMASS_Y_IN = "inertia/pointmass-location-Y-inches"
+POINTMASS_Z_IN = "inertia/pointmass-location-Z-inches"
+
+
+def pointmass(name: str, index: int) -> str:
+    """The property of point mass ``index``, e.g. ``inertia/pointmass-weight-lbs[2]``."""
+    return f"{name}[{int(index)}]"

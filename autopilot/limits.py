@@ -52,3 +52,15 @@ ENVELOPE = {
     "phi": (-math.radians(45.0), math.radians(45.0)),
     "beta": (-math.radians(10.0), math.radians(10.0)),
 }
+
+# Plant-only loading a mission may ask for (``plant:`` section; docs/missions.md).
+# payload_kg is mass added at the CG: down to -80 kg, i.e. without the c172p's 180 lb
+# (81.6 kg) pilot point mass (docs/jsbsim-c172p.md, "Loading"; the autopilot flies
+# without one; the fuel stays, the engine needs it), up to +235 kg, the 2400 lb
+# maximum weight of the Cessna 172P (Pilot's Operating Handbook, section 6) less the
+# c172p's 1880 lb default loading.
+PAYLOAD_KG = (-80.0, 235.0)
+# cg_x_m moves the CG along body x (positive forward) from the c172p's 42.12 in aft
+# of the datum (docs/jsbsim-c172p.md, "Loading") within the 172P's 35.0 to 47.3 in
+# CG range (Pilot's Operating Handbook, section 6): 0.13 m aft to 0.18 m forward.
+CG_X_M = (-0.13, 0.18)

@@ -101,6 +101,26 @@ class InitialCondition:
 
 
 @dataclass
+class PlantLoading:
+    """Plant-only loading (``plant:``): the controller's model is not told.
+
+    Attributes
+    ----------
+    payload_kg : float
+        Mass added at the CG (negative: removed), kg; ``limits.PAYLOAD_KG``.
+    cg_x_m : float
+        CG shift along body x, positive forward, m; ``limits.CG_X_M``.
+    """
+
+    payload_kg: float = 0.0
+    cg_x_m: float = 0.0
+
+    def plant_kwargs(self) -> dict:
+        """Keyword arguments for ``C172Plant.reset``."""
+        return {"payload_kg": self.payload_kg, "cg_x_m": self.cg_x_m}
+
+
+@dataclass
 class SettledCondition:
     """Named states within tolerances of their set points for ``for_s`` seconds.
 
@@ -203,6 +223,8 @@ class Mission:
         The ``controller:`` overrides exactly as the file gave them.
     legs : list of Leg
     description : str
+    plant : PlantLoading
+        The plant-only loading (``plant:``; default: the aircraft as it comes).
     """
 
     name: str
@@ -212,6 +234,11 @@ class Mission:
     legs: list
     overrides: dict = field(default_factory=dict)
     description: str = ""
+    plant: PlantLoading = field(default_factory=PlantLoading)
+
+    def plant_kwargs(self) -> dict:
+        """Keyword arguments for ``C172Plant.reset``: initial condition and loading."""
+        return {**self.initial.plant_kwargs(), **self.plant.plant_kwargs()}
 
     @property
     def longest_s(self) -> float:
@@ -436,7 +463,7 @@ def _unit_word(state: str) -> str:
 # ---------------------------------------------------------------------------------
 
 _TOP_REQUIRED = ("mission", "initial", "legs")
-_TOP_OPTIONAL = ("description", "controller", "bounds")
+_TOP_OPTIONAL = ("description", "controller", "bounds", "plant")
 _LEG_REQUIRED = ("name", "setpoints", "q", "end")
 _LEG_OPTIONAL = ("r", "typical", "bounds")
 
@@ -498,6 +525,7 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
     if data.get("description") is not None:
         description = c.string(data["description"], "description")
     initial = _parse_initial(c, data["initial"], seed)
+    loading = _parse_plant(c, data.get("plant")) if "plant" in data else PlantLoading()
     overrides = _parse_controller(c, data.get("controller"))
     bounds = _parse_bounds(c, data.get("bounds"), "bounds") if "bounds" in data else ({}, {},
                                                                                       {})
@@ -516,7 +544,20 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
                    "allowed: a name unique within the mission")
         seen[leg.name] = i
     return Mission(name=name, path=shown, initial=initial, settings=settings, legs=legs,
-                   overrides=overrides, description=description)
+                   overrides=overrides, description=description, plant=loading)
+
+
+def _parse_plant(c: _Checker, raw) -> PlantLoading:
+    """``plant: {payload_kg: .., cg_x_m: ..}``, both optional (limits.PAYLOAD_KG, CG_X_M)."""
+    c.mapping(raw, "plant", (), ("payload_kg", "cg_x_m"))
+    out = PlantLoading()
+    if raw.get("payload_kg") is not None:
+        out.payload_kg = c.number(raw["payload_kg"], "plant.payload_kg", *limits.PAYLOAD_KG,
+                                  "kg")
+    if raw.get("cg_x_m") is not None:
+        out.cg_x_m = c.number(raw["cg_x_m"], "plant.cg_x_m", *limits.CG_X_M,
+                              "m (positive forward)")
+    return out
 
 
 def _parse_initial(c: _Checker, raw, seed) -> InitialCondition:

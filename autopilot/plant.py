@@ -44,6 +44,18 @@ from autopilot.states import (
 
 FT_TO_M = 0.3048
 M_TO_FT = 1.0 / FT_TO_M
+IN_TO_M = 0.0254
+KG_TO_LB = 1.0 / 0.45359237
+
+#: the point masses that carry a mission's ``plant:`` loading (docs/jsbsim-c172p.md,
+#: "Loading": on c172p [1] front passenger, [2] and [3] rear seats, all 0 lb by
+#: default): [1] holds the payload at the CG, [2] and [3] a +-LOADING_DIPOLE_LB pair
+#: on either side of the CG that moves it without changing the mass
+PAYLOAD_POINTMASS = 1
+DIPOLE_POINTMASSES = (2, 3)
+#: the dipole's weights, lb: the pair sits +-a from the CG with a = shift * W / (2 * 100)
+#: (about 67 in for the largest shift, 0.18 m forward)
+LOADING_DIPOLE_LB = 100.0
 
 #: the project's own JSBSim XML (output-directive templates); next to the package
 JSBSIM_DATA_DIR = Path(__file__).resolve().parent.parent / "jsbsim_data"
@@ -94,6 +106,10 @@ def sl_to_jsbsim_cmd(u) -> np.ndarray:
                              else limits.AILERON_DEG_PER_CMD_NEG)
     dr_cmd = dr / limits.RUDDER_DEG_PER_CMD
     return np.array([thtl, de_cmd, da_cmd, dr_cmd])
+
+
+_POINTMASS_PROPS = (jp.POINTMASS_WEIGHT_LBS, jp.POINTMASS_X_IN, jp.POINTMASS_Y_IN,
+                    jp.POINTMASS_Z_IN)
 
 
 def _fill_template(template: Path, out_path: Path, **fields) -> Path:
@@ -179,6 +195,9 @@ class C172Plant:
         self._n_running = self._node(jp.PROP_ENGINE_RUNNING)
         self._n_p_psf = self._node(jp.ATM_P_PSF)
         self._n_mixture = self._node(jp.FCS_MIXTURE_CMD_NORM)
+        self._pm_defaults = {
+            i: tuple(self.get(jp.pointmass(n, i)) for n in _POINTMASS_PROPS)
+            for i in (PAYLOAD_POINTMASS, *DIPOLE_POINTMASSES)}
 
     # ------------------------------------------------------------------ properties
     def _node(self, name: str):
@@ -212,8 +231,9 @@ class C172Plant:
     # ------------------------------------------------------------------ reset / trim
     def reset(self, h_m: float = 1000.0, vt_mps: float = 45.0, psi_deg: float = 0.0,
               gamma_deg: float = 0.0, wind_ned_mps=(0.0, 0.0, 0.0),
-              turbulence_severity: int = 0, seed: int | None = None) -> np.ndarray:
-        """Start a flight: initial condition, engine running, full trim.
+              turbulence_severity: int = 0, seed: int | None = None,
+              payload_kg: float = 0.0, cg_x_m: float = 0.0) -> np.ndarray:
+        """Start a flight: initial condition, loading, engine running, full trim.
 
         Parameters
         ----------
@@ -235,6 +255,13 @@ class C172Plant:
             REFERENCE: Wind and turbulence).  Known limitation: only the first
             turbulent flight of a C172Plant reproduces from its seed; JSBSim's Dryden
             filter state survives run_ic, so use a fresh C172Plant per seeded run.
+        payload_kg : float
+            Mass added at the default loading's CG, kg (``limits.PAYLOAD_KG``; negative
+            lightens the aircraft).  The CG and the inertia about it do not move.
+        cg_x_m : float
+            CG shift along body x, m, positive forward (``limits.CG_X_M``); the mass
+            does not change.  See ``_apply_loading``.  Only the plant is loaded: a
+            controller's model keeps its own (nominal) mass.
 
         Returns
         -------
@@ -280,7 +307,9 @@ class C172Plant:
         for n in self._cmd_nodes[1:] + self._trim_nodes:
             n.set_double_value(0.0)
         self._cmd_nodes[0].set_double_value(0.5)
-        fdm.run_ic()
+        self._restore_loading()
+        fdm.run_ic()  # computes the default loading's mass and CG
+        self._apply_loading(payload_kg, cg_x_m)  # in force from the run() below
         self._pos_offset_m[:] = 0.0
         # REFERENCE: Initial condition, engine, trim -- start the engine, one run(), trim.
         self.set(jp.PROP_MAGNETO_CMD, 3)
@@ -318,6 +347,65 @@ class C172Plant:
         x = self.state()
         self._check_health(x)
         return x
+
+    def _restore_loading(self) -> None:
+        """Put the loading point masses back to the aircraft file's values."""
+        for i, values in self._pm_defaults.items():
+            for name, v in zip(_POINTMASS_PROPS, values, strict=True):
+                self.set(jp.pointmass(name, i), v)
+
+    def _apply_loading(self, payload_kg: float, cg_x_m: float) -> None:
+        """Load the plant through JSBSim's point masses (docs/jsbsim-c172p.md, "Loading").
+
+        The payload is one point mass at the current (default) CG, so the CG stays and
+        its inertia contribution is zero; a negative payload is a negative point mass
+        there, standing for removed load.  The CG shift is a pair of +-100 lb point
+        masses at the CG height, at x_cg -+ a in JSBSim's structural frame (x aft): it
+        adds no mass, moves the CG by 2 * 100 lb * a / W forward and changes Iyy by
+        little (measured: -0.8 % at 0.13 m, -1.5 % at 0.18 m).  Call after a
+        ``run_ic`` with the default loading; JSBSim uses the masses from the next
+        ``run()`` on.
+        """
+        payload_kg, cg_x_m = float(payload_kg), float(cg_x_m)
+        for name, value, (lo, hi), unit in (("payload_kg", payload_kg, limits.PAYLOAD_KG,
+                                             "kg"), ("cg_x_m", cg_x_m, limits.CG_X_M, "m")):
+            if not (lo <= value <= hi):
+                raise AutopilotError(f"{name} = {value:g}: allowed {lo:g} to {hi:g} {unit}")
+        if payload_kg == 0.0 and cg_x_m == 0.0:
+            return
+        if any(self._pm_defaults[i][0] != 0.0 for i in self._pm_defaults):
+            raise AutopilotError(f"{self.aircraft}: point masses {sorted(self._pm_defaults)} "
+                                 "carry load already; allowed: plant loading on c172p only")
+        cg = [self.get(n) for n in (jp.INERTIA_CG_X_IN, jp.INERTIA_CG_Y_IN,
+                                    jp.INERTIA_CG_Z_IN)]
+        weight_lb = self.get(jp.INERTIA_WEIGHT_LBS) + payload_kg * KG_TO_LB
+        # forward (body +x) is structural -x: a = shift * W / (2 * dipole weight)
+        arm_in = cg_x_m / IN_TO_M * weight_lb / (2.0 * LOADING_DIPOLE_LB)
+        placed = ((PAYLOAD_POINTMASS, payload_kg * KG_TO_LB, cg[0]),
+                  (DIPOLE_POINTMASSES[0], LOADING_DIPOLE_LB, cg[0] - arm_in),
+                  (DIPOLE_POINTMASSES[1], -LOADING_DIPOLE_LB, cg[0] + arm_in))
+        for i, w_lb, x_in in placed:
+            if i in DIPOLE_POINTMASSES and cg_x_m == 0.0:
+                continue
+            self.set(jp.pointmass(jp.POINTMASS_WEIGHT_LBS, i), w_lb)
+            self.set(jp.pointmass(jp.POINTMASS_X_IN, i), x_in)
+            self.set(jp.pointmass(jp.POINTMASS_Y_IN, i), cg[1])
+            self.set(jp.pointmass(jp.POINTMASS_Z_IN, i), cg[2])
+
+    def mass_properties(self) -> dict:
+        """The plant's mass, CG and pitch inertia as JSBSim has them now.
+
+        Returns
+        -------
+        dict
+            ``mass_kg``; ``cg_in``: (x, y, z) in JSBSim's structural frame (inches, x
+            aft, z up); ``iyy_kg_m2``.
+        """
+        slug_ft2_to_kg_m2 = 14.59390294 * FT_TO_M ** 2  # 1 slug = 14.5939 kg
+        return {"mass_kg": self.get(jp.INERTIA_WEIGHT_LBS) / KG_TO_LB,
+                "cg_in": tuple(self.get(n) for n in (jp.INERTIA_CG_X_IN, jp.INERTIA_CG_Y_IN,
+                                                     jp.INERTIA_CG_Z_IN)),
+                "iyy_kg_m2": self.get(jp.INERTIA_IYY_SLUGS_FT2) * slug_ft2_to_kg_m2}
 
     def trim_controls(self) -> np.ndarray:
         """The controls found by the last ``reset`` trim, [thtl, de_deg, da_deg, dr_deg]."""
