@@ -30,6 +30,7 @@ from pathlib import Path  # noqa: E402
 from autopilot import bench as _bench
 from autopilot import compare as _compare
 from autopilot import duel as _duel
+from autopilot.campaign import command as _campaign
 from autopilot.errors import AutopilotError
 
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -318,6 +319,7 @@ register("compare", "measure where the prediction model and JSBSim disagree (5 p
 register("bench", "time the controller: step time, real-time factor, growth with hp",
          _bench.configure_cli, _bench.run_cli)
 register("duel", _duel.HELP, _duel.configure, _duel.run)
+register("campaign", _campaign.HELP, _campaign.configure_cli, _campaign.run_cli)
 
 
 if __name__ == "__main__":

@@ -313,8 +313,8 @@ MAX_HP = 400
 MAX_MISSION_BYTES = 1 << 20
 
 
-def _read_yaml(path: Path, shown: str):
-    allowed = "allowed: a mission YAML file"
+def _read_yaml(path: Path, shown: str, what: str = "mission"):
+    allowed = f"allowed: a {what} YAML file"
     try:
         if not path.exists():
             raise AutopilotError(f"{shown}: no such file; {allowed}")
@@ -324,7 +324,7 @@ def _read_yaml(path: Path, shown: str):
             raise AutopilotError(f"{shown}: is not a regular file; {allowed}")
         if path.stat().st_size > MAX_MISSION_BYTES:
             raise AutopilotError(f"{shown}: is {path.stat().st_size} bytes; allowed: a "
-                                 f"mission YAML file of at most {MAX_MISSION_BYTES} bytes")
+                                 f"{what} YAML file of at most {MAX_MISSION_BYTES} bytes")
         raw = path.read_bytes()
     except OSError as exc:
         raise AutopilotError(f"{shown}: cannot read ({exc.strerror or exc}); "
@@ -334,6 +334,29 @@ def _read_yaml(path: Path, shown: str):
     except UnicodeDecodeError as exc:
         raise AutopilotError(f"{shown}: byte {exc.start} is not UTF-8; "
                              "allowed: a UTF-8 text file") from None
+    return parse_yaml_text(text, shown)
+
+
+def parse_yaml_text(text: str, shown: str):
+    """Parse YAML text as mission files are parsed: safe, no duplicate keys, signs kept.
+
+    Parameters
+    ----------
+    text : str
+    shown : str
+        The name used in messages.
+
+    Returns
+    -------
+    object
+        The parsed document (numbers written with an explicit sign are
+        :class:`SignedNumber`).
+
+    Raises
+    ------
+    AutopilotError
+        One line with the line and column of a syntax error.
+    """
     try:
         data = yaml.load(text, Loader=_MissionLoader)  # noqa: S506 - a SafeLoader
     except yaml.MarkedYAMLError as exc:

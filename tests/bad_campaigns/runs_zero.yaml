@@ -1,0 +1,6 @@
+# expect: runs: 0 is out of range; allowed: from 1 to 100000
+campaign: bad
+mission: ../campaign_data/short-mission.yaml
+runs: 0
+seed: 1
+dispersions: []
