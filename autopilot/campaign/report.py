@@ -219,7 +219,7 @@ def summarize(campaign: Campaign, rows: list, status: str, extra: dict | None = 
     crit = campaign.criteria.as_dict()
     limits = criteria_limits(crit)
     numeric = criteria_columns(crit) + metric_columns(campaign.mission)
-    numeric += tuple(c for c in campaign.dispersion_columns)
+    numeric += tuple(campaign.dispersion_columns) + ("wall_s",)
     summary = {
         "campaign": campaign.name, "campaign_file": campaign.path,
         "mission_file": campaign.mission_path, "description": campaign.description,

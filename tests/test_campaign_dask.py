@@ -1,0 +1,228 @@
+"""Campaigns flown for real: Dask distributed (an embedded LocalCluster, and a
+``dask scheduler`` with two ``dask worker`` processes on 127.0.0.1), JSBSim and OSQP.
+
+One 12-run campaign of a 40 s dispersed heading change (tests/campaign_data/short.yaml)
+is flown several ways; every way must give the same results.csv, wall times aside.
+"""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import binomtest
+
+from autopilot.campaign.report import make_row
+from autopilot.campaign.spec import load_campaign, plan_runs
+from autopilot.campaign.worker import evaluate_run_dir
+from autopilot.cli import main
+
+pytestmark = pytest.mark.slow
+
+DATA = Path(__file__).parent / "campaign_data"
+SHORT = DATA / "short.yaml"
+RUNS = 12
+BIN = Path(sys.executable).parent
+ENV = {**os.environ, "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1",
+       "DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "1"}
+
+
+def _campaign(*args, timeout=300):
+    proc = subprocess.run([str(BIN / "autopilot"), "campaign", *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout, env=ENV)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "Traceback" not in proc.stderr
+    return proc
+
+
+def _rows(out_dir: Path, keep_wall=False):
+    with open(out_dir / "results.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not keep_wall:
+        for r in rows:
+            r.pop("wall_s")
+    return rows
+
+
+@pytest.fixture(scope="module")
+def local2(tmp_path_factory):
+    """The reference: an embedded LocalCluster with 2 workers, plots drawn."""
+    out = tmp_path_factory.mktemp("campaign") / "local2"
+    _campaign(SHORT, "--out", out, "--workers", 2, "--quiet")
+    return out
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    """A real ``dask scheduler`` and two ``dask worker`` processes on 127.0.0.1."""
+    d = tmp_path_factory.mktemp("cluster")
+    sched_file = d / "scheduler.json"
+    procs = [subprocess.Popen([str(BIN / "dask"), "scheduler", "--host", "127.0.0.1",
+                               "--port", "0", "--no-dashboard", "--scheduler-file",
+                               str(sched_file)], env=ENV, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, cwd=d)]
+    try:
+        deadline = time.monotonic() + 60
+        while not sched_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        address = json.loads(sched_file.read_text())["address"]
+        for _ in range(2):
+            procs.append(subprocess.Popen(
+                [str(BIN / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
+                 "--no-dashboard", "--host", "127.0.0.1", "--death-timeout", "60"],
+                env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=d))
+        from distributed import Client
+
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(2, timeout=60)
+        yield address
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in reversed(procs):
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait(timeout=10)
+
+
+def test_one_worker_gives_the_rows_of_two(local2, tmp_path):
+    out = tmp_path / "local1"
+    _campaign(SHORT, "--out", out, "--workers", 1, "--no-plots", "--quiet")
+    rows = _rows(out)
+    assert [int(r["run"]) for r in rows] == list(range(RUNS))
+    assert rows == _rows(local2)
+
+
+def test_pass_rate_and_interval_are_the_rows(local2):
+    rows = _rows(local2, keep_wall=True)
+    s = json.loads((local2 / "summary.json").read_text())
+    k = sum(r["passed"] == "1" for r in rows)
+    assert s["status"] == "complete" and s["complete"] and s["runs_done"] == RUNS
+    assert s["passed"] == k and 0 < k < RUNS  # the criteria pass some runs, not all
+    assert s["failed"] + s["errors"] == RUNS - k
+    assert s["pass_rate"] == pytest.approx(k / RUNS, abs=1e-15)
+    ci = binomtest(k, RUNS).proportion_ci(0.95, method="exact")  # Clopper-Pearson
+    assert s["pass_rate_ci95"] == pytest.approx([ci.low, ci.high], abs=1e-12)
+    for col in ("crit.max_abs_dev.h_m", "leg0.psi_deg.max_abs_dev", "wall_s"):
+        v = np.array([float(r[col]) for r in rows])
+        st = s["metrics"][col]
+        assert st["max"] == v.max() and st["p95"] == pytest.approx(np.percentile(v, 95))
+    worst = s["worst"]["crit.max_abs_dev.h_m"]
+    assert [w["value"] for w in worst] == sorted(
+        (float(r["crit.max_abs_dev.h_m"]) for r in rows), reverse=True)[:5]
+    for r in rows:  # every failure says which criterion, with the figure
+        assert (r["status"] == "ok") == (r["passed"] == "1") == (r["cause"] == "")
+        if r["status"] == "failed":
+            col, fig = r["cause"].split(";")[0].split(" ")[:2]
+            assert float(r[f"crit.{col}"]) == pytest.approx(float(fig), rel=1e-3)
+
+
+def test_campaign_directory_has_every_mission_the_failed_logs_and_the_plots(local2):
+    rows = _rows(local2)
+    for r in rows:
+        run_dir = local2 / "runs" / f"{int(r['run']):04d}"
+        assert (run_dir / "mission.yaml").is_file()
+        assert (run_dir / "errors.npz").is_file()
+        kept = (run_dir / "flight.csv").is_file()
+        assert kept == (r["status"] != "ok"), r["run"]
+        if kept:
+            assert (run_dir / "summary.json").is_file()
+            assert (run_dir / "plots" / "altitude_airspeed.png").is_file()
+    plots = {p.name for p in (local2 / "plots").glob("*.png")}
+    assert "envelopes.png" in plots
+    for crit in ("unsettled_legs", "max_abs_dev.h_m", "max_abs.phi_deg", "max_abs.beta_deg",
+                 "fallbacks"):
+        assert f"hist_{crit}.png" in plots and f"scatter_{crit}.png" in plots
+
+
+def test_refly_of_a_runs_mission_gives_its_row(local2, tmp_path):
+    rows = {int(r["run"]): r for r in _rows(local2)}
+    campaign = load_campaign(SHORT)
+    failed = next(k for k, r in rows.items() if r["status"] != "ok")
+    rough = next(k for k, r in rows.items() if r["status"] == "ok"
+                 and int(r["initial.turbulence.severity"]) > 0)
+    for k in (failed, rough):
+        mission = local2 / "runs" / f"{k:04d}" / "mission.yaml"
+        plan = plan_runs(campaign, [k])[0]
+        assert mission.read_text() == plan.mission_text
+        out = tmp_path / f"refly{k}"
+        assert main(["fly", str(mission), "--out", str(out), "--no-plots", "--quiet"]) == 0
+        ev = evaluate_run_dir(out, campaign.criteria.as_dict())
+        result = {"status": "failed" if ev["failures"] else "ok",
+                  "cause": "; ".join(ev["failures"]), **ev, "wall_s": 0.0}
+        row = make_row(campaign, plan, result)
+        row.pop("wall_s")
+        assert row == rows[k]
+
+
+def test_the_same_campaign_on_a_dask_scheduler_with_two_workers(cluster, local2, tmp_path):
+    out = tmp_path / "external"
+    _campaign(SHORT, "--out", out, "--scheduler", cluster, "--no-plots", "--quiet")
+    assert _rows(out) == _rows(local2)
+    engine = json.loads((out / "summary.json").read_text())["engine"]
+    assert engine["scheduler"] == cluster and engine["workers"] == 2
+
+
+def test_a_worker_killed_mid_campaign_loses_no_run(cluster, local2, tmp_path):
+    from distributed import Client
+
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([str(BIN / "autopilot"), "campaign", str(SHORT), "--out",
+                             str(out), "--scheduler", cluster, "--no-plots", "--quiet"],
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    killed = None
+    with Client(cluster, timeout=30) as client:
+        deadline = time.monotonic() + 120
+        while killed is None and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.2)
+            done = (out / "results.csv").is_file() and len(
+                (out / "results.csv").read_text().splitlines()) > 1
+            busy = [w for w, keys in client.processing().items()
+                    if any(str(k).startswith("run-") for k in keys)]
+            if done and busy:
+                pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+                os.kill(pid, signal.SIGKILL)
+                killed = pid
+        assert killed is not None, "the campaign ended before a worker could be killed"
+        _, err = proc.communicate(timeout=240)
+        assert proc.returncode == 0, err[-3000:]
+        client.wait_for_workers(2, timeout=60)  # the nanny started a new one
+        assert killed not in client.run(os.getpid).values()
+    assert _rows(out) == _rows(local2)  # every run accounted for, as if nothing happened
+
+
+def test_ctrl_c_keeps_the_finished_runs_and_resume_flies_the_rest(cluster, local2, tmp_path):
+    out = tmp_path / "interrupted"
+    proc = subprocess.Popen([str(BIN / "autopilot"), "campaign", str(SHORT), "--out",
+                             str(out), "--workers", "2", "--no-plots", "--quiet"], env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)  # its own process group, like a terminal's
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if (out / "results.csv").is_file() and len(
+                (out / "results.csv").read_text().splitlines()) > 5:
+            break  # 5 runs done, about 6 left: Ctrl-C lands mid-campaign
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C reaches the command and its workers
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err[-3000:]
+    assert "Traceback" not in err and "interrupted" in err
+    part = _rows(out)
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "interrupted" and not s["complete"]
+    assert s["runs_done"] == len(part) and 1 <= len(part) < RUNS
+    assert [int(r["run"]) for r in part] == sorted(int(r["run"]) for r in part)
+    ref = {r["run"]: r for r in _rows(local2)}
+    assert all(r == ref[r["run"]] for r in part)
+    assert main(["campaign", "--resume", str(out), "--scheduler", cluster, "--no-plots",
+                 "--quiet"]) == 0
+    assert _rows(out) == _rows(local2)
+    assert json.loads((out / "summary.json").read_text())["status"] == "complete"
