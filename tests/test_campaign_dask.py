@@ -18,8 +18,9 @@ import numpy as np
 import pytest
 from scipy.stats import binomtest
 
+from autopilot.campaign.draws import plan_runs
 from autopilot.campaign.report import make_row
-from autopilot.campaign.spec import load_campaign, plan_runs
+from autopilot.campaign.spec import load_campaign
 from autopilot.campaign.worker import evaluate_run_dir
 from autopilot.cli import main
 

@@ -11,12 +11,9 @@ import numpy as np
 import pytest
 import yaml
 
-from autopilot.campaign.spec import (
-    load_campaign,
-    parse_path,
-    path_text,
-    plan_runs,
-)
+from autopilot.campaign.draws import plan_runs
+from autopilot.campaign.paths import parse_path, path_text
+from autopilot.campaign.spec import load_campaign
 from autopilot.cli import main
 from autopilot.mission import load_mission
 
@@ -189,3 +186,16 @@ def test_only_the_engine_imports_dask():
                                                       "from distributed"))
                               for ln in p.read_text().splitlines()))
     assert importers == ["campaign/engine.py"]
+
+
+def test_same_as_plus_offsets_down_a_chain(tmp_path):
+    disp = [{"path": "initial.h_m", "uniform": [300, 2500]},
+            {"path": "legs[0].setpoints.h_m", "same_as": "initial.h_m", "plus": 500},
+            {"path": "initial.vt_mps", "same_as": "legs[0].setpoints.vt_mps", "plus": -2.5},
+            {"path": "legs[0].setpoints.vt_mps", "uniform": [40, 50]}]
+    for plan in plan_runs(_campaign(tmp_path, disp, runs=5)):
+        v = plan.values
+        assert v["legs[0].setpoints.h_m"] == v["initial.h_m"] + 500
+        assert v["initial.vt_mps"] == v["legs[0].setpoints.vt_mps"] - 2.5
+        doc = yaml.safe_load(plan.mission_text)
+        assert doc["legs"][0]["setpoints"]["h_m"] == v["initial.h_m"] + 500

@@ -154,6 +154,7 @@ def _write_start(campaign, out: Path, plans) -> None:
 
 def run_cli(args) -> int:
     """Run ``autopilot campaign``; returns the exit code."""
+    from autopilot.campaign.draws import plan_runs
     from autopilot.campaign.engine import Engine
     from autopilot.campaign.report import (
         ResultsFile,
@@ -162,7 +163,6 @@ def run_cli(args) -> int:
         run_dir_name,
         save_run_files,
     )
-    from autopilot.campaign.spec import plan_runs
     from autopilot.flightlog import check_out_dir
 
     campaign, out, done_rows = _resume(args) if args.resume else _start(args)

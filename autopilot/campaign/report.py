@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.campaign.spec import Campaign, RunPlan
+from autopilot.campaign.draws import RunPlan
+from autopilot.campaign.spec import Campaign
 from autopilot.campaign.worker import criteria_columns, criteria_limits, metric_columns
 from autopilot.errors import AutopilotError
 from autopilot.flightlog import write_json_atomic

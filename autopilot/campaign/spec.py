@@ -7,21 +7,19 @@ the same whatever else runs, in which order and on how many workers.
 
 Every mistake in a campaign file is one line ``<file>: <key path>: <what>; allowed:
 <what>`` (:class:`autopilot.errors.AutopilotError`), raised before anything flies;
-:func:`plan_runs` also validates every run's dispersed mission.
+:func:`autopilot.campaign.draws.plan_runs` also validates every run's dispersed
+mission. Paths are in :mod:`autopilot.campaign.paths`.
 """
 
 from __future__ import annotations
 
-import copy
 import math
 import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-import yaml
-
+from autopilot.campaign.paths import parse_path, path_text, resolve
 from autopilot.errors import AutopilotError
 from autopilot.flightlog import INPUT_COLUMNS, STATE_COLUMNS
 from autopilot.mission import (
@@ -36,7 +34,6 @@ from autopilot.mission import (
     parse_mission,
     parse_yaml_text,
 )
-from autopilot.mpc.settings import MPCSettings
 
 #: the most runs one campaign may ask for (a results.csv of ~100 MB)
 MAX_RUNS = 100_000
@@ -49,25 +46,9 @@ _TOP_REQUIRED = ("campaign", "mission", "runs", "seed")
 _TOP_OPTIONAL = ("description", "dispersions", "criteria")
 KINDS = ("uniform", "normal", "choice", "same_as", "wind", "turbulence")
 _CRITERIA = ("settled", "max_abs_dev", "max_abs", "fallbacks")
-
-#: keys a dispersion may add where the base mission lacks them (optional mission keys)
-_ADDABLE = {
-    (): ("plant", "controller"),
-    ("initial",): ("wind_ned_mps", "turbulence"),
-    ("initial", "turbulence"): ("seed",),
-    ("plant",): ("payload_kg", "cg_x_m"),
-    ("controller",): tuple(n for n in MPCSettings.field_names()
-                           if n not in ("u_min", "u_max", "udot_min", "udot_max", "x_min",
-                                        "x_max", "x_typ")),
-}
 #: what ``max_abs`` may bound: log columns with a meaningful magnitude
 MAX_ABS_KEYS = tuple(k for k in STATE_COLUMNS if k not in ("psi_deg", "xN_m", "yE_m")) \
     + INPUT_COLUMNS
-
-WILD = "*"
-_KEY = r"[A-Za-z_][A-Za-z0-9_]*"
-_PATH = re.compile(rf"^{_KEY}(?:\.{_KEY}|\[(?:\d+|\*)\])*$")
-_STEP = re.compile(rf"\.?({_KEY})|\[(\d+|\*)\]")
 
 
 # ---------------------------------------------------------------------------------
@@ -176,24 +157,6 @@ class Campaign:
         return tuple(c for d in self.dispersions for c in d.columns)
 
 
-@dataclass
-class RunPlan:
-    """One run of a campaign: its draws and its dispersed mission.
-
-    Attributes
-    ----------
-    run : int
-    values : dict
-        Dispersion column -> the value written into the mission (key's units).
-    mission_text : str
-        The dispersed mission as YAML (``runs/<run>/mission.yaml``).
-    """
-
-    run: int
-    values: dict
-    mission_text: str
-
-
 # ---------------------------------------------------------------------------------
 # Loading
 # ---------------------------------------------------------------------------------
@@ -284,129 +247,12 @@ def _load_base(c: _Checker, value, shown: str, mission_text, mission_path):
 
 
 # ---------------------------------------------------------------------------------
-# Paths
-# ---------------------------------------------------------------------------------
-
-def parse_path(text: str) -> tuple:
-    """``"legs[*].setpoints.h_m"`` -> ``("legs", "*", "setpoints", "h_m")``.
-
-    Parameters
-    ----------
-    text : str
-
-    Returns
-    -------
-    tuple
-        Keys (str), indices (int) and :data:`WILD` for ``[*]``; None if malformed.
-    """
-    if not isinstance(text, str) or not _PATH.match(text):
-        return None
-    steps = []
-    for m in _STEP.finditer(text):
-        if m.group(1) is not None:
-            steps.append(m.group(1))
-        else:
-            steps.append(WILD if m.group(2) == "*" else int(m.group(2)))
-    return tuple(steps)
-
-
-def path_text(steps) -> str:
-    """The text of a path or location, e.g. ``legs[0].setpoints.h_m``."""
-    out = ""
-    for s in steps:
-        if isinstance(s, int) or s == WILD:
-            out += f"[{s}]"
-        else:
-            out += f".{s}" if out else s
-    return out
-
-
-def _schema_key(loc) -> tuple:
-    """A location with its list indices dropped, for :data:`_ADDABLE`."""
-    return tuple(s for s in loc if isinstance(s, str))
-
-
-def resolve(base: dict, steps) -> list:
-    """The concrete locations a path names in a mission document.
-
-    Parameters
-    ----------
-    base : dict
-        The mission document.
-    steps : tuple
-        From :func:`parse_path`.
-
-    Returns
-    -------
-    list of tuple
-        Locations (keys and indices). A key the base lacks is a location only where
-        the mission format has it as an optional key (``_ADDABLE``); under ``[*]``,
-        elements without the rest of the path are skipped.
-
-    Raises
-    ------
-    ValueError
-        With what is wrong, when the path cannot be followed.
-    """
-    frontier = [((), base, False)]
-    for step in steps:
-        nxt = []
-        for loc, node, wild in frontier:
-            where = path_text(loc) or "the mission"
-            if step == WILD or isinstance(step, int):
-                if not isinstance(node, list):
-                    raise ValueError(f"{where} is {_kind(node)}, not a list")
-                if step == WILD:
-                    nxt += [(loc + (j,), el, True) for j, el in enumerate(node)]
-                elif step >= len(node):
-                    raise ValueError(f"{path_text(loc + (step,))} does not exist: "
-                                     f"{where} has {len(node)} element(s)")
-                else:
-                    nxt.append((loc + (step,), node[step], wild))
-                continue
-            if node is _MISSING or isinstance(node, dict):
-                if node is not _MISSING and step in node:
-                    nxt.append((loc + (step,), node[step], wild))
-                elif wild:
-                    continue
-                elif step in _ADDABLE.get(_schema_key(loc), ()):
-                    nxt.append((loc + (step,), _MISSING, wild))
-                else:
-                    raise ValueError(f"{path_text(loc + (step,))} is not in the mission "
-                                     "and not an optional key the mission format has there")
-            elif not wild:
-                raise ValueError(f"{where} is {_kind(node)}, not a mapping")
-        frontier = nxt
-    if not frontier:
-        raise ValueError("matches nothing in the mission")
-    return [loc for loc, _, _ in frontier]
-
-
-class _Missing:
-    def __repr__(self):
-        return "<missing>"
-
-
-_MISSING = _Missing()
-
-
-def _write(doc: dict, loc, value) -> None:
-    """Write ``value`` at ``loc`` of ``doc``, creating missing mappings."""
-    node = doc
-    for s in loc[:-1]:
-        if isinstance(node, dict) and node.get(s) is None:
-            node[s] = {}
-        node = node[s]
-    node[loc[-1]] = value
-
-
-# ---------------------------------------------------------------------------------
 # Dispersions
 # ---------------------------------------------------------------------------------
 
 def _parse_dispersion(c: _Checker, raw, i: int, base: dict, mission_path: str) -> Dispersion:
     kp = f"dispersions[{i}]"
-    c.mapping(raw, kp, ("path",), KINDS + ("relative",))
+    c.mapping(raw, kp, ("path",), KINDS + ("relative", "plus"))
     kinds = [k for k in KINDS if k in raw]
     if len(kinds) != 1:
         c.fail(kp, f"has {'no distribution' if not kinds else ', '.join(kinds)}; allowed: "
@@ -427,6 +273,11 @@ def _parse_dispersion(c: _Checker, raw, i: int, base: dict, mission_path: str) -
     if not isinstance(relative, bool):
         c.fail(f"{kp}.relative", f"is {_kind(relative)}; allowed: true or false")
     params = _parse_params(c, kind, raw[kind], f"{kp}.{kind}")
+    if "plus" in raw:
+        if kind != "same_as":
+            c.fail(f"{kp}.plus", f"with {kind}; allowed: plus only with same_as (the other "
+                   "value plus this number)")
+        params["plus"] = c.number(raw["plus"], f"{kp}.plus")
     if relative:
         if kind not in ("uniform", "normal", "choice"):
             c.fail(f"{kp}.relative", f"with {kind}; allowed: relative: true with uniform, "
@@ -521,6 +372,12 @@ def _check_same_as(c: _Checker, dispersions) -> None:
                     seen + [target]) + "; allowed: a chain that ends at a drawn value")
             seen.append(target)
             cur = by_path[target]
+        numeric = cur.kind in ("uniform", "normal") or (cur.kind == "choice" and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool)
+            for v in cur.params["values"]))
+        if "plus" in d.params and (not numeric or cur.relative):
+            c.fail(f"dispersions[{d.index}].plus", f"{cur.path} is not drawn as a number; "
+                   "allowed: plus on a same_as of a uniform, normal or numeric choice")
 
 
 def _parse_criteria(c: _Checker, raw, mission: Mission) -> Criteria:
@@ -555,148 +412,3 @@ def _parse_criteria(c: _Checker, raw, mission: Mission) -> Criteria:
     return out
 
 
-# ---------------------------------------------------------------------------------
-# Drawing
-# ---------------------------------------------------------------------------------
-
-def _signed(v: float) -> str:
-    """A relative heading as the mission format writes it: ``"+37.5"``, ``"-12.25"``."""
-    digits = f"{abs(v):.3f}".rstrip("0")
-    digits = digits + "0" if digits.endswith(".") else digits
-    return ("-" if v < 0 else "+") + digits
-
-
-def _draw_one(d: Dispersion, rng: np.random.Generator):
-    """(value written into the mission, {column: value}) for one non-same_as dispersion."""
-    p = d.params
-    if d.kind == "uniform":
-        v = float(rng.uniform(p["lo"], p["hi"]))
-    elif d.kind == "normal":
-        v = float(rng.normal(p["mean"], p["std"]))
-        if p["clip"] is not None:
-            v = float(min(max(v, p["clip"][0]), p["clip"][1]))
-    elif d.kind == "choice":
-        v = p["values"][int(rng.integers(len(p["values"])))]
-    elif d.kind == "wind":
-        speed = float(rng.uniform(*p["speed"]))
-        frm = float(rng.uniform(*p["from"]))
-        # the wind comes FROM frm: the air moves toward frm + 180 deg (NED, down 0)
-        to = math.radians(frm + 180.0)
-        vec = [speed * math.cos(to), speed * math.sin(to), 0.0]
-        return vec, {d.columns[0]: speed, d.columns[1]: frm}
-    else:  # turbulence: an integer severity, and a seed of its own for every run
-        sev = int(rng.integers(p["severity"][0], p["severity"][1] + 1))
-        seed = int(rng.integers(0, MAX_TURBULENCE_SEED + 1))
-        return {"severity": sev, "seed": seed}, {d.columns[0]: sev, d.columns[1]: seed}
-    if d.relative and isinstance(v, (int, float)) and not isinstance(v, bool):
-        text = _signed(float(v))
-        return text, {d.path: float(text)}
-    if d.path.endswith("psi_deg") and isinstance(v, (int, float)) and not isinstance(v, bool):
-        v = float(v) % 360.0  # an absolute heading, on the mission's 0..360 branch
-    return v, {d.path: v}
-
-
-def draw(campaign: Campaign, run: int) -> tuple[dict, dict]:
-    """Draw run ``run``'s values and apply them to a copy of the base mission.
-
-    Parameters
-    ----------
-    campaign : Campaign
-    run : int
-
-    Returns
-    -------
-    (dict, dict)
-        The dispersed mission document and {column: value}.
-    """
-    rng = np.random.default_rng(np.random.SeedSequence([campaign.seed, int(run)]))
-    written, values = {}, {}
-    for d in campaign.dispersions:  # file order: every kind takes a fixed count of draws
-        if d.kind != "same_as":
-            written[d.path], cols = _draw_one(d, rng)
-            values.update(cols)
-    by_path = {d.path: d for d in campaign.dispersions}
-    for d in campaign.dispersions:
-        if d.kind == "same_as":
-            src = by_path[d.params["path"]]
-            while src.kind == "same_as":
-                src = by_path[src.params["path"]]
-            written[d.path] = written[src.path]
-            values[d.path] = values[src.columns[0]]
-    doc = copy.deepcopy(campaign.base)
-    for d in campaign.dispersions:
-        for loc in d.locations:
-            _write(doc, loc, copy.deepcopy(written[d.path]))
-    return doc, {col: values[col] for col in campaign.dispersion_columns}
-
-
-def _plain(obj, key=None, parent=None):
-    """A document safe_dump can write, with relative headings kept relative."""
-    if isinstance(obj, dict):
-        return {k: _plain(v, k, key) for k, v in obj.items()}
-    if isinstance(obj, list):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, SignedNumber):
-        if key == "psi_deg" and parent == "setpoints":
-            return _signed(float(obj))
-        return float(obj)
-    return obj
-
-
-def mission_yaml(doc: dict, header: str = "") -> str:
-    """A mission document as the YAML text of a run's ``mission.yaml``."""
-    body = yaml.safe_dump(_plain(doc), sort_keys=False, default_flow_style=None, width=100)
-    return header + body
-
-
-def plan_runs(campaign: Campaign, runs=None) -> list[RunPlan]:
-    """Draw every run and validate its dispersed mission before anything flies.
-
-    Parameters
-    ----------
-    campaign : Campaign
-    runs : iterable of int, optional
-        The runs to plan (default: all).
-
-    Returns
-    -------
-    list of RunPlan
-
-    Raises
-    ------
-    AutopilotError
-        One line naming the campaign file, the run, the dispersion and the mission key
-        for the first run whose mission is invalid.
-    """
-    out = []
-    for i in (range(campaign.runs) if runs is None else runs):
-        doc, values = draw(campaign, i)
-        header = (f"# {campaign.name} run {i} (seed {campaign.seed}): {campaign.mission_path} "
-                  f"dispersed by {campaign.path}\n")
-        text = mission_yaml(doc, header)
-        shown = f"{campaign.mission_path} (run {i})"
-        try:
-            parse_mission(parse_yaml_text(text, shown), shown)
-        except AutopilotError as exc:
-            raise AutopilotError(_blame(campaign, i, values, str(exc), shown)) from None
-        out.append(RunPlan(run=i, values=values, mission_text=text))
-    return out
-
-
-def _blame(campaign: Campaign, run: int, values: dict, msg: str, shown: str) -> str:
-    """Name the dispersion whose value made run ``run``'s mission invalid."""
-    key = msg[len(shown) + 2:].split(": ", 1)[0] if msg.startswith(shown + ": ") else ""
-    for d in campaign.dispersions:
-        for loc in d.locations:
-            t = path_text(loc)
-            if key == t or key.startswith(t + ".") or key.startswith(t + "[") or \
-                    t.startswith(key + ".") or t.startswith(key + "["):
-                drawn = ", ".join(f"{_show(values[col])}" for col in d.columns)
-                return (f"{campaign.path}: dispersions[{d.index}] ({d.path}): run {run} draws "
-                        f"{drawn}, which makes the mission invalid: {msg}")
-    drawn = ", ".join(f"{col} = {_show(v)}" for col, v in values.items())
-    return f"{campaign.path}: dispersions: run {run} ({drawn}) makes the mission invalid: {msg}"
-
-
-def _show(v) -> str:
-    return _fmt(v) if isinstance(v, float) else repr(v) if isinstance(v, str) else str(v)
