@@ -74,6 +74,7 @@ def test_a_scheduler_nobody_runs_is_one_line(tmp_path, capsys):
     assert rc == 2
     assert len(err) == 1 and "--scheduler tcp://127.0.0.1:9: no scheduler with a worker " \
         "answered" in err[0], err
+    assert not (tmp_path / "c").exists()
 
 
 def test_paths_parse_and_print_back():

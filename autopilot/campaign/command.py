@@ -169,9 +169,6 @@ def run_cli(args) -> int:
     engine = Engine(workers=args.workers, scheduler=args.scheduler)  # checks the options
     done = {int(r["run"]) for r in done_rows}
     plans = plan_runs(campaign, [i for i in range(campaign.runs) if i not in done])
-    check_out_dir(out, holds=(), what="a campaign")  # creates it, after every check
-    _write_start(campaign, out, plans)
-    results = ResultsFile(out / "results.csv", result_columns(campaign), rows=done_rows)
     by_run = {p.run: p for p in plans}
     criteria = campaign.criteria.as_dict()
     tasks = [{"run": p.run, "criteria": criteria, "keep": args.keep_logs,
@@ -180,30 +177,40 @@ def run_cli(args) -> int:
              for p in plans]
     show = not args.quiet
     bar = CampaignProgress(sys.stderr, len(tasks)) if show and sys.stderr.isatty() else None
-    status, t0 = "complete", time.perf_counter()
-    info = {}
+    status, t0, info, results = "complete", time.perf_counter(), {}, None
     try:
-        with engine:
+        with engine:  # a cluster that cannot start or be reached fails before any write
             info = engine.describe()
+            check_out_dir(out, holds=(), what="a campaign")  # creates it
+            _write_start(campaign, out, plans)
+            results = ResultsFile(out / "results.csv", result_columns(campaign),
+                                  rows=done_rows)
             if show:
                 print(f"{campaign.name}: {len(tasks)} of {campaign.runs} runs on "
                       f"{info['scheduler']} ({info['workers']} workers); results in {out}/",
                       file=sys.stderr)
-            for res in engine.run(tasks):
-                results.add(make_row(campaign, by_run[res["run"]], res))
-                save_run_files(out / "runs" / run_dir_name(res["run"], campaign.runs), res)
-                if bar:
-                    bar.update(res["status"])
-    except KeyboardInterrupt:
+            try:
+                for res in engine.run(tasks):
+                    results.add(make_row(campaign, by_run[res["run"]], res))
+                    save_run_files(out / "runs" / run_dir_name(res["run"], campaign.runs),
+                                   res)
+                    if bar:
+                        bar.update(res["status"])
+            except KeyboardInterrupt:
+                status = "interrupted"
+    except KeyboardInterrupt:  # while the cluster started or shut down
+        if results is None:
+            raise
         status = "interrupted"
     finally:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # the record first
-        try:
-            results.finish()
-            _finish(campaign, out, list(results.rows.values()), status, args,
-                    {**info, "wall_s": time.perf_counter() - t0}, bar)
-        finally:
-            signal.signal(signal.SIGINT, previous)
+        if results is not None:
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # the record first
+            try:
+                results.finish()
+                _finish(campaign, out, list(results.rows.values()), status, args,
+                        {**info, "wall_s": time.perf_counter() - t0}, bar)
+            finally:
+                signal.signal(signal.SIGINT, previous)
     if status == "interrupted":
         print(f"autopilot: campaign interrupted; {len(results.rows)} of {campaign.runs} runs "
               f"recorded in {out}/ (autopilot campaign --resume {out})", file=sys.stderr)

@@ -80,6 +80,14 @@ class Engine:
         self._futures = []
 
     def __enter__(self):
+        try:
+            self._start()
+        except BaseException:  # Ctrl-C or a failure half-way: leave no process behind
+            self.close()
+            raise
+        return self
+
+    def _start(self) -> None:
         import dask
         from distributed import Client, LocalCluster
 
@@ -91,7 +99,8 @@ class Engine:
                                   "distributed.nanny.pre-spawn-environ": WORKER_ENV}):
                 self.cluster = LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                    dashboard_address=None, silence_logs=logging.CRITICAL, env=WORKER_ENV)
+                    dashboard_address="127.0.0.1:0", silence_logs=logging.CRITICAL,
+                    env=WORKER_ENV)
                 self.client = Client(self.cluster, set_as_default=False)
             # Ctrl-C on a terminal reaches the workers too: this command shuts them down
             # itself, so they ignore it (also the ones a nanny restarts later)
@@ -104,12 +113,10 @@ class Engine:
                                      set_as_default=False)
                 self.client.wait_for_workers(1, timeout=CONNECT_TIMEOUT_S)
             except (OSError, TimeoutError, OverflowError, ValueError) as exc:
-                self.close()
                 raise AutopilotError(f"--scheduler {self.scheduler}: no scheduler with a "
                                      f"worker answered within {CONNECT_TIMEOUT_S:g} s "
                                      f"({type(exc).__name__}); allowed: the address of a "
                                      "running dask scheduler with workers") from None
-        return self
 
     def __exit__(self, *exc):
         self.close()
