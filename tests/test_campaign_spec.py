@@ -200,3 +200,21 @@ def test_same_as_plus_offsets_down_a_chain(tmp_path):
         assert v["initial.vt_mps"] == v["legs[0].setpoints.vt_mps"] - 2.5
         doc = yaml.safe_load(plan.mission_text)
         assert doc["legs"][0]["setpoints"]["h_m"] == v["initial.h_m"] + 500
+
+
+def test_a_run_that_cannot_trim_is_an_error_row_not_a_crash():
+    """fly_run in this process: a loaded aircraft JSBSim cannot trim is status error."""
+    from autopilot.campaign.report import make_row
+    from autopilot.campaign.worker import fly_run
+
+    text = (DATA / "short-mission.yaml").read_text()
+    text = text.replace("initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}",
+                        "initial: {h_m: 3500, vt_mps: 30, psi_deg: 0}\nplant: {payload_kg: 235}")
+    text = text.replace("vt_mps: 45,", "vt_mps: 30,").replace("h_m: 1000}", "h_m: 3500}")
+    res = fly_run({"run": 3, "mission_text": text, "shown": "m.yaml",
+                   "criteria": {"settled": True}, "keep": False})
+    assert res["status"] == "error" and res["figures"] == {} and res["files"] == {}
+    assert res["cause"].startswith("cannot trim c172p at vt = 30.0 m/s, h = 3500 m")
+    campaign = load_campaign(SHORT)
+    row = make_row(campaign, plan_runs(campaign, [3])[0], res)
+    assert row["passed"] == "0" and row["status"] == "error" and "\n" not in row["cause"]
