@@ -108,7 +108,8 @@ def _resume(args):
     try:
         saved = json.loads(saved_path.read_text(encoding="utf-8"))
         keys = ("campaign_file", "campaign_text", "mission_file", "mission_text", "runs")
-        if not isinstance(saved, dict) or any(k not in saved for k in keys):
+        if not isinstance(saved, dict) or any(k not in saved for k in keys) or \
+                not isinstance(saved["runs"], int):
             raise ValueError("keys missing")
     except (OSError, ValueError, UnicodeDecodeError) as exc:
         raise AutopilotError(f"--resume {out}: no readable campaign.json "
@@ -178,6 +179,12 @@ def run_cli(args) -> int:
     show = not args.quiet
     bar = CampaignProgress(sys.stderr, len(tasks)) if show and sys.stderr.isatty() else None
     status, t0, info, results = "complete", time.perf_counter(), {}, None
+    if not tasks:  # a resumed campaign that has every run: no cluster needed
+        results = ResultsFile(out / "results.csv", result_columns(campaign), rows=done_rows)
+        results.finish()
+        _finish(campaign, out, list(results.rows.values()), status, args, {"wall_s": 0.0},
+                bar)
+        return EXIT_OK
     try:
         with engine:  # a cluster that cannot start or be reached fails before any write
             info = engine.describe()
