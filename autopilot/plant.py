@@ -589,6 +589,12 @@ class C172Plant:
         self._fdm.run_ic()
         self.set_wind(wind_ned_mps)  # the atmosphere's wind as asked, vertical included
         self.apply(self._u_trim)
+        # run_ic leaves the air-relative outputs (vt, alpha, beta) as they were before
+        # the wind was set: the first state() read them stale (measured: a 9.7 m/s
+        # crosswind read beta -12.5 deg and vt 44.9 for a trimmed 43.3 m/s, 0 deg; found
+        # by a heading campaign). Zero-length passes recompute them without moving the
+        # state or the clock.
+        self._evaluate_derivatives()
 
     def set_wind(self, wind_ned_mps) -> None:
         """Set the steady wind (north, east, down), m/s, toward which the air moves."""

@@ -105,3 +105,18 @@ def test_mission_plant_section_reaches_reset():
     plant.reset(**kw)
     assert plant.mass_properties()["mass_kg"] == pytest.approx(902.75, abs=0.05)
     assert not math.isnan(plant.trim_controls()[DE])
+
+
+def test_the_first_state_in_a_crosswind_is_the_trimmed_one():
+    """reset() in a steady crosswind returns the air-relative trim, not stale outputs.
+
+    Found by a campaign: a 9.7 m/s wind across the heading read beta -12.5 deg and vt
+    44.9 m/s at t = 0 for a plant trimmed at 43.3 m/s, 0 deg sideslip.
+    """
+    plant = C172Plant()
+    x = plant.reset(h_m=1618.8, vt_mps=43.32, psi_deg=274.7, wind_ned_mps=(-9.67, -1.32, 0.0))
+    assert x[VT] == pytest.approx(43.32, abs=0.01)
+    assert math.degrees(x[2]) == pytest.approx(0.0, abs=0.05)  # beta
+    plant.apply(plant.trim_controls())
+    x1 = plant.advance(1.0)
+    assert x1[VT] == pytest.approx(43.32, abs=0.05) and abs(math.degrees(x1[2])) < 0.1
