@@ -26,8 +26,14 @@ from autopilot.errors import AutopilotError
 
 #: one worker process, one thread: JSBSim and the MPC are single-threaded and each
 #: run must see the same arithmetic whatever else runs (BLAS threads change sums)
+#: (MALLOC_TRIM_THRESHOLD_ as Dask's own default: glibc hands freed memory back, so a
+#: worker's RSS stays flat over a campaign)
 WORKER_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
-              "NUMEXPR_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
+              "NUMEXPR_NUM_THREADS": "1", "MPLBACKEND": "Agg",
+              "MALLOC_TRIM_THRESHOLD_": "65536"}
+#: Dask's statistical profiler samples every worker's stack every 10 ms and keeps the
+#: history: with the MPC's deep stacks it grew each worker by ~1 MB a run (measured)
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 #: a killed worker's run is retried once, then recorded as an error (issue 11)
 ALLOWED_FAILURES = 1
 #: tasks in flight per worker thread (the rest wait here, so Ctrl-C stops quickly)
@@ -96,7 +102,8 @@ class Engine:
         if self.scheduler is None:
             n = self.workers or default_workers()
             with dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES,
-                                  "distributed.nanny.pre-spawn-environ": WORKER_ENV}):
+                                  "distributed.nanny.pre-spawn-environ": WORKER_ENV,
+                                  **WORKER_CONFIG}):
                 self.cluster = LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                     dashboard_address="127.0.0.1:0", silence_logs=logging.CRITICAL,
