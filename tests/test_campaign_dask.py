@@ -31,7 +31,8 @@ SHORT = DATA / "short.yaml"
 RUNS = 12
 BIN = Path(sys.executable).parent
 ENV = {**os.environ, "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1",
-       "DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "1"}
+       "DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "1",
+       "DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED": "False"}
 
 
 def _campaign(*args, timeout=300):

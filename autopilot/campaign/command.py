@@ -239,7 +239,8 @@ def _finish(campaign, out: Path, rows, status: str, args, engine_info: dict, bar
     summary = summarize(campaign, rows, status, extra)
     write_summary(out, summary)
     if not args.no_plots and status == "complete" and rows:
-        drawn = [c for d in campaign.dispersions if d.kind != "same_as" for c in d.columns]
+        drawn = [c for d in campaign.dispersions if d.kind != "same_as" for c in d.columns
+                 if not c.endswith(".seed")]  # a turbulence seed has no trend to show
         paths = plot_campaign(out, rows, criteria_limits(campaign.criteria.as_dict()), drawn,
                               load_series(out / "runs"), campaign.mission.settings.dt_s,
                               campaign.name)
