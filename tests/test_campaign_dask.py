@@ -201,6 +201,42 @@ def test_a_worker_killed_mid_campaign_loses_no_run(cluster, local2, tmp_path):
     assert _rows(out) == _rows(local2)  # every run accounted for, as if nothing happened
 
 
+def test_a_run_whose_worker_dies_twice_is_an_error_row(cluster, local2, tmp_path):
+    """Dask gives up on a run after its second worker death (allowed-failures 1)."""
+    from distributed import Client
+
+    out = tmp_path / "killed-twice"
+    proc = subprocess.Popen([str(BIN / "autopilot"), "campaign", str(SHORT), "--out",
+                             str(out), "--scheduler", cluster, "--no-plots", "--quiet"],
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    target, kills = None, 0
+    with Client(cluster, timeout=30) as client:
+        deadline = time.monotonic() + 180
+        while kills < 2 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.1)
+            for worker, keys in client.processing().items():
+                keys = [str(k) for k in keys if str(k).startswith("run-")]
+                if keys and (target is None or target in keys):
+                    target = target or keys[0]
+                    pid = client.run(os.getpid, workers=[worker])[worker]
+                    os.kill(pid, signal.SIGKILL)
+                    kills += 1
+                    time.sleep(0.5)  # until the scheduler has seen the death
+                    break
+        assert kills == 2, "the campaign ended before its run could be killed twice"
+        _, err = proc.communicate(timeout=240)
+        assert proc.returncode == 0, err[-3000:]
+        client.wait_for_workers(2, timeout=60)
+    rows = {r["run"]: r for r in _rows(out)}
+    ref = {r["run"]: r for r in _rows(local2)}
+    assert sorted(rows) == sorted(ref)  # every run accounted for
+    run = target.split("-")[1]
+    assert rows[run]["status"] == "error" and rows[run]["passed"] == "0"
+    assert "died 2 times (KilledWorker)" in rows[run]["cause"]
+    for k, r in rows.items():  # runs that flew are as in the reference
+        assert r == ref[k] or r["status"] == "error"
+
+
 def test_ctrl_c_keeps_the_finished_runs_and_resume_flies_the_rest(cluster, local2, tmp_path):
     out = tmp_path / "interrupted"
     proc = subprocess.Popen([str(BIN / "autopilot"), "campaign", str(SHORT), "--out",
