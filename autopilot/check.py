@@ -8,8 +8,12 @@ in force (after the defaults, the mission's and the leg's bounds and the c172p's
 physical ranges are applied, exactly as :func:`autopilot.mission.make_target` builds
 them) and the end condition.
 
-What kind a file is, is decided by :data:`FILE_KINDS` from its parsed top level; a
-new kind (a campaign file) is one more entry there.
+A campaign file (top-level ``campaign:``) goes through ``autopilot campaign``'s
+loader and has every run drawn and its dispersed mission validated, as the campaign
+does before it starts a cluster; it is printed as its runs, seed, dispersions and
+criteria, followed by its base mission.
+
+What kind a file is, is decided by :data:`FILE_KINDS` from its parsed top level.
 """
 
 from __future__ import annotations
@@ -256,10 +260,55 @@ def check_mission(path) -> str:
     return format_mission(describe_mission(load_mission(path)))
 
 
+def _is_campaign(data) -> bool:
+    return isinstance(data, dict) and "campaign" in data
+
+
+def _dispersion_text(d) -> str:
+    params = ", ".join(f"{k} {v}" for k, v in d.params.items())
+    return f"{d.path}: {d.kind}" + (f" ({params})" if params else "") + (
+        " relative" if d.relative else "")
+
+
+def check_campaign(path) -> str:
+    """Validate a campaign file with ``autopilot campaign``'s loader; the report text.
+
+    Every run is drawn and its dispersed mission validated (``plan_runs``), so a
+    draw that makes the mission invalid fails here as it would before the campaign
+    starts.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    autopilot.errors.AutopilotError
+        The same one line ``autopilot campaign`` gives for the file.
+    """
+    from autopilot.campaign.draws import plan_runs
+    from autopilot.campaign.spec import load_campaign
+
+    campaign = load_campaign(path)
+    plan_runs(campaign)
+    crit = campaign.criteria.as_dict()
+    lines = [f"campaign {campaign.name}  ({campaign.path})",
+             f"  runs {campaign.runs}, seed {campaign.seed}, every run's mission valid",
+             f"  base mission {campaign.mission_path}", "  dispersions"]
+    lines += [f"    {_dispersion_text(d)}" for d in campaign.dispersions]
+    lines.append("  criteria    " + ", ".join(f"{k} {v}" for k, v in crit.items()
+                                              if v not in (None, {}, False)))
+    return "\n".join(lines) + "\n\n" + format_mission(describe_mission(campaign.mission))
+
+
 #: file kinds ``autopilot check`` knows: (name, recognizes(parsed top level), check(path)
 #: -> report text), tried in order; the mission loader is the fallback and stays last.
-#: A campaign file (top-level ``campaign:``) is one entry before it.
-FILE_KINDS = [("mission", _is_mission, check_mission)]
+FILE_KINDS = [("campaign", _is_campaign, check_campaign),
+              ("mission", _is_mission, check_mission)]
 
 
 def check_file(path) -> str:

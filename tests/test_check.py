@@ -135,3 +135,32 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert any("de_deg -27.9947..22.9957 (the c172p's range)" in ln for ln in out)
     assert "    ends        when settled (h_m within 2 for 5 s), at the latest after 60 s " \
            "(then marked not settled)" in out
+
+
+CAMPAIGNS = sorted((ROOT / "campaigns").glob("*.yaml"))
+BAD_CAMPAIGNS = sorted((ROOT / "tests" / "bad_campaigns").glob("*.yaml"))
+
+
+def test_every_shipped_campaign_is_valid_and_reported(capsys):
+    """Every run drawn and its mission validated, the base mission shown as it flies."""
+    assert len(CAMPAIGNS) >= 2
+    assert main(["check", *map(str, CAMPAIGNS)]) == 0
+    out = capsys.readouterr().out
+    from autopilot.campaign.spec import load_campaign
+
+    for path in CAMPAIGNS:
+        c = load_campaign(path)
+        assert f"campaign {c.name}  ({path})" in out
+        assert f"runs {c.runs}, seed {c.seed}, every run's mission valid" in out
+        assert f"valid mission '{c.mission.name}'" in out
+    assert out.count("\n  dispersions\n") == len(CAMPAIGNS)
+
+
+@pytest.mark.parametrize("path", BAD_CAMPAIGNS, ids=[p.stem for p in BAD_CAMPAIGNS])
+def test_broken_campaign_gives_the_same_line_as_campaign(path, tmp_path, capsys):
+    assert main(["check", str(path)]) == 2
+    cap = capsys.readouterr()
+    assert cap.out == "" and cap.err.count("\n") == 1
+    assert main(["campaign", str(path), "--out", str(tmp_path / "never"), "--quiet"]) == 2
+    assert capsys.readouterr().err == cap.err
+    assert not (tmp_path / "never").exists()

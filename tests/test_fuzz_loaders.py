@@ -37,6 +37,7 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from autopilot import cli
+from autopilot.campaign.spec import load_campaign
 from autopilot.errors import AutopilotError
 from autopilot.mission import load_mission
 
@@ -106,6 +107,9 @@ FUZZED = [
     # six times the parse time, and nothing a mutation of the others does not reach
     Fuzzed("mission", _seeds("missions/**/*.yaml", skip=("soak.yaml",)), load_mission,
            lambda f, out: ["fly", f, "--out", out, "--quiet"]),
+    Fuzzed("campaign", _seeds("campaigns/*.yaml"), load_campaign,
+           lambda f, out: ["campaign", f, "--out", out, "--quiet"],
+           rebase=_absolute("mission")),
 ]
 
 # ---------------------------------------------------------------------------------
@@ -160,14 +164,17 @@ keys = st.one_of(st.sampled_from(WEIRD_KEYS), st.text(max_size=20))
 # Mutations
 # ---------------------------------------------------------------------------------
 
-def _slots(node, out=None):
-    """Every (container, key) pair of a parsed document, depth first."""
+def _slots(node, out=None, depth=0):
+    """Every (container, key) pair of a parsed document, depth first, down to 50 levels
+    (mutations stacked on deep nests would otherwise recurse past Python's limit)."""
     out = [] if out is None else out
+    if depth > 50:
+        return out
     items = node.items() if isinstance(node, dict) else (
         enumerate(node) if isinstance(node, list) else ())
     for k, v in list(items):
         out.append((node, k))
-        _slots(v, out)
+        _slots(v, out, depth + 1)
     return out
 
 
@@ -352,7 +359,7 @@ def test_mutated_documents_load_or_fail_with_one_short_line(fz, tmp_path):
     seen: set[bytes] = set()
     outcomes: Counter = Counter()
 
-    @settings(max_examples=MIN_DOCUMENTS + 200, derandomize=True, database=None,
+    @settings(max_examples=MIN_DOCUMENTS + 400, derandomize=True, database=None,
               deadline=None, phases=(Phase.explicit, Phase.generate, Phase.shrink),
               suppress_health_check=list(HealthCheck))
     @given(data=documents(fz, seeds))

@@ -31,9 +31,19 @@ from autopilot.mission import (
     _kind,
     _names,
     _read_yaml,
+    _show,
     parse_mission,
 )
 from autopilot.yamldoc import parse_yaml
+
+
+def _show_path(path) -> str:
+    """A dispersion path for a message: whole when it reads like one (a path is short
+    and its list indices small), else cut like any other echoed value (yamldoc.show)."""
+    if isinstance(path, str) and len(path) <= 80 and not re.search(r"\d{7}", path):
+        return repr(path)
+    return _show(path)
+
 
 #: the most runs one campaign may ask for (a results.csv of ~100 MB)
 MAX_RUNS = 100_000
@@ -198,7 +208,7 @@ def load_campaign(path, *, runs: int | None = None, text: str | None = None,
     c.mapping(data, "", _TOP_REQUIRED, _TOP_OPTIONAL)
     name = c.string(data["campaign"], "campaign")
     if not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
-        c.fail("campaign", f"{name!r} has characters a directory name should not have; "
+        c.fail("campaign", f"{_show(name)} has characters a directory name should not have; "
                "allowed: letters, digits, '_', '-', '.'")
     description = ""
     if data.get("description") is not None:
@@ -209,8 +219,9 @@ def load_campaign(path, *, runs: int | None = None, text: str | None = None,
             raise AutopilotError(f"--runs {runs}: allowed an integer from 1 to {MAX_RUNS}")
         n_runs = runs
     seed = c.integer(data["seed"], "seed", 0)
-    if seed > MAX_SEED:
-        c.fail("seed", f"{seed} is out of range; allowed: an integer from 0 to 2^63 - 1")
+    if seed > MAX_SEED:  # shown as fmt does it: a hostile seed is not echoed in full
+        c.fail("seed", f"{_fmt(seed)} is out of range; allowed: an integer from 0 to "
+               "2^63 - 1")
     mission_path, mission_text, base, mission = _load_base(c, data["mission"], shown,
                                                            mission_text, mission_path)
     raw = data.get("dispersions")
@@ -232,6 +243,9 @@ def load_campaign(path, *, runs: int | None = None, text: str | None = None,
 def _load_base(c: _Checker, value, shown: str, mission_text, mission_path):
     """The base mission: path relative to the campaign file, read and validated."""
     rel = c.string(value, "mission")
+    if not rel.isprintable() or len(rel) > 200 or re.search(r"\d{21}", rel):
+        c.fail("mission", f"{_show(rel)} is not a file name; allowed: a mission YAML "
+               "file's path, relative to the campaign file")
     if mission_path is None:
         mission_path = os.path.normpath(str(Path(shown).parent / rel))
     try:
@@ -260,15 +274,16 @@ def _parse_dispersion(c: _Checker, raw, i: int, base: dict, mission_path: str) -
     kind = kinds[0]
     steps = parse_path(raw["path"])
     if steps is None:
-        c.fail(f"{kp}.path", f"{raw['path']!r} is not a path; allowed: keys joined by '.', "
-               "list elements as [i] or [*], e.g. legs[*].setpoints.h_m")
+        c.fail(f"{kp}.path", f"{_show_path(raw['path'])} is not a path; allowed: keys "
+               "joined by '.', list elements as [i] or [*], e.g. legs[*].setpoints.h_m")
     path = path_text(steps)
     try:
         locations = resolve(base, steps)
     except ValueError as exc:
-        c.fail(f"{kp}.path", f"{path!r}: {exc} ({mission_path}); allowed: a path to a value "
-               "of the mission, or one of initial.wind_ned_mps, initial.turbulence, "
-               "plant.payload_kg, plant.cg_x_m, controller.<setting>")
+        c.fail(f"{kp}.path", f"{_show_path(path)}: {exc} ({mission_path}); "
+               "allowed: a path to a value of the mission, or one of "
+               "initial.wind_ned_mps, initial.turbulence, plant.payload_kg, plant.cg_x_m, "
+               "controller.<setting>")
     relative = raw.get("relative", False)
     if not isinstance(relative, bool):
         c.fail(f"{kp}.relative", f"is {_kind(relative)}; allowed: true or false")
@@ -283,14 +298,14 @@ def _parse_dispersion(c: _Checker, raw, i: int, base: dict, mission_path: str) -
             c.fail(f"{kp}.relative", f"with {kind}; allowed: relative: true with uniform, "
                    "normal or choice")
         if steps[-2:] != ("setpoints", "psi_deg"):
-            c.fail(f"{kp}.relative", f"{path!r} is not a heading set point; allowed: "
+            c.fail(f"{kp}.relative", f"{_show_path(path)} is not a heading set point; allowed: "
                    "relative: true on legs[..].setpoints.psi_deg")
     if kind == "wind" and steps != ("initial", "wind_ned_mps"):
-        c.fail(f"{kp}.path", f"{path!r} with wind; allowed: a wind dispersion writes "
+        c.fail(f"{kp}.path", f"{_show_path(path)} with wind; allowed: a wind dispersion writes "
                "initial.wind_ned_mps")
     if kind == "turbulence" and steps != ("initial", "turbulence"):
-        c.fail(f"{kp}.path", f"{path!r} with turbulence; allowed: a turbulence dispersion "
-               "writes initial.turbulence")
+        c.fail(f"{kp}.path", f"{_show_path(path)} with turbulence; allowed: a turbulence "
+               "dispersion writes initial.turbulence")
     columns = {"wind": (f"{path}.speed_mps", f"{path}.from_deg"),
                "turbulence": (f"{path}.severity", f"{path}.seed")}.get(kind, (path,))
     return Dispersion(index=i, path=path, kind=kind, params=params, relative=relative,
@@ -365,8 +380,8 @@ def _check_same_as(c: _Checker, dispersions) -> None:
         while cur.kind == "same_as":
             target = cur.params["path"]
             if target not in by_path:
-                c.fail(f"dispersions[{cur.index}].same_as", f"{target!r} is not the path of "
-                       f"a dispersion; allowed: one of {_names(list(by_path))}")
+                c.fail(f"dispersions[{cur.index}].same_as", f"{_show_path(target)} is not the "
+                       f"path of a dispersion; allowed: one of {_names(list(by_path))}")
             if target in seen:
                 c.fail(f"dispersions[{d.index}].same_as", "loops: " + " -> ".join(
                     seen + [target]) + "; allowed: a chain that ends at a drawn value")
