@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from autopilot.flight import fly
+from autopilot.flight import fly, make_controller
 from autopilot.flightlog import read_log
 from autopilot.mission import load_mission
 
@@ -22,12 +22,29 @@ MISSIONS = Path(__file__).resolve().parent.parent / "missions"
 G_MPS2 = 9.80665  # standard gravity (missions issue, turn criterion)
 
 
+class PlanRecorder:
+    """The controller, and every step's QP plan before the final clip to the bounds."""
+
+    def __init__(self, inner):
+        self.inner = inner
+        self.steps = []   # (u_prev, plan (hp, 4)) per step
+
+    def prepare(self, x, u_prev, target):
+        return self.inner.prepare(x, u_prev, target)
+
+    def step(self, x, u_prev, target):
+        u, diag = self.inner.step(x, u_prev, target)
+        self.steps.append((np.array(u_prev, dtype=float), diag.u_plan))
+        return u, diag
+
+
 class Flown:
-    """One flown mission: its log columns, summary and mission."""
+    """One flown mission: its log columns, summary, mission and the QP's plans."""
 
     def __init__(self, name, out_dir):
         self.mission = load_mission(MISSIONS / f"{name}.yaml")
-        self.result = fly(self.mission, out_dir)
+        self.plans = PlanRecorder(make_controller(self.mission.settings))
+        self.result = fly(self.mission, out_dir, controller=self.plans)
         self.dir = Path(out_dir)
         self.log = read_log(self.dir / "flight.csv")
         self.summary = json.loads((self.dir / "summary.json").read_text())
@@ -85,58 +102,61 @@ def test_climb_runs_the_whole_300_s(climb):
     assert climb.summary["complete"] is True
 
 
-def test_climb_reaches_1500_m_within_120_s_and_holds_3_m(climb):
+# Floors about 2x the measured figures (issue 12; measured: README's table), so that a
+# real regression in controller quality fails here.
+
+def test_climb_reaches_1500_m_within_90_s_and_holds_15_cm(climb):
     h = climb["h_m"]
     reached = np.nonzero(h >= 1500.0)[0]
     assert reached.size, f"never reached 1500 m (max {h.max():.2f} m)"
     t_reach = climb.t[reached[0]]
-    assert t_reach <= 120.0
+    assert t_reach <= 90.0                                     # measured 79.5 s
     late = climb.t >= t_reach + 30.0
-    assert np.max(np.abs(h[late] - 1500.0)) <= 3.0
+    assert np.max(np.abs(h[late] - 1500.0)) <= 0.15            # measured 0.07 m
 
 
-def test_climb_overshoot_at_most_5_m(climb):
-    assert np.max(climb["h_m"]) - 1500.0 <= 5.0
-    assert climb.summary["legs"][0]["states"]["h_m"]["overshoot"] <= 5.0
+def test_climb_overshoot_at_most_4_m(climb):
+    assert np.max(climb["h_m"]) - 1500.0 <= 4.0                # measured 2.07 m
+    assert climb.summary["legs"][0]["states"]["h_m"]["overshoot"] <= 4.0
 
 
 def test_climb_holds_speed_sideslip_bank_heading(climb):
-    assert np.max(np.abs(climb["vt_mps"] - 45.0)) <= 1.5
-    assert np.max(np.abs(climb["beta_deg"])) <= 0.5
-    assert np.max(np.abs(climb["phi_deg"])) <= 2.0
-    assert np.max(np.abs(_wrap_deg(climb["psi_deg"] - 0.0))) <= 1.0
+    assert np.max(np.abs(climb["vt_mps"] - 45.0)) <= 1.4       # measured 0.70 m/s
+    assert np.max(np.abs(climb["beta_deg"])) <= 0.07           # 0.033 deg
+    assert np.max(np.abs(climb["phi_deg"])) <= 0.4             # 0.20 deg
+    assert np.max(np.abs(_wrap_deg(climb["psi_deg"] - 0.0))) <= 0.12   # 0.059 deg
 
 
 # -- the heading change ------------------------------------------------------------------
 
-def test_heading_within_1_deg_of_90_by_30_s_to_the_end(heading):
+def test_heading_within_1_deg_of_90_by_20_s_to_the_end(heading):
     err = _wrap_deg(heading["psi_deg"] - 90.0)
-    assert _first_time_in_band_for_good(heading.t, err, 1.0) <= 30.0
+    assert _first_time_in_band_for_good(heading.t, err, 1.0) <= 20.0   # measured 15.5 s
     assert heading.t[-1] == pytest.approx(119.5)
 
 
 def test_heading_overshoot_at_most_2_deg(heading):
     err = _wrap_deg(heading["psi_deg"] - 90.0)
-    assert np.max(err) <= 2.0
+    assert np.max(err) <= 2.0                                   # measured 1.20 deg
 
 
 def test_heading_holds_altitude_speed_sideslip(heading):
-    assert np.max(np.abs(heading["h_m"] - 1000.0)) <= 10.0
-    assert np.max(np.abs(heading["vt_mps"] - 45.0)) <= 1.0
-    assert np.max(np.abs(heading["beta_deg"])) <= 1.0
+    assert np.max(np.abs(heading["h_m"] - 1000.0)) <= 6.0      # measured 2.82 m
+    assert np.max(np.abs(heading["vt_mps"] - 45.0)) <= 0.2     # 0.09 m/s
+    assert np.max(np.abs(heading["beta_deg"])) <= 0.15         # 0.07 deg
 
 
 # -- the coordinated turn ----------------------------------------------------------------
 
-def test_turn_bank_within_1_deg_of_15_by_15_s_to_the_end(turn):
-    assert _first_time_in_band_for_good(turn.t, turn["phi_deg"] - 15.0, 1.0) <= 15.0
+def test_turn_bank_within_1_deg_of_15_by_6_s_to_the_end(turn):
+    assert _first_time_in_band_for_good(turn.t, turn["phi_deg"] - 15.0, 1.0) <= 6.0  # 3.0 s
     assert turn.t[-1] == pytest.approx(149.5)
 
 
 def test_turn_holds_altitude_speed_sideslip(turn):
-    assert np.max(np.abs(turn["h_m"] - 1000.0)) <= 3.0
-    assert np.max(np.abs(turn["vt_mps"] - 45.0)) <= 1.0
-    assert np.max(np.abs(turn["beta_deg"])) <= 0.5
+    assert np.max(np.abs(turn["h_m"] - 1000.0)) <= 0.4         # measured 0.19 m
+    assert np.max(np.abs(turn["vt_mps"] - 45.0)) <= 0.1        # 0.05 m/s
+    assert np.max(np.abs(turn["beta_deg"])) <= 0.15            # 0.06 deg
 
 
 def _fit_circle(x, y):
@@ -155,7 +175,7 @@ def test_turn_is_more_than_a_full_circle_of_the_right_radius(turn):
     _, _, radius = _fit_circle(xn, ye)
     v = float(np.mean(turn["vt_mps"][after]))
     expected = v ** 2 / (G_MPS2 * math.tan(math.radians(15.0)))
-    assert abs(radius - expected) / expected <= 0.05, (radius, expected)
+    assert abs(radius - expected) / expected <= 0.025, (radius, expected)  # +1.3 %
     heading_turned = np.sum(np.abs(np.diff(np.unwrap(np.radians(turn["psi_deg"])))))
     assert math.degrees(heading_turned) > 360.0
 
@@ -173,6 +193,25 @@ def test_no_fallbacks_and_iterations_within_max_iter(paper_flight):
     assert np.max(f["mpc_iters"]) <= f.mission.settings.max_iter
     assert np.min(f["mpc_iters"]) >= 1
     assert set(f["qp_status"]) == {"solved"}
+
+
+def test_the_qp_plans_honour_the_bounds_and_rates(paper_flight):
+    """Every step's whole plan, before the controller clips what it applies: a wrong
+    box or rate row in the QP shows here (the applied controls are clipped anyway)."""
+    f = paper_flight
+    s = f.mission.settings
+    rng, dt = s.u_max - s.u_min, s.dt_s
+    assert len(f.plans.steps) == len(f.t)
+    worst_box = worst_rate = 0.0
+    for u_prev, plan in f.plans.steps:
+        assert plan is not None
+        u0 = np.clip(u_prev, s.u_min, s.u_max)
+        du = np.diff(np.vstack([u0, plan]), axis=0) / dt
+        worst_box = max(worst_box, np.max((plan - s.u_max) / rng),
+                        np.max((s.u_min - plan) / rng))
+        worst_rate = max(worst_rate, np.max((du - s.udot_max) / (s.udot_max - s.udot_min)),
+                         np.max((s.udot_min - du) / (s.udot_max - s.udot_min)))
+    assert worst_box <= 1e-4 and worst_rate <= 1e-4, (worst_box, worst_rate)
 
 
 def test_inputs_inside_bounds_and_rate_bounds(paper_flight):
@@ -193,6 +232,9 @@ def test_tour_every_leg_settles_and_legs_switch_in_order(tour):
     assert [leg["name"] for leg in legs] == ["climb", "heading-change", "coordinated-turn",
                                              "level-off"]
     assert all(leg["settled"] is True and leg["ended_by"] == "settled" for leg in legs)
+    # measured 78.0, 15.5, 3.5, 2.5 s after each leg starts
+    for leg, floor in zip(legs, (100.0, 25.0, 7.0, 5.0), strict=True):
+        assert leg["settled_at_s"] <= floor, (leg["name"], leg["settled_at_s"])
     assert tour.summary["status"] == "complete"
     seen = tour["leg"]
     assert np.all(np.diff(seen) >= 0)
