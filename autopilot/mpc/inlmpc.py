@@ -358,7 +358,7 @@ class INLMPC:
             X_lin = X_ref + alpha * (res.X_lin - X_ref)  # the prediction is affine in U
             U, X, J_U = U_try, X_try, J_try
             best = dataclasses.replace(res, U=U, X_lin=X_lin)
-            if diag.norms[-1] <= s.tol:
+            if diag.norms[-1] <= s.tol and alpha >= 1.0:  # a damped step is no convergence
                 break
 
         if best is None:

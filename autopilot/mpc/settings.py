@@ -3,7 +3,7 @@
 The defaults are the paper's (SPEC section 6: dT, hp, hc, maxIter, bounds, rates)
 except where flying missions beyond the paper's three asked for more (issue 12,
 measured in README "Flying the whole envelope"): typical deviations of 2.5 m/s and
-30 m instead of 5 m/s and 100 m, R = 10 on the throttle (0.1 on the surfaces), a
+15 m instead of 5 m/s and 100 m, R = 10 on the throttle (0.1 on the surfaces), a
 25 deg default bank limit, Table 1's tolerance 0.03 and the air-data filter.
 :meth:`MPCSettings.paper` gives the paper's settings; the paper's missions state them.
 """
@@ -38,24 +38,27 @@ def paper_x_typ() -> np.ndarray:
 
 
 def _default_x_typ() -> np.ndarray:
-    """The default typical deviations: the paper's with vt 2.5 m/s and h 30 m.
+    """The default typical deviations: the paper's with vt 2.5 m/s and h 15 m.
 
     With the paper's 5 m/s and 100 m a level speed change 45 -> 58 m/s lost 33 m and
     58 -> 38 m/s climbed 51 m (eq. 41 weighs a 33 m altitude error like a 1.6 m/s
-    speed error), and a descent let the speed run 9 m/s off (README, "Flying the
-    whole envelope").
+    speed error), and a descent let the speed run 9 m/s off.  h 30 m halved the losses
+    (13 m); 15 m keeps every speed change of missions/envelope within 5 m, where the
+    PID baseline loses 8-17 m (README, "Flying the whole envelope").
     """
     x = paper_x_typ()
-    x[STATE_INDEX["vt"]], x[STATE_INDEX["h"]] = 2.5, 30.0
+    x[STATE_INDEX["vt"]], x[STATE_INDEX["h"]] = 2.5, 15.0
     return x
 
 
 #: Q weight of a set point a leg gives no weight for (the paper's climb weighs vt, h
-#: 10, its heading change and turn weigh the heading and bank 1; beta 30 keeps the
+#: 10, its heading change and turn weigh the heading and bank 1; the heading 2 settles
+#: heading changes against the bank limit 1-1.5 s sooner than 1, as soon as the linear
+#: MPC's, with a fifth of its altitude loss; beta 30 keeps the
 #: roll-out of a 30 deg turn at 55 m/s within 1 deg of sideslip, where 1 gave 1.9 deg
 #: and 10 gave 1.3 deg: missions/envelope/turn-30.yaml)
 DEFAULT_Q = {"vt": 10.0, "alpha": 1.0, "beta": 30.0, "phi": 1.0, "theta": 1.0,
-             "psi": 1.0, "p": 1.0, "q": 1.0, "r": 1.0, "xN": 1.0, "yE": 1.0, "h": 10.0}
+             "psi": 2.0, "p": 1.0, "q": 1.0, "r": 1.0, "xN": 1.0, "yE": 1.0, "h": 10.0}
 #: R weights per input when a leg gives none.  The paper's R = 0.1 for all four makes
 #: a change of the whole throttle range cost what a 1 deg surface change costs; in
 #: turbulence the throttle then swung at its rate limit after every gust (summed
@@ -103,7 +106,7 @@ class MPCSettings:
         State bounds (soft, through slacks); +-inf where unbounded.
     x_typ : (12,) array
         Default typical deviations for eq. 41 (radians for angles): the paper's, with
-        vt 2.5 m/s and h 30 m (``_default_x_typ``; ``paper_x_typ``).
+        vt 2.5 m/s and h 15 m (``_default_x_typ``; ``paper_x_typ``).
     r_default : (4,) array
         R weights of a target that gives none (``DEFAULT_R``: throttle 10, surfaces 0.1;
         the paper's is 0.1 on every input).

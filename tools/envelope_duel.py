@@ -1,0 +1,109 @@
+"""Duel INL-MPC against the linear MPC and the PID on every envelope mission (issue 12).
+
+    python tools/envelope_duel.py [--out DIR] [--missions a,b,...]
+
+For each missions/envelope/*.yaml, ``autopilot duel``'s runner flies inl-mpc, lmpc and
+pid (the same mission, bounds, rates and, for the PID, the same bank limit); every
+flight is judged by autopilot.envelope.  Written: DIR/envelope_duel.json (per mission
+and controller: the worst level-leg altitude error, the settle times of the heading
+and speed changes, the floors failed) and a markdown table on stdout, README's
+"Flying the whole envelope" table.  About 2 minutes on this project's machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+CONTROLLERS = ("inl-mpc", "lmpc", "pid")
+
+
+def figures(verdict) -> dict:
+    """The duel's figures of one judged flight: worst level |dh|, settle times, fails."""
+    level = [c.measured for c in verdict.checks if c.what.startswith("level |h")]
+    settle = [c.measured for c in verdict.checks if "after (s)" in c.what]
+    return {"max_level_dh_m": max(level) if level else None,
+            "settle_s": sum(settle) if settle else None,
+            "settle_each_s": settle,
+            "failed": [f"{c.leg}: {c.what} {c.measured:.2f} (floor {c.floor:g})"
+                       for c in verdict.failures()]}
+
+
+def run(out: Path, names=None) -> dict:
+    """Fly every envelope mission with each controller; the report."""
+    from autopilot.duel import run_duel
+    from autopilot.envelope import judge
+    from autopilot.flightlog import read_log
+    from autopilot.mission import load_mission
+
+    paths = sorted((REPO / "missions" / "envelope").glob("*.yaml"))
+    if names:
+        paths = [p for p in paths if p.stem in names]
+    report = {"what": "missions/envelope/* flown by inl-mpc, lmpc and pid; figures from "
+                      "autopilot.envelope.judge on each flight.csv", "missions": {}}
+    for path in paths:
+        mission = load_mission(path)
+        t0 = time.perf_counter()
+        run_duel(mission, out / path.stem, CONTROLLERS)
+        rows = {}
+        for name in CONTROLLERS:
+            csv = out / path.stem / name / "flight.csv"
+            rows[name] = figures(judge(mission, read_log(csv))) if csv.is_file() else {
+                "error": "no flight log"}
+        report["missions"][path.stem] = {"rows": rows, "wall_s": time.perf_counter() - t0}
+        print(f"{path.stem}: done in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    return report
+
+
+def _f(v, spec=".1f"):
+    return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(
+        v, spec)
+
+
+def table(report: dict) -> str:
+    """Markdown: per mission, max level |dh| and summed settle time per controller."""
+    head = ("| mission | " + " | ".join(f"{c} max\\|dh\\| m / settle s" for c in CONTROLLERS)
+            + " | INL-MPC no worse |")
+    lines = [head, "|" + "---|" * (len(CONTROLLERS) + 2)]
+    for name, m in report["missions"].items():
+        r = m["rows"]
+        cells = []
+        for c in CONTROLLERS:
+            x = r[c]
+            cell = f"{_f(x.get('max_level_dh_m'))} / {_f(x.get('settle_s'))}"
+            if x.get("failed"):
+                cell += f" ({len(x['failed'])} floor{'s' * (len(x['failed']) > 1)} failed)"
+            cells.append(cell)
+        mine = r["inl-mpc"]
+        ok = True
+        for c in CONTROLLERS[1:]:
+            for key in ("max_level_dh_m", "settle_s"):
+                a, b = mine.get(key), r[c].get(key)
+                if a is not None and b is not None and a > b + 1e-9:
+                    ok = False
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {'yes' if ok else 'no'} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    """Parse the arguments, fly, write the JSON, print the table."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", default="runs/envelope-duel", help="output directory")
+    p.add_argument("--missions", help="comma-separated envelope mission names (default all)")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    names = set(args.missions.split(",")) if args.missions else None
+    report = run(out, names)
+    (out / "envelope_duel.json").write_text(json.dumps(report, indent=2) + "\n")
+    print(table(report))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
