@@ -257,7 +257,7 @@ def test_linear_mpc_equals_inl_mpc_on_an_affine_plant():
 
 
 def test_batched_zoh_equals_expm_of_the_augmented_matrix():
-    """The scaled-and-squared batch equals scipy's expm of [[A, I], [0, 0]] dt to 1e-12."""
+    """The scaled-and-squared batch equals scipy's expm of [[A, I], [0, 0]] dt to 1e-13."""
     from autopilot.mpc.linearize import discretize_reference
 
     rng = np.random.default_rng(8)
@@ -268,7 +268,45 @@ def test_batched_zoh_equals_expm_of_the_augmented_matrix():
     At_r, Bt_r, Gt_r = discretize_reference(As, Bs, 0.5)
     for got, ref in ((At, At_r), (Gt, Gt_r), (Bt, Bt_r)):
         scale = np.max(np.abs(ref), axis=(1, 2), keepdims=True)
-        assert np.max(np.abs(got - ref) / scale) < 1e-12
+        assert np.max(np.abs(got - ref) / scale) < 1e-13
+
+
+def test_zoh_of_a_badly_scaled_stage_is_exact():
+    """Rows of position-like states (x' = 45 theta, zero columns) are balanced away:
+    still expm to 1e-13, with D a diagonal of exact powers of 2."""
+    from autopilot.mpc import kernels
+    from autopilot.mpc.linearize import discretize_reference
+
+    rng = np.random.default_rng(9)
+    A = 2.0 * rng.normal(size=(NX, NX)) - 3.0 * np.eye(NX)
+    A[:, 9:12] = 0.0                      # nothing depends on the positions
+    A[9:12, :] *= 45.0                    # positions integrate velocity x angle
+    As = np.stack([A, 0.5 * A])
+    Bs = rng.normal(size=(2, NX, NU))
+    d = kernels.balance(np.abs(As).max(axis=0))
+    assert np.all(np.log2(d) == np.round(np.log2(d))) and np.any(d != 1.0)
+    At, Bt, Gt = discretize(As, Bs, 0.5)
+    for got, ref in zip((At, Bt, Gt), discretize_reference(As, Bs, 0.5), strict=True):
+        scale = np.max(np.abs(ref), axis=(1, 2), keepdims=True)
+        assert np.max(np.abs(got - ref) / scale) < 1e-13
+
+
+def test_condensed_stage_response_is_the_input_response_with_T_folded_in():
+    """G[k] column block j = Hu[k, j] for j < hc - 1, and the sum of Hu[k, j >= hc - 1]
+    for the last block (eq. A.2 with T of eq. 37-40), to 1e-13."""
+    from autopilot.mpc import kernels
+
+    A, B, rng = random_system(10)
+    hp, hc = 12, 5
+    At, Bt, _ = discretize(A + 0.1 * rng.normal(size=(hp, NX, NX)),
+                           B + 0.1 * rng.normal(size=(hp, NX, NU)), 0.5)
+    Hu = input_response(At, Bt)                                  # (hp, hp, n, m)
+    G = kernels.stage_response(At, Bt, hc)                       # (hp, n, hc m)
+    for k in range(hp):
+        for j in range(hc):
+            block = Hu[k, j] if j < hc - 1 else Hu[k, hc - 1:].sum(axis=0)
+            got = G[k, :, j * NU:(j + 1) * NU]
+            assert np.max(np.abs(got - block)) <= 1e-13 * max(1.0, np.max(np.abs(block)))
 
 
 def test_a_ctrl_c_that_osqp_caught_is_raised_again():

@@ -135,7 +135,9 @@ def test_state_bound_rows_enter_per_state_and_side(margin):
         plans[form] = (diag, ctrl)
     cond, ctrl = plans["condensed"]
     assert np.max(np.abs(cond.u_plan - plans["sparse"][0].u_plan)) / 4.0 < 1e-4
-    assert cond.slack_max > 0                   # the bound binds (and cannot be held)
+    # the bound binds: the plan's prediction rides it (held, so no slack) at some stage
+    reach = cond.x_pred[1:, 0].max() if side else cond.x_pred[1:, 0].min()
+    assert abs(reach - mid) < 1e-6 and cond.slack_max < 1e-9
     qp = next(iter(ctrl._qp.values()))
     used = {k for k, inst in qp._sets.items() if inst.solver is not None}
     j = list(qp.ib).index(0)

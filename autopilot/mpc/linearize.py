@@ -7,6 +7,12 @@ u^1 .. u^hp, where u^(k+1) acts on interval k (from x^k to x^(k+1)).
 
 import numpy as np
 
+from autopilot.mpc import kernels
+
+
+def _f64(a):
+    return np.ascontiguousarray(a, dtype=np.float64)
+
 
 def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
     """Integrate ``x' = f(x, u)`` with RK4 under a piecewise-constant plan.
@@ -62,12 +68,18 @@ def affine_terms(f_batch, A, B, X, U, F=None):
     """
     if F is None:
         F = f_batch(X, U)
-    return F - np.einsum("kij,kj->ki", A, X) - np.einsum("kij,kj->ki", B, U)
+    return kernels.affine_terms(_f64(F), _f64(A), _f64(B), _f64(X), _f64(U))
 
 
-#: Taylor degree of the scaled ZOH series; with ||A h||_1 <= 1/2 the truncation is
-#: below (1/2)^(K+1) / (K+1)! ~ 2e-14 for K = 12.
-_ZOH_TAYLOR_DEGREE = 12
+#: Taylor degree of the scaled ZOH series and the 1-norm it is used within: with
+#: ||A h||_1 <= 1 the first term left out, (A h)^17 / 18!, is below 1.6e-16.
+_ZOH_TAYLOR_DEGREE = 16
+_ZOH_THETA = 1.0
+#: Paterson-Stockmeyer split of that series: blocks of p terms, Horner in X^p
+_ZOH_P = int(np.ceil(np.sqrt(_ZOH_TAYLOR_DEGREE + 1)))
+_ZOH_COEF = np.zeros((_ZOH_TAYLOR_DEGREE // _ZOH_P + 1, _ZOH_P))
+for _deg in range(_ZOH_TAYLOR_DEGREE + 1):   # 1 / (deg + 1)! at (block, power)
+    _ZOH_COEF[_deg // _ZOH_P, _deg % _ZOH_P] = 1.0 / np.prod(np.arange(1.0, _deg + 2))
 
 
 def discretize(A, B, dt):
@@ -75,12 +87,20 @@ def discretize(A, B, dt):
 
     At = expm(A dt) and Gt = integral_0^dt expm(A s) ds are the top blocks of
     expm([[A, I], [0, 0]] dt) (SPEC sec. 2); Bt = Gt B.  They are computed for all
-    stages together by scaling and squaring on the n x n blocks: a Taylor series of
-    Gt(h) for h = dt / 2^s small enough that ||A h||_1 <= 1/2, then s doublings
-    Gt(2h) = (I + At(h)) Gt(h), At(2h) = At(h)^2.  This is the same matrix
-    exponential as the augmented form (a test checks it against scipy's expm to
-    1e-12), but batched numpy matmuls over the stages make it ~100x faster than
-    scipy.linalg.expm on a stack of 2n x 2n matrices.
+    stages together by scaling and squaring on the n x n blocks:
+
+    * balancing: A~ = D^-1 A D with D a diagonal of powers of 2 (exact in floating
+      point) that evens out row and column norms of the stack's |A| (Osborne's
+      iteration, as LAPACK's gebal).  The position rows (dh/dtheta = V ~ 45 1/s) and
+      their zero columns made ||A dT||_1 ~ 40, 7 squarings; balanced it is ~5, 3.
+    * a Taylor series of Gt~(h) = h sum_k (A~ h)^k / (k+1)! for h = dt / 2^s with
+      ||A~ h||_1 <= 1, evaluated by Paterson-Stockmeyer (6 products for degree 16,
+      not 16), then s doublings Gt(2h) = (I + At(h)) Gt(h), At(2h) = At(h)^2;
+    * At = D At~ D^-1, Gt = D Gt~ D^-1.
+
+    This is the same matrix exponential as the augmented form (a test checks it
+    against scipy's expm to 1e-13), but batched numpy products over the stages make
+    it ~100x faster than scipy.linalg.expm on a stack of 2n x 2n matrices.
 
     Parameters
     ----------
@@ -96,23 +116,33 @@ def discretize(A, B, dt):
     """
     A = np.asarray(A, dtype=float)
     hp, n, _ = A.shape
-    norm = float(np.max(np.abs(A).sum(axis=1))) * dt  # max 1-norm over the stages
-    s = max(0, int(np.ceil(np.log2(norm / 0.5)))) if norm > 0.5 else 0
+    M = np.abs(A).max(axis=0)
+    d = kernels.balance(np.ascontiguousarray(M))
+    to_tilde = d[None, :] / d[:, None]                # A~_ij = A_ij d_j / d_i
+    # the 1-norm of every stage's A~ is at most that of max_k |A~_k|
+    norm = float(np.max((M * to_tilde).sum(axis=0))) * dt
+    s = max(0, int(np.ceil(np.log2(norm / _ZOH_THETA)))) if norm > _ZOH_THETA else 0
     h = dt / 2.0**s
-    Ah = A * h
-    eye = np.eye(n)
-    K = _ZOH_TAYLOR_DEGREE
-    # Horner: Sigma = sum_{k=0..K} (A h)^k / (k+1)!, so Gt(h) = h Sigma, At(h) = I + A h Sigma.
-    inv_fact = 1.0 / np.cumprod(np.arange(1, K + 2, dtype=float))  # 1/1!, 1/2!, ..., 1/(K+1)!
-    Sig = np.broadcast_to(eye * inv_fact[K], (hp, n, n)).copy()
-    for k in range(K - 1, -1, -1):
-        Sig = Ah @ Sig
-        Sig += eye * inv_fact[k]
+    X = A * (to_tilde * h)
+    # Paterson-Stockmeyer: Sigma = sum_b (X^p)^b C_b(X), C_b of degree < p in X.
+    p = _ZOH_P
+    powers = np.empty((p + 1, hp, n, n))
+    powers[0] = np.eye(n)
+    powers[1] = X
+    for k in range(2, p + 1):
+        np.matmul(powers[k - 1], X, out=powers[k])
+    C = np.tensordot(_ZOH_COEF, powers[:p], axes=(1, 0))     # (blocks, hp, n, n)
+    Sig = C[-1]
+    for b in range(len(C) - 2, -1, -1):
+        Sig = C[b] + powers[p] @ Sig
     Gt = Sig * h
-    At = eye + Ah @ Sig
+    At = powers[0] + X @ Sig
     for _ in range(s):
         Gt = Gt + At @ Gt
         At = At @ At
+    back = 1.0 / to_tilde
+    At *= back
+    Gt *= back
     Bt = Gt @ B
     return At, Bt, Gt
 
@@ -138,16 +168,11 @@ def free_response(At, Gt, D, x0, Bt=None, U=None):
     With ``Bt`` and ``U`` it is the whole linear prediction of eq. 16 under the plan
     U; without, the response to U = 0.  Returns the (hp, n) stack x^1 .. x^hp.
     """
-    hp, n, _ = At.shape
-    W = np.empty((hp, n))
-    c = np.einsum("kij,kj->ki", Gt, D)
-    if Bt is not None:
-        c += np.einsum("kij,kj->ki", Bt, U)
-    w = x0
-    for k in range(hp):
-        w = At[k] @ w + c[k]
-        W[k] = w
-    return W
+    with_input = Bt is not None
+    if not with_input:
+        Bt, U = np.zeros((len(At), At.shape[1], 1)), np.zeros((len(At), 1))
+    return kernels.free_response(_f64(At), _f64(Gt), _f64(D), _f64(x0), _f64(Bt), _f64(U),
+                                 with_input)
 
 
 def input_response(At, Bt):

@@ -40,7 +40,7 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
-from autopilot.mpc.linearize import input_response
+from autopilot.mpc import kernels
 
 
 def control_horizon_map(hp, hc):
@@ -184,6 +184,7 @@ class _OSQPForm:
         self.y = None
         self._shift_idx = None  # row permutation that moves the duals one stage on
         self._fresh = False  # forget() was called: reset rho and duals at the next solve
+        self._rho_moved = False  # a solve since the last reset adapted rho
 
     def forget(self):
         """Start the next solve as a freshly set-up solver would: iterate, duals and rho.
@@ -211,6 +212,13 @@ class _OSQPForm:
         """Indices taking block k+1 to block k (last block kept) for rows at offset."""
         src = np.minimum(np.arange(n_blocks) + 1, n_blocks - 1)
         return (offset + src[:, None] * block + np.arange(block)[None, :]).ravel()
+
+    def _run(self):
+        """One OSQP solve, noting whether it adapted rho."""
+        res = _solve_once(self.solver)
+        if int(res.info.rho_updates) > 0:
+            self._rho_moved = True
+        return res
 
     def _solve(self, Pvals, q, Avals, l, u, x_warm):
         """Solve with OSQP: coarse ADMM plus polishing, refined only when needed.
@@ -248,12 +256,16 @@ class _OSQPForm:
                 # Every QP starts from the configured rho: OSQP keeps the rho it
                 # adapted to in the last solve (a refinement can leave it far off),
                 # and a stale rho cost the descent at idle up to 2000 more iterations.
-                self.solver.update_settings(rho=self.settings.get("rho", OSQP_DEFAULT_RHO))
+                # Resetting it refactors the KKT matrix (66 us of a 0.5 ms QP), so it
+                # is done only when some solve since the last reset moved it.
+                if self._rho_moved or self._fresh:
+                    self.solver.update_settings(rho=self.settings.get("rho", OSQP_DEFAULT_RHO))
+                    self._rho_moved = False
             if self._fresh:  # as at set-up: zero duals
                 self._fresh = False
                 self.y = np.zeros(len(l))
             self.solver.warm_start(x=x_warm, y=self.y)
-            res = _solve_once(self.solver)
+            res = self._run()
             iters = int(res.info.iter)
             polishing = bool(self.settings.get("polishing"))
 
@@ -271,7 +283,7 @@ class _OSQPForm:
                     while not polished(res) and eps > self.eps_refine:
                         eps = max(eps * 0.1, self.eps_refine)
                         self.solver.update_settings(eps_abs=eps, eps_rel=eps)
-                        res = _solve_once(self.solver)
+                        res = self._run()
                         iters += int(res.info.iter)
                 finally:
                     self.solver.update_settings(eps_abs=self.settings["eps_abs"],
@@ -282,6 +294,7 @@ class _OSQPForm:
                     return x, status + " (coarse)", iters
         except Exception as exc:  # a numerical failure is a fallback, never a crash
             self.y = None
+            self._rho_moved = True
             return None, f"error: {type(exc).__name__}: {exc}", iters
         status = str(res.info.status)
         # "solved inaccurate": the iteration limit came first but the residuals meet
@@ -359,6 +372,11 @@ class _ScreenedStateRows:
         return z, status, total + iters
 
 
+def _tile(v, reps):
+    """np.tile for a 1-D v, without its Python-level overhead (4 us a call, here 1)."""
+    return (np.ones((reps, 1)) * v).ravel()
+
+
 def input_scale(u_min, u_max):
     """Each input's bound range, the unit of its decision variable; 1 for a fixed input.
 
@@ -381,29 +399,10 @@ def _input_rows(d: StageData, hc, S):
     rows then fix one input, and OSQP's polishing fails on the singular KKT system
     (a descent at idle took up to 8000 OSQP iterations per QP; issue 16).
     """
-    m = len(d.u0)
-    Uc_ref = d.U_ref[:hc].reshape(-1)
-    du0 = Uc_ref.copy()            # E Uc_ref + U_0: each stage minus the one before,
-    du0[m:] -= Uc_ref[:-m]         # the first minus u^0
-    du0[:m] -= d.u0
-    u_min, u_max = np.tile(d.u_min, hc), np.tile(d.u_max, hc)
-    box_l = (u_min - Uc_ref) / S
-    box_u = (u_max - Uc_ref) / S
-    rate_l = (np.tile(d.udot_min * d.dt, hc) - du0) / S
-    rate_u = (np.tile(d.udot_max * d.dt, hc) - du0) / S
-    # reach of the rate bounds from u^0 at each stage k: u^0 + (k+1) udot dT
-    steps = np.repeat(np.arange(1, hc + 1), m)
-    reach_hi = np.tile(d.u0, hc) + steps * np.tile(d.udot_max * d.dt, hc)
-    reach_lo = np.tile(d.u0, hc) + steps * np.tile(d.udot_min * d.dt, hc)
-    tie = 1e-9 * np.maximum(1.0, np.abs(u_max - u_min))
-    box_u = np.where(reach_hi <= u_max + tie, np.inf, box_u)
-    box_l = np.where(reach_lo >= u_min - tie, -np.inf, box_l)
-    narrow = np.tile((d.u_max - d.u_min <= d.udot_max * d.dt + 1e-12)
-                     & (d.u_min - d.u_max >= d.udot_min * d.dt - 1e-12), hc)
-    first = np.arange(hc * m) < m     # the first stage's rate is from u^0, which is inside
-    rate_u = np.where(narrow & ~first, np.inf, rate_u)
-    rate_l = np.where(narrow & ~first, -np.inf, rate_l)
-    return du0, box_l, box_u, rate_l, rate_u
+    f64 = np.ascontiguousarray
+    return kernels.input_rows(f64(d.U_ref[:hc].reshape(-1)), f64(d.u0, dtype=float),
+                              f64(d.u_min, dtype=float), f64(d.u_max, dtype=float),
+                              f64(d.udot_min * d.dt), f64(d.udot_max * d.dt), f64(S))
 
 
 class _QPForm(_OSQPForm):
@@ -525,16 +524,33 @@ class CondensedQP(_QPForm):
         self.P.add(nc + np.arange(ns), nc + np.arange(ns))
         self.P.freeze()
         self._iu, self._ju = iu, ju
+        self._triu_flat = iu * nc + ju
+        self._slack_P = np.full(ns, 2.0 * self.w_s)
+        # constant pieces of A's values and the row bounds (read only)
+        self._ones_nc, self._ones_ns = np.ones(nc), np.ones(ns)
+        self._zeros_ns, self._inf_ns = np.zeros(ns), np.full(ns, np.inf)
+        self._slack_sign = (np.ones(hp), -np.ones(hp))       # lower rows +s, upper -s
+        self._inf_hp = (np.full(hp, -np.inf), np.full(hp, np.inf))
         er, ec = np.nonzero(self._E)
         self._er, self._ec, self._E_vals = er, ec, self._E[er, ec]
         self._tmap = control_horizon_map(hp, self.hc)
         self._sets: dict[tuple, _RowSet] = {}
+        self._rate_key, self._rate = None, None
         self._step = 0
         #: pairs whose rows came within the margin at the last solution: carried over
         #: as part of the next QP's guess (the active-set guess of the last QP)
         self._hot: set = set()
         self.A = _Pattern((self.n_rows, self.nz))   # for reporting the full size only
         self.A.nnz = 2 * nc + len(er) + 2 * hp * nb * (nc + 1) + ns
+
+    def _rate_terms(self, rt_stack, S):
+        """E S, (E S)' R and 2 (E S)' R (E S): fixed while the weights and bounds are."""
+        key = (rt_stack.tobytes(), S.tobytes())
+        if self._rate_key != key:
+            Esc = self._E * S
+            EtR = Esc.T * rt_stack
+            self._rate_key, self._rate = key, (Esc, EtR, 2.0 * (EtR @ Esc))
+        return self._rate
 
     def _instance(self, pairs) -> _RowSet:
         """The cached instance for a set of pairs (set up at its first solve)."""
@@ -568,52 +584,49 @@ class CondensedQP(_QPForm):
         t0 = time.perf_counter()
         hp, hc, m, nb, nc = self.hp, self.hc, self.m, self.nb, self.nc
         S_m = input_scale(d.u_min, d.u_max)
-        S = np.tile(S_m, hc)
-        # Hu (eq. A.2) as blocks Hu[i, j]: u^(j+1) -> x^(i+1); then T folds stages >= hc.
-        Hu = input_response(d.At, d.Bt)
-        Hc = Hu[:, :hc].copy()
-        Hc[:, hc - 1] += Hu[:, hc:].sum(axis=1)
+        S = _tile(S_m, hc)
+        # G[k]: x^(k+1) per unit delta (eq. A.2 with T of eq. 37-40 folded in, scaled)
+        G = kernels.stage_response(np.ascontiguousarray(d.At, dtype=float),
+                                   np.ascontiguousarray(d.Bt * S_m, dtype=float), hc)
         iq = np.flatnonzero(d.qt > 0)
-        Gq = Hc[:, :, iq, :].transpose(0, 2, 1, 3).reshape(hp * len(iq), nc) * S
+        Gq = G[:, iq, :].reshape(hp * len(iq), nc)
         e0 = (d.X_ref[:, iq] - d.x_sp[iq]).reshape(-1)
-        qt_stack = np.tile(d.qt[iq], hp)
-        rt_stack = np.tile(d.rt, hc)
+        qt_stack = _tile(d.qt[iq], hp)
+        rt_stack = _tile(d.rt, hc)
         du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
-        Esc = self._E * S
-        GtQ = Gq.T * qt_stack
-        EtR = Esc.T * rt_stack
-        H2 = 2.0 * (GtQ @ Gq + EtR @ Esc)             # OSQP's P = 2 H (eq. 34-36)
+        Esc, EtR, EtRE2 = self._rate_terms(rt_stack, S)
+        GtQ2 = Gq.T * (2.0 * qt_stack)
+        H2 = GtQ2 @ Gq
+        H2 += EtRE2                                   # OSQP's P = 2 H (eq. 34-36)
         q = np.empty(self.nz)
-        q[:nc] = 2.0 * (GtQ @ e0 + EtR @ du0)
+        q[:nc] = GtQ2 @ e0 + EtR @ (2.0 * du0)
         q[nc:] = self.w_l
-        ns = self.ns
-        Pvals = np.concatenate([H2[self._iu, self._ju], np.full(ns, 2.0 * self.w_s)])
+        Pvals = np.concatenate([H2.ravel().take(self._triu_flat), self._slack_P])
         pairs = []
         if nb:
             typ_b = d.x_typ[d.ib]
             # Gb[j]: the hp rows of bounded state j (stage k: x^(k+1)_b / typ_b vs delta)
-            Gb = (Hc[:, :, d.ib, :].transpose(2, 0, 1, 3).reshape(nb, hp, nc)
-                  * S / typ_b[:, None, None])
+            Gb = np.ascontiguousarray((G[:, d.ib, :] / typ_b[:, None]).transpose(1, 0, 2))
             xb = d.X_ref[:, d.ib].T / typ_b[:, None]              # (nb, hp)
             lo_b = (d.x_min[d.ib] / typ_b)[:, None] - xb           # rows lo: Gb z + s >= lo
             hi_b = (d.x_max[d.ib] / typ_b)[:, None] - xb           # rows hi: Gb z - s <= hi
             margin = self.screen.margin
-            pairs = [(j, 0) for j in range(nb) if np.any(lo_b[j] > -margin)]
-            pairs += [(j, 1) for j in range(nb) if np.any(hi_b[j] < margin)]
+            pairs = [(int(j), 0) for j in np.flatnonzero(np.any(lo_b > -margin, axis=1))]
+            pairs += [(int(j), 1) for j in np.flatnonzero(np.any(hi_b < margin, axis=1))]
             pairs += [pr for pr in self._hot if pr not in pairs]
         t1 = time.perf_counter()
         z, status, iters = None, "", 0
         for _ in range(2 * nb + 1):
             inst = self._instance(pairs)
-            Avals = [np.ones(nc), self._E_vals]
+            Avals = [self._ones_nc, self._E_vals]
             lo_rows, hi_rows = [box_l, rate_l], [box_u, rate_u]
             for j, side in inst.pairs:
-                Avals += [Gb[j].ravel(), np.full(hp, -1.0 if side else 1.0)]
-                lo_rows.append(np.full(hp, -np.inf) if side else lo_b[j])
-                hi_rows.append(hi_b[j] if side else np.full(hp, np.inf))
-            Avals.append(np.ones(ns))
-            lo_rows.append(np.zeros(ns))
-            hi_rows.append(np.full(ns, np.inf))
+                Avals += [Gb[j].ravel(), self._slack_sign[side]]
+                lo_rows.append(self._inf_hp[0] if side else lo_b[j])
+                hi_rows.append(hi_b[j] if side else self._inf_hp[1])
+            Avals.append(self._ones_ns)
+            lo_rows.append(self._zeros_ns)
+            hi_rows.append(self._inf_ns)
             z, status, it = inst._solve(Pvals, q, np.concatenate(Avals),
                                         np.concatenate(lo_rows), np.concatenate(hi_rows),
                                         np.zeros(self.nz))
@@ -623,15 +636,15 @@ class CondensedQP(_QPForm):
             v = Gb @ z[:nc]                                        # (nb, hp)
             sl = z[nc:, None]
             tol = 1e-6
-            bad = [(j, 0) for j in range(nb) if (j, 0) not in inst.pairs
-                   and np.any(v[j] + sl[j] < lo_b[j] - tol)]
-            bad += [(j, 1) for j in range(nb) if (j, 1) not in inst.pairs
-                    and np.any(v[j] - sl[j] > hi_b[j] + tol)]
+            bad = [(int(j), 0) for j in np.flatnonzero(np.any(v + sl < lo_b - tol, axis=1))
+                   if (int(j), 0) not in inst.pairs]
+            bad += [(int(j), 1) for j in np.flatnonzero(np.any(v - sl > hi_b + tol, axis=1))
+                    if (int(j), 1) not in inst.pairs]
             if not bad:
                 margin = self.screen.margin
-                self._hot = ({(j, 0) for j in range(nb) if np.any(v[j] + sl[j] - lo_b[j] < margin)}
-                             | {(j, 1) for j in range(nb)
-                                if np.any(hi_b[j] - v[j] + sl[j] < margin)})
+                near_lo = np.flatnonzero(np.any(v + sl - lo_b < margin, axis=1))
+                near_hi = np.flatnonzero(np.any(hi_b - v + sl < margin, axis=1))
+                self._hot = {(int(j), 0) for j in near_lo} | {(int(j), 1) for j in near_hi}
                 break
             pairs = list(inst.pairs) + bad
         t2 = time.perf_counter()
@@ -642,7 +655,7 @@ class CondensedQP(_QPForm):
         du = du0 + Esc @ delta
         cost = float(e @ (qt_stack * e) + du @ (rt_stack * du))
         dU = (S * delta).reshape(hc, m)[self._tmap]
-        X_lin = d.X_ref + np.einsum("ijnm,jm->in", Hu, dU)
+        X_lin = d.X_ref + (G.reshape(hp * self.n, nc) @ delta).reshape(hp, self.n)
         return QPResult(d.U_ref + dU, X_lin, cost, float(np.max(z[nc:], initial=0.0)),
                         status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)
 
