@@ -112,7 +112,8 @@ def describe_mission(mission: Mission) -> dict:
         as ``{"relative_deg": D}``), ``q``, ``r``, ``typical`` (held states),
         ``bounds`` (``inputs`` / ``rates`` / ``states``: ``min``, ``max``, ``leg`` when
         the leg overrides it, and for inputs ``c172p_limit``: the ends set by the
-        aircraft's physical range) and ``end``.
+        aircraft's physical range) and ``end``; ``faults``: one line per fault of the
+        ``faults:`` list, in time order.
     """
     s = mission.settings
     legs = []
@@ -138,7 +139,7 @@ def describe_mission(mission: Mission) -> dict:
     return {"name": mission.name, "path": mission.path, "description": mission.description,
             "initial": dict(vars(mission.initial)), "controller": scalars,
             "overrides": dict(mission.overrides), "longest_s": mission.longest_s,
-            "legs": legs}
+            "legs": legs, "faults": [f.describe() for f in mission.faults]}
 
 
 def _pairs(d: dict, fmt=_g) -> str:
@@ -230,6 +231,9 @@ def format_mission(desc: dict) -> str:
             "    states      " + (_pairs(b["states"], _bound_text) or "unbounded"),
             "    ends        " + _end_text(leg["end"]),
         ]
+    faults = desc.get("faults") or []
+    lines.append(f"  faults      {len(faults) or 'none'}")
+    lines += [f"    faults[{k}]  {text}" for k, text in enumerate(faults)]
     return "\n".join(lines)
 
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from autopilot import limits
 from autopilot.errors import AutopilotError
+from autopilot.faultfile import parse_faults
 from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
 from autopilot.sequencer import (  # noqa: F401 - the sequencer's names, as before
     ActiveLeg,
@@ -239,6 +240,8 @@ class Mission:
     description : str
     plant : PlantLoading
         The plant-only loading (``plant:``; default: the aircraft as it comes).
+    faults : tuple of autopilot.faults.Fault
+        The ``faults:`` list, in time order (default: none).
     """
 
     name: str
@@ -249,6 +252,7 @@ class Mission:
     overrides: dict = field(default_factory=dict)
     description: str = ""
     plant: PlantLoading = field(default_factory=PlantLoading)
+    faults: tuple = ()
 
     def plant_kwargs(self) -> dict:
         """Keyword arguments for ``C172Plant.reset``: initial condition and loading."""
@@ -293,7 +297,7 @@ def _unit_word(state: str) -> str:
 # ---------------------------------------------------------------------------------
 
 _TOP_REQUIRED = ("mission", "initial", "legs")
-_TOP_OPTIONAL = ("description", "controller", "bounds", "plant")
+_TOP_OPTIONAL = ("description", "controller", "bounds", "plant", "faults")
 _LEG_REQUIRED = ("name", "setpoints", "end")
 _LEG_OPTIONAL = ("q", "r", "typical", "bounds")
 
@@ -377,8 +381,11 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
                    f"legs[{seen[leg.name]}]; "
                    "allowed: a name unique within the mission")
         seen[leg.name] = i
+    longest_s = float(sum(leg.end.longest_s for leg in legs))
+    faults = parse_faults(c, data["faults"], longest_s) if "faults" in data else ()
     return Mission(name=name, path=shown, initial=initial, settings=settings, legs=legs,
-                   overrides=overrides, description=description, plant=loading)
+                   overrides=overrides, description=description, plant=loading,
+                   faults=faults)
 
 
 def _parse_plant(c: _Checker, raw) -> PlantLoading:

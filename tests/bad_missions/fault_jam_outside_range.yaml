@@ -1,0 +1,10 @@
+# expect: faults[0].value: 25 is out of range; allowed: from -14.9972 to 19.9962 deg (Stevens-Lewis signs, the c172p's range)
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: a
+    setpoints: {h_m: 1000}
+    q: {h_m: 10}
+    end: {duration_s: 60}
+faults:
+  - {at_s: 10, kind: jam, input: da_deg, value: 25}

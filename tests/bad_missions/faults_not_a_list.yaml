@@ -1,0 +1,9 @@
+# expect: faults: is a mapping; allowed: a list of faults in time order, e.g. [{at_s: 30, kind: engine}]
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: a
+    setpoints: {h_m: 1000}
+    q: {h_m: 10}
+    end: {duration_s: 60}
+faults: {at_s: 10, kind: engine}
