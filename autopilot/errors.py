@@ -3,8 +3,8 @@
 ``AutopilotError`` is for anything a user can cause (a bad mission file, an
 unreachable set point, a trim that cannot be met): the CLI prints its message as
 one line and exits with code 2.  ``PlantHealthError`` ends a flight cleanly when the
-simulated aircraft is no longer flying (NaN state, ground contact, engine stopped):
-the flight log is kept and the CLI exits with code 3.
+simulated aircraft is no longer flying (NaN state, ground contact): the flight log is
+kept and the CLI exits with code 3.  A stopped engine is not one: the aircraft glides.
 """
 
 
@@ -20,7 +20,7 @@ class PlantHealthError(Exception):
     t_s : float
         Simulation time of the event, seconds.
     cause : str
-        Short machine-readable cause: ``"nan"``, ``"ground"`` or ``"engine"``.
+        Short machine-readable cause: ``"nan"`` or ``"ground"``.
     detail : str
         Human-readable description.
     """

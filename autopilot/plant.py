@@ -23,6 +23,7 @@ import numpy as np
 from autopilot import jsbsim_props as jp
 from autopilot import limits
 from autopilot.errors import AutopilotError, PlantHealthError
+from autopilot.faults import SensorFaults
 from autopilot.states import (
     ALPHA,
     BETA,
@@ -154,6 +155,8 @@ class C172Plant:
         self.last_clipped: tuple[str, ...] = ()
         self._u = np.zeros(NU)
         self._u_trim = np.zeros(NU)
+        self._jammed: dict[int, float] = {}  # input index -> where it is stuck (S-L)
+        self.sensors = SensorFaults()
         self._pos_offset_m = np.zeros(2)
         self._fresh_derivs = False
         self._directives: list[Path] = []
@@ -278,6 +281,8 @@ class C172Plant:
         if h_m < MIN_H_AGL_M:
             raise AutopilotError(f"cannot trim {what}: h must be at least {MIN_H_AGL_M} m")
         fdm = self._fdm
+        self._jammed.clear()  # a new flight: no fault of the last one survives
+        self.sensors.clear()
         self._set_freeze(False)
         # run_ic overwrites the atmosphere's wind with the IC's wind (measured), and
         # JSBSim's full trim fails with any IC wind (measured, 5 m/s head or cross), so
@@ -435,7 +440,7 @@ class C172Plant:
         return np.array([thtl, de, -left_ail, dr])
 
     def commanded(self) -> np.ndarray:
-        """The last commanded u after clipping, [thtl, de_deg, da_deg, dr_deg]."""
+        """The last commanded u after clipping and jams, [thtl, de_deg, da_deg, dr_deg]."""
         return self._u.copy()
 
     def apply(self, u) -> tuple[str, ...]:
@@ -443,6 +448,7 @@ class C172Plant:
 
         Clips to the aircraft's physical range (``autopilot.limits.PHYSICAL_U_MIN/MAX``)
         and zeroes JSBSim's pitch/roll/yaw trim commands so this owns the deflection.
+        A jammed input (:meth:`jam`) gets its jammed value whatever u asks.
 
         Parameters
         ----------
@@ -458,6 +464,8 @@ class C172Plant:
             raise ValueError(f"apply: non-finite input u = {u.tolist()}")
         uc = np.clip(u, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
         self.last_clipped = tuple(INPUT_NAMES[i] for i in range(NU) if uc[i] != u[i])
+        for i, value in self._jammed.items():  # a stuck input stays where it is stuck
+            uc[i] = value
         for node, cmd in zip(self._cmd_nodes, sl_to_jsbsim_cmd(uc), strict=True):
             node.set_double_value(float(cmd))
         for node in self._trim_nodes:
@@ -485,20 +493,20 @@ class C172Plant:
         Raises
         ------
         autopilot.errors.PlantHealthError
-            On a NaN state, ground contact (h AGL < 10 m) or a stopped engine.
+            On a NaN state or ground contact (h AGL < 10 m).  A stopped engine is not
+            one: the aircraft glides on (:meth:`fail_engine`).
         """
         if u is not None:
             self.apply(u)
         n_steps = max(1, int(round(seconds / self.dt_s)))
         run = self._fdm.run
-        n_vt, n_agl, n_run = self._n_vt, self._n_h_agl, self._n_running
+        n_vt, n_agl = self._n_vt, self._n_h_agl
         min_agl_ft = MIN_H_AGL_M * M_TO_FT
         for _ in range(n_steps):
             self._update_mixture()
             run()
             vt = n_vt.get_double_value()
-            if not math.isfinite(vt) or n_agl.get_double_value() < min_agl_ft or \
-                    n_run.get_double_value() < 0.5:
+            if not math.isfinite(vt) or n_agl.get_double_value() < min_agl_ft:
                 self._check_health(self.state())
         self._fresh_derivs = False
         x = self.state()
@@ -518,7 +526,7 @@ class C172Plant:
         self._n_mixture.set_double_value(min(1.0, max(0.0, ratio)))
 
     def _check_health(self, x: np.ndarray) -> None:
-        """Raise PlantHealthError if x has NaNs, the aircraft is low or the engine stopped."""
+        """Raise PlantHealthError if x has NaNs or the aircraft is low (ground contact)."""
         if not np.all(np.isfinite(x)):
             bad = [n for n, v in zip(("vt", "alpha", "beta", "phi", "theta", "psi", "p", "q",
                                       "r", "xN", "yE", "h"), x, strict=True)
@@ -528,13 +536,70 @@ class C172Plant:
         if h_agl_m < MIN_H_AGL_M:
             raise PlantHealthError(self.t_s, "ground",
                                    f"h AGL = {h_agl_m:.1f} m < {MIN_H_AGL_M:.0f} m")
-        if self._n_running.get_double_value() < 0.5:
-            rpm = self.get(jp.PROP_ENGINE_RPM)
-            raise PlantHealthError(self.t_s, "engine", f"engine stopped (rpm {rpm:.0f})")
 
-    def stop_engine(self) -> None:
-        """Switch the magnetos off (for tests); the next ``advance`` raises "engine"."""
+    # ------------------------------------------------------------------ faults
+    def fail_engine(self) -> None:
+        """Stop the engine for good: the magnetos off.
+
+        docs/jsbsim-c172p.md, "Loading, engine failure, glide": the propeller stops
+        with it (no windmilling) and ``propulsion/engine/set-running`` reads 0.  The
+        flight goes on (a glide); :meth:`engine_running` tells.
+        """
         self.set(jp.PROP_MAGNETO_CMD, 0)
+
+    def engine_running(self) -> bool:
+        """Whether JSBSim's engine runs (``propulsion/engine/set-running``)."""
+        return self._n_running.get_double_value() >= 0.5
+
+    def jam(self, i: int, value: float) -> None:
+        """Stick input ``i`` at ``value`` from now on, whatever :meth:`apply` asks.
+
+        Parameters
+        ----------
+        i : int
+            The input (``autopilot.states`` THTL, DE, DA, DR).
+        value : float
+            Where it is stuck, in u's units (throttle 0..1, S-L degrees), inside the
+            aircraft's physical range.  The c172p's FCS has nothing beyond scaling
+            between command and position (docs/jsbsim-c172p.md, "Loading, engine
+            failure, glide"), so the command sent is the jammed value and the surface
+            is there from the next JSBSim step on.
+        """
+        i, value = int(i), float(value)
+        lo, hi = limits.PHYSICAL_U_MIN[i], limits.PHYSICAL_U_MAX[i]
+        if not lo <= value <= hi:
+            raise AutopilotError(f"jam {INPUT_NAMES[i]} at {value:g}: allowed {lo:g} to "
+                                 f"{hi:g}")
+        self._jammed[i] = value
+        self.apply(self._u)
+
+    def unjam(self, i: int) -> None:
+        """Free input ``i`` again; it follows the next :meth:`apply`."""
+        self._jammed.pop(int(i), None)
+
+    def jammed(self) -> dict:
+        """The stuck inputs now: input index -> value."""
+        return dict(self._jammed)
+
+    def fail_sensor(self, i: int, mode: str, bias: float | None = None) -> None:
+        """Fail the sensor of state ``i``: ``"nan"``, ``"freeze"`` (at its value now)
+        or ``"bias"`` (``bias`` added, state units); :meth:`measure` shows it."""
+        self.sensors.set(i, mode, bias, self.state())
+
+    def repair_sensor(self, i: int) -> None:
+        """The sensor of state ``i`` reads the truth again."""
+        self.sensors.clear(i)
+
+    def measure(self) -> np.ndarray:
+        """The state as the sensors report it (:class:`autopilot.faults.SensorFaults`).
+
+        Without a sensor fault it equals :meth:`state`, which stays the truth.
+
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+        """
+        return self.sensors.read(self.state())
 
     # ------------------------------------------------------------------ disturbances
     def _write_ic_motion(self, x, wind_ned_mps):

@@ -181,15 +181,6 @@ def test_untrimmable_condition_raises_autopilot_error(plant):
         plant.reset(vt_mps=15.0)
 
 
-def test_engine_stop_raises_health_error(plant):
-    plant.reset()
-    plant.stop_engine()
-    with pytest.raises(PlantHealthError) as info:
-        plant.advance(1.0)
-    assert info.value.cause == "engine"
-    assert info.value.t_s < 0.1
-
-
 def test_ground_contact_raises_health_error(plant):
     plant.reset(h_m=60.0)
     u = plant.trim_controls()

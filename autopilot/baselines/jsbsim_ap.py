@@ -77,6 +77,10 @@ class C172xAutopilotPlant(C172Plant):
         As for :class:`C172Plant`.
     """
 
+    #: c172ap moves the surfaces (through the trim sums), so a jam cannot be sent as
+    #: the surface command: the flight runner refuses a jam fault on this plant
+    can_jam = False
+
     def __init__(self, run_dir=None):
         super().__init__(aircraft="c172x", run_dir=run_dir, lean_mixture=True)
 

@@ -1,0 +1,106 @@
+"""The plant's faults against real JSBSim (no mocks): engine failure, jams, sensors.
+
+Expected figures are from docs/jsbsim-c172p.md ("Loading, engine failure, glide",
+"Signs") unless said otherwise.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from autopilot import jsbsim_props as jp
+from autopilot.plant import C172Plant
+from autopilot.states import DA, DR, NX, PSI, VT, XN, H
+
+
+@pytest.fixture(scope="module")
+def plant():
+    """One plant shared by the tests (a reset clears every fault)."""
+    return C172Plant()
+
+
+def test_engine_failure_stops_the_propeller_and_the_flight_goes_on(plant):
+    plant.reset(h_m=1500.0)
+    assert plant.engine_running()
+    plant.fail_engine()
+    x = plant.advance(20.0)  # no PlantHealthError: an engine stop is not one any more
+    assert not plant.engine_running()
+    assert plant.get(jp.PROP_ENGINE_RPM) == 0.0  # no windmilling
+    assert plant.get(jp.PROP_THRUST_LBS) == pytest.approx(0.0, abs=1e-6)
+    assert x[H] < 1500.0 - 10.0 and x[XN] > 500.0  # without thrust it descends, flying
+    assert np.all(np.isfinite(x))
+
+
+def test_reset_restarts_a_failed_engine(plant):
+    plant.reset()
+    plant.fail_engine()
+    plant.advance(5.0)
+    plant.reset()
+    plant.advance(1.0)
+    assert plant.engine_running() and plant.get(jp.PROP_ENGINE_RPM) > 1500.0
+
+
+def test_a_jammed_surface_stays_where_it_is_stuck_until_unjammed(plant):
+    plant.reset()
+    u = plant.trim_controls()
+    plant.jam(DA, 3.0)  # takes effect at once, on the last command
+    assert plant.commanded()[DA] == 3.0
+    asked = u.copy()
+    asked[DA], asked[DR] = -10.0, 2.0
+    plant.apply(asked)
+    plant.advance(0.5)
+    got = plant.controls()
+    assert got[DA] == pytest.approx(3.0, abs=1e-3)  # the surface, read back (S-L)
+    assert got[DR] == pytest.approx(2.0, abs=1e-3)  # the others follow their commands
+    assert plant.commanded()[DA] == 3.0 and plant.jammed() == {DA: 3.0}
+    assert plant.last_clipped == ()  # a jam is not a clip
+    plant.unjam(DA)
+    plant.apply(asked)
+    plant.advance(0.5)
+    assert plant.controls()[DA] == pytest.approx(-10.0, abs=1e-3)
+    assert plant.jammed() == {}
+
+
+def test_a_jam_outside_the_physical_range_is_refused(plant):
+    from autopilot.errors import AutopilotError
+
+    plant.reset()
+    with pytest.raises(AutopilotError, match=r"jam da at 25: allowed -14\.997.* to 19\.996"):
+        plant.jam(DA, 25.0)
+
+
+def test_reset_clears_jams_and_sensor_faults(plant):
+    plant.reset()
+    plant.jam(DR, 5.0)
+    plant.fail_sensor(VT, "nan")
+    plant.reset()
+    assert plant.jammed() == {}
+    np.testing.assert_array_equal(plant.measure(), plant.state())
+
+
+def test_measure_reports_sensor_faults_while_state_stays_the_truth(plant):
+    plant.reset(psi_deg=359.0)
+    u = plant.trim_controls()
+    u[DA] -= 2.0  # roll right: the heading moves
+    plant.apply(u)
+    x0 = plant.state()
+    np.testing.assert_array_equal(plant.measure(), x0)  # no fault: the truth
+    plant.fail_sensor(VT, "nan")
+    plant.fail_sensor(PSI, "freeze")
+    plant.fail_sensor(H, "bias", 5.0)
+    x1 = plant.advance(5.0)
+    m = plant.measure()
+    assert math.isnan(m[VT]) and math.isfinite(plant.state()[VT])
+    assert m[PSI] == x0[PSI] and x1[PSI] != x0[PSI]  # stuck at the value at the start
+    assert m[H] == pytest.approx(x1[H] + 5.0, abs=1e-9)
+    others = [i for i in range(NX) if i not in (VT, PSI, H)]
+    np.testing.assert_array_equal(m[others], x1[others])
+    plant.repair_sensor(VT)
+    assert plant.measure()[VT] == plant.state()[VT]
+
+
+def test_a_heading_bias_wraps_to_0_360(plant):
+    plant.reset(psi_deg=359.0)
+    plant.fail_sensor(PSI, "bias", math.radians(3.0))
+    assert math.degrees(plant.measure()[PSI]) == pytest.approx(2.0, abs=1e-6)

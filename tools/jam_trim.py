@@ -1,0 +1,156 @@
+"""The trims a jammed surface leaves the c172p: what the free surfaces must hold.
+
+Usage, from the repository root with the package installed (``pip install -e .``)::
+
+    python tools/jam_trim.py                         # aileron +3 deg and rudder +5 deg
+    python tools/jam_trim.py --input dr_deg --value 5 --rates -5 0 5
+
+For a surface stuck at a value (Stevens-Lewis degrees), two sets of figures:
+
+* **model trims** (the controller's own model, ``autopilot.model.C172Model``): steady
+  level flight at ``--vt`` m/s and ``--h`` m with that surface fixed, straight and in
+  steady turns at the given heading rates (deg/s, + to the right).  Unknowns: alpha,
+  beta, bank, pitch, throttle, elevator and the free lateral surface; the body rates
+  are the turn's components.  The sideslip and bank the jam leaves, and how much of
+  the free surfaces' range the trim takes;
+* **JSBSim's response** (``autopilot.plant.C172Plant``): the c172p trimmed straight and
+  level, the surface jammed, every other control held at the trim, for ``--hold-s``
+  seconds: the largest sideslip, bank and roll rate -- what happens before any
+  controller reacts.
+
+Prints a table and writes ``jam_trim.json`` (``--out``).  docs/jsbsim-c172p.md ("Loading,
+engine failure, glide") and ``autopilot.faults`` cite these figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from autopilot.limits import PHYSICAL_U_MAX, PHYSICAL_U_MIN
+from autopilot.model import C172Model
+from autopilot.plant import C172Plant
+from autopilot.states import ALPHA, BETA, INPUT_NAMES, PHI, THETA, VT, H, P, Q, R
+
+INPUT_KEYS = {"de_deg": 1, "da_deg": 2, "dr_deg": 3}
+
+
+def model_trim(model, vt_mps: float, h_m: float, i_jam: int, value: float,
+               psi_dot_dps: float, z0=None):
+    """A steady level turn (or straight flight) of the model with input i_jam fixed.
+
+    Returns
+    -------
+    (dict, numpy.ndarray)
+        The trim's figures in degrees, and the solution (a start for the next one).
+    """
+    w = math.radians(psi_dot_dps)
+    free = [j for j in (1, 2, 3) if j != i_jam]
+
+    def unpack(z):
+        al, be, ph, th, thtl, u1, u2 = z
+        x = np.zeros(12)
+        x[VT], x[ALPHA], x[BETA], x[PHI], x[THETA], x[H] = vt_mps, al, be, ph, th, h_m
+        x[P] = -w * math.sin(th)
+        x[Q] = w * math.sin(ph) * math.cos(th)
+        x[R] = w * math.cos(ph) * math.cos(th)
+        u = np.zeros(4)
+        u[0], u[free[0]], u[free[1]], u[i_jam] = thtl, u1, u2, value
+        return x, u
+
+    def resid(z):
+        x, u = unpack(z)
+        f = model.f(x, u)
+        return [f[VT], 10 * f[ALPHA], 10 * f[BETA], f[P], f[Q], f[R], 0.1 * f[H]]
+
+    lo = [-0.2, -0.5, -1.2, -0.5, 0.0, PHYSICAL_U_MIN[free[0]], PHYSICAL_U_MIN[free[1]]]
+    hi = [0.3, 0.5, 1.2, 0.5, 1.0, PHYSICAL_U_MAX[free[0]], PHYSICAL_U_MAX[free[1]]]
+    z0 = np.array([0.036, 0.0, 0.0, 0.036, 0.65, 0.0, 0.0]) if z0 is None else z0
+    sol = least_squares(resid, np.clip(z0, lo, hi), bounds=(lo, hi), xtol=1e-12,
+                        ftol=1e-12, gtol=1e-12)
+    x, u = unpack(sol.x)
+    out = {"psi_dot_dps": psi_dot_dps, "residual": float(np.sqrt(2 * sol.cost)),
+           "alpha_deg": math.degrees(x[ALPHA]), "beta_deg": math.degrees(x[BETA]),
+           "phi_deg": math.degrees(x[PHI]), "thtl": float(u[0])}
+    for j in free:
+        out[f"{INPUT_NAMES[j]}_deg"] = float(u[j])
+    return out, sol.x
+
+
+def jsbsim_hold(plant: C172Plant, vt_mps: float, h_m: float, i_jam: int, value: float,
+                hold_s: float) -> dict:
+    """JSBSim's response to the jam with the other controls held at the trim."""
+    plant.reset(h_m=h_m, vt_mps=vt_mps)
+    u = plant.trim_controls()
+    plant.apply(u)
+    plant.jam(i_jam, value)
+    xs, ts = [], []
+    dt = plant.dt_s
+    for k in range(int(round(hold_s / dt))):
+        xs.append(plant.advance(dt))
+        ts.append((k + 1) * dt)
+    X, t = np.array(xs), np.array(ts)
+    kb = int(np.argmax(np.abs(X[:, BETA])))
+    return {"hold_s": hold_s, "trim_u": [float(v) for v in u],
+            "max_abs_beta_deg": float(np.degrees(abs(X[kb, BETA]))), "at_s": float(t[kb]),
+            "max_abs_phi_deg": float(np.degrees(np.max(np.abs(X[:, PHI])))),
+            "max_abs_p_dps": float(np.degrees(np.max(np.abs(X[:, P]))))}
+
+
+def main(argv=None) -> int:
+    """Print and write the figures; exit 0."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--input", choices=sorted(INPUT_KEYS), action="append",
+                    help="the jammed input (repeat for several; default da_deg and dr_deg)")
+    ap.add_argument("--value", type=float, action="append",
+                    help="where it is stuck, S-L deg (one per --input; default 3 and 5)")
+    ap.add_argument("--rates", type=float, nargs="+", default=[-4, -2, 0, 2, 4, 5],
+                    help="heading rates of the model trims, deg/s (+ right)")
+    ap.add_argument("--vt", type=float, default=45.0)
+    ap.add_argument("--h", type=float, default=1000.0)
+    ap.add_argument("--hold-s", type=float, default=5.0)
+    ap.add_argument("--out", type=Path, default=None,
+                    help="directory for jam_trim.json (default runs/jam-trim-<timestamp>)")
+    args = ap.parse_args(argv)
+    jams = list(zip(args.input or ["da_deg", "dr_deg"], args.value or [3.0, 5.0],
+                    strict=False))
+    out = args.out or Path("runs") / f"jam-trim-{time.strftime('%Y%m%d-%H%M%S')}"
+    out.mkdir(parents=True, exist_ok=True)
+    model, plant = C172Model(), C172Plant(run_dir=out / ".jsbsim")
+    result = {"command": " ".join(["python", "tools/jam_trim.py", *(argv or sys.argv[1:])]),
+              "vt_mps": args.vt, "h_m": args.h, "jams": []}
+    for key, value in jams:
+        i = INPUT_KEYS[key]
+        print(f"{key} stuck at {value:+g} deg, {args.vt:g} m/s, {args.h:g} m")
+        rows, z = [], None
+        for rate in sorted(args.rates, key=abs):  # from straight flight outwards
+            row, z_new = model_trim(model, args.vt, args.h, i, value, rate, z)
+            z = z_new if abs(rate) < 1e-9 or z is None else z
+            rows.append(row)
+        rows.sort(key=lambda r: r["psi_dot_dps"])
+        for r in rows:
+            free = "  ".join(f"{k} {v:+6.2f}" for k, v in r.items()
+                             if k.endswith("_deg") and k[:2] in ("de", "da", "dr"))
+            print(f"  model trim, heading rate {r['psi_dot_dps']:+5.1f} deg/s: beta "
+                  f"{r['beta_deg']:+6.2f}  phi {r['phi_deg']:+6.2f}  thtl {r['thtl']:.3f}  "
+                  f"{free}  (residual {r['residual']:.1e})")
+        hold = jsbsim_hold(plant, args.vt, args.h, i, value, args.hold_s)
+        print(f"  JSBSim, other controls held at the trim for {args.hold_s:g} s: max |beta| "
+              f"{hold['max_abs_beta_deg']:.2f} deg (at {hold['at_s']:.2f} s), max |phi| "
+              f"{hold['max_abs_phi_deg']:.1f} deg, max |p| {hold['max_abs_p_dps']:.1f} deg/s")
+        result["jams"].append({"input": key, "value": value, "model_trims": rows,
+                               "jsbsim_hold": hold})
+    (out / "jam_trim.json").write_text(json.dumps(result, indent=2) + "\n")
+    print(f"written: {out / 'jam_trim.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
