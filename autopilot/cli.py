@@ -261,6 +261,13 @@ def results_table(summary: dict) -> str:
         lines.append(f"{leg['name'][:18]:<18} {leg.get('ended_by', ''):<12} "
                      f"{(dur if dur is not None else float('nan')):6.1f} {s_txt:>8} "
                      f"{leg.get('fallbacks', 0):3d} {ms_txt:>15}  {states}")
+    events = summary.get("events") or []
+    if events:
+        lines.append("")
+        lines.append("events (summary.json 'events'):")
+    for ev in events:
+        reaction = f" -> {ev['reaction']}" if ev.get("reaction") else ""
+        lines.append(f"  {ev['t_s']:7.1f} s  {ev['kind']:<9} {ev['what']}{reaction}")
     return "\n".join(lines)
 
 

@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.errors import PlantHealthError
+from autopilot.errors import AutopilotError, PlantHealthError
+from autopilot.faults import FaultSchedule
 from autopilot.flightlog import FlightLog
 from autopilot.mission import Mission, Sequencer
 from autopilot.mpc.settings import MPCSettings
@@ -86,6 +87,24 @@ class FlightResult:
             self.status, EXIT_INTERRUPTED)
 
 
+def _fault_schedule(mission: Mission, plant) -> FaultSchedule:
+    """The mission's :class:`FaultSchedule`, checked against the plant: a jam needs a
+    plant whose surfaces follow the controller's commands.  Without faults it still
+    records the estimator's flags."""
+    jams = [f.index for f in mission.faults if f.kind == "jam"]
+    if jams and not getattr(plant, "can_jam", True):
+        raise AutopilotError(f"{mission.path}: faults[{jams[0]}]: a jam needs a plant whose "
+                             f"surfaces the controller commands, and "
+                             f"{type(plant).__name__}'s are its own autopilot's; allowed: "
+                             "a jam with inl-mpc, lmpc or pid")
+    return FaultSchedule(mission.faults, mission.settings)
+
+
+def _glide(faults) -> dict:
+    """The summary's ``glide`` entry: which target flew after an engine failure."""
+    return {"glide": faults.report()["glide"]}
+
+
 def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool = True,
         progress=None, plant_log: bool = False, flightgear: tuple | None = None,
         extra: dict | None = None, stop_after_s: float | None = None,
@@ -141,9 +160,11 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     if flightgear is not None:
         plant.enable_flightgear(flightgear[0], int(flightgear[1]))
 
+    faults = _fault_schedule(mission, plant)
     x = plant.reset(**mission.plant_kwargs())
     u = np.asarray(plant.trim_controls(), dtype=float)
     info = {"trim_controls": u.tolist(), **(extra or {})}
+    info.update(faults.report())  # the same lists, filled in as the flight goes
     log = FlightLog(out_dir, mission, extra=info)
     seq = Sequencer(mission)
     total_s = mission.longest_s
@@ -158,23 +179,28 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     try:
         while True:
             t_s = round(float(plant.t_s), 6)  # JSBSim sums 1/120 s steps
-            x = plant.state()
+            x = plant.state()  # the truth: the sequencer and the log see it
             n_before = len(seq.records)
             active = seq.update(t_s, x)
             if len(seq.records) != n_before and n_before > 0:
-                log.write_summary(seq.records, status="running")
+                log.write_summary(seq.records, status="running", extra=_glide(faults))
             if active is None:
                 break
             if stop_after_s is not None and t_s >= stop_after_s - 1e-9:
                 status, reason = "interrupted", f"stopped at t = {t_s:.1f} s (stop_after_s)"
                 break
+            faults.update(t_s, plant, controller, x)  # may change the plant, tell the ctl
+            target = faults.target(active)  # the leg's, or the glide's after an engine out
+            x_seen = plant.measure()  # the state as the sensors report it
             t0 = time.perf_counter()
-            u_new, diag = controller.step(x, u, active.target)
+            u_new, diag = controller.step(x_seen, u, target)
             mpc_ms = (time.perf_counter() - t0) * 1e3
             u = np.asarray(u_new, dtype=float)
             plant.apply(u)
-            log.record(t_s, active.index, x, u, diag, mpc_ms,
-                       seq.records[-1].x_sp)
+            fault_text, sensor_text = faults.label(), faults.observe(t_s, diag)
+            u_flown = plant.commanded() if faults.jammed else u  # a jam where it is stuck
+            log.record(t_s, active.index, x, u_flown, diag, mpc_ms,
+                       seq.records[-1].x_sp, fault=fault_text, sensor=sensor_text)
             if progress is not None:
                 progress(t_s, total_s, active.index, active.leg.name)
             pacer.advance(plant, settings.dt_s)
@@ -187,23 +213,24 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
         log.write_summary(seq.records, status="interrupted",
                           reason=f"interrupted (Ctrl-C) at t = {plant.t_s:.1f} s",
                           extra={"wall_s": time.perf_counter() - t_wall0,
-                                 "realtime": pacer.report()})
+                                 "realtime": pacer.report(), **_glide(faults)})
         raise
     except BaseException as exc:
         seq.stop(float(plant.t_s), "error")
         log.close()
         log.write_summary(seq.records, status="error", reason=f"{type(exc).__name__}: {exc}",
                           extra={"wall_s": time.perf_counter() - t_wall0,
-                                 "realtime": pacer.report()})
+                                 "realtime": pacer.report(), **_glide(faults)})
         raise
     wall_s = time.perf_counter() - t_wall0
     if status != "complete":
         seq.stop(t_s, status)
     log.close()
     sim_s = float(plant.t_s)
+    faults.finish()
     summary = log.write_summary(seq.records, status=status, reason=reason, extra={
         "wall_s": wall_s, "real_time_factor": (sim_s / wall_s if wall_s > 0 else None),
-        "realtime": pacer.report()})
+        "realtime": pacer.report(), **_glide(faults)})
     if plots and log.rows:
         from autopilot.plots import plot_run
 

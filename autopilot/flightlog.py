@@ -8,10 +8,14 @@ Columns (units in the names; angles in degrees, psi in [0, 360))::
 
     t_s, leg, vt_mps, alpha_deg, beta_deg, phi_deg, theta_deg, psi_deg, p_dps, q_dps,
     r_dps, xN_m, yE_m, h_m, thtl, de_deg, da_deg, dr_deg, mpc_ms, mpc_iters, qp_status,
-    fallback, <state>_sp_<unit> for every state any leg holds
+    fallback, fault, sensor, <state>_sp_<unit> for every state any leg holds
 
-A row holds the plant's state at ``t_s`` and the controls applied from ``t_s`` on;
-``mpc_ms`` is the wall time of that whole controller step (all iterations).
+A row holds the plant's true state at ``t_s`` and the controls applied from ``t_s``
+on (a jammed input at its jammed value); ``mpc_ms`` is the wall time of that whole
+controller step (all iterations); ``fault`` names the faults active in the plant or
+the solver (``engine;jam:da_deg=3;sensor:vt_mps=nan``, empty when none) and
+``sensor`` the states the controller's estimator did not take as measured
+(``vt:nan``; :mod:`autopilot.faults`).
 """
 
 from __future__ import annotations
@@ -39,6 +43,10 @@ STATE_COLUMNS = tuple(STATE_KEY_OF[n] for n in STATE_NAMES)
 INPUT_COLUMNS = ("thtl", "de_deg", "da_deg", "dr_deg")
 BASE_COLUMNS = ("t_s", "leg") + STATE_COLUMNS + INPUT_COLUMNS + (
     "mpc_ms", "mpc_iters", "qp_status", "fallback")
+#: the fault columns, after the base columns (a log written before them has none)
+FAULT_COLUMNS = ("fault", "sensor")
+#: columns that hold text, not numbers
+TEXT_COLUMNS = ("qp_status",) + FAULT_COLUMNS
 
 #: rows used for the steady-state error: the leg's last 20 s (missions issue)
 STEADY_WINDOW_S = 20.0
@@ -103,7 +111,7 @@ class FlightLog:
         self.csv_path = self.dir / "flight.csv"
         self.summary_path = self.dir / "summary.json"
         self.sp_columns = setpoint_columns(mission)
-        self.columns = BASE_COLUMNS + self.sp_columns
+        self.columns = BASE_COLUMNS + FAULT_COLUMNS + self.sp_columns
         self._file = open(self.csv_path, "w", newline="", encoding="utf-8")  # noqa: SIM115
         self._writer = csv.writer(self._file)
         self._writer.writerow(self.columns)
@@ -114,7 +122,7 @@ class FlightLog:
         self.write_summary([], status="running")
 
     def record(self, t_s: float, leg_index: int, x, u, diag, mpc_ms: float,
-               x_sp_user: dict) -> None:
+               x_sp_user: dict, fault: str = "", sensor: str = "") -> None:
         """Append one control step's row and flush it to disk.
 
         Parameters
@@ -131,6 +139,10 @@ class FlightLog:
             Wall time of the whole controller step.
         x_sp_user : dict
             Set-point column -> value in user units, for the leg's held states.
+        fault : str
+            The active faults (``FaultSchedule.label``); empty when none.
+        sensor : str
+            The estimator's flags of this step (``FaultSchedule.observe``).
         """
         xs = [float(to_user_units(n, x[i])) for i, n in enumerate(STATE_NAMES)]
         i_psi = STATE_NAMES.index("psi")
@@ -138,7 +150,8 @@ class FlightLog:
         if round(xs[i_psi], 9) >= 360.0:  # 359.9999999999 must not print as 360.0
             xs[i_psi] = 0.0
         row = [round(float(t_s), 6), int(leg_index)] + xs + [float(v) for v in u] + [
-            float(mpc_ms), int(diag.iterations), str(diag.qp_status), int(bool(diag.fallback))]
+            float(mpc_ms), int(diag.iterations), str(diag.qp_status), int(bool(diag.fallback)),
+            str(fault), str(sensor)]
         row += [x_sp_user.get(c, "") for c in self.sp_columns]
         self._writer.writerow([_cell(v) for v in row])
         self._file.flush()
@@ -185,11 +198,11 @@ def _cell(v):
 
 
 def columns_from_rows(columns, rows) -> dict:
-    """Column name -> numpy array (strings for ``qp_status``)."""
+    """Column name -> numpy array (strings for ``TEXT_COLUMNS``)."""
     out = {}
     for j, name in enumerate(columns):
         vals = [r[j] for r in rows]
-        if name == "qp_status":
+        if name in TEXT_COLUMNS:
             out[name] = np.array(vals, dtype=object)
         else:
             out[name] = np.array([np.nan if v == "" else float(v) for v in vals], dtype=float)
@@ -442,5 +455,32 @@ def build_summary(mission: Mission, records, data: dict, status: str, reason: st
         "legs": [leg_metrics(mission, r, data, (extra or {}).get("trim_controls"))
                  for r in records],
     }
+    glide = (extra or {}).get("glide")
+    for leg in summary["legs"]:
+        leg["target"] = _target_flown(leg, glide)
+    summary["fallbacks"] = fallback_counts(data)
     summary.update(extra or {})
     return summary
+
+
+def _target_flown(leg: dict, glide) -> str:
+    """Which target a leg flew: ``leg``, ``glide`` or ``leg, then glide from T s``."""
+    if not glide:
+        return "leg"
+    t0, t1, tg = leg["t_start_s"], leg["t_end_s"], glide["from_s"]
+    if tg <= t0 + 1e-9:
+        return "glide"
+    if t1 is None or tg < t1 - 1e-9:
+        return f"leg, then glide from {tg:g} s"
+    return "leg"
+
+
+def fallback_counts(data: dict) -> dict:
+    """Fallback steps of the whole flight: ``total``, ``during_solver_faults`` (rows
+    whose ``fault`` column names ``solver``) and ``outside_solver_faults``."""
+    fb = np.nan_to_num(np.asarray(data.get("fallback", np.zeros(0)), dtype=float)) > 0
+    faults = data.get("fault")
+    solver = (np.array(["solver" in str(f).split(";") for f in faults], dtype=bool)
+              if faults is not None and len(faults) == len(fb) else np.zeros(len(fb), bool))
+    return {"total": int(np.sum(fb)), "during_solver_faults": int(np.sum(fb & solver)),
+            "outside_solver_faults": int(np.sum(fb & ~solver))}

@@ -57,9 +57,10 @@ def test_csv_has_the_issue_columns_and_one_row_per_step(short_run):
     with open(run / "flight.csv", newline="") as f:
         header = next(csv.reader(f))
     assert tuple(header[:len(BASE_COLUMNS)]) == BASE_COLUMNS
-    assert header[len(BASE_COLUMNS):] == ["vt_sp_mps", "beta_sp_deg", "phi_sp_deg",
-                                          "psi_sp_deg", "h_sp_m"]
+    assert header[len(BASE_COLUMNS):] == ["fault", "sensor", "vt_sp_mps", "beta_sp_deg",
+                                          "phi_sp_deg", "psi_sp_deg", "h_sp_m"]
     log = read_log(run / "flight.csv")
+    assert set(log["fault"]) == {""} and set(log["sensor"]) == {""}  # no fault, calm air
     np.testing.assert_allclose(log["t_s"], np.arange(40) * 0.5)
     assert list(log["leg"][:24]) == [0] * 24 and list(log["leg"][24:]) == [1] * 16
 

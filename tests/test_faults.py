@@ -1,0 +1,198 @@
+"""Faults in the mission file and on the schedule: parsing, timing, reactions, events.
+
+Real parts throughout: the mission loader, JSBSim's c172p (C172Plant), INL-MPC and the
+PID baseline.  The floors of the shipped fault missions are in test_fault_missions.py.
+"""
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from autopilot.cli import main
+from autopilot.duel import make_named_controller
+from autopilot.faults import (
+    BEST_GLIDE_VT_MPS,
+    JAM_BANK_LIMIT_DEG,
+    JAM_SURFACE_RATE_DPS,
+    FaultSchedule,
+    SensorFaults,
+    glide_target,
+    jam_target,
+)
+from autopilot.flight import fly, make_controller
+from autopilot.mission import load_mission, parse_mission
+from autopilot.mpc.settings import DEFAULT_Q, StepDiagnostics
+from autopilot.plant import C172Plant
+from autopilot.states import BETA, DA, DE, DR, PHI, PSI, STATE_INDEX, THTL, VT, H
+
+BASE = """
+mission: m
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: a
+    setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: 0, h_m: 1000}
+    bounds: {states: {phi_deg: [-10, 10]}}
+    end: {duration_s: 20}
+"""
+
+
+def _mission(faults, base=BASE):
+    doc = yaml.safe_load(base)
+    doc["faults"] = faults
+    return parse_mission(doc, "m.yaml")
+
+
+def test_faults_parse_in_user_units_with_their_defaults():
+    m = _mission([{"at_s": 1, "kind": "engine"},
+                  {"at_s": 2, "kind": "jam", "input": "da_deg", "value": 3, "for_s": 4},
+                  {"at_s": 3, "kind": "sensor", "state": "h_m", "mode": "bias",
+                   "value": -5, "for_s": 2},
+                  {"at_s": 3, "kind": "sensor", "state": "psi_deg", "mode": "freeze"},
+                  {"at_s": 4, "kind": "solver", "for_s": 3, }])
+    engine, jam, bias, freeze, solver = m.faults
+    assert (engine.kind, engine.at_s, engine.for_s, engine.announce_s) == ("engine", 1.0,
+                                                                          None, 1.0)
+    assert (jam.input, jam.value, jam.end_s, jam.announce_s) == ("da", 3.0, 6.0, 1.0)
+    assert (bias.state, bias.mode, bias.value, bias.announce_s) == ("h", "bias", -5.0, None)
+    assert freeze.end_s == math.inf and solver.end_s == 7.0
+    assert [f.label for f in m.faults] == ["engine", "jam:da_deg=3", "sensor:h_m=bias-5",
+                                           "sensor:psi_deg=freeze", "solver"]
+    assert jam.to_dict() == {"at_s": 2.0, "kind": "jam", "input": "da_deg", "value": 3.0,
+                             "for_s": 4.0, "announce_s": 1.0}
+    assert load_mission("missions/climb.yaml").faults == ()
+
+
+def test_a_jam_may_follow_another_of_the_same_input_once_it_ends():
+    m = _mission([{"at_s": 1, "kind": "jam", "input": "dr_deg", "value": 5, "for_s": 2},
+                  {"at_s": 3, "kind": "jam", "input": "dr_deg", "value": -5}])
+    assert [f.at_s for f in m.faults] == [1.0, 3.0]
+
+
+def test_check_lists_the_faults(capsys):
+    assert main(["check", "missions/faults/aileron-jam.yaml", "missions/climb.yaml"]) == 0
+    out = capsys.readouterr().out
+    assert ("faults[0]  at 5 s da_deg jams at 3 deg to the end; the controller is told 1 s "
+            "later and plans with da_deg fixed there") in out
+    assert "  faults      none" in out  # the climb
+
+
+# -- the schedule on a real plant and controller ----------------------------------------------
+
+def _diag(flags=None):
+    return StepDiagnostics(sensor_flags=flags or {})
+
+
+def test_schedule_rounds_to_control_steps_and_orders_end_start_announce():
+    m = _mission([{"at_s": 1.2, "kind": "jam", "input": "da_deg", "value": 3, "for_s": 0.1,
+                   "announce_s": 0.6},
+                  {"at_s": 2, "kind": "solver", "for_s": 1},
+                  {"at_s": 3, "kind": "sensor", "state": "vt_mps", "mode": "nan",
+                   "for_s": 1}])
+    plant, ctl = C172Plant(), make_controller(m.settings)
+    plant.reset()
+    sched = FaultSchedule(m.faults, m.settings)
+    seen = {}
+    for k in range(10):
+        t = 0.5 * k
+        sched.update(t, plant, ctl, plant.state())
+        seen[t] = (sched.label(), dict(plant.jammed()), ctl.solver_failing,
+                   math.isnan(plant.measure()[VT]))
+    assert seen[0.5] == ("", {}, False, False)
+    assert seen[1.0] == ("jam:da_deg=3", {DA: 3.0}, False, False)  # 1.2 s -> 1.0 s
+    assert seen[1.5][:2] == ("", {})  # 0.1 s lasts one control step
+    assert seen[2.0][2] and seen[2.5][2] and not seen[3.0][2]
+    assert seen[3.0] == ("sensor:vt_mps=nan", {}, False, True)
+    assert not seen[4.0][3]
+    times = [(e["t_s"], e["kind"], e["fault"]) for e in sched.events]
+    # announced 0.6 s -> one step after the start, the end one step after the jam's end
+    assert times == [(1.0, "start", 0), (1.5, "end", 0), (1.5, "announce", 0),
+                     (2.0, "start", 1), (2.0, "announce", 0), (3.0, "end", 1),
+                     (3.0, "start", 2), (4.0, "end", 2)]
+    reactions = [e.get("reaction") for e in sched.events if e["kind"] == "announce"]
+    assert reactions[0].startswith("da fixed at 3 in the plan; sideslip free")
+    assert reactions[1] == "da free again"
+
+
+def test_a_controller_without_announce_is_not_told(tmp_path):
+    m = load_mission("missions/faults/engine-out.yaml")
+    ctl, plant = make_named_controller("pid", m)
+    res = fly(m, tmp_path / "run", controller=ctl, plant=plant, plots=False,
+              stop_after_s=15.0)
+    told = [e for e in res.summary["events"] if e["kind"] == "announce"]
+    assert told == [{"t_s": 11.0, "kind": "announce", "fault": 0, "what": "engine detected",
+                     "reaction": "not told: the controller has no announce; it flies on "
+                                 "as before"}]
+    assert res.summary["glide"] is None  # no glide target for a controller not told
+    assert res.summary["legs"][0]["target"] == "leg"
+
+
+def test_a_jam_on_the_jsbsim_autopilots_plant_is_refused_before_flying(tmp_path, capsys):
+    out = tmp_path / "run"
+    rc = main(["fly", "missions/faults/rudder-jam.yaml", "--controller", "jsbsim-ap",
+               "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1
+    assert ("missions/faults/rudder-jam.yaml: faults[0]: a jam needs a plant whose surfaces "
+            "the controller commands") in err[0]
+    assert not (out / "flight.csv").exists()
+
+
+def test_observe_records_each_sensor_episode_first_and_last_step():
+    m = _mission([])
+    sched = FaultSchedule(m.faults, m.settings)
+    flags = [{}, {"vt": "nan"}, {"vt": "nan", "psi": "frozen"}, {"psi": "jump"}, {}]
+    texts = [sched.observe(0.5 * k, _diag(f)) for k, f in enumerate(flags)]
+    assert texts == ["", "vt:nan", "vt:nan;psi:frozen", "psi:jump", ""]
+    got = [(e["t_s"], e["what"]) for e in sched.events]
+    assert got == [  # in time order; an episode's end is known one step late
+        (0.5, "vt: nan; flown on the model's prediction"),
+        (1.0, "psi: frozen; flown on the model's prediction"),
+        (1.0, "vt: last flagged step (nan; 2 steps from 0.5 s); the measurement is used "
+              "again after it"),
+        (1.5, "psi: last flagged step (frozen/jump; 2 steps from 1 s); the measurement is "
+              "used again after it")]
+
+
+def test_sensor_faults_corrupt_a_copy_of_the_state():
+    sf = SensorFaults()
+    x = np.arange(12, dtype=float)
+    sf.set(VT, "nan")
+    sf.set(H, "bias", 2.5)
+    sf.set(PHI, "freeze", x_now=x)
+    x2 = x + 1.0
+    got = sf.read(x2)
+    assert math.isnan(got[VT]) and got[H] == x2[H] + 2.5 and got[PHI] == x[PHI]
+    assert x2[VT] == 1.0  # the truth is not touched
+    with pytest.raises(ValueError, match="sensor mode 'stuck'"):
+        sf.set(VT, "stuck")
+
+
+# -- the reactions -------------------------------------------------------------------------
+
+def test_glide_target_holds_best_glide_wings_level_and_the_heading_altitude_free():
+    m = _mission([])
+    t = glide_target(m.legs[0], m.settings, math.radians(370.0))
+    assert t.x_sp[VT] == BEST_GLIDE_VT_MPS and t.x_sp[PHI] == 0.0 and t.x_sp[BETA] == 0.0
+    assert t.x_sp[PSI] == pytest.approx(math.radians(10.0))
+    q = {n: t.q[i] for n, i in STATE_INDEX.items() if t.q[i] > 0}
+    assert q == {n: DEFAULT_Q[n] for n in ("vt", "beta", "phi", "psi")}  # no h weight
+    assert t.x_max[PHI] == pytest.approx(math.radians(10.0))  # the leg's bounds stay
+
+
+def test_jam_target_frees_the_sideslip_limits_the_bank_and_widens_the_rates():
+    m = _mission([])
+    leg_target = m.legs and glide_target(m.legs[0], m.settings, 0.0)
+    t = jam_target(leg_target, {"dr"}, m.settings)
+    assert t.q[BETA] == 0.0 and t.q[VT] == leg_target.q[VT]
+    assert t.udot_max[DA] == JAM_SURFACE_RATE_DPS and t.udot_min[DE] == -JAM_SURFACE_RATE_DPS
+    assert t.udot_max[DR] == m.settings.udot_max[DR]  # the jammed one is fixed anyway
+    assert t.udot_max[THTL] == m.settings.udot_max[THTL]
+    # the leg's own +-10 deg bank bound is tighter than the jam's 15 deg: it stays
+    assert JAM_BANK_LIMIT_DEG > 10.0
+    assert t.x_max[PHI] == pytest.approx(math.radians(10.0))
+    wide = _mission([], BASE.replace("phi_deg: [-10, 10]", "phi_deg: [-40, 40]"))
+    t2 = jam_target(glide_target(wide.legs[0], wide.settings, 0.0), {"da"}, wide.settings)
+    assert t2.x_min[PHI] == pytest.approx(-math.radians(JAM_BANK_LIMIT_DEG))
+    assert jam_target(leg_target, {"thtl"}, m.settings) is leg_target  # nothing to adapt
