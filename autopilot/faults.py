@@ -151,7 +151,9 @@ class Fault:
             unit = " deg" if INPUT_USER_UNIT[self.input] else ""
             then = f" and plans with {input_key(self.input)} fixed there"
             if self.input in ("da", "dr"):
-                then += (f" (sideslip free, bank within {fmt(JAM_BANK_LIMIT_DEG)} deg, the "
+                beta = ("sideslip free" if self.input == "da" else
+                        f"sideslip within {jam_sideslip_limit_deg(self.value):.1f} deg")
+                then += (f" ({beta}, bank within {fmt(JAM_BANK_LIMIT_DEG)} deg, the "
                          f"other surfaces at up to {fmt(JAM_SURFACE_RATE_DPS)} deg/s)")
             elif self.input == "de":
                 then += (f" (the other surfaces at up to {fmt(JAM_SURFACE_RATE_DPS)} "
@@ -281,6 +283,25 @@ JAM_SURFACE_RATE_DPS = 20.0
 #: the sideslip of a steady right turn grows with the bank (model trim,
 #: python tools/jam_trim.py: 5.2 deg straight, 5.6 at 12 deg of bank, 6.2 at 25 deg)
 JAM_BANK_LIMIT_DEG = 15.0
+#: the sideslip a stuck rudder sets in straight level flight, per degree of rudder:
+#: 2.07 deg at +2, 5.2 at +5, 10.8 at +10 (model trims at 45 m/s, python
+#: tools/jam_trim.py; both moments scale with the dynamic pressure, so the ratio
+#: hardly changes with airspeed)
+JAM_SIDESLIP_PER_RUDDER_DEG = 1.04
+#: the sideslip bound after a rudder jam: the jam's own sideslip plus this margin, and
+#: never below the minimum, deg.  Without a bound the sideslip was free and peaked at
+#: 6.4..6.7 deg in missions/faults/rudder-jam.yaml (+5 deg; the turn against the jam
+#: adds ~0.6 deg, the roll into it more); held as a soft bound at 5.2 + 0.5 deg it
+#: peaks at 5.74 and the turn takes the bank that keeps it (42.5 s for the 90 deg,
+#: python tools/fault_figures.py)
+JAM_SIDESLIP_MARGIN_DEG = 0.5
+JAM_SIDESLIP_MIN_DEG = 3.0
+
+
+def jam_sideslip_limit_deg(rudder_deg: float) -> float:
+    """The sideslip bound after the rudder jammed at ``rudder_deg`` (S-L degrees)."""
+    return max(JAM_SIDESLIP_MIN_DEG,
+               JAM_SIDESLIP_PER_RUDDER_DEG * abs(rudder_deg) + JAM_SIDESLIP_MARGIN_DEG)
 
 
 def jam_target(target, jammed, settings):
@@ -290,15 +311,18 @@ def jam_target(target, jammed, settings):
     a stuck aileron leaves the rudder's sideslip (the dihedral effect) as the roll
     control, a stuck rudder sets the sideslip itself; its weight goes to 0, and the
     bank is limited to :data:`JAM_BANK_LIMIT_DEG` (never more than the leg's limit).
-    After any surface jam the free surfaces get :data:`JAM_SURFACE_RATE_DPS` as their
-    rate bound (never less than the leg's).
+    A stuck rudder's sideslip gets a soft bound (:func:`jam_sideslip_limit_deg`),
+    which the controller holds with the bank and the turn rate.  After any surface
+    jam the free surfaces get :data:`JAM_SURFACE_RATE_DPS` as their rate bound (never
+    less than the leg's).
 
     Parameters
     ----------
     target : autopilot.mpc.Target
         The leg's (or the glide's) target.
-    jammed : set of str
-        Names of the jammed inputs (``autopilot.states.INPUT_NAMES``), as announced.
+    jammed : dict of str to float
+        The jammed inputs as announced: name (``autopilot.states.INPUT_NAMES``) to the
+        value it is stuck at.
     settings : autopilot.mpc.MPCSettings
         The bounds of a target without its own.
 
@@ -307,7 +331,7 @@ def jam_target(target, jammed, settings):
     autopilot.mpc.Target
     """
     surfaces = {"de", "da", "dr"}
-    if not jammed & surfaces:
+    if not set(jammed) & surfaces:
         return target
     pick = lambda own, default: np.array(default if own is None else own, dtype=float)  # noqa: E731
     kw = {"udot_min": pick(target.udot_min, settings.udot_min),
@@ -316,7 +340,7 @@ def jam_target(target, jammed, settings):
         if n in surfaces and n not in jammed:
             kw["udot_min"][j] = min(kw["udot_min"][j], -JAM_SURFACE_RATE_DPS)
             kw["udot_max"][j] = max(kw["udot_max"][j], JAM_SURFACE_RATE_DPS)
-    if jammed & {"da", "dr"}:
+    if set(jammed) & {"da", "dr"}:
         q = np.array(target.q, dtype=float)
         q[STATE_INDEX["beta"]] = 0.0
         if np.any(q > 0):
@@ -324,6 +348,9 @@ def jam_target(target, jammed, settings):
         i, lim = STATE_INDEX["phi"], math.radians(JAM_BANK_LIMIT_DEG)
         kw["x_min"] = pick(target.x_min, settings.x_min)
         kw["x_max"] = pick(target.x_max, settings.x_max)
+        kw["x_min"][i], kw["x_max"][i] = max(kw["x_min"][i], -lim), min(kw["x_max"][i], lim)
+    if "dr" in jammed:
+        i, lim = STATE_INDEX["beta"], math.radians(jam_sideslip_limit_deg(jammed["dr"]))
         kw["x_min"][i], kw["x_max"][i] = max(kw["x_min"][i], -lim), min(kw["x_max"][i], lim)
     return dataclasses.replace(target, **kw)
 
@@ -367,7 +394,7 @@ class FaultSchedule:
         self.glide: dict | None = None
         self._active: dict[int, Fault] = {}
         self._targets: dict[tuple, object] = {}
-        self._told_jams: set[str] = set()  # jammed inputs the controller was told of
+        self._told_jams: dict[str, float] = {}  # jams the controller was told of: value
         self._episodes: dict[str, dict] = {}
         # (step, order, action, fault): ends before starts before announcements, so a
         # fault that follows another of the same input at once is applied after it ends
@@ -463,9 +490,12 @@ class FaultSchedule:
         else:
             reaction = announce("jam", INPUT_NAMES.index(f.input), f.value)
             if f.input != "thtl":
-                self._told_jams.add(f.input)
-                if f.input in ("da", "dr"):
-                    reaction += (f"; sideslip free, bank within {JAM_BANK_LIMIT_DEG:g} deg")
+                self._told_jams[f.input] = float(f.value)
+                if f.input == "da":
+                    reaction += f"; sideslip free, bank within {JAM_BANK_LIMIT_DEG:g} deg"
+                elif f.input == "dr":
+                    reaction += (f"; sideslip within {jam_sideslip_limit_deg(f.value):.1f} "
+                                 f"deg, bank within {JAM_BANK_LIMIT_DEG:g} deg")
                 reaction += f"; the free surfaces' rate bound {JAM_SURFACE_RATE_DPS:g} deg/s"
         self._event(t_s, "announce", f, f"{f.label} announced to the controller", reaction)
         if f.kind == "engine":
@@ -481,7 +511,7 @@ class FaultSchedule:
         if announce is None:
             return
         reaction = announce("unjam", INPUT_NAMES.index(f.input))
-        self._told_jams.discard(f.input)
+        self._told_jams.pop(f.input, None)
         self._event(t_s, "announce", f, f"{f.label} over, announced to the controller",
                     reaction)
 
@@ -495,14 +525,14 @@ class FaultSchedule:
         """
         if self.glide is None and not self._told_jams:
             return active.target
-        key = (active.index, self.glide is not None, frozenset(self._told_jams))
+        key = (active.index, self.glide is not None, frozenset(self._told_jams.items()))
         t = self._targets.get(key)
         if t is None:
             t = active.target
             if self.glide is not None:
                 t = glide_target(active.leg, self.settings, self.glide["_psi_rad"],
                                  self.glide_vt_mps)
-            t = jam_target(t, set(self._told_jams), self.settings)
+            t = jam_target(t, dict(self._told_jams), self.settings)
             self._targets[key] = t
         return t
 

@@ -189,16 +189,16 @@ def test_rudder_jam_heading_change_within_2_deg_by_60_s(rudder):
 
 
 def test_rudder_jam_sideslip(rudder):
-    """Issue 14 asks |beta| <= 6 deg; the best this controller achieves is 6.4 deg.
+    """Issue 14's floor, |beta| <= 6 deg: measured 5.74.
 
     The jam alone leaves 5.2 deg of sideslip in straight flight and 5.7 deg in a
     steady right turn at the jam's 15 deg bank limit (model trims, python
-    tools/jam_trim.py); with every other control held JSBSim's c172p peaks at 5.8 deg
-    1.5 s after the jam; rolling into the turn without a rudder adds ~0.6 deg for a
-    second (the sideslip must build before the yaw follows).  6.5 deg replaces the
-    floor (README, "Faults").
+    tools/jam_trim.py).  Free, the sideslip peaked at 6.4..6.7 deg (the roll into the
+    turn without a rudder); the jam reaction bounds it at 5.2 + 0.5 deg
+    (``autopilot.faults.jam_sideslip_limit_deg``) and the turn takes the bank that
+    holds that.
     """
-    assert np.max(np.abs(rudder["beta_deg"])) <= 6.5
+    assert np.max(np.abs(rudder["beta_deg"])) <= 6.0
     assert np.max(np.abs(rudder["phi_deg"][rudder.t >= 6.0])) <= JAM_BANK_LIMIT_DEG + 0.5
 
 

@@ -15,6 +15,7 @@ from autopilot.duel import make_named_controller
 from autopilot.faults import (
     BEST_GLIDE_VT_MPS,
     JAM_BANK_LIMIT_DEG,
+    JAM_SIDESLIP_MIN_DEG,
     JAM_SURFACE_RATE_DPS,
     FaultSchedule,
     SensorFaults,
@@ -184,8 +185,13 @@ def test_glide_target_holds_best_glide_wings_level_and_the_heading_altitude_free
 def test_jam_target_frees_the_sideslip_limits_the_bank_and_widens_the_rates():
     m = _mission([])
     leg_target = m.legs and glide_target(m.legs[0], m.settings, 0.0)
-    t = jam_target(leg_target, {"dr"}, m.settings)
+    t = jam_target(leg_target, {"dr": 5.0}, m.settings)
     assert t.q[BETA] == 0.0 and t.q[VT] == leg_target.q[VT]
+    # the stuck rudder's sideslip: 1.04 x 5 deg (its trim) + 0.5 deg, a soft bound
+    assert t.x_max[BETA] == pytest.approx(math.radians(5.7))
+    assert t.x_min[BETA] == pytest.approx(-math.radians(5.7))
+    small = jam_target(leg_target, {"dr": -1.0}, m.settings)
+    assert small.x_max[BETA] == pytest.approx(math.radians(JAM_SIDESLIP_MIN_DEG))
     assert t.udot_max[DA] == JAM_SURFACE_RATE_DPS and t.udot_min[DE] == -JAM_SURFACE_RATE_DPS
     assert t.udot_max[DR] == m.settings.udot_max[DR]  # the jammed one is fixed anyway
     assert t.udot_max[THTL] == m.settings.udot_max[THTL]
@@ -193,6 +199,7 @@ def test_jam_target_frees_the_sideslip_limits_the_bank_and_widens_the_rates():
     assert JAM_BANK_LIMIT_DEG > 10.0
     assert t.x_max[PHI] == pytest.approx(math.radians(10.0))
     wide = _mission([], BASE.replace("phi_deg: [-10, 10]", "phi_deg: [-40, 40]"))
-    t2 = jam_target(glide_target(wide.legs[0], wide.settings, 0.0), {"da"}, wide.settings)
+    t2 = jam_target(glide_target(wide.legs[0], wide.settings, 0.0), {"da": 3.0}, wide.settings)
     assert t2.x_min[PHI] == pytest.approx(-math.radians(JAM_BANK_LIMIT_DEG))
-    assert jam_target(leg_target, {"thtl"}, m.settings) is leg_target  # nothing to adapt
+    assert t2.x_max[BETA] > math.radians(10.0)   # an aileron jam: no sideslip bound of its own
+    assert jam_target(leg_target, {"thtl": 0.3}, m.settings) is leg_target  # nothing to adapt

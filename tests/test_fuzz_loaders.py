@@ -149,7 +149,10 @@ def _deep(depth: int, leaf=1):
 
 
 values = st.one_of(
-    st.sampled_from(EXTREME_VALUES),
+    # a copy each time: a mutation that edits a list or map put in (duplicate, wrap)
+    # must not change the shared constant, or later examples draw differently
+    # (hypothesis' FlakyStrategyDefinition, seen once in the campaign fuzzer)
+    st.sampled_from(EXTREME_VALUES).map(copy.deepcopy),
     st.floats(allow_nan=True, allow_infinity=True),
     st.integers(min_value=-(10**200), max_value=10**200),
     st.text(max_size=40),
