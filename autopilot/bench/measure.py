@@ -56,6 +56,21 @@ class StepRecorder:
         prepare = getattr(self.inner, "prepare", None)
         return prepare(x, u_prev, target) if prepare is not None else None
 
+    def __getattr__(self, name):
+        """Everything else (``announce``, ``plan``, ...) is the wrapped controller's."""
+        if name == "inner":
+            raise AttributeError(name)
+        return getattr(self.inner, name)
+
+    @property
+    def solver_failing(self):
+        """An injected solver fault (``autopilot.faults``) reaches the controller."""
+        return self.inner.solver_failing
+
+    @solver_failing.setter
+    def solver_failing(self, value):
+        self.inner.solver_failing = value
+
     def step(self, x, u_prev, target):
         """Forward to the wrapped controller and record its diagnostics."""
         if self.profiler is not None:
