@@ -40,7 +40,7 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
-from autopilot.mpc import kernels
+from autopilot.mpc import activeset, kernels
 
 
 def control_horizon_map(hp, hc):
@@ -140,6 +140,12 @@ class _Pattern:
     def csc(self, values):
         return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
 
+    def dense(self, values):
+        """The matrix as a dense array (values in the order added)."""
+        M = np.zeros(self.shape)
+        M[self.rows, self.cols] = values
+        return M
+
     def matvec(self, values, z):
         """The matrix (values in the order added) times z, without building it."""
         return np.bincount(self.rows, weights=np.asarray(values) * z[self.cols],
@@ -177,6 +183,10 @@ def _solve_once(solver):
 class _OSQPForm:
     """Shared OSQP life cycle: set up once, update values in place, warm start."""
 
+    #: whether a failed polish is first corrected densely (``autopilot.mpc.activeset``):
+    #: for the condensed QP's few variables, not the sparse form's hundreds
+    dense_polish = False
+
     def __init__(self, osqp_settings, eps_refine=1e-5):
         self.settings = dict(osqp_settings)
         self.eps_refine = eps_refine
@@ -185,6 +195,7 @@ class _OSQPForm:
         self._shift_idx = None  # row permutation that moves the duals one stage on
         self._fresh = False  # forget() was called: reset rho and duals at the next solve
         self._rho_moved = False  # a solve since the last reset adapted rho
+        self.polish_fixes = 0  # failed polishes the dense active-set step corrected
 
     def forget(self):
         """Start the next solve as a freshly set-up solver would: iterate, duals and rho.
@@ -212,6 +223,12 @@ class _OSQPForm:
         """Indices taking block k+1 to block k (last block kept) for rows at offset."""
         src = np.minimum(np.arange(n_blocks) + 1, n_blocks - 1)
         return (offset + src[:, None] * block + np.arange(block)[None, :]).ravel()
+
+    def _polish_densely(self, Pvals, q, Avals, l, u, res):
+        """OSQP's polish failed: correct its active-set guess densely (or None)."""
+        P = self.P.dense(Pvals)
+        P += np.triu(P, 1).T                      # the pattern holds the upper triangle
+        return activeset.polish(P, q, self.A.dense(Avals), l, u, res.x, res.y, _is_kkt_point)
 
     def _run(self):
         """One OSQP solve, noting whether it adapted rho."""
@@ -272,6 +289,12 @@ class _OSQPForm:
             def polished(res):
                 return (int(res.info.status_polish) == 1 and res.x is not None
                         and _is_kkt_point(self.A.matvec(Avals, res.x), res.y, l, u))
+            if polishing and not polished(res) and self.dense_polish and res.x is not None:
+                exact = self._polish_densely(Pvals, q, Avals, l, u, res)
+                if exact is not None:
+                    self.polish_fixes += 1
+                    self.y = exact[1]
+                    return exact[0], "solved", iters
             if polishing and not polished(res):
                 # Tighten step by step from the current iterate, polishing each time,
                 # until a polish succeeds (or the finest tolerance is reached).  The
@@ -469,6 +492,8 @@ class _RowSet(_OSQPForm):
     0 for its lower, 1 for its upper bound; the instance has the box and rate rows,
     the hp rows of each pair (one per stage) and the nb slack rows, in that order.
     """
+
+    dense_polish = True
 
     def __init__(self, form, pairs, osqp_settings, eps_refine):
         super().__init__(osqp_settings, eps_refine)
