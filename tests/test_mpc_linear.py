@@ -117,8 +117,10 @@ def _unconstrained_settings(hp=12, hc=9, big=50.0, rate=1e3, polish=False):
                        engine_lag_s=0.0)
 
 
-def _reference_qp(model, s, x0, u0, target):
+def _reference_qp(model, s, x0, u0, target, w_stage=None):
     """The condensed QP in Uc built independently: X = Phi x0 + Gamma Uc by brute force.
+
+    ``w_stage`` (hp,): factors on each stage's state weights (a terminal cost).
 
     Returns the Hessian Hq and gradient gq of J(Uc) = 1/2 Uc'Hq Uc + gq'Uc + const.
     """
@@ -141,7 +143,8 @@ def _reference_qp(model, s, x0, u0, target):
     Gam = np.column_stack([simulate(np.eye(nc)[j].reshape(hc, NU)) - base for j in range(nc)])
     x_typ = s.x_typ if target.x_typ is None else target.x_typ
     qt = target.q * dt / np.maximum(np.abs(x0 - target.x_sp), x_typ) ** 2  # eq. 41
-    Qb = np.diag(np.tile(qt, hp))
+    w = np.ones(hp) if w_stage is None else np.asarray(w_stage, dtype=float)
+    Qb = np.diag(np.tile(qt, hp) * np.repeat(w, NX))
     Rb = np.diag(np.tile(target.r / dt, hc))  # eq. 32; du = 0 past hc
     Ec = np.eye(nc) - np.eye(nc, k=-NU)
     u0vec = np.zeros(nc)
@@ -175,6 +178,37 @@ def test_plan_equals_closed_form_unconstrained_solution():
     assert err < 1e-4, err
     assert np.max(np.abs(Uc_ref)) > 0.05 * 50  # the answer is not trivially near zero
     np.testing.assert_allclose(u, diag.u_plan[0])
+
+
+@pytest.mark.parametrize("form", ["condensed", "sparse"])
+def test_a_terminal_weight_is_the_closed_form_with_the_last_stages_weighted(form):
+    """terminal_weight 10 on the last 4 of 12 stages: the plan is the brute-force QP's
+    with those stages' Q scaled, in both QP forms, and not the paper's equal stages."""
+    A, B, rng = random_system(4)
+    model = LinearModel(A, B)
+    s = _unconstrained_settings()
+    s.terminal_weight, s.terminal_stages, s.qp_form = 10.0, 4, form
+    x0, u0 = rng.normal(size=NX), 0.1 * rng.normal(size=NU)
+    target = _target(rng)
+    _, diag = INLMPC(model, s).step(x0, u0, target)
+    assert diag.qp_status == "solved" and not diag.fallback
+    H, g, _ = _reference_qp(model, s, x0, u0, target, np.r_[np.ones(8), np.full(4, 10.0)])
+    Uc = np.linalg.solve(H, -g)
+    H, g, _ = _reference_qp(model, s, x0, u0, target)
+    Uc_equal = np.linalg.solve(H, -g)
+    u_range = s.u_max - s.u_min
+    plan = diag.u_plan[:s.hc].reshape(-1)
+    assert np.max(np.abs(plan - Uc) / np.tile(u_range, s.hc)) < 1e-4
+    assert np.max(np.abs(Uc - Uc_equal) / np.tile(u_range, s.hc)) > 1e-3   # it matters
+
+
+def test_terminal_settings_out_of_range_are_refused():
+    from autopilot.errors import AutopilotError
+
+    with pytest.raises(AutopilotError, match="terminal_stages"):
+        MPCSettings(terminal_stages=21)             # hp is 20
+    with pytest.raises(AutopilotError, match="terminal_weight"):
+        MPCSettings(terminal_weight=0.5)
 
 
 def test_plan_with_active_bounds_satisfies_kkt():

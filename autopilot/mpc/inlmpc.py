@@ -269,6 +269,11 @@ class INLMPC:
         qp = self._qp[key]
         qt_full = np.zeros(self.nx)
         qt_full[iq] = qt
+        w_stage = None
+        if s.terminal_weight != 1.0:      # a terminal cost on the last stages
+            w_stage = np.ones(hp)
+            w_stage[hp - min(s.terminal_stages, hp):] = s.terminal_weight
+        w_nl = np.ones((hp, 1)) if w_stage is None else w_stage[:, None]
 
         U = self.initial_plan(u0, u_min, u_max)
         same_instant, self._same_instant = self._same_instant, False
@@ -279,7 +284,7 @@ class INLMPC:
             """The QP's cost evaluated on a nonlinear rollout (for the line search)."""
             e = X[1:, iq] - x_sp[iq]
             du = np.diff(np.vstack([u0, U_plan]), axis=0)
-            J = float(np.sum(e * e * qt) + np.sum(du * du * rt))
+            J = float(np.sum(e * e * qt * w_nl) + np.sum(du * du * rt))
             if len(ib):
                 viol = np.maximum(X[1:, ib] - x_max[ib], x_min[ib] - X[1:, ib]) / x_typ[ib]
                 sb = np.maximum(viol.max(axis=0), 0.0)
@@ -304,7 +309,8 @@ class INLMPC:
             At, Bt, X_ref = self._linearize(x0, X, U, dt)
             t2 = time.perf_counter()
             res = qp.solve(StageData(At, Bt, X_ref, U, u0, x_sp, qt_full, rt, x_typ,
-                                     u_min, u_max, ud_min, ud_max, x_min, x_max, ib, dt))
+                                     u_min, u_max, ud_min, ud_max, x_min, x_max, ib, dt,
+                                     w_stage))
             diag.t_linearize_ms += _ms(t1, t2)
             diag.t_condense_ms += res.t_build_ms
             diag.t_qp_ms += res.t_solve_ms

@@ -61,7 +61,8 @@ class StageData:
     ``At, Bt``: (hp, n, n), (hp, n, m) discrete stage matrices.  ``X_ref``: (hp, n),
     x^1..x^hp, the linear prediction under ``U_ref`` (hp, m).  ``qt``: (n,) eq. 41
     weights (0 for unweighted states); ``rt``: (m,) eq. 32 weights.  ``ib``: indices
-    of bounded states.
+    of bounded states.  ``w_stage``: (hp,) factors on ``qt`` per stage (a terminal
+    cost; ``MPCSettings.terminal_weight``), or None for the paper's equal stages.
     """
 
     At: np.ndarray
@@ -81,6 +82,7 @@ class StageData:
     x_max: np.ndarray
     ib: np.ndarray
     dt: float
+    w_stage: np.ndarray | None = None   # (hp,) factors on qt per stage; None: all 1
 
 
 @dataclass
@@ -400,6 +402,14 @@ def _tile(v, reps):
     return (np.ones((reps, 1)) * v).ravel()
 
 
+def _stage_weights(d: StageData, w, hp):
+    """Per-state weights w stacked over the hp stages, times the stage factors."""
+    stacked = np.ones((hp, 1)) * w
+    if d.w_stage is not None:
+        stacked *= np.asarray(d.w_stage, dtype=float)[:, None]
+    return stacked.ravel()
+
+
 def input_scale(u_min, u_max):
     """Each input's bound range, the unit of its decision variable; 1 for a fixed input.
 
@@ -616,7 +626,7 @@ class CondensedQP(_QPForm):
         iq = np.flatnonzero(d.qt > 0)
         Gq = G[:, iq, :].reshape(hp * len(iq), nc)
         e0 = (d.X_ref[:, iq] - d.x_sp[iq]).reshape(-1)
-        qt_stack = _tile(d.qt[iq], hp)
+        qt_stack = _stage_weights(d, d.qt[iq], hp)
         rt_stack = _tile(d.rt, hc)
         du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
         Esc, EtR, EtRE2 = self._rate_terms(rt_stack, S)
@@ -747,11 +757,11 @@ class SparseQP(_QPForm):
         Esc = self._E * S
         rt_stack = np.tile(d.rt, hc)
         EtRE2 = 2.0 * (Esc.T * rt_stack) @ Esc
-        qt_t = np.tile(d.qt * typ**2, hp)
+        qt_t = _stage_weights(d, d.qt * typ**2, hp)
         e0 = (d.X_ref - d.x_sp).reshape(-1)
         Pvals = np.concatenate([2.0 * qt_t, EtRE2[self._bi, self._bj], np.full(ns, 2.0 * self.w_s)])
         q = np.empty(self.nz)
-        q[:nxi] = 2.0 * np.tile(d.qt * typ, hp) * e0
+        q[:nxi] = 2.0 * _stage_weights(d, d.qt * typ, hp) * e0
         q[nxi:nxi + nc] = 2.0 * (Esc.T * rt_stack) @ du0
         q[nxi + nc:] = self.w_l
         if nb:
@@ -787,7 +797,7 @@ class SparseQP(_QPForm):
         dX = xi.reshape(hp, n) * typ
         e = e0 + dX.reshape(-1)
         du = du0 + Esc @ delta
-        cost = float(e @ (np.tile(d.qt, hp) * e) + du @ (rt_stack * du))
+        cost = float(e @ (_stage_weights(d, d.qt, hp) * e) + du @ (rt_stack * du))
         dU = (S * delta).reshape(hc, m)[self._tmap]
         return QPResult(d.U_ref + dU, d.X_ref + dX, cost, float(np.max(z[nxi + nc:], initial=0.0)),
                         status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)

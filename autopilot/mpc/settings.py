@@ -144,6 +144,15 @@ class MPCSettings:
         rollout, halving the step otherwise (up to ``line_search_halvings`` times).
         Not in the paper; without it Table 1's iteration can cycle between two
         extreme plans (measured in a descent at idle: README).
+    terminal_weight : float
+        A terminal cost: the state weights of the last ``terminal_stages`` stages of
+        the horizon multiplied by this factor (1, the default: the paper's cost,
+        every stage alike).  Measured on the paper's missions (README, "Flying the
+        whole envelope"): 10 on the last 10 stages halves the climb's overshoot
+        (2.07 -> 0.91 m) and takes the heading change's from 1.20 to 0.74 deg, at
+        more sideslip (0.07 -> 0.13 deg); it is not a default.
+    terminal_stages : int
+        How many stages at the end of the horizon ``terminal_weight`` applies to.
     line_search_halvings : int
         How many times a step may be halved before the current plan is kept.
     time_budget_ms : float
@@ -222,6 +231,8 @@ class MPCSettings:
     engine_lag_s: float = 1.3
     line_search: bool = True
     line_search_halvings: int = 2
+    terminal_weight: float = 1.0
+    terminal_stages: int = 1
 
     def __post_init__(self):
         for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
@@ -273,6 +284,12 @@ class MPCSettings:
         self.throttle_floor = bool(self.throttle_floor)
         if not (self.state_screen_margin >= 0):
             bad("state_screen_margin", "a number >= 0")
+        if not (1.0 <= self.terminal_weight <= 1e4):
+            bad("terminal_weight", "a factor from 1 (the paper's cost) to 1e4")
+        if (int(self.terminal_stages) != self.terminal_stages
+                or not 1 <= self.terminal_stages <= self.hp):
+            bad("terminal_stages", "an integer from 1 to hp")
+        self.terminal_stages = int(self.terminal_stages)
         if int(self.substeps) != self.substeps or self.substeps < 1:
             bad("substeps", "an integer >= 1")
         if self.initial_plan not in ("shift", "hold"):
