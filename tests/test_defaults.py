@@ -1,0 +1,95 @@
+"""The defaults a mission written with set points only flies with (issue 12).
+
+The default bank limit (``sequencer.bank_limit``), the default weights of set points
+without one (``DEFAULT_Q``), the throttle's least-thrust floor, and the paper's
+settings as ``MPCSettings.paper()``.
+"""
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from autopilot.mission import parse_mission
+from autopilot.model import C172Model
+from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
+from autopilot.sequencer import bank_limit, make_target
+from autopilot.states import PHI, STATE_INDEX
+
+DOC = """
+mission: m
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: change
+    setpoints: {vt_mps: 45, psi_deg: 90, h_m: 1000}
+    end: {duration_s: 60}
+  - name: turn
+    setpoints: {vt_mps: 45, phi_deg: 30, h_m: 1000}
+    q: {phi_deg: 5}
+    end: {duration_s: 60}
+"""
+
+
+def _mission(text=DOC, **controller):
+    doc = yaml.safe_load(text)
+    if controller:
+        doc["controller"] = controller
+    return parse_mission(doc, "m.yaml")
+
+
+def _phi_bound(mission, leg):
+    t = make_target(mission.legs[leg], np.zeros(12), mission.settings)
+    lo = -np.inf if t.x_min is None else t.x_min[PHI]
+    hi = np.inf if t.x_max is None else t.x_max[PHI]
+    return math.degrees(lo), math.degrees(hi)
+
+
+def test_a_heading_change_gets_the_25_deg_bank_limit_and_a_bank_leg_its_own_plus_5():
+    m = _mission()
+    assert _phi_bound(m, 0) == pytest.approx((-25.0, 25.0))
+    assert _phi_bound(m, 1) == pytest.approx((-35.0, 35.0))   # |30| + 5
+
+
+def test_the_bank_limit_yields_to_a_missions_own_bound_and_switches_off():
+    own = DOC.replace("    end: {duration_s: 60}\n  - name: turn",
+                      "    bounds: {states: {phi_deg: [-40, 40]}}\n"
+                      "    end: {duration_s: 60}\n  - name: turn", 1)
+    assert _phi_bound(_mission(own), 0) == pytest.approx((-40.0, 40.0))
+    off = _mission(bank_limit_deg=0)
+    assert bank_limit(off.legs[0], off.settings) is None
+    assert _phi_bound(off, 0) == (-math.inf, math.inf)
+    assert _phi_bound(_mission(bank_limit_deg=20), 0) == pytest.approx((-20.0, 20.0))
+
+
+def test_set_points_without_a_weight_get_the_default_ones():
+    m = _mission()
+    assert m.legs[0].q == {n: DEFAULT_Q[n] for n in ("vt", "psi", "h")}
+    # a partial q: the given weight kept, the others defaulted
+    assert m.legs[1].q == {"vt": DEFAULT_Q["vt"], "phi": 5.0, "h": DEFAULT_Q["h"]}
+    t = make_target(m.legs[0], np.zeros(12), m.settings)
+    assert t.q[STATE_INDEX["psi"]] == DEFAULT_Q["psi"] and t.q[STATE_INDEX["beta"]] == 0.0
+
+
+def test_the_least_thrust_throttle_is_where_the_windmilling_propeller_drags_most():
+    model = C172Model()
+    assert model.least_thrust_throttle(45.0, 1000.0) == 0.0   # thrust rises from idle
+    at55 = model.least_thrust_throttle(55.0, 1000.0)
+    assert 0.1 <= at55 <= 0.25                                # measured 0.16
+    x = np.zeros(12)
+    x[0], x[11] = 55.0, 1000.0
+    thrust = [model.propulsion(x, np.array([t, 0.0, 0.0, 0.0]))["thrust_n"]
+              for t in (0.0, at55, min(at55 + 0.1, 1.0))]
+    assert thrust[1] < thrust[0] and thrust[1] < thrust[2]
+
+
+def test_the_paper_settings_differ_from_the_defaults_only_where_documented():
+    paper, default = MPCSettings.paper(), MPCSettings()
+    differ = {f for f in MPCSettings.field_names()
+              if not np.array_equal(np.asarray(getattr(paper, f)),
+                                    np.asarray(getattr(default, f)))}
+    assert differ == {"tol", "x_typ", "r_default", "bank_limit_deg", "throttle_floor",
+                      "air_data_gain"}
+    assert paper.tol == 0.01 and paper.bank_limit_deg == 0 and paper.air_data_gain == 1
+    assert paper.x_typ[STATE_INDEX["h"]] == 100.0 and paper.x_typ[STATE_INDEX["vt"]] == 5.0
+    assert np.all(paper.r_default == 0.1)

@@ -1,0 +1,114 @@
+"""The state estimator in front of INL-MPC (autopilot.mpc.estimator), on the C172 model.
+
+The "sensors" here are the model itself: a measurement is the model's own one-period
+prediction, so every innovation is exactly what the test puts in.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from autopilot.model import C172Model
+from autopilot.mpc.estimator import JUMP_LIMIT, MAX_SUSPECT, StateEstimator
+from autopilot.states import BETA, PHI, PSI, STATE_NAMES, VT, H
+
+MODEL = C172Model()
+DT = 0.5
+
+
+def _turning_trim():
+    """A trimmed state with a bank, so the heading moves every period."""
+    x, u = MODEL.trim(vt_mps=45.0, h_m=1000.0)
+    x = np.array(x, dtype=float)
+    x[PHI] = math.radians(10.0)
+    return x, np.array(u, dtype=float)
+
+
+def _predict(x, u):
+    return MODEL.rollout(x, u[None, :], DT, 3)[0][-1]
+
+
+def _estimator(**kw):
+    est = StateEstimator(MODEL, DT, 3, **kw)
+    x, u = _turning_trim()
+    assert np.array_equal(est.update(x, u), x)   # the first sample: nothing to check
+    est.accept(x)
+    return est, x, u
+
+
+def test_a_measurement_the_model_predicts_is_used_as_it_is():
+    est, x, u = _estimator()
+    for _ in range(5):
+        x = _predict(x, u)
+        got = est.update(x, u)
+        assert np.array_equal(got, x) and est.flags == {}
+        est.accept(got)
+
+
+@pytest.mark.parametrize("state, fault, flag", [
+    (VT, math.nan, "nan"),
+    (H, 50.0, "jump"),                           # 50 m in 0.5 s: more than JUMP_LIMIT
+    (BETA, math.radians(12.0), "jump"),
+])
+def test_an_implausible_sample_is_replaced_by_the_prediction(state, fault, flag):
+    est, x, u = _estimator()
+    pred = _predict(x, u)
+    meas = pred.copy()
+    meas[state] = fault if math.isnan(fault) else pred[state] + fault
+    if not math.isnan(fault):
+        assert abs(fault) > JUMP_LIMIT[state]
+    got = est.update(meas, u)
+    assert got[state] == pytest.approx(pred[state], abs=1e-12)
+    assert est.flags == {STATE_NAMES[state]: flag}
+
+
+def test_a_frozen_heading_is_noticed_while_the_model_turns():
+    est, x, u = _estimator()
+    frozen = x[PSI]
+    for k in range(3):
+        pred = _predict(est._x, u)
+        meas = pred.copy()
+        meas[PSI] = frozen                       # the sensor repeats its last value
+        got = est.update(meas, u)
+        est.accept(got)
+        if k == 0:   # the first sample is the start value itself: seen as a change
+            continue
+        assert est.flags == {"psi": "frozen"}
+        assert got[PSI] == pytest.approx(pred[PSI], abs=1e-12)
+
+
+def test_blind_for_at_most_max_blind_s_then_the_measurement_again():
+    est, x, u = _estimator(max_blind_s=2.0)
+    flagged = []
+    for _ in range(8):
+        pred = _predict(est._x, u)
+        meas = pred.copy()
+        meas[VT] = math.nan
+        got = est.update(meas, u)
+        flagged.append(bool(est.flags))
+        est.accept(np.where(np.isfinite(got), got, pred))
+    # 2 s of 0.5 s periods on the prediction, then the NaN is passed on (the
+    # controller falls back) and the count starts again
+    assert flagged[:4] == [True] * 4 and flagged[4] is False
+
+
+def test_air_data_are_blended_with_the_prediction():
+    est, x, u = _estimator(air_data_gain=0.3)
+    pred = _predict(x, u)
+    meas = pred.copy()
+    meas[VT] += 1.0                              # a gust: 1 m/s the model did not see
+    meas[H] += 0.5                               # not air data: used as measured
+    got = est.update(meas, u)
+    assert got[VT] == pytest.approx(pred[VT] + 0.3, abs=1e-12)
+    assert got[H] == meas[H] and est.flags == {}
+
+
+def test_many_suspects_at_once_mean_the_estimate_is_off_not_the_sensors():
+    est, x, u = _estimator()
+    pred = _predict(x, u)
+    meas = pred.copy()
+    for i in (H, VT, BETA)[:MAX_SUSPECT + 1]:
+        meas[i] += 2.0 * JUMP_LIMIT[i]
+    got = est.update(meas, u)
+    assert np.array_equal(got, meas) and est.flags == {}
