@@ -1,10 +1,11 @@
-# The tour in rough air (missions/tour-gusty.yaml: climb +500 m, +90 deg heading change,
-# 15 deg turn held 30 s, level-off; rough-air settle bands) from anywhere in the
+# The tour in rough air (missions/tour-rough.yaml: tour-gusty's climb +500 m, +90 deg
+# heading change, 15 deg turn held 30 s, level-off and rough-air settle bands, on the
+# controller's defaults with its bank limit) from anywhere in the
 # envelope: start 300-2500 m, 38-55 m/s, any heading, wind to 10 m/s, turbulence
 # severity 2-4 with a seed per run, payload and CG.
 campaign: tour-rough
 description: "The tour in rough air, dispersed over the envelope and loading"
-mission: ../missions/tour-gusty.yaml
+mission: missions/tour-rough.yaml
 runs: 200
 seed: 1
 dispersions:

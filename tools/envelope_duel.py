@@ -7,7 +7,7 @@ pid (the same mission, bounds, rates and, for the PID, the same bank limit); eve
 flight is judged by autopilot.envelope.  Written: DIR/envelope_duel.json (per mission
 and controller: the worst level-leg altitude error, the settle times of the heading
 and speed changes, the floors failed) and a markdown table on stdout, README's
-"Flying the whole envelope" table.  About 2 minutes on this project's machine.
+"Flying the whole envelope" table.  About 35 s on this project's machine.
 """
 
 from __future__ import annotations
