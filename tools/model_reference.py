@@ -9,9 +9,9 @@ reference from the compiled model (only do that for a deliberate physics change)
     python tools/model_reference.py [OUT.npz]
 """
 
+import argparse
 import math
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -49,7 +49,10 @@ def envelope_points(n, seed):
 
 
 def main(argv=None):
-    out = Path((argv or sys.argv[1:] or [OUT])[0])
+    p = argparse.ArgumentParser(description="Write the model's outputs at seeded states "
+                                "(the compiled model's reference).")
+    p.add_argument("out", nargs="?", default=str(OUT), help=f"the .npz (default {OUT})")
+    out = Path(p.parse_args(argv).out)
     X, U = envelope_points(N_POINTS, SEED)
     m = C172Model()
     A, B = m.jacobians(X[:N_JAC], U[:N_JAC])

@@ -17,6 +17,7 @@ settings and engine_lag_s = 0, since the plant here is the 12-state model itself
 tests/test_mpc_c172.py asserts bounds on each of these.
 """
 
+import argparse
 import math
 
 import numpy as np
@@ -42,7 +43,9 @@ def fly(tgt, seconds, **settings):
     return np.array(xs), np.array(us)
 
 
-def main():
+def main(argv=None):
+    argparse.ArgumentParser(description="Print the INL-MPC figures of issue 4 that no "
+                            "command of the CLI prints (about 11 s).").parse_args(argv)
     # 1. the first climb step
     _, d = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0)).step(X0, U0, paper_target("climb"))
     diff = MODEL.rollout(X0, d.u_plan, 0.5, 64)[0][-1] - d.x_pred[-1]

@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.bench import code_version, loadavg, machine_info, stats
+from autopilot.bench.measure import code_version, loadavg, machine_info, stats
 from autopilot.errors import AutopilotError
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
