@@ -24,13 +24,13 @@ floor; ``autopilot check`` and the tests read it.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from autopilot.flightlog import overshoot
+from autopilot.flightlog import overshoot, settled_from
 from autopilot.mission import Mission, setpoint_column
+from autopilot.states import wrap_180
 
 #: floors in calm air and a steady wind (issue 12)
 CALM = {"level_h_m": 15.0, "bank_deg": 30.0, "heading_tol_deg": 1.0,
@@ -82,17 +82,9 @@ class Verdict:
         return [c for c in self.checks if not c.ok]
 
 
-def _wrap_deg(a):
-    return (np.asarray(a, dtype=float) + 180.0) % 360.0 - 180.0
-
-
 def _settle_time(t, err, tol) -> float:
     """Time from t[0] after which |err| <= tol holds to the end (inf if never)."""
-    outside = np.flatnonzero(np.abs(err) > tol)
-    if outside.size == 0:
-        return 0.0
-    k = outside[-1] + 1
-    return float(t[k] - t[0]) if k < len(t) else math.inf
+    return settled_from(t, err, tol) - float(t[0])
 
 
 def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict:
@@ -142,7 +134,7 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
             add("|phi| max (no bank set point)", np.max(np.abs(log["phi_deg"][sel])),
                 f["bank_deg"], "deg")
         if "psi" in held:
-            err = _wrap_deg(log["psi_deg"][sel] - sp["psi"])
+            err = wrap_180(log["psi_deg"][sel] - sp["psi"])
             err = np.degrees(np.unwrap(np.radians(err)))
             change = abs(err[0])
             if change > 2.0:

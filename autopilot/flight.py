@@ -191,7 +191,7 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
                 break
             faults.update(t_s, plant, controller, x)  # may change the plant, tell the ctl
             target = faults.target(active)  # the leg's, or the glide's after an engine out
-            x_seen = plant.measure()  # the state as the sensors report it
+            x_seen = plant.measure(x)  # the state as the sensors report it
             t0 = time.perf_counter()
             u_new, diag = controller.step(x_seen, u, target)
             mpc_ms = (time.perf_counter() - t0) * 1e3

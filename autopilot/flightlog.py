@@ -298,6 +298,27 @@ def _state_error(name: str, values_user, sp_user):
     return err
 
 
+def settled_from(t, err, tol) -> float:
+    """The earliest time after which |err| <= tol holds to the end of the series.
+
+    Parameters
+    ----------
+    t, err : arrays
+        Times and the error at each (the same length).
+    tol : float
+
+    Returns
+    -------
+    float
+        ``t[0]`` if it never leaves the band, inf if it never settles.
+    """
+    outside = np.flatnonzero(np.abs(err) > tol)
+    if outside.size == 0:
+        return float(t[0])
+    k = outside[-1] + 1
+    return float(t[k]) if k < len(t) else math.inf
+
+
 def overshoot(err) -> float | None:
     """How far past the set point the state went after first crossing it.
 

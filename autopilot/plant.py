@@ -590,16 +590,21 @@ class C172Plant:
         """The sensor of state ``i`` reads the truth again."""
         self.sensors.clear(i)
 
-    def measure(self) -> np.ndarray:
+    def measure(self, x_true=None) -> np.ndarray:
         """The state as the sensors report it (:class:`autopilot.faults.SensorFaults`).
 
         Without a sensor fault it equals :meth:`state`, which stays the truth.
+
+        Parameters
+        ----------
+        x_true : (12,) array, optional
+            :meth:`state` at this instant, when the caller has read it already.
 
         Returns
         -------
         numpy.ndarray, shape (12,)
         """
-        return self.sensors.read(self.state())
+        return self.sensors.read(self.state() if x_true is None else x_true)
 
     # ------------------------------------------------------------------ disturbances
     def _write_ic_motion(self, x, wind_ned_mps):

@@ -57,6 +57,16 @@ def wrap_pi(angle):
     return np.where(a == -np.pi, np.pi, a)
 
 
+def wrap_180(angle_deg):
+    """Wrap an angle in degrees (scalar or array) to [-180, 180): heading errors in logs.
+
+    The degree form of :func:`wrap_pi` for what works on ``flight.csv``'s columns
+    (metrics, campaign errors, envelope checks); only its absolute value or its
+    continuity are used, so the half-open end does not matter there.
+    """
+    return (np.asarray(angle_deg, dtype=float) + 180.0) % 360.0 - 180.0
+
+
 def wrap_2pi(angle):
     """Wrap an angle (radians) to [0, 2 pi), the plant's heading convention."""
     if np.ndim(angle) == 0:

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from flown import assert_refused
 
 from autopilot.campaign.draws import plan_runs
 from autopilot.campaign.paths import parse_path, path_text
@@ -24,12 +25,6 @@ DATA = HERE / "campaign_data"
 SHORT = DATA / "short.yaml"
 
 
-def _expected(path: Path) -> str:
-    first = path.read_text(encoding="utf-8").splitlines()[0]
-    assert first.startswith("# expect: "), f"{path.name} lacks its '# expect:' line"
-    return first[len("# expect: "):]
-
-
 def test_there_are_at_least_fifteen_broken_campaigns():
     assert len(BAD_FILES) >= 15
 
@@ -38,15 +33,7 @@ def test_there_are_at_least_fifteen_broken_campaigns():
 def test_bad_campaign_gives_one_line_and_exit_2(path, capsys, tmp_path):
     out_dir = tmp_path / "campaign"
     rc = main(["campaign", str(path), "--out", str(out_dir), "--quiet"])
-    cap = capsys.readouterr()
-    assert rc == 2
-    lines = cap.err.strip().splitlines()
-    assert len(lines) == 1, cap.err
-    assert lines[0].startswith(f"autopilot: error: {path}: ")
-    assert _expected(path) in lines[0]
-    assert "Traceback" not in cap.err
-    assert cap.out == ""
-    assert not out_dir.exists(), "validation must run before anything is written"
+    assert_refused(rc, capsys, path, out_dir)
 
 
 @pytest.mark.parametrize("argv, expected", [

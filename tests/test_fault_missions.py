@@ -8,18 +8,18 @@ achieved replaces it, and the comment says why (README, "Faults").
 """
 
 import dataclasses
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from flown import Flown
 
 from autopilot.faults import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS, JAM_BANK_LIMIT_DEG
-from autopilot.flight import fly
-from autopilot.flightlog import read_log
+from autopilot.flightlog import settled_from
 from autopilot.mission import load_mission
+from autopilot.states import wrap_180
 
 pytestmark = pytest.mark.slow
 
@@ -30,46 +30,12 @@ ALPHA_CLMAX_DEG = math.degrees(0.28)
 STALL_MARGIN_DEG = 4.0
 
 
-class Flown:
-    """One flown mission: its log columns, summary and mission."""
-
-    def __init__(self, mission, out_dir):
-        self.mission = mission
-        self.result = fly(mission, out_dir, plots=False)
-        self.dir = Path(out_dir)
-        self.log = read_log(self.dir / "flight.csv")
-        self.summary = json.loads((self.dir / "summary.json").read_text())
-
-    def __getitem__(self, col):
-        return self.log[col]
-
-    @property
-    def t(self):
-        return self.log["t_s"]
-
-    def events(self, kind):
-        return [e for e in self.summary["events"] if e["kind"] == kind]
-
-
 def _fly(tmp_path_factory, name, strip_faults=False):
     mission = load_mission(FAULTS / f"{name}.yaml")
     if strip_faults:
         mission = dataclasses.replace(mission, faults=())
     tag = name + ("-fault-free" if strip_faults else "")
-    return Flown(mission, tmp_path_factory.mktemp(tag) / "run")
-
-
-def _wrap_deg(a):
-    return (np.asarray(a, dtype=float) + 180.0) % 360.0 - 180.0
-
-
-def _settled_from(t, err, tol):
-    """Earliest t after which |err| <= tol holds to the end (inf if never)."""
-    outside = np.flatnonzero(np.abs(err) > tol)
-    if outside.size == 0:
-        return float(t[0])
-    k = outside[-1] + 1
-    return float(t[k]) if k < t.size else math.inf
+    return Flown(mission, tmp_path_factory.mktemp(tag) / "run", plots=False)
 
 
 @pytest.fixture(scope="module")
@@ -134,7 +100,7 @@ def test_engine_out_glides_wings_level_on_the_heading(engine):
     after = engine.t >= engine.mission.faults[0].at_s
     psi_told = engine.summary["glide"]["psi_deg"]
     assert np.max(np.abs(engine["phi_deg"][after])) <= 5.0
-    assert np.max(np.abs(_wrap_deg(engine["psi_deg"][after] - psi_told))) <= 3.0
+    assert np.max(np.abs(wrap_180(engine["psi_deg"][after] - psi_told))) <= 3.0
     late = engine.t >= engine.mission.faults[0].at_s + 20.0
     assert np.max(np.abs(engine["vt_mps"][late] - BEST_GLIDE_VT_MPS)) <= 3.0
     assert np.max(engine["alpha_deg"][after]) <= ALPHA_CLMAX_DEG - STALL_MARGIN_DEG
@@ -162,8 +128,8 @@ def test_aileron_jam_is_logged_and_announced(aileron):
 def test_aileron_jam_heading_change_within_2_deg_by_90_s(aileron):
     leg = aileron.summary["legs"][1]
     sel = aileron.t >= leg["t_start_s"]
-    err = _wrap_deg(aileron["psi_deg"][sel] - 90.0)
-    assert _settled_from(aileron.t[sel], err, 2.0) - leg["t_start_s"] <= 90.0
+    err = wrap_180(aileron["psi_deg"][sel] - 90.0)
+    assert settled_from(aileron.t[sel], err, 2.0) - leg["t_start_s"] <= 90.0
     assert np.max(np.abs(aileron["phi_deg"])) <= 35.0
     assert np.max(np.abs(aileron["h_m"] - 1000.0)) <= 30.0
     assert aileron.summary["fallbacks"]["total"] == 0
@@ -182,8 +148,8 @@ def test_aileron_jam_rolls_with_the_rudders_sideslip(aileron):
 def test_rudder_jam_heading_change_within_2_deg_by_60_s(rudder):
     leg = rudder.summary["legs"][1]
     sel = rudder.t >= leg["t_start_s"]
-    err = _wrap_deg(rudder["psi_deg"][sel] - 90.0)
-    assert _settled_from(rudder.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
+    err = wrap_180(rudder["psi_deg"][sel] - 90.0)
+    assert settled_from(rudder.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
     assert np.all(rudder["dr_deg"][rudder.t >= 5.0] == 5.0)
     assert rudder.summary["fallbacks"]["total"] == 0
 
@@ -207,7 +173,7 @@ def test_rudder_jam_sideslip(rudder):
 def _compare(flown, reference):
     assert flown.t.size == reference.t.size
     dh = np.max(np.abs(flown["h_m"] - reference["h_m"]))
-    dpsi = np.max(np.abs(_wrap_deg(flown["psi_deg"] - reference["psi_deg"])))
+    dpsi = np.max(np.abs(wrap_180(flown["psi_deg"] - reference["psi_deg"])))
     return dh, dpsi
 
 
@@ -267,6 +233,6 @@ def test_solver_fault_flags_fallbacks_on_its_steps_only(solver):
 def test_solver_fault_back_to_normal_tracking_within_10_s(solver, fault_free):
     later = solver.t >= 17.0 + 10.0
     assert np.max(np.abs(solver["h_m"][later] - fault_free["h_m"][later])) <= 1.0
-    assert np.max(np.abs(_wrap_deg(solver["psi_deg"][later]
+    assert np.max(np.abs(wrap_180(solver["psi_deg"][later]
                                    - fault_free["psi_deg"][later]))) <= 0.5
     assert set(solver["qp_status"][solver.t >= 17.0]) == {"solved"}

@@ -5,16 +5,17 @@ missions issue's criteria from the flight log it leaves. The criteria are floors
 straightforward implementation beat, not goals.
 """
 
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+from flown import Flown
 
-from autopilot.flight import fly, make_controller
-from autopilot.flightlog import read_log
+from autopilot.flight import make_controller
+from autopilot.flightlog import settled_from
 from autopilot.mission import load_mission
+from autopilot.states import wrap_180
 
 pytestmark = pytest.mark.slow
 
@@ -38,27 +39,13 @@ class PlanRecorder:
         return u, diag
 
 
-class Flown:
-    """One flown mission: its log columns, summary, mission and the QP's plans."""
-
-    def __init__(self, name, out_dir):
-        self.mission = load_mission(MISSIONS / f"{name}.yaml")
-        self.plans = PlanRecorder(make_controller(self.mission.settings))
-        self.result = fly(self.mission, out_dir, controller=self.plans)
-        self.dir = Path(out_dir)
-        self.log = read_log(self.dir / "flight.csv")
-        self.summary = json.loads((self.dir / "summary.json").read_text())
-
-    def __getitem__(self, col):
-        return self.log[col]
-
-    @property
-    def t(self):
-        return self.log["t_s"]
-
-
 def _fly(tmp_path_factory, name):
-    return Flown(name, tmp_path_factory.mktemp(name) / "run")
+    """The shipped mission ``name`` flown once, the QP's plans recorded (``.plans``)."""
+    mission = load_mission(MISSIONS / f"{name}.yaml")
+    plans = PlanRecorder(make_controller(mission.settings))
+    flown = Flown(mission, tmp_path_factory.mktemp(name) / "run", controller=plans)
+    flown.plans = plans
+    return flown
 
 
 @pytest.fixture(scope="module")
@@ -79,19 +66,6 @@ def turn(tmp_path_factory):
 @pytest.fixture(scope="module")
 def tour(tmp_path_factory):
     return _fly(tmp_path_factory, "tour")
-
-
-def _wrap_deg(a):
-    return (np.asarray(a) + 180.0) % 360.0 - 180.0
-
-
-def _first_time_in_band_for_good(t, err, tol):
-    """Earliest t after which |err| <= tol holds to the end (inf if never)."""
-    outside = np.nonzero(np.abs(err) > tol)[0]
-    if outside.size == 0:
-        return float(t[0])
-    k = outside[-1] + 1
-    return float(t[k]) if k < t.size else math.inf
 
 
 # -- the climb ---------------------------------------------------------------------------
@@ -124,19 +98,19 @@ def test_climb_holds_speed_sideslip_bank_heading(climb):
     assert np.max(np.abs(climb["vt_mps"] - 45.0)) <= 1.4       # measured 0.70 m/s
     assert np.max(np.abs(climb["beta_deg"])) <= 0.07           # 0.033 deg
     assert np.max(np.abs(climb["phi_deg"])) <= 0.4             # 0.20 deg
-    assert np.max(np.abs(_wrap_deg(climb["psi_deg"] - 0.0))) <= 0.12   # 0.059 deg
+    assert np.max(np.abs(wrap_180(climb["psi_deg"] - 0.0))) <= 0.12   # 0.059 deg
 
 
 # -- the heading change ------------------------------------------------------------------
 
 def test_heading_within_1_deg_of_90_by_20_s_to_the_end(heading):
-    err = _wrap_deg(heading["psi_deg"] - 90.0)
-    assert _first_time_in_band_for_good(heading.t, err, 1.0) <= 20.0   # measured 15.5 s
+    err = wrap_180(heading["psi_deg"] - 90.0)
+    assert settled_from(heading.t, err, 1.0) <= 20.0   # measured 15.5 s
     assert heading.t[-1] == pytest.approx(119.5)
 
 
 def test_heading_overshoot_at_most_2_deg(heading):
-    err = _wrap_deg(heading["psi_deg"] - 90.0)
+    err = wrap_180(heading["psi_deg"] - 90.0)
     assert np.max(err) <= 2.0                                   # measured 1.20 deg
 
 
@@ -149,7 +123,7 @@ def test_heading_holds_altitude_speed_sideslip(heading):
 # -- the coordinated turn ----------------------------------------------------------------
 
 def test_turn_bank_within_1_deg_of_15_by_6_s_to_the_end(turn):
-    assert _first_time_in_band_for_good(turn.t, turn["phi_deg"] - 15.0, 1.0) <= 6.0  # 3.0 s
+    assert settled_from(turn.t, turn["phi_deg"] - 15.0, 1.0) <= 6.0  # 3.0 s
     assert turn.t[-1] == pytest.approx(149.5)
 
 
@@ -169,7 +143,7 @@ def _fit_circle(x, y):
 
 
 def test_turn_is_more_than_a_full_circle_of_the_right_radius(turn):
-    t_settle = _first_time_in_band_for_good(turn.t, turn["phi_deg"] - 15.0, 1.0)
+    t_settle = settled_from(turn.t, turn["phi_deg"] - 15.0, 1.0)
     after = turn.t >= t_settle
     xn, ye = turn["xN_m"][after], turn["yE_m"][after]
     _, _, radius = _fit_circle(xn, ye)

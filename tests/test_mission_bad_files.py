@@ -6,17 +6,12 @@ import sys
 from pathlib import Path
 
 import pytest
+from flown import assert_refused
 
 from autopilot.cli import main
 
 BAD_DIR = Path(__file__).parent / "bad_missions"
 BAD_FILES = sorted(BAD_DIR.glob("*.yaml"))
-
-
-def _expected(path: Path) -> str:
-    first = path.read_text(encoding="utf-8").splitlines()[0]
-    assert first.startswith("# expect: "), f"{path.name} lacks its '# expect:' line"
-    return first[len("# expect: "):]
 
 
 def test_there_are_at_least_twenty_broken_files():
@@ -27,15 +22,7 @@ def test_there_are_at_least_twenty_broken_files():
 def test_bad_file_gives_one_line_and_exit_2(path, capsys, tmp_path):
     out_dir = tmp_path / "run"
     rc = main(["fly", str(path), "--out", str(out_dir), "--quiet"])
-    cap = capsys.readouterr()
-    assert rc == 2
-    lines = cap.err.strip().splitlines()
-    assert len(lines) == 1, cap.err
-    assert lines[0].startswith(f"autopilot: error: {path}: ")
-    assert _expected(path) in lines[0]
-    assert "Traceback" not in cap.err
-    assert cap.out == ""
-    assert not out_dir.exists(), "validation must run before anything is written"
+    assert_refused(rc, capsys, path, out_dir)
 
 
 def test_python_tag_constructs_nothing(tmp_path, capsys):

@@ -26,7 +26,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -35,22 +34,11 @@ import numpy as np
 
 from autopilot.faults import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
+from autopilot.flightlog import read_log, settled_from
 from autopilot.mission import load_mission
+from autopilot.states import wrap_180
 
 FAULTS = Path(__file__).resolve().parents[1] / "missions" / "faults"
-
-
-def _wrap(a):
-    return (np.asarray(a, dtype=float) + 180.0) % 360.0 - 180.0
-
-
-def _settled_from(t, err, tol):
-    outside = np.flatnonzero(np.abs(err) > tol)
-    if outside.size == 0:
-        return float(t[0])
-    k = outside[-1] + 1
-    return float(t[k]) if k < t.size else math.inf
 
 
 def _run(out: Path, name: str, strip: bool = False):
@@ -70,7 +58,7 @@ def engine_figures(log, summary, mission) -> dict:
     xn, ye, h = (log[c][glide] for c in ("xN_m", "yE_m", "h_m"))
     ratio = float(np.sum(np.hypot(np.diff(xn), np.diff(ye))) / (h[0] - h[-1]))
     return {"status": summary["status"], "max_abs_phi_deg": float(np.max(np.abs(
-        log["phi_deg"][after]))), "max_abs_dpsi_deg": float(np.max(np.abs(_wrap(
+        log["phi_deg"][after]))), "max_abs_dpsi_deg": float(np.max(np.abs(wrap_180(
             log["psi_deg"][after] - summary["glide"]["psi_deg"])))),
         "max_abs_dvt_after_20_s_mps": float(np.max(np.abs(log["vt_mps"][late]
                                                           - BEST_GLIDE_VT_MPS))),
@@ -85,9 +73,9 @@ def jam_figures(log, summary) -> dict:
     leg = summary["legs"][-1]
     t = log["t_s"]
     sel = t >= leg["t_start_s"]
-    err = _wrap(log["psi_deg"][sel] - 90.0)
-    return {"within_2_deg_after_s": _settled_from(t[sel], err, 2.0) - leg["t_start_s"],
-            "within_1_deg_after_s": _settled_from(t[sel], err, 1.0) - leg["t_start_s"],
+    err = wrap_180(log["psi_deg"][sel] - 90.0)
+    return {"within_2_deg_after_s": settled_from(t[sel], err, 2.0) - leg["t_start_s"],
+            "within_1_deg_after_s": settled_from(t[sel], err, 1.0) - leg["t_start_s"],
             "max_abs_phi_deg": float(np.max(np.abs(log["phi_deg"]))),
             "max_abs_dh_m": float(np.max(np.abs(log["h_m"] - 1000.0))),
             "max_abs_beta_deg": float(np.max(np.abs(log["beta_deg"]))),
@@ -97,7 +85,7 @@ def jam_figures(log, summary) -> dict:
 def compare_figures(log, ref, summary) -> dict:
     """A sensor or solver fault's flight against the fault-free one."""
     return {"max_abs_dh_m": float(np.max(np.abs(log["h_m"] - ref["h_m"]))),
-            "max_abs_dpsi_deg": float(np.max(np.abs(_wrap(log["psi_deg"]
+            "max_abs_dpsi_deg": float(np.max(np.abs(wrap_180(log["psi_deg"]
                                                           - ref["psi_deg"])))),
             "max_abs_dvt_mps": float(np.max(np.abs(log["vt_mps"] - ref["vt_mps"]))),
             "flagged_steps": int(np.sum(log["sensor"] != "")),
@@ -140,7 +128,7 @@ def main(argv=None) -> int:
             later = log["t_s"] >= 17.0 + 10.0  # 10 s after the solver fault
             figures[name]["from_10_s_after"] = {
                 "max_abs_dh_m": float(np.max(np.abs(log["h_m"][later] - ref["h_m"][later]))),
-                "max_abs_dpsi_deg": float(np.max(np.abs(_wrap(
+                "max_abs_dpsi_deg": float(np.max(np.abs(wrap_180(
                     log["psi_deg"][later] - ref["psi_deg"][later]))))}
     _report(figures, out)
     return 0

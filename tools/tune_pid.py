@@ -142,7 +142,7 @@ def flight_cost(mission, data: dict, complete: bool,
         ``incomplete``.
     """
     from autopilot.mission import STATE_KEY_OF, setpoint_column
-    from autopilot.states import INPUT_NAMES
+    from autopilot.states import INPUT_NAMES, wrap_180
 
     dt = mission.settings.dt_s
     terms: dict[str, float] = {}
@@ -154,7 +154,7 @@ def flight_cost(mission, data: dict, complete: bool,
             col = STATE_KEY_OF[n]
             err = data[col][idx] - data[setpoint_column(n)][idx]
             if n == "psi":
-                err = (err + 180.0) % 360.0 - 180.0
+                err = wrap_180(err)
             z = np.minimum(np.abs(err) / ERROR_SCALE[col], ERROR_CAP)
             terms[col] = terms.get(col, 0.0) + float(dt * np.sum(z ** 2))
     phi_lim = phi_max_deg + BANK_MARGIN_DEG

@@ -26,7 +26,7 @@ import numpy as np
 from autopilot.errors import AutopilotError
 from autopilot.flightlog import INPUT_COLUMNS, read_log
 from autopilot.mission import STATE_KEY_OF, Mission, parse_mission
-from autopilot.states import STATE_USER_UNIT
+from autopilot.states import STATE_USER_UNIT, wrap_180
 from autopilot.yamldoc import parse_yaml
 
 #: the per-leg metrics of summary.json that go into results.csv (``leg<i>.<name>``);
@@ -115,7 +115,7 @@ def _abs_error(data: dict, key: str) -> np.ndarray:
     sel = np.isfinite(sp)
     err = data[key][sel] - sp[sel]
     if name == "psi":
-        err = (err + 180.0) % 360.0 - 180.0  # (-180, 180]; |.| is all that is used
+        err = wrap_180(err)  # |.| is all that is used
     return np.abs(err)
 
 
@@ -191,7 +191,7 @@ def error_series(run_dir) -> dict:
         sp = data.get(f"{n}_sp_{STATE_USER_UNIT[n]}", np.full(data["t_s"].shape, np.nan))
         err = data[key] - sp
         if n == "psi":
-            err = (err + 180.0) % 360.0 - 180.0
+            err = wrap_180(err)
         if n == "phi":
             err = np.where(np.isfinite(sp), err, data[key])
         out[key] = err.astype(np.float32)

@@ -203,6 +203,25 @@ class CompiledModel:
         X, U = self._pair(X, U)
         return kernels.jacobians(X, U, self.tau_s, self.fd_step, self.K, self.I)
 
+    #: throttle settings searched by ``least_thrust_throttle``
+    _THTL_GRID = np.linspace(0.0, 0.6, 121)
+    _THTL_GRID_U = np.column_stack([_THTL_GRID, np.zeros((121, 3))])
+
+    def least_thrust_throttle(self, vt_mps: float, h_m: float) -> float:
+        """The throttle at which the propeller gives the least thrust (most drag).
+
+        At high airspeed the c172p's propeller windmills near idle: its thrust is
+        negative and falls as the throttle opens (more rpm, more drag) until about
+        this throttle, then rises (measured on the model, which follows JSBSim's rpm
+        and CT tables: 0 up to 45 m/s, 0.16 at 55 m/s, 0.29 at 65 m/s, near 1000 m).
+        Below it, more throttle means less thrust; above it thrust rises with the
+        throttle.  0 when the thrust rises from idle on.
+        """
+        X = np.zeros((len(self._THTL_GRID), 12))
+        X[:, 0], X[:, 11] = float(vt_mps), float(h_m)
+        thrust = kernels.propulsion_batch(X, self._THTL_GRID_U, self.K, self.I)[:, 1]
+        return float(self._THTL_GRID[int(np.argmin(thrust))])
+
 
 class C172Model(CompiledModel):
     """The controller's own Stevens-Lewis model of JSBSim's c172p.
@@ -281,27 +300,6 @@ class C172Model(CompiledModel):
             out = out[0]
         return {"rpm": out[..., 0] * 60.0 / (2.0 * np.pi), "thrust_n": out[..., 1],
                 "power_w": out[..., 2], "v_induced_mps": out[..., 3]}
-
-    #: throttle settings searched by ``least_thrust_throttle``
-    _THTL_GRID = np.linspace(0.0, 0.6, 121)
-
-    def least_thrust_throttle(self, vt_mps: float, h_m: float) -> float:
-        """The throttle at which the propeller gives the least thrust (most drag).
-
-        At high airspeed the c172p's propeller windmills near idle: its thrust is
-        negative and falls as the throttle opens (more rpm, more drag) until about
-        this throttle, then rises (measured on the model, which follows JSBSim's rpm
-        and CT tables: 0 up to 45 m/s, 0.16 at 55 m/s, 0.29 at 65 m/s, near 1000 m).
-        Below it, more throttle means less thrust; above it thrust rises with the
-        throttle.  0 when the thrust rises from idle on.
-        """
-        x = np.zeros(12)
-        x[0], x[11] = float(vt_mps), float(h_m)
-        X = np.tile(x, (len(self._THTL_GRID), 1))
-        U = np.zeros((len(self._THTL_GRID), 4))
-        U[:, 0] = self._THTL_GRID
-        thrust = kernels.propulsion_batch(X, U, self.K, self.I)[:, 1]
-        return float(self._THTL_GRID[int(np.argmin(thrust))])
 
     def jacobians(self, X, U):
         """Jacobians A = df/dx and B = df/du on a batch, by central differences (compiled).

@@ -233,8 +233,7 @@ class INLMPC:
         x0 = np.asarray(x0, dtype=float).copy()
         u_min, u_max, ud_min, ud_max, x_min, x_max = self._bounds(target)
         if s.throttle_floor and THTL not in self._fixed:
-            least = getattr(getattr(self.model, "base", self.model), "least_thrust_throttle",
-                            None)
+            least = getattr(self.model, "least_thrust_throttle", None)
             if least is not None:   # below it the windmilling propeller gives more thrust
                 u_min[THTL] = min(max(u_min[THTL], least(x0[VT], x0[H])), u_max[THTL])
         u0 = np.clip(np.asarray(u_prev, dtype=float), u_min, u_max)

@@ -148,10 +148,6 @@ class _Pattern:
         M[self.rows, self.cols] = values
         return M
 
-    def matvec(self, values, z):
-        """The matrix (values in the order added) times z, without building it."""
-        return np.bincount(self.rows, weights=np.asarray(values) * z[self.cols],
-                           minlength=self.shape[0])
 
 
 #: OSQP's default ADMM step size rho (osqp_set_default_settings; OSQP 1.x docs)
@@ -197,7 +193,7 @@ class _OSQPForm:
         self._shift_idx = None  # row permutation that moves the duals one stage on
         self._fresh = False  # forget() was called: reset rho and duals at the next solve
         self._rho_moved = False  # a solve since the last reset adapted rho
-        self.polish_fixes = 0  # failed polishes the dense active-set step corrected
+        self._A_now = None  # A with this QP's values (certifying a polish), data replaced
 
     def forget(self):
         """Start the next solve as a freshly set-up solver would: iterate, duals and rho.
@@ -266,12 +262,18 @@ class _OSQPForm:
         iters = 0
         usable = ("solved", "solved inaccurate")
         try:
+            Ax = self.A.data(Avals)   # CSC order: for OSQP and for the polish's check
+            if self._A_now is None:
+                self._A_now = sp.csc_matrix((Ax, self.A.indices, self.A.indptr),
+                                            shape=self.A.shape)
+            else:
+                self._A_now.data = Ax
             if self.solver is None:
                 solver = osqp.OSQP()
                 solver.setup(self.P.csc(Pvals), q, self.A.csc(Avals), l, u, **self.settings)
                 self.solver = solver  # only once set up: a failed setup is retried next time
             else:
-                self.solver.update(Px=self.P.data(Pvals), Ax=self.A.data(Avals), q=q, l=l, u=u)
+                self.solver.update(Px=self.P.data(Pvals), Ax=Ax, q=q, l=l, u=u)
                 # Every QP starts from the configured rho: OSQP keeps the rho it
                 # adapted to in the last solve (a refinement can leave it far off),
                 # and a stale rho cost the descent at idle up to 2000 more iterations.
@@ -290,14 +292,13 @@ class _OSQPForm:
 
             def polished(res):
                 return (int(res.info.status_polish) == 1 and res.x is not None
-                        and _is_kkt_point(self.A.matvec(Avals, res.x), res.y, l, u))
-            if polishing and not polished(res) and self.dense_polish and res.x is not None:
-                exact = self._polish_densely(Pvals, q, Avals, l, u, res)
+                        and _is_kkt_point(self._A_now @ res.x, res.y, l, u))
+            if polishing and not polished(res):
+                exact = (self._polish_densely(Pvals, q, Avals, l, u, res)
+                         if self.dense_polish and res.x is not None else None)
                 if exact is not None:
-                    self.polish_fixes += 1
                     self.y = exact[1]
                     return exact[0], "solved", iters
-            if polishing and not polished(res):
                 # Tighten step by step from the current iterate, polishing each time,
                 # until a polish succeeds (or the finest tolerance is reached).  The
                 # coarse answer is kept in case the refinement does not end solved.
@@ -305,11 +306,13 @@ class _OSQPForm:
                     if res.x is not None else None
                 eps = self.settings["eps_abs"]
                 try:
-                    while not polished(res) and eps > self.eps_refine:
+                    while eps > self.eps_refine:
                         eps = max(eps * 0.1, self.eps_refine)
                         self.solver.update_settings(eps_abs=eps, eps_rel=eps)
                         res = self._run()
                         iters += int(res.info.iter)
+                        if polished(res):
+                            break
                 finally:
                     self.solver.update_settings(eps_abs=self.settings["eps_abs"],
                                                 eps_rel=self.settings["eps_rel"])
@@ -404,10 +407,8 @@ def _tile(v, reps):
 
 def _stage_weights(d: StageData, w, hp):
     """Per-state weights w stacked over the hp stages, times the stage factors."""
-    stacked = np.ones((hp, 1)) * w
-    if d.w_stage is not None:
-        stacked *= np.asarray(d.w_stage, dtype=float)[:, None]
-    return stacked.ravel()
+    factors = np.ones(hp) if d.w_stage is None else np.asarray(d.w_stage, dtype=float)
+    return (factors[:, None] * w).ravel()
 
 
 def input_scale(u_min, u_max):
@@ -558,7 +559,6 @@ class CondensedQP(_QPForm):
         self.P.add(iu, ju)
         self.P.add(nc + np.arange(ns), nc + np.arange(ns))
         self.P.freeze()
-        self._iu, self._ju = iu, ju
         self._triu_flat = iu * nc + ju
         self._slack_P = np.full(ns, 2.0 * self.w_s)
         # constant pieces of A's values and the row bounds (read only)
