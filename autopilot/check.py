@@ -113,7 +113,10 @@ def describe_mission(mission: Mission) -> dict:
         ``name``, ``path``, ``description``, ``initial``, ``controller`` (every scalar
         setting in force), ``overrides`` (the file's ``controller:`` section),
         ``longest_s``, and ``legs``: per leg ``name``, ``setpoints`` (a relative heading
-        as ``{"relative_deg": D}``), ``q``, ``r``, ``typical`` (held states),
+        as ``{"relative_deg": D}``), ``holds`` (the held states' keys), ``by_default``
+        (those held because the leg gave no set point: coordinated flight),
+        ``released`` (set ``free`` by the leg), ``free`` (every state not held),
+        ``q``, ``r``, ``typical`` (held states),
         ``bounds`` (``inputs`` / ``rates`` / ``states``: ``min``, ``max``, ``leg`` when
         the leg overrides it, and for inputs ``c172p_limit``: the ends set by the
         aircraft's physical range) and ``end``; ``faults``: one line per fault of the
@@ -131,6 +134,10 @@ def describe_mission(mission: Mission) -> dict:
             typ[STATE_INDEX[n]] = v
         legs.append({
             "name": leg.name, "setpoints": sp,
+            "holds": [STATE_KEY_OF[n] for n in leg.held_states],
+            "by_default": [STATE_KEY_OF[n] for n in leg.implied],
+            "released": [STATE_KEY_OF[n] for n in leg.released],
+            "free": [STATE_KEY_OF[n] for n in leg.free_states],
             "q": {STATE_KEY_OF[n]: leg.q[n] for n in leg.held_states},
             "r": {INPUT_KEY_OF[n]: float((s.r_default if leg.r is None else leg.r)[j])
                   for j, n in enumerate(INPUT_NAMES)},
@@ -174,6 +181,24 @@ def _bound_text(b: dict) -> str:
     if b.get("leg"):
         notes.append("this leg")
     return text + (f" ({'; '.join(notes)})" if notes else "")
+
+
+def _holds_text(leg: dict) -> str:
+    """The held states, those held by default marked."""
+    return ", ".join(k + (" (by default: coordinated flight)" if k in leg["by_default"]
+                          else "") for k in leg["holds"])
+
+
+def _free_text(leg: dict) -> str:
+    """The states the leg leaves free, each with the soft bound that still holds it."""
+    bounded = leg["bounds"]["states"]
+    parts = []
+    for k in leg["free"]:
+        note = " (set free by this leg)" if k in leg["released"] else ""
+        if k in bounded:
+            note += f" within {_bound_text(bounded[k])}"
+        parts.append(k + note)
+    return ", ".join(parts) or "none"
 
 
 def _end_text(end: dict) -> str:
@@ -227,6 +252,8 @@ def format_mission(desc: dict) -> str:
         lines += [
             f"  leg {k + 1} '{leg['name']}'",
             "    set points  " + _pairs(leg["setpoints"], _setpoint_text),
+            "    holds       " + _holds_text(leg),
+            "    free        " + _free_text(leg),
             "    Q           " + _pairs(leg["q"]),
             "    R           " + _pairs(leg["r"]),
             "    typical     " + _pairs(leg["typical"]),

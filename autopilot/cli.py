@@ -245,7 +245,8 @@ def results_table(summary: dict) -> str:
     """The per-leg results table printed at the end of ``autopilot fly``."""
     lines = []
     head = (f"{'leg':<18} {'ended by':<12} {'dur s':>6} {'settled':>8} {'fb':>3} "
-            f"{'mpc ms med/max':>15}  held states: max|dev| / steady err")
+            f"{'mpc ms med/max':>15} {'peak |beta| |phi| |alpha|':>26}  "
+            "held states: max|dev| / steady err")
     lines.append(head)
     lines.append("-" * len(head))
     for leg in summary.get("legs", []):
@@ -258,9 +259,12 @@ def results_table(summary: dict) -> str:
         states = "  ".join(
             f"{k} {v['max_abs_dev']:.2f}/{v['steady_state_error']:+.2f}"
             for k, v in leg.get("states", {}).items())
+        pk = leg.get("peaks", {})
+        pk_txt = " ".join(f"{pk.get(c, float('nan')):5.1f}" for c in
+                          ("beta_deg", "phi_deg", "alpha_deg")) + " deg"
         lines.append(f"{leg['name'][:18]:<18} {leg.get('ended_by', ''):<12} "
                      f"{(dur if dur is not None else float('nan')):6.1f} {s_txt:>8} "
-                     f"{leg.get('fallbacks', 0):3d} {ms_txt:>15}  {states}")
+                     f"{leg.get('fallbacks', 0):3d} {ms_txt:>15} {pk_txt:>26}  {states}")
     events = summary.get("events") or []
     if events:
         lines.append("")

@@ -11,7 +11,8 @@ classified by what its set points ask, against the state at the leg's start:
 * **speed change** (holds ``vt``, change > 1 m/s): within 1 m/s from at most 30 s on;
   overshoot <= 0.5 m/s;
 * **climb or descent** (holds ``h``, change > 15 m): altitude overshoot <= 3 m and
-  |vt - vt_sp| <= 2 m/s;
+  |vt - vt_sp| <= 2 m/s (from 30 s on when the leg changes its speed as well, which
+  is then judged as a speed change too);
 * every leg: |beta| <= 1 deg, no fallback, at most ``max_iter`` iterations a step.
 
 In rough air (turbulence in the mission) the bands widen to :data:`ROUGH_AIR`: the
@@ -118,6 +119,7 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
         held = leg.held_states
         sp = {n: log[setpoint_column(n)][sel] for n in held}
         start = sel[0]
+        speed_change = "vt" in held and abs(log["vt_mps"][start] - sp["vt"][0]) > 1.0
         if "h" in held:
             change = abs(sp["h"][0] - log["h_m"][start])
             err_h = log["h_m"][sel] - sp["h"]
@@ -127,9 +129,13 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
                 add("climb/descent h overshoot", overshoot(err_h), f["climb_overshoot_m"],
                     "m")
                 if "vt" in held:
-                    add("climb/descent |vt - vt_sp| max",
-                        np.max(np.abs(log["vt_mps"][sel] - sp["vt"])), f["climb_dvt_mps"],
-                        "m/s")
+                    # a leg that changes its speed too is held to the band once the
+                    # speed change is given its time (the speed checks below)
+                    late = t - t[0] >= (f["speed_within_s"] if speed_change else 0.0)
+                    add("climb/descent |vt - vt_sp| max" + (
+                        f" from {f['speed_within_s']:g} s" if speed_change else ""),
+                        np.max(np.abs(log["vt_mps"][sel] - sp["vt"])[late], initial=0.0),
+                        f["climb_dvt_mps"], "m/s")
         if "phi" not in held:
             add("|phi| max (no bank set point)", np.max(np.abs(log["phi_deg"][sel])),
                 f["bank_deg"], "deg")
@@ -142,13 +148,11 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
                 add(f"heading within {f['heading_tol_deg']:g} deg after (s)",
                     _settle_time(t, err, f["heading_tol_deg"]), allowed, "s")
                 add("heading overshoot", overshoot(err), f["heading_overshoot_deg"], "deg")
-        if "vt" in held:
+        if speed_change:
             err = log["vt_mps"][sel] - sp["vt"]
-            if abs(err[0]) > 1.0 and not ("h" in held and abs(
-                    sp["h"][0] - log["h_m"][start]) > 15.0):
-                add(f"speed within {f['speed_tol_mps']:g} m/s after (s)",
-                    _settle_time(t, err, f["speed_tol_mps"]), f["speed_within_s"], "s")
-                add("speed overshoot", overshoot(err), f["speed_overshoot_mps"], "m/s")
+            add(f"speed within {f['speed_tol_mps']:g} m/s after (s)",
+                _settle_time(t, err, f["speed_tol_mps"]), f["speed_within_s"], "s")
+            add("speed overshoot", overshoot(err), f["speed_overshoot_mps"], "m/s")
         add("|beta| max", np.max(np.abs(log["beta_deg"][sel])), f["beta_deg"], "deg")
         add("fallbacks", np.nansum(log["fallback"][sel]), 0)
         add("iterations max", np.max(log["mpc_iters"][sel]), mission.settings.max_iter)

@@ -53,6 +53,9 @@ STEADY_WINDOW_S = 20.0
 #: a held state counts as stepped (and gets an overshoot) when its initial error
 #: exceeds this fraction of its typical deviation
 STEP_FRACTION_OF_TYPICAL = 0.1
+#: states whose peak magnitude every leg reports, held or not (issue 19): the
+#: envelope a pilot watches whatever the leg asks
+PEAK_COLUMNS = ("beta_deg", "phi_deg", "alpha_deg")
 #: slack on bound checks, in the bound's units (floating-point round-off)
 BOUND_SLACK = 1e-6
 #: a soft state bound counts as violated past this fraction of the typical deviation
@@ -362,8 +365,9 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
     -------
     dict
         duration, settled and when, and per held state: overshoot, maximum absolute
-        deviation, steady-state error (mean over the last 20 s); control effort (sum of
-        |du| per input), bound violations, fallbacks, MPC step time statistics.
+        deviation, steady-state error (mean over the last 20 s); ``peaks``: the largest
+        |beta|, |phi|, |alpha| whether held or not; control effort (sum of |du| per
+        input), bound violations, fallbacks, MPC step time statistics.
     """
     leg = mission.legs[rec.index]
     settings = mission.settings
@@ -399,6 +403,7 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
             "steady_state_error": float(np.mean(err[last])),
         }
     out["states"] = states
+    out["peaks"] = {col: float(np.max(np.abs(data[col][idx]))) for col in PEAK_COLUMNS}
 
     # controls: effort, bounds and rates (the first du is from the previous row)
     u = np.column_stack([data[c] for c in INPUT_COLUMNS])

@@ -75,6 +75,13 @@ RATE_KEY_OF = {n: k for k, n in RATE_KEYS.items()}
 _ARRAY_SETTINGS = ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
                    "r_default")
 
+#: states every leg holds unless it says otherwise, at these set points (SI): beta 0,
+#: coordinated flight (issue 19).  A leg releases one with ``<key>: free`` (a forward
+#: slip: ``beta_deg: free``); the soft state bounds still keep it in the envelope.
+DEFAULT_HELD = {"beta": 0.0}
+#: the set-point word that releases a state held by default
+FREE = "free"
+
 _RELATIVE_HEADING = re.compile(r"^\s*([+-])\s*(\d+(?:\.\d*)?|\.\d+)\s*$")
 
 #: turbulence severities JSBSim's MIL-spec model accepts (docs/jsbsim-c172p.md, Wind and turbulence)
@@ -202,6 +209,11 @@ class Leg:
     u_bounds, udot_bounds, x_bounds : dict of str to (float, float)
         Per-leg bound overrides (input, input rate, state), in vector units.
     end : EndCondition
+    implied : tuple of str
+        States held at :data:`DEFAULT_HELD`'s set points because the leg gave none
+        (they are in ``setpoints`` too).
+    released : tuple of str
+        States the leg set ``free`` (not held, only bounded).
     """
 
     name: str
@@ -214,12 +226,20 @@ class Leg:
     u_bounds: dict = field(default_factory=dict)
     udot_bounds: dict = field(default_factory=dict)
     x_bounds: dict = field(default_factory=dict)
+    implied: tuple = ()
+    released: tuple = ()
 
     @property
     def held_states(self) -> tuple[str, ...]:
-        """States this leg has set points for, in state-vector order."""
+        """States this leg has set points for (its own and the implied), in order."""
         return tuple(n for n in STATE_NAMES if n in self.setpoints
                      or (n == "psi" and self.psi_relative_rad is not None))
+
+    @property
+    def free_states(self) -> tuple[str, ...]:
+        """States this leg does not hold (kept in the envelope by the soft bounds)."""
+        held = self.held_states
+        return tuple(n for n in STATE_NAMES if n not in held)
 
 
 @dataclass
@@ -551,10 +571,18 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
     if not sp_raw:
         c.fail(f"{kp}.setpoints", "is empty; allowed: at least one state set point, "
                f"keys {_names(STATE_KEYS)}")
-    setpoints, psi_rel = {}, None
+    setpoints, psi_rel, released = {}, None, []
     for key, value in sp_raw.items():
         n = STATE_KEYS[key]
         kpk = f"{kp}.setpoints.{key}"
+        if isinstance(value, str) and value.strip() == FREE:
+            if n not in DEFAULT_HELD:
+                held_by_default = _names([STATE_KEY_OF[m] for m in DEFAULT_HELD])
+                c.fail(kpk, f"'{FREE}' releases a state every leg holds by default, and "
+                       f"{key} is free unless a leg gives it a set point; allowed "
+                       f"'{FREE}' only for {held_by_default}")
+            released.append(n)
+            continue
         if n == "psi":
             absolute, rel = _parse_heading(c, value, kpk)
             if rel is not None:
@@ -563,7 +591,8 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
             setpoints[n] = absolute
             continue
         if isinstance(value, str):
-            c.fail(kpk, f"is {_kind(value)}; allowed: a number in {_unit_word(n)} "
+            also = f", or '{FREE}'" if n in DEFAULT_HELD else ""
+            c.fail(kpk, f"is {_kind(value)}; allowed: a number in {_unit_word(n)}{also} "
                    "(only psi_deg may be relative, like '+90')")
         v = c.number(value, kpk, unit=_unit_word(n))
         v_si = float(from_user_units(n, v))
@@ -574,6 +603,9 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
             c.fail(kpk, f"{_fmt(v)} is outside the envelope and bounds in force; allowed: "
                    f"{_fmt(lo_u)} to {_fmt(hi_u)} {_unit_word(n)}")
         setpoints[n] = v_si
+    implied = tuple(n for n in DEFAULT_HELD if n not in setpoints and n not in released)
+    for n in implied:
+        setpoints[n] = DEFAULT_HELD[n]
     held = set(setpoints) | ({"psi"} if psi_rel is not None else set())
 
     # Q weights: for set points only; a set point without one gets the default
@@ -617,7 +649,8 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
 
     end = _parse_end(c, raw["end"], f"{kp}.end", held)
     return Leg(name=name, setpoints=setpoints, psi_relative_rad=psi_rel, q=q, r=r,
-               typical=typical, u_bounds=u_b, udot_bounds=udot_b, x_bounds=x_b, end=end)
+               typical=typical, u_bounds=u_b, udot_bounds=udot_b, x_bounds=x_b, end=end,
+               implied=implied, released=tuple(released))
 
 
 def _parse_heading(c: _Checker, value, kp):

@@ -109,7 +109,8 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert d["controller"]["hp"] == 30 and d["controller"]["dt_s"] == 0.5
     assert hold["setpoints"]["psi_deg"] == {"relative_deg": -30.0}
     assert hold["r"] == {"thtl": 0.2, "de_deg": 0.1, "da_deg": 0.1, "dr_deg": 0.3}
-    assert hold["typical"] == pytest.approx({"vt_mps": 2.5, "psi_deg": 5.0, "h_m": 50.0})
+    assert hold["typical"] == pytest.approx({"vt_mps": 2.5, "beta_deg": 1.0, "psi_deg": 5.0,
+                                             "h_m": 50.0})   # beta: held by default
     de = hold["bounds"]["inputs"]["de_deg"]  # asked -40..40: the elevator's whole travel
     assert (de["min"], de["max"]) == (-limits.ELEVATOR_DEG_PER_CMD_NEG,
                                       limits.ELEVATOR_DEG_PER_CMD_POS)
@@ -127,8 +128,8 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert out[0] == f"{path}: valid mission 'custom', 2 legs, at most 70.2 s"
     assert "turbulence severity 2, seed 5" in out[1]
     assert out[2].endswith("set in the file: hp 30, hc 25, engine_lag_s 0")
-    assert "    set points  vt_mps 50, psi_deg -30 (from the heading at the leg's start), " \
-           "h_m 1200" in out
+    assert "    set points  vt_mps 50, beta_deg 0, psi_deg -30 (from the heading at the " \
+           "leg's start), h_m 1200" in out
     assert "    ends        after 10.2 s (flown: 10.5 s, whole control periods)" in out
     assert any(ln.startswith("    rates       ") and "de_dps -1..3 (this leg)" in ln
                for ln in out)
@@ -164,3 +165,23 @@ def test_broken_campaign_gives_the_same_line_as_campaign(path, tmp_path, capsys)
     assert main(["campaign", str(path), "--out", str(tmp_path / "never"), "--quiet"]) == 2
     assert capsys.readouterr().err == cap.err
     assert not (tmp_path / "never").exists()
+
+
+def test_check_says_which_states_each_leg_holds_and_leaves_free(tmp_path, capsys):
+    path = tmp_path / "custom.yaml"
+    path.write_text(CUSTOM.replace("setpoints: {vt_mps: 50, h_m: 1250}",
+                                   "setpoints: {vt_mps: 50, h_m: 1250, beta_deg: free}"))
+    hold, settle = describe_mission(load_mission(path))["legs"]
+    assert hold["holds"] == ["vt_mps", "beta_deg", "psi_deg", "h_m"]
+    assert hold["by_default"] == ["beta_deg"] and hold["released"] == []
+    assert "beta_deg" not in hold["free"] and "phi_deg" in hold["free"]
+    assert settle["holds"] == ["vt_mps", "h_m"] and settle["released"] == ["beta_deg"]
+    assert settle["free"][:3] == ["alpha_deg", "beta_deg", "phi_deg"]
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert ("    holds       vt_mps, beta_deg (by default: coordinated flight), psi_deg, "
+            "h_m") in out
+    free = [ln for ln in out if ln.startswith("    free        ")]
+    assert free[0].startswith("    free        alpha_deg within -16..16, phi_deg within "
+                              "-25..25, theta_deg")
+    assert "beta_deg (set free by this leg) within -15..15" in free[1]

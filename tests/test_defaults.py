@@ -64,11 +64,14 @@ def test_the_bank_limit_yields_to_a_missions_own_bound_and_switches_off():
 
 def test_set_points_without_a_weight_get_the_default_ones():
     m = _mission()
-    assert m.legs[0].q == {n: DEFAULT_Q[n] for n in ("vt", "psi", "h")}
+    # beta is held by default (coordinated flight, issue 19), with its default weight
+    assert m.legs[0].q == {n: DEFAULT_Q[n] for n in ("vt", "beta", "psi", "h")}
     # a partial q: the given weight kept, the others defaulted
-    assert m.legs[1].q == {"vt": DEFAULT_Q["vt"], "phi": 5.0, "h": DEFAULT_Q["h"]}
+    assert m.legs[1].q == {"vt": DEFAULT_Q["vt"], "beta": DEFAULT_Q["beta"], "phi": 5.0,
+                           "h": DEFAULT_Q["h"]}
     t = make_target(m.legs[0], np.zeros(12), m.settings)
-    assert t.q[STATE_INDEX["psi"]] == DEFAULT_Q["psi"] and t.q[STATE_INDEX["beta"]] == 0.0
+    assert t.q[STATE_INDEX["psi"]] == DEFAULT_Q["psi"]
+    assert t.q[STATE_INDEX["beta"]] == DEFAULT_Q["beta"] and t.q[STATE_INDEX["phi"]] == 0.0
 
 
 def test_the_least_thrust_throttle_is_where_the_windmilling_propeller_drags_most():

@@ -109,6 +109,10 @@ def test_summary_metrics_per_leg(short_run):
     assert a["mpc_ms"]["median"] == pytest.approx(np.median(ms))
     assert a["mpc_ms"]["max"] == pytest.approx(np.max(ms))
     assert a["mpc_ms"]["p95"] <= a["mpc_ms"]["max"]
+    for leg, rows in ((a, slice(0, 24)), (b, slice(24, 40))):
+        for col in ("beta_deg", "phi_deg", "alpha_deg"):   # held or not (issue 19)
+            assert leg["peaks"][col] == pytest.approx(np.max(np.abs(log[col][rows])))
+    assert b["peaks"]["phi_deg"] > 5.0   # the turn banks; the climb did not
 
 
 def test_plots_written_non_empty_and_redrawn(short_run, capsys):

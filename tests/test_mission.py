@@ -139,7 +139,8 @@ def test_controller_override_errors(controller, fragment):
     ([_leg(setpoints={"h_m": 99})], "allowed: 100 to 3500 m"),
     ([_leg(setpoints={"vt_mps": 65.5})], "allowed: 30 to 65 m/s"),
     ([_leg(setpoints={"phi_deg": -45.5})], "allowed: -45 to 45 deg"),
-    ([_leg(setpoints={"h_m": 1200}, q={"h_m": 0})], "legs[0].q: every weight is 0"),
+    ([_leg(setpoints={"h_m": 1200}, q={"h_m": 0, "beta_deg": 0})],  # beta: held by default
+     "legs[0].q: every weight is 0"),
     ([_leg(end={"duration_s": 5, "max_s": 9})], "legs[0].end.max_s: without settled"),
     ([_leg(end={"settled": {"tolerances": {"h_m": 1}, "for_s": 20}, "max_s": 10})],
      "legs[0].end.max_s: 10 s is shorter than settled.for_s 20 s"),
@@ -225,7 +226,7 @@ def test_relative_heading_resolves_at_leg_start_and_wraps():
     assert active.leg.name == "turn"
     assert active.x_sp[PSI] == pytest.approx(math.radians(30))
     assert active.target.q[STATE_INDEX["psi"]] == 1
-    assert seq.records[1].x_sp == {"psi_sp_deg": pytest.approx(30.0)}
+    assert seq.records[1].x_sp == {"beta_sp_deg": 0.0, "psi_sp_deg": pytest.approx(30.0)}
 
 
 def test_settled_heading_uses_wrapped_error():
@@ -243,7 +244,7 @@ def test_target_carries_weights_and_leg_bounds():
                                       "states": {"h_m": [500, 2000]}})])
     tgt = Sequencer(m).update(0.0, _x()).target
     q = np.zeros(NX)
-    q[H], q[VT] = 10, 3
+    q[H], q[VT], q[STATE_INDEX["beta"]] = 10, 3, 30   # beta: held by default (issue 19)
     np.testing.assert_array_equal(tgt.q, q)
     assert tgt.x_sp[H] == 1200 and tgt.x_sp[VT] == 50
     np.testing.assert_array_equal(tgt.r, np.full(4, 0.5))
@@ -269,3 +270,63 @@ def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
     m = load_mission(MISSIONS / "climb.yaml",
                      controller_overrides=parse_settings(["osqp_eps_abs=1e-4"]))
     assert m.settings.osqp_eps_abs == 1e-4
+
+
+# -- coordinated flight by default (issue 19) -------------------------------------------
+
+def test_a_leg_without_beta_holds_it_at_zero_with_the_default_weight():
+    from autopilot.mpc.settings import DEFAULT_Q
+
+    leg = _mission([{"name": "a", "setpoints": {"vt_mps": 45, "h_m": 1200},
+                     "end": {"duration_s": 10}}]).legs[0]
+    assert leg.setpoints["beta"] == 0.0 and leg.implied == ("beta",)
+    assert "beta" in leg.held_states and "beta" not in leg.free_states
+    assert leg.q["beta"] == DEFAULT_Q["beta"] == 30.0
+
+
+def test_beta_free_releases_it_and_keeps_its_soft_bound():
+    from autopilot.mission import make_target
+
+    m = _mission([{"name": "slip", "setpoints": {"vt_mps": 45, "beta_deg": "free"},
+                   "end": {"duration_s": 10}}])
+    leg = m.legs[0]
+    assert "beta" not in leg.setpoints and leg.released == ("beta",) and not leg.implied
+    assert "beta" in leg.free_states
+    t = make_target(leg, np.zeros(NX), m.settings)
+    assert t.q[STATE_INDEX["beta"]] == 0.0
+    lo, hi = m.settings.x_min[STATE_INDEX["beta"]], m.settings.x_max[STATE_INDEX["beta"]]
+    assert math.isfinite(lo) and math.isfinite(hi) and hi <= math.radians(15.0) + 1e-12
+
+
+def test_a_given_beta_set_point_is_not_marked_implied():
+    leg = _mission([_leg(setpoints={"h_m": 1200, "beta_deg": 2})]).legs[0]
+    assert leg.setpoints["beta"] == pytest.approx(math.radians(2.0)) and not leg.implied
+
+
+def _without_beta(data):
+    """A mission mapping with every leg's beta_deg set point removed (q kept)."""
+    out = yaml.safe_load(yaml.safe_dump(data))
+    for leg in out["legs"]:
+        leg["setpoints"].pop("beta_deg", None)
+    return out
+
+
+SHIPPED = sorted(p for p in MISSIONS.rglob("*.yaml") if p.parent.name != "tuning")
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
+def test_shipped_missions_fly_the_same_with_beta_removed(path):
+    """Every shipped leg writes beta_deg: 0; without it the leg is the same: the same
+    set points, weights and targets, so the same flight (issue 19's floor)."""
+    from autopilot.mission import make_target
+
+    data = yaml.safe_load(path.read_text())
+    a, b = parse_mission(data, str(path)), parse_mission(_without_beta(data), str(path))
+    for la, lb in zip(a.legs, b.legs, strict=True):
+        assert la.setpoints == lb.setpoints and la.q == lb.q
+        assert la.held_states == lb.held_states
+        ta, tb = make_target(la, np.zeros(NX), a.settings), make_target(lb, np.zeros(NX),
+                                                                         b.settings)
+        for f in ("x_sp", "q", "x_min", "x_max"):
+            va, vb = getattr(ta, f), getattr(tb, f)
+            assert (va is None and vb is None) or np.array_equal(va, vb), f

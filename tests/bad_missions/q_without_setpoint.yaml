@@ -1,4 +1,4 @@
-# expect: legs[0].q.phi_deg: unknown key; allowed: vt_mps, h_m
+# expect: legs[0].q.phi_deg: unknown key; allowed: vt_mps, beta_deg, h_m
 mission: bad
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:

@@ -1,4 +1,4 @@
-# expect: legs[0].end.settled.tolerances.phi_deg: unknown key; allowed: h_m
+# expect: legs[0].end.settled.tolerances.phi_deg: unknown key; allowed: beta_deg, h_m
 mission: bad
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
