@@ -29,11 +29,11 @@ from autopilot.mission import (
     RATE_KEY_OF,
     STATE_KEY_OF,
     Mission,
-    _read_yaml,  # the loader's own safe reader: a broken file fails as in `fly`
     load_mission,
     make_target,
 )
 from autopilot.states import INPUT_NAMES, STATE_INDEX, STATE_NAMES, to_user_units
+from autopilot.yamldoc import read_yaml as _read_yaml  # the loader's own: fails as `fly`
 
 
 def _g(v: float) -> str:

@@ -15,7 +15,7 @@ on (a jammed input at its jammed value); ``mpc_ms`` is the wall time of that who
 controller step (all iterations); ``fault`` names the faults active in the plant or
 the solver (``engine;jam:da_deg=3;sensor:vt_mps=nan``, empty when none) and
 ``sensor`` the states the controller's estimator did not take as measured
-(``vt:nan``; :mod:`autopilot.faults`).
+(``vt:nan``; :mod:`autopilot.flight.faults`).
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ changes what is flown (same steps, same controls, same JSBSim steps).
 
 Each control period is advanced in a few chunks of whole JSBSim steps, each about one
 display frame (1/60 s) of wall time, with a sleep after each: the FlightGear packets
-(60 per simulated second, ``C172Plant.enable_flightgear``) then leave evenly instead
+(60 per simulated second, ``JSBSimPlant.enable_flightgear``) then leave evenly instead
 of in one burst per control period. The controller's step takes its time from the
 start of each period; the chunks behind their time then follow without sleeping until
 the period is back on schedule. A period whose work
@@ -23,7 +23,7 @@ import time
 
 #: wall time of one display frame the chunks aim at, s: FlightGear's native-fdm socket
 #: is read at 60 Hz in the command line of README.md ("Watch it in FlightGear"), and
-#: the plant sends 60 packets per simulated second (C172Plant.enable_flightgear)
+#: the plant sends 60 packets per simulated second (JSBSimPlant.enable_flightgear)
 FRAME_WALL_S = 1.0 / 60.0
 
 
@@ -111,7 +111,7 @@ class Pacer:
         Parameters
         ----------
         plant : object
-            A ``C172Plant``-like plant: ``advance(seconds)``, and ``dt_s`` (its own
+            A ``JSBSimPlant``-like plant: ``advance(seconds)``, and ``dt_s`` (its own
             step; without it a period is one chunk).
         dt_s : float
             The control period (simulated seconds).

@@ -12,9 +12,9 @@ import pytest
 import yaml
 
 from autopilot.mission import parse_mission
+from autopilot.mission.targets import bank_limit, make_target
 from autopilot.model import C172Model
 from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
-from autopilot.sequencer import bank_limit, make_target
 from autopilot.states import PHI, STATE_INDEX
 
 DOC = """

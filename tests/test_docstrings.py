@@ -31,9 +31,9 @@ def test_the_public_api_documents_its_parameters():
     """The entry points users call take numpydoc Parameters/Returns sections."""
     from autopilot.model import C172Model
     from autopilot.mpc import INLMPC
-    from autopilot.plant import C172Plant
+    from autopilot.plant import JSBSimPlant
 
-    for fn in (INLMPC.step, C172Model.f, C172Model.jacobians, C172Plant.reset,
-               C172Plant.apply):
+    for fn in (INLMPC.step, C172Model.f, C172Model.jacobians, JSBSimPlant.reset,
+               JSBSimPlant.apply):
         doc = inspect.getdoc(fn)
         assert "Parameters\n----------" in doc and "Returns\n-------" in doc, fn.__qualname__

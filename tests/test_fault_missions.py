@@ -16,9 +16,9 @@ import pytest
 import yaml
 from flown import Flown
 
-from autopilot.faults import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS, JAM_BANK_LIMIT_DEG
 from autopilot.flightlog import settled_from
 from autopilot.mission import load_mission
+from autopilot.mission.targets import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS, JAM_BANK_LIMIT_DEG
 from autopilot.states import wrap_180
 
 pytestmark = pytest.mark.slow
@@ -161,7 +161,7 @@ def test_rudder_jam_sideslip(rudder):
     steady right turn at the jam's 15 deg bank limit (model trims, python
     tools/jam_trim.py).  Free, the sideslip peaked at 6.4..6.7 deg (the roll into the
     turn without a rudder); the jam reaction bounds it at 5.2 + 0.5 deg
-    (``autopilot.faults.jam_sideslip_limit_deg``) and the turn takes the bank that
+    (``autopilot.mission.targets.jam_sideslip_limit_deg``) and the turn takes the bank that
     holds that.
     """
     assert np.max(np.abs(rudder["beta_deg"])) <= 6.0

@@ -1,6 +1,6 @@
 """Faults in the mission file and on the schedule: parsing, timing, reactions, events.
 
-Real parts throughout: the mission loader, JSBSim's c172p (C172Plant), INL-MPC and the
+Real parts throughout: the mission loader, JSBSim's c172p (JSBSimPlant), INL-MPC and the
 PID baseline.  The floors of the shipped fault missions are in test_fault_missions.py.
 """
 
@@ -12,20 +12,21 @@ import yaml
 
 from autopilot.cli import main
 from autopilot.duel import make_named_controller
-from autopilot.faults import (
+from autopilot.events import Events
+from autopilot.flight import Flight, fly, make_controller
+from autopilot.flight.faults import FlagEpisodes
+from autopilot.flight.stages import IdealSensors
+from autopilot.mission import load_mission, parse_mission
+from autopilot.mission.targets import (
     BEST_GLIDE_VT_MPS,
     JAM_BANK_LIMIT_DEG,
     JAM_SIDESLIP_MIN_DEG,
     JAM_SURFACE_RATE_DPS,
-    FaultSchedule,
-    SensorFaults,
     glide_target,
     jam_target,
 )
-from autopilot.flight import fly, make_controller
-from autopilot.mission import load_mission, parse_mission
 from autopilot.mpc.settings import DEFAULT_Q, StepDiagnostics
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.states import BETA, DA, DE, DR, PHI, PSI, STATE_INDEX, THTL, VT, H
 
 BASE = """
@@ -91,27 +92,28 @@ def test_schedule_rounds_to_control_steps_and_orders_end_start_announce():
                   {"at_s": 2, "kind": "solver", "for_s": 1},
                   {"at_s": 3, "kind": "sensor", "state": "vt_mps", "mode": "nan",
                    "for_s": 1}])
-    plant, ctl = C172Plant(), make_controller(m.settings)
-    plant.reset()
-    sched = FaultSchedule(m.faults, m.settings)
+    flight = Flight(m, JSBSimPlant(), make_controller(m.settings), log=None)
+    flight.start()
+    sched = flight.faults
     seen = {}
     for k in range(10):
         t = 0.5 * k
-        sched.update(t, plant, ctl, plant.state())
-        seen[t] = (sched.label(), dict(plant.jammed()), ctl.solver_failing,
-                   math.isnan(plant.measure()[VT]))
+        flight.truth = flight.plant.state()
+        sched.update(t, flight)   # each fault to its stage
+        seen[t] = (sched.label(), flight.actuators.jammed, flight.controller.failing,
+                   math.isnan(flight.sensors.read(flight.truth)[VT]))
     assert seen[0.5] == ("", {}, False, False)
     assert seen[1.0] == ("jam:da_deg=3", {DA: 3.0}, False, False)  # 1.2 s -> 1.0 s
     assert seen[1.5][:2] == ("", {})  # 0.1 s lasts one control step
     assert seen[2.0][2] and seen[2.5][2] and not seen[3.0][2]
     assert seen[3.0] == ("sensor:vt_mps=nan", {}, False, True)
     assert not seen[4.0][3]
-    times = [(e["t_s"], e["kind"], e["fault"]) for e in sched.events]
+    times = [(e["t_s"], e["kind"], e["fault"]) for e in flight.events.items]
     # announced 0.6 s -> one step after the start, the end one step after the jam's end
     assert times == [(1.0, "start", 0), (1.5, "end", 0), (1.5, "announce", 0),
                      (2.0, "start", 1), (2.0, "announce", 0), (3.0, "end", 1),
                      (3.0, "start", 2), (4.0, "end", 2)]
-    reactions = [e.get("reaction") for e in sched.events if e["kind"] == "announce"]
+    reactions = [e.get("reaction") for e in flight.events.items if e["kind"] == "announce"]
     assert reactions[0].startswith("da fixed at 3 in the plan; sideslip free")
     assert reactions[1] == "da free again"
 
@@ -141,12 +143,11 @@ def test_a_jam_on_the_jsbsim_autopilots_plant_is_refused_before_flying(tmp_path,
 
 
 def test_observe_records_each_sensor_episode_first_and_last_step():
-    m = _mission([])
-    sched = FaultSchedule(m.faults, m.settings)
+    episodes = FlagEpisodes(Events())
     flags = [{}, {"vt": "nan"}, {"vt": "nan", "psi": "frozen"}, {"psi": "jump"}, {}]
-    texts = [sched.observe(0.5 * k, _diag(f)) for k, f in enumerate(flags)]
+    texts = [episodes.observe(0.5 * k, _diag(f)) for k, f in enumerate(flags)]
     assert texts == ["", "vt:nan", "vt:nan;psi:frozen", "psi:jump", ""]
-    got = [(e["t_s"], e["what"]) for e in sched.events]
+    got = [(e["t_s"], e["what"]) for e in episodes.events.items]
     assert got == [  # in time order; an episode's end is known one step late
         (0.5, "vt: nan; flown on the model's prediction"),
         (1.0, "psi: frozen; flown on the model's prediction"),
@@ -157,17 +158,17 @@ def test_observe_records_each_sensor_episode_first_and_last_step():
 
 
 def test_sensor_faults_corrupt_a_copy_of_the_state():
-    sf = SensorFaults()
+    sf = IdealSensors()
     x = np.arange(12, dtype=float)
-    sf.set(VT, "nan")
-    sf.set(H, "bias", 2.5)
-    sf.set(PHI, "freeze", x_now=x)
+    sf.fail(VT, "nan")
+    sf.fail(H, "bias", 2.5)
+    sf.fail(PHI, "freeze", x_now=x)
     x2 = x + 1.0
     got = sf.read(x2)
     assert math.isnan(got[VT]) and got[H] == x2[H] + 2.5 and got[PHI] == x[PHI]
     assert x2[VT] == 1.0  # the truth is not touched
     with pytest.raises(ValueError, match="sensor mode 'stuck'"):
-        sf.set(VT, "stuck")
+        sf.fail(VT, "stuck")
 
 
 # -- the reactions -------------------------------------------------------------------------

@@ -7,7 +7,7 @@ import pytest
 
 from autopilot.compare import core as cmp
 from autopilot.model import C172Model
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 
 
 @pytest.fixture(scope="module")
@@ -17,7 +17,7 @@ def model():
 
 @pytest.fixture(scope="module")
 def plant_trim():
-    plant = C172Plant()
+    plant = JSBSimPlant()
     x = plant.reset(h_m=1000.0, vt_mps=45.0)
     return plant, x, plant.trim_controls()
 
@@ -56,7 +56,7 @@ def test_modes_match_jsbsim_linearization(model, plant_trim):
 
 def test_accelerations_match_jsbsim_over_envelope(model):
     X, U = cmp.sample_states(200, seed=3)
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0)
     A_plant, _ = cmp.plant_derivatives(plant, X, U)
     stats = cmp.derivative_stats(model, X, U, A_plant)["accelerations"]

@@ -1,4 +1,4 @@
-"""Tests of autopilot.plant.C172Plant against real JSBSim (no mocks).
+"""Tests of autopilot.plant.JSBSimPlant against real JSBSim (no mocks).
 
 Expected figures are the measurements in docs/jsbsim-c172p.md ("Initial condition,
 engine, trim", "Signs") unless said otherwise.
@@ -12,8 +12,9 @@ import pytest
 
 from autopilot import jsbsim_props as jp
 from autopilot import limits
+from autopilot.compare.probe import accelerations, state_derivative
 from autopilot.errors import AutopilotError, PlantHealthError
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.states import (
     ALPHA,
     BETA,
@@ -37,7 +38,7 @@ from autopilot.states import (
 @pytest.fixture(scope="module")
 def plant():
     """One plant shared by the tests (a reset costs ~5 ms, building one ~5 ms)."""
-    return C172Plant()
+    return JSBSimPlant()
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +50,7 @@ def trim45(plant):
 
 def test_trim_matches_reference_with_mixture_at_one():
     # docs/jsbsim-c172p.md's trim table was measured with the mixture held at 1.
-    rich = C172Plant(lean_mixture=False)
+    rich = JSBSimPlant(lean_mixture=False)
     x = rich.reset(h_m=1000.0, vt_mps=45.0)
     u = rich.trim_controls()
     assert u[THTL] == pytest.approx(0.636, abs=0.01)
@@ -147,7 +148,7 @@ def test_stevens_lewis_signs(plant, index, rate):
 
 def test_turbulence_reproducible_from_seed(plant):
     def fly(seed):
-        fresh = C172Plant()  # one seeded turbulent flight per plant (see reset docs)
+        fresh = JSBSimPlant()  # one seeded turbulent flight per plant (see reset docs)
         fresh.reset(turbulence_severity=3, seed=seed)
         return fresh.advance(5.0)
 
@@ -201,8 +202,8 @@ def test_set_state_round_trip_and_derivative(plant):
     assert plant.t_s == pytest.approx(t_before, abs=1e-9)
     # the engine settled at the new throttle (trim rpm is 1966)
     assert plant.get(jp.PROP_ENGINE_RPM) > 2200.0
-    acc = plant.accelerations()
-    xdot = plant.state_derivative()
+    acc = accelerations(plant)
+    xdot = state_derivative(plant)
     # reading the derivatives moves neither the state nor the clock
     np.testing.assert_allclose(plant.state(), x, atol=1e-7)
     assert plant.t_s == pytest.approx(t_before, abs=1e-9)
@@ -217,7 +218,7 @@ def test_set_state_round_trip_and_derivative(plant):
 
 
 def test_csv_log_and_flightgear_udp(tmp_path):
-    plant = C172Plant(run_dir=tmp_path)
+    plant = JSBSimPlant(run_dir=tmp_path)
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sock.bind(("127.0.0.1", 0))
     sock.settimeout(2.0)
@@ -242,9 +243,9 @@ def test_csv_log_and_flightgear_udp(tmp_path):
 def test_reset_after_set_state_is_a_fresh_straight_trim():
     """set_state leaves sideslip, bank and rates in JSBSim's initial condition; a
     reset afterwards must still trim straight and level, as on a fresh plant."""
-    fresh = C172Plant()
+    fresh = JSBSimPlant()
     x_fresh = fresh.reset(h_m=1000.0, vt_mps=35.0)
-    plant = C172Plant()
+    plant = JSBSimPlant()
     x = plant.reset(h_m=1000.0, vt_mps=45.0)
     odd = x.copy()
     odd[BETA], odd[PHI], odd[P], odd[R] = np.radians(8.0), np.radians(-30.0), 0.2, -0.1
@@ -257,7 +258,7 @@ def test_reset_after_set_state_is_a_fresh_straight_trim():
 
 
 def test_set_state_settles_the_engine_without_burning_fuel():
-    plant = C172Plant()
+    plant = JSBSimPlant()
     x = plant.reset(h_m=1000.0, vt_mps=45.0)
     fuel0 = plant.get(jp.PROP_TOTAL_FUEL_LBS)
     for _ in range(5):

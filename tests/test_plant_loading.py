@@ -12,7 +12,7 @@ import pytest
 
 from autopilot.errors import AutopilotError
 from autopilot.mission import parse_mission
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.states import DE, VT, H
 
 IN_PER_M = 1.0 / 0.0254
@@ -20,13 +20,13 @@ IN_PER_M = 1.0 / 0.0254
 
 @pytest.fixture(scope="module")
 def nominal():
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0)
     return plant.mass_properties(), plant.trim_controls()
 
 
 def _loaded(payload_kg=0.0, cg_x_m=0.0):
-    plant = C172Plant()  # fresh: no fuel burnt by an earlier flight
+    plant = JSBSimPlant()  # fresh: no fuel burnt by an earlier flight
     x = plant.reset(h_m=1000.0, vt_mps=45.0, payload_kg=payload_kg, cg_x_m=cg_x_m)
     return plant, x
 
@@ -90,7 +90,7 @@ def test_loading_and_shift_combine_and_a_reset_unloads(nominal):
 ])
 def test_out_of_range_loading_is_refused(kwargs, text):
     with pytest.raises(AutopilotError, match=text):
-        C172Plant().reset(**kwargs)
+        JSBSimPlant().reset(**kwargs)
 
 
 def test_mission_plant_section_reaches_reset():
@@ -101,7 +101,7 @@ def test_mission_plant_section_reaches_reset():
     m = parse_mission(doc)
     kw = m.plant_kwargs()
     assert kw["payload_kg"] == 50.0 and kw["cg_x_m"] == 0.02 and kw["h_m"] == 1000.0
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(**kw)
     assert plant.mass_properties()["mass_kg"] == pytest.approx(902.75, abs=0.05)
     assert not math.isnan(plant.trim_controls()[DE])
@@ -113,7 +113,7 @@ def test_the_first_state_in_a_crosswind_is_the_trimmed_one():
     Found by a campaign: a 9.7 m/s wind across the heading read beta -12.5 deg and vt
     44.9 m/s at t = 0 for a plant trimmed at 43.3 m/s, 0 deg sideslip.
     """
-    plant = C172Plant()
+    plant = JSBSimPlant()
     x = plant.reset(h_m=1618.8, vt_mps=43.32, psi_deg=274.7, wind_ned_mps=(-9.67, -1.32, 0.0))
     assert x[VT] == pytest.approx(43.32, abs=0.01)
     assert math.degrees(x[2]) == pytest.approx(0.0, abs=0.05)  # beta

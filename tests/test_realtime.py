@@ -29,7 +29,7 @@ legs:
     end: {duration_s: 4}
 """
 
-#: JSBSim's FLIGHTGEAR output rate set by C172Plant.enable_flightgear (default 60 Hz)
+#: JSBSim's FLIGHTGEAR output rate set by JSBSimPlant.enable_flightgear (default 60 Hz)
 FG_RATE_HZ = 60.0
 #: Linux <asm-generic/socket.h> SO_TIMESTAMP (Python's socket module does not export it)
 SO_TIMESTAMP = getattr(socket, "SO_TIMESTAMP", 29)
@@ -206,9 +206,9 @@ class _Clock:
 def test_late_periods_are_counted_and_not_made_up():
     """Periods of dT / 4 = 125 ms on JSBSim: work of 200 and 300 ms overruns by 75 and
     175 ms; after an overrun the schedule restarts there (no faster period follows)."""
-    from autopilot.plant import C172Plant
+    from autopilot.plant import JSBSimPlant
 
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0)
     t_sim0 = plant.t_s
     clock = _Clock()

@@ -8,7 +8,7 @@ Usage, from the repository root with the package installed (``pip install -e .``
 
 import sys
 
-from autopilot.bench import main
+from autopilot.cli import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(["bench"] + sys.argv[1:]))

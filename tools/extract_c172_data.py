@@ -35,7 +35,7 @@ IN = 0.0254                # m per inch (exact)
 LB = 0.45359237            # kg per lbm (exact)
 SLUG = 14.593902937        # kg per slug (JSBSim FGJSBBase: slugtolb * lbtokg)
 SLUGFT2 = SLUG * FT * FT   # kg m^2 per slug ft^2
-P_SL_PSF = 2117.0     # psf: the plant's mixture reference (autopilot/plant.py, after c172x)
+P_SL_PSF = 2117.0     # psf: the plant's mixture reference (autopilot/plant/engine.py, after c172x)
 
 OUT = Path(__file__).resolve().parent.parent / "autopilot" / "model" / "c172.yaml"
 

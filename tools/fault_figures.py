@@ -15,7 +15,7 @@ fault), then measures from each ``flight.csv`` the figures
 flight.  Writes ``fault_figures.json`` and prints one line per figure.
 
 ``--no-jam-reactions`` flies only the two jam missions with the flight loop's jam
-reactions off (``autopilot.faults.jam_target`` replaced by the identity): the
+reactions off (``autopilot.mission.targets.jam_target`` replaced by the identity): the
 controller still plans with the stuck input fixed, but the sideslip is weighted as
 the leg asks, the bank limit and the rate bounds are the leg's.  A flight that hits
 the ground is reported with its reason.
@@ -32,10 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.faults import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS
 from autopilot.flight import fly
 from autopilot.flightlog import read_log, settled_from
 from autopilot.mission import load_mission
+from autopilot.mission.targets import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS
 from autopilot.states import wrap_180
 
 FAULTS = Path(__file__).resolve().parents[1] / "missions" / "faults"
@@ -106,9 +106,9 @@ def main(argv=None) -> int:
     figures = {"command": " ".join(["python", "tools/fault_figures.py",
                                     *(argv if argv is not None else sys.argv[1:])])}
     if args.no_jam_reactions:
-        import autopilot.faults as faults
+        import autopilot.mission.sequencer as sequencer
 
-        faults.jam_target = lambda target, jammed, settings: target
+        sequencer.jam_target = lambda target, jammed, settings: target
         for name in ("aileron-jam", "rudder-jam"):
             _, log, s = _run(out, name)
             figures[name] = {"status": s["status"], "reason": s["reason"],

@@ -5,9 +5,9 @@ Usage, from the repository root with the package installed (``pip install -e .``
     python tools/glide.py                     # 30..48 m/s from 1500 m; glide.json in runs/
     python tools/glide.py --vt 41 42 43 --out /tmp/glide
 
-For each true airspeed the plant (:class:`autopilot.plant.C172Plant`, JSBSim's c172p)
+For each true airspeed the plant (:class:`autopilot.plant.JSBSimPlant`, JSBSim's c172p)
 is trimmed straight and level at ``--h`` m and that airspeed, the engine is failed
-(``C172Plant.fail_engine``: magnetos off, the propeller stops), and a plain
+(``JSBSimPlant.fail_engine``: magnetos off, the propeller stops), and a plain
 controller independent of the MPC flies the glide at 120 Hz: the elevator holds the
 airspeed (a pitch loop inside an airspeed PI), the ailerons hold the wings level and
 the rudder the sideslip at 0 (both with integral action).  After ``--settle-s`` seconds the glide
@@ -17,7 +17,7 @@ the largest airspeed error in the window.  The best glide is the vertex of a par
 fitted to the ratios of the three airspeeds around the best measured one.
 
 Writes ``glide.json`` (every figure, the command line, the settings) and prints a
-table.  The controller's glide speed (``autopilot.faults.BEST_GLIDE_VT_MPS``) and
+table.  The controller's glide speed (``autopilot.mission.targets.BEST_GLIDE_VT_MPS``) and
 docs/jsbsim-c172p.md, "Loading, engine failure, glide", cite this tool's figures.
 """
 
@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from autopilot import limits
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.states import ALPHA, BETA, DA, DE, DR, PHI, THETA, THTL, VT, XN, YE, H, P, Q
 
 #: the elevator's airspeed hold, a pitch-attitude loop inside an airspeed loop: the
@@ -58,7 +58,7 @@ KI_BETA_DEG_PER_DEG_S = 0.5
 CONTROL_HZ = 120
 
 
-def fly_glide(plant: C172Plant, vt_mps: float, h_m: float, settle_s: float,
+def fly_glide(plant: JSBSimPlant, vt_mps: float, h_m: float, settle_s: float,
               window_s: float) -> dict:
     """Fail the engine at (h_m, vt_mps) and fly the glide; the window's figures.
 
@@ -143,7 +143,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     out = args.out or Path("runs") / f"glide-{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
-    plant = C172Plant(run_dir=out / ".jsbsim")
+    plant = JSBSimPlant(run_dir=out / ".jsbsim")
     rows = []
     print(f"{'vt m/s':>7} {'L/D':>6} {'sink m/s':>9} {'alpha deg':>10} {'de deg':>7} "
           f"{'max|dvt|':>9} {'h window m':>14}")

@@ -13,13 +13,13 @@ For a surface stuck at a value (Stevens-Lewis degrees), two sets of figures:
   beta, bank, pitch, throttle, elevator and the free lateral surface; the body rates
   are the turn's components.  The sideslip and bank the jam leaves, and how much of
   the free surfaces' range the trim takes;
-* **JSBSim's response** (``autopilot.plant.C172Plant``): the c172p trimmed straight and
+* **JSBSim's response** (``autopilot.plant.JSBSimPlant``): the c172p trimmed straight and
   level, the surface jammed, every other control held at the trim, for ``--hold-s``
   seconds: the largest sideslip, bank and roll rate -- what happens before any
   controller reacts.
 
 Prints a table and writes ``jam_trim.json`` (``--out``).  docs/jsbsim-c172p.md ("Loading,
-engine failure, glide") and ``autopilot.faults`` cite these figures.
+engine failure, glide") and ``autopilot.mission.targets`` cite these figures.
 """
 
 from __future__ import annotations
@@ -34,9 +34,10 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import least_squares
 
+from autopilot.flight.stages import Actuators
 from autopilot.limits import PHYSICAL_U_MAX, PHYSICAL_U_MIN
 from autopilot.model import C172Model
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.states import ALPHA, BETA, INPUT_NAMES, PHI, THETA, VT, H, P, Q, R
 
 INPUT_KEYS = {"de_deg": 1, "da_deg": 2, "dr_deg": 3}
@@ -84,13 +85,14 @@ def model_trim(model, vt_mps: float, h_m: float, i_jam: int, value: float,
     return out, sol.x
 
 
-def jsbsim_hold(plant: C172Plant, vt_mps: float, h_m: float, i_jam: int, value: float,
+def jsbsim_hold(plant: JSBSimPlant, vt_mps: float, h_m: float, i_jam: int, value: float,
                 hold_s: float) -> dict:
     """JSBSim's response to the jam with the other controls held at the trim."""
     plant.reset(h_m=h_m, vt_mps=vt_mps)
     u = plant.trim_controls()
-    plant.apply(u)
-    plant.jam(i_jam, value)
+    actuators = Actuators(plant, PHYSICAL_U_MIN, PHYSICAL_U_MAX)
+    actuators.jam(i_jam, value)   # the actuator stage, as in flight
+    actuators.command(u)
     xs, ts = [], []
     dt = plant.dt_s
     for k in range(int(round(hold_s / dt))):
@@ -123,7 +125,7 @@ def main(argv=None) -> int:
                     strict=False))
     out = args.out or Path("runs") / f"jam-trim-{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
-    model, plant = C172Model(), C172Plant(run_dir=out / ".jsbsim")
+    model, plant = C172Model(), JSBSimPlant(run_dir=out / ".jsbsim")
     result = {"command": " ".join(["python", "tools/jam_trim.py", *(argv or sys.argv[1:])]),
               "vt_mps": args.vt, "h_m": args.h, "jams": []}
     for key, value in jams:

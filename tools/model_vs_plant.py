@@ -31,9 +31,9 @@ def main(argv=None) -> int:
     ap.add_argument("--off", default="", help="comma-separated ModelOptions to switch off "
                     f"(any of {', '.join(core.switchable_options())})")
     args = ap.parse_args(argv)
-    from autopilot.plant import C172Plant
+    from autopilot.plant import JSBSimPlant
 
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=core.TRIM_H_M, vt_mps=core.RESPONSE_VT_MPS)
     X, U = core.sample_states(args.n, args.seed)
     acc, _ = core.plant_derivatives(plant, X, U)

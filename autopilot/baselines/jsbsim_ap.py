@@ -3,7 +3,7 @@
 JSBSim's stock c172p has no autopilot; only c172x loads ``systems/c172ap.xml``
 (docs/jsbsim-c172p.md, Stock autopilot).  So this baseline flies **a different airframe**: the
 c172x (other mass, engine and an FCS with actuator lag and hysteresis), trimmed by the
-same :class:`autopilot.plant.C172Plant` code (``aircraft="c172x"``).  It is the
+same :class:`autopilot.plant.JSBSimPlant` code (``aircraft="c172x"``).  It is the
 reference of what a JSBSim user gets out of the box, not a like-for-like comparison.
 
 How a leg is flown (c172ap has only altitude hold, heading hold and a wing leveler):
@@ -34,7 +34,7 @@ How a leg is flown (c172ap has only altitude hold, heading hold and a wing level
 The surfaces c172ap moves are not bounded by the paper's rate limits (the c172x
 aileron actuator is rate-limited at 1.57 rad/s, c172x.xml): the metrics report that as
 rate-bound violations.  The logged controls are the c172x surface positions read back
-at each control step (``C172Plant.controls``) and the throttle held from then on.
+at each control step (``JSBSimPlant.controls``) and the throttle held from then on.
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ import numpy as np
 from autopilot import jsbsim_props as jp
 from autopilot.mpc.settings import StepDiagnostics
 from autopilot.mpc.target import Target
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.states import PHI, PSI, THETA, THTL, H, Q, R, wrap_2pi
 
 FT_TO_M = 0.3048
@@ -62,10 +62,10 @@ CLIMB_THROTTLE = 1.0
 C172AP_BANK_LIMIT_DEG = 30.0
 
 
-class C172xAutopilotPlant(C172Plant):
+class C172xAutopilotPlant(JSBSimPlant):
     """JSBSim's stock c172x as a plant whose surfaces its own c172ap autopilot moves.
 
-    Same boundary as :class:`C172Plant` (states in SI, controls in Stevens-Lewis
+    Same boundary as :class:`JSBSimPlant` (states in SI, controls in Stevens-Lewis
     degrees), except :meth:`apply`: only the throttle is commanded; elevator, aileron
     and rudder commands keep the trim values the reset left (c172ap adds its
     ``ap/elevator_cmd`` and ``ap/aileron_cmd`` to them; c172x.xml "fcs/pitch-trim-sum",
@@ -74,7 +74,7 @@ class C172xAutopilotPlant(C172Plant):
     Parameters
     ----------
     run_dir : str or pathlib.Path, optional
-        As for :class:`C172Plant`.
+        As for :class:`JSBSimPlant`.
     """
 
     #: c172ap moves the surfaces (through the trim sums), so a jam cannot be sent as
@@ -85,7 +85,7 @@ class C172xAutopilotPlant(C172Plant):
         super().__init__(aircraft="c172x", run_dir=run_dir, lean_mixture=True)
 
     def reset(self, *args, **kwargs) -> np.ndarray:
-        """Reset and trim as :meth:`C172Plant.reset`, with every c172ap hold off."""
+        """Reset and trim as :meth:`JSBSimPlant.reset`, with every c172ap hold off."""
         for name in (jp.AP_ALTITUDE_HOLD, jp.AP_HEADING_HOLD, jp.AP_ATTITUDE_HOLD):
             self.set(name, 0.0)
         return super().reset(*args, **kwargs)

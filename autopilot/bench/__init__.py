@@ -46,10 +46,10 @@ from autopilot.bench.measure import (
     stats,
     step_figures,
 )
-from autopilot.bench.report import configure_cli, format_table, main, run_bench, run_cli
+from autopilot.bench.report import configure_cli, format_table, run_bench, run_cli
 
 __all__ = ["DEFAULT_HORIZONS", "DEFAULT_MISSIONS", "FORMS", "MISSIONS_DIR", "PAPER_SETTINGS",
            "REPO_ROOT", "StepRecorder", "configure_cli", "fit_exponent", "fly_in_process",
-           "fly_subprocess", "format_table", "machine_info", "main", "parse_horizons",
+           "fly_subprocess", "format_table", "machine_info", "parse_horizons",
            "parse_missions", "resolve_mission", "run_bench", "run_cli", "stats",
            "step_figures"]

@@ -62,21 +62,22 @@ class StepRecorder:
             raise AttributeError(name)
         return getattr(self.inner, name)
 
-    @property
-    def solver_failing(self):
-        """An injected solver fault (``autopilot.faults``) reaches the controller."""
-        return self.inner.solver_failing
-
-    @solver_failing.setter
-    def solver_failing(self, value):
-        self.inner.solver_failing = value
-
     def step(self, x, u_prev, target):
         """Forward to the wrapped controller and record its diagnostics."""
+        return self._recorded(self.inner.step, x, u_prev, target)
+
+    @property
+    def fallback_step(self):
+        """The controller's fallback step (an injected solver fault), recorded too; an
+        AttributeError, as on the controller, when it has none."""
+        inner = self.inner.fallback_step
+        return lambda u_prev, target, status: self._recorded(inner, u_prev, target, status)
+
+    def _recorded(self, call, *args):
         if self.profiler is not None:
             self.profiler.enable()
         try:
-            u, diag = self.inner.step(x, u_prev, target)
+            u, diag = call(*args)
         finally:
             if self.profiler is not None:
                 self.profiler.disable()

@@ -273,10 +273,3 @@ def run_cli(args) -> int:
     print(format_table(report))
     print(f"\nwrote {Path(args.out) / 'bench.json'}")
     return 0
-
-
-def main(argv=None) -> int:
-    """``python tools/bench.py [options]``: the same as ``autopilot bench``."""
-    from autopilot import cli
-
-    return cli.main(["bench"] + list(sys.argv[1:] if argv is None else argv))

@@ -17,8 +17,9 @@ import yaml
 from autopilot.campaign.paths import path_text, write_at
 from autopilot.campaign.spec import MAX_TURBULENCE_SEED, Campaign, Dispersion
 from autopilot.errors import AutopilotError
-from autopilot.mission import SignedNumber, _fmt, parse_mission
-from autopilot.yamldoc import parse_yaml
+from autopilot.mission import parse_mission
+from autopilot.yamldoc import SignedNumber, parse_yaml
+from autopilot.yamldoc import fmt as _fmt
 
 
 @dataclass

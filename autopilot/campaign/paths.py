@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import re
 
-from autopilot.mission import _kind
 from autopilot.mpc.settings import MPCSettings
+from autopilot.yamldoc import kind as _kind
 
 #: keys a dispersion may add where the base mission lacks them (optional mission keys)
 ADDABLE = {

@@ -22,19 +22,14 @@ from pathlib import Path
 from autopilot.campaign.paths import parse_path, path_text, resolve
 from autopilot.errors import AutopilotError
 from autopilot.flightlog import INPUT_COLUMNS, STATE_COLUMNS
-from autopilot.mission import (
-    STATE_KEY_OF,
-    Mission,
-    SignedNumber,
-    _Checker,
-    _fmt,
-    _kind,
-    _names,
-    _read_yaml,
-    _show,
-    parse_mission,
-)
-from autopilot.yamldoc import parse_yaml
+from autopilot.mission import STATE_KEY_OF, Mission, parse_mission
+from autopilot.yamldoc import Checker as _Checker
+from autopilot.yamldoc import SignedNumber, parse_yaml
+from autopilot.yamldoc import fmt as _fmt
+from autopilot.yamldoc import kind as _kind
+from autopilot.yamldoc import names as _names
+from autopilot.yamldoc import read_yaml as _read_yaml
+from autopilot.yamldoc import show as _show
 
 
 def _show_path(path) -> str:

@@ -5,7 +5,7 @@
 
 1. derivatives -- the model's accelerations and state derivative against JSBSim's at
    seeded states across the envelope and at the states of a flown log, the plant put
-   at each state with its engine settled (:meth:`C172Plant.set_state`);
+   at each state with its engine settled (:meth:`JSBSimPlant.set_state`);
 2. prediction -- from states along the log, the logged controls replayed open loop
    through the controller's own RK4 rollout (``autopilot.mpc.linearize``, the
    settings' ``dt_s`` and ``substeps``) and through JSBSim re-initialized at the same
@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from autopilot import jsbsim_props as jp
+from autopilot.compare.probe import accelerations, state_derivative
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.flightlog import INPUT_COLUMNS, read_run_log, write_json_atomic
 from autopilot.limits import U_MAX, U_MIN
@@ -97,7 +98,7 @@ RESPONSE_START_S = 1.0
 RESPONSE_DT_S = 0.1
 
 PLANT_INIT_NOTE = (
-    "The plant is put into each state by C172Plant.set_state: JSBSim's initial "
+    "The plant is put into each state by JSBSimPlant.set_state: JSBSim's initial "
     "condition (h, phi, theta, psi, air-relative u/v/w from vt, alpha, beta, and p, q, "
     "r) through run_ic, then the airframe frozen (FGPropagate and FGAccelerations off) "
     f"for {SETTLE_S:g} s while the engine rpm settles at that throttle and airspeed, "
@@ -263,7 +264,7 @@ def freeze_fuel(plant) -> None:
 
     Parameters
     ----------
-    plant : C172Plant
+    plant : JSBSimPlant
     """
     plant.set(jp.PROP_FUEL_FREEZE, 1)
 
@@ -273,7 +274,7 @@ def plant_derivatives(plant, X, U, settle_s: float = SETTLE_S):
 
     Parameters
     ----------
-    plant : autopilot.plant.C172Plant
+    plant : autopilot.plant.JSBSimPlant
         A plant that has been ``reset`` once.
     X : array_like, shape (n, 12)
     U : array_like, shape (n, 4)
@@ -283,9 +284,9 @@ def plant_derivatives(plant, X, U, settle_s: float = SETTLE_S):
     Returns
     -------
     acc : numpy.ndarray, shape (n, 6)
-        [udot, vdot, wdot] m/s^2, [pdot, qdot, rdot] rad/s^2 (``C172Plant.accelerations``).
+        [udot, vdot, wdot] m/s^2, [pdot, qdot, rdot] rad/s^2 (``JSBSimPlant.accelerations``).
     xdot : numpy.ndarray, shape (n, 12)
-        ``C172Plant.state_derivative`` (SI).
+        ``JSBSimPlant.state_derivative`` (SI).
 
     Notes
     -----
@@ -298,8 +299,8 @@ def plant_derivatives(plant, X, U, settle_s: float = SETTLE_S):
     xdot = np.zeros((X.shape[0], NX))
     for i in range(X.shape[0]):
         plant.set_state(X[i], U[i], settle_s=settle_s)
-        acc[i] = plant.accelerations()
-        xdot[i] = plant.state_derivative()
+        acc[i] = accelerations(plant)
+        xdot[i] = state_derivative(plant)
     return acc, xdot
 
 
@@ -370,7 +371,7 @@ def plant_predictions(plant, log: dict, starts, n_steps: int, settle_s: float = 
 
     Parameters
     ----------
-    plant : C172Plant
+    plant : JSBSimPlant
     log : dict
         From :func:`load_log`.
     starts : array_like of int
@@ -681,7 +682,7 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
         log = load_log(fly_default_log(out_dir / "flight", fly_mission))
         timings["fly_s"] = time.perf_counter() - t0
 
-    from autopilot.plant import C172Plant
+    from autopilot.plant import JSBSimPlant
 
     settings = MPCSettings()
     horizon_s = settings.hp * settings.dt_s
@@ -693,7 +694,7 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
                              f"hp * dT = {horizon_s:g} s")
     full = C172Model()
     ablated = {name: C172Model(**{name: False}) for name in switchable_options()}
-    plant = C172Plant(run_dir=out_dir / ".jsbsim")
+    plant = JSBSimPlant(run_dir=out_dir / ".jsbsim")
     plant.reset(h_m=TRIM_H_M, vt_mps=RESPONSE_VT_MPS)
 
     # part 1
@@ -729,7 +730,7 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
                    "held, each for its dT, and fed to the controller's RK4 rollout "
                    "(its default model: with the engine-lag state, observed from the "
                    "logged throttle) "
-                   "and to JSBSim put at the logged state by C172Plant.set_state; "
+                   "and to JSBSim put at the logged state by JSBSimPlant.set_state; "
                    "errors are model minus JSBSim. plant_vs_log is JSBSim "
                    "re-initialized against the flown log itself: what the "
                    "re-initialization leaves unmatched.")})
@@ -742,9 +743,9 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     timings["prediction_s"] = time.perf_counter() - t0
 
     # parts 4 and 3 trim a plant of their own, one that has never been through
-    # set_state (C172Plant.reset once kept the sideslip set_state wrote, and
+    # set_state (JSBSimPlant.reset once kept the sideslip set_state wrote, and
     # FGLinearization then did not return; reset now clears it, tests/test_plant.py)
-    plant = C172Plant(run_dir=out_dir / ".jsbsim-trim")
+    plant = JSBSimPlant(run_dir=out_dir / ".jsbsim-trim")
     freeze_fuel(plant)
     t0 = time.perf_counter()
     jsb = {vt: jsbsim_modes(plant, vt) for vt in MODE_TRIMS_MPS}

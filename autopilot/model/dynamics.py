@@ -10,7 +10,8 @@ alpha_dot terms (CLadot, Cmadot) make x_dot = f(x, u) implicit in alpha_dot, and
 alpha_dot enters the u_b', w_b' rows (hence the alpha' row) linearly, the implicit
 equation alpha' = a0 + a1 alpha' is solved in closed form: alpha' = a0 / (1 - a1).
 
-Inertia coefficients c1..c9 follow Stevens & Lewis eq. 2.4-6 (with Jxz); the h_eng
+Inertia coefficients c1..c9 follow Stevens & Lewis eq. 2.4-6 (with Jxz,
+``autopilot.model.inertia``); the h_eng
 terms follow S&L eq. 2.4-5 with the rotor spinning about body x:
 p' += c4 q h_eng, q' -= c7 r h_eng, r' += c9 q h_eng.
 """
@@ -18,41 +19,9 @@ p' += c4 q h_eng, q' -= c7 r h_eng, r' += c9 q h_eng.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from .jit import jit
 from .layout import C1, C2, C3, C4, C5, C6, C7, C8, C9, MASS, G
-
-
-@dataclass(frozen=True)
-class InertiaCoefficients:
-    """Stevens & Lewis c1..c9 (eq. 2.4-6) from Jx, Jy, Jz, Jxz (kg m^2)."""
-
-    c1: float
-    c2: float
-    c3: float
-    c4: float
-    c5: float
-    c6: float
-    c7: float
-    c8: float
-    c9: float
-
-    @classmethod
-    def from_inertia(cls, jx, jy, jz, jxz):
-        """Build c1..c9 from the body-axis inertia (S-L sign of Jxz = +int x z dm)."""
-        gam = jx * jz - jxz * jxz
-        return cls(
-            c1=((jy - jz) * jz - jxz * jxz) / gam,
-            c2=(jx - jy + jz) * jxz / gam,
-            c3=jz / gam,
-            c4=jxz / gam,
-            c5=(jz - jx) / jy,
-            c6=jxz / jy,
-            c7=1.0 / jy,
-            c8=(jx * (jx - jy) + jxz * jxz) / gam,
-            c9=jx / gam,
-        )
 
 
 @jit

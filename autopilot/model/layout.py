@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 
+from .inertia import InertiaCoefficients
+
 # -- scalar constants: indices into K --------------------------------------------------
 _SCALARS = (
     # geometry, mass, gravity
@@ -82,8 +84,6 @@ def pack(raw: dict, opts) -> tuple[np.ndarray, np.ndarray, dict]:
     named : dict
         The scalar constants by name (lower case), for Python-side users.
     """
-    from .dynamics import InertiaCoefficients
-
     af, ae, pr, en = raw["airframe"], raw["aero"], raw["propeller"], raw["engine"]
     v = {k: e["value"] for k, e in ae.items() if "value" in e}
     val = {}

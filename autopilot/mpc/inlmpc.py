@@ -63,7 +63,6 @@ class INLMPC:
         self._observe = getattr(model, "observe", None)
         self._obs = None
         self._fixed: dict[int, float] = {}  # inputs stuck at a value (announced jams)
-        self.solver_failing = False  # an injected solver fault: every QP fails
         self.estimator = StateEstimator(model, self.s.dt_s, self.s.substeps,
                                         air_data_gain=self.s.air_data_gain,
                                         checks=self.s.sensor_checks)
@@ -193,9 +192,6 @@ class INLMPC:
         t_start = time.perf_counter()
         x0 = np.asarray(x0, dtype=float)
         u_prev = np.asarray(u_prev, dtype=float)
-        if self.solver_failing:
-            return self._fail_step(u_prev, target, "solver fault (injected): no QP solved",
-                                   t_start)
         flags = {}
         if self.estimator.active and np.all(np.isfinite(u_prev)):
             x0 = self.estimator.update(x0, u_prev)
@@ -210,6 +206,28 @@ class INLMPC:
         else:
             status = "invalid input: non-finite state or control"
         return self._fail_step(u_prev, target, status, t_start, flags)
+
+    def fallback_step(self, u_prev, target: Target, status: str):
+        """A step without a QP: the previous plan's next control, flagged ``fallback``.
+
+        What :meth:`step` does when no QP of a step is solved; the flight's guard calls
+        it directly while an injected solver fault lasts
+        (:class:`autopilot.flight.stages.GuardedController`).
+
+        Parameters
+        ----------
+        u_prev : (4,) array
+            The control applied now.
+        target : Target
+        status : str
+            Why there is no plan (the diagnostics' ``qp_status``).
+
+        Returns
+        -------
+        u : (4,) array
+        diag : StepDiagnostics
+        """
+        return self._fail_step(u_prev, target, status, time.perf_counter())
 
     def _fail_step(self, u_prev, target, status, t_start, flags=None):
         """Never raise in flight: the previous plan's next control, within the bounds.

@@ -1,43 +1,37 @@
-"""The leg sequencer: walks a mission's legs, switching on their end conditions.
+"""The leg sequencer: walks a mission's legs and says which target to fly.
 
-Each control step :class:`Sequencer` gets the mission time and the plant state and
-returns the leg to fly (an :class:`ActiveLeg` with the controller's target), recording
-what happened on each leg (:class:`LegRecord`) for the summary.
+Each control step :class:`Sequencer` gets the mission time and the state estimate and
+returns the leg to fly (an :class:`ActiveLeg`), recording what happened on each leg
+(:class:`LegRecord`) for the summary.  :attr:`Sequencer.target` is the target the
+controller flies now: the leg's own, or the reaction to an announced fault that the
+fault schedule reported (:meth:`Sequencer.engine_failed`, :meth:`Sequencer.jammed`):
+every leg glides after an engine failure, a jam adapts the target
+(:mod:`autopilot.mission.targets`).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from autopilot.mpc.settings import MPCSettings
+from autopilot.mission.keys import setpoint_column
+from autopilot.mission.legs import Leg, Mission
+from autopilot.mission.targets import (
+    BEST_GLIDE_VT_MPS,
+    glide_target,
+    jam_target,
+    make_target,
+)
 from autopilot.mpc.target import Target
 from autopilot.states import (
-    INPUT_NAMES,
-    NX,
     PSI,
     STATE_INDEX,
-    STATE_NAMES,
-    STATE_USER_UNIT,
     to_user_units,
     wrap_2pi,
     wrap_pi,
 )
-
-if TYPE_CHECKING:
-    from autopilot.mission import Leg, Mission
-
-
-def apply_bounds(base_lo, base_hi, overrides, names):
-    """Bound vectors ``base_lo, base_hi`` with the named ``overrides`` {name: (lo, hi)}."""
-    lo, hi = np.array(base_lo, dtype=float), np.array(base_hi, dtype=float)
-    for n, (a, b) in overrides.items():
-        lo[names.index(n)], hi[names.index(n)] = a, b
-    return lo, hi
-
-
 
 
 @dataclass
@@ -94,64 +88,6 @@ class LegRecord:
     x_sp: dict = field(default_factory=dict)
 
 
-def setpoint_column(state: str) -> str:
-    """Log column of a state's set point, e.g. ``"h"`` -> ``"h_sp_m"``."""
-    return f"{state}_sp_{STATE_USER_UNIT[state]}"
-
-
-#: a leg with a bank set point gets a bank limit at least this far beyond it, deg
-BANK_LIMIT_MARGIN_DEG = 5.0
-
-
-def bank_limit(leg: Leg, settings: MPCSettings) -> float | None:
-    """The default bank limit of a leg, rad (None: none applies).
-
-    ``settings.bank_limit_deg`` (0: none) for a leg whose mission and leg bound no
-    bank angle themselves; at least |bank set point| + 5 deg for a leg holding one.
-    """
-    i = STATE_INDEX["phi"]
-    explicit = (np.isfinite(settings.x_min[i]) or np.isfinite(settings.x_max[i])
-                or "phi" in leg.x_bounds)
-    if settings.bank_limit_deg <= 0 or explicit:
-        return None
-    lim = np.radians(settings.bank_limit_deg)
-    if "phi" in leg.setpoints:
-        lim = max(lim, abs(leg.setpoints["phi"]) + np.radians(BANK_LIMIT_MARGIN_DEG))
-    return float(lim)
-
-
-def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
-    """Build the controller target of a leg (SI, radians).
-
-    The leg's own bounds override the mission's; a leg the mission and the leg leave
-    without a bank bound gets the default bank limit (:func:`bank_limit`).
-    """
-    q = np.zeros(NX)
-    for n, w in leg.q.items():
-        q[STATE_INDEX[n]] = w
-    x_typ = None
-    if leg.typical:
-        x_typ = np.array(settings.x_typ, dtype=float)
-        for n, v in leg.typical.items():
-            x_typ[STATE_INDEX[n]] = v
-    kw = {}
-    if leg.u_bounds:
-        kw["u_min"], kw["u_max"] = apply_bounds(settings.u_min, settings.u_max,
-                                                 leg.u_bounds, INPUT_NAMES)
-    if leg.udot_bounds:
-        kw["udot_min"], kw["udot_max"] = apply_bounds(settings.udot_min, settings.udot_max,
-                                                       leg.udot_bounds, INPUT_NAMES)
-    x_bounds = dict(leg.x_bounds)
-    lim = bank_limit(leg, settings)
-    if lim is not None:
-        x_bounds["phi"] = (-lim, lim)
-    if x_bounds:
-        kw["x_min"], kw["x_max"] = apply_bounds(settings.x_min, settings.x_max,
-                                                 x_bounds, STATE_NAMES)
-    r = None if leg.r is None else np.array(leg.r, dtype=float)
-    return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=r, x_typ=x_typ, **kw)
-
-
 def state_errors(x: np.ndarray, x_sp: np.ndarray, states) -> dict:
     """Errors x - x_sp of the named states, heading wrapped to (-pi, pi]."""
     out = {}
@@ -181,7 +117,65 @@ class Sequencer:
         self.records: list[LegRecord] = []
         self.active: ActiveLeg | None = None
         self.done = False
+        self.glide: dict | None = None
         self._in_band_since: float | None = None
+        self._jams: dict[str, float] = {}   # announced jammed inputs: name -> value
+        self._targets: dict[tuple, Target] = {}
+
+    # -- the target flown ------------------------------------------------------------
+    @property
+    def target(self) -> Target:
+        """The target of the active leg as flown now: the leg's own, or its glide target
+        after an announced engine failure, adapted to the announced jams."""
+        a = self.active
+        if self.glide is None and not self._jams:
+            return a.target
+        key = (a.index, self.glide is not None, frozenset(self._jams.items()))
+        t = self._targets.get(key)
+        if t is None:
+            t = a.target
+            if self.glide is not None:
+                t = glide_target(a.leg, self.mission.settings, self.glide["_psi_rad"],
+                                 self.glide["vt_mps"])
+            t = jam_target(t, dict(self._jams), self.mission.settings)
+            self._targets[key] = t
+        return t
+
+    def engine_failed(self, t_s: float, psi_rad: float,
+                      vt_mps: float = BEST_GLIDE_VT_MPS) -> str:
+        """An engine failure was announced: every leg glides from now on.
+
+        Parameters
+        ----------
+        t_s : float
+            Mission time of the announcement.
+        psi_rad : float
+            The heading to hold (the estimate's now).
+        vt_mps : float
+            The glide's airspeed.
+
+        Returns
+        -------
+        str
+            What every leg flies from now on, for the flight's events.
+        """
+        self.glide = {"from_s": float(t_s), "vt_mps": float(vt_mps),
+                      "psi_deg": math.degrees(psi_rad), "_psi_rad": float(psi_rad)}
+        return (f"every leg from now on: glide at {vt_mps:g} m/s, wings level, heading "
+                f"{math.degrees(psi_rad):.1f} deg held, altitude free")
+
+    def jammed(self, name: str, value: float | None) -> None:
+        """A jam of input ``name`` at ``value`` was announced (None: it moves again)."""
+        if value is None:
+            self._jams.pop(name, None)
+        else:
+            self._jams[name] = float(value)
+
+    def glide_report(self) -> dict | None:
+        """The summary's ``glide`` entry: ``from_s``, ``vt_mps``, ``psi_deg`` (or None)."""
+        if self.glide is None:
+            return None
+        return {k: v for k, v in self.glide.items() if not k.startswith("_")}
 
     def update(self, t_s: float, x: np.ndarray) -> ActiveLeg | None:
         """Advance the sequencer to time ``t_s`` with state ``x``.
@@ -191,7 +185,7 @@ class Sequencer:
         t_s : float
             Mission time, seconds since the start of the first leg.
         x : (12,) array
-            Plant state (SI, radians).
+            The state estimate (SI, radians): what the aircraft knows.
 
         Returns
         -------

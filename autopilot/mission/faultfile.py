@@ -1,27 +1,134 @@
-"""The ``faults:`` section of a mission file: validation into :class:`Fault` records.
+"""The ``faults:`` section of a mission file: :class:`Fault` records, validated.
 
 Format in ``docs/missions.md`` ("Faults"); what the faults do in flight in
-:mod:`autopilot.faults`.  Every mistake is one line naming ``faults[i].<key>``, what
-is wrong and what is allowed (:class:`autopilot.yamldoc.Checker`), before anything
-flies.
+:mod:`autopilot.flight.faults` (each acts in the stage where it lives) and how the
+targets react in :mod:`autopilot.mission.targets`.  Every mistake is one line naming
+``faults[i].<key>``, what is wrong and what is allowed
+(:class:`autopilot.yamldoc.Checker`), before anything flies.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 from autopilot import limits
-from autopilot.faults import (
-    DEFAULT_ANNOUNCE_S,
-    FAULT_KINDS,
+from autopilot.mission.keys import (
     INPUT_KEYS,
-    SENSOR_MODES,
     STATE_KEYS,
     UNIT_WORD,
-    Fault,
     input_key,
     state_key,
 )
+from autopilot.mission.targets import (
+    BEST_GLIDE_VT_MPS,
+    JAM_BANK_LIMIT_DEG,
+    JAM_SURFACE_RATE_DPS,
+    jam_sideslip_limit_deg,
+)
 from autopilot.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_USER_UNIT
 from autopilot.yamldoc import fmt, kind, names, show
+
+FAULT_KINDS = ("engine", "jam", "sensor", "solver")
+SENSOR_MODES = ("nan", "freeze", "bias")
+#: the detection delay of an engine or jam fault when the file gives none (issue 14)
+DEFAULT_ANNOUNCE_S = 1.0
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One entry of a mission's ``faults:`` list (user units, as in the file).
+
+    Attributes
+    ----------
+    index : int
+        Its place in the list (``faults[index]``).
+    kind : str
+        ``"engine"``, ``"jam"``, ``"sensor"`` or ``"solver"``.
+    at_s : float
+        Mission time it happens.
+    for_s : float or None
+        How long it lasts; None: to the end (an engine fault always).
+    announce_s : float or None
+        Engine and jam: how long after ``at_s`` the controller is told.
+    input : str or None
+        Jam: the input name (``autopilot.states.INPUT_NAMES``, e.g. ``"da"``).
+    value : float or None
+        Jam: where the input is stuck (throttle 0..1, Stevens-Lewis degrees).  Sensor
+        bias: the offset added, in the state key's unit (m/s, deg, deg/s, m).
+    state : str or None
+        Sensor: the state name (``autopilot.states.STATE_NAMES``, e.g. ``"vt"``).
+    mode : str or None
+        Sensor: ``"nan"``, ``"freeze"`` (the value at ``at_s``) or ``"bias"``.
+    """
+
+    index: int
+    kind: str
+    at_s: float
+    for_s: float | None = None
+    announce_s: float | None = None
+    input: str | None = None
+    value: float | None = None
+    state: str | None = None
+    mode: str | None = None
+
+    @property
+    def end_s(self) -> float:
+        """When it ends (inf for one that lasts to the end)."""
+        return math.inf if self.for_s is None else self.at_s + self.for_s
+
+    @property
+    def label(self) -> str:
+        """Its name in ``flight.csv``'s ``fault`` column, e.g. ``jam:da_deg=3``."""
+        if self.kind == "jam":
+            return f"jam:{input_key(self.input)}={fmt(self.value)}"
+        if self.kind == "sensor":
+            what = f"bias{self.value:+g}" if self.mode == "bias" else self.mode
+            return f"sensor:{state_key(self.state)}={what}"
+        return self.kind
+
+    def to_dict(self) -> dict:
+        """The fault as a file would write it (user keys), for the summary."""
+        out = {"at_s": self.at_s, "kind": self.kind}
+        if self.input is not None:
+            out["input"] = input_key(self.input)
+        if self.state is not None:
+            out["state"] = state_key(self.state)
+        for key in ("mode", "value", "for_s", "announce_s"):
+            if getattr(self, key) is not None:
+                out[key] = getattr(self, key)
+        return out
+
+    def describe(self) -> str:
+        """One line for ``autopilot check``: what happens when."""
+        until = "to the end" if self.for_s is None else f"for {fmt(self.for_s)} s"
+        told = (f"; the controller is told {fmt(self.announce_s)} s later"
+                if self.announce_s is not None else "")
+        if self.kind == "engine":
+            return (f"at {fmt(self.at_s)} s the engine stops for good{told} and glides "
+                    f"from then on ({fmt(BEST_GLIDE_VT_MPS)} m/s, wings level, the heading "
+                    "held, the altitude free)")
+        if self.kind == "jam":
+            unit = " deg" if INPUT_USER_UNIT[self.input] else ""
+            then = f" and plans with {input_key(self.input)} fixed there"
+            if self.input in ("da", "dr"):
+                beta = ("sideslip free" if self.input == "da" else
+                        f"sideslip within {jam_sideslip_limit_deg(self.value):.1f} deg")
+                then += (f" ({beta}, bank within {fmt(JAM_BANK_LIMIT_DEG)} deg, the "
+                         f"other surfaces at up to {fmt(JAM_SURFACE_RATE_DPS)} deg/s)")
+            elif self.input == "de":
+                then += (f" (the other surfaces at up to {fmt(JAM_SURFACE_RATE_DPS)} "
+                         "deg/s)")
+            return (f"at {fmt(self.at_s)} s {input_key(self.input)} jams at "
+                    f"{fmt(self.value)}{unit} {until}{told}{then}")
+        if self.kind == "sensor":
+            what = {"nan": "reads NaN", "freeze": "freezes at its value"}.get(self.mode)
+            if self.mode == "bias":
+                what = f"reads {self.value:+g} {UNIT_WORD[STATE_USER_UNIT[self.state]]} off"
+            return (f"at {fmt(self.at_s)} s the {state_key(self.state)} sensor {what} "
+                    f"{until} (not announced)")
+        return f"at {fmt(self.at_s)} s every QP of the controller fails {until}"
+
 
 #: the longest detection delay a file may ask for, s
 MAX_ANNOUNCE_S = 60.0

@@ -1,9 +1,10 @@
-"""Mission files: safe YAML loading, validation into dataclasses, and the leg sequencer.
+"""Mission files: safe YAML loading and validation into :mod:`autopilot.mission.legs`.
 
 A mission file (format in ``docs/missions.md``) names an initial condition, optional
 controller-setting overrides and bounds, and an ordered list of legs. Everything a
 user writes is in user units with the unit in the key (``h_m``, ``vt_mps``,
-``psi_deg``); everything stored here is in the state vector's units (SI, radians).
+``psi_deg``; :mod:`autopilot.mission.keys`); everything stored is in the state
+vector's units (SI, radians).
 
 Every mistake a user can make in a file raises :class:`autopilot.errors.AutopilotError`
 with one line ``<file>: <key path>: <what is wrong>; allowed <what is allowed>``,
@@ -14,274 +15,59 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from autopilot import limits
 from autopilot.errors import AutopilotError
-from autopilot.faultfile import parse_faults
-from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
-from autopilot.sequencer import (  # noqa: F401 - the sequencer's names, as before
-    ActiveLeg,
-    LegRecord,
-    Sequencer,
-    apply_bounds,
-    make_target,
-    setpoint_column,
-    state_errors,
+from autopilot.mission.faultfile import parse_faults
+from autopilot.mission.keys import (
+    INPUT_KEYS,
+    RATE_KEYS,
+    STATE_KEY_OF,
+    STATE_KEYS,
 )
+from autopilot.mission.keys import unit_word as _unit_word
+from autopilot.mission.legs import (
+    DEFAULT_HELD,
+    FREE,
+    EndCondition,
+    InitialCondition,
+    Leg,
+    Mission,
+    PlantLoading,
+    SettledCondition,
+)
+from autopilot.mission.targets import apply_bounds
+from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
 from autopilot.states import (
     INPUT_NAMES,
     INPUT_USER_UNIT,
     STATE_INDEX,
     STATE_NAMES,
-    STATE_USER_UNIT,
     from_user_units,
     to_user_units,
     wrap_2pi,
 )
-from autopilot.yamldoc import MAX_DOC_BYTES as MAX_MISSION_BYTES  # noqa: F401
 from autopilot.yamldoc import Checker as _Checker
 from autopilot.yamldoc import SignedNumber
 from autopilot.yamldoc import fmt as _fmt
 from autopilot.yamldoc import join as _join
 from autopilot.yamldoc import kind as _kind
 from autopilot.yamldoc import names as _names
-from autopilot.yamldoc import range_text as _range  # noqa: F401
 from autopilot.yamldoc import read_yaml as _read_yaml
 from autopilot.yamldoc import show as _show
-
-# ---------------------------------------------------------------------------------
-# User-facing key names (the unit is part of the key)
-# ---------------------------------------------------------------------------------
-
-#: state key in a mission file -> state name, e.g. "h_m" -> "h"
-STATE_KEYS = {f"{n}_{STATE_USER_UNIT[n]}": n for n in STATE_NAMES}
-#: state name -> its key in a mission file / log column stem, e.g. "h" -> "h_m"
-STATE_KEY_OF = {n: k for k, n in STATE_KEYS.items()}
-#: input key -> input name, e.g. "de_deg" -> "de"
-INPUT_KEYS = {(f"{n}_{INPUT_USER_UNIT[n]}" if INPUT_USER_UNIT[n] else n): n
-              for n in INPUT_NAMES}
-INPUT_KEY_OF = {n: k for k, n in INPUT_KEYS.items()}
-#: input-rate key -> input name, e.g. "de_dps" -> "de", "thtl_per_s" -> "thtl"
-RATE_KEYS = {(f"{n}_dps" if INPUT_USER_UNIT[n] == "deg" else f"{n}_per_s"): n
-             for n in INPUT_NAMES}
-RATE_KEY_OF = {n: k for k, n in RATE_KEYS.items()}
 
 #: MPCSettings fields a mission may not set under ``controller:`` (they are arrays
 #: in SI units; missions give them in user units under ``bounds:`` / ``typical:``)
 _ARRAY_SETTINGS = ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
                    "r_default")
 
-#: states every leg holds unless it says otherwise, at these set points (SI): beta 0,
-#: coordinated flight (issue 19).  A leg releases one with ``<key>: free`` (a forward
-#: slip: ``beta_deg: free``); the soft state bounds still keep it in the envelope.
-DEFAULT_HELD = {"beta": 0.0}
-#: the set-point word that releases a state held by default
-FREE = "free"
-
 _RELATIVE_HEADING = re.compile(r"^\s*([+-])\s*(\d+(?:\.\d*)?|\.\d+)\s*$")
 
 #: turbulence severities JSBSim's MIL-spec model accepts (docs/jsbsim-c172p.md, Wind and turbulence)
 TURBULENCE_SEVERITIES = range(0, 8)
-
-
-# ---------------------------------------------------------------------------------
-# Data
-# ---------------------------------------------------------------------------------
-
-@dataclass
-class InitialCondition:
-    """Where the flight starts: straight and level, trimmed by the plant.
-
-    Attributes
-    ----------
-    h_m, vt_mps, psi_deg : float
-        Altitude above sea level, true airspeed and true heading.
-    wind_ned_mps : tuple of 3 float
-        Steady wind, NED, the direction the air moves toward.
-    turbulence_severity : int
-        MIL-spec turbulence severity 0 (off) .. 7.
-    seed : int or None
-        Turbulence random seed.
-    """
-
-    h_m: float = 1000.0
-    vt_mps: float = 45.0
-    psi_deg: float = 0.0
-    wind_ned_mps: tuple = (0.0, 0.0, 0.0)
-    turbulence_severity: int = 0
-    seed: int | None = None
-
-    def plant_kwargs(self) -> dict:
-        """Keyword arguments for ``C172Plant.reset``."""
-        return {"h_m": self.h_m, "vt_mps": self.vt_mps, "psi_deg": self.psi_deg,
-                "wind_ned_mps": tuple(self.wind_ned_mps),
-                "turbulence_severity": self.turbulence_severity, "seed": self.seed}
-
-
-@dataclass
-class PlantLoading:
-    """Plant-only loading (``plant:``): the controller's model is not told.
-
-    Attributes
-    ----------
-    payload_kg : float
-        Mass added at the CG (negative: removed), kg; ``limits.PAYLOAD_KG``.
-    cg_x_m : float
-        CG shift along body x, positive forward, m; ``limits.CG_X_M``.
-    """
-
-    payload_kg: float = 0.0
-    cg_x_m: float = 0.0
-
-    def plant_kwargs(self) -> dict:
-        """Keyword arguments for ``C172Plant.reset``."""
-        return {"payload_kg": self.payload_kg, "cg_x_m": self.cg_x_m}
-
-
-@dataclass
-class SettledCondition:
-    """Named states within tolerances of their set points for ``for_s`` seconds.
-
-    Attributes
-    ----------
-    tolerances : dict of str to float
-        State name -> tolerance in state units (radians for angles).
-    for_s : float
-        How long every named state must stay inside its tolerance.
-    """
-
-    tolerances: dict
-    for_s: float
-
-
-@dataclass
-class EndCondition:
-    """When a leg ends.
-
-    ``duration_s`` alone: a fixed length. ``settled`` with ``max_s``: the leg ends
-    when settled, or at ``max_s`` marked not settled. ``duration_s`` with ``settled``:
-    a fixed length, with settling measured and reported but not ending the leg.
-
-    Attributes
-    ----------
-    duration_s : float or None
-    settled : SettledCondition or None
-    max_s : float or None
-    """
-
-    duration_s: float | None = None
-    settled: SettledCondition | None = None
-    max_s: float | None = None
-
-    @property
-    def ends_on_settled(self) -> bool:
-        """True when settling ends the leg (rather than a fixed duration)."""
-        return self.settled is not None and self.duration_s is None
-
-    @property
-    def longest_s(self) -> float:
-        """The longest this leg can last."""
-        return self.duration_s if self.duration_s is not None else self.max_s
-
-
-@dataclass
-class Leg:
-    """One leg of a mission, in state units (SI, radians).
-
-    Attributes
-    ----------
-    name : str
-    setpoints : dict of str to float
-        State name -> absolute set point. The heading is absolute here unless
-        ``psi_relative_rad`` is set.
-    psi_relative_rad : float or None
-        Heading set point relative to the heading at the start of the leg.
-    q : dict of str to float
-        State name -> Q weight (eq. 41's Q(i,i)); the other states get 0.
-    r : (4,) array or None
-        R weights per input (eq. 32); None: the controller's ``r_default``.
-    typical : dict of str to float
-        State name -> typical deviation overriding the controller default.
-    u_bounds, udot_bounds, x_bounds : dict of str to (float, float)
-        Per-leg bound overrides (input, input rate, state), in vector units.
-    end : EndCondition
-    implied : tuple of str
-        States held at :data:`DEFAULT_HELD`'s set points because the leg gave none
-        (they are in ``setpoints`` too).
-    released : tuple of str
-        States the leg set ``free`` (not held, only bounded).
-    """
-
-    name: str
-    setpoints: dict
-    q: dict
-    end: EndCondition
-    r: np.ndarray | None = None
-    psi_relative_rad: float | None = None
-    typical: dict = field(default_factory=dict)
-    u_bounds: dict = field(default_factory=dict)
-    udot_bounds: dict = field(default_factory=dict)
-    x_bounds: dict = field(default_factory=dict)
-    implied: tuple = ()
-    released: tuple = ()
-
-    @property
-    def held_states(self) -> tuple[str, ...]:
-        """States this leg has set points for (its own and the implied), in order."""
-        return tuple(n for n in STATE_NAMES if n in self.setpoints
-                     or (n == "psi" and self.psi_relative_rad is not None))
-
-    @property
-    def free_states(self) -> tuple[str, ...]:
-        """States this leg does not hold (kept in the envelope by the soft bounds)."""
-        held = self.held_states
-        return tuple(n for n in STATE_NAMES if n not in held)
-
-
-@dataclass
-class Mission:
-    """A validated mission.
-
-    Attributes
-    ----------
-    name : str
-    path : str
-        The file it came from (as given by the user), for messages and the summary.
-    initial : InitialCondition
-    settings : MPCSettings
-        Controller settings with the file's overrides and mission-wide bounds.
-    overrides : dict
-        The ``controller:`` overrides exactly as the file gave them.
-    legs : list of Leg
-    description : str
-    plant : PlantLoading
-        The plant-only loading (``plant:``; default: the aircraft as it comes).
-    faults : tuple of autopilot.faults.Fault
-        The ``faults:`` list, in time order (default: none).
-    """
-
-    name: str
-    path: str
-    initial: InitialCondition
-    settings: MPCSettings
-    legs: list
-    overrides: dict = field(default_factory=dict)
-    description: str = ""
-    plant: PlantLoading = field(default_factory=PlantLoading)
-    faults: tuple = ()
-
-    def plant_kwargs(self) -> dict:
-        """Keyword arguments for ``C172Plant.reset``: initial condition and loading."""
-        return {**self.initial.plant_kwargs(), **self.plant.plant_kwargs()}
-
-    @property
-    def longest_s(self) -> float:
-        """The longest the mission can last (sum of the legs' longest)."""
-        return float(sum(leg.end.longest_s for leg in self.legs))
 
 
 # ---------------------------------------------------------------------------------
@@ -301,16 +87,6 @@ _INT_SETTING_RANGE = {"hc": (1, MAX_HP), "max_iter": (1, 100), "substeps": (1, 1
 #: the longest mission name: it names the run directory, <name>-<timestamp>, and a
 #: file name has at most 255 bytes
 MAX_NAME_CHARS = 100
-
-# ---------------------------------------------------------------------------------
-# Helpers
-# ---------------------------------------------------------------------------------
-
-def _unit_word(state: str) -> str:
-    return {"mps": "m/s", "deg": "deg", "dps": "deg/s", "m": "m"}[STATE_USER_UNIT[state]]
-
-
-
 
 # ---------------------------------------------------------------------------------
 # Loading

@@ -1,0 +1,312 @@
+"""One flight: the stages of a control period composed in one place (DESIGN.md).
+
+Every control period is one straight pass::
+
+    truth    = plant.state()                      the plant (JSBSim): the true state
+    faults.update(t)                              faults due now, each to its stage
+    measured = sensors.read(truth)                sensor stage (faults act here)
+    estimate = estimator.update(measured)         estimator stage
+    leg      = sequencer.update(t, estimate)      legs, ends, fault reactions
+    u, diag  = controller.step(estimate, u, sequencer.target)   (a solver fault
+                                                  acts around it)
+    flown    = actuators.command(u)               jams act here; -> plant.apply
+    log.record(t, truth, flown, diag, target, ...)
+    plant.advance(dT)                             (paced to wall time with --realtime)
+
+:class:`Flight` holds the stages and does a period in two halves, :meth:`Flight.sense`
+(plant to sequencer) and :meth:`Flight.act` (controller to log);
+:func:`fly` runs a flight to its end and writes the log, the summary and the plots.
+The controller is injected: anything with ``step(x, u_prev, target) -> (u, diag)``
+flies.  The plant never knows what controls it; the controller never touches JSBSim.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from autopilot import limits
+from autopilot.errors import AutopilotError, PlantHealthError
+from autopilot.events import Events
+from autopilot.flight.faults import FaultSchedule, FlagEpisodes
+from autopilot.flight.stages import Actuators, GuardedController, IdealSensors, MeasuredState
+from autopilot.flightlog import FlightLog
+from autopilot.mission import Mission, Sequencer
+from autopilot.mpc.settings import MPCSettings
+from autopilot.pacing import Pacer
+
+#: exit codes of ``autopilot fly`` (missions issue)
+EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
+
+
+def make_controller(settings: MPCSettings):
+    """The project's controller: INL-MPC on the Stevens-Lewis c172 model.
+
+    Parameters
+    ----------
+    settings : MPCSettings
+
+    Returns
+    -------
+    autopilot.mpc.INLMPC
+    """
+    from autopilot.model import C172Model
+    from autopilot.mpc import INLMPC
+
+    return INLMPC(C172Model(), settings)
+
+
+def make_plant(run_dir=None):
+    """The project's plant: JSBSim's stock c172p (:class:`autopilot.plant.JSBSimPlant`)."""
+    from autopilot.plant import JSBSimPlant
+
+    return JSBSimPlant(run_dir=run_dir)
+
+
+@dataclass
+class FlightResult:
+    """How a flight ended.
+
+    Attributes
+    ----------
+    status : str
+        ``"complete"``, ``"plant_health"`` (the log is kept) or ``"interrupted"``.
+    reason : str
+        Why it ended early; empty when complete.
+    out_dir : Path
+    summary : dict
+        The final ``summary.json``.
+    wall_s : float
+        Wall time of the whole loop.
+    """
+
+    status: str
+    reason: str
+    out_dir: Path
+    summary: dict = field(default_factory=dict)
+    wall_s: float = 0.0
+
+    @property
+    def exit_code(self) -> int:
+        """0 complete, 3 plant-health end, 130 interrupted."""
+        return {"complete": EXIT_OK, "plant_health": EXIT_PLANT_HEALTH}.get(
+            self.status, EXIT_INTERRUPTED)
+
+
+class Flight:
+    """A mission's stages, composed: a control period is :meth:`sense` then :meth:`act`.
+
+    Parameters
+    ----------
+    mission : Mission
+    plant : object
+        A JSBSim plant (:class:`autopilot.plant.JSBSimPlant`-like).
+    controller : object
+        ``step(x, u_prev, target) -> (u, diag)``.
+    log : FlightLog
+        Where each period's row goes.
+
+    Attributes
+    ----------
+    truth, estimate : (12,) arrays
+        This period's true state and the estimator's.
+    u : (4,) array
+        The controls the controller last commanded (u^0 of its next step).
+    """
+
+    def __init__(self, mission: Mission, plant, controller, log: FlightLog):
+        self.mission = mission
+        self.dt_s = float(mission.settings.dt_s)
+        self.plant = plant
+        self.events = Events()
+        self.sensors = IdealSensors()
+        self.estimator = MeasuredState()
+        self.sequencer = Sequencer(mission)
+        self.controller = GuardedController(controller)
+        self.actuators = Actuators(plant, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
+        self.faults = FaultSchedule(mission.faults, self.dt_s, self.events)
+        self.flags = FlagEpisodes(self.events)
+        self.log = log
+        self.truth = self.estimate = self.u = None
+        jams = [f.index for f in mission.faults if f.kind == "jam"]
+        if jams and not self.actuators.can_jam:
+            raise AutopilotError(
+                f"{mission.path}: faults[{jams[0]}]: a jam needs a plant whose surfaces "
+                f"the controller commands, and {type(plant).__name__}'s are its own "
+                "autopilot's; allowed: a jam with inl-mpc, lmpc or pid")
+
+    def start(self) -> None:
+        """Reset and trim the plant; warm the controller on the first leg's target."""
+        self.truth = self.plant.reset(**self.mission.plant_kwargs())
+        self.u = np.asarray(self.plant.trim_controls(), dtype=float)
+        self.estimate = self.estimator.update(self.sensors.read(self.truth))
+        first = self.sequencer.update(self.t_s, self.estimate)
+        ctl = self.controller.controller
+        if first is not None and hasattr(ctl, "prepare"):
+            # the first step's one-time work (compiled code, OSQP set-up), off the clock
+            ctl.prepare(self.estimate, self.u, self.sequencer.target)
+
+    @property
+    def t_s(self) -> float:
+        """Mission time now (JSBSim sums 1/120 s steps: rounded to the microsecond)."""
+        return round(float(self.plant.t_s), 6)
+
+    def sense(self):
+        """The first half of a period: plant, faults, sensors, estimate, sequencer.
+
+        Returns
+        -------
+        autopilot.mission.ActiveLeg or None
+            The leg to fly from now on; None when the mission is over.
+        """
+        t_s = self.t_s
+        self.truth = self.plant.state()
+        self.faults.update(t_s, self)
+        self.estimate = self.estimator.update(self.sensors.read(self.truth))
+        n_legs = len(self.sequencer.records)
+        active = self.sequencer.update(t_s, self.estimate)
+        if len(self.sequencer.records) != n_legs and n_legs > 0:
+            self.write_summary("running")   # a leg ended: the summary says so at once
+        return active
+
+    def act(self, active) -> None:
+        """The second half: the controller, the actuators and the log's row.
+
+        Parameters
+        ----------
+        active : autopilot.mission.ActiveLeg
+            The leg :meth:`sense` returned.
+        """
+        t_s = self.t_s
+        u, diag = self.controller.step(self.estimate, self.u, self.sequencer.target)
+        self.u = np.asarray(u, dtype=float)
+        flown = self.actuators.command(self.u)
+        self.log.record(t_s, active.index, self.truth, flown, diag, self.controller.last_ms,
+                        self.sequencer.records[-1].x_sp, fault=self.faults.label(),
+                        sensor=self.flags.observe(t_s, diag))
+
+    def summary_extra(self) -> dict:
+        """What the stages add to the summary: the events and the glide, if any."""
+        return {"events": self.events.items, "glide": self.sequencer.glide_report()}
+
+    def write_summary(self, status: str, reason: str = "", extra: dict | None = None) -> dict:
+        """Rewrite ``summary.json`` (:meth:`FlightLog.write_summary`) with the stages' part."""
+        return self.log.write_summary(self.sequencer.records, status=status, reason=reason,
+                                      extra={**self.summary_extra(), **(extra or {})})
+
+
+def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool = True,
+        progress=None, plant_log: bool = False, flightgear: tuple | None = None,
+        extra: dict | None = None, stop_after_s: float | None = None,
+        realtime: float | None = None) -> FlightResult:
+    """Fly a mission headless and leave ``flight.csv``, ``summary.json`` and plots.
+
+    Parameters
+    ----------
+    mission : Mission
+        A validated mission (:func:`autopilot.mission.load_mission`).
+    out_dir : str or Path
+        Run directory; created.
+    controller : object, optional
+        ``step(x, u_prev, target) -> (u, diag)``; default :func:`make_controller`.
+    plant : object, optional
+        A JSBSim plant; default :func:`make_plant`.
+    plots : bool
+        Draw the plots into ``out_dir/plots`` at the end.
+    progress : callable, optional
+        Called as ``progress(t_s, total_s, leg_index, leg_name)`` every step.
+    plant_log : bool
+        Also write JSBSim's own CSV at full rate to ``out_dir/plant.csv``.
+    flightgear : (str, int), optional
+        Stream the flight to FlightGear at (host, port) over UDP.
+    extra : dict, optional
+        Added to the summary's top level.
+    stop_after_s : float, optional
+        End the flight (as interrupted) after this much mission time; for tests and
+        quick looks.
+    realtime : float, optional
+        Pace the loop to this many times real time (:class:`autopilot.pacing.Pacer`;
+        the flight is the same, only slower); None runs as fast as it can.
+
+    Returns
+    -------
+    FlightResult
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Re-raised after the log and an incomplete summary are written.
+    """
+    pacer = Pacer(realtime)  # a bad factor is refused before anything is written
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if controller is None:
+        controller = make_controller(mission.settings)
+    if plant is None:
+        plant = make_plant(run_dir=out_dir / ".jsbsim")
+    if plant_log:
+        plant.enable_csv_log(out_dir / "plant.csv")
+    if flightgear is not None:
+        plant.enable_flightgear(flightgear[0], int(flightgear[1]))
+    flight = Flight(mission, plant, controller, None)
+    flight.start()
+    info = {"trim_controls": flight.u.tolist(), **(extra or {}),
+            **flight.faults.report(), **flight.summary_extra()}
+    flight.log = FlightLog(out_dir, mission, extra=info)
+    status, reason, wall_s = _run(flight, pacer, progress, stop_after_s)
+    flight.flags.finish()
+    summary = flight.write_summary(status, reason, extra={
+        "wall_s": wall_s, "real_time_factor": (plant.t_s / wall_s if wall_s > 0 else None),
+        "realtime": pacer.report()})
+    if plots and flight.log.rows:
+        from autopilot.plots import plot_run
+
+        summary["plots"] = [p.name for p in plot_run(out_dir)]
+        flight.write_summary(status, reason, extra={"plots": summary["plots"]})
+    return FlightResult(status=status, reason=reason, out_dir=out_dir, summary=summary,
+                        wall_s=wall_s)
+
+
+def _run(flight: Flight, pacer: Pacer, progress, stop_after_s):
+    """Fly periods until the mission ends or stops; (status, reason, wall time).
+
+    A plant-health end is a status; Ctrl-C and any other exception leave the log and
+    an incomplete summary behind and are re-raised.
+    """
+    status, reason = "complete", ""
+    total_s = flight.mission.longest_s
+    t_wall0 = time.perf_counter()
+    pacer.start()
+    try:
+        while True:
+            active = flight.sense()
+            if active is None:
+                break
+            t_s = flight.t_s
+            if stop_after_s is not None and t_s >= stop_after_s - 1e-9:
+                status, reason = "interrupted", f"stopped at t = {t_s:.1f} s (stop_after_s)"
+                break
+            flight.act(active)
+            if progress is not None:
+                progress(t_s, total_s, active.index, active.leg.name)
+            pacer.advance(flight.plant, flight.dt_s)
+    except PlantHealthError as exc:
+        status, reason = "plant_health", str(exc)
+        flight.sequencer.stop(exc.t_s, status)
+    except BaseException as exc:
+        interrupted = isinstance(exc, KeyboardInterrupt)
+        st = "interrupted" if interrupted else "error"
+        flight.sequencer.stop(float(flight.plant.t_s), st)
+        flight.log.close()
+        why = (f"interrupted (Ctrl-C) at t = {flight.plant.t_s:.1f} s" if interrupted
+               else f"{type(exc).__name__}: {exc}")
+        flight.write_summary(st, why, extra={"wall_s": time.perf_counter() - t_wall0,
+                                             "realtime": pacer.report()})
+        raise
+    if status == "interrupted":
+        flight.sequencer.stop(flight.t_s, status)
+    flight.log.close()
+    return status, reason, time.perf_counter() - t_wall0

@@ -1,0 +1,219 @@
+"""The stages of one control period besides the plant and the sequencer.
+
+Each is a small object with one job (DESIGN.md, "The flow"); :mod:`autopilot.flight.loop`
+composes them, and a fault acts in the stage where it lives
+(:mod:`autopilot.flight.faults`):
+
+* :class:`IdealSensors`: the measurement of the true state, the issue-14 sensor faults
+  applied (a reading that is NaN, frozen or biased);
+* :class:`MeasuredState`: the estimator stage of ideal sensors: the measurement is the
+  state estimate (the controller's own checks, :mod:`autopilot.mpc.estimator`, still
+  look at it);
+* :class:`Actuators`: what reaches the plant: the controller's command, a jammed input
+  where it is stuck;
+* :class:`GuardedController`: the controller, timed, with an injected solver failure
+  around it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from autopilot.errors import AutopilotError
+from autopilot.states import INPUT_NAMES, NX, PSI, wrap_2pi
+
+SENSOR_MODES = ("nan", "freeze", "bias")
+
+
+class IdealSensors:
+    """Exact sensors of every state, which may fail (``nan``, ``freeze``, ``bias``).
+
+    Pure arithmetic on the 12-state vector: ``read(x)`` is x itself unless a sensor
+    has failed.
+    """
+
+    def __init__(self):
+        self._faults: dict[int, tuple[str, float]] = {}
+
+    def fail(self, i: int, mode: str, value: float | None = None, x_now=None) -> None:
+        """Fail the sensor of state ``i``.
+
+        Parameters
+        ----------
+        i : int
+            State index (``autopilot.states``).
+        mode : str
+            ``"nan"`` (no reading), ``"freeze"`` (stuck at its value now) or ``"bias"``
+            (the truth plus ``value``).
+        value : float, optional
+            The bias in state units (SI, radians).
+        x_now : (12,) array, optional
+            The true state now: where a frozen sensor stays.
+        """
+        if mode == "nan":
+            self._faults[int(i)] = ("nan", math.nan)
+        elif mode == "freeze":
+            self._faults[int(i)] = ("freeze", float(np.asarray(x_now, dtype=float)[i]))
+        elif mode == "bias":
+            self._faults[int(i)] = ("bias", float(value))
+        else:
+            raise ValueError(f"sensor mode {mode!r}: allowed {', '.join(SENSOR_MODES)}")
+
+    def repair(self, i: int | None = None) -> None:
+        """The sensor of state ``i`` (every sensor when None) reads the truth again."""
+        if i is None:
+            self._faults.clear()
+        else:
+            self._faults.pop(int(i), None)
+
+    def failed(self) -> dict:
+        """State index -> (mode, value) of every failed sensor."""
+        return dict(self._faults)
+
+    def read(self, x) -> np.ndarray:
+        """The reading of the true state ``x`` (a copy; x is not changed)."""
+        out = np.array(x, dtype=float).reshape(NX)
+        for i, (mode, value) in self._faults.items():
+            if mode == "bias":
+                out[i] += value
+                if i == PSI:
+                    out[i] = wrap_2pi(out[i])
+            else:
+                out[i] = value
+        return out
+
+
+class MeasuredState:
+    """The estimator stage of ideal sensors: the state estimate is the measurement."""
+
+    def update(self, measurement) -> np.ndarray:
+        """The estimate from this period's measurement (the measurement itself).
+
+        Parameters
+        ----------
+        measurement : (12,) array
+
+        Returns
+        -------
+        (12,) array
+        """
+        return measurement
+
+
+class Actuators:
+    """What reaches the plant: the commanded controls, a jammed input where it is stuck.
+
+    Parameters
+    ----------
+    plant : object
+        The plant it drives (``apply(u)``).  A plant with ``can_jam = False`` moves its
+        surfaces itself (a baseline's own autopilot) and refuses jams.
+    u_min, u_max : (4,) arrays
+        The aircraft's physical input ranges: where a jam may stick an input.
+    """
+
+    def __init__(self, plant, u_min, u_max):
+        self.plant = plant
+        self.u_min = np.asarray(u_min, dtype=float)
+        self.u_max = np.asarray(u_max, dtype=float)
+        self._jammed: dict[int, float] = {}
+
+    @property
+    def can_jam(self) -> bool:
+        """Whether the plant's surfaces follow these commands (so a jam can stick one)."""
+        return bool(getattr(self.plant, "can_jam", True))
+
+    def jam(self, i: int, value: float) -> None:
+        """Stick input ``i`` at ``value`` (u's units) from the next command on."""
+        i, value = int(i), float(value)
+        lo, hi = self.u_min[i], self.u_max[i]
+        if not lo <= value <= hi:
+            raise AutopilotError(f"jam {INPUT_NAMES[i]} at {value:g}: allowed {lo:g} to "
+                                 f"{hi:g}")
+        self._jammed[i] = value
+
+    def unjam(self, i: int) -> None:
+        """Free input ``i`` again."""
+        self._jammed.pop(int(i), None)
+
+    @property
+    def jammed(self) -> dict:
+        """The stuck inputs now: input index -> value."""
+        return dict(self._jammed)
+
+    def command(self, u) -> np.ndarray:
+        """Send ``u`` to the plant, jammed inputs replaced; what the plant was sent.
+
+        Parameters
+        ----------
+        u : (4,) array
+            The controller's command [thtl, de_deg, da_deg, dr_deg].
+
+        Returns
+        -------
+        (4,) array
+            ``u`` as flown: the jammed inputs at their stuck values (the plant clips
+            to its physical range as well).
+        """
+        u = np.asarray(u, dtype=float)
+        if not self._jammed:
+            self.plant.apply(u)
+            return u
+        flown = np.clip(u, self.u_min, self.u_max)
+        for i, value in self._jammed.items():
+            flown[i] = value
+        self.plant.apply(flown)
+        return flown
+
+
+class GuardedController:
+    """The controller stage: a timed step, and an injected solver failure around it.
+
+    While :attr:`failing` is set, every step is the controller's own fallback
+    (``fallback_step``: the previous plan's next control within the bounds, flagged),
+    as if each QP had failed.
+
+    Parameters
+    ----------
+    controller : object
+        ``step(x, u_prev, target) -> (u, diag)``; ``fallback_step(u_prev, target,
+        status)`` where it solves QPs.
+    """
+
+    def __init__(self, controller):
+        self.controller = controller
+        self.failing = False
+        self.last_ms = 0.0
+
+    @property
+    def can_fail(self) -> bool:
+        """Whether the controller solves QPs that an injected fault can fail."""
+        return hasattr(self.controller, "fallback_step")
+
+    def step(self, x, u_prev, target):
+        """One controller step (or its fallback while failing); ``last_ms`` its time.
+
+        Parameters
+        ----------
+        x : (12,) array
+            The state estimate.
+        u_prev : (4,) array
+            The control applied now.
+        target : autopilot.mpc.Target
+
+        Returns
+        -------
+        u : (4,) array
+        diag : StepDiagnostics
+        """
+        t0 = time.perf_counter()
+        if self.failing and self.can_fail:
+            out = self.controller.fallback_step(u_prev, target,
+                                                "solver fault (injected): no QP solved")
+        else:
+            out = self.controller.step(x, u_prev, target)
+        self.last_ms = (time.perf_counter() - t0) * 1e3
+        return out

@@ -1,0 +1,208 @@
+"""What a leg asks of the controller: its :class:`autopilot.mpc.Target`.
+
+:func:`make_target` builds a leg's target from its set points, weights and bounds
+(the leg's bounds over the mission's, a default bank limit where none is given).
+The sequencer asks for the reactions to announced faults here too: after an engine
+failure every leg is flown on :func:`glide_target`, after a jammed surface the
+target is adapted by :func:`jam_target`.  Targets are in SI and radians.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from autopilot.mission.legs import Leg
+from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
+from autopilot.mpc.target import Target
+from autopilot.states import INPUT_NAMES, NX, STATE_INDEX, STATE_NAMES, wrap_2pi
+
+#: the c172p's best-glide true airspeed with the engine stopped, m/s, gliding from 1500
+#: m down to ~850 m in the default loading (docs/jsbsim-c172p.md, "Loading, engine
+#: failure, glide": measured by ``python tools/glide.py``, 41.9 m/s; the best glide
+#: sits where the glide's elevator trim crosses 0, the minimum of the 0.06 |de| drag)
+BEST_GLIDE_VT_MPS = 42.0
+#: its glide ratio (horizontal distance flown over height lost), same source
+BEST_GLIDE_RATIO = 10.36
+
+
+def apply_bounds(base_lo, base_hi, overrides, names):
+    """Bound vectors ``base_lo, base_hi`` with the named ``overrides`` {name: (lo, hi)}."""
+    lo, hi = np.array(base_lo, dtype=float), np.array(base_hi, dtype=float)
+    for n, (a, b) in overrides.items():
+        lo[names.index(n)], hi[names.index(n)] = a, b
+    return lo, hi
+
+
+#: a leg with a bank set point gets a bank limit at least this far beyond it, deg
+BANK_LIMIT_MARGIN_DEG = 5.0
+
+
+def bank_limit(leg: Leg, settings: MPCSettings) -> float | None:
+    """The default bank limit of a leg, rad (None: none applies).
+
+    ``settings.bank_limit_deg`` (0: none) for a leg whose mission and leg bound no
+    bank angle themselves; at least |bank set point| + 5 deg for a leg holding one.
+    """
+    i = STATE_INDEX["phi"]
+    explicit = (np.isfinite(settings.x_min[i]) or np.isfinite(settings.x_max[i])
+                or "phi" in leg.x_bounds)
+    if settings.bank_limit_deg <= 0 or explicit:
+        return None
+    lim = np.radians(settings.bank_limit_deg)
+    if "phi" in leg.setpoints:
+        lim = max(lim, abs(leg.setpoints["phi"]) + np.radians(BANK_LIMIT_MARGIN_DEG))
+    return float(lim)
+
+
+def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
+    """Build the controller target of a leg (SI, radians).
+
+    The leg's own bounds override the mission's; a leg the mission and the leg leave
+    without a bank bound gets the default bank limit (:func:`bank_limit`).
+    """
+    q = np.zeros(NX)
+    for n, w in leg.q.items():
+        q[STATE_INDEX[n]] = w
+    x_typ = None
+    if leg.typical:
+        x_typ = np.array(settings.x_typ, dtype=float)
+        for n, v in leg.typical.items():
+            x_typ[STATE_INDEX[n]] = v
+    kw = {}
+    if leg.u_bounds:
+        kw["u_min"], kw["u_max"] = apply_bounds(settings.u_min, settings.u_max,
+                                                 leg.u_bounds, INPUT_NAMES)
+    if leg.udot_bounds:
+        kw["udot_min"], kw["udot_max"] = apply_bounds(settings.udot_min, settings.udot_max,
+                                                       leg.udot_bounds, INPUT_NAMES)
+    x_bounds = dict(leg.x_bounds)
+    lim = bank_limit(leg, settings)
+    if lim is not None:
+        x_bounds["phi"] = (-lim, lim)
+    if x_bounds:
+        kw["x_min"], kw["x_max"] = apply_bounds(settings.x_min, settings.x_max,
+                                                 x_bounds, STATE_NAMES)
+    r = None if leg.r is None else np.array(leg.r, dtype=float)
+    return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=r, x_typ=x_typ, **kw)
+
+
+# -- reactions to announced faults ------------------------------------------------
+
+def glide_target(leg, settings, psi_rad: float, vt_mps: float = BEST_GLIDE_VT_MPS):
+    """The target a leg is flown on once an engine failure has been announced.
+
+    Airspeed at the c172p's best glide, wings level, the heading held, no sideslip;
+    the altitude free (no weight).  Weights and typical deviations are the
+    controller's defaults (``autopilot.mpc.settings.DEFAULT_Q``); the leg's own
+    bounds and R stay in force, and so does the default bank limit.
+
+    Parameters
+    ----------
+    leg : autopilot.mission.Leg
+        The leg in force.
+    settings : autopilot.mpc.MPCSettings
+    psi_rad : float
+        The heading to hold (the heading when the failure was announced).
+    vt_mps : float
+        The airspeed to hold.
+
+    Returns
+    -------
+    autopilot.mpc.Target
+    """
+    sp = {"vt": float(vt_mps), "beta": 0.0, "phi": 0.0, "psi": float(wrap_2pi(psi_rad))}
+    glide = dataclasses.replace(leg, name=f"{leg.name} (glide)", setpoints=sp,
+                                psi_relative_rad=None, q={n: DEFAULT_Q[n] for n in sp},
+                                typical={})
+    x_sp = np.zeros(NX)
+    for n, v in sp.items():
+        x_sp[STATE_INDEX[n]] = v
+    return make_target(glide, x_sp, settings)
+
+
+#: the surfaces' rate bound once a surface has jammed, deg/s (the paper's is 2): the
+#: free surfaces must take over the stuck one's job at once.  The c172p's FCS has no
+#: rate limit (docs/jsbsim-c172p.md, "Loading, engine failure, glide").  The aileron
+#: jam of missions/faults/aileron-jam.yaml asks about -9 deg of rudder (python
+#: tools/jam_trim.py), ~5 s at 2 deg/s, while it rolls the aircraft at up to 13 deg/s;
+#: without the jam reactions it banked to 37 deg and spiralled into the ground
+#: (python tools/fault_figures.py --no-jam-reactions)
+JAM_SURFACE_RATE_DPS = 20.0
+#: the bank limit once the aileron or the rudder has jammed, deg: shallow turns, for
+#: the roll and sideslip the free surfaces have left.  With the rudder stuck at +5 deg
+#: the sideslip of a steady right turn grows with the bank (model trim,
+#: python tools/jam_trim.py: 5.2 deg straight, 5.6 at 12 deg of bank, 6.2 at 25 deg)
+JAM_BANK_LIMIT_DEG = 15.0
+#: the sideslip a stuck rudder sets in straight level flight, per degree of rudder:
+#: 2.07 deg at +2, 5.2 at +5, 10.8 at +10 (model trims at 45 m/s, python
+#: tools/jam_trim.py; both moments scale with the dynamic pressure, so the ratio
+#: hardly changes with airspeed)
+JAM_SIDESLIP_PER_RUDDER_DEG = 1.04
+#: the sideslip bound after a rudder jam: the jam's own sideslip plus this margin, and
+#: never below the minimum, deg.  Without a bound the sideslip was free and peaked at
+#: 6.4..6.7 deg in missions/faults/rudder-jam.yaml (+5 deg; the turn against the jam
+#: adds ~0.6 deg, the roll into it more); held as a soft bound at 5.2 + 0.5 deg it
+#: peaks at 5.74 and the turn takes the bank that keeps it (42.5 s for the 90 deg,
+#: python tools/fault_figures.py)
+JAM_SIDESLIP_MARGIN_DEG = 0.5
+JAM_SIDESLIP_MIN_DEG = 3.0
+
+
+def jam_sideslip_limit_deg(rudder_deg: float) -> float:
+    """The sideslip bound after the rudder jammed at ``rudder_deg`` (S-L degrees)."""
+    return max(JAM_SIDESLIP_MIN_DEG,
+               JAM_SIDESLIP_PER_RUDDER_DEG * abs(rudder_deg) + JAM_SIDESLIP_MARGIN_DEG)
+
+
+def jam_target(target, jammed, settings):
+    """A target adapted to jammed inputs (the controller fixes them in its plan).
+
+    With the aileron or the rudder stuck the sideslip is no longer the leg's to hold:
+    a stuck aileron leaves the rudder's sideslip (the dihedral effect) as the roll
+    control, a stuck rudder sets the sideslip itself; its weight goes to 0, and the
+    bank is limited to :data:`JAM_BANK_LIMIT_DEG` (never more than the leg's limit).
+    A stuck rudder's sideslip gets a soft bound (:func:`jam_sideslip_limit_deg`),
+    which the controller holds with the bank and the turn rate.  After any surface
+    jam the free surfaces get :data:`JAM_SURFACE_RATE_DPS` as their rate bound (never
+    less than the leg's).
+
+    Parameters
+    ----------
+    target : autopilot.mpc.Target
+        The leg's (or the glide's) target.
+    jammed : dict of str to float
+        The jammed inputs as announced: name (``autopilot.states.INPUT_NAMES``) to the
+        value it is stuck at.
+    settings : autopilot.mpc.MPCSettings
+        The bounds of a target without its own.
+
+    Returns
+    -------
+    autopilot.mpc.Target
+    """
+    surfaces = {"de", "da", "dr"}
+    if not set(jammed) & surfaces:
+        return target
+    pick = lambda own, default: np.array(default if own is None else own, dtype=float)  # noqa: E731
+    kw = {"udot_min": pick(target.udot_min, settings.udot_min),
+          "udot_max": pick(target.udot_max, settings.udot_max)}
+    for j, n in enumerate(INPUT_NAMES):
+        if n in surfaces and n not in jammed:
+            kw["udot_min"][j] = min(kw["udot_min"][j], -JAM_SURFACE_RATE_DPS)
+            kw["udot_max"][j] = max(kw["udot_max"][j], JAM_SURFACE_RATE_DPS)
+    if set(jammed) & {"da", "dr"}:
+        q = np.array(target.q, dtype=float)
+        q[STATE_INDEX["beta"]] = 0.0
+        if np.any(q > 0):
+            kw["q"] = q
+        i, lim = STATE_INDEX["phi"], math.radians(JAM_BANK_LIMIT_DEG)
+        kw["x_min"] = pick(target.x_min, settings.x_min)
+        kw["x_max"] = pick(target.x_max, settings.x_max)
+        kw["x_min"][i], kw["x_max"][i] = max(kw["x_min"][i], -lim), min(kw["x_max"][i], lim)
+    if "dr" in jammed:
+        i, lim = STATE_INDEX["beta"], math.radians(jam_sideslip_limit_deg(jammed["dr"]))
+        kw["x_min"][i], kw["x_max"][i] = max(kw["x_min"][i], -lim), min(kw["x_max"][i], lim)
+    return dataclasses.replace(target, **kw)

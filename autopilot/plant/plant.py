@@ -1,0 +1,475 @@
+"""The plant: a JSBSim aircraft flown by the closed loop (the stock c172p by default).
+
+:class:`JSBSimPlant` speaks the paper's units at its boundary (``autopilot.states``):
+x = [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] in SI and radians and
+u = [thtl, de_deg, da_deg, dr_deg] with Stevens-Lewis signs.  Conversion to JSBSim's
+normalized, asymmetric, sign-flipped commands lives here and nowhere else.  It is
+composed of the JSBSim instance (:mod:`~autopilot.plant.session`), the engine
+(:mod:`~autopilot.plant.engine`), the loading (:mod:`~autopilot.plant.loading`), the
+wind (:mod:`~autopilot.plant.disturbances`) and JSBSim's own outputs
+(:mod:`~autopilot.plant.outputs`).
+
+Facts about JSBSim used below are from docs/jsbsim-c172p.md (cited as
+"docs/jsbsim-c172p.md, <section>") or from the JSBSim aircraft files named in the comments.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from pathlib import Path
+
+import jsbsim
+import numpy as np
+
+from autopilot import jsbsim_props as jp
+from autopilot import limits
+from autopilot.errors import AutopilotError, PlantHealthError
+from autopilot.plant import disturbances, outputs
+from autopilot.plant.engine import Engine
+from autopilot.plant.loading import Loading
+from autopilot.plant.session import FT_TO_M, M_TO_FT, Session
+from autopilot.states import INPUT_NAMES, NU, NX, PSI, STATE_NAMES, VT, XN, YE, H, wrap_2pi
+
+#: below this height above ground the flight is over (issue 2: ground contact < 10 m)
+MIN_H_AGL_M = 10.0
+
+_STATE_PROPS = (jp.VT_FPS, jp.ALPHA_RAD, jp.BETA_RAD, jp.PHI_RAD, jp.THETA_RAD, jp.PSI_RAD,
+                jp.P_RAD_SEC, jp.Q_RAD_SEC, jp.R_RAD_SEC, jp.NORTH_FROM_START_FT,
+                jp.EAST_FROM_START_FT, jp.H_SL_M)
+_CMD_PROPS = (jp.FCS_THROTTLE_CMD_NORM, jp.FCS_ELEVATOR_CMD_NORM, jp.FCS_AILERON_CMD_NORM,
+              jp.FCS_RUDDER_CMD_NORM)
+_TRIM_PROPS = (jp.FCS_PITCH_TRIM_CMD_NORM, jp.FCS_ROLL_TRIM_CMD_NORM,
+               jp.FCS_YAW_TRIM_CMD_NORM)
+_POS_PROPS = (jp.FCS_THROTTLE_POS_NORM, jp.FCS_ELEVATOR_POS_DEG, jp.FCS_LEFT_AILERON_POS_DEG,
+              jp.FCS_RUDDER_POS_DEG)
+#: IC properties zeroed before a trim (see ``JSBSimPlant._initial_condition``)
+_STRAIGHT_IC = (jp.IC_BETA_RAD, jp.IC_PHI_RAD, jp.IC_P_RAD_SEC, jp.IC_Q_RAD_SEC,
+                jp.IC_R_RAD_SEC)
+
+
+def sl_to_jsbsim_cmd(u) -> np.ndarray:
+    """Convert u in Stevens-Lewis degrees to JSBSim's normalized c172p commands.
+
+    Parameters
+    ----------
+    u : array_like, shape (4,)
+        [thtl, de_deg, da_deg, dr_deg], already inside the physical range.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        [throttle-cmd-norm, elevator-cmd-norm, aileron-cmd-norm, rudder-cmd-norm].
+
+    Notes
+    -----
+    docs/jsbsim-c172p.md, Commanding the surfaces / Signs: elevator cmd = de/23 (de >= 0)
+    or de/28; aileron cmd = -da/15 (da <= 0) or -da/20 (da > 0); rudder cmd = dr/16,
+    with the exact scale factors of autopilot.limits.
+    """
+    thtl, de, da, dr = (float(v) for v in u)
+    de_cmd = de / (limits.ELEVATOR_DEG_PER_CMD_POS if de >= 0.0
+                   else limits.ELEVATOR_DEG_PER_CMD_NEG)
+    left_ail_deg = -da  # S-L +da (left roll) is a negative JSBSim left-aileron position
+    da_cmd = left_ail_deg / (limits.AILERON_DEG_PER_CMD_POS if left_ail_deg >= 0.0
+                             else limits.AILERON_DEG_PER_CMD_NEG)
+    dr_cmd = dr / limits.RUDDER_DEG_PER_CMD
+    return np.array([thtl, de_cmd, da_cmd, dr_cmd])
+
+
+class JSBSimPlant:
+    """A JSBSim aircraft (the stock c172p by default) as the plant of the closed loop.
+
+    Parameters
+    ----------
+    aircraft : str, optional
+        JSBSim model name under the wheel's ``aircraft/`` directory (default ``"c172p"``;
+        a baseline may load ``"c172x"``).
+    run_dir : str or pathlib.Path, optional
+        Where filled-in output directives are written (default: a fresh temporary
+        directory).
+    lean_mixture : bool, optional
+        True (default): the mixture follows P/P_SL (:class:`autopilot.plant.engine.Engine`).
+
+    Attributes
+    ----------
+    session : Session
+        The JSBSim instance.
+    engine : Engine
+    loading : Loading
+    last_clipped : tuple of str
+        Names (``autopilot.states.INPUT_NAMES``) of the inputs the last ``apply`` clipped.
+    dt_s : float
+        JSBSim's integration step, seconds (1/120).
+    """
+
+    def __init__(self, aircraft: str = "c172p", run_dir=None, lean_mixture: bool = True):
+        self.aircraft = aircraft
+        self._run_dir = Path(run_dir) if run_dir is not None else Path(
+            tempfile.mkdtemp(prefix="autopilot-plant-"))
+        self._run_dir.mkdir(parents=True, exist_ok=True)
+        self.session = s = Session(aircraft)
+        self.dt_s = s.dt_s
+        self.engine = Engine(s, lean_mixture)
+        self.loading = Loading(s)
+        self.last_clipped: tuple[str, ...] = ()
+        self._u = np.zeros(NU)
+        self._u_trim = np.zeros(NU)
+        self._pos_offset_m = np.zeros(2)
+        self._state_nodes = s.nodes(_STATE_PROPS)
+        self._cmd_nodes = s.nodes(_CMD_PROPS)
+        self._trim_nodes = s.nodes(_TRIM_PROPS)
+        self._pos_nodes = s.nodes(_POS_PROPS)
+        self._n_vt = self._state_nodes[VT]
+        self._n_h_agl = s.node(jp.H_AGL_FT)
+
+    # ------------------------------------------------------------------ properties
+    def get(self, name: str) -> float:
+        """Read a JSBSim property (a name from ``autopilot.jsbsim_props``)."""
+        return self.session.get(name)
+
+    def set(self, name: str, value: float) -> None:
+        """Write a JSBSim property (a name from ``autopilot.jsbsim_props``)."""
+        self.session.set(name, value)
+
+    @property
+    def fdm(self):
+        """The underlying ``jsbsim.FGFDMExec`` (for tools; the loop must not need it)."""
+        return self.session.fdm
+
+    @property
+    def t_s(self) -> float:
+        """Simulation time, seconds."""
+        return self.session.t_s
+
+    # ------------------------------------------------------------------ reset / trim
+    def reset(self, h_m: float = 1000.0, vt_mps: float = 45.0, psi_deg: float = 0.0,
+              gamma_deg: float = 0.0, wind_ned_mps=(0.0, 0.0, 0.0),
+              turbulence_severity: int = 0, seed: int | None = None,
+              payload_kg: float = 0.0, cg_x_m: float = 0.0) -> np.ndarray:
+        """Start a flight: initial condition, loading, engine running, full trim.
+
+        Parameters
+        ----------
+        h_m : float
+            Altitude above sea level, m (terrain is at 0 m).
+        vt_mps : float
+            True airspeed, m/s.
+        psi_deg : float
+            True heading, degrees.
+        gamma_deg : float
+            Flight-path angle, degrees (positive climbing).
+        wind_ned_mps : sequence of 3 float
+            Steady wind (north, east, down), m/s, the direction the air moves toward.
+            The aircraft starts trimmed relative to the air
+            (:func:`autopilot.plant.disturbances.start_in_wind`).
+        turbulence_severity : int
+            MIL-spec (Dryden) severity 0..7; 0 is no turbulence.  Off during the trim.
+        seed : int or None
+            Turbulence random seed; None means 1 (JSBSim's unseeded run equals seed 1,
+            docs/jsbsim-c172p.md, Wind and turbulence).  Known limitation: only the first
+            turbulent flight of a plant reproduces from its seed; JSBSim's Dryden
+            filter state survives run_ic, so use a fresh plant per seeded run.
+        payload_kg : float
+            Mass added at the default loading's CG, kg (``limits.PAYLOAD_KG``; negative
+            lightens the aircraft).  The CG and the inertia about it do not move.
+        cg_x_m : float
+            CG shift along body x, m, positive forward (``limits.CG_X_M``); the mass
+            does not change (:meth:`autopilot.plant.loading.Loading.apply`).  Only the
+            plant is loaded: a controller's model keeps its own (nominal) mass.
+
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+            The trimmed state.  The trimmed controls are ``trim_controls()``.
+
+        Raises
+        ------
+        autopilot.errors.AutopilotError
+            If the bounds are wrong or JSBSim cannot trim at the requested condition.
+        """
+        severity = int(turbulence_severity)
+        if not 0 <= severity <= 7:
+            raise AutopilotError(f"turbulence_severity = {turbulence_severity}: allowed 0..7")
+        what = f"{self.aircraft} at vt = {vt_mps:.1f} m/s, h = {h_m:.0f} m"
+        if h_m < MIN_H_AGL_M:
+            raise AutopilotError(f"cannot trim {what}: h must be at least {MIN_H_AGL_M} m")
+        self._initial_condition(h_m, vt_mps, psi_deg, gamma_deg)
+        self.loading.restore()
+        self.session.fdm.run_ic()  # computes the default loading's mass and CG
+        self.loading.apply(payload_kg, cg_x_m)  # in force from the run() below
+        self._pos_offset_m[:] = 0.0
+        self._trim(what)
+        if np.any(np.asarray(wind_ned_mps, dtype=float) != 0.0):
+            disturbances.start_in_wind(self.session, self.state(), wind_ned_mps)
+            self.apply(self._u_trim)
+            self.session.touch()
+            self.session.evaluate()
+        # xN, yE count from the trimmed position; the flight's clock starts at 0.
+        self._pos_offset_m[:] = 0.0
+        self._pos_offset_m[:] = -self.state()[[XN, YE]]
+        self.session.fdm.set_sim_time(0.0)
+        if severity > 0:
+            self.set(jp.ATM_RANDOMSEED, 1 if seed is None else int(seed))
+            self.set(jp.TURB_TYPE, jp.TURB_TYPE_MILSPEC_DRYDEN)
+            self.set(jp.TURB_MILSPEC_SEVERITY, severity)
+        self.session.touch()
+        x = self.state()
+        self._check_health(x)
+        return x
+
+    def _initial_condition(self, h_m, vt_mps, psi_deg, gamma_deg) -> None:
+        """Still air, no turbulence, straight flight at (h, vt, psi, gamma), neutral controls.
+
+        run_ic overwrites the atmosphere's wind with the IC's wind (measured), and
+        JSBSim's full trim fails with any IC wind (measured, 5 m/s head or cross), so
+        the trim is done in still air; a steady wind is added afterwards.  Turbulence is
+        off for the trim (docs/jsbsim-c172p.md, Wind and turbulence).
+        """
+        self.session.freeze(False)
+        self.set(jp.IC_VW_MAG_FPS, 0.0)
+        self.set(jp.TURB_TYPE, jp.TURB_TYPE_NONE)
+        self.set(jp.TURB_MILSPEC_SEVERITY, 0)
+        # Straight flight: a set_state before may have left sideslip (ic/v-fps), bank
+        # and rates in the initial condition, which ic/vt-fps alone would keep
+        # (measured: a 35 m/s reset after an envelope state trimmed at -8 deg beta).
+        # Zeroed first: JSBSim turns the heading when beta changes after psi is set.
+        # Alpha is left to the trim (zeroing it as well changed what FGLinearization
+        # returned after a later trim: phugoid 0.48j instead of 0.275j, measured).
+        for n in _STRAIGHT_IC:
+            self.set(n, 0.0)
+        self.set(jp.IC_H_SL_FT, h_m * M_TO_FT)
+        self.set(jp.IC_VT_FPS, vt_mps * M_TO_FT)
+        self.set(jp.IC_PSI_TRUE_DEG, psi_deg)
+        self.set(jp.IC_GAMMA_DEG, gamma_deg)
+        # Neutral commands: the trim moves throttle, pitch trim, aileron and rudder but
+        # never elevator-cmd-norm, so a deflection left from the last flight would stay.
+        for n in self._cmd_nodes[1:] + self._trim_nodes:
+            n.set_double_value(0.0)
+        self._cmd_nodes[0].set_double_value(0.5)
+
+    def _trim(self, what: str) -> None:
+        """Start the engine, one run(), full trim; the trim becomes the commanded u.
+
+        docs/jsbsim-c172p.md, Initial condition, engine, trim.  The full trim, because a
+        longitudinal-only trim leaves the propeller torque unbalanced.
+        """
+        self.engine.start()
+        self.session.fdm.run()
+        self.engine.update_mixture()
+        try:
+            self.session.fdm.do_trim(1)
+        except (jsbsim.TrimFailureError, RuntimeError) as exc:
+            raise AutopilotError(f"cannot trim {what}: JSBSim full trim failed ({exc})"
+                                 ) from exc
+        # Fold the trim tabs into the surface commands: apply() owns the deflection.
+        u_trim = self.controls()
+        lo, hi = limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX
+        if np.any(u_trim < lo - 1e-6) or np.any(u_trim > hi + 1e-6) or not np.all(
+                np.isfinite(u_trim)):
+            raise AutopilotError(f"cannot trim {what}: the trim needs u = "
+                                 f"{np.round(u_trim, 3).tolist()}, outside the physical "
+                                 f"range {lo.tolist()}..{hi.tolist()}")
+        self.apply(u_trim)
+        self._u_trim = self._u.copy()
+
+    def trim_controls(self) -> np.ndarray:
+        """The controls found by the last ``reset`` trim, [thtl, de_deg, da_deg, dr_deg]."""
+        return self._u_trim.copy()
+
+    def mass_properties(self) -> dict:
+        """The plant's mass, CG and pitch inertia now (:meth:`Loading.mass_properties`)."""
+        return self.loading.mass_properties()
+
+    # ------------------------------------------------------------------ state / controls
+    def state(self) -> np.ndarray:
+        """The 12-state vector x (SI, radians; psi in [0, 2 pi); xN, yE from the start).
+
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+        """
+        x = np.array([n.get_double_value() for n in self._state_nodes])
+        x[VT] *= FT_TO_M
+        x[PSI] = wrap_2pi(x[PSI])
+        x[XN] = x[XN] * FT_TO_M + self._pos_offset_m[0]
+        x[YE] = x[YE] * FT_TO_M + self._pos_offset_m[1]
+        return x
+
+    def controls(self) -> np.ndarray:
+        """Actual surface positions and throttle, [thtl, de_deg, da_deg, dr_deg] (S-L).
+
+        docs/jsbsim-c172p.md, Signs -- S-L readback is [throttle-pos-norm,
+        elevator-pos-deg, -left-aileron-pos-deg, rudder-pos-deg].
+        """
+        thtl, de, left_ail, dr = (n.get_double_value() for n in self._pos_nodes)
+        return np.array([thtl, de, -left_ail, dr])
+
+    def commanded(self) -> np.ndarray:
+        """The last commanded u after clipping, [thtl, de_deg, da_deg, dr_deg]."""
+        return self._u.copy()
+
+    def apply(self, u) -> tuple[str, ...]:
+        """Command u = [thtl, de_deg, da_deg, dr_deg] (Stevens-Lewis), held until changed.
+
+        Clips to the aircraft's physical range (``autopilot.limits.PHYSICAL_U_MIN/MAX``)
+        and zeroes JSBSim's pitch/roll/yaw trim commands so this owns the deflection.
+
+        Parameters
+        ----------
+        u : array_like, shape (4,)
+
+        Returns
+        -------
+        tuple of str
+            The names of the inputs that were clipped (also ``last_clipped``).
+        """
+        u = np.asarray(u, dtype=float).reshape(NU)
+        if not np.all(np.isfinite(u)):
+            raise ValueError(f"apply: non-finite input u = {u.tolist()}")
+        uc = np.clip(u, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
+        self.last_clipped = tuple(INPUT_NAMES[i] for i in range(NU) if uc[i] != u[i])
+        for node, cmd in zip(self._cmd_nodes, sl_to_jsbsim_cmd(uc), strict=True):
+            node.set_double_value(float(cmd))
+        for node in self._trim_nodes:
+            node.set_double_value(0.0)
+        self._u = uc
+        self.session.touch()
+        return self.last_clipped
+
+    def set_state(self, x, u, settle_s: float = 3.0) -> np.ndarray:
+        """Put the plant at an arbitrary state x with controls u and a settled engine.
+
+        The airframe is set through JSBSim's initial condition (``run_ic``), then frozen
+        (FGPropagate and FGAccelerations disabled) for ``settle_s`` seconds while the
+        engine rpm settles at this throttle and airspeed, then released
+        (docs/jsbsim-c172p.md, Propulsion, "To put the plant in a state with a settled
+        engine").  The wind and turbulence settings are kept.  xN, yE are kept as an
+        offset (JSBSim's from-start origin stays at the last reset's position).
+
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            Target state (SI, radians).
+        u : array_like, shape (4,)
+            Controls [thtl, de_deg, da_deg, dr_deg] (clipped as ``apply`` does).
+        settle_s : float
+            Engine settling time, seconds (rpm time constant ~1.5 s,
+            docs/jsbsim-c172p.md, Propulsion).
+
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+            ``state()`` afterwards (equals x to round-off).
+
+        Notes
+        -----
+        Time: ``t_s`` is restored to its value before the call; the settling steps do
+        not count.  The settling steps and the derivative evaluation do run JSBSim's
+        output directives (a CSV log gets rows for them).
+        """
+        x = np.asarray(x, dtype=float).reshape(NX)
+        s, fdm = self.session, self.session.fdm
+        t0 = self.t_s
+        s.freeze(False)
+        self.set(jp.IC_H_SL_FT, x[H] * M_TO_FT)
+        disturbances.write_ic_motion(s, x, (0.0, 0.0, 0.0))
+        self.apply(u)
+        fdm.run_ic()
+        self._pos_offset_m[:] = (x[XN], x[YE])
+        s.freeze(True)
+        # No fuel burn while the engine settles: repeated set_state calls would
+        # otherwise lighten the aircraft (measured over one compare run: 0.09 m/s^2
+        # of vertical acceleration at trim), away from the loading the model uses.
+        fuel_frozen = self.get(jp.PROP_FUEL_FREEZE)
+        self.set(jp.PROP_FUEL_FREEZE, 1)
+        for _ in range(max(0, int(round(settle_s / self.dt_s)))):
+            self.engine.update_mixture()
+            fdm.run()
+        self.set(jp.PROP_FUEL_FREEZE, fuel_frozen)
+        s.freeze(False)
+        # run_ic once more (it keeps the settled rpm, docs/jsbsim-c172p.md, Propulsion):
+        # FGPropagate's multi-step integrators restart their derivative history here.
+        # Without it, the first step after a settle mixes in the derivative of the
+        # unsettled engine (measured: a 0.35 m/s^2 kick in vt_dot after a 1965 -> 2389
+        # rpm settle).
+        fdm.run_ic()
+        fdm.set_sim_time(t0)
+        s.touch()
+        s.evaluate()
+        return self.state()
+
+    # ------------------------------------------------------------------ time
+    def advance(self, seconds: float, u=None) -> np.ndarray:
+        """Step JSBSim at its own rate (1/120 s) for ``seconds``, holding the controls.
+
+        Parameters
+        ----------
+        seconds : float
+            Duration; rounded to a whole number of JSBSim steps (at least one).
+        u : array_like, optional
+            If given, ``apply(u)`` first.
+
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+            The state at the end.
+
+        Raises
+        ------
+        autopilot.errors.PlantHealthError
+            On a NaN state or ground contact (h AGL < 10 m).  A stopped engine is not
+            one: the aircraft glides on (:meth:`fail_engine`).
+        """
+        if u is not None:
+            self.apply(u)
+        n_steps = max(1, int(round(seconds / self.dt_s)))
+        run = self.session.fdm.run
+        mixture = self.engine.update_mixture
+        n_vt, n_agl = self._n_vt, self._n_h_agl
+        min_agl_ft = MIN_H_AGL_M * M_TO_FT
+        for _ in range(n_steps):
+            mixture()
+            run()
+            vt = n_vt.get_double_value()
+            if not math.isfinite(vt) or n_agl.get_double_value() < min_agl_ft:
+                self._check_health(self.state())
+        self.session.touch()
+        x = self.state()
+        self._check_health(x)
+        return x
+
+    def _check_health(self, x: np.ndarray) -> None:
+        """Raise PlantHealthError if x has NaNs or the aircraft is low (ground contact)."""
+        if not np.all(np.isfinite(x)):
+            bad = [n for n, v in zip(STATE_NAMES, x, strict=True) if not math.isfinite(v)]
+            raise PlantHealthError(self.t_s, "nan", f"non-finite state {bad}")
+        h_agl_m = self._n_h_agl.get_double_value() * FT_TO_M
+        if h_agl_m < MIN_H_AGL_M:
+            raise PlantHealthError(self.t_s, "ground",
+                                   f"h AGL = {h_agl_m:.1f} m < {MIN_H_AGL_M:.0f} m")
+
+    # ------------------------------------------------------------------ faults, wind
+    def fail_engine(self) -> None:
+        """Stop the engine for good (:meth:`autopilot.plant.engine.Engine.fail`); the
+        flight goes on (a glide); :meth:`engine_running` tells."""
+        self.engine.fail()
+
+    def engine_running(self) -> bool:
+        """Whether JSBSim's engine runs."""
+        return self.engine.running
+
+    def set_wind(self, wind_ned_mps) -> None:
+        """Set the steady wind (north, east, down), m/s, toward which the air moves."""
+        disturbances.set_wind(self.session, wind_ned_mps)
+
+    # ------------------------------------------------------------------ output
+    def enable_csv_log(self, path, rate_hz: float | None = None) -> Path:
+        """Log JSBSim's own CSV output to ``path`` (:func:`outputs.enable_csv_log`)."""
+        return outputs.enable_csv_log(self.session, self._run_dir, path, rate_hz)
+
+    def enable_flightgear(self, host: str = "localhost", port: int = 5550,
+                          rate_hz: float = 60.0) -> None:
+        """Stream FlightGear's native packets to ``host:port``
+        (:func:`outputs.enable_flightgear`)."""
+        outputs.enable_flightgear(self.session, self._run_dir, host, port, rate_hz)

@@ -1,0 +1,149 @@
+"""One JSBSim instance: the model loaded, its properties, its output directives.
+
+The only place an ``FGFDMExec`` is built.  Properties are read and written through
+cached nodes (docs/jsbsim-c172p.md, "Quiet start": a cached node is much cheaper than
+``fdm[name]``); every name comes from :mod:`autopilot.jsbsim_props`.
+"""
+
+from __future__ import annotations
+
+import string
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import jsbsim
+
+from autopilot import jsbsim_props as jp
+from autopilot.errors import AutopilotError
+
+FT_TO_M = 0.3048
+M_TO_FT = 1.0 / FT_TO_M
+IN_TO_M = 0.0254
+KG_TO_LB = 1.0 / 0.45359237
+
+#: fixed-point passes that make JSBSim's alpha-dot / beta-dot consistent with the
+#: accelerations it computes (JSBSim's FGAuxiliary takes alpha-dot from the previous
+#: pass's udot/wdot; docs/jsbsim-c172p.md, Aerodynamics, "alpha-dot").  Five passes
+#: converge to < 1e-9 rad/s^2 at 45 m/s.
+EVAL_PASSES = 5
+
+
+class Session:
+    """A loaded JSBSim aircraft and its property nodes.
+
+    Parameters
+    ----------
+    aircraft : str
+        JSBSim model name under the wheel's ``aircraft/`` directory; the stock files are
+        loaded from ``jsbsim.get_default_root_dir()``, never copied.
+
+    Attributes
+    ----------
+    fdm : jsbsim.FGFDMExec
+    dt_s : float
+        JSBSim's integration step, seconds (1/120 for the stock aircraft).
+    """
+
+    def __init__(self, aircraft: str):
+        self.aircraft = aircraft
+        # docs/jsbsim-c172p.md, Quiet start: the logger at FATAL before FGFDMExec, then
+        # debug level 0
+        jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
+        self.fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+        self.fdm.set_debug_level(0)
+        if not self.fdm.load_model(aircraft):
+            raise AutopilotError(f"cannot load JSBSim aircraft {aircraft!r} from "
+                                 f"{jsbsim.get_default_root_dir()}")
+        self._pm = self.fdm.get_property_manager()
+        self._nodes: dict[str, object] = {}
+        self.dt_s = float(self.fdm.get_delta_t())
+        self._evaluated = False
+
+    def node(self, name: str):
+        """The cached property node of ``name`` (a name from ``autopilot.jsbsim_props``).
+
+        Raises
+        ------
+        KeyError
+            If the model has no such property.
+        """
+        node = self._nodes.get(name)
+        if node is None:
+            node = self._pm.get_node(name)
+            if node is None:
+                raise KeyError(f"JSBSim has no property {name!r} on {self.aircraft}")
+            self._nodes[name] = node
+        return node
+
+    def nodes(self, names) -> list:
+        """The cached nodes of several names, in order."""
+        return [self.node(n) for n in names]
+
+    def get(self, name: str) -> float:
+        """Read a property."""
+        return self.node(name).get_double_value()
+
+    def set(self, name: str, value: float) -> None:
+        """Write a property."""
+        self.node(name).set_double_value(float(value))
+
+    @property
+    def t_s(self) -> float:
+        """Simulation time, seconds."""
+        return float(self.fdm.get_sim_time())
+
+    def freeze(self, frozen: bool) -> None:
+        """Freeze (or release) the airframe: FGPropagate and FGAccelerations off (on)."""
+        self.set(jp.SIM_PROPAGATE_ENABLED, 0 if frozen else 1)
+        self.set(jp.SIM_ACCELERATIONS_ENABLED, 0 if frozen else 1)
+
+    def touch(self) -> None:
+        """Something that moves the aircraft's derivatives changed (controls, wind, time)."""
+        self._evaluated = False
+
+    def evaluate(self) -> None:
+        """Make JSBSim compute its outputs at the current state without moving it.
+
+        Integration is suspended (dt = 0) and JSBSim runs ``EVAL_PASSES`` passes: the
+        state and time do not change, the rpm does not change, and alpha-dot/beta-dot
+        converge to the values consistent with the accelerations.  Skipped when nothing
+        changed since the last evaluation (:meth:`touch`).
+        """
+        if self._evaluated:
+            return
+        self.fdm.suspend_integration()
+        try:
+            for _ in range(EVAL_PASSES):
+                self.fdm.run()
+        finally:
+            self.fdm.resume_integration()
+        self._evaluated = True
+
+    def load_output(self, directive: Path) -> None:
+        """Load an output directive file (JSBSim opens its outputs at ``run_ic``)."""
+        if not self.fdm.set_output_directive(str(directive)):
+            raise AutopilotError(f"JSBSim rejected the output directive {directive}")
+        self.fdm.enable_output()
+
+
+def fill_template(template: Path, out_path: Path, **fields) -> Path:
+    """Write ``template`` with its ``$fields`` substituted (XML-attribute-escaped).
+
+    Parameters
+    ----------
+    template : Path
+        A ``string.Template`` text.
+    out_path : Path
+        Where the filled-in text goes.
+    **fields
+        The values.
+
+    Returns
+    -------
+    Path
+        ``out_path``.
+    """
+    text = string.Template(template.read_text()).substitute(
+        {k: quoteattr(str(v))[1:-1] for k, v in fields.items()})
+    out_path.write_text(text)
+    return out_path
