@@ -28,6 +28,33 @@ def _ms(t0, t1):
     return (t1 - t0) * 1e3
 
 
+@dataclasses.dataclass
+class _Problem:
+    """What one control step's iterations share (SI, radians; padded to the model's
+    states): the bounds in force, the set point, eq. 41's weights, the QP instance."""
+
+    x0: np.ndarray
+    u0: np.ndarray
+    u_min: np.ndarray
+    u_max: np.ndarray
+    ud_min: np.ndarray
+    ud_max: np.ndarray
+    x_min: np.ndarray
+    x_max: np.ndarray
+    x_sp: np.ndarray
+    x_typ: np.ndarray
+    iq: np.ndarray          # the weighted states
+    qt: np.ndarray          # their eq. 41 weights
+    qt_full: np.ndarray     # the same over every state (0 elsewhere)
+    rt: np.ndarray          # eq. 32's R / dT
+    ib: np.ndarray          # the bounded states
+    w_stage: np.ndarray | None
+    w_nl: np.ndarray
+    u_range: np.ndarray     # the convergence norm's unit per input
+    qp: object
+    dt: float
+
+
 class INLMPC:
     """Iterative nonlinear MPC on iteratively linearized trajectories.
 
@@ -245,9 +272,32 @@ class INLMPC:
 
     def _step(self, x0, u_prev, target: Target, t_start):
         """``step`` on finite inputs (may raise on a numerical failure; step catches it)."""
-        s = self.s
-        hp, hc, m, dt = s.hp, s.hc, NU, s.dt_s
         diag = StepDiagnostics()
+        pb = self._problem(x0, u_prev, target)
+        U = self.initial_plan(pb.u0, pb.u_min, pb.u_max)
+        same_instant, self._same_instant = self._same_instant, False
+        if self.s.initial_plan == "shift" and not same_instant:
+            pb.qp.shift()
+        best, J_U = self._iterate(pb, U, diag, t_start)
+        if best is None:
+            diag.fallback = True
+            u = self._fallback(pb.u0, pb.u_min, pb.u_max, pb.ud_min, pb.ud_max)
+        else:
+            diag.cost, diag.slack_max = best.cost, best.slack_max
+            diag.cost_nonlinear = J_U
+            # The plan honours the hard bounds up to OSQP's tolerance; clip the
+            # residue so the applied control is inside them exactly.
+            u = np.clip(best.U[0], pb.u_min, pb.u_max)
+            u = np.clip(u, pb.u0 + pb.ud_min * pb.dt, pb.u0 + pb.ud_max * pb.dt)
+            self.plan = best.U
+            diag.x_pred = np.vstack([pb.x0, best.X_lin])[:, :NX]  # the paper's 12 states
+            diag.u_plan = best.U.copy()
+        diag.t_total_ms = _ms(t_start, time.perf_counter())
+        return u, diag
+
+    def _problem(self, x0, u_prev, target: Target) -> _Problem:
+        """What stays fixed over one step's iterations: bounds, weights, the QP instance."""
+        s = self.s
         x0 = np.asarray(x0, dtype=float).copy()
         u_min, u_max, ud_min, ud_max, x_min, x_max = self._bounds(target)
         if s.throttle_floor and THTL not in self._fixed:
@@ -255,65 +305,70 @@ class INLMPC:
             if least is not None:   # below it the windmilling propeller gives more thrust
                 u_min[THTL] = min(max(u_min[THTL], least(x0[VT], x0[H])), u_max[THTL])
         u0 = np.clip(np.asarray(u_prev, dtype=float), u_min, u_max)
-        u_range = input_scale(u_min, u_max)  # the convergence norm's unit per input
         if self._observe is not None:  # states the controller infers, e.g. engine lag
-            x0, self._obs = self._observe(x0, u0, dt, self._obs)
+            x0, self._obs = self._observe(x0, u0, s.dt_s, self._obs)
         self.estimator.accept(x0)
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
-
         # Heading: move the set point to the branch nearest the current heading
         # (SPEC sec. 4), so the linear-in-psi error term turns the short way.
         x_sp = self._pad(target.x_sp, 0.0).copy()
         x_sp[PSI] = x0[PSI] + wrap_pi(x_sp[PSI] - x0[PSI])
-
         # Eq. 41 weights, fixed for the whole step from the current state x^0.
         x_typ = self._pad(s.x_typ if target.x_typ is None else target.x_typ, 1.0)
         q_w = self._pad(target.q, 0.0)
         iq = np.flatnonzero(q_w > 0)
-        qt = q_w[iq] * dt / np.maximum(np.abs(x0[iq] - x_sp[iq]), x_typ[iq]) ** 2
-        rt = (s.r_default if target.r is None else target.r) * dt**-1  # eq. 32
-
+        qt = q_w[iq] * s.dt_s / np.maximum(np.abs(x0[iq] - x_sp[iq]), x_typ[iq]) ** 2
+        qt_full = np.zeros(self.nx)
+        qt_full[iq] = qt
         ib = np.flatnonzero(np.isfinite(x_min) | np.isfinite(x_max))
-        key = (s.qp_form, hp, hc, tuple(ib))
+        w_stage = None
+        if s.terminal_weight != 1.0:      # a terminal cost on the last stages
+            w_stage = np.ones(s.hp)
+            w_stage[s.hp - min(s.terminal_stages, s.hp):] = s.terminal_weight
+        return _Problem(
+            x0=x0, u0=u0, u_min=u_min, u_max=u_max, ud_min=ud_min, ud_max=ud_max,
+            x_min=x_min, x_max=x_max, x_sp=x_sp, x_typ=x_typ, iq=iq, qt=qt, qt_full=qt_full,
+            rt=(s.r_default if target.r is None else target.r) * s.dt_s**-1,  # eq. 32
+            ib=ib, w_stage=w_stage,
+            w_nl=np.ones((s.hp, 1)) if w_stage is None else w_stage[:, None],
+            u_range=input_scale(u_min, u_max), qp=self._qp_for(ib), dt=s.dt_s)
+
+    def _qp_for(self, ib):
+        """The cached QP instance of the current form, horizons and bounded states."""
+        s = self.s
+        key = (s.qp_form, s.hp, s.hc, tuple(ib))
         if key not in self._qp:
-            self._qp[key] = FORMS[s.qp_form](hp, hc, self.nx, m, ib, dict(
+            self._qp[key] = FORMS[s.qp_form](s.hp, s.hc, self.nx, NU, ib, dict(
                 verbose=False, eps_abs=s.osqp_eps_abs, eps_rel=s.osqp_eps_rel,
                 max_iter=s.osqp_max_iter, polishing=s.osqp_polish, warm_starting=True,
                 rho=s.osqp_rho, adaptive_rho_interval=s.osqp_adaptive_rho_interval),
                 s.slack_weight, eps_refine=s.osqp_eps_refine,
                 slack_linear=s.slack_linear_weight,
                 screen_margin=s.state_screen_margin)
-        qp = self._qp[key]
-        qt_full = np.zeros(self.nx)
-        qt_full[iq] = qt
-        w_stage = None
-        if s.terminal_weight != 1.0:      # a terminal cost on the last stages
-            w_stage = np.ones(hp)
-            w_stage[hp - min(s.terminal_stages, hp):] = s.terminal_weight
-        w_nl = np.ones((hp, 1)) if w_stage is None else w_stage[:, None]
+        return self._qp[key]
 
-        U = self.initial_plan(u0, u_min, u_max)
-        same_instant, self._same_instant = self._same_instant, False
-        if self.s.initial_plan == "shift" and not same_instant:
-            qp.shift()
+    def _nl_cost(self, pb: _Problem, X, U_plan) -> float:
+        """The QP's cost evaluated on a nonlinear rollout (for the line search)."""
+        s = self.s
+        e = X[1:, pb.iq] - pb.x_sp[pb.iq]
+        du = np.diff(np.vstack([pb.u0, U_plan]), axis=0)
+        J = float(np.sum(e * e * pb.qt * pb.w_nl) + np.sum(du * du * pb.rt))
+        if len(pb.ib):
+            ib = pb.ib
+            viol = np.maximum(X[1:, ib] - pb.x_max[ib], pb.x_min[ib] - X[1:, ib]) / pb.x_typ[ib]
+            sb = np.maximum(viol.max(axis=0), 0.0)
+            J += float(np.sum(s.slack_weight * sb * sb + s.slack_linear_weight * sb))
+        return J
 
-        def nl_cost(X, U_plan):
-            """The QP's cost evaluated on a nonlinear rollout (for the line search)."""
-            e = X[1:, iq] - x_sp[iq]
-            du = np.diff(np.vstack([u0, U_plan]), axis=0)
-            J = float(np.sum(e * e * qt * w_nl) + np.sum(du * du * rt))
-            if len(ib):
-                viol = np.maximum(X[1:, ib] - x_max[ib], x_min[ib] - X[1:, ib]) / x_typ[ib]
-                sb = np.maximum(viol.max(axis=0), 0.0)
-                J += float(np.sum(s.slack_weight * sb * sb + s.slack_linear_weight * sb))
-            return J
-
+    def _iterate(self, pb: _Problem, U, diag, t_start):
+        """Table 1's iterations from plan U: (the best QP result, its nonlinear cost)."""
+        s = self.s
         t0 = time.perf_counter()
-        X = self._rollout(x0, U, dt, s.substeps) if self._uses_rollout else None
+        X = self._rollout(pb.x0, U, pb.dt, s.substeps) if self._uses_rollout else None
         line_search = s.line_search and self._uses_rollout
-        J_U = nl_cost(X[0], U) if line_search else float("nan")
+        J_U = self._nl_cost(pb, X[0], U) if line_search else float("nan")
         diag.t_rollout_ms += _ms(t0, time.perf_counter())
-        best = X_lin = None
+        best = None
         budget_s = s.time_budget_ms * 1e-3
         t_prev = None  # start of the last iteration: its length estimates the next one's
         for it in range(s.max_iter):
@@ -323,11 +378,11 @@ class INLMPC:
                 diag.budget_stop = True  # another iteration would overrun the budget
                 break
             t_prev = t1
-            At, Bt, X_ref = self._linearize(x0, X, U, dt)
+            At, Bt, X_ref = self._linearize(pb.x0, X, U, pb.dt)
             t2 = time.perf_counter()
-            res = qp.solve(StageData(At, Bt, X_ref, U, u0, x_sp, qt_full, rt, x_typ,
-                                     u_min, u_max, ud_min, ud_max, x_min, x_max, ib, dt,
-                                     w_stage))
+            res = pb.qp.solve(StageData(At, Bt, X_ref, U, pb.u0, pb.x_sp, pb.qt_full, pb.rt,
+                                        pb.x_typ, pb.u_min, pb.u_max, pb.ud_min, pb.ud_max,
+                                        pb.x_min, pb.x_max, pb.ib, pb.dt, pb.w_stage))
             diag.t_linearize_ms += _ms(t1, t2)
             diag.t_condense_ms += res.t_build_ms
             diag.t_qp_ms += res.t_solve_ms
@@ -338,7 +393,7 @@ class INLMPC:
             diag.iterations = it + 1
             if res.U is None:
                 break
-            norm = float(np.max(np.abs(res.U - U) / u_range))
+            norm = float(np.max(np.abs(res.U - U) / pb.u_range))
             if norm <= s.tol or not line_search:
                 diag.norms.append(norm)
                 best, U = res, res.U
@@ -346,60 +401,54 @@ class INLMPC:
                     break
                 if self._uses_rollout:
                     t3 = time.perf_counter()
-                    X = self._rollout(x0, U, dt, s.substeps)
+                    X = self._rollout(pb.x0, U, pb.dt, s.substeps)
                     diag.t_rollout_ms += _ms(t3, time.perf_counter())
                 continue
-            # Line search on the nonlinear model: take the QP's step if it lowers the
-            # nonlinear cost, else halve it (a blend of two feasible plans is
-            # feasible).  Without it the paper's iteration can cycle between two
-            # extreme plans, e.g. throttle at idle in a descent (README, "Beyond the
-            # paper").
-            t3 = time.perf_counter()
-            tries = []
-            alpha = 1.0
-            t_try = 0.0
-            for _ in range(s.line_search_halvings + 1):
-                t4 = time.perf_counter()
-                if tries and budget_s > 0 and t4 - t_start + t_try > budget_s:
-                    diag.budget_stop = True  # no time for a smaller step: the best tried
-                    break
-                U_try = U + alpha * (res.U - U)
-                X_try = self._rollout(x0, U_try, dt, s.substeps)
-                tries.append((nl_cost(X_try[0], U_try), alpha, U_try, X_try))
-                t_try = time.perf_counter() - t4
-                if tries[-1][0] <= J_U:
-                    break
-                alpha *= 0.5
-            # The first step that lowers the cost; if none does, the least bad of
-            # the damped steps (never none: a stale plan would not react at all).
-            J_try, alpha, U_try, X_try = (tries[-1] if tries[-1][0] <= J_U
-                                          else min(tries, key=lambda t: t[0]))
-            diag.t_rollout_ms += _ms(t3, time.perf_counter())
-            diag.step_sizes.append(alpha)
-            step = alpha * (res.U - U)
-            diag.norms.append(float(np.max(np.abs(step) / u_range)))
-            X_lin = X_ref + alpha * (res.X_lin - X_ref)  # the prediction is affine in U
-            U, X, J_U = U_try, X_try, J_try
-            best = dataclasses.replace(res, U=U, X_lin=X_lin)
-            if diag.norms[-1] <= s.tol and alpha >= 1.0:  # a damped step is no convergence
-                break
+            U, X, J_U, best = self._line_search(pb, U, res, X_ref, J_U, diag, t_start,
+                                                budget_s)
+            if diag.norms[-1] <= s.tol and diag.step_sizes[-1] >= 1.0:
+                break   # (a damped step is no convergence)
+        return best, J_U
 
-        if best is None:
-            diag.fallback = True
-            u = self._fallback(u0, u_min, u_max, ud_min, ud_max)
-        else:
-            U_best, X_lin = best.U, best.X_lin
-            diag.cost, diag.slack_max = best.cost, best.slack_max
-            diag.cost_nonlinear = J_U
-            # The plan honours the hard bounds up to OSQP's tolerance; clip the
-            # residue so the applied control is inside them exactly.
-            u = np.clip(U_best[0], u_min, u_max)
-            u = np.clip(u, u0 + ud_min * dt, u0 + ud_max * dt)
-            self.plan = U_best
-            diag.x_pred = np.vstack([x0, X_lin])[:, :NX]  # the paper's 12 states
-            diag.u_plan = U_best.copy()
-        diag.t_total_ms = _ms(t_start, time.perf_counter())
-        return u, diag
+    def _line_search(self, pb: _Problem, U, res, X_ref, J_U, diag, t_start, budget_s):
+        """Take the QP's step if it lowers the cost on the nonlinear model, else halve it.
+
+        A blend of two feasible plans is feasible.  Without it the paper's iteration can
+        cycle between two extreme plans, e.g. throttle at idle in a descent (README,
+        "Beyond the paper").  The first step that lowers the cost is taken; if none
+        does, the least bad of the damped steps (never none: a stale plan would not
+        react at all).
+
+        Returns
+        -------
+        U, X, J_U, best
+            The plan taken, its rollout, its nonlinear cost, and the QP result as taken.
+        """
+        s = self.s
+        t3 = time.perf_counter()
+        tries = []
+        alpha = 1.0
+        t_try = 0.0
+        for _ in range(s.line_search_halvings + 1):
+            t4 = time.perf_counter()
+            if tries and budget_s > 0 and t4 - t_start + t_try > budget_s:
+                diag.budget_stop = True  # no time for a smaller step: the best tried
+                break
+            U_try = U + alpha * (res.U - U)
+            X_try = self._rollout(pb.x0, U_try, pb.dt, s.substeps)
+            tries.append((self._nl_cost(pb, X_try[0], U_try), alpha, U_try, X_try))
+            t_try = time.perf_counter() - t4
+            if tries[-1][0] <= J_U:
+                break
+            alpha *= 0.5
+        J_try, alpha, U_try, X_try = (tries[-1] if tries[-1][0] <= J_U
+                                      else min(tries, key=lambda t: t[0]))
+        diag.t_rollout_ms += _ms(t3, time.perf_counter())
+        diag.step_sizes.append(alpha)
+        step = alpha * (res.U - U)
+        diag.norms.append(float(np.max(np.abs(step) / pb.u_range)))
+        X_lin = X_ref + alpha * (res.X_lin - X_ref)  # the prediction is affine in U
+        return U_try, X_try, J_try, dataclasses.replace(res, U=U_try, X_lin=X_lin)
 
     def _rollout(self, x0, U, dt, substeps):
         """Step 3 of Table 1: the nonlinear rollout X of plan U, with f(x^k, u^(k+1))."""
