@@ -211,42 +211,110 @@ def pace_factor(realtime: float | None, flightgear) -> float | None:
 
 
 class ProgressBar:
-    """A one-line progress bar on a terminal stream (stderr)."""
+    """A one-line progress bar on a terminal stream (stderr) that follows the legs.
 
-    def __init__(self, stream, width: int = 30):
+    Each leg owns the share of the bar its longest duration has in the mission's
+    (``duration_s``, or ``max_s`` for a leg that ends when settled).  The bar stands
+    at the start of the leg being flown plus the part of its share flown so far, so
+    a leg that ends early on settling moves the bar on to the next leg's start
+    instead of leaving a jump to the end.
+
+    Parameters
+    ----------
+    stream : file
+        Where the bar is drawn (a terminal).
+    width : int
+        Characters of the bar.
+    legs_s : sequence of float, optional
+        Each leg's longest duration (``leg.end.longest_s``); without them the bar is
+        mission time over the ``total_s`` each call gives.
+    """
+
+    def __init__(self, stream, width: int = 30, legs_s=None):
         self.stream = stream
         self.width = width
+        self.legs_s = None if legs_s is None else [float(v) for v in legs_s]
         self._last = -1.0
+        self._leg_start: dict[int, float] = {}
+
+    def fraction(self, t_s: float, total_s: float, leg_index: int) -> float:
+        """How much of the mission is flown at ``t_s`` in leg ``leg_index`` (0..1)."""
+        if self.legs_s is None or not 0 <= leg_index < len(self.legs_s):
+            return min(1.0, t_s / total_s) if total_s > 0 else 0.0
+        start = self._leg_start.setdefault(leg_index, t_s)
+        whole = sum(self.legs_s)
+        if whole <= 0:
+            return 0.0
+        done = sum(self.legs_s[:leg_index])
+        here = min(max(t_s - start, 0.0), self.legs_s[leg_index])
+        return min(1.0, (done + here) / whole)
 
     def __call__(self, t_s, total_s, leg_index, leg_name):
-        """Redraw at most every 2 s of mission time."""
+        """Redraw at most every 2 s of mission time, and at every leg's first step."""
         self._latest = (t_s, total_s, leg_index, leg_name)
-        if t_s - self._last < 2.0 and t_s > 0:
+        new_leg = leg_index not in self._leg_start
+        frac = self.fraction(t_s, total_s, leg_index)
+        if t_s - self._last < 2.0 and t_s > 0 and not new_leg:
             return
         self._last = t_s
-        frac = min(1.0, t_s / total_s) if total_s > 0 else 0.0
+        self._draw(frac, t_s, leg_index, leg_name)
+
+    def _draw(self, frac, t_s, leg_index, leg_name):
         n = int(round(frac * self.width))
         bar = "#" * n + "." * (self.width - n)
-        self.stream.write(f"\r[{bar}] t = {t_s:6.1f} s  leg {leg_index + 1}: {leg_name:<20.20}")
+        of = f"/{len(self.legs_s)}" if self.legs_s is not None else ""
+        self.stream.write(f"\r[{bar}] t = {t_s:6.1f} s  leg {leg_index + 1}{of}: "
+                          f"{leg_name:<20.20}")
         self.stream.flush()
 
     def finish(self, complete: bool = False):
         """End the bar's line; a completed flight fills it (legs can end early)."""
         if complete and getattr(self, "_latest", None) is not None:
             t_s, _, leg_index, leg_name = self._latest
-            self._last = -1.0
-            self(t_s, t_s, leg_index, leg_name)
+            self._draw(1.0, t_s, leg_index, leg_name)
+            self._last = t_s
         if self._last >= 0:
             self.stream.write("\n")
             self.stream.flush()
 
 
+#: the peaks every leg reports, in the table's column order
+_PEAKS = ("beta_deg", "phi_deg", "alpha_deg")
+
+
+def _state_text(key: str, st: dict) -> str:
+    """One held state in the leg table: the overshoot of a step, else the largest
+    deviation; then the steady error after settling, or that it did not settle."""
+    if st.get("stepped") or st.get("overshoot") is not None:
+        os_ = st.get("overshoot")
+        head = f"{key} os {os_:.2f}" if os_ is not None else f"{key} os -"
+    else:
+        head = f"{key} dev {st['max_abs_dev']:.2f}"
+    sse = st.get("steady_state_error")
+    return head + (" not settled" if sse is None else f" ss {sse:+.2f}")
+
+
+def _leg_states_text(leg: dict) -> str:
+    """The held states of a leg in the table, with what the leg's target left free."""
+    parts = [_state_text(k, v) for k, v in leg.get("states", {}).items()]
+    parts += [f"{k} free from {t:g} s" for k, t in (leg.get("left_free") or {}).items()]
+    target = leg.get("target", "leg")
+    if target and target != "leg":
+        parts.append(f"[{target}]")
+    return "  ".join(parts)
+
+
 def results_table(summary: dict) -> str:
-    """The per-leg results table printed at the end of ``autopilot fly``."""
+    """The per-leg results table printed at the end of ``autopilot fly``.
+
+    Per held state (of the target each leg flew last): ``os`` the overshoot of a
+    stepped state, ``dev`` the largest deviation of a state that only holds, and
+    ``ss`` the steady error after it settled (or ``not settled``); docs/missions.md.
+    """
     lines = []
     head = (f"{'leg':<18} {'ended by':<12} {'dur s':>6} {'settled':>8} {'fb':>3} "
             f"{'mpc ms med/max':>15} {'peak |beta| |phi| |alpha|':>26}  "
-            "held states: max|dev| / steady err")
+            "held states: os overshoot | dev max|dev|, ss steady err after settling")
     lines.append(head)
     lines.append("-" * len(head))
     for leg in summary.get("legs", []):
@@ -256,15 +324,12 @@ def results_table(summary: dict) -> str:
         ms = leg.get("mpc_ms", {})
         ms_txt = f"{ms.get('median', float('nan')):.0f}/{ms.get('max', float('nan')):.0f}"
         dur = leg.get("duration_s")
-        states = "  ".join(
-            f"{k} {v['max_abs_dev']:.2f}/{v['steady_state_error']:+.2f}"
-            for k, v in leg.get("states", {}).items())
         pk = leg.get("peaks", {})
-        pk_txt = " ".join(f"{pk.get(c, float('nan')):5.1f}" for c in
-                          ("beta_deg", "phi_deg", "alpha_deg")) + " deg"
+        pk_txt = " ".join(f"{pk.get(c, float('nan')):5.1f}" for c in _PEAKS) + " deg"
         lines.append(f"{leg['name'][:18]:<18} {leg.get('ended_by', ''):<12} "
                      f"{(dur if dur is not None else float('nan')):6.1f} {s_txt:>8} "
-                     f"{leg.get('fallbacks', 0):3d} {ms_txt:>15} {pk_txt:>26}  {states}")
+                     f"{leg.get('fallbacks', 0):3d} {ms_txt:>15} {pk_txt:>26}  "
+                     f"{_leg_states_text(leg)}")
     events = summary.get("events") or []
     if events:
         lines.append("")
@@ -312,7 +377,8 @@ def _run_fly(args) -> int:
     controller, plant = make_named_controller(args.controller, mission, run_dir=out / ".jsbsim")
 
     show = not args.quiet
-    bar = ProgressBar(sys.stderr) if show and sys.stderr.isatty() else None
+    bar = (ProgressBar(sys.stderr, legs_s=[leg.end.longest_s for leg in mission.legs])
+           if show and sys.stderr.isatty() else None)
     extra = {"cli": {"mission": args.mission, "out": str(out), "seed": args.seed,
                      "plant_log": args.plant_log, "flightgear": args.flightgear,
                      "controller": args.controller, "set": overrides,

@@ -29,9 +29,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from autopilot.flightlog import overshoot, settled_from
 from autopilot.mission import Mission, setpoint_column
-from autopilot.states import wrap_180
+from autopilot.settling import overshoot, settled_from, target_start
+from autopilot.states import STATE_NAMES, wrap_180
 
 #: floors in calm air and a steady wind (issue 12)
 CALM = {"level_h_m": 15.0, "bank_deg": 30.0, "heading_tol_deg": 1.0,
@@ -88,8 +88,75 @@ def _settle_time(t, err, tol) -> float:
     return settled_from(t, err, tol) - float(t[0])
 
 
+def flown_target(log: dict, sel):
+    """The rows of a leg that flew the target it ended on, and that target's set points.
+
+    The log's set-point columns hold the target the controller was given at each
+    step (the leg's, or a fault's such as the glide after an engine failure), so a
+    leg is judged against what it was asked to fly last.
+
+    Parameters
+    ----------
+    log : dict
+        ``flight.csv`` columns.
+    sel : array of int
+        The leg's rows (at least one).
+
+    Returns
+    -------
+    rows : array of int
+        The rows of the last target (all of ``sel`` for a leg flown on one target).
+    sp : dict of str to array
+        State name -> its set point on those rows, for the states that target holds.
+    """
+    cols = {n: setpoint_column(n) for n in STATE_NAMES if setpoint_column(n) in log}
+    rows = sel[target_start([log[c][sel] for c in cols.values()]):]
+    sp = {n: log[c][rows] for n, c in cols.items() if np.isfinite(log[c][rows[-1]])}
+    return rows, sp
+
+
+def _setpoint_checks(add, log, rows, sp, f) -> None:
+    """The level, climb, heading and speed checks of one leg's last target."""
+    t = log["t_s"][rows]
+    start = rows[0]
+    speed_change = "vt" in sp and abs(log["vt_mps"][start] - sp["vt"][0]) > 1.0
+    if "h" in sp:
+        change = abs(sp["h"][0] - log["h_m"][start])
+        err_h = log["h_m"][rows] - sp["h"]
+        if change <= 1.0:
+            add("level |h - h_sp| max", np.max(np.abs(err_h)), f["level_h_m"], "m")
+        elif change > 15.0:
+            add("climb/descent h overshoot", overshoot(err_h), f["climb_overshoot_m"], "m")
+            if "vt" in sp:
+                # a leg that changes its speed too is held to the band once the
+                # speed change is given its time (the speed checks below)
+                late = t - t[0] >= (f["speed_within_s"] if speed_change else 0.0)
+                add("climb/descent |vt - vt_sp| max" + (
+                    f" from {f['speed_within_s']:g} s" if speed_change else ""),
+                    np.max(np.abs(log["vt_mps"][rows] - sp["vt"])[late], initial=0.0),
+                    f["climb_dvt_mps"], "m/s")
+    if "psi" in sp:
+        err = wrap_180(log["psi_deg"][rows] - sp["psi"])
+        err = np.degrees(np.unwrap(np.radians(err)))
+        change = abs(err[0])
+        if change > 2.0:
+            allowed = change / f["heading_rate_dps"] + f["heading_extra_s"]
+            add(f"heading within {f['heading_tol_deg']:g} deg after (s)",
+                _settle_time(t, err, f["heading_tol_deg"]), allowed, "s")
+            add("heading overshoot", overshoot(err), f["heading_overshoot_deg"], "deg")
+    if speed_change:
+        err = log["vt_mps"][rows] - sp["vt"]
+        add(f"speed within {f['speed_tol_mps']:g} m/s after (s)",
+            _settle_time(t, err, f["speed_tol_mps"]), f["speed_within_s"], "s")
+        add("speed overshoot", overshoot(err), f["speed_overshoot_mps"], "m/s")
+
+
 def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict:
     """The envelope criteria of every leg of a flown mission.
+
+    Each leg's set-point checks are against the target it flew last, read from the
+    log's set-point columns (:func:`flown_target`); the bank, sideslip, fallback and
+    iteration checks cover all its rows.
 
     Parameters
     ----------
@@ -107,52 +174,18 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
         rough_air = mission.initial.turbulence_severity > 0
     f = ROUGH_AIR if rough_air else CALM
     v = Verdict()
-    t_all = log["t_s"]
     for index, leg in enumerate(mission.legs):
         sel = np.flatnonzero(log["leg"] == index)
         if sel.size == 0:
             continue
-        t = t_all[sel]
-        name = leg.name
-        def add(what, measured, floor, unit="", name=name):
+
+        def add(what, measured, floor, unit="", name=leg.name):
             v.checks.append(Check(name, what, float(measured), float(floor), unit))
-        held = leg.held_states
-        sp = {n: log[setpoint_column(n)][sel] for n in held}
-        start = sel[0]
-        speed_change = "vt" in held and abs(log["vt_mps"][start] - sp["vt"][0]) > 1.0
-        if "h" in held:
-            change = abs(sp["h"][0] - log["h_m"][start])
-            err_h = log["h_m"][sel] - sp["h"]
-            if change <= 1.0:
-                add("level |h - h_sp| max", np.max(np.abs(err_h)), f["level_h_m"], "m")
-            elif change > 15.0:
-                add("climb/descent h overshoot", overshoot(err_h), f["climb_overshoot_m"],
-                    "m")
-                if "vt" in held:
-                    # a leg that changes its speed too is held to the band once the
-                    # speed change is given its time (the speed checks below)
-                    late = t - t[0] >= (f["speed_within_s"] if speed_change else 0.0)
-                    add("climb/descent |vt - vt_sp| max" + (
-                        f" from {f['speed_within_s']:g} s" if speed_change else ""),
-                        np.max(np.abs(log["vt_mps"][sel] - sp["vt"])[late], initial=0.0),
-                        f["climb_dvt_mps"], "m/s")
-        if "phi" not in held:
+        rows, sp = flown_target(log, sel)
+        _setpoint_checks(add, log, rows, sp, f)
+        if "phi" not in sp:
             add("|phi| max (no bank set point)", np.max(np.abs(log["phi_deg"][sel])),
                 f["bank_deg"], "deg")
-        if "psi" in held:
-            err = wrap_180(log["psi_deg"][sel] - sp["psi"])
-            err = np.degrees(np.unwrap(np.radians(err)))
-            change = abs(err[0])
-            if change > 2.0:
-                allowed = change / f["heading_rate_dps"] + f["heading_extra_s"]
-                add(f"heading within {f['heading_tol_deg']:g} deg after (s)",
-                    _settle_time(t, err, f["heading_tol_deg"]), allowed, "s")
-                add("heading overshoot", overshoot(err), f["heading_overshoot_deg"], "deg")
-        if speed_change:
-            err = log["vt_mps"][sel] - sp["vt"]
-            add(f"speed within {f['speed_tol_mps']:g} m/s after (s)",
-                _settle_time(t, err, f["speed_tol_mps"]), f["speed_within_s"], "s")
-            add("speed overshoot", overshoot(err), f["speed_overshoot_mps"], "m/s")
         add("|beta| max", np.max(np.abs(log["beta_deg"][sel])), f["beta_deg"], "deg")
         add("fallbacks", np.nansum(log["fallback"][sel]), 0)
         add("iterations max", np.max(log["mpc_iters"][sel]), mission.settings.max_iter)

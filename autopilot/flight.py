@@ -24,7 +24,7 @@ import numpy as np
 
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.faults import FaultSchedule
-from autopilot.flightlog import FlightLog
+from autopilot.flightlog import FlightLog, setpoint_row
 from autopilot.mission import Mission, Sequencer
 from autopilot.mpc.settings import MPCSettings
 from autopilot.pacing import Pacer
@@ -200,7 +200,8 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
             fault_text, sensor_text = faults.label(), faults.observe(t_s, diag)
             u_flown = plant.commanded() if faults.jammed else u  # a jam where it is stuck
             log.record(t_s, active.index, x, u_flown, diag, mpc_ms,
-                       seq.records[-1].x_sp, fault=fault_text, sensor=sensor_text)
+                       setpoint_row(target, log.sp_states), fault=fault_text,
+                       sensor=sensor_text)
             if progress is not None:
                 progress(t_s, total_s, active.index, active.leg.name)
             pacer.advance(plant, settings.dt_s)

@@ -8,10 +8,13 @@ Columns (units in the names; angles in degrees, psi in [0, 360))::
 
     t_s, leg, vt_mps, alpha_deg, beta_deg, phi_deg, theta_deg, psi_deg, p_dps, q_dps,
     r_dps, xN_m, yE_m, h_m, thtl, de_deg, da_deg, dr_deg, mpc_ms, mpc_iters, qp_status,
-    fallback, fault, sensor, <state>_sp_<unit> for every state any leg holds
+    fallback, fault, sensor, <state>_sp_<unit> for every state a target may hold
 
 A row holds the plant's true state at ``t_s`` and the controls applied from ``t_s``
-on (a jammed input at its jammed value); ``mpc_ms`` is the wall time of that whole
+on (a jammed input at its jammed value); the set-point columns hold the set points
+of the target the controller was given for that step (:func:`setpoint_row`: the
+leg's, or the glide's after an engine failure), empty for a state that target
+leaves free (weight 0); ``mpc_ms`` is the wall time of that whole
 controller step (all iterations); ``fault`` names the faults active in the plant or
 the solver (``engine;jam:da_deg=3;sensor:vt_mps=nan``, empty when none) and
 ``sensor`` the states the controller's estimator did not take as measured
@@ -30,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from autopilot.errors import AutopilotError
+from autopilot.faults import glide_target
 from autopilot.mission import (
     STATE_KEY_OF,
     LegRecord,
@@ -37,7 +41,16 @@ from autopilot.mission import (
     make_target,
     setpoint_column,
 )
-from autopilot.states import INPUT_NAMES, STATE_NAMES, to_user_units, wrap_pi
+from autopilot.settling import (  # noqa: F401 - overshoot, settled_from: as before
+    SETTLE_BAND,
+    SETTLE_FOR_S,
+    overshoot,
+    settled_at,
+    settled_from,
+    state_error,
+    target_start,
+)
+from autopilot.states import INPUT_NAMES, STATE_INDEX, STATE_NAMES, to_user_units
 
 STATE_COLUMNS = tuple(STATE_KEY_OF[n] for n in STATE_NAMES)
 INPUT_COLUMNS = ("thtl", "de_deg", "da_deg", "dr_deg")
@@ -48,8 +61,6 @@ FAULT_COLUMNS = ("fault", "sensor")
 #: columns that hold text, not numbers
 TEXT_COLUMNS = ("qp_status",) + FAULT_COLUMNS
 
-#: rows used for the steady-state error: the leg's last 20 s (missions issue)
-STEADY_WINDOW_S = 20.0
 #: a held state counts as stepped (and gets an overshoot) when its initial error
 #: exceeds this fraction of its typical deviation
 STEP_FRACTION_OF_TYPICAL = 0.1
@@ -62,12 +73,56 @@ BOUND_SLACK = 1e-6
 SOFT_BOUND_FRACTION = 0.1
 
 
-def setpoint_columns(mission: Mission) -> tuple[str, ...]:
-    """The set-point columns of a mission's log, in state order."""
+def setpoint_states(mission: Mission) -> tuple[str, ...]:
+    """The states a target of the mission may hold, in state order.
+
+    Every state a leg holds, and with an engine failure in ``faults:`` the states
+    the glide target weighs (:func:`autopilot.faults.glide_target`).
+    """
     held = set()
     for leg in mission.legs:
         held.update(leg.held_states)
-    return tuple(setpoint_column(n) for n in STATE_NAMES if n in held)
+    if any(f.kind == "engine" for f in mission.faults):
+        for leg in mission.legs:
+            q = glide_target(leg, mission.settings, 0.0).q
+            held.update(n for n in STATE_NAMES if q[STATE_INDEX[n]] > 0)
+    return tuple(n for n in STATE_NAMES if n in held)
+
+
+def setpoint_columns(mission: Mission) -> tuple[str, ...]:
+    """The set-point columns of a mission's log, in state order."""
+    return tuple(setpoint_column(n) for n in setpoint_states(mission))
+
+
+def setpoint_row(target, states) -> dict:
+    """The set-point cells of one log row: the target the controller was given.
+
+    Parameters
+    ----------
+    target : autopilot.mpc.Target
+        The target of this control step (the leg's, the glide's, jam-adapted).
+    states : sequence of str
+        The states with a set-point column (:func:`setpoint_states`).
+
+    Returns
+    -------
+    dict
+        ``<state>_sp_<unit>`` -> the set point in user units (the heading in
+        [0, 360)) for each state the target weighs (q > 0); ``""`` (an empty
+        cell) for a state it leaves free.
+    """
+    row = {}
+    for n in states:
+        i = STATE_INDEX[n]
+        if not target.q[i] > 0:
+            row[setpoint_column(n)] = ""
+            continue
+        v = float(to_user_units(n, target.x_sp[i]))
+        if n == "psi":
+            v %= 360.0
+            v = 0.0 if round(v, 9) >= 360.0 else v
+        row[setpoint_column(n)] = v
+    return row
 
 
 def _json_safe(obj):
@@ -113,7 +168,8 @@ class FlightLog:
         self.mission = mission
         self.csv_path = self.dir / "flight.csv"
         self.summary_path = self.dir / "summary.json"
-        self.sp_columns = setpoint_columns(mission)
+        self.sp_states = setpoint_states(mission)
+        self.sp_columns = tuple(setpoint_column(n) for n in self.sp_states)
         self.columns = BASE_COLUMNS + FAULT_COLUMNS + self.sp_columns
         self._file = open(self.csv_path, "w", newline="", encoding="utf-8")  # noqa: SIM115
         self._writer = csv.writer(self._file)
@@ -141,7 +197,8 @@ class FlightLog:
         mpc_ms : float
             Wall time of the whole controller step.
         x_sp_user : dict
-            Set-point column -> value in user units, for the leg's held states.
+            Set-point column -> value in user units, for the states the step's
+            target holds (:func:`setpoint_row`); a column not given is left empty.
         fault : str
             The active faults (``FaultSchedule.label``); empty when none.
         sensor : str
@@ -285,69 +342,6 @@ def read_run_log(run_dir, label: str = "") -> dict:
 # Metrics
 # ---------------------------------------------------------------------------------
 
-def _state_error(name: str, values_user, sp_user):
-    """State minus set point in user units; for psi a continuous series.
-
-    The heading error is wrapped to (-180, 180] and then unwrapped along the leg
-    (shifted by a whole turn so that its last sample keeps the wrapped value): a
-    change that starts at exactly 180 deg would otherwise jump from +180 to -179
-    on the first sample and count as an overshoot of ~180 deg.
-    """
-    err = np.asarray(values_user, dtype=float) - np.asarray(sp_user, dtype=float)
-    if name == "psi" and err.size:
-        wrapped = np.degrees(wrap_pi(np.radians(err)))
-        err = np.degrees(np.unwrap(np.radians(wrapped)))
-        err += wrapped[-1] - err[-1]
-    return err
-
-
-def settled_from(t, err, tol) -> float:
-    """The earliest time after which |err| <= tol holds to the end of the series.
-
-    Parameters
-    ----------
-    t, err : arrays
-        Times and the error at each (the same length).
-    tol : float
-
-    Returns
-    -------
-    float
-        ``t[0]`` if it never leaves the band, inf if it never settles.
-    """
-    outside = np.flatnonzero(np.abs(err) > tol)
-    if outside.size == 0:
-        return float(t[0])
-    k = outside[-1] + 1
-    return float(t[k]) if k < len(t) else math.inf
-
-
-def overshoot(err) -> float | None:
-    """How far past the set point the state went after first crossing it.
-
-    Parameters
-    ----------
-    err : array
-        State minus set point over the leg (heading wrapped).
-
-    Returns
-    -------
-    float or None
-        0 if it never crossed; None for an empty series.
-    """
-    err = np.asarray(err, dtype=float)
-    if err.size == 0:
-        return None
-    s0 = np.sign(err[0])
-    if s0 == 0:
-        s0 = np.sign(err[np.nonzero(err)[0][0]]) if np.any(err) else 1.0
-    crossed = np.nonzero(np.sign(err) != s0)[0]
-    if crossed.size == 0:
-        return 0.0
-    past = -s0 * err[crossed[0]:]
-    return float(max(0.0, np.max(past)))
-
-
 def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> dict:
     """Metrics of one leg from the log columns (user units).
 
@@ -364,16 +358,16 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
     Returns
     -------
     dict
-        duration, settled and when, and per held state: overshoot, maximum absolute
-        deviation, steady-state error (mean over the last 20 s); ``peaks``: the largest
-        |beta|, |phi|, |alpha| whether held or not; control effort (sum of |du| per
-        input), bound violations, fallbacks, MPC step time statistics.
+        duration, settled and when; ``states``: per state the target the leg ended
+        on holds (:func:`held_state_metrics`), scored from ``scored_from_s``;
+        ``left_free``: states the leg's rows held before that target left them free;
+        ``peaks``: the largest |beta|, |phi|, |alpha| whether held or not; control
+        effort (sum of |du| per input), bound violations, fallbacks, MPC step time
+        statistics.
     """
     leg = mission.legs[rec.index]
-    settings = mission.settings
     t = data.get("t_s", np.zeros(0))
-    sel = data["leg"] == rec.index if t.size else np.zeros(0, dtype=bool)
-    idx = np.nonzero(sel)[0]
+    idx = np.nonzero(data["leg"] == rec.index)[0] if t.size else np.zeros(0, dtype=int)
     out = {"index": rec.index, "name": rec.name, "t_start_s": rec.t_start_s,
            "t_end_s": rec.t_end_s, "ended_by": rec.ended_by or "running",
            "duration_s": (None if rec.t_end_s is None else rec.t_end_s - rec.t_start_s),
@@ -386,26 +380,85 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
             "for_s": leg.end.settled.for_s}
     if idx.size == 0:
         return out
-    tl = t[idx]
-    states = {}
+    out.update(held_state_metrics(mission, rec, data, idx))
+    out["peaks"] = {col: float(np.max(np.abs(data[col][idx]))) for col in PEAK_COLUMNS}
+    out.update(_control_metrics(mission, leg, data, idx, u_start))
+    ms = data["mpc_ms"][idx]
+    it = data["mpc_iters"][idx]
+    out["mpc_ms"] = {"median": float(np.median(ms)), "p95": float(np.percentile(ms, 95)),
+                     "max": float(np.max(ms))}
+    out["mpc_iters"] = {"mean": float(np.mean(it)), "max": int(np.max(it))}
+    status = data["qp_status"][idx]
+    out["qp_not_solved"] = int(sum(1 for s in status if s != "solved"))
+    return out
+
+
+def held_state_metrics(mission: Mission, rec: LegRecord, data: dict, idx) -> dict:
+    """How a leg's held states met the target it flew last (user units).
+
+    The set-point columns hold the target the controller was given at each step, so
+    a leg that switched to a fault's target (a glide) is scored from the first row
+    of that target on (:func:`autopilot.settling.target_start`).  Settling, band and
+    dwell: :mod:`autopilot.settling`.
+
+    Parameters
+    ----------
+    mission : Mission
+    rec : LegRecord
+    data : dict
+        Log columns.
+    idx : array of int
+        The leg's rows (at least one).
+
+    Returns
+    -------
+    dict
+        ``scored_from_s`` (mission time of the first scored row), ``left_free``
+        (column -> that time, for states held on earlier rows of the leg) and
+        ``states``: per held state ``setpoint``, ``initial_error``, ``stepped`` (the
+        initial error beyond 10 % of the typical deviation), ``overshoot`` (None
+        unless stepped), ``max_abs_dev``, ``band``, ``settled_at_s`` (since the
+        leg's start) and ``steady_state_error`` (mean from settling on; both None
+        when the state did not settle).
+    """
+    leg, settings = mission.legs[rec.index], mission.settings
+    held = [n for n in STATE_NAMES if setpoint_column(n) in data]
+    k0 = target_start([data[setpoint_column(n)][idx] for n in held])
+    rows = idx[k0:]
+    t = data["t_s"][rows]
+    t_end = float(t[-1]) + settings.dt_s if rec.t_end_s is None else rec.t_end_s
     typ = dict(zip(STATE_NAMES, settings.x_typ, strict=True))
     typ.update(leg.typical)
-    for n in leg.held_states:
-        col, spcol = STATE_KEY_OF[n], setpoint_column(n)
-        err = _state_error(n, data[col][idx], data[spcol][idx])
-        last = tl >= tl[-1] - STEADY_WINDOW_S + 1e-9
-        stepped = abs(err[0]) > STEP_FRACTION_OF_TYPICAL * float(to_user_units(n, typ[n]))
+    cond = leg.end.settled
+    tol = cond.tolerances if cond is not None else {}
+    for_s = cond.for_s if cond is not None else SETTLE_FOR_S
+    states, freed = {}, {}
+    for n in held:
+        col, sp = STATE_KEY_OF[n], data[setpoint_column(n)]
+        if np.isnan(sp[rows[-1]]):
+            if np.any(np.isfinite(sp[idx[:k0]])):
+                freed[col] = float(t[0])
+            continue
+        err = state_error(n, data[col][rows], sp[rows])
+        band = float(to_user_units(n, tol[n])) if n in tol else SETTLE_BAND[n]
+        t_in = settled_at(t, err, band, t_end, for_s)
+        stepped = bool(abs(err[0]) > STEP_FRACTION_OF_TYPICAL
+                       * float(to_user_units(n, typ[n])))
         states[col] = {
-            "setpoint": float(data[spcol][idx][0]),
-            "initial_error": float(err[0]),
-            "overshoot": overshoot(err) if stepped else None,
-            "max_abs_dev": float(np.max(np.abs(err))),
-            "steady_state_error": float(np.mean(err[last])),
+            "setpoint": float(sp[rows[0]]), "initial_error": float(err[0]),
+            "stepped": stepped, "overshoot": overshoot(err) if stepped else None,
+            "max_abs_dev": float(np.max(np.abs(err))), "band": band,
+            "settled_at_s": None if t_in is None else t_in - rec.t_start_s,
+            "steady_state_error": (None if t_in is None
+                                   else float(np.mean(err[t >= t_in]))),
         }
-    out["states"] = states
-    out["peaks"] = {col: float(np.max(np.abs(data[col][idx]))) for col in PEAK_COLUMNS}
+    return {"scored_from_s": float(t[0]), "left_free": freed, "states": states}
 
-    # controls: effort, bounds and rates (the first du is from the previous row)
+
+def _control_metrics(mission: Mission, leg, data: dict, idx, u_start) -> dict:
+    """Effort, rates and bound violations of a leg's rows (the first du from the row
+    before, or from ``u_start``)."""
+    settings = mission.settings
     u = np.column_stack([data[c] for c in INPUT_COLUMNS])
     first = idx[0]
     if first > 0:
@@ -413,17 +466,17 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
     else:
         u_prev = u[first] if u_start is None else np.asarray(u_start, dtype=float)
     du = np.diff(np.vstack([u_prev, u[idx]]), axis=0)
-    dt = settings.dt_s
-    tgt = make_target(  # the leg's bounds in force
-        leg, np.zeros(len(STATE_NAMES)), settings)
-    u_min = tgt.u_min if tgt.u_min is not None else settings.u_min
-    u_max = tgt.u_max if tgt.u_max is not None else settings.u_max
-    ud_min = tgt.udot_min if tgt.udot_min is not None else settings.udot_min
-    ud_max = tgt.udot_max if tgt.udot_max is not None else settings.udot_max
-    x_min = tgt.x_min if tgt.x_min is not None else settings.x_min
-    x_max = tgt.x_max if tgt.x_max is not None else settings.x_max
+    tgt = make_target(leg, np.zeros(len(STATE_NAMES)), settings)  # the leg's bounds
+
+    def pick(name):
+        v = getattr(tgt, name)
+        return getattr(settings, name) if v is None else v
+
+    u_min, u_max = pick("u_min"), pick("u_max")
+    ud_min, ud_max = pick("udot_min"), pick("udot_max")
+    x_min, x_max = pick("x_min"), pick("x_max")
     ub = u[idx]
-    rate = du / dt
+    rate = du / settings.dt_s
     viol = {}
     for j, col in enumerate(INPUT_COLUMNS):
         viol[col] = int(np.sum((ub[:, j] < u_min[j] - BOUND_SLACK)
@@ -433,7 +486,7 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
     # state bounds are soft (SPEC sec. 3, with slacks): a row counts past its bound by
     # more than a tenth of the state's typical deviation (e.g. 0.5 deg of bank), not
     # the slack's few hundredths that hold a bank limit at 25.0x deg
-    x_typ = settings.x_typ if tgt.x_typ is None else tgt.x_typ
+    x_typ = pick("x_typ")
     for i, n in enumerate(STATE_NAMES):
         if math.isfinite(x_min[i]) or math.isfinite(x_max[i]):
             col = STATE_KEY_OF[n]
@@ -441,21 +494,12 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
             past = float(to_user_units(n, SOFT_BOUND_FRACTION * x_typ[i]))
             v = data[col][idx]
             viol[col] = int(np.sum((v < lo - past) | (v > hi + past)))
-    out["control_effort"] = {INPUT_COLUMNS[j]: float(np.sum(np.abs(du[:, j])))
-                             for j in range(len(INPUT_NAMES))}
-    out["max_abs_rate"] = {INPUT_COLUMNS[j]: float(np.max(np.abs(rate[:, j])))
-                           for j in range(len(INPUT_NAMES))}
-    out["bound_violations"] = viol
-    out["bound_violations_total"] = int(sum(viol.values()))
-    out["fallbacks"] = int(np.nansum(data["fallback"][idx]))
-    ms = data["mpc_ms"][idx]
-    it = data["mpc_iters"][idx]
-    out["mpc_ms"] = {"median": float(np.median(ms)), "p95": float(np.percentile(ms, 95)),
-                     "max": float(np.max(ms))}
-    out["mpc_iters"] = {"mean": float(np.mean(it)), "max": int(np.max(it))}
-    status = data["qp_status"][idx]
-    out["qp_not_solved"] = int(sum(1 for s in status if s != "solved"))
-    return out
+    return {"control_effort": {INPUT_COLUMNS[j]: float(np.sum(np.abs(du[:, j])))
+                               for j in range(len(INPUT_NAMES))},
+            "max_abs_rate": {INPUT_COLUMNS[j]: float(np.max(np.abs(rate[:, j])))
+                             for j in range(len(INPUT_NAMES))},
+            "bound_violations": viol, "bound_violations_total": int(sum(viol.values())),
+            "fallbacks": int(np.nansum(data["fallback"][idx]))}
 
 
 def build_summary(mission: Mission, records, data: dict, status: str, reason: str = "",

@@ -100,6 +100,33 @@ def test_progress_bar_only_on_a_terminal():
                                                     "level-off           ")
 
 
+def test_progress_bar_follows_the_legs():
+    """Three legs of at most 100 s each; the first ends on settling at 20 s.  The bar
+    moves to the second leg's start (a third), then along it: not 20/300 then 70/300
+    of the mission's maximum, which jumped to the end when the legs ended early."""
+    import io
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    stream = Tty()
+    bar = cli.ProgressBar(stream, width=30, legs_s=[100.0, 100.0, 100.0])
+    bar(0.0, 300.0, 0, "climb")
+    assert bar.fraction(10.0, 300.0, 0) == pytest.approx(10.0 / 300.0)
+    bar(20.0, 300.0, 1, "turn")       # leg 1 ended early, on settling
+    assert "[##########....................] t =   20.0 s  leg 2/3: turn" in stream.getvalue()
+    assert bar.fraction(70.0, 300.0, 1) == pytest.approx(150.0 / 300.0)
+    bar(70.0, 300.0, 1, "turn")
+    assert "[###############...............] t =   70.0 s  leg 2/3" in stream.getvalue()
+    assert bar.fraction(250.0, 300.0, 1) == pytest.approx(200.0 / 300.0)  # at most its share
+    bar(90.0, 300.0, 2, "level")
+    assert bar.fraction(95.0, 300.0, 2) == pytest.approx(205.0 / 300.0)
+    bar.finish(complete=True)
+    assert stream.getvalue().rstrip("\n").endswith("[" + "#" * 30 + "] t =   90.0 s  leg "
+                                                    "3/3: level               ")
+
+
 class _Dive:
     """Test-only controller: throttle idle, elevator full nose-down (to hit the ground)."""
 

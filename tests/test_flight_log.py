@@ -97,10 +97,20 @@ def test_summary_metrics_per_leg(short_run):
     log = read_log(run / "flight.csv")
     h0 = log["h_m"][:24]
     assert a["states"]["h_m"]["max_abs_dev"] == pytest.approx(np.max(np.abs(h0 - 1100)))
-    assert a["states"]["h_m"]["steady_state_error"] == pytest.approx(
-        np.mean(h0[log["t_s"][:24] >= 11.5 - 20 + 1e-9] - 1100))
-    assert a["states"]["h_m"]["overshoot"] == 0.0  # 100 m in 12 s: never crossed
-    assert a["states"]["vt_mps"]["overshoot"] is None  # held, not stepped
+    # 100 m in 12 s: still climbing at the end, so no steady error (it was the mean of
+    # the leg's last 20 s, -73 m, before issue 19) and no overshoot (never crossed)
+    h = a["states"]["h_m"]
+    assert h["steady_state_error"] is None and h["settled_at_s"] is None
+    assert h["stepped"] is True and h["overshoot"] == 0.0
+    vt = a["states"]["vt_mps"]
+    assert vt["overshoot"] is None and vt["stepped"] is False  # held, not stepped
+    t0 = log["t_s"][:24]
+    err_vt = log["vt_mps"][:24] - 45.0
+    if np.all(np.abs(err_vt) <= vt["band"]):  # never left its 1 m/s band: from the start
+        assert vt["settled_at_s"] == 0.0
+    assert vt["steady_state_error"] == pytest.approx(
+        np.mean(err_vt[t0 >= vt["settled_at_s"]]))
+    assert a["scored_from_s"] == 0.0 and a["left_free"] == {}
     u = np.column_stack([log[c] for c in ("thtl", "de_deg", "da_deg", "dr_deg")])
     du = np.diff(np.vstack([s["trim_controls"], u[:24]]), axis=0)
     assert a["control_effort"]["de_deg"] == pytest.approx(np.sum(np.abs(du[:, 1])))
@@ -128,6 +138,40 @@ def test_plots_written_non_empty_and_redrawn(short_run, capsys):
     assert main(["plot", str(run)]) == 0
     assert (run / "plots" / "mpc.png").stat().st_size > 10_000
     assert capsys.readouterr().out.count(".png") == len(PLOT_FILES)
+
+
+def test_leg_table_gives_a_climbs_overshoot_not_its_step(short_run):
+    """The climb leg (1000 -> 1100 m in 12 s) printed ``h_m 100.00/-73.22`` before issue
+    19: max|dev| is the step and the "steady error" the climb.  Now its overshoot (it
+    never crossed 1100 m) and that it did not settle; a held state its deviation."""
+    from autopilot.cli import results_table
+
+    _, _, run = short_run
+    s = json.loads((run / "summary.json").read_text())
+    climb = next(ln for ln in results_table(s).splitlines() if ln.startswith("climb "))
+    assert "h_m os 0.00 not settled" in climb
+    assert "100.00" not in climb and "-73" not in climb
+    vt = s["legs"][0]["states"]["vt_mps"]
+    assert f"vt_mps dev {vt['max_abs_dev']:.2f} ss {vt['steady_state_error']:+.2f}" in climb
+
+
+def test_settling_definition():
+    """Inside the band to the end for the dwell, or from the first row; else None."""
+    from autopilot.settling import settled_at, target_start
+
+    t = np.arange(0.0, 30.0, 0.5)
+    err = np.where(t < 12.0, 5.0 - t, 0.2)       # in the band of 1 from t = 12 on
+    assert settled_at(t, err, 1.0, t_end=30.0, for_s=10.0) == 12.0
+    assert settled_at(t, err, 1.0, t_end=30.0, for_s=18.5) is None  # 18 s inside
+    assert settled_at(t, err, 1.0, t_end=21.0, for_s=10.0) is None
+    assert settled_at(t, np.full(t.size, 0.5), 1.0, t_end=30.0, for_s=100.0) == 0.0
+    err[-1] = 2.0                                 # leaves the band on the last row
+    assert settled_at(t, err, 1.0, t_end=30.0, for_s=0.0) is None
+    nan = np.full(4, np.nan)
+    assert target_start([np.array([45.0, 45.0, 42.0, 42.0]), nan]) == 2
+    assert target_start([np.array([1200.0, 1200.0, np.nan, np.nan]),
+                         np.array([0.0, 0.0, 0.0, 0.0])]) == 2
+    assert target_start([np.array([45.0, 45.0, 45.0]), nan[:3]]) == 0
 
 
 def test_overshoot_definition():
@@ -213,12 +257,12 @@ def test_heading_overshoot_of_a_180_degree_change():
     """0 -> 180 deg turning right: the wrapped error starts at +180 and the next sample
     wraps to about -179; the metric must follow the continuous error (found by
     review: it reported 179.9 deg for a real overshoot of 1.5 deg)."""
-    from autopilot.flightlog import _state_error
+    from autopilot.settling import state_error
 
     psi = np.array([0.0, 10.0, 60.0, 120.0, 170.0, 181.5, 180.5, 180.0])
-    err = _state_error("psi", psi, np.full(psi.size, 180.0))
+    err = state_error("psi", psi, np.full(psi.size, 180.0))
     assert overshoot(err) == pytest.approx(1.5)
     assert err[-1] == pytest.approx(0.0) and err[0] == pytest.approx(-180.0)
     # across north (350 -> 20 deg) the error stays continuous too
     psi = np.array([350.0, 355.0, 2.0, 15.0, 21.0, 20.0])
-    assert overshoot(_state_error("psi", psi, np.full(psi.size, 20.0))) == pytest.approx(1.0)
+    assert overshoot(state_error("psi", psi, np.full(psi.size, 20.0))) == pytest.approx(1.0)
