@@ -6,7 +6,10 @@ time and iterations, with one colour per run and each run's set points dashed in
 colour. Each run is labelled by its mission, its controller and the settings in which
 the runs differ, read from its ``summary.json`` (``settings``, ``cli.controller``,
 ``cli.set``, ``initial.seed``): e.g. ``heading, inl-mpc, engine_lag_s 0`` against
-``heading, inl-mpc, engine_lag_s 1.3``.
+``heading, inl-mpc, engine_lag_s 1.3``.  As in the single-run plots, each run's
+events are dash-dotted lines in its colour on every time axis, the heading is drawn
+continuous, the step-time axis is scaled to the step times, the iterations have
+whole ticks and a caption names the missions and the aircraft.
 """
 
 from __future__ import annotations
@@ -25,7 +28,18 @@ from matplotlib.lines import Line2D  # noqa: E402
 from autopilot.errors import AutopilotError  # noqa: E402
 from autopilot.flightlog import check_out_dir  # noqa: E402
 from autopilot.mission import INPUT_KEY_OF, RATE_KEY_OF, STATE_KEY_OF  # noqa: E402
-from autopilot.plots import load_run  # noqa: E402
+from autopilot.plots import (  # noqa: E402
+    add_caption,
+    caption_text,
+    heading_axis,
+    heading_continuous,
+    heading_setpoint_drawn,
+    integer_ticks,
+    load_run,
+    mark_events,
+    save_figure,
+    scale_step_time,
+)
 from autopilot.states import INPUT_NAMES, STATE_NAMES, to_user_units  # noqa: E402
 
 OVERLAY_FILES = ("overlay_altitude_airspeed.png", "overlay_ground_track.png",
@@ -220,12 +234,22 @@ def _colours(n: int) -> list:
     return [cycle[i % len(cycle)] for i in range(n)]
 
 
-def _overlay_axes(ax, runs, colours, col, ylabel, sp_col=None):
+def _overlay_axes(ax, runs, colours, col, ylabel, sp_col=None, events=True):
     for run, c in zip(runs, colours, strict=True):
         d = run.data
-        ax.plot(d["t_s"], d[col], color=c, linewidth=1.3, label=run.label)
-        if sp_col and sp_col in d:
-            ax.plot(d["t_s"], d[sp_col], color=c, linestyle="--", linewidth=0.9, alpha=0.8)
+        y, sp = d[col], d.get(sp_col) if sp_col else None
+        if col == "psi_deg":
+            y = heading_continuous(d[col])
+            if sp is not None:
+                sp = heading_setpoint_drawn(y, d[col], sp)
+        ax.plot(d["t_s"], y, color=c, linewidth=1.3, label=run.label)
+        if sp is not None:
+            ax.plot(d["t_s"], sp, color=c, linestyle="--", linewidth=0.9, alpha=0.8,
+                    drawstyle="steps-post")
+        if events:
+            mark_events(ax, run.summary, colour=c)
+    if col == "psi_deg":
+        heading_axis(ax)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
 
@@ -236,7 +260,80 @@ def _legend(ax, runs, colours, with_setpoints=True):
     if with_setpoints:
         handles.append(Line2D([], [], color="0.3", linestyle="--", linewidth=0.9,
                               label="set points (dashed, run's colour)"))
+    if any(r.summary.get("events") for r in runs):
+        handles.append(Line2D([], [], color="0.3", linestyle="-.", linewidth=0.9,
+                              label="events (dash-dotted, run's colour)"))
     ax.legend(handles=handles, loc="best", fontsize=7)
+
+
+def _finish(fig, runs, what, title_of=None):
+    (title_of or fig.suptitle)(f"{len(runs)} runs: {what}")
+    add_caption(fig, caption_text([r.summary for r in runs]))
+    return fig
+
+
+def _fig_altitude_airspeed(runs, cols):
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    _overlay_axes(axes[0], runs, cols, "h_m", "altitude h [m]", "h_sp_m")
+    _overlay_axes(axes[1], runs, cols, "vt_mps", "airspeed vt [m/s]", "vt_sp_mps")
+    _legend(axes[0], runs, cols)
+    axes[1].set_xlabel("time [s]")
+    return _finish(fig, runs, "altitude and airspeed")
+
+
+def _fig_ground_track(runs, cols):
+    fig, ax = plt.subplots(figsize=(8, 7))
+    for run, c in zip(runs, cols, strict=True):
+        d = run.data
+        ax.plot(d["yE_m"], d["xN_m"], color=c, linewidth=1.3, label=run.label)
+        ax.plot(d["yE_m"][0], d["xN_m"][0], "o", color=c)
+        ax.plot(d["yE_m"][-1], d["xN_m"][-1], "s", color=c)
+    ax.set_xlabel("east yE [m]")
+    ax.set_ylabel("north xN [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    _legend(ax, runs, cols, with_setpoints=False)
+    return _finish(fig, runs, "ground track (o start, square end)", ax.set_title)
+
+
+def _fig_controls(runs, cols):
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for ax, (col, label) in zip(axes, (("thtl", "throttle [0..1]"),
+                                       ("de_deg", "elevator de [deg]"),
+                                       ("da_deg", "aileron da [deg]"),
+                                       ("dr_deg", "rudder dr [deg]")), strict=True):
+        _overlay_axes(ax, runs, cols, col, label)
+    _legend(axes[0], runs, cols, with_setpoints=False)
+    axes[-1].set_xlabel("time [s]")
+    return _finish(fig, runs, "controls (S-L signs)")
+
+
+def _fig_attitude(runs, cols):
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for ax, (col, label, sp) in zip(axes, (
+            ("phi_deg", "bank phi [deg]", "phi_sp_deg"),
+            ("theta_deg", "pitch theta [deg]", "theta_sp_deg"),
+            ("psi_deg", "heading psi [deg]", "psi_sp_deg"),
+            ("beta_deg", "sideslip beta [deg]", "beta_sp_deg")), strict=True):
+        _overlay_axes(ax, runs, cols, col, label, sp)
+    _legend(axes[0], runs, cols)
+    axes[-1].set_xlabel("time [s]")
+    return _finish(fig, runs, "attitude and sideslip")
+
+
+def _fig_mpc(runs, cols):
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    _overlay_axes(axes[0], runs, cols, "mpc_ms", "step time [ms]")
+    scale_step_time(axes[0], [v for r in runs for v in r.data["mpc_ms"]], None)
+    for run, c in zip(runs, cols, strict=True):
+        axes[1].step(run.data["t_s"], run.data["mpc_iters"], where="post", color=c)
+        mark_events(axes[1], run.summary, colour=c)
+    integer_ticks(axes[1])
+    axes[1].set_ylabel("iterations")
+    axes[1].set_xlabel("time [s]")
+    axes[1].grid(True, alpha=0.3)
+    _legend(axes[0], runs, cols, with_setpoints=False)
+    return _finish(fig, runs, "controller step time and iterations")
 
 
 def overlay_figures(runs: list[Run]) -> dict:
@@ -253,66 +350,10 @@ def overlay_figures(runs: list[Run]) -> dict:
         Keys :data:`OVERLAY_FILES`; the first axes of each carries the legend.
     """
     cols = _colours(len(runs))
-    title = f"{len(runs)} runs"
-    figs = {}
-
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-    _overlay_axes(axes[0], runs, cols, "h_m", "altitude h [m]", "h_sp_m")
-    _overlay_axes(axes[1], runs, cols, "vt_mps", "airspeed vt [m/s]", "vt_sp_mps")
-    _legend(axes[0], runs, cols)
-    axes[1].set_xlabel("time [s]")
-    fig.suptitle(f"{title}: altitude and airspeed")
-    figs[OVERLAY_FILES[0]] = fig
-
-    fig, ax = plt.subplots(figsize=(8, 7))
-    for run, c in zip(runs, cols, strict=True):
-        d = run.data
-        ax.plot(d["yE_m"], d["xN_m"], color=c, linewidth=1.3, label=run.label)
-        ax.plot(d["yE_m"][0], d["xN_m"][0], "o", color=c)
-        ax.plot(d["yE_m"][-1], d["xN_m"][-1], "s", color=c)
-    ax.set_xlabel("east yE [m]")
-    ax.set_ylabel("north xN [m]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(True, alpha=0.3)
-    _legend(ax, runs, cols, with_setpoints=False)
-    ax.set_title(f"{title}: ground track (o start, square end)")
-    figs[OVERLAY_FILES[1]] = fig
-
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for ax, (col, label) in zip(axes, (("thtl", "throttle [0..1]"),
-                                       ("de_deg", "elevator de [deg]"),
-                                       ("da_deg", "aileron da [deg]"),
-                                       ("dr_deg", "rudder dr [deg]")), strict=True):
-        _overlay_axes(ax, runs, cols, col, label)
-    _legend(axes[0], runs, cols, with_setpoints=False)
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"{title}: controls (S-L signs)")
-    figs[OVERLAY_FILES[2]] = fig
-
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for ax, (col, label, sp) in zip(axes, (
-            ("phi_deg", "bank phi [deg]", "phi_sp_deg"),
-            ("theta_deg", "pitch theta [deg]", "theta_sp_deg"),
-            ("psi_deg", "heading psi [deg]", "psi_sp_deg"),
-            ("beta_deg", "sideslip beta [deg]", "beta_sp_deg")), strict=True):
-        _overlay_axes(ax, runs, cols, col, label, sp)
-    axes[2].set_ylim(-5, 365)
-    _legend(axes[0], runs, cols)
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"{title}: attitude and sideslip")
-    figs[OVERLAY_FILES[3]] = fig
-
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-    _overlay_axes(axes[0], runs, cols, "mpc_ms", "step time [ms]")
-    for run, c in zip(runs, cols, strict=True):
-        axes[1].step(run.data["t_s"], run.data["mpc_iters"], where="post", color=c)
-    axes[1].set_ylabel("iterations")
-    axes[1].set_xlabel("time [s]")
-    axes[1].grid(True, alpha=0.3)
-    _legend(axes[0], runs, cols, with_setpoints=False)
-    fig.suptitle(f"{title}: controller step time and iterations")
-    figs[OVERLAY_FILES[4]] = fig
-    return figs
+    builders = (_fig_altitude_airspeed, _fig_ground_track, _fig_controls, _fig_attitude,
+                _fig_mpc)
+    return {name: build(runs, cols)
+            for name, build in zip(OVERLAY_FILES, builders, strict=True)}
 
 
 def plot_overlay(run_dirs, out_dir) -> list[Path]:
@@ -340,9 +381,7 @@ def plot_overlay(run_dirs, out_dir) -> list[Path]:
     check_plot_out(out, OVERLAY_FILES)
     written = []
     for name, fig in overlay_figures(runs).items():
-        fig.tight_layout()
-        fig.savefig(out / name, dpi=110)
-        plt.close(fig)
+        save_figure(fig, out / name)
         written.append(out / name)
     return written
 

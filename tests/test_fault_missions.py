@@ -115,6 +115,44 @@ def test_engine_out_glide_ratio_within_10_percent_of_the_c172ps(engine):
     assert h[0] - h[-1] > 400.0  # it glided, it did not hold altitude
 
 
+def test_engine_out_log_table_and_plots_score_the_glide(engine):
+    """After the announcement (11 s) the log's set points are the glide's: vt 42 m/s,
+    the heading held, the altitude free (blank).  The leg table scored the glide
+    against 1500 m before issue 19 (``h_m 589.09/-549.58``)."""
+    import matplotlib.pyplot as plt
+
+    from autopilot.cli import results_table
+    from autopilot.envelope import judge
+    from autopilot.plots import load_run, run_figures
+
+    told = engine.t >= 11.0
+    assert np.all(engine["h_sp_m"][~told] == 1500.0) and np.all(np.isnan(engine["h_sp_m"][told]))
+    assert np.all(engine["vt_sp_mps"][told] == BEST_GLIDE_VT_MPS)
+    leg = engine.summary["legs"][0]
+    assert leg["scored_from_s"] == 11.0 and leg["left_free"] == {"h_m": 11.0}
+    assert set(leg["states"]) == {"vt_mps", "beta_deg", "phi_deg", "psi_deg"}
+    vt = leg["states"]["vt_mps"]
+    # measured: settled 2 s after the glide began, steady error -0.004 m/s, overshoot 0.37
+    assert vt["setpoint"] == BEST_GLIDE_VT_MPS and abs(vt["steady_state_error"]) < 0.02
+    line = results_table(engine.summary).splitlines()[2]
+    assert "h_m free from 11 s" in line and "589" not in line
+    checks = judge(engine.mission, engine.log).checks
+    assert not any(c.what.startswith(("level", "climb")) for c in checks)  # h is free
+    speed = next(c for c in checks if c.what == "speed overshoot")
+    assert speed.measured < 0.75  # the 45 -> 42 m/s change of the glide target
+    data, summary = load_run(engine.dir)
+    figs = run_figures(data, summary)
+    try:
+        ax_h, ax_vt = figs["altitude_airspeed.png"].axes
+        sp = [ln for ln in ax_h.get_lines() if ln.get_label().startswith("set point")]
+        assert np.all(np.isnan(sp[0].get_ydata()[told]))
+        sp = [ln for ln in ax_vt.get_lines() if ln.get_label().startswith("set point")]
+        assert np.all(sp[0].get_ydata()[told] == BEST_GLIDE_VT_MPS)
+    finally:
+        for fig in figs.values():
+            plt.close(fig)
+
+
 # -- aileron jammed at +3 deg 5 s before a 90 deg heading change ---------------------------
 
 def test_aileron_jam_is_logged_and_announced(aileron):
