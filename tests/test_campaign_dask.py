@@ -127,6 +127,49 @@ def test_pass_rate_and_interval_are_the_rows(local2):
             assert float(r[f"crit.{col}"]) == pytest.approx(float(fig), rel=1e-3)
 
 
+def test_worst_runs_are_only_runs_with_a_non_zero_figure(local2):
+    """A criterion that is 0 in every run (no fallback anywhere) has no worst runs; the
+    table listed ``0 (0), 1 (0)`` before issue 19."""
+    from autopilot.campaign.report import results_table
+
+    rows = _rows(local2)
+    s = json.loads((local2 / "summary.json").read_text())
+    zero = [c for c in s["worst"] if all(float(r[c]) == 0.0 for r in rows if r[c] != "")]
+    assert "crit.fallbacks" in zero
+    for col, worst in s["worst"].items():
+        want = sorted((float(r[col]) for r in rows if r[col] != "" and float(r[col]) != 0.0),
+                      reverse=True)[:5]
+        assert [w["value"] for w in worst] == want, col
+    table = results_table(s).splitlines()
+    line = next(ln for ln in table if ln.startswith("fallbacks "))
+    assert line.endswith("- (0 in every run)") and " 0 (0)" not in line
+    assert any(ln.startswith("max_abs_dev.h_m") and "(" in ln.split()[-1] for ln in table)
+
+
+def test_a_turn_campaigns_envelopes_have_no_empty_heading_panel(tmp_path):
+    """A run of a turn (bank held, no heading) has no heading error: no psi panel."""
+    import matplotlib.pyplot as plt
+
+    from autopilot.campaign.plots import envelope_figure
+    from autopilot.campaign.worker import error_series
+    from autopilot.flight import fly
+    from autopilot.mission import parse_mission
+
+    mission = parse_mission({
+        "mission": "turn-short", "initial": {"h_m": 1000, "vt_mps": 45, "psi_deg": 0},
+        "legs": [{"name": "turn", "setpoints": {"vt_mps": 45, "phi_deg": 15, "h_m": 1000},
+                  "end": {"duration_s": 6}}]}, "turn-short")
+    fly(mission, tmp_path / "run", plots=False)
+    series = error_series(tmp_path / "run")
+    assert np.all(np.isnan(series["psi_deg"])) and np.all(np.isfinite(series["h_m"]))
+    fig = envelope_figure([series, series], 0.5, "turn-short")
+    try:
+        labels = [ax.get_ylabel() for ax in fig.axes]
+        assert labels == ["h error (m)", "vt error (m/s)", "phi error (deg)"]
+    finally:
+        plt.close(fig)
+
+
 def test_campaign_directory_has_every_mission_the_failed_logs_and_the_plots(local2):
     rows = _rows(local2)
     for r in rows:

@@ -5,7 +5,8 @@ Written into ``DIR/plots/`` from ``results.csv`` rows and the runs' error series
 
 - ``hist_<criterion>.png``: the criterion's figure over the runs, its limit marked;
 - ``envelopes.png``: p5, p50 and p95 across runs of the h, vt, phi and psi errors
-  against time (:func:`autopilot.campaign.worker.error_series`);
+  against time (:func:`autopilot.campaign.worker.error_series`), one panel per error
+  some run has (a turn campaign, whose legs hold no heading, has no psi panel);
 - ``scatter_<criterion>.png``: the figure against each drawn dispersion value,
   passed and failed runs apart, to show where failures cluster.
 """
@@ -65,16 +66,39 @@ def histograms(out: Path, rows, limits: dict, title: str) -> list[Path]:
     return written
 
 
-def envelopes(out: Path, series: list, dt_s: float, title: str) -> list[Path]:
-    """p5/p50/p95 envelopes of the h, vt, phi, psi errors on a common time grid."""
-    if not series:
-        return []
-    t_end = max(float(s["t_s"][-1]) for s in series if s["t_s"].size)
+def envelope_figure(series: list, dt_s: float, title: str):
+    """The figure of p5/p50/p95 envelopes of the h, vt, phi, psi errors (not saved).
+
+    An error no run has a finite sample of (a state no leg holds) gets no panel.
+
+    Parameters
+    ----------
+    series : list of dict
+        The runs' error series (:func:`autopilot.campaign.worker.error_series`).
+    dt_s : float
+        The control period (the common time grid).
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure or None
+        None when no run has any of the errors.
+    """
+    series = [s for s in series if s["t_s"].size]
+    keys = [(k, label) for k, label in ENVELOPE_KEYS
+            if any(k in s and np.any(np.isfinite(s[k])) for s in series)]
+    if not keys:
+        return None
+    t_end = max(float(s["t_s"][-1]) for s in series)
     grid = np.arange(0.0, t_end + 0.5 * dt_s, dt_s)
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
-    for ax, (key, label) in zip(axes, ENVELOPE_KEYS, strict=True):
+    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 1.2 + 2.0 * len(keys)), sharex=True,
+                             squeeze=False)
+    axes = axes[:, 0]
+    for ax, (key, label) in zip(axes, keys, strict=True):
         stack = np.full((len(series), grid.size), np.nan)
         for j, s in enumerate(series):
+            if key not in s:
+                continue
             idx = np.searchsorted(grid, s["t_s"] - 1e-6)
             ok = idx < grid.size
             stack[j, idx[ok]] = s[key][ok]
@@ -89,6 +113,14 @@ def envelopes(out: Path, series: list, dt_s: float, title: str) -> list[Path]:
     axes[0].set_title(f"{title}: errors across {len(series)} runs")
     axes[-1].set_xlabel("t (s)")
     fig.tight_layout()
+    return fig
+
+
+def envelopes(out: Path, series: list, dt_s: float, title: str) -> list[Path]:
+    """Write ``envelopes.png`` (:func:`envelope_figure`); nothing when it has no panel."""
+    fig = envelope_figure(series, dt_s, title)
+    if fig is None:
+        return []
     path = out / "envelopes.png"
     fig.savefig(path, dpi=_DPI)
     plt.close(fig)

@@ -187,10 +187,15 @@ def metric_stats(rows, columns) -> dict:
 
 
 def worst_runs(rows, limits: dict, n: int = N_WORST) -> dict:
-    """Per criterion column, the ``n`` runs with the largest figures (failing first)."""
+    """Per criterion column, the ``n`` runs with the largest figures (failing first).
+
+    Only runs whose figure is non-zero are listed: a criterion that is 0 in every run
+    (no fallback, every leg settled) has no worst run, and its list is empty.
+    """
     out = {}
     for col, limit in limits.items():
-        scored = [(float(r[col]), int(r["run"]), r) for r in rows if r.get(col, "") != ""]
+        scored = [(float(r[col]), int(r["run"]), r) for r in rows
+                  if r.get(col, "") != "" and float(r[col]) != 0.0]
         scored.sort(key=lambda s: (-s[0], s[1]))
         out[col] = [{"run": run, "value": v, "limit": limit, "status": r["status"],
                      "cause": r["cause"]} for v, run, r in scored[:n]]
@@ -291,12 +296,15 @@ def results_table(summary: dict) -> str:
                      f"errors; {summary['status']}")
     else:
         lines.append(f"{summary['campaign']}: no run finished; {summary['status']}")
-    head = f"{'criterion':<28} {'limit':>8} {'p50':>9} {'p95':>9} {'max':>9}  worst runs"
+    limits = criteria_limits(summary.get("criteria") or {})
+    head = (f"{'criterion':<28} {'limit':>8} {'p50':>9} {'p95':>9} {'max':>9}  worst runs "
+            "(non-zero)")
     lines += [head, "-" * len(head)]
     for col, worst in summary["worst"].items():
         st = summary["metrics"].get(col, {})
-        runs = ", ".join(f"{w['run']} ({w['value']:.3g})" for w in worst[:3])
-        limit = worst[0]["limit"] if worst else float("nan")
+        runs = ", ".join(f"{w['run']} ({w['value']:.3g})" for w in worst[:3]) or (
+            "- (0 in every run)" if st else "- (no run has a figure)")
+        limit = limits.get(col, worst[0]["limit"] if worst else math.nan)
         lines.append(f"{col[len('crit.'):]:<28} {limit:>8.4g} {st.get('p50', math.nan):>9.4g} "
                      f"{st.get('p95', math.nan):>9.4g} {st.get('max', math.nan):>9.4g}  {runs}")
     for e in summary.get("error_runs", [])[:5]:
