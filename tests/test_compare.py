@@ -25,8 +25,10 @@ def result(tmp_path_factory):
     base = tmp_path_factory.mktemp("compare")
     fly(load_mission(TOUR), base / "flight", plots=False, stop_after_s=30.0)
     out = base / "out"
+    lines = []
     summary = core.run_compare(out, base / "flight", n_envelope=100, seed=11,
-                               max_log_states=30, max_starts=10)
+                               max_log_states=30, max_starts=10, progress=lines.append)
+    summary["_progress"] = lines
     return out, summary
 
 
@@ -66,6 +68,60 @@ def test_modes_agree_with_fglinearization_at_35_45_55(result):
             assert abs(abs(ours) - abs(theirs)) < 0.10 * abs(theirs), (m["vt_mps"], name)
             assert np.sign(ours.real) == np.sign(theirs.real), (m["vt_mps"], name)
         assert abs(m["spiral"]["model"][0] - m["spiral"]["jsbsim"][0]) < 0.01, m["vt_mps"]
+
+
+def test_modes_are_compared_by_frequency_and_damping(result):
+    """The phugoid at 35 m/s: magnitude within 0.1 %, but its real part -0.020 against
+    JSBSim's -0.032 (docs/compare.md); the table said 0.0 % before issue 19."""
+    _, s = result
+    ph = s["modes"][0]["phugoid"]
+    assert s["modes"][0]["vt_mps"] == 35.0
+    ours, theirs = complex(*ph["model"]), complex(*ph["jsbsim"])
+    assert ph["rel_err_magnitude"] < 0.005
+    assert ph["rel_err_damping"] == pytest.approx(abs(ours.real - theirs.real)
+                                                  / abs(theirs.real))
+    assert ph["rel_err_damping"] > 0.3 and ph["damping_within_limit"] is False
+    assert ph["damping_ratio"]["model"] == pytest.approx(-ours.real / abs(ours))
+    assert ph["ok"] is True  # the model issue's guard is on the magnitude
+    sp = s["modes"][1]["short_period"]
+    assert sp["rel_err_damping"] < 0.01 and sp["damping_within_limit"] is True
+    table = core.format_table(s)
+    row = next(ln for ln in table.splitlines() if ln.split()[:2] == ["35", "phugoid"])
+    assert f"{100 * ph['rel_err_damping']:.1f}%" in row
+    assert "damping off by 10 % or more (outside the guard): phugoid at 35 m/s" in table
+
+
+def test_every_part_reports_its_progress(result):
+    _, s = result
+    lines = s["_progress"]
+    for part in ("part 1/5 derivatives", "part 2/5 prediction", "part 3/5 responses",
+                 "part 4/5 modes", "part 5/5 simplifications"):
+        start = [ln for ln in lines if ln.startswith(f"compare: {part}: ")]
+        done = [ln for ln in lines if ln.startswith(f"compare: {part}: done in ")]
+        assert len(start) == 2 and len(done) == 1, (part, lines)
+    assert len(lines) == 10
+
+
+def test_compare_imports_flow_one_way():
+    """No module of autopilot.compare is in an import circle, function-level imports
+    included (core imported plots and plots imported core before issue 19)."""
+    import ast
+
+    pkg = Path(core.__file__).resolve().parent
+    mods = {f"autopilot.compare.{p.stem}": p for p in pkg.glob("*.py")
+            if p.stem != "__init__"}
+    graph = {}
+    for name, path in mods.items():
+        graph[name] = {n.module for n in ast.walk(ast.parse(path.read_text()))
+                       if isinstance(n, ast.ImportFrom) and n.module in mods}
+
+    def reaches(a, b, seen=()):
+        return any(n == b or (n not in seen and reaches(n, b, seen + (n,)))
+                   for n in graph[a])
+    assert graph["autopilot.compare.core"] >= {"autopilot.compare.plots",
+                                               "autopilot.compare.table"}
+    circles = [m for m in mods if reaches(m, m)]
+    assert circles == [], circles
 
 
 def test_jsbsim_modes_are_labelled_as_reference_measured(result):
@@ -179,7 +235,12 @@ def test_cli_exit_code_says_whether_the_guards_pass(result, tmp_path, capsys, mo
     flight = out.parent / "flight"
     assert cli.main(["compare", "--log", str(flight), "--out", str(tmp_path / "ok"),
                      "--samples", "10", "--starts", "2"]) == 0
-    assert "guards (model issue): all pass" in capsys.readouterr().out
+    cap = capsys.readouterr()
+    assert "guards (model issue): all pass" in cap.out
+    # a line per part as it starts and ends, on stderr (it printed nothing for 12 s)
+    assert "compare: part 1/5 derivatives: 10 envelope" in cap.err
+    assert "compare: part 5/5 simplifications: done in " in cap.err
+    assert "compare:" not in cap.out
     # The same command on a summary whose guards fail (as a regressed model's would).
     real = core.run_compare
 

@@ -1,10 +1,14 @@
 """Model against plant: ``autopilot compare [--log DIR] [--out DIR]`` (issue 6).
 
-The work is in :mod:`autopilot.compare.core` (the five parts, the summary, the table)
-and :mod:`autopilot.compare.plots`; this package module holds only the command-line
-hooks, so ``autopilot --help`` does not import numpy, the model or JSBSim.  Names of
-``core`` are reachable from here too (``autopilot.compare.run_compare``), imported on
-first use.
+The work is in :mod:`autopilot.compare.core` (the five parts and the summary, with
+parts 1, 2 and 4 in :mod:`~autopilot.compare.derivatives`,
+:mod:`~autopilot.compare.prediction` and :mod:`~autopilot.compare.modes`), the table
+in :mod:`~autopilot.compare.table`, the plots in :mod:`~autopilot.compare.plots` and
+the names they share in :mod:`~autopilot.compare.names`; imports flow core ->
+table/plots -> names.  This package module holds only the command-line hooks, so
+``autopilot --help`` does not import numpy, the model or JSBSim.  Names of ``core``
+are reachable from here too (``autopilot.compare.run_compare``), imported on first
+use.
 """
 
 from __future__ import annotations
@@ -47,8 +51,14 @@ def configure_cli(p) -> None:
                    help="at most this many start states along the log (default 300)")
 
 
+def _progress_line(text: str) -> None:
+    """One progress line of a long comparison, on stderr (the table goes to stdout)."""
+    print(text, file=sys.stderr, flush=True)
+
+
 def run_cli(args) -> int:
-    """Run ``autopilot compare``; prints the table.
+    """Run ``autopilot compare``; prints a line on stderr as each part starts and ends,
+    then the table.
 
     Returns 0 when the model meets the model issue's guards and 1 when it does not
     (a model regression), so scripts and CI can act on it; 2 is a user error.
@@ -64,7 +74,7 @@ def run_cli(args) -> int:
     from autopilot.compare.core import format_table, run_compare
 
     summary = run_compare(out, args.log, n_envelope=args.samples, seed=args.seed,
-                          max_starts=args.starts)
+                          max_starts=args.starts, progress=_progress_line)
     print(format_table(summary))
     print(f"\nwrote {out / 'summary.json'} and {len(summary.get('plots', []))} plots in "
           f"{out / 'plots'}/ in {summary['wall_s']:.0f} s")

@@ -2,7 +2,8 @@
 
 One file per part: ``derivatives.png`` (part 1), ``prediction.png`` (part 2),
 ``response_<input>.png`` (part 3), ``modes.png`` (part 4), ``simplifications.png``
-(part 5).  Everything is drawn from the summary dict alone.
+(part 5).  Everything is drawn from the summary dict alone; the names and limits
+come from :mod:`autopilot.compare.names` (never from ``core``, which imports this).
 """
 
 from __future__ import annotations
@@ -15,6 +16,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from autopilot.compare.names import (  # noqa: E402
+    ACCEL_KEYS,
+    MEDIAN_LIMIT,
+    NAMED_MODES,
+    P95_LIMIT,
+    RESPONSE_INPUTS,
+    RESPONSE_STATES,
+    STATE_KEYS,
+)
 from autopilot.mission import STATE_KEY_OF  # noqa: E402
 
 
@@ -27,8 +37,6 @@ def _save(fig, path: Path, written: list) -> None:
 
 def plot_derivatives(summary: dict, path: Path, written: list) -> None:
     """Median and p95 of the acceleration errors, envelope and log, against the guards."""
-    from autopilot.compare.core import ACCEL_KEYS, MEDIAN_LIMIT, P95_LIMIT
-
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     groups = (("linear", ACCEL_KEYS[:3], "m/s^2"), ("angular", ACCEL_KEYS[3:], "rad/s^2"))
     for ax, (title, keys, unit) in zip(axes, groups, strict=True):
@@ -52,8 +60,6 @@ def plot_derivatives(summary: dict, path: Path, written: list) -> None:
 
 def plot_prediction(summary: dict, path: Path, written: list) -> None:
     """RMS and max error against look-ahead time for every state."""
-    from autopilot.compare.core import STATE_KEYS
-
     pred = summary["prediction"]
     t = pred["lookahead_s"]
     fig, axes = plt.subplots(3, 4, figsize=(14, 9), sharex=True)
@@ -95,8 +101,6 @@ def plot_response(summary: dict, name: str, states, path: Path, written: list) -
 
 def plot_modes(summary: dict, path: Path, written: list) -> None:
     """Named eigenvalues in the complex plane, model vs JSBSim, at each trim."""
-    from autopilot.compare.core import NAMED_MODES
-
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     markers = {35.0: "o", 45.0: "s", 55.0: "^"}
     for m in summary["modes"]:
@@ -142,8 +146,6 @@ def plot_simplifications(summary: dict, path: Path, written: list) -> None:
 
 def plot_all(summary: dict, out_dir) -> list[Path]:
     """Draw every comparison plot into ``out_dir``; returns the files written."""
-    from autopilot.compare.core import RESPONSE_INPUTS, RESPONSE_STATES
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
