@@ -169,10 +169,34 @@ def _setpoint_text(v) -> str:
     return _g(v)
 
 
+#: decimals a range end of 1 or more is printed with (``-14.9972`` -> ``-15``); an end
+#: below 1 keeps 4 significant digits (a rate of 0.005 stays 0.005).  The exact values
+#: are in ``describe_mission``'s dict
+RANGE_DECIMALS = 2
+
+
+def range_end_text(v: float) -> str:
+    """A bound's end as ``autopilot check`` prints it: rounded, not to the last digit.
+
+    Parameters
+    ----------
+    v : float
+
+    Returns
+    -------
+    str
+        ``-15`` for -14.9972, ``19.5`` for 19.4996, ``0.005`` for 0.005.
+    """
+    v = float(v) + 0.0  # no "-0"
+    if abs(v) >= 1.0:
+        return _g(round(v, RANGE_DECIMALS) + 0.0)
+    return f"{v:.4g}"
+
+
 def _bound_text(b: dict) -> str:
-    text = f"{_g(b['min'])}..{_g(b['max'])}" if math.isfinite(b["min"]) and \
-        math.isfinite(b["max"]) else (f">= {_g(b['min'])}" if math.isfinite(b["min"])
-                                      else f"<= {_g(b['max'])}")
+    lo, hi = range_end_text(b["min"]), range_end_text(b["max"])
+    text = f"{lo}..{hi}" if math.isfinite(b["min"]) and math.isfinite(b["max"]) else (
+        f">= {lo}" if math.isfinite(b["min"]) else f"<= {hi}")
     notes = []
     cut = b.get("c172p_limit") or []
     if cut:

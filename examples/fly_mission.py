@@ -4,7 +4,10 @@ The mission is built in code as the same mapping a mission file holds (format:
 docs/missions.md), validated by the loader ``autopilot fly`` uses, flown headless
 with JSBSim's c172p and INL-MPC, and its ``summary.json`` read back.
 
-    python examples/fly_mission.py [OUT_DIR]      # about 2 s; default: a temp dir
+    python examples/fly_mission.py [OUT_DIR]      # about 2 s
+
+With OUT_DIR the log and the summary stay there; without it they go to a temporary
+directory that is removed when the script ends (nothing is left behind).
 """
 
 import json
@@ -30,7 +33,7 @@ MISSION = {
 }
 
 
-def main(out_dir: Path) -> int:
+def main(out_dir: Path, keep: bool = True) -> int:
     mission = parse_mission(MISSION, "examples/fly_mission.py")  # raises AutopilotError
     result = fly(mission, out_dir, plots=False)
     summary = json.loads((out_dir / "summary.json").read_text())  # == result.summary
@@ -42,10 +45,14 @@ def main(out_dir: Path) -> int:
           f"settled at {leg['settled_at_s']:.1f} s")
     print(f"heading overshoot {psi['overshoot']:.2f} deg, max |h - 1000| "
           f"{h['max_abs_dev']:.2f} m, fallbacks {leg['fallbacks']}")
-    print(f"log and summary in {out_dir}/")
+    print(f"log and summary in {out_dir}/" if keep else
+          "log and summary removed with their temporary directory (give OUT_DIR to keep them)")
     return result.exit_code
 
 
 if __name__ == "__main__":
-    out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp(prefix="fly-"))
-    sys.exit(main(out))
+    if len(sys.argv) > 1:
+        sys.exit(main(Path(sys.argv[1])))
+    with tempfile.TemporaryDirectory(prefix="fly-") as tmp:
+        code = main(Path(tmp) / "run", keep=False)
+    sys.exit(code)
