@@ -33,7 +33,7 @@ from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.events import Events
 from autopilot.flight.faults import FaultSchedule, FlagEpisodes
 from autopilot.flight.stages import Actuators, GuardedController, IdealSensors, MeasuredState
-from autopilot.flightlog import FlightLog
+from autopilot.flightlog import FlightLog, setpoint_row
 from autopilot.mission import Mission, Sequencer
 from autopilot.mpc.settings import MPCSettings
 from autopilot.pacing import Pacer
@@ -181,11 +181,12 @@ class Flight:
             The leg :meth:`sense` returned.
         """
         t_s = self.t_s
-        u, diag = self.controller.step(self.estimate, self.u, self.sequencer.target)
+        target = self.sequencer.target
+        u, diag = self.controller.step(self.estimate, self.u, target)
         self.u = np.asarray(u, dtype=float)
         flown = self.actuators.command(self.u)
         self.log.record(t_s, active.index, self.truth, flown, diag, self.controller.last_ms,
-                        self.sequencer.records[-1].x_sp, fault=self.faults.label(),
+                        setpoint_row(target, self.log.sp_states), fault=self.faults.label(),
                         sensor=self.flags.observe(t_s, diag))
 
     def summary_extra(self) -> dict:
