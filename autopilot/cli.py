@@ -31,6 +31,7 @@ from autopilot import bench as _bench
 from autopilot import compare as _compare
 from autopilot import duel as _duel
 from autopilot.campaign import command as _campaign
+from autopilot.console import compile_notice, mark_cache_warm
 from autopilot.errors import AutopilotError
 
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -374,9 +375,9 @@ def _run_fly(args) -> int:
     from autopilot.duel import make_named_controller
     from autopilot.flight import fly
 
-    controller, plant = make_named_controller(args.controller, mission, run_dir=out / ".jsbsim")
-
     show = not args.quiet
+    cold = compile_notice(args.quiet)   # before the controller's first compiled call
+    controller, plant = make_named_controller(args.controller, mission, run_dir=out / ".jsbsim")
     bar = (ProgressBar(sys.stderr, legs_s=[leg.end.longest_s for leg in mission.legs])
            if show and sys.stderr.isatty() else None)
     extra = {"cli": {"mission": args.mission, "out": str(out), "seed": args.seed,
@@ -395,6 +396,8 @@ def _run_fly(args) -> int:
         return EXIT_INTERRUPTED
     if bar:
         bar.finish(complete=result.status == "complete")
+    if cold:
+        mark_cache_warm()
     if show:
         print(results_table(result.summary))
         print(f"\n{mission.name}: {result.status}"

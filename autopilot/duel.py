@@ -418,7 +418,12 @@ def run(args) -> int:
     for name in names:  # an interrupted duel leaves its controllers' flights behind
         check_out_dir(out / name)
     log = None if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
+    from autopilot.console import compile_notice, mark_cache_warm
+
+    cold = compile_notice(args.quiet)
     result = run_duel(mission, out, names, plots=args.plots, log=log)
+    if cold:
+        mark_cache_warm()
     print(result["table"])
     if not args.quiet:
         print(f"\nwrote {out / 'duel.json'} and {out / result['plot']}")

@@ -267,6 +267,9 @@ def run_cli(args) -> int:
     if args.constrained is not None:
         constrained = [] if args.constrained.strip() == "none" else parse_missions(
             args.constrained, "--constrained")
+    from autopilot.console import compile_notice
+
+    compile_notice()   # the bench's subprocesses compile; it measures the cold start itself
     report = run_bench(args.out, missions=missions, horizons=horizons, quick=args.quick,
                        profile=False if args.no_profile else None, constrained=constrained,
                        log=lambda msg: print(msg, file=sys.stderr, flush=True))

@@ -72,9 +72,13 @@ def run_cli(args) -> int:
     else:
         out = Path("runs") / f"compare-{time.strftime('%Y%m%d-%H%M%S')}"
     from autopilot.compare.core import format_table, run_compare
+    from autopilot.console import compile_notice, mark_cache_warm
 
+    cold = compile_notice()
     summary = run_compare(out, args.log, n_envelope=args.samples, seed=args.seed,
                           max_starts=args.starts, progress=_progress_line)
+    if cold:
+        mark_cache_warm()
     print(format_table(summary))
     print(f"\nwrote {out / 'summary.json'} and {len(summary.get('plots', []))} plots in "
           f"{out / 'plots'}/ in {summary['wall_s']:.0f} s")

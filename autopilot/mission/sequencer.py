@@ -242,8 +242,14 @@ class Sequencer:
         elapsed = t_s - a.t_start_s
         rec = self.records[-1]
         if end.settled is not None and not rec.settled:
-            errs = state_errors(x, a.x_sp, end.settled.tolerances)
-            inside = all(abs(errs[n]) <= tol for n, tol in end.settled.tolerances.items())
+            # against the target flown: after an engine failure the glide's set points,
+            # and a state the flown target leaves free (the glide's altitude) is no
+            # longer the leg's to settle
+            flown = self.target
+            tols = {n: tol for n, tol in end.settled.tolerances.items()
+                    if flown.q[STATE_INDEX[n]] > 0}
+            errs = state_errors(x, flown.x_sp, tols)
+            inside = all(abs(errs[n]) <= tol for n, tol in tols.items())
             if not inside:
                 self._in_band_since = None
             else:

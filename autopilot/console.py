@@ -1,0 +1,35 @@
+"""What the commands tell a user on the terminal besides their results.
+
+A first run after an install compiles the model and the controller (numba, about 15 s
+on this project's 2-core machine, docs/performance.md) before anything else shows:
+:func:`compile_notice` says so first.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from autopilot.model.jit import cache_is_warm, mark_cache_warm
+
+__all__ = ["compile_notice", "mark_cache_warm"]
+
+
+def compile_notice(quiet: bool = False) -> bool:
+    """Say "compiling" on a cold numba cache (a first run), before its silent seconds.
+
+    Parameters
+    ----------
+    quiet : bool
+        Print nothing (the command's ``--quiet``).
+
+    Returns
+    -------
+    bool
+        Whether the cache was cold (the caller marks it warm when its work is done:
+        :func:`autopilot.model.jit.mark_cache_warm`).
+    """
+    cold = not cache_is_warm()
+    if cold and not quiet:
+        print("autopilot: compiling the model and the controller (first run only, about "
+              "15 s)", file=sys.stderr, flush=True)
+    return cold
