@@ -303,7 +303,11 @@ def test_ctrl_c_keeps_the_finished_runs_and_resume_flies_the_rest(cluster, local
     assert [int(r["run"]) for r in part] == sorted(int(r["run"]) for r in part)
     ref = {r["run"]: r for r in _rows(local2)}
     assert all(r == ref[r["run"]] for r in part)
+    before = {r["run"]: r for r in _rows(out, keep_wall=True)}
     assert main(["campaign", "--resume", str(out), "--scheduler", cluster, "--no-plots",
                  "--quiet"]) == 0
     assert _rows(out) == _rows(local2)
+    # the finished runs were not flown again: their rows, wall time included, are kept
+    after = {r["run"]: r for r in _rows(out, keep_wall=True)}
+    assert all(after[run] == row for run, row in before.items())
     assert json.loads((out / "summary.json").read_text())["status"] == "complete"

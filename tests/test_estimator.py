@@ -112,3 +112,17 @@ def test_many_suspects_at_once_mean_the_estimate_is_off_not_the_sensors():
         meas[i] += 2.0 * JUMP_LIMIT[i]
     got = est.update(meas, u)
     assert np.array_equal(got, meas) and est.flags == {}
+
+
+def test_as_many_suspects_as_allowed_are_all_flown_on_the_prediction():
+    """Exactly MAX_SUSPECT (2) implausible states at once are two failed sensors, not a
+    wrong estimate: both are replaced by the prediction; one more and none is."""
+    assert MAX_SUSPECT == 2
+    est, x, u = _estimator()
+    pred = _predict(x, u)
+    meas = pred.copy()
+    for i in (H, VT)[:MAX_SUSPECT]:
+        meas[i] += 2.0 * JUMP_LIMIT[i]
+    got = est.update(meas, u)
+    assert est.flags == {"h": "jump", "vt": "jump"}
+    assert got[H] == pytest.approx(pred[H]) and got[VT] == pytest.approx(pred[VT])

@@ -99,19 +99,22 @@ def test_engine_failure_events_and_the_glide_target(engine):
 def test_engine_out_glides_wings_level_on_the_heading(engine):
     after = engine.t >= engine.mission.faults[0].at_s
     psi_told = engine.summary["glide"]["psi_deg"]
-    assert np.max(np.abs(engine["phi_deg"][after])) <= 5.0
-    assert np.max(np.abs(wrap_180(engine["psi_deg"][after] - psi_told))) <= 3.0
+    # floors about 2x the measured figures (python tools/fault_figures.py: 0.83 deg,
+    # 0.28 deg, 0.0015 m/s); issue 14's floors were 5 deg, 3 deg and 3 m/s
+    assert np.max(np.abs(engine["phi_deg"][after])) <= 1.7
+    assert np.max(np.abs(wrap_180(engine["psi_deg"][after] - psi_told))) <= 0.6
     late = engine.t >= engine.mission.faults[0].at_s + 20.0
-    assert np.max(np.abs(engine["vt_mps"][late] - BEST_GLIDE_VT_MPS)) <= 3.0
+    assert np.max(np.abs(engine["vt_mps"][late] - BEST_GLIDE_VT_MPS)) <= 0.005
     assert np.max(engine["alpha_deg"][after]) <= ALPHA_CLMAX_DEG - STALL_MARGIN_DEG
     assert engine.summary["fallbacks"]["total"] == 0
 
 
-def test_engine_out_glide_ratio_within_10_percent_of_the_c172ps(engine):
+def test_engine_out_glide_ratio_within_1_percent_of_the_c172ps(engine):
     glide = engine.t >= engine.mission.faults[0].at_s + 30.0  # after the transition
     xn, ye, h = (engine[c][glide] for c in ("xN_m", "yE_m", "h_m"))
     ratio = np.sum(np.hypot(np.diff(xn), np.diff(ye))) / (h[0] - h[-1])
-    assert abs(ratio - BEST_GLIDE_RATIO) <= 0.1 * BEST_GLIDE_RATIO, ratio
+    # measured -0.08 % (tools/fault_figures.py); issue 14's floor was 10 %
+    assert abs(ratio - BEST_GLIDE_RATIO) <= 0.01 * BEST_GLIDE_RATIO, ratio
     assert h[0] - h[-1] > 400.0  # it glided, it did not hold altitude
 
 
@@ -163,12 +166,13 @@ def test_aileron_jam_is_logged_and_announced(aileron):
     assert told["t_s"] == 6.0 and told["reaction"].startswith("da fixed at 3 in the plan")
 
 
-def test_aileron_jam_heading_change_within_2_deg_by_90_s(aileron):
+def test_aileron_jam_heading_change_within_2_deg_by_60_s(aileron):
     leg = aileron.summary["legs"][1]
     sel = aileron.t >= leg["t_start_s"]
     err = wrap_180(aileron["psi_deg"][sel] - 90.0)
-    assert settled_from(aileron.t[sel], err, 2.0) - leg["t_start_s"] <= 90.0
-    assert np.max(np.abs(aileron["phi_deg"])) <= 35.0
+    # measured 32 s, 17.4 deg, 17.7 m (tools/fault_figures.py); issue 14: 90 s, 35, 30
+    assert settled_from(aileron.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
+    assert np.max(np.abs(aileron["phi_deg"])) <= 30.0
     assert np.max(np.abs(aileron["h_m"] - 1000.0)) <= 30.0
     assert aileron.summary["fallbacks"]["total"] == 0
 
@@ -187,6 +191,7 @@ def test_rudder_jam_heading_change_within_2_deg_by_60_s(rudder):
     leg = rudder.summary["legs"][1]
     sel = rudder.t >= leg["t_start_s"]
     err = wrap_180(rudder["psi_deg"][sel] - 90.0)
+    # measured 42.5 s (tools/fault_figures.py); issue 14: 60 s
     assert settled_from(rudder.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
     assert np.all(rudder["dr_deg"][rudder.t >= 5.0] == 5.0)
     assert rudder.summary["fallbacks"]["total"] == 0
@@ -223,9 +228,10 @@ def test_the_sensor_and_solver_missions_differ_only_in_their_fault():
     assert flight("vt-nan") == flight("psi-freeze") == flight("solver")
 
 
-def test_vt_nan_flies_on_the_prediction_within_10_m_and_3_deg(vt_nan, fault_free):
+def test_vt_nan_flies_on_the_prediction_as_without_the_fault(vt_nan, fault_free):
     dh, dpsi = _compare(vt_nan, fault_free)
-    assert dh <= 10.0 and dpsi <= 3.0
+    # measured 0.010 m and 0.0011 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
+    assert dh <= 0.025 and dpsi <= 0.003
     flagged = vt_nan.t[vt_nan["sensor"] == "vt:nan"]
     np.testing.assert_allclose(flagged, np.arange(14.0, 19.0, 0.5))  # exactly the fault
     assert set(vt_nan["sensor"][(vt_nan.t < 14.0) | (vt_nan.t >= 19.0)]) == {""}
@@ -235,9 +241,10 @@ def test_vt_nan_flies_on_the_prediction_within_10_m_and_3_deg(vt_nan, fault_free
     assert whats[1].startswith("vt: last flagged step (nan; 10 steps from 14 s)")
 
 
-def test_psi_freeze_flies_on_the_prediction_within_10_m_and_3_deg(psi_freeze, fault_free):
+def test_psi_freeze_flies_on_the_prediction_as_without_the_fault(psi_freeze, fault_free):
     dh, dpsi = _compare(psi_freeze, fault_free)
-    assert dh <= 10.0 and dpsi <= 3.0
+    # measured 0.00084 m and 0.013 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
+    assert dh <= 0.002 and dpsi <= 0.03
     during = (psi_freeze.t >= 14.0) & (psi_freeze.t < 19.0)
     assert np.ptp(psi_freeze["psi_deg"][during]) > 20.0  # rolling out meanwhile
     flags = psi_freeze["sensor"]
@@ -270,7 +277,8 @@ def test_solver_fault_flags_fallbacks_on_its_steps_only(solver):
 
 def test_solver_fault_back_to_normal_tracking_within_10_s(solver, fault_free):
     later = solver.t >= 17.0 + 10.0
-    assert np.max(np.abs(solver["h_m"][later] - fault_free["h_m"][later])) <= 1.0
+    # measured 0.0046 m and 0.0037 deg (tools/fault_figures.py); issue 14: 1 m, 0.5 deg
+    assert np.max(np.abs(solver["h_m"][later] - fault_free["h_m"][later])) <= 0.01
     assert np.max(np.abs(wrap_180(solver["psi_deg"][later]
-                                   - fault_free["psi_deg"][later]))) <= 0.5
+                                   - fault_free["psi_deg"][later]))) <= 0.008
     assert set(solver["qp_status"][solver.t >= 17.0]) == {"solved"}

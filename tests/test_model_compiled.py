@@ -116,3 +116,19 @@ def test_stopped_engine_has_no_thrust_torque_or_angular_momentum():
     assert vt_dot_dead == pytest.approx(-thrust * np.cos(x[1]) / MODEL.data.mass, rel=0.05)
     # ... and the stopped model is a copy: the running one is unchanged
     assert MODEL.f(x, u)[0] == vt_dot_live
+
+
+def test_a_stopped_engine_keeps_no_propeller_angular_momentum():
+    """With a pitch rate the running propeller couples into roll and yaw (p' and r' get
+    c4 q h_eng and c9 q h_eng); stopped, the rates move as without gyroscopics."""
+    from autopilot.model import C172Model
+
+    x, u = MODEL.trim(45.0, 1000.0)
+    x = np.array(x, dtype=float)
+    x[7] = 0.2   # q, rad/s
+    live_gyro = MODEL.f(x, u)
+    live_none = C172Model(gyroscopic=False).f(x, u)
+    assert abs(live_gyro[6] - live_none[6]) > 1e-4      # the running rotor couples (2.9e-4)
+    dead_gyro = MODEL.with_engine(False).f(x, u)
+    dead_none = C172Model(gyroscopic=False).with_engine(False).f(x, u)
+    np.testing.assert_array_equal(dead_gyro, dead_none)

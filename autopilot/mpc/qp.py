@@ -194,6 +194,7 @@ class _OSQPForm:
         self._fresh = False  # forget() was called: reset rho and duals at the next solve
         self._rho_moved = False  # a solve since the last reset adapted rho
         self._A_now = None  # A with this QP's values (certifying a polish), data replaced
+        self.polish_fixes = 0  # failed polishes the dense active-set step corrected
 
     def forget(self):
         """Start the next solve as a freshly set-up solver would: iterate, duals and rho.
@@ -297,6 +298,7 @@ class _OSQPForm:
                 exact = (self._polish_densely(Pvals, q, Avals, l, u, res)
                          if self.dense_polish and res.x is not None else None)
                 if exact is not None:
+                    self.polish_fixes += 1
                     self.y = exact[1]
                     return exact[0], "solved", iters
                 # Tighten step by step from the current iterate, polishing each time,
@@ -570,6 +572,7 @@ class CondensedQP(_QPForm):
         self._er, self._ec, self._E_vals = er, ec, self._E[er, ec]
         self._tmap = control_horizon_map(hp, self.hc)
         self._sets: dict[tuple, _RowSet] = {}
+        self._dropped_fixes = 0   # polish fixes of the instances dropped from the cache
         self._rate_key, self._rate = None, None
         self._step = 0
         #: pairs whose rows came within the margin at the last solution: carried over
@@ -577,6 +580,11 @@ class CondensedQP(_QPForm):
         self._hot: set = set()
         self.A = _Pattern((self.n_rows, self.nz))   # for reporting the full size only
         self.A.nnz = 2 * nc + len(er) + 2 * hp * nb * (nc + 1) + ns
+
+    @property
+    def dense_polish_fixes(self) -> int:
+        """Failed OSQP polishes the dense active-set step corrected, over every solve."""
+        return self._dropped_fixes + sum(inst.polish_fixes for inst in self._sets.values())
 
     def _rate_terms(self, rt_stack, S):
         """E S, (E S)' R and 2 (E S)' R (E S): fixed while the weights and bounds are."""
@@ -593,7 +601,8 @@ class CondensedQP(_QPForm):
         inst = self._sets.get(key)
         if inst is None:
             if len(self._sets) >= self.MAX_ROW_SETS:  # drop the least recently used
-                del self._sets[min(self._sets, key=lambda k: self._sets[k].last_step)]
+                old = min(self._sets, key=lambda k: self._sets[k].last_step)
+                self._dropped_fixes += self._sets.pop(old).polish_fixes
             inst = _RowSet(self, key, self.settings, self.eps_refine)
             self._sets[key] = inst
         if inst.last_step < self._step - 1:
