@@ -140,7 +140,19 @@ def _f(v, fmt=".1f"):
 
 
 def format_table(r: dict) -> str:
-    """The printed summary of a bench report."""
+    """The printed summary of a bench report: one section per part that ran."""
+    lines = _paper_lines(r) + _realtime_lines(r) + _horizon_lines(r)
+    if "profile" in r:
+        lines += _profile_lines(r["profile"])
+    if "constrained" in r:
+        lines += _constrained_lines(r["constrained"])
+    lines += ["", f"bench wall time {r['bench_wall_s']:.0f} s; command: "
+              + " ".join(r["command"])]
+    return "\n".join(lines)
+
+
+def _paper_lines(r: dict) -> list:
+    """The machine and part 1: per step at the paper's settings."""
     import numpy as np
 
     m = r["machine"]
@@ -174,7 +186,12 @@ def format_table(r: dict) -> str:
     lines.append("   (split cells: median/p95; iters: mean Table-1 iterations per step; "
                  "share of step time: " + ", ".join(f"{k} {v:.0%}" for k, v in shares.items())
                  + ")")
-    lines += ["", "2. real-time factor (simulated s / wall s)"]
+    return lines
+
+
+def _realtime_lines(r: dict) -> list:
+    """Part 2: the real-time factors."""
+    lines = ["", "2. real-time factor (simulated s / wall s)"]
     head = (f"{'mission':<16}{'sim s':>7}{'process s':>11}{'RTF process':>13}"
             f"{'loop s':>9}{'RTF loop':>10}{'start+exit s':>14}{'cpu/wall':>10}")
     lines += [head, "-" * len(head)]
@@ -183,8 +200,13 @@ def format_table(r: dict) -> str:
                      f"{q['rtf_process']:>13.1f}{q['loop_wall_s']:>9.2f}{q['rtf_loop']:>10.1f}"
                      f"{q['startup_and_exit_s']:>14.2f}"
                      f"{q['process_cpu_s'] / q['process_wall_s']:>10.2f}")
+    return lines
+
+
+def _horizon_lines(r: dict) -> list:
+    """Parts 3 and 4: growth with the horizon."""
     h = r["horizon"]
-    lines += ["", f"3./4. growth with the horizon: {h['what']}"]
+    lines = ["", f"3./4. growth with the horizon: {h['what']}"]
     head = (f"{'form':<10}{'hp':>4}{'vars':>6}{'rows':>6}{'nnz P+A':>9}  "
             f"{'step med/p95/max':>18}  {'rollout+lin':>11}{'condense':>9}{'QP med':>8}"
             f"{'osqp it':>8}{'us/it':>7}{'iters':>6}")
@@ -205,37 +227,41 @@ def format_table(r: dict) -> str:
         lines.append(f"{'':<10}fitted exponent (t ~ hp^k): step {_f(e['step'], '.2f')}, "
                      f"QP solve {_f(e['qp'], '.2f')}, condense {_f(e['condense'], '.2f')}, "
                      f"rollout+linearize {_f(e['rollout_linearize'], '.2f')}")
-    if "profile" in r:
-        pr = r["profile"]
-        lines += ["", f"profile: {pr['what']} ({pr['steps']} steps)",
-                  f"{'function':<58}{'calls/step':>11}{'tot ms':>8}{'cum ms':>8}"]
-        for e in pr["key_functions"][:10] + [{"function": "-- top by own time --"}] + \
-                pr["top_by_tottime"][:10]:
-            if "calls_per_step" not in e:
-                lines.append(e["function"])
-                continue
-            lines.append(f"{e['function'][:58]:<58}{e['calls_per_step']:>11.1f}"
-                         f"{e['tottime_ms_per_step']:>8.2f}{e['cumtime_ms_per_step']:>8.2f}")
-    if "constrained" in r:
-        c = r["constrained"]
-        lines += ["", f"5. bounds binding: {c['what']}"]
-        head = (f"{'mission':<22}{'steps':>6}  {'step ms med/p99/max (first)':>28}  "
-                f"{'osqp it/QP med/p99/max':>22}  {'|u - u_1e-8|/range max':>22}  "
-                f"{'plan excess':>11}{'fb':>4}")
-        lines += [head, "-" * len(head)]
-        for name, q in c["missions"].items():
-            ms, it = q["controller_total_ms"], q["osqp_iter_per_qp"]
-            lines.append(
-                f"{name[:22]:<22}{q['steps']:>6}  "
-                + f"{_f(ms['median'], '.2f')}/{_f(ms['p99'])}/{_f(ms['max'])} "
-                  f"({_f(q['first_step_ms'])})".rjust(28)
-                + "  " + f"{_f(it['median'], '.0f')}/{_f(it['p99'], '.0f')}/"
-                         f"{_f(it['max'], '.0f')}".rjust(22)
-                + f"  {q['u_vs_eps1e-8_of_range']['max']:>22.1e}"
-                f"  {q['plan_bound_excess_of_range']:>10.1e}{q['fallbacks']:>4}")
-    lines += ["", f"bench wall time {r['bench_wall_s']:.0f} s; command: "
-              + " ".join(r["command"])]
-    return "\n".join(lines)
+    return lines
+
+
+def _profile_lines(pr: dict) -> list:
+    """The profile of the controller's steps."""
+    lines = ["", f"profile: {pr['what']} ({pr['steps']} steps)",
+              f"{'function':<58}{'calls/step':>11}{'tot ms':>8}{'cum ms':>8}"]
+    for e in pr["key_functions"][:10] + [{"function": "-- top by own time --"}] + \
+            pr["top_by_tottime"][:10]:
+        if "calls_per_step" not in e:
+            lines.append(e["function"])
+            continue
+        lines.append(f"{e['function'][:58]:<58}{e['calls_per_step']:>11.1f}"
+                     f"{e['tottime_ms_per_step']:>8.2f}{e['cumtime_ms_per_step']:>8.2f}")
+    return lines
+
+
+def _constrained_lines(c: dict) -> list:
+    """Part 5: bounds binding."""
+    lines = ["", f"5. bounds binding: {c['what']}"]
+    head = (f"{'mission':<22}{'steps':>6}  {'step ms med/p99/max (first)':>28}  "
+            f"{'osqp it/QP med/p99/max':>22}  {'|u - u_1e-8|/range max':>22}  "
+            f"{'plan excess':>11}{'fb':>4}")
+    lines += [head, "-" * len(head)]
+    for name, q in c["missions"].items():
+        ms, it = q["controller_total_ms"], q["osqp_iter_per_qp"]
+        lines.append(
+            f"{name[:22]:<22}{q['steps']:>6}  "
+            + f"{_f(ms['median'], '.2f')}/{_f(ms['p99'])}/{_f(ms['max'])} "
+              f"({_f(q['first_step_ms'])})".rjust(28)
+            + "  " + f"{_f(it['median'], '.0f')}/{_f(it['p99'], '.0f')}/"
+                     f"{_f(it['max'], '.0f')}".rjust(22)
+            + f"  {q['u_vs_eps1e-8_of_range']['max']:>22.1e}"
+            f"  {q['plan_bound_excess_of_range']:>10.1e}{q['fallbacks']:>4}")
+    return lines
 
 
 # ---------------------------------------------------------------------------------
