@@ -92,7 +92,33 @@ def test_the_paper_settings_differ_from_the_defaults_only_where_documented():
               if not np.array_equal(np.asarray(getattr(paper, f)),
                                     np.asarray(getattr(default, f)))}
     assert differ == {"tol", "x_typ", "r_default", "bank_limit_deg", "throttle_floor",
-                      "air_data_gain"}
+                      "air_data_gain", "speed_guard_mps"}
     assert paper.tol == 0.01 and paper.bank_limit_deg == 0 and paper.air_data_gain == 1
     assert paper.x_typ[STATE_INDEX["h"]] == 100.0 and paper.x_typ[STATE_INDEX["vt"]] == 5.0
     assert np.all(paper.r_default == 0.1)
+
+
+def test_a_leg_that_changes_speed_gets_a_soft_bound_past_its_set_point():
+    """speed_guard_mps: the plan may not overshoot the new speed (issue 19's descent
+    that speeds up overshot by 0.73 m/s without it)."""
+    from autopilot.mission import Sequencer
+    from autopilot.mpc.settings import MPCSettings
+
+    doc = {"mission": "g", "initial": {"h_m": 1000, "vt_mps": 45, "psi_deg": 0},
+           "legs": [{"name": "hold", "setpoints": {"vt_mps": 45.5}, "end": {"duration_s": 1}},
+                    {"name": "faster", "setpoints": {"vt_mps": 50}, "end": {"duration_s": 1}},
+                    {"name": "slower", "setpoints": {"vt_mps": 40}, "end": {"duration_s": 1}}]}
+    m = parse_mission(doc, "g.yaml")
+    seq, x = Sequencer(m), np.zeros(12)
+    x[STATE_INDEX["vt"]], x[STATE_INDEX["h"]] = 45.0, 1000.0
+    vt = STATE_INDEX["vt"]
+    hold = seq.update(0.0, x) and seq.target
+    assert hold.guard == () and hold.x_max[vt] == m.settings.x_max[vt]   # 0.5 m/s: none
+    seq.update(1.0, x)
+    fast = seq.target
+    assert fast.guard == (vt,) and fast.x_max[vt] == pytest.approx(50.2)
+    assert fast.x_min[vt] == m.settings.x_min[vt]
+    seq.update(2.0, x)                                   # 50 -> 40: from the set point
+    slow = seq.target
+    assert slow.x_min[vt] == pytest.approx(39.8) and slow.x_max[vt] == m.settings.x_max[vt]
+    assert MPCSettings.paper().speed_guard_mps == 0.0

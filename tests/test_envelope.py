@@ -20,12 +20,14 @@ from autopilot.yamldoc import read_yaml
 
 pytestmark = pytest.mark.slow
 
-ENVELOPE = sorted((Path(__file__).resolve().parent.parent / "missions" / "envelope")
-                  .glob("*.yaml"))
+MISSIONS = Path(__file__).resolve().parent.parent / "missions"
+#: the envelope family, and the mission a newcomer writes (issue 19: no beta_deg, every
+#: leg coordinated by default; a descent that speeds up 45 -> 50 m/s)
+ENVELOPE = sorted((MISSIONS / "envelope").glob("*.yaml")) + [MISSIONS / "first-mission.yaml"]
 
 
 def test_the_family_covers_the_envelope():
-    assert len(ENVELOPE) >= 12
+    assert len(ENVELOPE) >= 13
     missions = [load_mission(p) for p in ENVELOPE]
     vts = [m.initial.vt_mps for m in missions] + [
         leg.setpoints["vt"] for m in missions for leg in m.legs if "vt" in leg.setpoints]
@@ -51,3 +53,10 @@ def test_envelope_mission_meets_every_floor(path, tmp_path):
     verdict = judge(mission, read_log(tmp_path / "run" / "flight.csv"))
     assert verdict.checks
     assert verdict.ok, "\n".join(str(c) for c in verdict.failures())
+
+
+def test_the_first_mission_writes_no_sideslip_and_flies_coordinated():
+    doc = read_yaml(MISSIONS / "first-mission.yaml", "first-mission.yaml", "a mission")
+    assert all("beta_deg" not in leg["setpoints"] for leg in doc["legs"])
+    assert all(leg.implied == ("beta",) for leg in load_mission(
+        MISSIONS / "first-mission.yaml").legs)

@@ -23,11 +23,13 @@ from autopilot.mission.targets import (
     glide_target,
     jam_target,
     make_target,
+    speed_guard,
 )
 from autopilot.mpc.target import Target
 from autopilot.states import (
     PSI,
     STATE_INDEX,
+    VT,
     to_user_units,
     wrap_2pi,
     wrap_pi,
@@ -226,7 +228,12 @@ class Sequencer:
         if leg.psi_relative_rad is not None:
             x_sp[PSI] = wrap_2pi(float(x[PSI]) + leg.psi_relative_rad)
         held = leg.held_states
-        target = make_target(leg, x_sp, self.mission.settings)
+        # a speed change is between set points (a gust at the leg's start is not one)
+        before = self.active
+        vt_from = (float(before.x_sp[VT]) if before is not None and "vt" in before.held
+                   else float(x[VT]))
+        target = speed_guard(make_target(leg, x_sp, self.mission.settings), vt_from,
+                             self.mission.settings)
         self.active = ActiveLeg(index=index, leg=leg, t_start_s=float(t_s), x_sp=x_sp,
                                 held=held, target=target)
         rec = LegRecord(index=index, name=leg.name, t_start_s=float(t_s),

@@ -89,6 +89,43 @@ def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
     return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=r, x_typ=x_typ, **kw)
 
 
+#: a leg changes its speed (and gets the speed guard) when its set point is this far
+#: from the airspeed at its start, m/s (the envelope judge's speed change, issue 12)
+SPEED_CHANGE_MPS = 1.0
+
+
+def speed_guard(target: Target, vt_start_mps: float, settings: MPCSettings) -> Target:
+    """A target whose speed change is guarded against overshoot (``speed_guard_mps``).
+
+    A soft bound ``speed_guard_mps`` beyond the speed set point on the far side from
+    the speed at the leg's start (never wider than the bounds in force); the target
+    as it is for a leg that holds its speed, weighs none, or when the guard is off.
+
+    Parameters
+    ----------
+    target : Target
+    vt_start_mps : float
+        The speed the leg changes from: the previous leg's speed set point, or the
+        airspeed when the leg starts.
+    settings : MPCSettings
+
+    Returns
+    -------
+    Target
+    """
+    i = STATE_INDEX["vt"]
+    sp, margin = float(target.x_sp[i]), float(settings.speed_guard_mps)
+    if margin <= 0 or target.q[i] <= 0 or abs(sp - vt_start_mps) <= SPEED_CHANGE_MPS:
+        return target
+    x_min = np.array(settings.x_min if target.x_min is None else target.x_min, dtype=float)
+    x_max = np.array(settings.x_max if target.x_max is None else target.x_max, dtype=float)
+    if sp > vt_start_mps:
+        x_max[i] = min(x_max[i], sp + margin)
+    else:
+        x_min[i] = max(x_min[i], sp - margin)
+    return dataclasses.replace(target, x_min=x_min, x_max=x_max, guard=(i,))
+
+
 # -- reactions to announced faults ------------------------------------------------
 
 def glide_target(leg, settings, psi_rad: float, vt_mps: float = BEST_GLIDE_VT_MPS):

@@ -42,6 +42,9 @@ JUMP_LIMIT = np.array([8.0, math.radians(8.0), math.radians(8.0), math.radians(1
 FREEZE_MOTION = np.array([0.01] + [math.radians(0.01)] * 5 + [math.radians(0.05)] * 3
                          + [0.05] * 3)
 AIR_DATA = (VT, ALPHA, BETA)
+#: time constant of the innovations' running RMS (``StateEstimator.gusts``), s: long
+#: against a gust, short against a leg
+GUST_WINDOW_S = 10.0
 #: more states than this suspect at once (jumping or frozen) means the estimate is
 #: off, not that many sensors failed together: then the measurement is taken as it is
 MAX_SUSPECT = 2
@@ -82,6 +85,8 @@ class StateEstimator:
         self._x = None          # last estimate, the model's state (12 or 13)
         self._raw = None        # last measurement as received
         self._blind_s = np.zeros(NX)
+        self._innov_last = np.full(NX, np.nan)   # the last innovation
+        self._innov_ms = np.zeros(NX)   # running mean square of its step-to-step change
         self.flags: dict[str, str] = {}
 
     @property
@@ -119,6 +124,14 @@ class StateEstimator:
             return x_meas.copy()
         innov = x_meas - pred
         innov[PSI] = wrap_pi(innov[PSI]) if math.isfinite(innov[PSI]) else innov[PSI]
+        seen = np.isfinite(innov)
+        a = min(1.0, self.dt_s / GUST_WINDOW_S)
+        # gusts: the innovation's change from one period to the next (the model's
+        # mismatch changes slowly with the flight; a gust does not)
+        step = innov - self._innov_last
+        ok = np.isfinite(step)
+        self._innov_ms[ok] += a * (step[ok] ** 2 - self._innov_ms[ok])
+        self._innov_last = np.where(seen, innov, self._innov_last)
         blended = pred + self.gain * np.where(np.isfinite(innov), innov, 0.0)
         est = np.where(self.gain == 1.0, x_meas, blended)   # gain 1: exactly as measured
         if self.checks:
@@ -147,6 +160,14 @@ class StateEstimator:
         self._raw = x_meas.copy()
         return est
 
+    @property
+    def gusts(self) -> np.ndarray:
+        """The gusts each state sees, state units: the running RMS of its innovation's
+        change from one period to the next (the innovation being the measurement minus
+        the model's one-period prediction), over sqrt(2), as for white noise.  The
+        model's mismatch, which changes slowly with the flight, stays out of it."""
+        return np.sqrt(self._innov_ms / 2.0)
+
     def forget(self):
         """Take the next measurement as it is (no prediction to check it against)."""
         self._x = None
@@ -154,11 +175,12 @@ class StateEstimator:
     def state(self):
         """What ``update`` depends on, for ``restore`` (INLMPC.prepare)."""
         return (None if self._x is None else self._x.copy(),
-                None if self._raw is None else self._raw.copy(), self._blind_s.copy())
+                None if self._raw is None else self._raw.copy(), self._blind_s.copy(),
+                self._innov_last.copy(), self._innov_ms.copy())
 
     def restore(self, saved):
         """Go back to a ``state()``."""
-        self._x, self._raw, self._blind_s = saved
+        self._x, self._raw, self._blind_s, self._innov_last, self._innov_ms = saved
 
     def accept(self, x_model):
         """Record the model-state estimate the controller used (the next prediction's start)."""

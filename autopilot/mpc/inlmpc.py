@@ -28,6 +28,17 @@ def _ms(t0, t1):
     return (t1 - t0) * 1e3
 
 
+#: an overshoot guard's bound is widened by this many times its state's gusts
+#: (``StateEstimator.gusts``) above GUST_FLOOR: in turbulence a 0.2 m/s band cannot be
+#: held (measured: with it unwidened, missions/envelope/gusty-changes.yaml's speed-up
+#: settled 53.5 s late; its gusts there 0.68 m/s median)
+GUARD_GUSTS = 3.0
+#: the gusts below which the innovations are the model's own mismatch, not the air's
+#: (airspeed: measured at most 0.028 m/s in calm air, missions/first-mission.yaml)
+GUST_FLOOR = np.zeros(NX)
+GUST_FLOOR[VT] = 0.05
+
+
 @dataclasses.dataclass
 class _Problem:
     """What one control step's iterations share (SI, radians; padded to the model's
@@ -309,6 +320,13 @@ class INLMPC:
             x0, self._obs = self._observe(x0, u0, s.dt_s, self._obs)
         self.estimator.accept(x0)
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
+        for i in target.guard:   # an overshoot guard: widened by the gusts measured
+            widen = GUARD_GUSTS * max(0.0, float(self.estimator.gusts[i]) - GUST_FLOOR[i])
+            far = "max" if x_max[i] - target.x_sp[i] < target.x_sp[i] - x_min[i] else "min"
+            if far == "max":
+                x_max[i] += widen
+            else:
+                x_min[i] -= widen
         # Heading: move the set point to the branch nearest the current heading
         # (SPEC sec. 4), so the linear-in-psi error term turns the short way.
         x_sp = self._pad(target.x_sp, 0.0).copy()

@@ -116,6 +116,13 @@ class MPCSettings:
         |set point| + 5 deg); 0: none, the paper's.  General-aviation autopilots limit
         heading-mode bank to 22-25 deg (Garmin GFC 700: 22 or 25 deg); the paper's
         heading change banks to 45 deg, its 180 deg reversal to 59 deg.
+    speed_guard_mps : float
+        A leg that changes the airspeed (by more than 1 m/s from the speed at its
+        start) gets a soft bound this far beyond its speed set point, on the far side:
+        the plan does not overshoot the new speed.  Eq. 41 weighs the speed error
+        lightly while it is large, so without it a descent that also speeds up 45 ->
+        50 m/s overshot by 0.73 m/s (missions/first-mission.yaml's last leg; 0.44 with
+        the guard; docs/results.md).  0: none, the paper's.
     slack_weight : float
         Quadratic penalty w_q on the state-bound slacks (slacks measured in typical
         deviations): w_q s^2 + w_l s.
@@ -210,6 +217,7 @@ class MPCSettings:
     x_typ: np.ndarray = field(default_factory=_default_x_typ)
     r_default: np.ndarray = field(default_factory=lambda: DEFAULT_R.copy())
     bank_limit_deg: float = 25.0
+    speed_guard_mps: float = 0.2
     slack_weight: float = 1e4
     slack_linear_weight: float = 100.0
     # Coarse ADMM + certified polishing, refined when polishing fails (mpc/qp.py _solve):
@@ -274,6 +282,8 @@ class MPCSettings:
             bad("time_budget_ms", "a number of ms >= 0 (0: no budget)")
         if not (self.engine_lag_s >= 0):
             bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
+        if not (0 <= self.speed_guard_mps <= 20):
+            bad("speed_guard_mps", "0 (no guard) or a margin up to 20 m/s")
         if not (0 <= self.bank_limit_deg <= 60):
             bad("bank_limit_deg", "0 (no default bank limit) or a bank angle up to 60 deg")
         if self.r_default.shape != (4,) or np.any(~(self.r_default > 0)):
@@ -313,11 +323,11 @@ class MPCSettings:
 
         Typical deviations and R = 0.1 on every input as the paper's, no default bank
         limit, Table 1's tolerance 0.01, no air-data filtering, the throttle's whole
-        0..1 (the missions in
+        0..1, no speed guard (the missions in
         ``missions/{climb,heading,turn}.yaml`` state the same in their files).
         """
         base = dict(x_typ=paper_x_typ(), r_default=np.full(4, 0.1), bank_limit_deg=0.0,
-                    tol=0.01, air_data_gain=1.0, throttle_floor=False)
+                    tol=0.01, air_data_gain=1.0, throttle_floor=False, speed_guard_mps=0.0)
         return cls(**{**base, **overrides})
 
     @classmethod

@@ -30,6 +30,10 @@ class Target:
     x_min, x_max : (12,) arrays or None
         State bound overrides (use -inf/+inf for unbounded); None keeps the
         controller's.
+    guard : tuple of int
+        States whose bound on the set point's far side is an overshoot guard
+        (``autopilot.mission.targets.speed_guard``): the controller widens it by the
+        gusts it measures, since a band narrower than the turbulence cannot be held.
     """
 
     x_sp: np.ndarray
@@ -42,6 +46,7 @@ class Target:
     udot_max: np.ndarray | None = None
     x_min: np.ndarray | None = None
     x_max: np.ndarray | None = None
+    guard: tuple = ()
 
     def __post_init__(self):
         self.x_sp = np.asarray(self.x_sp, dtype=float).reshape(NX)
