@@ -107,6 +107,20 @@ PDOT_RAD_SEC2 = "accelerations/pdot-rad_sec2"
 QDOT_RAD_SEC2 = "accelerations/qdot-rad_sec2"
 RDOT_RAD_SEC2 = "accelerations/rdot-rad_sec2"
 ALPHADOT_RAD_SEC = "aero/alphadot-rad_sec"
+#: body rates relative to inertial space, rad/s (what a gyro measures: p, q, r above
+#: are relative to the rotating earth; they differ by its 7.29e-5 rad/s)
+PI_RAD_SEC = "velocities/pi-rad_sec"
+QI_RAD_SEC = "velocities/qi-rad_sec"
+RI_RAD_SEC = "velocities/ri-rad_sec"
+#: total non-gravitational force on the aircraft in body axes (aero, propulsion,
+#: ground, external), lbs: divided by the mass it is the specific force an
+#: accelerometer at the CG measures (JSBSim src/models/FGAccelerations.cpp, the body
+#: acceleration is Force / Mass with gravity added separately)
+FBX_TOTAL_LBS = "forces/fbx-total-lbs"
+FBY_TOTAL_LBS = "forces/fby-total-lbs"
+FBZ_TOTAL_LBS = "forces/fbz-total-lbs"
+#: the magnitude of the gravitational acceleration where the aircraft is, ft/s^2
+GRAVITY_FT_SEC2 = "accelerations/gravity-ft_sec2"
 BETADOT_RAD_SEC = "aero/betadot-rad_sec"
 
 # --- atmosphere, wind and turbulence (docs/jsbsim-c172p.md, Wind and turbulence) ---
@@ -114,6 +128,10 @@ ATM_P_PSF = "atmosphere/P-psf"
 WIND_NORTH_FPS = "atmosphere/wind-north-fps"
 WIND_EAST_FPS = "atmosphere/wind-east-fps"
 WIND_DOWN_FPS = "atmosphere/wind-down-fps"
+#: the wind the aircraft is in: the steady wind plus gusts and turbulence, NED, ft/s
+TOTAL_WIND_NORTH_FPS = "atmosphere/total-wind-north-fps"
+TOTAL_WIND_EAST_FPS = "atmosphere/total-wind-east-fps"
+TOTAL_WIND_DOWN_FPS = "atmosphere/total-wind-down-fps"
 TURB_TYPE = "atmosphere/turb-type"
 TURB_MILSPEC_SEVERITY = "atmosphere/turbulence/milspec/severity"
 
@@ -136,6 +154,8 @@ PROP_TOTAL_FUEL_LBS = "propulsion/total-fuel-lbs"
 # --- mass and balance (docs/jsbsim-c172p.md, "Loading") ------------------------------
 #: total weight (empty + point masses + fuel), lbs
 INERTIA_WEIGHT_LBS = "inertia/weight-lbs"
+#: total mass, slugs
+INERTIA_MASS_SLUGS = "inertia/mass-slugs"
 #: the CG in JSBSim's structural frame (x aft, y right, z up), inches
 INERTIA_CG_X_IN = "inertia/cg-x-in"
 INERTIA_CG_Y_IN = "inertia/cg-y-in"
