@@ -27,7 +27,8 @@ from autopilot.sensors import SensorFault, SensorSuite
 from autopilot.states import STATE_NAMES
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions"
-ANGLES = ("alpha", "beta", "phi", "theta", "psi")
+#: shown in degrees (and deg/s)
+ANGLES = ("alpha", "beta", "phi", "theta", "psi", "p", "q", "r")
 
 
 def shadowed(mission_file, stop_s, config="realistic", seed=0, faults=(), wind=None,
@@ -48,7 +49,7 @@ def shadowed(mission_file, stop_s, config="realistic", seed=0, faults=(), wind=N
 
 
 def rms_errors(shadow, after_s=0.0):
-    """RMS estimation error per state (deg for angles) from ``after_s`` on."""
+    """RMS estimation error per state (deg, deg/s for angles, rates) from ``after_s``."""
     err = shadow.errors()
     keep = err["t_s"] >= after_s
     out = {}
@@ -75,13 +76,14 @@ def test_ideal_sensors_give_the_truth_exactly():
 
 def test_realistic_sensors_calm_air_meet_the_floors(heading_flight):
     e = rms_errors(heading_flight)
-    # measured (seed 0): vt 0.063 m/s, alpha 0.10, beta 0.09, phi 0.09, theta 0.12,
-    # psi 0.09 deg, h 0.11 m; issue 22: 0.2 m/s, 0.3 deg (1 for psi), 0.5 m
-    floors = {"vt": 0.13, "alpha": 0.2, "beta": 0.2, "phi": 0.2, "theta": 0.25,
-              "psi": 0.2, "h": 0.25}
+    # measured (seed 0): vt 0.042 m/s, alpha 0.105, beta 0.085, phi 0.088, theta
+    # 0.121, psi 0.084 deg, h 0.07 m; issue 22: 0.2 m/s, 0.3 deg (1 for psi), 0.5 m
+    floors = {"vt": 0.09, "alpha": 0.21, "beta": 0.17, "phi": 0.18, "theta": 0.25,
+              "psi": 0.17, "h": 0.15}
     for name, floor in floors.items():
         assert e[name] <= floor, (name, e[name])
-    # the rates are the gyro's 50 ms mean less the bias: ~0.26 deg/s of noise
+    # the rates are the gyro's 50 ms mean less the bias: 0.26 deg/s of noise (0.57
+    # deg/s per sample over 5 samples; measured 0.28)
     assert max(e["p"], e["q"], e["r"]) < 0.5
     assert max(e["xN"], e["yE"]) < 3.0            # the GPS's Gauss-Markov error, 0.8 m
     assert not any(r["flags"] for r in heading_flight.rows)
@@ -104,7 +106,7 @@ def test_an_8_mps_wind_is_known_within_half_a_metre_per_second_after_60_s():
     assert np.allclose(true_wind, wind, atol=1e-9)      # the plant's own wind
     late = err["t_s"] >= 60.0
     worst = float(np.max(np.hypot(err["wind"][late, 0], err["wind"][late, 1])))
-    assert worst <= 0.5                                 # measured 0.26 m/s
+    assert worst <= 0.4                                 # measured 0.20 m/s; issue: 0.5
 
 
 def test_gps_lost_for_60_s_dead_reckons_on_the_wind_estimate():
@@ -113,24 +115,41 @@ def test_gps_lost_for_60_s_dead_reckons_on_the_wind_estimate():
     err = shadow.errors()
     t = err["t_s"]
     k = int(np.argmin(np.abs(t - 79.5)))                # the last period without GPS
-    assert np.hypot(*err["x"][k, 9:11]) <= 12.0         # measured 5.7 m; issue: 30 m
+    assert np.hypot(*err["x"][k, 9:11]) <= 9.0          # measured 4.4 m; issue: 30 m
     lost = [r["t_s"] for r in shadow.rows if r["flags"].get("gps") == "lost"]
     assert min(lost) <= 22.0 and max(lost) <= 80.5     # flagged, and over once it is back
     e = rms_errors(shadow)
-    assert e["vt"] <= 0.13 and e["alpha"] <= 0.25 and e["h"] <= 0.4
+    assert e["vt"] <= 0.09 and e["alpha"] <= 0.21 and e["h"] <= 0.27   # 0.042, 0.106, 0.133
 
 
 def test_a_frozen_pitot_is_found_and_the_airspeed_comes_from_gps_and_wind():
     shadow = shadowed("envelope/speed-up.yaml", 30.0,
                       faults=(SensorFault("pitot", "freeze", 10.0),))
     since = [r["since"]["pitot"] for r in shadow.rows if r["flags"].get("pitot") == "frozen"]
-    assert since and min(since) - 10.0 <= 1.0           # measured 0.2 s; issue: 5 s
+    assert since and min(since) - 10.0 <= 0.4           # measured 0.2 s; issue: 5 s
     err = shadow.errors()
     after = err["t_s"] >= 10.0
     vt_err = err["x"][after, 0]
     truth_change = np.ptp([r["x_true"][0] for r in shadow.rows if r["t_s"] >= 10.0])
     assert truth_change > 1.0           # it speeds up after the freeze (1.8 m/s)
-    assert np.sqrt(np.mean(vt_err ** 2)) <= 0.45        # measured 0.20 m/s
+    assert np.sqrt(np.mean(vt_err ** 2)) <= 0.3         # measured 0.14 m/s
+
+
+def test_the_gps_latency_is_handled_not_ignored():
+    """GPS 0.3 s late (the aircraft flies 13.5 m meanwhile): fused at the time a fix
+    describes, the position stays within the GPS's own error; fused as if it were
+    current, it trails (measured RMS 1.2 m against 2.9 m over the turn)."""
+    def flown(told_s):
+        out = Path(tempfile.mkdtemp(prefix="test-estimation-"))
+        plant = ShadowPlant(make_plant(run_dir=out / ".jsbsim"),
+                            SensorSuite({"gps_latency_s": 0.3}, seed=0),
+                            Estimator({"gps_latency_s": told_s}))
+        fly(load_mission(MISSIONS / "heading.yaml"), out, plant=plant, plots=False,
+            stop_after_s=60.0)
+        e = rms_errors(plant)
+        return math.hypot(e["xN"], e["yE"])
+
+    assert flown(0.3) < 0.7 * flown(0.0)
 
 
 def test_the_same_seed_gives_the_same_estimates():
@@ -145,25 +164,26 @@ def test_the_same_seed_gives_the_same_estimates():
 def test_a_payload_the_model_does_not_know_goes_into_the_lift_bias():
     shadow = shadowed("heading.yaml", 40.0, loading=PlantLoading(150.0, 0.08))
     e = rms_errors(shadow)
-    assert e["alpha"] <= 0.25 and e["beta"] <= 0.25     # measured 0.10, 0.11 deg
+    assert e["alpha"] <= 0.27 and e["beta"] <= 0.27     # measured 0.137, 0.135 deg
     lift = shadow.rows[-1]["estimate"].lift_bias_mps2
     # 150 kg more than the model's 853: at the aircraft's alpha the model's lift
     # over its own mass is 18 % more than the -g the accelerometer feels, so the
-    # measurement is +0.18 g = +1.7 m/s^2 above the model (measured 1.68)
+    # measurement is +0.18 g = +1.7 m/s^2 above the model (measured 1.67)
     assert 1.0 < lift < 2.4
-    assert abs(shadowed("heading.yaml", 20.0).rows[-1]["estimate"].lift_bias_mps2) < 0.4
+    unloaded = shadowed("heading.yaml", 20.0).rows[-1]["estimate"].lift_bias_mps2
+    assert abs(unloaded) < 0.3                          # measured 0.07
 
 
 def test_the_gust_level_follows_the_turbulence():
     calm = shadowed("heading.yaml", 20.0)
     gusty = shadowed("envelope/gusty-changes.yaml", 40.0)
-    assert max(r["estimate"].gust_mps for r in calm.rows[4:]) < 0.15
+    assert max(r["estimate"].gust_mps for r in calm.rows[4:]) < 0.17   # measured 0.083
     level = np.median([r["estimate"].gust_mps for r in gusty.rows[20:]])
-    assert 0.8 < level < 2.5        # measured 1.55; severity 3 is ~1.5 m/s
+    assert 0.8 < level < 2.5        # measured 1.51; severity 3 is ~1.5 m/s
     e = rms_errors(gusty, after_s=10.0)
-    # measured alpha 0.65, beta 0.58 deg, vt 0.42 m/s; the kinematic alpha alone (no
+    # measured alpha 0.62, beta 0.53 deg, vt 0.43 m/s; the kinematic alpha alone (no
     # gust state) was 2 deg off
-    assert e["alpha"] <= 1.3 and e["beta"] <= 1.2 and e["vt"] <= 0.85
+    assert e["alpha"] <= 1.25 and e["beta"] <= 1.1 and e["vt"] <= 0.85
 
 
 def test_no_estimate_until_the_sensors_can_align_it():

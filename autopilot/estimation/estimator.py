@@ -99,6 +99,8 @@ class Estimator:
     def __init__(self, config="realistic", model=None, tuning: EKFTuning | None = None):
         self.config: SensorConfig = sensor_config(config)
         self.tuning = tuning or EKFTuning()
+        #: whether the filter has started (ideal: always)
+        self.aligned = self.config.ideal
         if self.config.ideal:
             return
         if model is None:

@@ -92,7 +92,7 @@ class EKFTuning:
     gyro_bias_walk_min_rps: float = 1e-4
     accel_bias_walk_min_mps2: float = 2e-3
     baro_drift_min_m: float = 0.2
-    wind_walk_mps: float = 0.2
+    wind_walk_mps: float = 0.05
     gust_min_mps: float = 0.05
     gust_max_mps: float = 3.0
     gust_tau_s: float = 3.0

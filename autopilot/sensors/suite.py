@@ -35,7 +35,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import lfilter
 
 from autopilot.faults import SensorFaults
 from autopilot.sensors.config import SensorConfig, sensor_config
@@ -231,10 +230,13 @@ class SensorSuite:
         sigma = np.array([c.gps_pos_noise_m, c.gps_pos_noise_m, c.gps_alt_noise_m])
         a = math.exp(-1.0 / (c.gps_rate_hz * c.gps_pos_tau_s))
         b = sigma * math.sqrt(1.0 - a * a)
-        # first-order Gauss-Markov, one step per fix: e_k = a e_(k-1) + b w_k
-        err, _ = lfilter([1.0], [1.0, -a], rng.normal(0.0, 1.0, (n, 3)) * b, axis=0,
-                         zi=(a * self._gps_err)[None, :])
-        self._gps_err = err[-1].copy()
+        steps = rng.normal(0.0, 1.0, (n, 3)) * b
+        err = np.empty((n, 3))
+        e = self._gps_err
+        for k in range(n):   # first-order Gauss-Markov, one step per fix
+            e = a * e + steps[k]
+            err[k] = e
+        self._gps_err = e
         pos = interpolate(t, trace["x"][:, XN:H + 1], ts)
         fixes["pos_m"] = pos + err
         fixes["vel_ned_mps"] = (interpolate(t, trace["v_ned_mps"], ts)
