@@ -1,0 +1,12 @@
+"""JSBSim aircraft definitions translated into the controller's model.
+
+``load(name_or_path, configuration=None)`` gives an ``Aircraft``: metrics, mass and
+inertia, the control maps between the autopilot's surface positions and the plant's
+normalized commands, a numpy evaluator of the aerodynamics and, by ``compile()``,
+the generated numba function of the aero forces and moments (docs/aircraft.md).
+"""
+
+from .aircraft import Aircraft, load
+from .locate import locate, wheel_aircraft
+
+__all__ = ["Aircraft", "load", "locate", "wheel_aircraft"]

@@ -1,0 +1,278 @@
+"""``load``: an aircraft's definition translated into the controller's model parts.
+
+``load("c172p")`` (or a path) locates the definition, reads it (includes resolved),
+derives the metrics and the default loading, reads the flight-control system and the
+aerodynamics, freezes the configuration, resolves the aerodynamics down to the
+model's inputs and derives the command maps.  The result, ``Aircraft``, is what the
+integrator uses: its metrics and mass properties in SI, the control maps and
+ranges, the numpy evaluator and, through ``compile()``, the generated and compiled
+aero function with its constant array.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import AutopilotError
+from .aero import read_aerodynamics
+from .cache import compiled_aero
+from .definition import Definition, read_definition
+from .fcs import read_systems
+from .functions import normalize
+from .locate import AircraftFiles, locate
+from .mass import MassProperties, read_mass
+from .metrics import Metrics, read_metrics, structural_to_body_ft
+from .model import AeroModel, build_aero
+from .resolve import Resolver
+from .units import PSF_PER_PA, SLUGFT3_PER_KGM3
+from .vocabulary import (
+    NAMED_CONFIGURATION,
+    SPECIAL_CONFIGURATION,
+    fcs_defaults,
+)
+from .xmltree import include, refusal
+
+
+def _retractable(d: Definition) -> bool:
+    """True when a ground contact is retractable (JSBSim FGLGear ``<retractable>``)."""
+    gr = d.root.find("ground_reactions")
+    if gr is not None and gr.get("file"):
+        path = d.files.model_file(gr.get("file"))
+        if path is not None:
+            gr = include(gr, path)
+    if gr is None:
+        return False
+    for c in gr.findall("contact"):
+        r = c.find("retractable")
+        if r is not None and r.lines and r.lines[0] not in ("0", "0.0"):
+            return True
+    return False
+
+
+def _engines(d: Definition) -> int:
+    return len(d.propulsion.findall("engine")) if d.propulsion is not None else 0
+
+
+def aircraft_constants(metrics: Metrics, mass: MassProperties) -> dict[str, float]:
+    """The ``metrics/*`` and ``inertia/*`` properties JSBSim publishes (constants)."""
+    out = metrics.properties()
+    J = mass.J_slugft2
+    out.update({
+        "inertia/weight-lbs": mass.weight_lbs,
+        "inertia/mass-slugs": mass.weight_lbs / 32.174049,
+        "inertia/empty-weight-lbs": mass.empty_weight_lbs,
+        "inertia/cg-x-in": mass.cg_in[0], "inertia/cg-y-in": mass.cg_in[1],
+        "inertia/cg-z-in": mass.cg_in[2],
+        "inertia/ixx-slugs_ft2": J[0, 0], "inertia/iyy-slugs_ft2": J[1, 1],
+        "inertia/izz-slugs_ft2": J[2, 2], "inertia/ixy-slugs_ft2": J[0, 1],
+        "inertia/ixz-slugs_ft2": J[0, 2], "inertia/iyz-slugs_ft2": J[1, 2],
+    })
+    return out
+
+
+class Aircraft:
+    """A translated JSBSim aircraft.
+
+    Attributes
+    ----------
+    name : str
+    files : AircraftFiles
+    definition : Definition
+    metrics : Metrics
+    mass : MassProperties
+    aero : AeroModel
+    configuration : dict
+        The frozen properties the model uses beyond the defaults: name -> value.
+    n_engines : int
+    """
+
+    def __init__(self, definition: Definition, metrics: Metrics, mass: MassProperties,
+                 aero: AeroModel, configuration: dict, n_engines: int):
+        self.definition = definition
+        self.files: AircraftFiles = definition.files
+        self.name = self.files.name
+        self.metrics = metrics
+        self.mass = mass
+        self.aero = aero
+        self.configuration = dict(configuration)
+        self.n_engines = n_engines
+        self._compiled = None
+
+    # -- controls --------------------------------------------------------------------
+    @property
+    def controls(self):
+        """Channel (1 elevator, 2 aileron, 3 rudder) -> ``ControlMap``."""
+        return self.aero.controls
+
+    def u_range(self) -> tuple[np.ndarray, np.ndarray]:
+        """Physical (u_min, u_max) of [thtl, de_deg, da_deg, dr_deg] from the FCS."""
+        lo, hi = [0.0], [1.0]
+        for ch in (1, 2, 3):
+            a, b = self.controls[ch].range_deg
+            lo.append(a)
+            hi.append(b)
+        return np.array(lo), np.array(hi)
+
+    def rate_limits(self) -> list[float | None]:
+        """Per control: the FCS's rate bound (deg/s; throttle per s), None where none."""
+        return [None] + [self.controls[ch].rate_limit_deg_s for ch in (1, 2, 3)]
+
+    def u_to_commands(self, u) -> dict[str, float]:
+        """Normalized commands of controls u (throttle, elevator, aileron, rudder)."""
+        u = np.asarray(u, dtype=float)
+        out = {"fcs/throttle-cmd-norm": float(u[0])}
+        for ch in (1, 2, 3):
+            m = self.controls[ch]
+            out[m.command] = float(m.to_cmd(u[ch]))
+        return out
+
+    def commands_to_u(self, commands: dict) -> np.ndarray:
+        """Controls u from normalized commands (the inverse of ``u_to_commands``)."""
+        u = [float(commands.get("fcs/throttle-cmd-norm", 0.0))]
+        for ch in (1, 2, 3):
+            m = self.controls[ch]
+            u.append(float(m.to_deg(commands.get(m.command, 0.0))))
+        return np.array(u)
+
+    # -- the compiled function --------------------------------------------------------
+    def compile(self):
+        """The generated, compiled aero function and its constant array.
+
+        Returns
+        -------
+        CompiledAero
+            ``fn(K, x, u, atm, prop)`` -> 13-tuple, and ``K`` (see ``codegen``).
+        """
+        if self._compiled is None:
+            self._compiled = compiled_aero(self)
+        return self._compiled
+
+    def __repr__(self) -> str:
+        return f"<Aircraft {self.name} ({self.files.main})>"
+
+
+def _configuration(config, resolver_factory, defaults: dict) -> dict:
+    """The frozen properties from a configuration mapping (named keys or properties)."""
+    out = {}
+    allowed = ", ".join([*NAMED_CONFIGURATION, *SPECIAL_CONFIGURATION,
+                         "or a property name (a/b)"])
+    for key, value in (config or {}).items():
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise AutopilotError(f"configuration {key}: {value!r} is not a number; "
+                                 f"allowed: {allowed}") from None
+        if key in NAMED_CONFIGURATION:
+            out[NAMED_CONFIGURATION[key]] = v
+        elif key == "gear_down":
+            out["gear/gear-cmd-norm"] = out["gear/gear-pos-norm"] = 1.0 if v else 0.0
+        elif key == "flaps_deg":
+            out.update(resolver_factory("flaps_deg", v))
+        elif "/" in key:
+            out[normalize(key)] = v
+        else:
+            raise AutopilotError(f"configuration: unknown key {key!r}; allowed: {allowed}")
+    return out
+
+
+def load(spec, configuration: dict | None = None, fcs: bool = True) -> Aircraft:
+    """Translate a JSBSim aircraft.
+
+    Parameters
+    ----------
+    spec : str or Path
+        A wheel aircraft name (``"c172p"``) or a path (see ``locate.locate``).
+    configuration : dict, optional
+        Frozen configuration: ``flaps_deg``, ``flaps_norm``, ``gear_down``,
+        ``speedbrake_norm``, ``spoiler_norm``, ``stall_hyst``, or any property name;
+        the default is the aircraft as it starts, flaps up, gear up if retractable.
+    fcs : bool
+        False: the surface positions and every other FCS output the aero reads are
+        inputs (``fcs:`` values given to the evaluator), not translated; the command
+        maps are then not derived (for aircraft whose FCS has dynamics, to test their
+        aerodynamics).
+
+    Returns
+    -------
+    Aircraft
+
+    Raises
+    ------
+    AutopilotError
+        One line naming the file, the element and the line of anything refused.
+    """
+    files = locate(spec)
+    d = read_definition(files)
+    for tag in ("buoyant_forces", "external_reactions"):
+        el = d.root.find(tag)
+        if el is not None and tag == "buoyant_forces":
+            raise refusal(el, "lighter-than-air forces (gas cells) are not modelled",
+                          "fixed-wing aircraft")
+    if d.aerodynamics is None:
+        raise refusal(d.root, "no <aerodynamics> section", "<aerodynamics>")
+    metrics = read_metrics(d.metrics)
+    mass = read_mass(d.mass_balance, d.propulsion)
+    n_eng = _engines(d)
+    fcs_writers, declared = read_systems(d.systems)
+    external = set()
+    if not fcs:
+        external = {n for w in fcs_writers for n in w.names}
+        fcs_writers = []
+    aero = read_aerodynamics(d.aerodynamics, start=10 ** 6)
+    declared = {**declared, **aero.declared}
+    writers = fcs_writers + aero.writers
+    end = 10 ** 9
+    defaults = fcs_defaults(_retractable(d), n_eng)
+    constants = aircraft_constants(metrics, mass)
+
+    def make(config):
+        r = Resolver(writers, constants, config, defaults, declared, n_eng, external)
+        r.main_file = files.main
+        return r
+
+    def flaps(_key, deg):
+        return _flaps_config(make({}), deg, end)
+
+    config = _configuration(configuration, flaps, defaults)
+    resolver = make(config)
+    rp = structural_to_body_ft(metrics.aero_rp_in, mass.cg_in)
+    consts = {"b": metrics.wingspan_ft, "c": metrics.chord_ft, "S": metrics.wingarea_ft2,
+              "iw": metrics.wing_incidence_rad, "rx": rp[0], "ry": rp[1], "rz": rp[2],
+              "rho_si": SLUGFT3_PER_KGM3, "p_si": PSF_PER_PA}
+    model = build_aero(aero, resolver, rp, metrics.chord_ft, consts, end,
+                       with_controls=fcs)
+    return Aircraft(d, metrics, mass, model, config, n_eng)
+
+
+def _flaps_config(resolver: Resolver, deg: float, end: int) -> dict:
+    """The flap command that puts ``fcs/flap-pos-deg`` at ``deg`` (bisection on the
+    FCS's flap path), or the position itself when no component computes it."""
+    target = "fcs/flap-pos-deg"
+    if target not in resolver.by_name:
+        return {target: deg}
+
+    def pos(cmd):
+        r = Resolver([w for ws in resolver.by_name.values() for w in ws],
+                     resolver.constants, {"fcs/flap-cmd-norm": cmd}, resolver.defaults,
+                     resolver.declared, resolver.n_engines)
+        v = r.read(target, end, None)
+        if not hasattr(v, "value"):
+            raise AutopilotError(f"configuration flaps_deg: {target} does not follow "
+                                 "fcs/flap-cmd-norm alone; allowed: flaps_norm")
+        return v.value
+
+    lo, hi = pos(0.0), pos(1.0)
+    if not min(lo, hi) <= deg <= max(lo, hi):
+        raise AutopilotError(f"configuration flaps_deg: {deg:g} is outside the flaps' "
+                             f"range; allowed: {min(lo, hi):g} to {max(lo, hi):g}")
+    a, b = 0.0, 1.0
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        if (pos(m) - deg) * (hi - lo) < 0:
+            a = m
+        else:
+            b = m
+    return {"fcs/flap-cmd-norm": 0.5 * (a + b)}
+
+
+__all__ = ["Aircraft", "load"]
