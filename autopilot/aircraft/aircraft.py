@@ -83,11 +83,16 @@ class Aircraft:
     aero : AeroModel
     configuration : dict
         The frozen properties the model uses beyond the defaults: name -> value.
+    frozen : dict
+        Every FCS property frozen at its value (the defaults and the configuration):
+        the state the plant's aircraft must be put in for the model to describe it
+        (e.g. ``gear/gear-cmd-norm`` and ``gear/gear-pos-norm`` 0: gear up).
     n_engines : int
     """
 
     def __init__(self, definition: Definition, metrics: Metrics, mass: MassProperties,
-                 aero: AeroModel, configuration: dict, n_engines: int):
+                 aero: AeroModel, configuration: dict, n_engines: int,
+                 frozen: dict | None = None):
         self.definition = definition
         self.files: AircraftFiles = definition.files
         self.name = self.files.name
@@ -95,6 +100,7 @@ class Aircraft:
         self.mass = mass
         self.aero = aero
         self.configuration = dict(configuration)
+        self.frozen = dict(frozen or {})
         self.n_engines = n_engines
         self._compiled = None
 
@@ -241,7 +247,7 @@ def load(spec, configuration: dict | None = None, fcs: bool = True) -> Aircraft:
               "rho_si": SLUGFT3_PER_KGM3, "p_si": PSF_PER_PA}
     model = build_aero(aero, resolver, rp, metrics.chord_ft, consts, end,
                        with_controls=fcs)
-    return Aircraft(d, metrics, mass, model, config, n_eng)
+    return Aircraft(d, metrics, mass, model, config, n_eng, {**defaults, **config})
 
 
 def _flaps_config(resolver: Resolver, deg: float, end: int) -> dict:

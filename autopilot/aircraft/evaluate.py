@@ -89,9 +89,21 @@ def definitions(model, env: dict, adot=None) -> dict:
                 env[CLSQ1] = 2.0 * cl0 * cl1
             continue
         key = stage
+        if DEF + key in env:        # given (a value read from JSBSim)
+            continue
         env[DEF + key] = eval_expr(model.split_defs[key][0], env)
         if model.splitter.has(key):
             env[D1 + key] = eval_expr(model.split_defs[key][1], env)
+    return env
+
+
+def _given(model, props: dict) -> dict:
+    """The env of given input values (JSBSim's names, JSBSim's units)."""
+    env = {}
+    for prefix, names in ((IN, model.inputs), (CMD, model.commands),
+                          (PROP, model.propulsion), (EXT, model.external)):
+        for name in names:
+            env[prefix + name] = np.asarray(props[name], dtype=float)
     return env
 
 
@@ -103,7 +115,8 @@ def values_from(model, props: dict, adot: float | np.ndarray = 0.0) -> dict:
     model : AeroModel
     props : dict
         Property name -> value for every input the model uses (``model.inputs``,
-        ``model.commands``, ``model.propulsion``), e.g. read from JSBSim.
+        ``model.commands``, ``model.propulsion``, ``model.external``), e.g. read from
+        JSBSim (``aero/cl-squared`` among them when the model reads it).
     adot : float or array
         alpha-dot, rad/s (the value the coefficients multiply).
 
@@ -112,21 +125,54 @@ def values_from(model, props: dict, adot: float | np.ndarray = 0.0) -> dict:
     dict
         Property name -> value (alpha-dot included) for every resolved property.
     """
-    env = {}
-    for name in model.inputs:
-        env[IN + name] = np.asarray(props[name], dtype=float)
-    for name in model.commands:
-        env[CMD + name] = np.asarray(props[name], dtype=float)
-    for name in model.propulsion:
-        env[PROP + name] = np.asarray(props[name], dtype=float)
-    for name in model.external:
-        env[EXT + name] = np.asarray(props[name], dtype=float)
-    env = definitions(model, env)
+    env = definitions(model, _given(model, props))
     out = {}
     for name, e in model.values.items():
         v0, v1 = model.splitter.split(e)
         out[name] = eval_expr(v0, env) + eval_expr(v1, env) * adot
     return out
+
+
+def forces_from(model, props: dict, adot, alpha, beta, given_defs: dict | None = None):
+    """Body aero force (lbs) and CG moment (lbf ft) from given input values.
+
+    Parameters
+    ----------
+    model : AeroModel
+    props : dict
+        As for ``values_from``.
+    adot, alpha, beta : float or array
+        alpha-dot (rad/s) and the angles the axes turn by (rad).
+    given_defs : dict, optional
+        Definition key -> value to use as given instead of computing it (an
+        alpha-dot-free value).
+
+    Returns
+    -------
+    force, moment : tuple of 3 arrays each
+    """
+    env = _given(model, props)
+    for key, v in (given_defs or {}).items():
+        env[DEF + key] = np.asarray(v, dtype=float)
+    env = definitions(model, env)
+    return _assembled(model, env, alpha, beta, adot)
+
+
+def _assembled(model, env, alpha, beta, adot):
+    """Forces and moments (lbs, lbf ft): part 0 plus adot times part 1."""
+    n = np.size(alpha)
+    shift = np.broadcast_to(eval_expr(model.rp_shift_ft, env), (n,))
+    out = []
+    for part in (0, 1):
+        vals = {k: [np.broadcast_to(eval_expr(e, env), (n,)) for e in v]
+                for k, v in model.axis_sums(part).items()}
+        vals["shift"] = shift
+        out.append(assemble(model, vals, np.broadcast_to(alpha, (n,)),
+                            np.broadcast_to(beta, (n,))))
+    (f0, m0), (f1, m1) = out
+    force = tuple(f0[i] + f1[i] * adot for i in range(3))
+    moment = tuple(m0[i] + m1[i] * adot for i in range(3))
+    return force, moment, out
 
 
 def assemble(model, parts: dict, alpha, beta):
@@ -194,16 +240,9 @@ def forces_moments(model, x, u, atm, prop=None, props_override=None):
             env[PROP + name] = p[:, k]
     env.update(props_override or {})
     env = definitions(model, env)
+    _, _, parts = _assembled(model, env, x[:, 1], x[:, 2], 0.0)
     out = np.zeros((len(x), 13))
-    for part in (0, 1):
-        sums = model.axis_sums(part)
-        vals = {k: [np.broadcast_to(eval_expr(e, env), (len(x),)) for e in v]
-                for k, v in sums.items()}
-        shift = eval_expr(model.rp_shift_ft, env) if part == 0 else 0.0
-        vals["shift"] = np.broadcast_to(shift, (len(x),))
-        if part == 1:
-            vals["shift"] = np.broadcast_to(eval_expr(model.rp_shift_ft, env), (len(x),))
-        f, m = assemble(model, vals, x[:, 1], x[:, 2])
+    for part, (f, m) in enumerate(parts):
         for i in range(3):
             out[:, 3 * part + i] = f[i] * N_PER_LBF
             out[:, 6 + 3 * part + i] = m[i] * NM_PER_LBFFT

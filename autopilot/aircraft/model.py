@@ -53,6 +53,8 @@ class AeroModel:
         The aircraft constants the input formulas use (``{b}``, ``{S}`` ...).
     controls : dict
         Channel (1..3) -> ControlMap.
+    writers : dict
+        Definition key -> the ``Writer`` it comes from (its element, its kind).
     """
 
     force_frame: str
@@ -72,6 +74,7 @@ class AeroModel:
     external: tuple = ()
     controls: dict = field(default_factory=dict)
     before_clsq: tuple = ()
+    writers: dict = field(default_factory=dict)
 
     # -- formulas ----------------------------------------------------------------------
     def base_formulas(self) -> list[tuple[str, str]]:
@@ -203,4 +206,5 @@ def build_aero(aero: Aerodynamics, resolver: Resolver, rp_body_ft, chord_ft: flo
         commands=tuple(sorted(n[len(CMD):] for n in used if n.startswith(CMD))),
         propulsion=tuple(sorted(n[len(PROP):] for n in used if n.startswith(PROP))),
         external=tuple(sorted(n[len(EXT):] for n in used if n.startswith(EXT))),
-        constants=dict(constants), controls=controls, before_clsq=before)
+        constants=dict(constants), controls=controls, before_clsq=before,
+        writers=dict(resolver.def_writer))
