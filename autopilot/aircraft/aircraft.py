@@ -54,7 +54,11 @@ def _engines(d: Definition) -> int:
 
 
 def aircraft_constants(metrics: Metrics, mass: MassProperties) -> dict[str, float]:
-    """The ``metrics/*`` and ``inertia/*`` properties JSBSim publishes (constants)."""
+    """The ``metrics/*`` and ``inertia/*`` properties JSBSim publishes (constants).
+
+    JSBSim's products of inertia (``FGMassBalance.h``, ``GetIxy`` ...): ``ixy`` and
+    ``iyz`` are minus the tensor's entries, ``ixz`` is the entry itself.
+    """
     out = metrics.properties()
     J = mass.J_slugft2
     out.update({
@@ -64,8 +68,8 @@ def aircraft_constants(metrics: Metrics, mass: MassProperties) -> dict[str, floa
         "inertia/cg-x-in": mass.cg_in[0], "inertia/cg-y-in": mass.cg_in[1],
         "inertia/cg-z-in": mass.cg_in[2],
         "inertia/ixx-slugs_ft2": J[0, 0], "inertia/iyy-slugs_ft2": J[1, 1],
-        "inertia/izz-slugs_ft2": J[2, 2], "inertia/ixy-slugs_ft2": J[0, 1],
-        "inertia/ixz-slugs_ft2": J[0, 2], "inertia/iyz-slugs_ft2": J[1, 2],
+        "inertia/izz-slugs_ft2": J[2, 2], "inertia/ixy-slugs_ft2": -J[0, 1],
+        "inertia/ixz-slugs_ft2": J[0, 2], "inertia/iyz-slugs_ft2": -J[1, 2],
     })
     return out
 

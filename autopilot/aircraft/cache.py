@@ -118,7 +118,7 @@ def compiled_aero(aircraft) -> CompiledAero:
     key = cache_key(aircraft)
     stem = f"{_safe(aircraft.name)}_{key}"
     path = cache_dir() / f"{stem}.py"
-    title = f"Aircraft {aircraft.name} ({aircraft.files.main}); cache key {key}."
+    title = f"Aircraft {aircraft.name}; cache key {key}."
     source, K = generate(aircraft.aero, title)
     if not path.is_file() or path.read_text() != source:
         _write_atomic(path, source)

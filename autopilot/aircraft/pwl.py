@@ -60,18 +60,22 @@ def extrapolate(xs, ys, x):
 
 
 def _refine(p: PWL, levels) -> PWL:
-    """Add knots where ``p`` crosses any of ``levels``."""
+    """Add knots where ``p`` crosses any of ``levels`` (valued exactly at the level)."""
     xs, ys = list(p.xs), list(p.ys)
-    new_x = []
+    new = {}
     for k in range(len(xs) - 1):
         for lv in levels:
             a, b = ys[k] - lv, ys[k + 1] - lv
             if a * b < 0.0:
-                new_x.append(xs[k] + (xs[k + 1] - xs[k]) * a / (a - b))
-    if not new_x:
+                new[xs[k] + (xs[k + 1] - xs[k]) * a / (a - b)] = lv
+    if not new:
         return p
-    allx = np.unique(np.concatenate([p.xs, new_x]))
-    return PWL(allx, p.at(allx), p.state)
+    allx = np.unique(np.concatenate([p.xs, list(new)]))
+    ally = p.at(allx)
+    for i, x in enumerate(allx):
+        if x in new:
+            ally[i] = new[x]
+    return PWL(allx, ally, p.state)
 
 
 def _merge(parts) -> np.ndarray:
@@ -146,6 +150,8 @@ class CommandMap:
         """Operators piecewise linear in one moving argument, the others constant."""
         name = e.op if isinstance(e, Op) else "table"
         moving = [i for i, k in enumerate(kids) if not k.constant]
+        if name == "ifthen" and kids[0].constant:   # a switch decided by a frozen value
+            return kids[1] if abs(kids[0].ys[0]) >= ops.BINARY_EPS else kids[2]
         if name == "product" and len(moving) == 1:
             factor = np.prod([k.ys[0] for i, k in enumerate(kids) if i != moving[0]])
             p = kids[moving[0]]

@@ -66,10 +66,10 @@ class TableN:
 
 
 # -- reading -------------------------------------------------------------------------
-def _rows(el: Node) -> list[list[float]]:
-    out = []
-    text = el.text
-    for k, line in enumerate(text.splitlines()):
+def _rows(el: Node) -> tuple[list[list[float]], list[int]]:
+    """The rows of numbers of a ``<tableData>`` and the file line of each."""
+    out, lines = [], []
+    for k, line in enumerate(el.text.splitlines()):
         s = line.strip()
         if not s:
             continue
@@ -81,9 +81,10 @@ def _rows(el: Node) -> list[list[float]]:
         except ValueError:
             raise refusal(el, f"not a number in table data line {el.line + k}: {s!r}",
                           "numbers separated by blanks") from None
+        lines.append(el.line + k)
     if not out:
         raise refusal(el, "<tableData> is empty", "rows of numbers")
-    return out
+    return out, lines
 
 
 def _increasing(el: Node, values, what: str) -> None:
@@ -97,24 +98,24 @@ def _increasing(el: Node, values, what: str) -> None:
 
 def read_leaf(el: Node):
     """A ``<tableData>`` of numbers as a Table1 or Table2 (``FGTable``'s inference)."""
-    rows = _rows(el)
+    rows, lines = _rows(el)
     n0 = len(rows[0])
     if len(rows) >= 2 and len(rows[1]) == n0 + 1:
-        for k, r in enumerate(rows[1:], start=1):
+        for r, line in zip(rows[1:], lines[1:], strict=True):
             if len(r) != n0 + 1:
-                raise refusal(el, f"row {k + 1} of a 2-D table has {len(r)} numbers, "
-                              f"expected {n0 + 1}", f"{n0 + 1} numbers per row (row "
-                              "breakpoint and one value per column)")
+                raise refusal(el, f"line {line}: a row of a 2-D table with {len(r)} "
+                              f"numbers, expected {n0 + 1}", f"{n0 + 1} numbers per row "
+                              "(the row breakpoint and one value per column)")
         cols = np.array(rows[0])
         data = np.array(rows[1:])
         _increasing(el, cols, "column")
         _increasing(el, data[:, 0], "row")
         return Table2(rows=data[:, 0].copy(), cols=cols, v=data[:, 1:].copy())
-    for k, r in enumerate(rows):
+    for r, line in zip(rows, lines, strict=True):
         if len(r) != 2:
-            raise refusal(el, f"row {k + 1} has {len(r)} numbers: neither a 1-D table "
-                          "(2 per row) nor a 2-D one (column breakpoints, then one more "
-                          "per row)", "2 numbers per row (1-D) or a 2-D layout")
+            raise refusal(el, f"line {line}: {len(r)} numbers, neither a 1-D table row "
+                          "(2) nor a 2-D table (column breakpoints first, then one more "
+                          "number per row)", "2 numbers per row (1-D) or a 2-D layout")
     data = np.array(rows)
     _increasing(el, data[:, 0], "row")
     return Table1(x=data[:, 0].copy(), y=data[:, 1].copy())

@@ -1,0 +1,242 @@
+"""The command maps u <-> normalized commands, the physical ranges and the FCS kinds.
+
+The c172p's derived maps must reproduce ``autopilot.limits`` (measured on JSBSim,
+docs/jsbsim-c172p.md "Commanding the surfaces"); every map is checked against
+JSBSim's surface positions; FCS variants (a switch, a deadband, gains, a function,
+an actuator with a rate limit) are translated and compared with JSBSim flying them.
+"""
+
+import numpy as np
+import pytest
+from aircraft_live import (
+    gear_of,
+    inputs_of,
+    live_state,
+    new_fdm,
+)
+
+from autopilot import limits
+from autopilot.aircraft import load
+from autopilot.aircraft.evaluate import values_from
+from autopilot.aircraft.locate import wheel_root
+from autopilot.errors import AutopilotError
+
+C172 = (wheel_root() / "aircraft" / "c172p" / "c172p.xml").read_text()
+ELEVATOR = ('<aerosurface_scale name="Elevator Control">\n'
+            "                <input>fcs/pitch-trim-sum</input>")
+
+
+def test_c172p_maps_reproduce_the_measured_gains_and_ranges():
+    ac = load("c172p")
+    de, da, dr = (ac.controls[ch] for ch in (1, 2, 3))
+    assert round(de.gains()[0], 4) == limits.ELEVATOR_DEG_PER_CMD_POS
+    assert round(de.gains()[1], 4) == limits.ELEVATOR_DEG_PER_CMD_NEG
+    assert round(da.gains()[0], 4) == limits.AILERON_DEG_PER_CMD_POS
+    assert round(da.gains()[1], 4) == limits.AILERON_DEG_PER_CMD_NEG
+    assert round(dr.gains()[0], 4) == limits.RUDDER_DEG_PER_CMD
+    lo, hi = ac.u_range()
+    assert np.array_equal(np.round(lo, 4), limits.PHYSICAL_U_MIN)
+    assert np.array_equal(np.round(hi, 4), limits.PHYSICAL_U_MAX)
+    # two pieces where the scale is asymmetric, one where it is not
+    assert len(de.cmd) == 3 and len(dr.cmd) == 2
+    assert ac.rate_limits() == [None, None, None, None]
+
+
+@pytest.mark.parametrize("name", ["c172p", "c182", "pa28", "J3Cub", "t6texan2", "737"])
+def test_map_and_inverse(name):
+    ac = load(name)
+    cmds = np.linspace(-1.0, 1.0, 41)
+    for ch in (1, 2, 3):
+        m = ac.controls[ch]
+        assert np.allclose(m.to_cmd(m.to_deg(cmds)), cmds, atol=1e-12)
+    u = ac.commands_to_u({"fcs/throttle-cmd-norm": 0.7, "fcs/elevator-cmd-norm": 0.3,
+                          "fcs/aileron-cmd-norm": -0.4, "fcs/rudder-cmd-norm": 0.2})
+    back = ac.u_to_commands(u)
+    assert back["fcs/elevator-cmd-norm"] == pytest.approx(0.3, abs=1e-12)
+    assert back["fcs/aileron-cmd-norm"] == pytest.approx(-0.4, abs=1e-12)
+    assert back["fcs/throttle-cmd-norm"] == 0.7
+
+
+@pytest.mark.parametrize("name", ["c172p", "c182", "pa28", "J3Cub", "t6texan2", "737"])
+def test_maps_match_jsbsims_surfaces_at_rest(name):
+    """At rest (no rates, no airspeed: zero feedback), a command gives JSBSim the
+    surface position the map gives (S-L signs: minus the left aileron)."""
+    ac = load(name)
+    fdm = new_fdm()
+    assert fdm.load_model(name)
+    fdm["ic/vt-fps"] = 0.0
+    fdm.run_ic()
+    for cmd in (-1.0, -0.45, 0.0, 0.3, 1.0):
+        for ch in (1, 2, 3):
+            fdm[ac.controls[ch].command] = cmd
+        fdm.run()
+        for ch, sign in ((1, 1.0), (2, -1.0), (3, 1.0)):
+            m = ac.controls[ch]
+            pos = fdm[m.surface.replace("-rad", "-deg")] if m.surface.endswith("-rad") \
+                else fdm[m.surface]
+            assert sign * pos == pytest.approx(float(m.to_deg(cmd)), abs=1e-9), (ch, cmd)
+
+
+def test_737_yaw_damper_is_static_feedback_outside_the_map():
+    """737: rudder = 0.35 rad x clip(command + r x gain(Mach)); the map is the
+    command's part, the model adds the yaw rate."""
+    ac = load("737")
+    m = ac.aero
+    dr = ac.controls[3]
+    assert dr.range_deg == pytest.approx((-20.0535228, 20.0535228))
+    props = {n: 0.0 for n in m.inputs + m.commands + m.propulsion}
+    props["velocities/mach"] = 0.4
+    props["fcs/rudder-cmd-norm"] = 0.1
+    base = values_from(m, props)["fcs/rudder-pos-rad"]
+    props["velocities/r-aero-rad_sec"] = 0.05
+    damped = values_from(m, props)["fcs/rudder-pos-rad"]
+    assert float(base) == pytest.approx(0.035)
+    assert float(damped - base) == pytest.approx(0.35 * 0.05)
+
+
+def test_f80c_stick_feel_is_taken_at_the_zero_state():
+    """F80C: the pitch command is scaled by a feel gain of Mach (1 at 0, 0.7 at 0.6);
+    the map is the zero-state one (the full 0.35 rad), the model keeps the gain."""
+    ac = load("F80C")
+    assert ac.controls[1].range_deg == pytest.approx((-20.0535228, 20.0535228))
+    m = ac.aero
+    props = {n: 0.0 for n in m.inputs + m.commands + m.propulsion}
+    props["fcs/elevator-cmd-norm"] = 1.0
+    props["velocities/mach"] = 0.6
+    assert float(values_from(m, props)["fcs/elevator-pos-rad"]) == pytest.approx(0.7 * 0.35)
+
+
+def _variant(tmp_path, name, pitch):
+    """A c172p whose pitch channel has ``pitch`` between its trim sum and its scale,
+    the scale reading ``fcs/pitch-out``."""
+    text = C172.replace(ELEVATOR, pitch + '\n            <aerosurface_scale name="Elevator '
+                        'Control">\n                <input>fcs/pitch-out</input>', 1)
+    d = tmp_path / name
+    d.mkdir()
+    (d / f"{name}.xml").write_text(text)
+    return d
+
+
+SWITCH = """<switch name="fcs/pitch-out">
+                <default value="fcs/pitch-trim-sum"/>
+                <test logic="AND" value="-fcs/pitch-trim-sum">
+                    fcs/flap-cmd-norm ge 0.5
+                    fcs/speedbrake-cmd-norm lt 0.5
+                </test>
+            </switch>"""
+
+KITCHEN = """<pure_gain name="fcs/pitch-gain">
+                <input>fcs/pitch-trim-sum</input>
+                <gain>0.8</gain>
+            </pure_gain>
+            <deadband name="fcs/pitch-dead">
+                <input>fcs/pitch-gain</input>
+                <width>0.1</width>
+                <gain>1.25</gain>
+            </deadband>
+            <scheduled_gain name="fcs/pitch-feel">
+                <input>fcs/pitch-dead</input>
+                <table>
+                    <independentVar>velocities/mach</independentVar>
+                    <tableData>
+                        0.0  1.0
+                        0.2  0.9
+                    </tableData>
+                </table>
+            </scheduled_gain>
+            <fcs_function name="fcs/pitch-shaped">
+                <input>fcs/pitch-feel</input>
+                <function>
+                    <sum><value>1.0</value><product><value>0.5</value>
+                    <property>aero/qbar-psf</property><value>0.0</value></product></sum>
+                </function>
+                <clipto><min>-0.9</min><max>0.95</max></clipto>
+            </fcs_function>
+            <switch name="fcs/pitch-out">
+                <default value="fcs/pitch-shaped"/>
+                <test value="0.0">
+                    velocities/mach gt 0.9
+                </test>
+            </switch>"""
+
+ACTUATOR = """<actuator name="fcs/pitch-out">
+                <input>fcs/pitch-trim-sum</input>
+                <rate_limit>2.0</rate_limit>
+            </actuator>"""
+
+
+def test_a_switch_on_the_configuration(tmp_path):
+    d = _variant(tmp_path, "switched", SWITCH)
+    normal = load(d)
+    reversed_ = load(d, configuration={"flaps_norm": 1.0})
+    both = load(d, configuration={"flaps_norm": 1.0, "speedbrake_norm": 1.0})
+    up = normal.controls[1].to_deg(1.0)
+    assert up == pytest.approx(22.9957, abs=1e-4)
+    assert reversed_.controls[1].to_deg(1.0) == pytest.approx(-27.9947, abs=1e-4)
+    assert both.controls[1].to_deg(1.0) == pytest.approx(up)
+    # JSBSim flies the same switch
+    fdm = new_fdm(tmp_path)
+    assert fdm.load_model("switched")
+    fdm.run_ic()
+    fdm["fcs/elevator-cmd-norm"] = 1.0
+    fdm["fcs/flap-cmd-norm"] = 1.0
+    fdm.run()
+    assert fdm["fcs/elevator-pos-deg"] == pytest.approx(-27.9947, abs=1e-4)
+
+
+def test_gains_deadband_function_and_switch_against_jsbsim(tmp_path):
+    d = _variant(tmp_path, "kitchen", KITCHEN)
+    ac = load(d)
+    m = ac.controls[1]
+    c172 = load("c172p").controls[1]
+    full, full_neg = float(c172.to_deg(1.0)), -float(c172.to_deg(-1.0))   # 23, 28 deg
+    # gain 0.8, deadband 0.1 wide (1.25 gain), feel 1 at Mach 0: flat within
+    # |cmd| <= 0.0625, then 23 x 1.25 x (0.8 cmd - 0.05), up to 0.9375 at cmd 1; the
+    # clip at -0.9 cuts the negative side short (-0.9 x 28 deg from cmd -0.9625)
+    assert m.to_deg(0.05) == 0.0
+    assert m.to_deg(0.5) == pytest.approx(full * 1.25 * (0.8 * 0.5 - 0.05), rel=1e-12)
+    assert m.range_deg == pytest.approx((-0.9 * full_neg, 0.9375 * full), rel=1e-12)
+    assert m.to_deg(-0.9625) == pytest.approx(-0.9 * full_neg, rel=1e-12)
+    deg, cmd = m.inverse_knots()
+    assert np.all(np.diff(deg) > 0)
+    assert 0.0 in deg and cmd[list(deg).index(0.0)] == 0.0     # the flat collapsed
+    fdm = live_state("kitchen", 1000, 45, frozen=gear_of(ac), aircraft_dir=tmp_path)
+    vals = values_from(ac.aero, inputs_of(ac.aero, fdm))
+    for name in ("fcs/pitch-gain", "fcs/pitch-dead", "fcs/pitch-feel", "fcs/pitch-shaped",
+                 "fcs/pitch-out", "fcs/elevator-pos-rad"):
+        assert float(vals[name]) == pytest.approx(fdm[name], rel=1e-12, abs=1e-15), name
+
+
+def test_an_actuator_with_a_rate_limit_is_static_with_a_rate_bound(tmp_path):
+    ac = load(_variant(tmp_path, "actuated", ACTUATOR))
+    # 2 per second of normalized command: 2 x 22.9957 deg/s on the slower side
+    full = float(load("c172p").controls[1].to_deg(1.0))
+    assert ac.rate_limits()[1] == pytest.approx(2.0 * full, rel=1e-12)
+    assert ac.rate_limits()[2] is None
+
+
+def test_configuration_keys(tmp_path):
+    c = load("c172p", configuration={"flaps_deg": 10})
+    assert c.frozen["fcs/flap-cmd-norm"] == pytest.approx(1.0 / 3.0)
+    assert load("737", configuration={"gear_down": True}).frozen["gear/gear-pos-norm"] == 1.0
+    assert load("737").frozen["gear/gear-pos-norm"] == 0.0        # retractable: up
+    assert load("c172p").frozen["gear/gear-pos-norm"] == 1.0      # fixed gear
+    with pytest.raises(AutopilotError, match="unknown key 'flapz'; allowed: flaps_norm"):
+        load("c172p", configuration={"flapz": 1})
+    with pytest.raises(AutopilotError, match="outside the flaps' range; allowed: 0 to 30"):
+        load("c172p", configuration={"flaps_deg": 45})
+    with pytest.raises(AutopilotError, match="'ten' is not a number"):
+        load("c172p", configuration={"flaps_deg": "ten"})
+
+
+def test_flaps_change_the_model(tmp_path):
+    """c172p with flaps 10 deg: the flap drag and lift terms appear (JSBSim's tables
+    at 10 deg: CDDf 0.007)."""
+    up, down = load("c172p"), load("c172p", configuration={"flaps_deg": 10})
+    assert float(up.aero.values["aero/coefficient/CDDf"].value) == 0.0
+    m = down.aero
+    props = {n: 0.0 for n in m.inputs + m.commands + m.propulsion}
+    props["aero/qbar-psf"] = 10.0
+    props["aero/h_b-mac-ft"] = 5.0
+    v = values_from(m, props)
+    assert float(v["aero/coefficient/CDDf"]) == pytest.approx(10.0 * 174.0 * 0.007)
