@@ -18,6 +18,7 @@ import jsbsim
 import numpy as np
 import pytest
 
+from autopilot.aircraft import vocabulary as voc
 from autopilot.aircraft.units import PSF_PER_PA, SLUGFT3_PER_KGM3
 from autopilot.jsbsim_props import (
     ALPHA_RAD,
@@ -28,6 +29,7 @@ from autopilot.jsbsim_props import (
     FCS_PITCH_TRIM_CMD_NORM,
     FCS_ROLL_TRIM_CMD_NORM,
     FCS_RUDDER_CMD_NORM,
+    FCS_THROTTLE_CMD_NORM,
     FCS_YAW_TRIM_CMD_NORM,
     H_SL_M,
     IC_GAMMA_DEG,
@@ -46,12 +48,9 @@ from autopilot.jsbsim_props import (
 )
 
 FT = 0.3048
-GEAR = ("gear/gear-cmd-norm", "gear/gear-pos-norm")
-ATM_RHO = "atmosphere/rho-slugs_ft3"
-ATM_T_R = "atmosphere/T-R"
-ATM_A_FPS = "atmosphere/a-fps"
-ATM_P = "atmosphere/P-psf"
-CL_SQUARED = "aero/cl-squared"
+GEAR = (voc.GEAR_CMD, voc.GEAR_POS)
+CL_SQUARED = voc.CL_SQUARED
+ATM_RHO, ATM_P, ATM_T_R, ATM_A_FPS = voc.ATM_RHO, voc.ATM_P, voc.ATM_T_R, voc.ATM_A_FPS
 FORCES = ("forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs")
 MOMENTS = ("moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft")
 KICK = {FCS_ELEVATOR_CMD_NORM: 0.05, FCS_AILERON_CMD_NORM: 0.1, FCS_RUDDER_CMD_NORM: 0.08}
@@ -91,7 +90,7 @@ def live_state(name, h_m, vt_mps, frozen=None, aircraft_dir=None, frozen_frames=
     try:
         fdm.do_trim(1)
     except jsbsim.TrimFailureError:
-        fdm["fcs/throttle-cmd-norm"] = 0.6
+        fdm[FCS_THROTTLE_CMD_NORM] = 0.6
     for cmd, trim in TRIMS:
         fdm[cmd] = fdm[cmd] + fdm[trim]
         fdm[trim] = 0.0

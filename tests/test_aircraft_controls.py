@@ -17,10 +17,24 @@ from aircraft_live import (
 
 from autopilot import limits
 from autopilot.aircraft import load
+from autopilot.aircraft import vocabulary as voc
 from autopilot.aircraft.evaluate import values_from
 from autopilot.aircraft.locate import wheel_root
 from autopilot.errors import AutopilotError
+from autopilot.jsbsim_props import (
+    FCS_AILERON_CMD_NORM,
+    FCS_ELEVATOR_CMD_NORM,
+    FCS_ELEVATOR_POS_DEG,
+    FCS_RUDDER_CMD_NORM,
+    FCS_THROTTLE_CMD_NORM,
+)
 
+ELEV_CMD, AIL_CMD = FCS_ELEVATOR_CMD_NORM, FCS_AILERON_CMD_NORM
+RUD_CMD, THR_CMD, ELEV_DEG = FCS_RUDDER_CMD_NORM, FCS_THROTTLE_CMD_NORM, FCS_ELEVATOR_POS_DEG
+#: the FCS outputs and inputs these tests read (JSBSim names, FGFCS / FGAuxiliary)
+MACH, R_AERO = "velocities/mach", "velocities/r-aero-rad_sec"
+ELEVATOR_RAD, RUDDER_RAD = "fcs/elevator-pos-rad", "fcs/rudder-pos-rad"
+CDDF = "aero/coefficient/CDDf"
 C172 = (wheel_root() / "aircraft" / "c172p" / "c172p.xml").read_text()
 ELEVATOR = ('<aerosurface_scale name="Elevator Control">\n'
             "                <input>fcs/pitch-trim-sum</input>")
@@ -49,12 +63,12 @@ def test_map_and_inverse(name):
     for ch in (1, 2, 3):
         m = ac.controls[ch]
         assert np.allclose(m.to_cmd(m.to_deg(cmds)), cmds, atol=1e-12)
-    u = ac.commands_to_u({"fcs/throttle-cmd-norm": 0.7, "fcs/elevator-cmd-norm": 0.3,
-                          "fcs/aileron-cmd-norm": -0.4, "fcs/rudder-cmd-norm": 0.2})
+    u = ac.commands_to_u({THR_CMD: 0.7, ELEV_CMD: 0.3,
+                          AIL_CMD: -0.4, RUD_CMD: 0.2})
     back = ac.u_to_commands(u)
-    assert back["fcs/elevator-cmd-norm"] == pytest.approx(0.3, abs=1e-12)
-    assert back["fcs/aileron-cmd-norm"] == pytest.approx(-0.4, abs=1e-12)
-    assert back["fcs/throttle-cmd-norm"] == 0.7
+    assert back[ELEV_CMD] == pytest.approx(0.3, abs=1e-12)
+    assert back[AIL_CMD] == pytest.approx(-0.4, abs=1e-12)
+    assert back[THR_CMD] == 0.7
 
 
 @pytest.mark.parametrize("name", ["c172p", "c182", "pa28", "J3Cub", "t6texan2", "737"])
@@ -85,11 +99,11 @@ def test_737_yaw_damper_is_static_feedback_outside_the_map():
     dr = ac.controls[3]
     assert dr.range_deg == pytest.approx((-20.0535228, 20.0535228))
     props = {n: 0.0 for n in m.inputs + m.commands + m.propulsion}
-    props["velocities/mach"] = 0.4
-    props["fcs/rudder-cmd-norm"] = 0.1
-    base = values_from(m, props)["fcs/rudder-pos-rad"]
-    props["velocities/r-aero-rad_sec"] = 0.05
-    damped = values_from(m, props)["fcs/rudder-pos-rad"]
+    props[MACH] = 0.4
+    props[RUD_CMD] = 0.1
+    base = values_from(m, props)[RUDDER_RAD]
+    props[R_AERO] = 0.05
+    damped = values_from(m, props)[RUDDER_RAD]
     assert float(base) == pytest.approx(0.035)
     assert float(damped - base) == pytest.approx(0.35 * 0.05)
 
@@ -101,9 +115,9 @@ def test_f80c_stick_feel_is_taken_at_the_zero_state():
     assert ac.controls[1].range_deg == pytest.approx((-20.0535228, 20.0535228))
     m = ac.aero
     props = {n: 0.0 for n in m.inputs + m.commands + m.propulsion}
-    props["fcs/elevator-cmd-norm"] = 1.0
-    props["velocities/mach"] = 0.6
-    assert float(values_from(m, props)["fcs/elevator-pos-rad"]) == pytest.approx(0.7 * 0.35)
+    props[ELEV_CMD] = 1.0
+    props[MACH] = 0.6
+    assert float(values_from(m, props)[ELEVATOR_RAD]) == pytest.approx(0.7 * 0.35)
 
 
 def _variant(tmp_path, name, pitch):
@@ -178,10 +192,10 @@ def test_a_switch_on_the_configuration(tmp_path):
     fdm = new_fdm(tmp_path)
     assert fdm.load_model("switched")
     fdm.run_ic()
-    fdm["fcs/elevator-cmd-norm"] = 1.0
-    fdm["fcs/flap-cmd-norm"] = 1.0
+    fdm[ELEV_CMD] = 1.0
+    fdm[voc.FLAP_CMD] = 1.0
     fdm.run()
-    assert fdm["fcs/elevator-pos-deg"] == pytest.approx(-27.9947, abs=1e-4)
+    assert fdm[ELEV_DEG] == pytest.approx(-27.9947, abs=1e-4)
 
 
 def test_gains_deadband_function_and_switch_against_jsbsim(tmp_path):
@@ -203,7 +217,7 @@ def test_gains_deadband_function_and_switch_against_jsbsim(tmp_path):
     fdm = live_state("kitchen", 1000, 45, frozen=gear_of(ac), aircraft_dir=tmp_path)
     vals = values_from(ac.aero, inputs_of(ac.aero, fdm))
     for name in ("fcs/pitch-gain", "fcs/pitch-dead", "fcs/pitch-feel", "fcs/pitch-shaped",
-                 "fcs/pitch-out", "fcs/elevator-pos-rad"):
+                 "fcs/pitch-out", ELEVATOR_RAD):
         assert float(vals[name]) == pytest.approx(fdm[name], rel=1e-12, abs=1e-15), name
 
 
@@ -217,10 +231,10 @@ def test_an_actuator_with_a_rate_limit_is_static_with_a_rate_bound(tmp_path):
 
 def test_configuration_keys(tmp_path):
     c = load("c172p", configuration={"flaps_deg": 10})
-    assert c.frozen["fcs/flap-cmd-norm"] == pytest.approx(1.0 / 3.0)
-    assert load("737", configuration={"gear_down": True}).frozen["gear/gear-pos-norm"] == 1.0
-    assert load("737").frozen["gear/gear-pos-norm"] == 0.0        # retractable: up
-    assert load("c172p").frozen["gear/gear-pos-norm"] == 1.0      # fixed gear
+    assert c.frozen[voc.FLAP_CMD] == pytest.approx(1.0 / 3.0)
+    assert load("737", configuration={"gear_down": True}).frozen[voc.GEAR_POS] == 1.0
+    assert load("737").frozen[voc.GEAR_POS] == 0.0        # retractable: up
+    assert load("c172p").frozen[voc.GEAR_POS] == 1.0      # fixed gear
     with pytest.raises(AutopilotError, match="unknown key 'flapz'; allowed: flaps_norm"):
         load("c172p", configuration={"flapz": 1})
     with pytest.raises(AutopilotError, match="outside the flaps' range; allowed: 0 to 30"):
@@ -233,10 +247,10 @@ def test_flaps_change_the_model(tmp_path):
     """c172p with flaps 10 deg: the flap drag and lift terms appear (JSBSim's tables
     at 10 deg: CDDf 0.007)."""
     up, down = load("c172p"), load("c172p", configuration={"flaps_deg": 10})
-    assert float(up.aero.values["aero/coefficient/CDDf"].value) == 0.0
+    assert float(up.aero.values[CDDF].value) == 0.0
     m = down.aero
     props = {n: 0.0 for n in m.inputs + m.commands + m.propulsion}
-    props["aero/qbar-psf"] = 10.0
-    props["aero/h_b-mac-ft"] = 5.0
+    props[voc.QBAR_PSF] = 10.0
+    props[voc.HB_MAC_FT] = 5.0
     v = values_from(m, props)
-    assert float(v["aero/coefficient/CDDf"]) == pytest.approx(10.0 * 174.0 * 0.007)
+    assert float(v[CDDF]) == pytest.approx(10.0 * 174.0 * 0.007)

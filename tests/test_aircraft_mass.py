@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from aircraft_live import new_fdm
 
+from autopilot.aircraft import vocabulary as voc
 from autopilot.aircraft.aircraft import aircraft_constants
 from autopilot.aircraft.definition import read_definition
 from autopilot.aircraft.locate import locate
@@ -21,6 +22,7 @@ from autopilot.jsbsim_props import (
     INERTIA_CG_X_IN,
     INERTIA_CG_Y_IN,
     INERTIA_CG_Z_IN,
+    INERTIA_IYY_SLUGS_FT2,
     INERTIA_WEIGHT_LBS,
 )
 
@@ -31,8 +33,8 @@ AIRCRAFT = ["c172p", "c182", "pa28", "J3Cub", "t6texan2", "737", "A320", "f16", 
             "Shuttle", "T37", "T38", "X15", "XB-70", "ah1s", "c172r", "c172x", "f15",
             "f22", "global5000", "minisgs", "p51d", "paraglider", "pc7", "pogo-jsbsim",
             "sgs126", "sgs233", "wrightFlyer1903", "x24b"]
-INERTIA = ("inertia/ixx-slugs_ft2", "inertia/iyy-slugs_ft2", "inertia/izz-slugs_ft2",
-           "inertia/ixy-slugs_ft2", "inertia/ixz-slugs_ft2", "inertia/iyz-slugs_ft2")
+INERTIA = (voc.INERTIA_IXX_SLUGS_FT2, INERTIA_IYY_SLUGS_FT2, voc.INERTIA_IZZ_SLUGS_FT2,
+           voc.INERTIA_IXY_SLUGS_FT2, voc.INERTIA_IXZ_SLUGS_FT2, voc.INERTIA_IYZ_SLUGS_FT2)
 
 
 @pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")  # get_J's np.matrix

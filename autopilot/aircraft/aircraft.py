@@ -14,6 +14,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import AutopilotError
+from ..jsbsim_props import (
+    INERTIA_CG_X_IN,
+    INERTIA_CG_Y_IN,
+    INERTIA_CG_Z_IN,
+    INERTIA_IYY_SLUGS_FT2,
+    INERTIA_WEIGHT_LBS,
+)
 from .aero import read_aerodynamics
 from .cache import compiled_aero
 from .definition import Definition, read_definition
@@ -24,10 +31,22 @@ from .mass import MassProperties, read_mass
 from .metrics import Metrics, read_metrics, structural_to_body_ft
 from .model import AeroModel, build_aero
 from .resolve import Resolver
-from .units import PSF_PER_PA, SLUGFT3_PER_KGM3
+from .units import LBTOSLUG, PSF_PER_PA, SLUGFT3_PER_KGM3
 from .vocabulary import (
+    FLAP_CMD,
+    FLAP_POS_DEG,
+    GEAR_CMD,
+    GEAR_POS,
+    INERTIA_EMPTY_WEIGHT_LBS,
+    INERTIA_IXX_SLUGS_FT2,
+    INERTIA_IXY_SLUGS_FT2,
+    INERTIA_IXZ_SLUGS_FT2,
+    INERTIA_IYZ_SLUGS_FT2,
+    INERTIA_IZZ_SLUGS_FT2,
+    INERTIA_MASS_SLUGS,
     NAMED_CONFIGURATION,
     SPECIAL_CONFIGURATION,
+    THROTTLE_CMD,
     fcs_defaults,
 )
 from .xmltree import include, refusal
@@ -62,14 +81,14 @@ def aircraft_constants(metrics: Metrics, mass: MassProperties) -> dict[str, floa
     out = metrics.properties()
     J = mass.J_slugft2
     out.update({
-        "inertia/weight-lbs": mass.weight_lbs,
-        "inertia/mass-slugs": mass.weight_lbs / 32.174049,
-        "inertia/empty-weight-lbs": mass.empty_weight_lbs,
-        "inertia/cg-x-in": mass.cg_in[0], "inertia/cg-y-in": mass.cg_in[1],
-        "inertia/cg-z-in": mass.cg_in[2],
-        "inertia/ixx-slugs_ft2": J[0, 0], "inertia/iyy-slugs_ft2": J[1, 1],
-        "inertia/izz-slugs_ft2": J[2, 2], "inertia/ixy-slugs_ft2": -J[0, 1],
-        "inertia/ixz-slugs_ft2": J[0, 2], "inertia/iyz-slugs_ft2": -J[1, 2],
+        INERTIA_WEIGHT_LBS: mass.weight_lbs,
+        INERTIA_MASS_SLUGS: mass.weight_lbs * LBTOSLUG,
+        INERTIA_EMPTY_WEIGHT_LBS: mass.empty_weight_lbs,
+        INERTIA_CG_X_IN: mass.cg_in[0], INERTIA_CG_Y_IN: mass.cg_in[1],
+        INERTIA_CG_Z_IN: mass.cg_in[2],
+        INERTIA_IXX_SLUGS_FT2: J[0, 0], INERTIA_IYY_SLUGS_FT2: J[1, 1],
+        INERTIA_IZZ_SLUGS_FT2: J[2, 2], INERTIA_IXY_SLUGS_FT2: -J[0, 1],
+        INERTIA_IXZ_SLUGS_FT2: J[0, 2], INERTIA_IYZ_SLUGS_FT2: -J[1, 2],
     })
     return out
 
@@ -130,7 +149,7 @@ class Aircraft:
     def u_to_commands(self, u) -> dict[str, float]:
         """Normalized commands of controls u (throttle, elevator, aileron, rudder)."""
         u = np.asarray(u, dtype=float)
-        out = {"fcs/throttle-cmd-norm": float(u[0])}
+        out = {THROTTLE_CMD: float(u[0])}
         for ch in (1, 2, 3):
             m = self.controls[ch]
             out[m.command] = float(m.to_cmd(u[ch]))
@@ -138,7 +157,7 @@ class Aircraft:
 
     def commands_to_u(self, commands: dict) -> np.ndarray:
         """Controls u from normalized commands (the inverse of ``u_to_commands``)."""
-        u = [float(commands.get("fcs/throttle-cmd-norm", 0.0))]
+        u = [float(commands.get(THROTTLE_CMD, 0.0))]
         for ch in (1, 2, 3):
             m = self.controls[ch]
             u.append(float(m.to_deg(commands.get(m.command, 0.0))))
@@ -175,7 +194,7 @@ def _configuration(config, resolver_factory, defaults: dict) -> dict:
         if key in NAMED_CONFIGURATION:
             out[NAMED_CONFIGURATION[key]] = v
         elif key == "gear_down":
-            out["gear/gear-cmd-norm"] = out["gear/gear-pos-norm"] = 1.0 if v else 0.0
+            out[GEAR_CMD] = out[GEAR_POS] = 1.0 if v else 0.0
         elif key == "flaps_deg":
             out.update(resolver_factory("flaps_deg", v))
         elif "/" in key:
@@ -257,18 +276,18 @@ def load(spec, configuration: dict | None = None, fcs: bool = True) -> Aircraft:
 def _flaps_config(resolver: Resolver, deg: float, end: int) -> dict:
     """The flap command that puts ``fcs/flap-pos-deg`` at ``deg`` (bisection on the
     FCS's flap path), or the position itself when no component computes it."""
-    target = "fcs/flap-pos-deg"
+    target = FLAP_POS_DEG
     if target not in resolver.by_name:
         return {target: deg}
 
     def pos(cmd):
         r = Resolver([w for ws in resolver.by_name.values() for w in ws],
-                     resolver.constants, {"fcs/flap-cmd-norm": cmd}, resolver.defaults,
+                     resolver.constants, {FLAP_CMD: cmd}, resolver.defaults,
                      resolver.declared, resolver.n_engines)
         v = r.read(target, end, None)
         if not hasattr(v, "value"):
             raise AutopilotError(f"configuration flaps_deg: {target} does not follow "
-                                 "fcs/flap-cmd-norm alone; allowed: flaps_norm")
+                                 f"{FLAP_CMD} alone; allowed: flaps_norm")
         return v.value
 
     lo, hi = pos(0.0), pos(1.0)
@@ -282,7 +301,7 @@ def _flaps_config(resolver: Resolver, deg: float, end: int) -> dict:
             a = m
         else:
             b = m
-    return {"fcs/flap-cmd-norm": 0.5 * (a + b)}
+    return {FLAP_CMD: 0.5 * (a + b)}
 
 
 __all__ = ["Aircraft", "load"]

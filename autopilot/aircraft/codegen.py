@@ -33,7 +33,7 @@ from .ops import OPS
 from .resolve import CMD, DEF, EXT, IN, PROP
 from .tables import Table1, Table2, TableN
 from .units import N_PER_LBF, NM_PER_LBFFT
-from .vocabulary import BASE, STATE_INPUTS, THROTTLE_CMD
+from .vocabulary import BASE, HB_MAC_FT, QBAR_PSF, STATE_INPUTS, THROTTLE_CMD
 from .xmltree import refusal
 
 
@@ -154,7 +154,7 @@ def _body(g: Generator) -> list[str]:
     lines += ["atm_rho = atm[0]", "atm_p = atm[1]", "atm_T = atm[2]", "atm_a = atm[3]"]
     lines += [f"{n} = {g.fill(f)}" for n, f in BASE]
     for name in m.inputs:
-        if name == HB_MAC and _saturating_keys(m, IN + name):
+        if name == HB_MAC_FT and _saturating_keys(m, IN + name):
             lines += _ground_effect_shortcut(g, _saturating_keys(m, IN + name))
         elif name in STATE_INPUTS:
             lines.append(f"{g.names[IN + name]} = {g.fill(STATE_INPUTS[name])}"
@@ -174,7 +174,7 @@ def _body(g: Generator) -> list[str]:
         if stage == "clsq":
             lines.append(f"cl0 = {g.expr(m.cl[0])}")
             lines.append(f"cl1 = {g.expr(m.cl[1])}")
-            q = g.names[IN + "aero/qbar-psf"]
+            q = g.names[IN + QBAR_PSF]
             lines.append(f"clsq0 = cl0 * cl0 if {q} > 1.0 else 0.0")
             lines.append(f"clsq1 = 2.0 * cl0 * cl1 if {q} > 1.0 else 0.0")
             continue
@@ -189,7 +189,7 @@ def _body(g: Generator) -> list[str]:
     return lines
 
 
-HB_MAC = "aero/h_b-mac-ft"
+
 
 
 def _saturating_keys(model, name: str) -> float | None:
@@ -223,12 +223,12 @@ def _ground_effect_shortcut(g: Generator, hsat: float) -> list[str]:
     four sines and cosines of the exact formula are skipped (identical results).
     """
     m = g.model
-    var = g.names[IN + HB_MAC]
+    var = g.names[IN + HB_MAC_FT]
     rn = g.pool.number(float(np.linalg.norm(m.rp_body_ft)))
     b = g.pool.number(m.constants["b"])
-    return [f"{var} = (h_ft - {rn}) / {b}  # {HB_MAC}: a lower bound, far from the ground",
+    return [f"{var} = (h_ft - {rn}) / {b}  # {HB_MAC_FT}: a lower bound, far from the ground",
             f"if {var} < {g.pool.number(hsat)}:",
-            f"    {var} = {g.fill(STATE_INPUTS[HB_MAC])}"]
+            f"    {var} = {g.fill(STATE_INPUTS[HB_MAC_FT])}"]
 
 
 def _assembly(g: Generator) -> list[str]:

@@ -21,6 +21,7 @@ from .ir import Const, Expr, Lookup, Op, Ref
 from .resolve import CMD, DEF, EXT, IN, PROP
 from .tables import evaluate as eval_table
 from .units import N_PER_LBF, NM_PER_LBFFT
+from .vocabulary import CL_SQUARED
 
 #: the ``M.`` namespace of the input formulas, in numpy
 NP_MATH = SimpleNamespace(sqrt=np.sqrt, sin=np.sin, cos=np.cos, atan2=np.arctan2,
@@ -77,9 +78,9 @@ def definitions(model, env: dict, adot=None) -> dict:
     does not give ``in:aero/cl-squared``; given, it is used as it is (JSBSim's value).
     """
     env = dict(env)
-    given_clsq = IN + "aero/cl-squared" in env
+    given_clsq = IN + CL_SQUARED in env
     if given_clsq:
-        env[CLSQ0] = env[IN + "aero/cl-squared"]
+        env[CLSQ0] = env[IN + CL_SQUARED]
         env[CLSQ1] = np.zeros_like(np.asarray(env[CLSQ0], dtype=float))
     for stage in model.stages():
         if stage == "clsq":

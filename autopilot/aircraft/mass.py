@@ -187,10 +187,8 @@ def read_mass(mass_balance: Node, propulsion: Node | None) -> MassProperties:
     empty = child_value(mass_balance, "emptywt", "LBS", 0.0)
     cg_el = next((e for e in mass_balance.findall("location") if e.get("name") == "CG"),
                  None)
-    if cg_el is None:
-        raise refusal(mass_balance, "no <location name=\"CG\"> (the empty CG)",
-                      "<location name=\"CG\" unit=\"IN\"> with x, y, z")
-    base_cg = triplet(cg_el, "IN")
+    # without one, JSBSim puts the empty CG at the structural origin
+    base_cg = triplet(cg_el, "IN") if cg_el is not None else (0.0, 0.0, 0.0)
     pms = tuple(_point_mass(e) for e in mass_balance.findall("pointmass"))
     tanks = tuple(_tank(e) for e in propulsion.findall("tank")) if propulsion else ()
     weight = empty + sum(t.contents_lbs for t in tanks) + sum(p.weight_lbs for p in pms)

@@ -17,7 +17,7 @@ from .affine import Splitter
 from .controls import command_maps
 from .ir import Const, Expr, Ref, const, op
 from .resolve import CMD, DEF, EXT, IN, PROP, Resolver, dependencies
-from .vocabulary import BASE, CL_SQUARED, STATE_INPUTS, THROTTLE_CMD
+from .vocabulary import BASE, CL_SQUARED, QBAR_PSF, STATE_INPUTS, THROTTLE_CMD
 from .xmltree import refusal
 
 
@@ -191,9 +191,9 @@ def build_aero(aero: Aerodynamics, resolver: Resolver, rp_body_ft, chord_ft: flo
     cl, before = None, ()
     if IN + CL_SQUARED in resolver.used:
         lift0, lift1 = _lift_coefficient(aero, terms, defs, splitter)
-        qs = op("product", [Ref(name=IN + "aero/qbar-psf"), const(constants["S"])])
+        qs = op("product", [Ref(name=IN + QBAR_PSF), const(constants["S"])])
         cl = (op("quotient", [lift0, qs]), op("quotient", [lift1, qs]))
-        resolver.used.add(IN + "aero/qbar-psf")
+        resolver.used.add(IN + QBAR_PSF)
         need = dependencies(op("sum", [cl[0], cl[1]]), defs)
         before = tuple(k[len(DEF):] for k in need if k.startswith(DEF))
     used = resolver.used

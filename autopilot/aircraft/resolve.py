@@ -189,8 +189,13 @@ class Resolver:
         if w.error is not None:
             raise w.error
         if w in self._stack:
-            chain = " -> ".join(x.names[0] for x in self._stack[self._stack.index(w):])
-            raise refusal(w.node, f"circular definition: {chain} -> {w.names[0]}",
+            loop = self._stack[self._stack.index(w):]
+            chain = " -> ".join(x.names[0] for x in loop) + f" -> {w.names[0]}"
+            dyn = next((x for x in loop if x.dynamic), None)
+            if dyn is not None:
+                raise refusal(dyn.node, f"{dyn.dynamic} in a feedback loop ({chain}); the "
+                              "model has no state for it", "static components")
+            raise refusal(w.node, f"circular definition: {chain}",
                           "definitions without cycles")
         if w.expr is None:
             raise refusal(w.node, f"{w.dynamic or 'no static value'}; the model has no "

@@ -26,6 +26,7 @@ rates and the air-relative velocities the body velocities), over flat ground at
 
 from __future__ import annotations
 
+from ..jsbsim_props import ATM_P_PSF
 from .units import RADTODEG
 
 #: Sutherland's law as JSBSim's atmosphere has it (FGAtmosphere.h): slug/(s ft R^0.5), R
@@ -59,9 +60,29 @@ BASE = (
 
 _DEG = repr(RADTODEG)
 
+# -- names the translator's own code uses (each spelled once) -----------------------
+QBAR_PSF = "aero/qbar-psf"
+ATM_RHO = "atmosphere/rho-slugs_ft3"
+ATM_P = ATM_P_PSF
+ATM_T_R = "atmosphere/T-R"
+ATM_A_FPS = "atmosphere/a-fps"
+HB_MAC_FT = "aero/h_b-mac-ft"
+FLAP_CMD = "fcs/flap-cmd-norm"
+FLAP_POS_DEG = "fcs/flap-pos-deg"
+GEAR_CMD = "gear/gear-cmd-norm"
+GEAR_POS = "gear/gear-pos-norm"
+#: inertia/* properties beyond autopilot.jsbsim_props' (FGMassBalance::bind)
+INERTIA_MASS_SLUGS = "inertia/mass-slugs"
+INERTIA_EMPTY_WEIGHT_LBS = "inertia/empty-weight-lbs"
+INERTIA_IXX_SLUGS_FT2 = "inertia/ixx-slugs_ft2"
+INERTIA_IZZ_SLUGS_FT2 = "inertia/izz-slugs_ft2"
+INERTIA_IXY_SLUGS_FT2 = "inertia/ixy-slugs_ft2"
+INERTIA_IXZ_SLUGS_FT2 = "inertia/ixz-slugs_ft2"
+INERTIA_IYZ_SLUGS_FT2 = "inertia/iyz-slugs_ft2"
+
 #: the properties computed from the state: name -> formula of BASE
 STATE_INPUTS = {
-    "aero/qbar-psf": "qbar",
+    QBAR_PSF: "qbar",
     "aero/qbarUW-psf": "0.5 * rho * (u_fps * u_fps + w_fps * w_fps)",
     "aero/qbarUV-psf": "0.5 * rho * (u_fps * u_fps + v_fps * v_fps)",
     "aero/qbar-area": "{S} * qbar",
@@ -75,7 +96,7 @@ STATE_INPUTS = {
     "aero/bi2vel": "{b} * half_inv_vt",
     "aero/ci2vel": "{c} * half_inv_vt",
     "aero/h_b-cg-ft": "h_ft / {b}",
-    "aero/h_b-mac-ft": ("(h_ft - (-M.sin(theta) * {rx} + M.sin(phi) * M.cos(theta) * {ry}"
+    HB_MAC_FT: ("(h_ft - (-M.sin(theta) * {rx} + M.sin(phi) * M.cos(theta) * {ry}"
                         " + M.cos(phi) * M.cos(theta) * {rz})) / {b}"),
     "aero/Re": (f"vt_fps * {{c}} * rho * ({SUTHERLAND_T_R!r} + T_R) / "
                 f"({SUTHERLAND_BETA!r} * T_R * M.sqrt(T_R))"),
@@ -117,8 +138,7 @@ STATE_INPUTS = {
     "attitude/psi-deg": f"psi * {_DEG}",
     "position/h-sl-ft": "h_ft", "position/h-sl-meters": "h_m",
     "position/h-agl-ft": "h_ft",
-    "atmosphere/rho-slugs_ft3": "rho", "atmosphere/P-psf": "P_psf",
-    "atmosphere/T-R": "T_R", "atmosphere/a-fps": "a_fps",
+    ATM_RHO: "rho", ATM_P: "P_psf", ATM_T_R: "T_R", ATM_A_FPS: "a_fps",
     "flight-path/gamma-rad": ("M.asin((u_fps * M.sin(theta) - v_fps * M.sin(phi) * "
                               "M.cos(theta) - w_fps * M.cos(phi) * M.cos(theta)) / vt_fps)"),
 }
@@ -173,13 +193,13 @@ def fcs_defaults(retractable_gear: bool, n_engines: int) -> dict[str, float]:
         hysteresis 0 (the pre-stall branch), mixture, advance and feather commands 1.
     """
     out = {"fcs/pitch-trim-cmd-norm": 0.0, "fcs/roll-trim-cmd-norm": 0.0,
-           "fcs/yaw-trim-cmd-norm": 0.0, "fcs/flap-cmd-norm": 0.0,
+           "fcs/yaw-trim-cmd-norm": 0.0, FLAP_CMD: 0.0,
            "fcs/speedbrake-cmd-norm": 0.0, "fcs/spoiler-cmd-norm": 0.0,
            "fcs/left-brake-cmd-norm": 0.0, "fcs/right-brake-cmd-norm": 0.0,
            "fcs/center-brake-cmd-norm": 0.0, "gear/tailhook-pos-norm": 0.0,
            "fcs/wing-fold-pos-norm": 0.0, "aero/stall-hyst-norm": 0.0}
     gear = 0.0 if retractable_gear else 1.0
-    out["gear/gear-cmd-norm"] = out["gear/gear-pos-norm"] = gear
+    out[GEAR_CMD] = out[GEAR_POS] = gear
     for g in _GROUPS:
         for form in ("rad", "deg", "norm"):
             out[f"fcs/{g}-pos-{form}"] = 0.0
@@ -194,7 +214,7 @@ def fcs_defaults(retractable_gear: bool, n_engines: int) -> dict[str, float]:
 
 #: configuration keys a mission may give, and the property each sets
 NAMED_CONFIGURATION = {
-    "flaps_norm": "fcs/flap-cmd-norm",
+    "flaps_norm": FLAP_CMD,
     "speedbrake_norm": "fcs/speedbrake-cmd-norm",
     "spoiler_norm": "fcs/spoiler-cmd-norm",
     "stall_hyst": "aero/stall-hyst-norm",
