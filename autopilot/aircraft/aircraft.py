@@ -232,11 +232,10 @@ def load(spec, configuration: dict | None = None, fcs: bool = True) -> Aircraft:
     """
     files = locate(spec)
     d = read_definition(files)
-    for tag in ("buoyant_forces", "external_reactions"):
-        el = d.root.find(tag)
-        if el is not None and tag == "buoyant_forces":
-            raise refusal(el, "lighter-than-air forces (gas cells) are not modelled",
-                          "fixed-wing aircraft")
+    gas = d.root.find("buoyant_forces")
+    if gas is not None:
+        raise refusal(gas, "lighter-than-air forces (gas cells) are not modelled",
+                      "fixed-wing aircraft")
     if d.aerodynamics is None:
         raise refusal(d.root, "no <aerodynamics> section", "<aerodynamics>")
     metrics = read_metrics(d.metrics)

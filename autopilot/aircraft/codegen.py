@@ -179,13 +179,11 @@ def _body(g: Generator) -> list[str]:
             lines.append(f"clsq1 = 2.0 * cl0 * cl1 if {q} > 1.0 else 0.0")
             continue
         e0, e1 = m.split_defs[stage]
-        w = m.defs[stage]
         name = g.names[DEF + stage]
         label = stage.rsplit("@", 1)[0]
         lines.append(f"{name} = {g.expr(e0)}  # {label}")
         if m.splitter.has(stage):
             lines.append(f"{g.names[D1 + stage]} = {g.expr(e1)}  # {label}, per alpha_dot")
-        del w
     return lines
 
 

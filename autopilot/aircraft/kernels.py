@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..model.jit import jit
 
 BINARY_EPS = 1e-9
@@ -88,7 +90,7 @@ def acos_nan(x):
 @jit
 def fmod_jsb(a, b):
     """C's fmod, +inf for b = 0."""
-    return math.fmod(a, b) if b != 0.0 else math.inf
+    return np.fmod(a, b) if b != 0.0 else math.inf
 
 
 @jit
@@ -106,7 +108,7 @@ def round_c(x):
 @jit
 def mod_int(a, b):
     """C's int(a) % int(b) (the sign of a)."""
-    return math.fmod(float(math.trunc(a)), float(math.trunc(b)))
+    return np.fmod(float(math.trunc(a)), float(math.trunc(b)))
 
 
 @jit
@@ -131,7 +133,7 @@ def cyclic_clip(x, lo, hi):
         return x
     if rng == 0.0:
         return lo
-    v = math.fmod(x - lo, rng) + lo
+    v = np.fmod(x - lo, rng) + lo
     return v + rng if v < lo else v
 
 

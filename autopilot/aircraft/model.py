@@ -85,7 +85,7 @@ class AeroModel:
         """The state inputs the aero reads, as formulas of the base quantities."""
         return {n: self.fill(STATE_INPUTS[n]) for n in self.inputs if n in STATE_INPUTS}
 
-    def fill(self, formula: str, numbers: bool = True) -> str:
+    def fill(self, formula: str) -> str:
         """A formula with its ``{name}`` constants as numbers."""
         return formula.format(**{k: repr(v) for k, v in self.constants.items()})
 

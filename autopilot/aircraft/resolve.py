@@ -87,8 +87,8 @@ def simplify(e: Op) -> Expr:
                 c = c * a.value if e.op == "product" else c + a.value
             else:
                 rest.append(a)
-        if e.op == "product" and c == 0.0:
-            return Const(node=e.node, value=0.0)
+        if e.op == "product" and c == 0.0:   # a frozen 0 factor (flaps up ...): the
+            return Const(node=e.node, value=0.0)   # term is 0 for any finite rest
         if c != unit:
             rest.append(Const(node=e.node, value=c))
         if len(rest) == 1:
