@@ -21,7 +21,7 @@ from .ir import Const, Expr, Lookup, Op, Ref
 from .resolve import CMD, DEF, EXT, IN, PROP
 from .tables import evaluate as eval_table
 from .units import N_PER_LBF, NM_PER_LBFFT
-from .vocabulary import CL_SQUARED
+from .vocabulary import CL_SQUARED, QBAR_PSF
 
 #: the ``M.`` namespace of the input formulas, in numpy
 NP_MATH = SimpleNamespace(sqrt=np.sqrt, sin=np.sin, cos=np.cos, atan2=np.arctan2,
@@ -71,11 +71,12 @@ def state_inputs(model, x, atm) -> dict:
     return out
 
 
-def definitions(model, env: dict, adot=None) -> dict:
+def definitions(model, env: dict) -> dict:
     """Every definition (``def:``, and ``d1:`` where alpha-dot enters) added to ``env``.
 
     ``aero/cl-squared`` is computed from the lift when the model uses it and ``env``
-    does not give ``in:aero/cl-squared``; given, it is used as it is (JSBSim's value).
+    does not give ``in:aero/cl-squared`` (0 where qbar is at most 1 psf, as the
+    generated code: JSBSim skips it there); given, it is used as it is (JSBSim's).
     """
     env = dict(env)
     given_clsq = IN + CL_SQUARED in env
@@ -86,8 +87,9 @@ def definitions(model, env: dict, adot=None) -> dict:
         if stage == "clsq":
             if not given_clsq:
                 cl0, cl1 = (eval_expr(model.cl[0], env), eval_expr(model.cl[1], env))
-                env[CLSQ0] = cl0 * cl0
-                env[CLSQ1] = 2.0 * cl0 * cl1
+                flying = env[IN + QBAR_PSF] > 1.0
+                env[CLSQ0] = np.where(flying, cl0 * cl0, 0.0)
+                env[CLSQ1] = np.where(flying, 2.0 * cl0 * cl1, 0.0)
             continue
         key = stage
         if DEF + key in env:        # given (a value read from JSBSim)
