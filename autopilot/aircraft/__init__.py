@@ -1,0 +1,1 @@
+"""An aircraft's definition read from its JSBSim XML files."""
