@@ -1,0 +1,149 @@
+"""The engine test stand (real JSBSim), its tables, its lag fit and its cache."""
+
+import math
+import shutil
+from pathlib import Path
+
+import jsbsim
+import numpy as np
+import pytest
+import yaml
+
+from autopilot.aircraft import propulsion_tables as cache
+from autopilot.aircraft.propulsion import _hashed_files, load_propulsion, locate
+from autopilot.aircraft.propulsion_stand import (
+    MIXTURE_P_REF_PSF,
+    fill_dead,
+    fit_first_order,
+    mixture,
+)
+from autopilot.aircraft.propulsion_xml import read_propulsion
+from autopilot.errors import AutopilotError
+from tests.stand_cache import cache_root, propulsion_of, recipe
+
+ROOT = Path(jsbsim.get_default_root_dir())
+C172_YAML = Path(__file__).resolve().parent.parent / "autopilot" / "model" / "c172.yaml"
+
+
+def test_c172p_rpm_equals_the_committed_table_measured_by_long_settles():
+    """tools/extract_c172_data.py settled each point for >= 3.5 s at 1/120 s to 0.005 rpm."""
+    table = propulsion_of("c172p").tables.engines[0]
+    old = yaml.load(C172_YAML.read_text(), Loader=yaml.CSafeLoader)["engine"]
+    ref = np.array(old["rpm"])
+    diffs = []
+    for a, h_m in enumerate(old["h_m"]):
+        if h_m not in table.h_m:
+            continue
+        i = list(table.h_m).index(h_m)
+        for b, u in enumerate(old["u_mps"]):
+            j = list(table.speed).index(u)
+            for c in range(len(old["thtl"])):
+                if ref[a, b, c] > 0.0:   # the old table holds 0 where its engine died
+                    diffs.append(abs(table.rpm[i, j, c] - ref[a, b, c]))
+    diffs = np.array(diffs)
+    assert len(diffs) >= 1600
+    assert np.median(diffs) <= 0.02            # measured 0.0065 rpm
+    assert np.percentile(diffs, 99) <= 1.5     # measured 0.74 rpm
+    assert diffs.max() <= 20.0                 # measured 9.5 rpm (near the windmill kink)
+
+
+def test_tables_are_complete_and_say_how_they_were_made():
+    prop = propulsion_of("c172p")
+    meta = prop.tables.meta
+    assert meta["points"] == 7 * 21 * 21 and meta["jsbsim"] == jsbsim.__version__
+    assert meta["mixture"] == "pistons: mixture = min(1, 1.0 P/P_SL), P_SL = 2117 psf"
+    assert meta["seconds"] > 0.0 and meta["steps"] > meta["points"]
+    table = prop.tables.engines[0]
+    assert table.speed_axis == "axial_mps" and table.pitch_deg is None
+    assert np.all(np.isfinite(table.rpm)) and table.rpm.shape == (7, 21, 21)
+    # more throttle, more rpm at cruise (1000 m, 45 m/s)
+    assert np.all(np.diff(table.rpm[1, 9]) > 0.0)
+    c182 = propulsion_of("c182").tables.engines[0]
+    assert c182.pitch_deg is not None and c182.pitch_deg.max() == pytest.approx(31.8)
+    jet = propulsion_of("737").tables
+    assert [t.speed_axis for t in jet.engines] == ["mach", "mach"]
+    assert np.array_equal(jet.engines[0].thrust_n, jet.engines[1].thrust_n)
+
+
+def test_points_where_the_engine_cannot_run_are_outside_the_envelope_and_filled():
+    prop = propulsion_of("J3Cub")
+    meta = prop.tables.meta
+    assert 0 < meta["dead"] <= 60                  # measured 31
+    for h_m, speed, thtl in meta["dead_points"]:
+        assert thtl <= 0.05 or speed <= 15.0, (h_m, speed, thtl)
+    assert np.all(np.isfinite(prop.tables.engines[0].rpm))
+
+
+def test_lag_of_the_c172p_near_the_measured_figure():
+    """docs/jsbsim-c172p.md: t63 ~ 1.5 s, a first-order fit 1.2-1.3 s (the lag model: 1.3)."""
+    table = propulsion_of("c172p").tables.engines[0]
+    assert 1.2 <= table.tau_down_s <= table.tau_up_s <= 1.7   # measured 1.36, 1.44
+
+
+def test_fit_first_order_recovers_a_time_constant():
+    t = np.arange(0.0, 12.0, 1.0 / 120.0)
+    # the last sample is taken as settled: exp(-12 / 1.3) = 1e-4 of the step is not yet
+    assert fit_first_order(t, 300.0 + 500.0 * (1.0 - np.exp(-t / 1.3))) == pytest.approx(
+        1.3, rel=1e-3)
+    assert math.isnan(fit_first_order(t, np.full_like(t, 7.0)))
+    ramp = np.minimum(t / 0.8, 1.0)               # a rate-limited spool: tau ~ ramp / 2
+    assert 0.3 <= fit_first_order(t, ramp) <= 0.5
+
+
+def test_fill_dead_takes_the_nearest_value_along_the_throttle():
+    v = np.arange(2 * 2 * 4, dtype=float).reshape(2, 2, 4)
+    v[0, 0, :2] = np.nan
+    v[1, 1, :] = np.nan
+    out = fill_dead(v)
+    assert list(out[0, 0]) == [2.0, 2.0, 2.0, 3.0]
+    assert list(out[1, 1]) == list(v[1, 0])            # a whole line: from the next axis
+    assert np.isnan(v[0, 0, 0])                        # the input is not changed
+
+
+def test_mixture_law():
+    assert mixture(1.0, 0, 0.7) == 0.7 and mixture(1.0, 0, 1.3) == 1.0
+    assert mixture(None, 0, 0.7) == 1.0 and mixture((1.0, 1.145), 1, 0.7) == pytest.approx(
+        0.8015)
+    assert MIXTURE_P_REF_PSF == 2117.0
+
+
+def test_cache_is_used_and_measuring_again_replaces_it():
+    first = load_propulsion("t6texan2", cache_root=cache_root())
+    again = load_propulsion("t6texan2", cache_root=cache_root())
+    assert again.tables.meta == first.tables.meta            # read back, not measured
+    files = list(cache.cache_dir(cache_root()).glob("t6texan2-*.npz"))
+    assert len(files) == 1
+    fresh = load_propulsion("t6texan2", use_cache=False, cache_root=cache_root())
+    assert fresh.tables.meta["seconds"] != first.tables.meta["seconds"]
+    assert np.array_equal(fresh.tables.engines[0].thrust_n, first.tables.engines[0].thrust_n)
+    files[0].write_bytes(b"not an npz")
+    assert cache.load(files[0]) is None
+
+
+def test_cache_key_follows_the_files_the_recipe_and_the_environment(tmp_path, monkeypatch):
+    folder = tmp_path / "c172p"
+    shutil.copytree(ROOT / "aircraft" / "c172p", folder)
+    spec = read_propulsion(*locate(folder))
+    rec = recipe("c172p").to_dict()
+    key = cache.cache_key(_hashed_files(spec), rec, "1.3.3")
+    own = folder / "Engines"
+    own.mkdir()
+    (own / "eng_io320.xml").write_text((ROOT / "engine" / "eng_io320.xml").read_text()
+                                       .replace("160.0", "150.0"))
+    spec2 = read_propulsion(*locate(folder))
+    assert spec2.engines[0].file == own / "eng_io320.xml"
+    assert cache.cache_key(_hashed_files(spec2), rec, "1.3.3") != key
+    assert cache.cache_key(_hashed_files(spec), dict(rec, tol_rpm=1.0), "1.3.3") != key
+    assert cache.cache_key(_hashed_files(spec), rec, "1.3.4") != key
+    monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "mine"))
+    assert cache.cache_dir() == tmp_path / "mine" / "propulsion"
+    monkeypatch.delenv(cache.CACHE_ENV)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache.cache_dir() == tmp_path / "xdg" / "autopilot" / "propulsion"
+
+
+def test_an_unknown_aircraft_names_the_closest():
+    with pytest.raises(AutopilotError, match="aircraft 'c172': not a folder and not a model "
+                       "of the jsbsim wheel; closest: ") as info:
+        locate("c172")
+    assert {"c172p", "c172r", "c172x"} <= set(str(info.value).split(": ")[-1].split(", "))

@@ -1,0 +1,90 @@
+"""The propulsion model against JSBSim at live steady states, per aircraft (real JSBSim).
+
+Each aircraft is trimmed as REFERENCE-beyond-c172 trims it, its engines settled there,
+and the model (tables measured on the engine stand) compared with JSBSim: at the trim,
+at the trim throttle +- 0.2, and with body rates (p, q, r = 0.1, 0.2, -0.1 rad/s) and
+5 % sideslip.  The floors are about twice the largest error measured here (MEASURED;
+docs/propulsion.md lists them).  pa28 flies with the mixture at 1: with the plant's
+leaned mixture it has not the power to trim at 1000 m, 50 m/s (docs/propulsion.md).
+t6texan2's PT6A-68 is a JSBSim turbine with a direct thruster (no propeller, rpm or
+torque); DHC6 is the wheel's turboprop (FGTurboProp with a constant-speed propeller).
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from autopilot.aircraft.propulsion import locate
+from autopilot.aircraft.propulsion_check import _Live, compare_live, lag_live, summarize
+from autopilot.aircraft.propulsion_stand import EngineStand, default_recipe
+from autopilot.aircraft.propulsion_xml import read_propulsion
+from tests.stand_cache import propulsion_of
+
+#: aircraft: (mixture gain, trim points (h m, vt m/s))
+CASES = {
+    "c172p": (1.0, [(1000, 45), (2000, 55)]),
+    "c182": (1.0, [(1000, 50), (1500, 60)]),
+    "pa28": (None, [(1000, 50)]),
+    "J3Cub": (1.0, [(500, 30), (500, 35)]),
+    "t6texan2": (1.0, [(2000, 100), (1000, 80)]),
+    "737": (1.0, [(3000, 130), (6000, 180)]),
+    "DHC6": (1.0, [(1000, 70), (2000, 60)]),
+}
+#: the largest error over the comparisons, measured: relative for thrust, force,
+#: moment and torque (to the largest JSBSim value), absolute rpm for the propeller
+MEASURED = {
+    "c172p": {"thrust_n": 0.0017, "force_n": 0.0017, "moment_nm": 0.0026, "prop_rpm": 1.41,
+              "torque_nm": 0.0028},
+    "c182": {"thrust_n": 0.0031, "force_n": 0.0031, "moment_nm": 0.0028, "prop_rpm": 1.90,
+             "torque_nm": 0.0025},
+    "pa28": {"thrust_n": 0.0042, "force_n": 0.0042, "moment_nm": 0.0037, "prop_rpm": 2.25,
+             "torque_nm": 0.0037},
+    "J3Cub": {"thrust_n": 0.0047, "force_n": 0.0047, "moment_nm": 0.0041, "prop_rpm": 2.80,
+              "torque_nm": 0.0041},
+    "t6texan2": {"thrust_n": 0.00076, "force_n": 0.00076, "moment_nm": 0.00076},
+    "737": {"thrust_n": 0.0021, "force_n": 0.0021, "moment_nm": 0.0021},
+    "DHC6": {"thrust_n": 0.0082, "force_n": 0.0082, "moment_nm": 0.0043, "prop_rpm": 1.61,
+             "torque_nm": 0.0043},
+}
+#: |1 - live tau / stand tau| measured for the step up and the step down
+MEASURED_LAG = {"c172p": (0.023, 0.111), "c182": (0.013, 0.106), "pa28": (0.024, 0.064),
+                "J3Cub": (0.037, 0.215), "t6texan2": (0.097, 0.050), "737": (0.002, 0.011),
+                "DHC6": (0.053, 0.038)}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_thrust_rpm_torque_force_and_moment_agree_with_jsbsim(name):
+    gain, points = CASES[name]
+    comparisons = compare_live(propulsion_of(name, gain), points, gain)
+    assert len(comparisons) == 4 * len(points)
+    worst = summarize(comparisons)
+    assert set(worst) == set(MEASURED[name])
+    for key, measured in MEASURED[name].items():
+        floor = 2.0 * measured if key != "prop_rpm" else max(2.0, 2.0 * measured)
+        assert worst[key] <= floor, (key, worst[key], measured)
+    # the comparisons move: other throttles give other thrust; on a propeller the rates
+    # (P-factor, gyroscopic moment) give other moments (a turbine's depend on Mach only)
+    thrust = [c.jsbsim["thrust_n"][0] for c in comparisons[:3]]
+    assert thrust[1] < thrust[0] < thrust[2]
+    moved = not np.allclose(comparisons[3].jsbsim["moment_nm"],
+                            comparisons[0].jsbsim["moment_nm"], rtol=1e-3)
+    assert moved == ("prop_rpm" in MEASURED[name])
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_lag_on_the_stand_equals_a_throttle_step_in_flight(name):
+    """The stand's fit at the trim and a free-flight step (6 s records, steps of 0.15)."""
+    gain, points = CASES[name]
+    h_m, vt_mps = points[0]
+    prop = propulsion_of(name, gain)
+    thtl = _Live(prop, gain).trim(h_m, vt_mps)
+    spec = read_propulsion(*locate(name))
+    rec = dataclasses.replace(default_recipe(spec), mixture_gain=gain, lag_h_m=h_m,
+                              lag_speed_mps=vt_mps, lag_thtl=(thtl, min(1.0, thtl + 0.15)),
+                              lag_record_s=6.0)
+    stand_up, stand_down = EngineStand(spec, rec).lag()[0]
+    live_up, live_down = lag_live(prop, h_m, vt_mps, gain, step=0.15, record_s=6.0)
+    for stand, live, measured in ((stand_up, live_up, MEASURED_LAG[name][0]),
+                                  (stand_down, live_down, MEASURED_LAG[name][1])):
+        assert abs(1.0 - live / stand) <= max(0.05, 2.0 * measured), (stand, live)
