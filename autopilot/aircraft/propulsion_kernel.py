@@ -45,19 +45,23 @@ from .propulsion_layout import (
     E_CP_NC,
     E_CP_NR,
     E_CP_R,
+    E_CP_S,
     E_CP_V,
     E_CPF,
     E_CPM_N,
     E_CPM_R,
+    E_CPM_S,
     E_CPM_V,
     E_CT_C,
     E_CT_NC,
     E_CT_NR,
     E_CT_R,
+    E_CT_S,
     E_CT_V,
     E_CTF,
     E_CTM_N,
     E_CTM_R,
+    E_CTM_S,
     E_CTM_V,
     E_D,
     E_D4,
@@ -140,6 +144,20 @@ def table1(K, r, n, v, x):
 
 
 @jit
+def table1s(K, r, n, v, s, x):
+    """``table1`` with the segment slopes at K[s:s+n-1]: a multiply for the division.
+
+    The same values to rounding (the form of ``autopilot.model.tables.interp1``).
+    """
+    if x <= K[r]:
+        return K[v]
+    if x >= K[r + n - 1]:
+        return K[v + n - 1]
+    i = _bisect(K, r, n, x) - 1
+    return K[v + i] + K[s + i] * (x - K[r + i])
+
+
+@jit
 def _bracket(K, start, n, x):
     """FGTable 2-D's search: j in 1..n-1 with the key between K[j-1] and K[j], clamped."""
     j = 1
@@ -212,30 +230,44 @@ def grid3(K, base, o, values, a, b, c):
 
 
 @jit
-def _coefficients(K, base, o, J, pitch, tip_mach):
-    """(CT, CP) of the propeller of the block at ``o`` (factors and Mach included)."""
-    ct = table2(K, base + int(K[o + E_CT_R]), int(K[o + E_CT_NR]),
-                base + int(K[o + E_CT_C]), int(K[o + E_CT_NC]),
-                base + int(K[o + E_CT_V]), J, pitch)
-    cp = table2(K, base + int(K[o + E_CP_R]), int(K[o + E_CP_NR]),
-                base + int(K[o + E_CP_C]), int(K[o + E_CP_NC]),
-                base + int(K[o + E_CP_V]), J, pitch)
+def _coefficients(K, base, o, J, pitch, vtip, lu, a_mps):
+    """(CT, CP) of the propeller of the block at ``o`` (factors and Mach included).
+
+    The helical tip Mach sqrt(vtip^2 + lu^2) / a is computed only for the tables.
+    """
+    if K[o + E_CT_S] >= 0.0:            # 1-D (a fixed-pitch propeller)
+        ct = table1s(K, base + int(K[o + E_CT_R]), int(K[o + E_CT_NR]),
+                     base + int(K[o + E_CT_V]), base + int(K[o + E_CT_S]), J)
+    else:
+        ct = table2(K, base + int(K[o + E_CT_R]), int(K[o + E_CT_NR]),
+                    base + int(K[o + E_CT_C]), int(K[o + E_CT_NC]),
+                    base + int(K[o + E_CT_V]), J, pitch)
+    if K[o + E_CP_S] >= 0.0:
+        cp = table1s(K, base + int(K[o + E_CP_R]), int(K[o + E_CP_NR]),
+                     base + int(K[o + E_CP_V]), base + int(K[o + E_CP_S]), J)
+    else:
+        cp = table2(K, base + int(K[o + E_CP_R]), int(K[o + E_CP_NR]),
+                    base + int(K[o + E_CP_C]), int(K[o + E_CP_NC]),
+                    base + int(K[o + E_CP_V]), J, pitch)
     ct = ct * K[o + E_CTF]
     cp = cp * K[o + E_CPF]
     n_ctm = int(K[o + E_CTM_N])
-    if n_ctm > 0:
-        ct = ct * table1(K, base + int(K[o + E_CTM_R]), n_ctm, base + int(K[o + E_CTM_V]),
-                         tip_mach)
     n_cpm = int(K[o + E_CPM_N])
+    tip_mach = 0.0
+    if n_ctm > 0 or n_cpm > 0:
+        tip_mach = math.sqrt(vtip * vtip + lu * lu) / a_mps
+    if n_ctm > 0:
+        ct = ct * table1s(K, base + int(K[o + E_CTM_R]), n_ctm, base + int(K[o + E_CTM_V]),
+                          base + int(K[o + E_CTM_S]), tip_mach)
     if n_cpm > 0:
-        cp = cp * table1(K, base + int(K[o + E_CPM_R]), n_cpm, base + int(K[o + E_CPM_V]),
-                         tip_mach)
+        cp = cp * table1s(K, base + int(K[o + E_CPM_R]), n_cpm, base + int(K[o + E_CPM_V]),
+                          base + int(K[o + E_CPM_S]), tip_mach)
     return ct, cp
 
 
 @jit
-def _propeller(K, base, o, lu, lv, lw, h, thtl, rho, a_mps, out):
-    """Thrust, torque, h and acting-point shift of the propeller at ``o`` (into ``out``).
+def _propeller(K, base, o, lu, lv, lw, h, thtl, rho, a_mps, out, e):
+    """Thrust, torque, h and acting-point shift of the propeller at ``o`` (into ``out[e]``).
 
     Returns (thrust N, torque N m about the thruster's x, h kg m^2/s along it,
     shift of the acting point along body y and z, m).
@@ -250,8 +282,7 @@ def _propeller(K, base, o, lu, lv, lw, h, thtl, rho, a_mps, out):
     if K[o + E_VPITCH] > 0.0:
         pitch = grid3(K, base, o, base + int(K[o + E_V2]), h, lu, thtl)
     vtip = n * d * math.pi
-    tip_mach = math.sqrt(vtip * vtip + lu * lu) / a_mps
-    ct, cp = _coefficients(K, base, o, J, pitch, tip_mach)
+    ct, cp = _coefficients(K, base, o, J, pitch, vtip, lu, a_mps)
     thrust = ct * rho * n * n * K[o + E_D4] * running
     power = cp * rho * n_safe * n_safe * n_safe * K[o + E_D5] * running
     vsum = lu * abs(lu) + 2.0 * thrust / (rho * K[o + E_AREA])
@@ -271,16 +302,16 @@ def _propeller(K, base, o, lu, lv, lw, h, thtl, rho, a_mps, out):
     omega = 2.0 * math.pi * n_safe
     torque = -K[o + E_SENSE] * K[base + H_K_TORQUE] * power / omega
     h_eng = -K[o + E_SENSE_H] * K[base + H_K_GYRO] * K[o + E_IXX] * omega * running
-    out[OUT_THRUST_N] = thrust
-    out[OUT_PROP_RPM] = rpm * running
-    out[OUT_ENGINE_RPM] = rpm * K[o + E_GEAR] * running
-    out[OUT_V_IND_MPS] = v_ind
-    out[OUT_CT] = ct
-    out[OUT_J] = J
-    out[OUT_BLADE_DEG] = pitch
-    out[OUT_POWER_W] = power
-    out[OUT_TORQUE_NM] = torque
-    out[OUT_OMEGA] = omega * running
+    out[e, OUT_THRUST_N] = thrust
+    out[e, OUT_PROP_RPM] = rpm * running
+    out[e, OUT_ENGINE_RPM] = rpm * K[o + E_GEAR] * running
+    out[e, OUT_V_IND_MPS] = v_ind
+    out[e, OUT_CT] = ct
+    out[e, OUT_J] = J
+    out[e, OUT_BLADE_DEG] = pitch
+    out[e, OUT_POWER_W] = power
+    out[e, OUT_TORQUE_NM] = torque
+    out[e, OUT_OMEGA] = omega * running
     return thrust, torque, h_eng, dy, dz
 
 
@@ -329,18 +360,18 @@ def propulsion(K, base, x, thtl, rho, a_mps, out):
         lu = t00 * vx + t10 * vy + t20 * vz
         lv = K[o + E_T01] * vx + K[o + E_T11] * vy + K[o + E_T21] * vz
         lw = K[o + E_T02] * vx + K[o + E_T12] * vy + K[o + E_T22] * vz
-        eo = out[e]
         if K[o + E_KIND] == KIND_DIRECT:
             kind = K[o + E_SPEED_KIND]
             speed = lu if kind == SPEED_AXIAL else (vt / a_mps if kind == SPEED_MACH else vt)
             thrust = (grid3(K, base, o, base + int(K[o + E_V1]), h, speed, thtl)
                       * K[o + E_RUNNING])
             torque = h_eng = dy = dz = 0.0
-            eo[:] = 0.0
-            eo[OUT_THRUST_N] = thrust
+            for k in range(N_OUT):
+                out[e, k] = 0.0
+            out[e, OUT_THRUST_N] = thrust
         else:
             thrust, torque, h_eng, dy, dz = _propeller(K, base, o, lu, lv, lw, h, thtl,
-                                                       rho, a_mps, eo)
+                                                       rho, a_mps, out, e)
         bx, by, bz = t00 * thrust, t10 * thrust, t20 * thrust
         ay, az = ry + dy, rz + dz
         fx += bx

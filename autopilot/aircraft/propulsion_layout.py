@@ -46,11 +46,12 @@ _ENGINE_FIELDS = (
     "T00", "T01", "T02", "T10", "T11", "T12", "T20", "T21", "T22",
     "SENSE", "SENSE_H", "KPF", "D", "D4", "D5", "AREA", "IXX", "GEAR", "CTF", "CPF",
     "VPITCH", "PMIN",
-    # C_THRUST, C_POWER: rows start, n rows, cols start (-1: 1-D), n cols, values start
-    "CT_R", "CT_NR", "CT_C", "CT_NC", "CT_V",
-    "CP_R", "CP_NR", "CP_C", "CP_NC", "CP_V",
-    # CT_MACH, CP_MACH: keys start, n (0: absent), values start
-    "CTM_R", "CTM_N", "CTM_V", "CPM_R", "CPM_N", "CPM_V",
+    # C_THRUST, C_POWER: rows start, n rows, cols start (-1: 1-D), n cols, values
+    # start, slopes start (1-D only: the n - 1 segment slopes, as model/tables.py)
+    "CT_R", "CT_NR", "CT_C", "CT_NC", "CT_V", "CT_S",
+    "CP_R", "CP_NR", "CP_C", "CP_NC", "CP_V", "CP_S",
+    # CT_MACH, CP_MACH: keys start, n (0: absent), values start, slopes start
+    "CTM_R", "CTM_N", "CTM_V", "CTM_S", "CPM_R", "CPM_N", "CPM_V", "CPM_S",
     # the identified grid: axes (h_m, speed, thtl) and values (rpm|thrust, pitch)
     "GA", "NA", "GB", "NB", "GC", "NC", "V1", "V2",
 )
@@ -59,9 +60,9 @@ _ENGINE_FIELDS = (
  E_T00, E_T01, E_T02, E_T10, E_T11, E_T12, E_T20, E_T21, E_T22,
  E_SENSE, E_SENSE_H, E_KPF, E_D, E_D4, E_D5, E_AREA, E_IXX, E_GEAR, E_CTF, E_CPF,
  E_VPITCH, E_PMIN,
- E_CT_R, E_CT_NR, E_CT_C, E_CT_NC, E_CT_V,
- E_CP_R, E_CP_NR, E_CP_C, E_CP_NC, E_CP_V,
- E_CTM_R, E_CTM_N, E_CTM_V, E_CPM_R, E_CPM_N, E_CPM_V,
+ E_CT_R, E_CT_NR, E_CT_C, E_CT_NC, E_CT_V, E_CT_S,
+ E_CP_R, E_CP_NR, E_CP_C, E_CP_NC, E_CP_V, E_CP_S,
+ E_CTM_R, E_CTM_N, E_CTM_V, E_CTM_S, E_CPM_R, E_CPM_N, E_CPM_V, E_CPM_S,
  E_GA, E_NA, E_GB, E_NB, E_GC, E_NC, E_V1, E_V2) = range(len(_ENGINE_FIELDS))
 N_ENGINE = len(_ENGINE_FIELDS)
 
@@ -134,9 +135,15 @@ class _Packer:
         return self.put(np.zeros(n))
 
 
+def _slopes(tab) -> np.ndarray:
+    """Segment slopes of a 1-D table (the kernel's lookup multiplies instead of dividing)."""
+    return np.array([(tab.data[i + 1] - tab.data[i]) / (tab.rows[i + 1] - tab.rows[i])
+                     for i in range(len(tab.rows) - 1)])
+
+
 def _put_table(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
-    """C_THRUST / C_POWER: rows, cols (2-D only) and row-major values."""
-    names = {k: globals()[f"E_{prefix}_{k}"] for k in ("R", "NR", "C", "NC", "V")}
+    """C_THRUST / C_POWER: rows, cols (2-D only), row-major values, slopes (1-D only)."""
+    names = {k: globals()[f"E_{prefix}_{k}"] for k in ("R", "NR", "C", "NC", "V", "S")}
     f[names["R"]] = pk.put(tab.rows)
     f[names["NR"]] = len(tab.rows)
     if tab.cols is None:
@@ -145,16 +152,18 @@ def _put_table(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
         f[names["C"]] = pk.put(tab.cols)
         f[names["NC"]] = len(tab.cols)
     f[names["V"]] = pk.put(tab.data)
+    f[names["S"]] = pk.put(_slopes(tab)) if tab.cols is None else -1.0
 
 
 def _put_mach(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
-    r, n, v = (globals()[f"E_{prefix}_{k}"] for k in ("R", "N", "V"))
+    r, n, v, s = (globals()[f"E_{prefix}_{k}"] for k in ("R", "N", "V", "S"))
     if tab is None:
-        f[r], f[n], f[v] = 0.0, 0.0, 0.0
+        f[r], f[n], f[v], f[s] = 0.0, 0.0, 0.0, 0.0
         return
     f[r] = pk.put(tab.rows)
     f[n] = len(tab.rows)
     f[v] = pk.put(tab.data)
+    f[s] = pk.put(_slopes(tab))
 
 
 def _put_propeller(pk: _Packer, f: np.ndarray, prop, opts: PropulsionOptions) -> None:
