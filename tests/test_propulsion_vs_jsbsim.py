@@ -4,33 +4,24 @@ Each aircraft is trimmed as REFERENCE-beyond-c172 trims it, its engines settled 
 and the model (tables measured on the engine stand) compared with JSBSim: at the trim,
 at the trim throttle +- 0.2, and with body rates (p, q, r = 0.1, 0.2, -0.1 rad/s) and
 5 % sideslip.  The floors are about twice the largest error measured here (MEASURED;
-docs/propulsion.md lists them).  pa28 flies with the mixture at 1: with the plant's
-leaned mixture it has not the power to trim at 1000 m, 50 m/s (docs/propulsion.md).
+docs/propulsion.md lists them).  pa28 flies with FGPiston's best-power mixture law
+(gain 1.145): with c172x's P/P_SL it has not the power to trim at 1000 m, 50 m/s.
 t6texan2's PT6A-68 is a JSBSim turbine with a direct thruster (no propeller, rpm or
 torque); DHC6 is the wheel's turboprop (FGTurboProp with a constant-speed propeller).
 """
 
-import dataclasses
-
 import numpy as np
 import pytest
 
-from autopilot.aircraft.propulsion import locate
-from autopilot.aircraft.propulsion_check import _Live, compare_live, lag_live, summarize
-from autopilot.aircraft.propulsion_stand import EngineStand, default_recipe
-from autopilot.aircraft.propulsion_xml import read_propulsion
+from autopilot.aircraft.propulsion_check import (
+    CHECK_POINTS,
+    compare_live,
+    lag_stand_and_live,
+    summarize,
+)
 from tests.stand_cache import propulsion_of
 
-#: aircraft: (mixture gain, trim points (h m, vt m/s))
-CASES = {
-    "c172p": (1.0, [(1000, 45), (2000, 55)]),
-    "c182": (1.0, [(1000, 50), (1500, 60)]),
-    "pa28": (None, [(1000, 50)]),
-    "J3Cub": (1.0, [(500, 30), (500, 35)]),
-    "t6texan2": (1.0, [(2000, 100), (1000, 80)]),
-    "737": (1.0, [(3000, 130), (6000, 180)]),
-    "DHC6": (1.0, [(1000, 70), (2000, 60)]),
-}
+CASES = CHECK_POINTS
 #: the largest error over the comparisons, measured: relative for thrust, force,
 #: moment and torque (to the largest JSBSim value), absolute rpm for the propeller
 MEASURED = {
@@ -76,15 +67,7 @@ def test_thrust_rpm_torque_force_and_moment_agree_with_jsbsim(name):
 def test_lag_on_the_stand_equals_a_throttle_step_in_flight(name):
     """The stand's fit at the trim and a free-flight step (6 s records, steps of 0.15)."""
     gain, points = CASES[name]
-    h_m, vt_mps = points[0]
-    prop = propulsion_of(name, gain)
-    thtl = _Live(prop, gain).trim(h_m, vt_mps)
-    spec = read_propulsion(*locate(name))
-    rec = dataclasses.replace(default_recipe(spec), mixture_gain=gain, lag_h_m=h_m,
-                              lag_speed_mps=vt_mps, lag_thtl=(thtl, min(1.0, thtl + 0.15)),
-                              lag_record_s=6.0)
-    stand_up, stand_down = EngineStand(spec, rec).lag()[0]
-    live_up, live_down = lag_live(prop, h_m, vt_mps, gain, step=0.15, record_s=6.0)
-    for stand, live, measured in ((stand_up, live_up, MEASURED_LAG[name][0]),
-                                  (stand_down, live_down, MEASURED_LAG[name][1])):
+    lag = lag_stand_and_live(propulsion_of(name, gain), *points[0], gain)
+    for stand, live, measured in zip(lag["stand"], lag["live"], MEASURED_LAG[name],
+                                     strict=True):
         assert abs(1.0 - live / stand) <= max(0.05, 2.0 * measured), (stand, live)

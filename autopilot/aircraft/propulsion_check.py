@@ -37,6 +37,19 @@ from .propulsion_props import (
 )
 from .propulsion_stand import FT_M, LBF_N, MIXTURE_P_REF_PSF, fit_first_order, mixture
 
+#: aircraft checked against JSBSim: (pistons' mixture gain, trim points (h m, vt m/s));
+#: the points REFERENCE-beyond-c172 trims (docs/propulsion.md); the pa28 only trims
+#: there with more power than P/P_SL gives: FGPiston's best-power law (gain 1.145, which
+#: is mixture 1 at 1000 m and keeps the engine running higher up)
+CHECK_POINTS = {
+    "c172p": (1.0, ((1000.0, 45.0), (2000.0, 55.0))),
+    "c182": (1.0, ((1000.0, 50.0), (1500.0, 60.0))),
+    "pa28": (1.145, ((1000.0, 50.0),)),
+    "J3Cub": (1.0, ((500.0, 30.0), (500.0, 35.0))),
+    "t6texan2": (1.0, ((2000.0, 100.0), (1000.0, 80.0))),
+    "737": (1.0, ((3000.0, 130.0), (6000.0, 180.0))),
+    "DHC6": (1.0, ((1000.0, 70.0), (2000.0, 60.0))),
+}
 IN_M = 0.0254
 LBFFT_NM = LBF_N * FT_M
 #: the body rates and sideslip of the "rates" comparison: p, q, r rad/s, v/vt
@@ -239,3 +252,27 @@ def summarize(comparisons) -> dict:
         for key, err in c.errors().items():
             worst[key] = max(worst.get(key, 0.0), err)
     return worst
+
+
+def lag_stand_and_live(prop, h_m, vt_mps, mixture_gain=1.0, step=0.15, record_s=6.0):
+    """The stand's lag fit at a trim point next to a free-flight step's (``lag_live``).
+
+    The stand steps from JSBSim's trim throttle at (h_m, vt_mps) to trim + step and
+    back, airframe frozen; the flight makes the same steps in free flight.
+
+    Returns
+    -------
+    dict
+        ``stand`` and ``live``: (tau up, tau down) of engine 0, s; ``thtl``: the trim.
+    """
+    import dataclasses
+
+    from .propulsion_stand import EngineStand, default_recipe
+
+    thtl = _Live(prop, mixture_gain).trim(h_m, vt_mps)
+    rec = dataclasses.replace(default_recipe(prop.spec), mixture_gain=mixture_gain,
+                              lag_h_m=h_m, lag_speed_mps=vt_mps,
+                              lag_thtl=(thtl, min(1.0, thtl + step)), lag_record_s=record_s)
+    stand = EngineStand(prop.spec, rec).lag()[0]
+    live = lag_live(prop, h_m, vt_mps, mixture_gain, step=step, record_s=record_s)
+    return {"thtl": thtl, "stand": stand, "live": live}

@@ -216,6 +216,8 @@ class _Counts:
     dead: int = 0
     unconverged: int = 0
     dead_points: list = field(default_factory=list)
+    unconverged_points: list = field(default_factory=list)
+    where: tuple = ()
 
 
 class EngineStand:
@@ -353,6 +355,7 @@ class EngineStand:
             last = now
         if ok and not steady:
             self.counts.unconverged += 1
+            self.counts.unconverged_points.append(self.counts.where)
         fdm.set_dt(self.fine_dt_s)
         fdm.run()
         return ok and self.running()
@@ -399,6 +402,7 @@ class EngineStand:
                 self.at(h_m, speed, rec.speed_kind)
                 use_guess = True
                 for c, thtl in enumerate(rec.thtl):
+                    self.counts.where = (h_m, speed, thtl)
                     ok, use_guess = self.steady_point(h_m, speed, thtl, use_guess,
                                                       rec.speed_kind)
                     self.counts.points += 1
@@ -528,5 +532,6 @@ def identify(spec, recipe: Recipe | None = None, root_dir=None):
             "advance": [float(n.get_double_value()) for n in stand._advance],
             "points": c.points, "steps": c.steps, "restarts": c.restarts, "dead": c.dead,
             "dead_points": c.dead_points[:50], "unconverged": c.unconverged,
+            "unconverged_points": c.unconverged_points[:50],
             "seconds": time.perf_counter() - t0}
     return PropulsionTables(tables, json.loads(json.dumps(meta)))  # as the cache reads it
