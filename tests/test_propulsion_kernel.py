@@ -13,7 +13,13 @@ import pytest
 from scipy.interpolate import RegularGridInterpolator
 
 from autopilot.aircraft.propulsion import locate
-from autopilot.aircraft.propulsion_kernel import propulsion, propulsion_batch, table1, table2
+from autopilot.aircraft.propulsion_kernel import (
+    propulsion,
+    propulsion_batch,
+    table1,
+    table1s,
+    table2,
+)
 from autopilot.aircraft.propulsion_layout import (
     N_OUT,
     OUT_OMEGA,
@@ -164,15 +170,19 @@ def test_tables_follow_fgtable():
     for J, pitch in zip(rng.uniform(-0.5, 3.5, 200), rng.uniform(10, 40, 200), strict=True):
         clamped = (min(max(J, ct.rows[0]), ct.rows[-1]), min(max(pitch, ct.cols[0]),
                                                               ct.cols[-1]))
-        got = table2(K, 0, nr, nr, nc, nr + nc, J, pitch)
+        got = table2(K, 0, nr, nc, J, pitch)
         assert got == pytest.approx(float(ref(clamped)), rel=1e-12, abs=1e-15)
     one = C172.engines[0].thruster.propeller.c_thrust
-    K1 = np.concatenate([one.rows, one.data])
     n = len(one.rows)
-    assert table1(K1, 0, n, n, -1.0) == one.data[0]      # clamped, no extrapolation
-    assert table1(K1, 0, n, n, 99.0) == one.data[-1]
-    assert table1(K1, 0, n, n, 0.05) == pytest.approx(0.073)
-    assert table1(K1, 0, n, n, 1.15) == pytest.approx(0.5 * (0.013 - 0.006))
+    slopes = np.diff(one.data) / np.diff(one.rows)
+    K1 = np.concatenate([one.rows, one.data, slopes])   # the packed 1-D layout
+    assert table1s(K1, 0, n, -1.0) == one.data[0]        # clamped, no extrapolation
+    assert table1s(K1, 0, n, 99.0) == one.data[-1]
+    assert table1s(K1, 0, n, 0.05) == pytest.approx(0.073)
+    assert table1s(K1, 0, n, 1.15) == pytest.approx(0.5 * (0.013 - 0.006))
+    for x in np.linspace(-0.5, 5.5, 301):                 # slopes = FGTable's division
+        assert table1s(K1, 0, n, x) == pytest.approx(table1(K1, 0, n, n, x), rel=1e-14,
+                                                     abs=1e-16)
 
 
 @pytest.mark.parametrize("switch", ["prop_torque", "gyroscopic", "p_factor", "thrust_offset",

@@ -41,34 +41,22 @@ from autopilot.model.jit import jit
 
 from .propulsion_layout import (
     E_AREA,
-    E_CP_C,
     E_CP_NC,
     E_CP_NR,
     E_CP_R,
-    E_CP_S,
-    E_CP_V,
     E_CPF,
     E_CPM_N,
     E_CPM_R,
-    E_CPM_S,
-    E_CPM_V,
-    E_CT_C,
     E_CT_NC,
     E_CT_NR,
     E_CT_R,
-    E_CT_S,
-    E_CT_V,
     E_CTF,
     E_CTM_N,
     E_CTM_R,
-    E_CTM_S,
-    E_CTM_V,
     E_D,
     E_D4,
     E_D5,
-    E_GA,
-    E_GB,
-    E_GC,
+    E_G,
     E_GEAR,
     E_IXX,
     E_KIND,
@@ -93,8 +81,6 @@ from .propulsion_layout import (
     E_T20,
     E_T21,
     E_T22,
-    E_V1,
-    E_V2,
     E_VPITCH,
     H_K_GYRO,
     H_K_ROT,
@@ -144,25 +130,36 @@ def table1(K, r, n, v, x):
 
 
 @jit
-def table1s(K, r, n, v, s, x):
-    """``table1`` with the segment slopes at K[s:s+n-1]: a multiply for the division.
+def table1s(K, r, n, x):
+    """A 1-D table laid out as ``n`` keys at K[r:], ``n`` values, ``n - 1`` slopes.
 
-    The same values to rounding (the form of ``autopilot.model.tables.interp1``).
+    FGTable's linear lookup, clamped at both ends; the stored slopes make it a
+    multiply instead of a division (the form of ``autopilot.model.tables.interp1``,
+    equal to FGTable's to rounding).
     """
     if x <= K[r]:
-        return K[v]
+        return K[r + n]
     if x >= K[r + n - 1]:
-        return K[v + n - 1]
+        return K[r + 2 * n - 1]
     i = _bisect(K, r, n, x) - 1
-    return K[v + i] + K[s + i] * (x - K[r + i])
+    return K[r + n + i] + K[r + 2 * n + i] * (x - K[r + i])
 
 
 @jit
 def _bracket(K, start, n, x):
-    """FGTable 2-D's search: j in 1..n-1 with the key between K[j-1] and K[j], clamped."""
-    j = 1
-    while j < n - 1 and K[start + j] < x:
-        j += 1
+    """FGTable 2-D's search: j in 1..n-1 with the key between K[j-1] and K[j], clamped.
+
+    FGTable scans linearly for the first key >= x (at most n - 1); a bisection finds
+    the same j.
+    """
+    lo, hi = 1, n - 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if K[start + mid] < x:
+            lo = mid + 1
+        else:
+            hi = mid
+    j = lo
     f = (x - K[start + j - 1]) / (K[start + j] - K[start + j - 1])
     if f < 0.0:
         f = 0.0
@@ -172,8 +169,9 @@ def _bracket(K, start, n, x):
 
 
 @jit
-def table2(K, r, nr, c, nc, v, row, col):
-    """FGTable 2-D (row-major values K[v:v+nr*nc]); a 1-column table is 1-D."""
+def table2(K, r, nr, nc, row, col):
+    """FGTable 2-D: ``nr`` row keys at K[r:], ``nc`` column keys, row-major values."""
+    c, v = r + nr, r + nr + nc
     if nc == 1:
         return table1(K, r, nr, v, row)
     jc, fc = _bracket(K, c, nc, col)
@@ -205,18 +203,19 @@ def _locate(K, start, n, x, extrapolate):
 
 
 @jit
-def grid3(K, base, o, values, a, b, c):
-    """An identified table of the engine block at ``o`` at (h_m, speed, thtl).
+def grid3(K, g, na, nb, nc, which, a, b, c):
+    """An identified table at (h_m, speed, thtl): the grid laid out at K[g:].
 
-    Trilinear on the block's grid, clamped on the first two axes and extrapolated on
-    the throttle; ``values`` is the start of the (n_h, n_speed, n_thtl) C-order data.
+    The axes (na, nb, nc values) then the value tables of na nb nc each; ``which``
+    picks one (0: rpm or thrust, 1: blade pitch).  Trilinear, clamped on the first two
+    axes and extrapolated along the throttle.
     """
-    ga, gb, gc = base + int(K[o + E_GA]), base + int(K[o + E_GB]), base + int(K[o + E_GC])
-    nb, nc = int(K[o + E_NB]), int(K[o + E_NC])
-    i, ta = _locate(K, ga, int(K[o + E_NA]), a, False)
+    gb = g + na
+    gc = gb + nb
+    i, ta = _locate(K, g, na, a, False)
     j, tb = _locate(K, gb, nb, b, False)
     k, tc = _locate(K, gc, nc, c, True)
-    r00 = values + (i * nb + j) * nc + k      # v[i][j][k]
+    r00 = gc + nc + which * na * nb * nc + (i * nb + j) * nc + k      # v[i][j][k]
     r01 = r00 + nc                            # v[i][j+1][k]
     r10 = r00 + nb * nc                       # v[i+1][j][k]
     r11 = r10 + nc                            # v[i+1][j+1][k]
@@ -235,20 +234,16 @@ def _coefficients(K, base, o, J, pitch, vtip, lu, a_mps):
 
     The helical tip Mach sqrt(vtip^2 + lu^2) / a is computed only for the tables.
     """
-    if K[o + E_CT_S] >= 0.0:            # 1-D (a fixed-pitch propeller)
-        ct = table1s(K, base + int(K[o + E_CT_R]), int(K[o + E_CT_NR]),
-                     base + int(K[o + E_CT_V]), base + int(K[o + E_CT_S]), J)
+    nc = int(K[o + E_CT_NC])
+    if nc == 0:                         # 1-D (a fixed-pitch propeller)
+        ct = table1s(K, base + int(K[o + E_CT_R]), int(K[o + E_CT_NR]), J)
     else:
-        ct = table2(K, base + int(K[o + E_CT_R]), int(K[o + E_CT_NR]),
-                    base + int(K[o + E_CT_C]), int(K[o + E_CT_NC]),
-                    base + int(K[o + E_CT_V]), J, pitch)
-    if K[o + E_CP_S] >= 0.0:
-        cp = table1s(K, base + int(K[o + E_CP_R]), int(K[o + E_CP_NR]),
-                     base + int(K[o + E_CP_V]), base + int(K[o + E_CP_S]), J)
+        ct = table2(K, base + int(K[o + E_CT_R]), int(K[o + E_CT_NR]), nc, J, pitch)
+    nc = int(K[o + E_CP_NC])
+    if nc == 0:
+        cp = table1s(K, base + int(K[o + E_CP_R]), int(K[o + E_CP_NR]), J)
     else:
-        cp = table2(K, base + int(K[o + E_CP_R]), int(K[o + E_CP_NR]),
-                    base + int(K[o + E_CP_C]), int(K[o + E_CP_NC]),
-                    base + int(K[o + E_CP_V]), J, pitch)
+        cp = table2(K, base + int(K[o + E_CP_R]), int(K[o + E_CP_NR]), nc, J, pitch)
     ct = ct * K[o + E_CTF]
     cp = cp * K[o + E_CPF]
     n_ctm = int(K[o + E_CTM_N])
@@ -257,11 +252,9 @@ def _coefficients(K, base, o, J, pitch, vtip, lu, a_mps):
     if n_ctm > 0 or n_cpm > 0:
         tip_mach = math.sqrt(vtip * vtip + lu * lu) / a_mps
     if n_ctm > 0:
-        ct = ct * table1s(K, base + int(K[o + E_CTM_R]), n_ctm, base + int(K[o + E_CTM_V]),
-                          base + int(K[o + E_CTM_S]), tip_mach)
+        ct = ct * table1s(K, base + int(K[o + E_CTM_R]), n_ctm, tip_mach)
     if n_cpm > 0:
-        cp = cp * table1s(K, base + int(K[o + E_CPM_R]), n_cpm, base + int(K[o + E_CPM_V]),
-                          base + int(K[o + E_CPM_S]), tip_mach)
+        cp = cp * table1s(K, base + int(K[o + E_CPM_R]), n_cpm, tip_mach)
     return ct, cp
 
 
@@ -273,14 +266,16 @@ def _propeller(K, base, o, lu, lv, lw, h, thtl, rho, a_mps, out, e):
     shift of the acting point along body y and z, m).
     """
     running = K[o + E_RUNNING]
-    rpm = grid3(K, base, o, base + int(K[o + E_V1]), h, lu, thtl)
+    g = base + int(K[o + E_G])
+    na, nb, nc = int(K[o + E_NA]), int(K[o + E_NB]), int(K[o + E_NC])
+    rpm = grid3(K, g, na, nb, nc, 0, h, lu, thtl)
     n = rpm / 60.0
     n_safe = n if n > 0.01 else 0.01
     d = K[o + E_D]
     J = lu / (n_safe * d)
     pitch = K[o + E_PMIN]
     if K[o + E_VPITCH] > 0.0:
-        pitch = grid3(K, base, o, base + int(K[o + E_V2]), h, lu, thtl)
+        pitch = grid3(K, g, na, nb, nc, 1, h, lu, thtl)
     vtip = n * d * math.pi
     ct, cp = _coefficients(K, base, o, J, pitch, vtip, lu, a_mps)
     thrust = ct * rho * n * n * K[o + E_D4] * running
@@ -363,8 +358,8 @@ def propulsion(K, base, x, thtl, rho, a_mps, out):
         if K[o + E_KIND] == KIND_DIRECT:
             kind = K[o + E_SPEED_KIND]
             speed = lu if kind == SPEED_AXIAL else (vt / a_mps if kind == SPEED_MACH else vt)
-            thrust = (grid3(K, base, o, base + int(K[o + E_V1]), h, speed, thtl)
-                      * K[o + E_RUNNING])
+            thrust = grid3(K, base + int(K[o + E_G]), int(K[o + E_NA]), int(K[o + E_NB]),
+                           int(K[o + E_NC]), 0, h, speed, thtl) * K[o + E_RUNNING]
             torque = h_eng = dy = dz = 0.0
             for k in range(N_OUT):
                 out[e, k] = 0.0

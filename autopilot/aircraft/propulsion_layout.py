@@ -15,12 +15,15 @@ Layout, relative to ``base``::
     engine block             N_ENGINE fields (E_*), then its tables' data
 
 An engine block holds its kind (propeller or direct), the running switch, the
-thruster's location (body axes from the CG, m) and transform (row-major 3x3, thruster
-axes to body axes), the propeller constants, and descriptors (start, length) of its
-tables: C_THRUST, C_POWER (1-D of J, or 2-D of J and blade pitch, row-major), the
-optional CT_MACH / CP_MACH, and the identified grid (altitude, speed, throttle) with
-its values: the steady propeller rpm and, for a variable-pitch propeller, the blade
-pitch (deg); for a direct thruster the steady thrust (N).
+thruster's location (body axes from the CG, m) and transform (row-major 3x3,
+thruster axes to body axes), the propeller constants, and where its tables start
+with their sizes.  Each table is contiguous, so a start and its sizes locate all of
+it (fewer stored positions for the kernel to convert): C_THRUST and C_POWER (1-D of
+J: keys, values, segment slopes; or 2-D of J and blade pitch: row keys, column
+keys, row-major values), the optional CT_MACH / CP_MACH (1-D of tip Mach), and the
+identified grid (its altitude, speed and throttle axes, then the steady propeller
+rpm and, for a variable-pitch propeller, the blade pitch in deg; for a direct
+thruster the steady thrust in N).
 
 Per engine the kernel writes ``N_OUT`` quantities (``OUT_*``) into a caller's array.
 """
@@ -46,24 +49,25 @@ _ENGINE_FIELDS = (
     "T00", "T01", "T02", "T10", "T11", "T12", "T20", "T21", "T22",
     "SENSE", "SENSE_H", "KPF", "D", "D4", "D5", "AREA", "IXX", "GEAR", "CTF", "CPF",
     "VPITCH", "PMIN",
-    # C_THRUST, C_POWER: rows start, n rows, cols start (-1: 1-D), n cols, values
-    # start, slopes start (1-D only: the n - 1 segment slopes, as model/tables.py)
-    "CT_R", "CT_NR", "CT_C", "CT_NC", "CT_V", "CT_S",
-    "CP_R", "CP_NR", "CP_C", "CP_NC", "CP_V", "CP_S",
-    # CT_MACH, CP_MACH: keys start, n (0: absent), values start, slopes start
-    "CTM_R", "CTM_N", "CTM_V", "CTM_S", "CPM_R", "CPM_N", "CPM_V", "CPM_S",
-    # the identified grid: axes (h_m, speed, thtl) and values (rpm|thrust, pitch)
-    "GA", "NA", "GB", "NB", "GC", "NC", "V1", "V2",
+    # C_THRUST, C_POWER: start, n rows, n cols (0: 1-D).  From the start: 1-D: the n
+    # row keys, n values, n - 1 segment slopes (as model/tables.py); 2-D: the row
+    # keys, the column keys, the row-major values
+    "CT_R", "CT_NR", "CT_NC", "CP_R", "CP_NR", "CP_NC",
+    # CT_MACH, CP_MACH: start, n (0: absent); n keys, n values, n - 1 slopes
+    "CTM_R", "CTM_N", "CPM_R", "CPM_N",
+    # the identified grid: start, n_h, n_speed, n_thtl.  From the start: the three
+    # axes, the values (rpm or thrust, C order), then for a variable-pitch propeller
+    # the blade pitch (deg, same shape)
+    "G", "NA", "NB", "NC",
 )
 (E_KIND, E_RUNNING, E_SPEED_KIND,
  E_RX, E_RY, E_RZ,
  E_T00, E_T01, E_T02, E_T10, E_T11, E_T12, E_T20, E_T21, E_T22,
  E_SENSE, E_SENSE_H, E_KPF, E_D, E_D4, E_D5, E_AREA, E_IXX, E_GEAR, E_CTF, E_CPF,
  E_VPITCH, E_PMIN,
- E_CT_R, E_CT_NR, E_CT_C, E_CT_NC, E_CT_V, E_CT_S,
- E_CP_R, E_CP_NR, E_CP_C, E_CP_NC, E_CP_V, E_CP_S,
- E_CTM_R, E_CTM_N, E_CTM_V, E_CTM_S, E_CPM_R, E_CPM_N, E_CPM_V, E_CPM_S,
- E_GA, E_NA, E_GB, E_NB, E_GC, E_NC, E_V1, E_V2) = range(len(_ENGINE_FIELDS))
+ E_CT_R, E_CT_NR, E_CT_NC, E_CP_R, E_CP_NR, E_CP_NC,
+ E_CTM_R, E_CTM_N, E_CPM_R, E_CPM_N,
+ E_G, E_NA, E_NB, E_NC) = range(len(_ENGINE_FIELDS))
 N_ENGINE = len(_ENGINE_FIELDS)
 
 #: E_KIND values
@@ -142,28 +146,28 @@ def _slopes(tab) -> np.ndarray:
 
 
 def _put_table(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
-    """C_THRUST / C_POWER: rows, cols (2-D only), row-major values, slopes (1-D only)."""
-    names = {k: globals()[f"E_{prefix}_{k}"] for k in ("R", "NR", "C", "NC", "V", "S")}
-    f[names["R"]] = pk.put(tab.rows)
-    f[names["NR"]] = len(tab.rows)
+    """C_THRUST / C_POWER, contiguous: rows, then values and slopes (1-D) or cols and
+    row-major values (2-D)."""
+    r, nr, nc = (globals()[f"E_{prefix}_{k}"] for k in ("R", "NR", "NC"))
+    f[r], f[nr] = pk.put(tab.rows), len(tab.rows)
     if tab.cols is None:
-        f[names["C"]], f[names["NC"]] = -1.0, 1.0
+        f[nc] = 0.0
+        pk.put(tab.data)
+        pk.put(_slopes(tab))
     else:
-        f[names["C"]] = pk.put(tab.cols)
-        f[names["NC"]] = len(tab.cols)
-    f[names["V"]] = pk.put(tab.data)
-    f[names["S"]] = pk.put(_slopes(tab)) if tab.cols is None else -1.0
+        f[nc] = len(tab.cols)
+        pk.put(tab.cols)
+        pk.put(tab.data)
 
 
 def _put_mach(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
-    r, n, v, s = (globals()[f"E_{prefix}_{k}"] for k in ("R", "N", "V", "S"))
+    r, n = (globals()[f"E_{prefix}_{k}"] for k in ("R", "N"))
     if tab is None:
-        f[r], f[n], f[v], f[s] = 0.0, 0.0, 0.0, 0.0
+        f[r], f[n] = 0.0, 0.0
         return
-    f[r] = pk.put(tab.rows)
-    f[n] = len(tab.rows)
-    f[v] = pk.put(tab.data)
-    f[s] = pk.put(_slopes(tab))
+    f[r], f[n] = pk.put(tab.rows), len(tab.rows)
+    pk.put(tab.data)
+    pk.put(_slopes(tab))
 
 
 def _put_propeller(pk: _Packer, f: np.ndarray, prop, opts: PropulsionOptions) -> None:
@@ -186,12 +190,14 @@ def _put_propeller(pk: _Packer, f: np.ndarray, prop, opts: PropulsionOptions) ->
 
 
 def _put_grid(pk: _Packer, f: np.ndarray, table) -> None:
-    f[E_GA], f[E_NA] = pk.put(table.h_m), len(table.h_m)
-    f[E_GB], f[E_NB] = pk.put(table.speed), len(table.speed)
-    f[E_GC], f[E_NC] = pk.put(table.thtl), len(table.thtl)
-    first = table.rpm if table.rpm is not None else table.thrust_n
-    f[E_V1] = pk.put(first)
-    f[E_V2] = pk.put(table.pitch_deg) if table.pitch_deg is not None else -1.0
+    """The grid, contiguous: its three axes, the rpm or thrust, the pitch if any."""
+    f[E_G] = pk.put(table.h_m)
+    f[E_NA], f[E_NB], f[E_NC] = len(table.h_m), len(table.speed), len(table.thtl)
+    pk.put(table.speed)
+    pk.put(table.thtl)
+    pk.put(table.rpm if table.rpm is not None else table.thrust_n)
+    if table.pitch_deg is not None:
+        pk.put(table.pitch_deg)
 
 
 def pack(engines, tables, cg_m, options: PropulsionOptions | None = None) -> np.ndarray:
@@ -230,6 +236,9 @@ def pack(engines, tables, cg_m, options: PropulsionOptions | None = None) -> np.
         f[E_RX], f[E_RY], f[E_RZ] = (float(v) for v in loc)
         f[E_T00:E_T22 + 1] = thr.transform
         if thr.propeller is not None:
+            if thr.propeller.variable_pitch and tab.pitch_deg is None:
+                raise ValueError(f"engine {eng.index}: a variable-pitch propeller's table "
+                                 "needs its blade pitch")
             _put_propeller(pk, f, thr.propeller, opts)
         _put_grid(pk, f, tab)
         blocks.append(start)
