@@ -8,9 +8,10 @@ import jsbsim
 import numpy as np
 import pytest
 import yaml
+from stand_cache import cache_root, propulsion_of, recipe
 
 from autopilot.aircraft import propulsion_tables as cache
-from autopilot.aircraft.propulsion import _hashed_files, load_propulsion, locate
+from autopilot.aircraft.propulsion import cache_files, load_propulsion, locate
 from autopilot.aircraft.propulsion_stand import (
     MIXTURE_P_REF_PSF,
     fill_dead,
@@ -19,7 +20,6 @@ from autopilot.aircraft.propulsion_stand import (
 )
 from autopilot.aircraft.propulsion_xml import read_propulsion
 from autopilot.errors import AutopilotError
-from tests.stand_cache import cache_root, propulsion_of, recipe
 
 ROOT = Path(jsbsim.get_default_root_dir())
 C172_YAML = Path(__file__).resolve().parent.parent / "autopilot" / "model" / "c172.yaml"
@@ -125,16 +125,16 @@ def test_cache_key_follows_the_files_the_recipe_and_the_environment(tmp_path, mo
     shutil.copytree(ROOT / "aircraft" / "c172p", folder)
     spec = read_propulsion(*locate(folder))
     rec = recipe("c172p").to_dict()
-    key = cache.cache_key(_hashed_files(spec), rec, "1.3.3")
+    key = cache.cache_key(cache_files(spec), rec, "1.3.3")
     own = folder / "Engines"
     own.mkdir()
     (own / "eng_io320.xml").write_text((ROOT / "engine" / "eng_io320.xml").read_text()
                                        .replace("160.0", "150.0"))
     spec2 = read_propulsion(*locate(folder))
     assert spec2.engines[0].file == own / "eng_io320.xml"
-    assert cache.cache_key(_hashed_files(spec2), rec, "1.3.3") != key
-    assert cache.cache_key(_hashed_files(spec), dict(rec, tol_rpm=1.0), "1.3.3") != key
-    assert cache.cache_key(_hashed_files(spec), rec, "1.3.4") != key
+    assert cache.cache_key(cache_files(spec2), rec, "1.3.3") != key
+    assert cache.cache_key(cache_files(spec), dict(rec, tol_rpm=1.0), "1.3.3") != key
+    assert cache.cache_key(cache_files(spec), rec, "1.3.4") != key
     monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "mine"))
     assert cache.cache_dir() == tmp_path / "mine" / "propulsion"
     monkeypatch.delenv(cache.CACHE_ENV)

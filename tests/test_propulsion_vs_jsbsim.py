@@ -12,6 +12,7 @@ torque); DHC6 is the wheel's turboprop (FGTurboProp with a constant-speed propel
 
 import numpy as np
 import pytest
+from stand_cache import propulsion_of
 
 from autopilot.aircraft.propulsion_check import (
     CHECK_POINTS,
@@ -19,7 +20,6 @@ from autopilot.aircraft.propulsion_check import (
     lag_stand_and_live,
     summarize,
 )
-from tests.stand_cache import propulsion_of
 
 CASES = CHECK_POINTS
 #: the largest error over the comparisons, measured: relative for thrust, force,

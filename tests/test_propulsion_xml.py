@@ -41,7 +41,7 @@ def test_c172p_piston_and_fixed_pitch_propeller():
     prop = thr.propeller
     assert prop.diameter_m == pytest.approx(1.905, rel=1e-12)           # 75 in
     assert prop.ixx_kgm2 == pytest.approx(1.67 * SLUGFT2_KGM2, rel=1e-12)
-    assert (prop.sense, prop.sense_multiplier, prop.p_factor) == (1.0, 1.0, 5.0)
+    assert (prop.sense, prop.sense_multiplier, prop.p_factor_in) == (1.0, 1.0, 5.0)
     assert not prop.variable_pitch and prop.min_pitch_deg == 22.0
     assert prop.c_thrust.ndim == 1 and prop.c_thrust.data[0] == 0.073     # CT(J = 0)
     assert prop.c_thrust.data[list(prop.c_thrust.rows).index(1.2)] == -0.006
@@ -64,7 +64,7 @@ def test_j3cub_engine_from_its_own_folder_and_version_flips_the_angular_momentum
     prop = eng.thruster.propeller
     assert eng.thruster.file.name == "CM7445 MCCauley.xml"
     assert prop.sense == 1.0 and prop.sense_multiplier == -1.0      # version="1.01" > 1
-    assert prop.p_factor == 0.0                                     # no <p_factor>
+    assert prop.p_factor_in == 0.0                                     # no <p_factor>
 
 
 def test_turbines_of_t6texan2_and_737_drive_direct_thrusters():

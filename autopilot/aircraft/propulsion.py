@@ -29,7 +29,8 @@ from . import propulsion_tables as cache
 from .propulsion_layout import N_OUT, PropulsionOptions, pack
 from .propulsion_xml import PropulsionSpec, read_propulsion
 
-__all__ = ["N_OUT", "Propulsion", "PropulsionOptions", "load_propulsion", "locate"]
+__all__ = ["N_OUT", "Propulsion", "PropulsionOptions", "cache_files", "load_propulsion",
+           "locate"]
 
 
 def _root() -> Path:
@@ -70,7 +71,8 @@ def locate(aircraft) -> tuple[Path, Path]:
     return xml, root / "engine"
 
 
-def _hashed_files(spec: PropulsionSpec) -> list[Path]:
+def cache_files(spec: PropulsionSpec) -> list[Path]:
+    """The files the tables' cache key hashes: the aircraft folder's XML, engines, thrusters."""
     return sorted(set(spec.files) | set(spec.aircraft_dir.rglob("*.xml")))
 
 
@@ -125,7 +127,7 @@ class Propulsion:
                 pr = thr.propeller
                 row.update(diameter_m=round(pr.diameter_m, 4), sense=pr.sense,
                            variable_pitch=pr.variable_pitch, constant_speed=pr.constant_speed,
-                           gear_ratio=pr.gear_ratio, p_factor=pr.p_factor,
+                           gear_ratio=pr.gear_ratio, p_factor_in=pr.p_factor_in,
                            tip_mach_tables=pr.ct_mach is not None or pr.cp_mach is not None)
             rows.append(row)
         return rows
@@ -163,7 +165,7 @@ def load_propulsion(aircraft="c172p", recipe=None, use_cache: bool = True,
     aircraft_file, engine_dir = locate(aircraft)
     spec = read_propulsion(aircraft_file, engine_dir)
     recipe = recipe or default_recipe(spec)
-    key = cache.cache_key(_hashed_files(spec), recipe.to_dict(), jsbsim.__version__)
+    key = cache.cache_key(cache_files(spec), recipe.to_dict(), jsbsim.__version__)
     path = cache.cache_path(spec.aircraft_dir.name, key, cache_root)
     tables = cache.load(path) if use_cache else None
     if tables is None or tables.meta.get("key") != key:

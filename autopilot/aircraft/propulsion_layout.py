@@ -176,7 +176,7 @@ def _put_propeller(pk: _Packer, f: np.ndarray, prop, opts: PropulsionOptions) ->
     f[E_SENSE_H] = prop.sense * prop.sense_multiplier
     # FGPropeller shifts the acting point by sense * p_factor * angle inches (angle:
     # the inflow angle; the shift's direction that of the tangential velocity)
-    f[E_KPF] = prop.sense * prop.p_factor * 0.0254 if opts.p_factor else 0.0
+    f[E_KPF] = prop.sense * prop.p_factor_in * 0.0254 if opts.p_factor else 0.0
     f[E_D], f[E_D4], f[E_D5] = d, d ** 4, d ** 5
     f[E_AREA] = 0.25 * math.pi * d * d
     f[E_IXX], f[E_GEAR] = prop.ixx_kgm2, prop.gear_ratio

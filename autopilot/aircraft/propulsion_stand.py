@@ -236,6 +236,10 @@ class EngineStand:
         import jsbsim
 
         self.spec, self.recipe = spec, recipe
+        if spec.aircraft_file.stem != spec.aircraft_dir.name:
+            raise AutopilotError(f"{spec.aircraft_file}: JSBSim loads an aircraft from "
+                                 f"<folder>/<folder>.xml; rename it "
+                                 f"{spec.aircraft_dir.name}.xml")
         self.n = len(spec.engines)
         self.counts = _Counts()
         jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))

@@ -273,7 +273,14 @@ def read_table(node: XmlNode) -> Table:
 # ------------------------------------------------------------------ the model's data
 @dataclass(frozen=True)
 class Propeller:
-    """An ``FGPropeller``'s data (units SI; pitch in degrees as JSBSim's tables)."""
+    """An ``FGPropeller``'s data.
+
+    SI units, except the blade pitch in degrees (as JSBSim's tables), rpm, and
+    ``p_factor_in``: JSBSim's p_factor, the acting point's shift in inches per radian
+    of inflow angle.  ``sense`` is +1 clockwise seen from behind; ``sense_multiplier``
+    is -1 for a propeller file of version > 1 (FGPropeller flips the angular
+    momentum's sign for those).
+    """
 
     name: str
     file: Path
@@ -289,7 +296,7 @@ class Propeller:
     cp_factor: float
     sense: float
     sense_multiplier: float
-    p_factor: float
+    p_factor_in: float
     c_thrust: Table
     c_power: Table
     ct_mach: Table | None
@@ -485,7 +492,7 @@ def read_propeller(doc: XmlNode, thr: XmlNode) -> Propeller:
         min_rpm=plain["minrpm"], max_rpm=plain["maxrpm"], constant_speed=constant,
         ct_factor=_plain(doc, "ct_factor", 1.0), cp_factor=_plain(doc, "cp_factor", 1.0),
         sense=1.0 if sense_node is None or number(sense_node) >= 0.0 else -1.0,
-        sense_multiplier=-1.0 if newer else 1.0, p_factor=p_factor,
+        sense_multiplier=-1.0 if newer else 1.0, p_factor_in=p_factor,
         c_thrust=tabs["C_THRUST"], c_power=tabs["C_POWER"],
         ct_mach=tabs.get("CT_MACH"), cp_mach=tabs.get("CP_MACH"))
 
