@@ -195,6 +195,15 @@ def test_each_switch_changes_the_result(switch):
     assert not np.allclose(on, off, rtol=1e-9, atol=0.0)
 
 
+def test_the_kernel_source_reads_the_current_layout():
+    """A layout change must touch the kernel's file, or numba's cache keeps old code."""
+    from autopilot.aircraft import propulsion_kernel, propulsion_layout
+
+    assert propulsion_kernel.LAYOUT_READ == propulsion_layout.LAYOUT_VERSION
+    P = pack(C172.engines, [_c172_table()], CG)
+    assert P[0] == 1.0 and P[1] == propulsion_layout.LAYOUT_VERSION
+
+
 def test_pack_refuses_mismatched_tables():
     with pytest.raises(ValueError, match="1 engines but 2 tables"):
         pack(C172.engines, [_c172_table()] * 2, CG)

@@ -103,6 +103,11 @@ from .propulsion_layout import (
     SPEED_MACH,
 )
 
+#: the ``propulsion_layout.LAYOUT_VERSION`` this source reads.  numba's on-disk cache
+#: is keyed on this file alone, so compiled code keeps the layout's indices it was
+#: built with: a layout change must change this file too (bump both; a test checks)
+LAYOUT_READ = 1
+
 
 @jit
 def _bisect(K, start, n, x):

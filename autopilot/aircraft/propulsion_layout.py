@@ -35,7 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: bump when the meaning of any position changes
+#: bump when the meaning of any position changes, and ``propulsion_kernel.LAYOUT_READ``
+#: with it (numba's cache would otherwise keep code compiled with the old indices)
 LAYOUT_VERSION = 1
 
 # -- header ----------------------------------------------------------------------------
