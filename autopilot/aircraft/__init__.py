@@ -4,6 +4,8 @@
 inertia, the control maps between the autopilot's surface positions and the plant's
 normalized commands, a numpy evaluator of the aerodynamics and, by ``compile()``,
 the generated numba function of the aero forces and moments (docs/aircraft.md).
+Its engines and thrusters: ``autopilot.aircraft.propulsion.load_propulsion``
+(docs/propulsion.md).
 """
 
 from .aircraft import Aircraft, load
