@@ -14,8 +14,8 @@ PKG = Path(__file__).resolve().parent.parent / "autopilot"
 LAYERS = [
     ("shared", ("errors", "states", "yamldoc", "jsbsim_props", "limits", "events",
                 "pacing", "settling")),
-    ("model", ("model",)),
-    ("controller and plant", ("mpc", "plant")),
+    ("model", ("model", "aircraft")),
+    ("controller and plant", ("mpc", "plant", "sensors", "estimation")),
     ("mission", ("mission",)),
     ("flight", ("flightlog", "flight", "envelope", "baselines", "plots", "overlay")),
     ("commands", ("console", "compare", "bench", "campaign", "duel", "check", "cli")),

@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 import pytest
+from autopilot.faults import Fault
 
 from autopilot.errors import AutopilotError
-from autopilot.faults import Fault
 from autopilot.plant import C172Plant
 from autopilot.sensors import SensorFault, SensorSuite, advance_traced
 from autopilot.sensors.faults import from_state_fault, parse_sensor_fault, state_index

@@ -35,7 +35,7 @@ import numba
 from numba.core import caching as _caching
 
 #: the package's files the compiled kernels are made of (globs under ``autopilot/``)
-COMPILED_SOURCES = ("model/*.py", "mpc/kernels.py")
+COMPILED_SOURCES = ("model/*.py", "mpc/kernels.py", "aircraft/*.py", "estimation/*.py")
 #: the package directory this module belongs to
 PACKAGE_DIR = Path(__file__).resolve().parent.parent
 
