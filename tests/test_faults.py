@@ -15,7 +15,6 @@ from autopilot.duel import make_named_controller
 from autopilot.events import Events
 from autopilot.flight import Flight, fly, make_controller
 from autopilot.flight.faults import FlagEpisodes
-from autopilot.flight.stages import IdealSensors
 from autopilot.mission import load_mission, parse_mission
 from autopilot.mission.targets import (
     BEST_GLIDE_VT_MPS,
@@ -27,6 +26,7 @@ from autopilot.mission.targets import (
 )
 from autopilot.mpc.settings import DEFAULT_Q, StepDiagnostics
 from autopilot.plant import JSBSimPlant
+from autopilot.sensors.ideal import IdealSensors
 from autopilot.states import BETA, DA, DE, DR, PHI, PSI, STATE_INDEX, THTL, VT, H
 
 BASE = """

@@ -12,8 +12,9 @@ import pytest
 
 from autopilot import jsbsim_props as jp
 from autopilot import limits
-from autopilot.flight.stages import Actuators, IdealSensors
+from autopilot.flight.stages import Actuators
 from autopilot.plant import JSBSimPlant
+from autopilot.sensors.ideal import IdealSensors
 from autopilot.states import DA, DR, NX, PSI, VT, XN, H
 
 

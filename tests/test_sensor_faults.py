@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
-from autopilot.faults import Fault
 
 from autopilot.errors import AutopilotError
-from autopilot.plant import C172Plant
+from autopilot.mission.faultfile import Fault
+from autopilot.plant import JSBSimPlant
 from autopilot.sensors import SensorFault, SensorSuite, advance_traced
 from autopilot.sensors.faults import from_state_fault, parse_sensor_fault, state_index
 from autopilot.sensors.suite import interpolate
@@ -18,7 +18,7 @@ from autopilot.yamldoc import Checker
 @pytest.fixture(scope="module")
 def traces():
     """6 s of the real plant, speeding up (the airspeed moves)."""
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0)
     u = plant.trim_controls() + np.array([0.3, 0.0, 0.0, 0.0])
     return [advance_traced(plant, 0.5, u) for _ in range(12)]

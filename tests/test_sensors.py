@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.sensors import SensorSuite, advance_traced, read_truth, steady_history
 from autopilot.sensors.config import REALISTIC
 from autopilot.sensors.suite import interpolate
@@ -15,7 +15,7 @@ from autopilot.states import PSI, VT, XN, H, wrap_pi
 @pytest.fixture(scope="module")
 def flight():
     """20 s of the real plant: trimmed, then a roll and yaw input for 2 s."""
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0, wind_ned_mps=(2.0, -3.0, 0.0))
     u = plant.trim_controls()
     traces = [advance_traced(plant, 0.5, u + (np.array([0.0, 0.0, 2.0, 1.0])
@@ -116,7 +116,7 @@ def test_barometer_noise_and_drift(flight):
     assert rms(np.diff(err)) / math.sqrt(2.0) == pytest.approx(REALISTIC.baro_noise_m,
                                                                rel=0.1)
     # the drift: 10 minutes of steady flight on the plant's trimmed record, 300 seeds
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0)
     hist = steady_history(read_truth(plant), 600.0)
     ends = []

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from autopilot.model.c172 import ModelOptions
-from autopilot.plant import C172Plant
+from autopilot.plant import JSBSimPlant
 from autopilot.sensors.truth import TRUTH_DTYPE, advance_traced, read_truth, steady_history
 from autopilot.states import ALPHA, BETA, PHI, PSI, THETA, VT, XN, YE, H, P, R
 
@@ -27,14 +27,14 @@ def body_to_ned(phi, theta, psi):
 @pytest.fixture(scope="module")
 def manoeuvre():
     """Two seconds after an aileron, elevator and rudder step from trim in a wind."""
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0, wind_ned_mps=(3.0, 4.0, 0.0))
     u = plant.trim_controls() + np.array([0.0, -2.0, 5.0, 3.0])
     return plant, advance_traced(plant, 2.0, u)
 
 
 def test_a_trimmed_aircraft_feels_minus_gravity_in_body_axes():
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0)
     rec = read_truth(plant)
     assert rec.dtype == TRUTH_DTYPE
@@ -74,7 +74,7 @@ def test_specific_force_is_the_ground_velocity_rate_less_gravity(manoeuvre):
 
 def test_the_wind_is_ground_velocity_less_air_velocity():
     """In steady wind and in turbulence the recorded wind is what the aircraft is in."""
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0, wind_ned_mps=(-4.0, 2.0, 0.0),
                 turbulence_severity=3, seed=2)
     tr = advance_traced(plant, 1.0, plant.trim_controls())
@@ -102,7 +102,7 @@ def test_a_trace_is_every_step_of_one_period(manoeuvre):
 
 
 def test_steady_history_flies_back_along_the_ground_velocity():
-    plant = C172Plant()
+    plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0, psi_deg=30.0, wind_ned_mps=(0.0, 5.0, 0.0))
     rec = read_truth(plant)
     hist = steady_history(rec, 2.0)

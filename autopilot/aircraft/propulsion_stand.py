@@ -3,7 +3,7 @@
 JSBSim's engine physics (FGPiston, FGTurbine, FGTurboProp, FGElectric) lives in C++,
 so the propulsion model measures it instead of reading it: the aircraft is loaded,
 ``run_ic()``, every engine started (``propulsion/set-running = -1``), and the airframe
-frozen (FGPropagate and FGAccelerations disabled, as ``C172Plant.set_state`` does;
+frozen (FGPropagate and FGAccelerations disabled, as ``JSBSimPlant.set_state`` does;
 fuel frozen too), so the aircraft stays at the stand's altitude and airspeed (alpha =
 beta = 0, no rotation) while the engines run.  Then, for every (altitude, speed) of
 the grid, the throttle is swept and at each point the engines are brought to their

@@ -26,7 +26,7 @@ class ShadowPlant:
 
     Parameters
     ----------
-    plant : autopilot.plant.C172Plant
+    plant : autopilot.plant.JSBSimPlant
         Every attribute not defined here is the plant's.
     suite : autopilot.sensors.SensorSuite
     estimator : autopilot.estimation.Estimator

@@ -32,11 +32,12 @@ from autopilot import limits
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.events import Events
 from autopilot.flight.faults import FaultSchedule, FlagEpisodes
-from autopilot.flight.stages import Actuators, GuardedController, IdealSensors, MeasuredState
+from autopilot.flight.stages import Actuators, GuardedController, MeasuredState
 from autopilot.flightlog import FlightLog, setpoint_row
 from autopilot.mission import Mission, Sequencer
 from autopilot.mpc.settings import MPCSettings
 from autopilot.pacing import Pacer
+from autopilot.sensors.ideal import IdealSensors
 
 #: exit codes of ``autopilot fly`` (missions issue)
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130

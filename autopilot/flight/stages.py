@@ -1,11 +1,9 @@
-"""The stages of one control period besides the plant and the sequencer.
+"""The stages of one control period besides the plant, the sensors and the sequencer.
 
 Each is a small object with one job (DESIGN.md, "The flow"); :mod:`autopilot.flight.loop`
 composes them, and a fault acts in the stage where it lives
 (:mod:`autopilot.flight.faults`):
 
-* :class:`IdealSensors`: the measurement of the true state, the issue-14 sensor faults
-  applied (a reading that is NaN, frozen or biased);
 * :class:`MeasuredState`: the estimator stage of ideal sensors: the measurement is the
   state estimate (the controller's own checks, :mod:`autopilot.mpc.estimator`, still
   look at it);
@@ -17,73 +15,12 @@ composes them, and a fault acts in the stage where it lives
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
 
 from autopilot.errors import AutopilotError
-from autopilot.states import INPUT_NAMES, NX, PSI, wrap_2pi
-
-SENSOR_MODES = ("nan", "freeze", "bias")
-
-
-class IdealSensors:
-    """Exact sensors of every state, which may fail (``nan``, ``freeze``, ``bias``).
-
-    Pure arithmetic on the 12-state vector: ``read(x)`` is x itself unless a sensor
-    has failed.
-    """
-
-    def __init__(self):
-        self._faults: dict[int, tuple[str, float]] = {}
-
-    def fail(self, i: int, mode: str, value: float | None = None, x_now=None) -> None:
-        """Fail the sensor of state ``i``.
-
-        Parameters
-        ----------
-        i : int
-            State index (``autopilot.states``).
-        mode : str
-            ``"nan"`` (no reading), ``"freeze"`` (stuck at its value now) or ``"bias"``
-            (the truth plus ``value``).
-        value : float, optional
-            The bias in state units (SI, radians).
-        x_now : (12,) array, optional
-            The true state now: where a frozen sensor stays.
-        """
-        if mode == "nan":
-            self._faults[int(i)] = ("nan", math.nan)
-        elif mode == "freeze":
-            self._faults[int(i)] = ("freeze", float(np.asarray(x_now, dtype=float)[i]))
-        elif mode == "bias":
-            self._faults[int(i)] = ("bias", float(value))
-        else:
-            raise ValueError(f"sensor mode {mode!r}: allowed {', '.join(SENSOR_MODES)}")
-
-    def repair(self, i: int | None = None) -> None:
-        """The sensor of state ``i`` (every sensor when None) reads the truth again."""
-        if i is None:
-            self._faults.clear()
-        else:
-            self._faults.pop(int(i), None)
-
-    def failed(self) -> dict:
-        """State index -> (mode, value) of every failed sensor."""
-        return dict(self._faults)
-
-    def read(self, x) -> np.ndarray:
-        """The reading of the true state ``x`` (a copy; x is not changed)."""
-        out = np.array(x, dtype=float).reshape(NX)
-        for i, (mode, value) in self._faults.items():
-            if mode == "bias":
-                out[i] += value
-                if i == PSI:
-                    out[i] = wrap_2pi(out[i])
-            else:
-                out[i] = value
-        return out
+from autopilot.states import INPUT_NAMES
 
 
 class MeasuredState:

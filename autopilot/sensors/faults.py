@@ -3,7 +3,7 @@
 A :class:`SensorFault` names a sensor, a mode and a time window.  Two ways to get one:
 
 * :func:`from_state_fault` maps issue 14's entries (``{kind: sensor, state: vt_mps,
-  mode: nan|freeze|bias, value}``, :class:`autopilot.faults.Fault`) onto the sensor
+  mode: nan|freeze|bias, value}``, :class:`autopilot.mission.faultfile.Fault`) onto the sensor
   that measures the state: vt -> pitot, psi -> magnetometer, h -> barometer,
   p/q/r -> that gyro axis, xN/yE -> that GPS position axis.  alpha, beta, phi and
   theta have no sensor of their own (the estimator makes them), so with real
@@ -98,7 +98,7 @@ def from_state_fault(fault, shown: str = "mission") -> SensorFault:
 
     Parameters
     ----------
-    fault : autopilot.faults.Fault
+    fault : autopilot.mission.faultfile.Fault
         A ``kind: sensor`` entry (``state``, ``mode``, ``value`` in the file's unit).
     shown : str
         The file, for the error message.

@@ -36,9 +36,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from autopilot.faults import SensorFaults
 from autopilot.sensors.config import SensorConfig, sensor_config
 from autopilot.sensors.faults import SensorFault, state_index
+from autopilot.sensors.ideal import IdealSensors
 from autopilot.states import PSI, VT, XN, H, wrap_2pi
 
 IMU_DTYPE = np.dtype([("t_s", np.float64), ("gyro_rps", np.float64, (3,)),
@@ -139,7 +139,7 @@ class SensorSuite:
         self._gps_queue = np.zeros(0, dtype=GPS_DTYPE)
         self._frozen: dict[tuple, np.ndarray] = {}   # (fault, field) -> the stuck reading
         self._t_last: float | None = None
-        self._ideal_faults = SensorFaults()
+        self._ideal_faults = IdealSensors()
         self._ideal_started: set[int] = set()
 
     # ------------------------------------------------------------------ one period
@@ -188,11 +188,11 @@ class SensorSuite:
             on, started = bool(f.active(t1)), k in self._ideal_started
             if on and not started:
                 for j in states:
-                    self._ideal_faults.set(j, f.mode, f.value, x)
+                    self._ideal_faults.fail(j, f.mode, f.value, x)
                 self._ideal_started.add(k)
             elif started and not on:
                 for j in states:
-                    self._ideal_faults.clear(j)
+                    self._ideal_faults.repair(j)
                 self._ideal_started.discard(k)
         empty = np.zeros(0, dtype=SCALAR_DTYPE)
         return Measurements(t1, np.zeros(0, dtype=IMU_DTYPE), np.zeros(0, dtype=GPS_DTYPE),

@@ -7,7 +7,7 @@ a trace (one control period, JSBSim step by JSBSim step) is a 1-D array of them,
 ``t_s``
     simulation time, s;
 ``x``
-    the controller's 12 states exactly as ``C172Plant.state()`` gives them
+    the controller's 12 states exactly as ``JSBSimPlant.state()`` gives them
     (``autopilot.states``: vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h; SI,
     radians; p, q, r relative to the earth);
 ``v_ned_mps``
@@ -23,7 +23,7 @@ a trace (one control period, JSBSim step by JSBSim step) is a 1-D array of them,
     the wind the aircraft is in (steady wind plus turbulence), north, east, down,
     the direction the air moves toward.
 
-:func:`read_truth` reads one record from a :class:`autopilot.plant.C172Plant`
+:func:`read_truth` reads one record from a :class:`autopilot.plant.JSBSimPlant`
 through ``plant.get`` (the plant will produce it itself later: keep it one
 function); :func:`advance_traced` steps the plant through one control period and
 returns the trace, the record before the first step included.
@@ -63,7 +63,7 @@ def read_truth(plant) -> np.ndarray:
 
     Parameters
     ----------
-    plant : autopilot.plant.C172Plant
+    plant : autopilot.plant.JSBSimPlant
         Read through ``plant.state()``, ``plant.t_s`` and ``plant.get`` only.
 
     Returns
@@ -98,7 +98,7 @@ def advance_traced(plant, seconds: float, u=None) -> np.ndarray:
 
     Parameters
     ----------
-    plant : autopilot.plant.C172Plant
+    plant : autopilot.plant.JSBSimPlant
     seconds : float
         How long (one control period); rounded to whole JSBSim steps (at least one).
     u : array_like, optional
