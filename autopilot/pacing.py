@@ -1,6 +1,6 @@
 """Pacing a flight to wall time (``autopilot fly --realtime [FACTOR]``).
 
-Unpaced, the loop runs as fast as the controller allows (~80x real time), which is a
+Unpaced, the loop runs as fast as the controller allows (~230x real time), which is a
 blur in FlightGear. A :class:`Pacer` advances the plant for the flight loop and
 sleeps so that wall time never runs ahead of simulated time / FACTOR; it never
 changes what is flown (same steps, same controls, same JSBSim steps).
@@ -22,7 +22,7 @@ import math
 import time
 
 #: wall time of one display frame the chunks aim at, s: FlightGear's native-fdm socket
-#: is read at 60 Hz in the command line of README.md ("Watch it in FlightGear"), and
+#: is read at 60 Hz in the command line of docs/flightgear.md, and
 #: the plant sends 60 packets per simulated second (JSBSimPlant.enable_flightgear)
 FRAME_WALL_S = 1.0 / 60.0
 

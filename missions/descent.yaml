@@ -2,7 +2,7 @@
 # heading 0, with the climb's weights, R, bounds and rates (SPEC section 6). At 45 m/s
 # the c172p needs the throttle at idle to descend, where the thrust map is flat: the
 # case where Table 1's plain iteration cycled between two extreme plans, and which the
-# line search (README, "Beyond the paper") was measured on:
+# line search (docs/results.md, "Beyond the paper") was measured on:
 #   autopilot fly missions/descent.yaml                          (default)
 #   autopilot fly missions/descent.yaml --set line_search=false  (the paper's iteration)
 mission: descent

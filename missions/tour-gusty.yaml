@@ -3,7 +3,7 @@
 # severity 3 (sigma ~1.5 m/s at 1000 m, docs/jsbsim-c172p.md, Wind and turbulence), seeded so every run is the same.
 # Same legs, Q weights, bounds and rates as the tour, flown with the controller's
 # defaults otherwise (R, typical deviations, the air-data filter, the iteration's
-# tolerance: README, "Flying the whole envelope") but no bank limit, like the tour's
+# tolerance: docs/results.md, "Flying the whole envelope") but no bank limit, like the tour's
 # heading change; the settle bands are widened to what rough air allows (h 20 m,
 # heading and bank 5 deg), since the tour's 3 m band is never held for 10 s in
 # severity-3 turbulence.

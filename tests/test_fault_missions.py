@@ -4,7 +4,7 @@ Each mission flies ONCE per test session (module fixtures); the tests assert iss
 14's floors from the flight log and the summary it leaves.  The sensor and solver
 faults are compared with the same flight without the fault (the mission with its
 ``faults:`` list emptied, flown once).  Where the c172p cannot meet a floor the best
-achieved replaces it, and the comment says why (README, "Faults").
+achieved replaces it, and the comment says why (docs/faults.md).
 """
 
 import dataclasses

@@ -76,7 +76,7 @@ def test_climb_runs_the_whole_300_s(climb):
     assert climb.summary["complete"] is True
 
 
-# Floors about 2x the measured figures (issue 12; measured: README's table), so that a
+# Floors about 2x the measured figures (issue 12; measured: docs/results.md's table), so that a
 # real regression in controller quality fails here.
 
 def test_climb_reaches_1500_m_within_90_s_and_holds_15_cm(climb):

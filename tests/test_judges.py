@@ -190,7 +190,7 @@ def test_a_glide_settles_on_what_it_flies_not_on_the_legs_altitude():
 def test_failed_polishes_are_corrected_by_the_dense_active_set_step(tmp_path):
     """heading-bank30 holds its bank on a soft bound: OSQP's polish guesses the active
     set wrong on some steps, and the dense step (autopilot/mpc/activeset.py) fixes them
-    (without it: refinements to eps 1e-5, p99 iterations 204-277, README)."""
+    (without it: refinements to eps 1e-5, p99 iterations 204-277: docs/performance.md)."""
     mission = load_mission(ROOT / "missions" / "heading-bank30.yaml")
     ctl = make_controller(mission.settings)
     Flown(mission, tmp_path / "run", controller=ctl, plots=False, stop_after_s=40.0)

@@ -6,8 +6,8 @@ For each missions/envelope/*.yaml, ``autopilot duel``'s runner flies inl-mpc, lm
 pid (the same mission, bounds, rates and, for the PID, the same bank limit); every
 flight is judged by autopilot.envelope.  Written: DIR/envelope_duel.json (per mission
 and controller: the worst level-leg altitude error, the settle times of the heading
-and speed changes, the floors failed) and a markdown table on stdout, README's
-"Flying the whole envelope" table.  About 35 s on this project's machine.
+and speed changes, the floors failed) and a markdown table on stdout, the table of
+docs/results.md, "Flying the whole envelope".  About 35 s on this project's machine.
 """
 
 from __future__ import annotations

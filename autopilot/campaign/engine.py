@@ -3,8 +3,8 @@
 Default: an embedded ``LocalCluster`` with one single-threaded worker process per
 core (``--workers N`` to choose), BLAS held to one thread in every worker, started
 and closed here. ``--scheduler tcp://HOST:PORT`` sends the same tasks to an existing
-cluster instead (``dask scheduler`` plus ``dask worker`` processes; README,
-"Campaigns").
+cluster instead (``dask scheduler`` plus ``dask worker`` processes;
+docs/campaigns.md, "On a cluster").
 
 A task is :func:`autopilot.campaign.worker.fly_run` on plain data, so it pickles and
 runs on any worker that has the package installed. A run that raises is returned by

@@ -414,10 +414,10 @@ class INLMPC:
         """Take the QP's step if it lowers the cost on the nonlinear model, else halve it.
 
         A blend of two feasible plans is feasible.  Without it the paper's iteration can
-        cycle between two extreme plans, e.g. throttle at idle in a descent (README,
-        "Beyond the paper").  The first step that lowers the cost is taken; if none
-        does, the least bad of the damped steps (never none: a stale plan would not
-        react at all).
+        cycle between two extreme plans, e.g. throttle at idle in a descent
+        (docs/results.md, "Beyond the paper").  The first step that lowers the cost is
+        taken; if none does, the least bad of the damped steps (never none: a stale plan
+        would not react at all).
 
         Returns
         -------

@@ -2,7 +2,7 @@
 
 The defaults are the paper's (SPEC section 6: dT, hp, hc, maxIter, bounds, rates)
 except where flying missions beyond the paper's three asked for more (issue 12,
-measured in README "Flying the whole envelope"): typical deviations of 2.5 m/s and
+measured in docs/results.md, "Flying the whole envelope"): typical deviations of 2.5 m/s and
 15 m instead of 5 m/s and 100 m, R = 10 on the throttle (0.1 on the surfaces), a
 25 deg default bank limit, Table 1's tolerance 0.03 and the air-data filter.
 :meth:`MPCSettings.paper` gives the paper's settings; the paper's missions state them.
@@ -44,7 +44,7 @@ def _default_x_typ() -> np.ndarray:
     58 -> 38 m/s climbed 51 m (eq. 41 weighs a 33 m altitude error like a 1.6 m/s
     speed error), and a descent let the speed run 9 m/s off.  h 30 m halved the losses
     (13 m); 15 m keeps every speed change of missions/envelope within 5 m, where the
-    PID baseline loses 8-17 m (README, "Flying the whole envelope").
+    PID baseline loses 8-17 m (docs/results.md, "Flying the whole envelope").
     """
     x = paper_x_typ()
     x[STATE_INDEX["vt"]], x[STATE_INDEX["h"]] = 2.5, 15.0
@@ -143,12 +143,13 @@ class MPCSettings:
         Accept each QP's plan only if it lowers the cost evaluated on the nonlinear
         rollout, halving the step otherwise (up to ``line_search_halvings`` times).
         Not in the paper; without it Table 1's iteration can cycle between two
-        extreme plans (measured in a descent at idle: README).
+        extreme plans (measured in a descent at idle: docs/results.md, "Beyond the
+        paper").
     terminal_weight : float
         A terminal cost: the state weights of the last ``terminal_stages`` stages of
         the horizon multiplied by this factor (1, the default: the paper's cost,
-        every stage alike).  Measured on the paper's missions (README, "Flying the
-        whole envelope"): 10 on the last 10 stages halves the climb's overshoot
+        every stage alike).  Measured on the paper's missions (docs/results.md,
+        "Flying the whole envelope"): 10 on the last 10 stages halves the climb's overshoot
         (2.07 -> 0.91 m) and takes the heading change's from 1.20 to 0.74 deg, at
         more sideslip (0.07 -> 0.13 deg); it is not a default.
     terminal_stages : int
@@ -166,8 +167,8 @@ class MPCSettings:
         F-16 model carries a power lag the same way).  Default 1.3 s, measured on the
         c172p (throttle steps: t63 1.45-1.57 s, least-squares first-order fit
         1.2-1.3 s).  0 predicts with the paper's 12-state model, whose instant thrust
-        leaves a lightly damped airspeed/throttle oscillation on JSBSim (README,
-        "Beyond the paper").  Needs a model with a throttle-driven engine
+        leaves a lightly damped airspeed/throttle oscillation on JSBSim
+        (docs/results.md, "Beyond the paper").  Needs a model with a throttle-driven engine
         (``C172Model``); other models take 0.
     throttle_floor : bool
         Raise the throttle's lower bound to the throttle of least thrust at the
