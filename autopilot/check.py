@@ -56,20 +56,20 @@ def _bounds_in_force(mission: Mission, leg_index: int) -> dict:
         return np.asarray(getattr(settings, name) if v is None else v, dtype=float)
 
     u_lo, u_hi = pick("u_min"), pick("u_max")
+    phys = mission.limits.arrays()
+    phys_lo, phys_hi = phys["physical_u_min"], phys["physical_u_max"]
     r_lo, r_hi = pick("udot_min"), pick("udot_max")
     x_lo, x_hi = pick("x_min"), pick("x_max")
     inputs, rates, states = {}, {}, {}
     for j, n in enumerate(INPUT_NAMES):
-        cut = []  # which ends are the c172p's physical range rather than a chosen bound
-        for end, v, phys, paper in (("min", u_lo[j], limits.PHYSICAL_U_MIN[j],
-                                     limits.PAPER_U_MIN[j]),
-                                    ("max", u_hi[j], limits.PHYSICAL_U_MAX[j],
-                                     limits.PAPER_U_MAX[j])):
+        cut = []  # which ends are the aircraft's physical range rather than a chosen bound
+        for end, v, phys, paper in (("min", u_lo[j], phys_lo[j], limits.PAPER_U_MIN[j]),
+                                    ("max", u_hi[j], phys_hi[j], limits.PAPER_U_MAX[j])):
             inside_paper = limits.PAPER_U_MIN[j] < phys < limits.PAPER_U_MAX[j]
             if v == phys and (inside_paper or v != paper):
                 cut.append(end)
         inputs[INPUT_KEY_OF[n]] = {"min": float(u_lo[j]), "max": float(u_hi[j]),
-                                   "c172p_limit": cut,
+                                   "aircraft_limit": cut,
                                    "leg": n in leg.u_bounds}
         rates[RATE_KEY_OF[n]] = {"min": float(r_lo[j]), "max": float(r_hi[j]),
                                  "leg": n in leg.udot_bounds}
@@ -118,7 +118,7 @@ def describe_mission(mission: Mission) -> dict:
         ``released`` (set ``free`` by the leg), ``free`` (every state not held),
         ``q``, ``r``, ``typical`` (held states),
         ``bounds`` (``inputs`` / ``rates`` / ``states``: ``min``, ``max``, ``leg`` when
-        the leg overrides it, and for inputs ``c172p_limit``: the ends set by the
+        the leg overrides it, and for inputs ``aircraft_limit``: the ends set by the
         aircraft's physical range) and ``end``; ``faults``: one line per fault of the
         ``faults:`` list, in time order.
     """
@@ -148,9 +148,62 @@ def describe_mission(mission: Mission) -> dict:
     scalars = {n: getattr(s, n) for n in s.field_names()
                if not isinstance(getattr(s, n), np.ndarray)}
     return {"name": mission.name, "path": mission.path, "description": mission.description,
+            "aircraft": mission.aircraft, "configuration": dict(mission.configuration),
+            "limits": limits_summary(mission.limits),
             "initial": dict(vars(mission.initial)), "controller": scalars,
             "overrides": dict(mission.overrides), "longest_s": mission.longest_s,
-            "legs": legs, "faults": [f.describe() for f in mission.faults]}
+            "legs": legs, "faults": [f.describe(mission.limits) for f in mission.faults]}
+
+
+def limits_summary(lim) -> dict:
+    """What was derived for an aircraft (:class:`autopilot.limits.AircraftLimits`), in
+    user units: cruise, envelope, stall, speeds, ceiling, glide, bounds, lag."""
+    deg = math.degrees
+    return {
+        "aircraft": lim.aircraft,
+        "cruise": {"h_m": lim.cruise[0], "vt_mps": lim.cruise[1]},
+        "envelope": {"vt_mps": list(lim.envelope["vt"]), "h_m": list(lim.envelope["h"]),
+                     "phi_deg": [deg(v) for v in lim.envelope["phi"]],
+                     "beta_deg": [deg(v) for v in lim.envelope["beta"]]},
+        "state_bounds": {"vt_mps": list(lim.state_bounds["vt"]),
+                         "alpha_deg": [deg(v) for v in lim.state_bounds["alpha"]],
+                         "h_m": list(lim.state_bounds["h"])},
+        "stall": {"alpha_deg": deg(lim.alpha_stall_rad), "cl_max": lim.cl_max,
+                  "vs_mps": lim.vs_mps},
+        "vt_level_max_mps": lim.vt_level_max_mps, "ceiling_m": lim.ceiling_m,
+        "climb_mps": lim.climb_mps,
+        "best_glide": {"vt_mps": lim.best_glide[0], "ratio": lim.best_glide[1]},
+        "inputs": {INPUT_KEY_OF[n]: [lim.u_min[j], lim.u_max[j]]
+                   for j, n in enumerate(INPUT_NAMES)},
+        "physical": {INPUT_KEY_OF[n]: [lim.physical_u_min[j], lim.physical_u_max[j]]
+                     for j, n in enumerate(INPUT_NAMES)},
+        "rates": {RATE_KEY_OF[n]: [lim.udot_min[j], lim.udot_max[j]]
+                  for j, n in enumerate(INPUT_NAMES)},
+        "payload_kg": list(lim.payload_kg), "cg_x_m": list(lim.cg_x_m),
+        "x_typ_vt_mps": lim.x_typ_vt_mps, "engine_tau_s": lim.engine_tau_s}
+
+
+def format_limits(summary: dict, indent: str = "  ") -> list[str]:
+    """Lines for :func:`limits_summary` (``autopilot check`` prints them)."""
+    d = summary
+    env, sb = d["envelope"], d["state_bounds"]
+
+    def rng(v):
+        return f"{range_end_text(v[0])}..{range_end_text(v[1])}"
+    return [
+        f"{indent}cruise      {_g(d['cruise']['h_m'])} m, {_g(d['cruise']['vt_mps'])} m/s; "
+        f"stall {d['stall']['vs_mps']:.1f} m/s (alpha {d['stall']['alpha_deg']:.1f} deg, CL "
+        f"{d['stall']['cl_max']:.2f}); level flight to {d['vt_level_max_mps']:.1f} m/s; "
+        f"climb {d['climb_mps']:.2f} m/s; ceiling {_g(d['ceiling_m'])} m; best glide "
+        f"{_g(d['best_glide']['vt_mps'])} m/s at {_g(d['best_glide']['ratio'])}",
+        f"{indent}envelope    vt_mps {rng(env['vt_mps'])}, h_m {rng(env['h_m'])}, phi_deg "
+        f"{rng(env['phi_deg'])}, beta_deg {rng(env['beta_deg'])} (set points)",
+        f"{indent}defaults    inputs " + ", ".join(f"{k} {rng(v)}" for k, v in d["inputs"].items())
+        + "; rates " + ", ".join(f"{k} {rng(v)}" for k, v in d["rates"].items()),
+        f"{indent}            soft bounds vt_mps {rng(sb['vt_mps'])}, alpha_deg "
+        f"{rng(sb['alpha_deg'])}, h_m {rng(sb['h_m'])}; typical vt_mps "
+        f"{_g(d['x_typ_vt_mps'])}; engine lag {_g(d['engine_tau_s'])} s; plant payload_kg "
+        f"{rng(d['payload_kg'])}, cg_x_m {rng(d['cg_x_m'])}"]
 
 
 def _pairs(d: dict, fmt=_g) -> str:
@@ -198,9 +251,9 @@ def _bound_text(b: dict) -> str:
     text = f"{lo}..{hi}" if math.isfinite(b["min"]) and math.isfinite(b["max"]) else (
         f">= {lo}" if math.isfinite(b["min"]) else f"<= {hi}")
     notes = []
-    cut = b.get("c172p_limit") or []
+    cut = b.get("aircraft_limit") or []
     if cut:
-        notes.append("the c172p's " + ("range" if len(cut) == 2 else
+        notes.append("the aircraft's " + ("range" if len(cut) == 2 else
                                         {"min": "minimum", "max": "maximum"}[cut[0]]))
     if b.get("leg"):
         notes.append("this leg")
@@ -261,6 +314,9 @@ def format_mission(desc: dict) -> str:
              f"at most {_g(desc['longest_s'])} s"]
     if desc["description"]:
         lines.append(f"  {desc['description']}")
+    config = (" in " + _pairs(desc["configuration"])) if desc.get("configuration") else ""
+    lines.append(f"  aircraft    {desc['aircraft']}{config}, derived (docs/aircraft.md):")
+    lines += format_limits(desc["limits"], "    ")
     wind = ", ".join(_g(v) for v in ini["wind_ned_mps"])
     turb = ("off" if not ini["turbulence_severity"] else
             f"severity {ini['turbulence_severity']}, seed {ini['seed']}")
@@ -395,6 +451,15 @@ def run_cli(args) -> int:
     A broken file raises :class:`autopilot.errors.AutopilotError` (exit 2), after the
     reports of the files before it are printed.
     """
+    if getattr(args, "aircraft", None) is not None:
+        from autopilot.console import aircraft_arg
+        from autopilot.model.envelope import limits_for
+
+        lim = limits_for(aircraft_arg(args.aircraft))
+        print(f"aircraft {lim.aircraft}: derived limits (docs/aircraft.md)")
+        print("\n".join(format_limits(limits_summary(lim))), flush=True)
+        if args.files:
+            print()
     for k, path in enumerate(args.files):
         if k:
             print()

@@ -31,7 +31,7 @@ from autopilot import bench as _bench
 from autopilot import compare as _compare
 from autopilot import duel as _duel
 from autopilot.campaign import command as _campaign
-from autopilot.console import compile_notice, mark_cache_warm
+from autopilot.console import AIRCRAFT_HELP, aircraft_arg, compile_notice, mark_cache_warm
 from autopilot.errors import AutopilotError
 
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -162,6 +162,7 @@ def parse_settings(items) -> dict:
 
 def _configure_fly(p: argparse.ArgumentParser) -> None:
     p.add_argument("mission", metavar="MISSION", help="mission YAML file (missions/*.yaml)")
+    p.add_argument("--aircraft", metavar="NAME", default=None, help=AIRCRAFT_HELP)
     p.add_argument("--out", metavar="DIR", help="run directory "
                    "(default runs/<mission>-<timestamp>/); must not hold a flight already")
     p.add_argument("--no-plots", action="store_true", help="don't draw plots at the end")
@@ -366,7 +367,8 @@ def _run_fly(args) -> int:
                              f"{', '.join(CONTROLLERS)}")
     overrides = parse_settings(args.settings)
     mission = load_mission(args.mission, seed=args.seed,  # validates before anything flies
-                           controller_overrides=overrides)
+                           controller_overrides=overrides,
+                           aircraft=aircraft_arg(args.aircraft))
     fg = parse_hostport(args.flightgear) if args.flightgear is not None else None
     realtime = pace_factor(args.realtime, fg)
     out = Path(args.out) if args.out else _default_out(mission.name)
@@ -376,6 +378,11 @@ def _run_fly(args) -> int:
     from autopilot.flight import fly
 
     show = not args.quiet
+    if fg is not None and show:   # FlightGear must show the aircraft that flies
+        name = mission.limits.aircraft if mission.limits is not None else mission.aircraft
+        print(f"autopilot: streaming to FlightGear at {fg[0]}:{fg[1]}; start it with "
+              f"fgfs --aircraft={name} --fdm=null --native-fdm=socket,in,60,,{fg[1]},udp",
+              file=sys.stderr, flush=True)
     cold = compile_notice(args.quiet)   # before the controller's first compiled call
     controller, plant = make_named_controller(args.controller, mission, run_dir=out / ".jsbsim")
     bar = (ProgressBar(sys.stderr, legs_s=[leg.end.longest_s for leg in mission.legs])
@@ -445,13 +452,19 @@ def _run_plot(args) -> int:
 # ---------------------------------------------------------------------------------
 
 def _configure_check(p: argparse.ArgumentParser) -> None:
-    p.add_argument("files", nargs="+", metavar="MISSION",
+    p.add_argument("files", nargs="*", metavar="MISSION",
                    help="mission YAML files (missions/*.yaml); stops at the first broken one")
+    p.add_argument("--aircraft", metavar="NAME", default=None,
+                   help="print what was derived for an aircraft (its cruise point, "
+                        "envelope, default bounds); a JSBSim wheel aircraft or a folder")
 
 
 def _run_check(args) -> int:
     from autopilot.check import run_cli
 
+    if not args.files and args.aircraft is None:
+        raise AutopilotError("autopilot check: the following arguments are required: "
+                             "MISSION (or --aircraft NAME)")
     return run_cli(args)
 
 

@@ -33,3 +33,19 @@ def compile_notice(quiet: bool = False) -> bool:
         print("autopilot: compiling the model and the controller (first run only, about "
               "15 s)", file=sys.stderr, flush=True)
     return cold
+
+
+#: ``--aircraft``'s help, shared by every command that takes it
+AIRCRAFT_HELP = ("a JSBSim wheel aircraft (c172p, c182, pa28, J3Cub, t6texan2, 737, ...) or "
+                 "an aircraft folder laid out like one; overrides the file's aircraft:")
+
+
+def aircraft_arg(value):
+    """``--aircraft``: a folder that exists as an absolute path (a model name otherwise);
+    None stays None (the file's own)."""
+    if value is None:
+        return None
+    from pathlib import Path
+
+    p = Path(value)
+    return str(p.resolve()) if p.is_dir() else str(value)

@@ -32,6 +32,7 @@ import sys
 import time
 from pathlib import Path
 
+from autopilot.console import AIRCRAFT_HELP, aircraft_arg
 from autopilot.errors import AutopilotError
 
 #: the controllers of a duel, in table order
@@ -88,12 +89,12 @@ def make_named_controller(name: str, mission, run_dir=None):
     if name == "inl-mpc":
         from autopilot.flight import make_controller
 
-        return make_controller(settings), None
+        return make_controller(settings, mission.aircraft, mission.configuration), None
     if name == "lmpc":
-        from autopilot.model import C172Model
+        from autopilot.model import model_for
         from autopilot.mpc import LinearMPC
 
-        model = C172Model()
+        model = model_for(mission.aircraft, mission.configuration)
         init = mission.initial
         x_trim, u_trim = model.trim(vt_mps=init.vt_mps, h_m=init.h_m,
                                     psi_rad=math.radians(init.psi_deg))
@@ -105,6 +106,10 @@ def make_named_controller(name: str, mission, run_dir=None):
     if name == "jsbsim-ap":
         from autopilot.baselines.jsbsim_ap import C172xAutopilotPlant, JSBSimAutopilot
 
+        if mission.aircraft != "c172p":
+            raise AutopilotError(f"{mission.path}: aircraft: {mission.aircraft}: the "
+                                 "jsbsim-ap baseline is the c172x's own autopilot; allowed: "
+                                 "jsbsim-ap with the c172p, any controller but it otherwise")
         plant = C172xAutopilotPlant(run_dir=run_dir)
         return JSBSimAutopilot(plant, settings.dt_s), plant
     raise AutopilotError(f"controller {name!r}: allowed {', '.join(CONTROLLERS)}")
@@ -375,6 +380,7 @@ def run_duel(mission, out_dir, controllers=CONTROLLERS, *, plots: bool = False,
 def configure(p: argparse.ArgumentParser) -> None:
     """Add the ``duel`` subcommand's arguments to its parser."""
     p.add_argument("mission", metavar="MISSION", help="mission YAML file (missions/*.yaml)")
+    p.add_argument("--aircraft", metavar="NAME", default=None, help=AIRCRAFT_HELP)
     p.add_argument("--out", metavar="DIR",
                    help="output directory (default runs/duel-<mission>-<timestamp>/)")
     p.add_argument("--controllers", metavar="LIST", default=",".join(CONTROLLERS),
@@ -407,7 +413,7 @@ def run(args) -> int:
     from autopilot.mission import load_mission
 
     names = parse_controllers(args.controllers)
-    mission = load_mission(args.mission)
+    mission = load_mission(args.mission, aircraft=aircraft_arg(args.aircraft))
     if args.out:
         out = Path(args.out)
     else:

@@ -15,6 +15,13 @@ classified by what its set points ask, against the state at the leg's start:
   is then judged as a speed change too);
 * every leg: |beta| <= 1 deg, no fallback, at most ``max_iter`` iterations a step.
 
+Issue 21 scales the floors to the aircraft where speed matters and adds three: the
+airspeed band of a climb is max(2 m/s, 4 % of vt_sp); the heading rate is
+min(4 deg/s, 0.8 g tan(25 deg) / V) (the rate a 25 deg bank gives at V, with a
+margin; 4 deg/s up to 92 m/s); a climb or descent ends within 2 m of its set point;
+a bank set point is held within 1.5 deg from 15 s on; and the log's first row is
+trimmed (|beta| <= 0.5 deg).
+
 In rough air (turbulence in the mission) the bands widen to :data:`ROUGH_AIR`: the
 issue sets floors for calm air only, and severity-3 gusts alone exceed those bands
 (measured in missions/envelope/gusty-changes.yaml: heading excursions of 5 deg after
@@ -30,20 +37,23 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.mission import Mission, setpoint_column
-from autopilot.settling import overshoot, settled_from, target_start
+from autopilot.settling import heading_rate_dps, overshoot, settled_from, target_start
 from autopilot.states import STATE_NAMES, wrap_180
 
 #: floors in calm air and a steady wind (issue 12)
 CALM = {"level_h_m": 15.0, "bank_deg": 30.0, "heading_tol_deg": 1.0,
         "heading_rate_dps": 4.0, "heading_extra_s": 15.0, "heading_overshoot_deg": 1.5,
         "speed_tol_mps": 1.0, "speed_within_s": 30.0, "speed_overshoot_mps": 0.5,
-        "climb_overshoot_m": 3.0, "climb_dvt_mps": 2.0, "beta_deg": 1.0}
+        "climb_overshoot_m": 3.0, "climb_dvt_mps": 2.0, "climb_dvt_frac": 0.04,
+        "climb_end_m": 2.0, "bank_tol_deg": 1.5, "bank_within_s": 15.0,
+        "beta_deg": 1.0, "first_beta_deg": 0.5}
 #: the same floors in turbulence (the gusts alone exceed the calm-air bands)
 ROUGH_AIR = {"level_h_m": 30.0, "bank_deg": 40.0, "heading_tol_deg": 8.0,
              "heading_rate_dps": 4.0, "heading_extra_s": 30.0,
              "heading_overshoot_deg": 8.0, "speed_tol_mps": 4.0, "speed_within_s": 45.0,
              "speed_overshoot_mps": 4.0, "climb_overshoot_m": 15.0, "climb_dvt_mps": 6.0,
-             "beta_deg": 6.0}
+             "climb_dvt_frac": 0.12, "climb_end_m": 15.0, "bank_tol_deg": 8.0,
+             "bank_within_s": 30.0, "beta_deg": 6.0, "first_beta_deg": 0.5}
 
 
 @dataclass
@@ -127,6 +137,7 @@ def _setpoint_checks(add, log, rows, sp, f) -> None:
             add("level |h - h_sp| max", np.max(np.abs(err_h)), f["level_h_m"], "m")
         elif change > 15.0:
             add("climb/descent h overshoot", overshoot(err_h), f["climb_overshoot_m"], "m")
+            add("climb/descent |h - h_sp| at the end", abs(err_h[-1]), f["climb_end_m"], "m")
             if "vt" in sp:
                 # a leg that changes its speed too is held to the band once the
                 # speed change is given its time (the speed checks below)
@@ -134,16 +145,24 @@ def _setpoint_checks(add, log, rows, sp, f) -> None:
                 add("climb/descent |vt - vt_sp| max" + (
                     f" from {f['speed_within_s']:g} s" if speed_change else ""),
                     np.max(np.abs(log["vt_mps"][rows] - sp["vt"])[late], initial=0.0),
-                    f["climb_dvt_mps"], "m/s")
+                    max(f["climb_dvt_mps"], f["climb_dvt_frac"] * float(sp["vt"][-1])),
+                    "m/s")
     if "psi" in sp:
         err = wrap_180(log["psi_deg"][rows] - sp["psi"])
         err = np.degrees(np.unwrap(np.radians(err)))
         change = abs(err[0])
         if change > 2.0:
-            allowed = change / f["heading_rate_dps"] + f["heading_extra_s"]
+            vt = float(sp["vt"][-1]) if "vt" in sp else float(log["vt_mps"][start])
+            allowed = change / heading_rate_dps(vt, f["heading_rate_dps"]) \
+                + f["heading_extra_s"]
             add(f"heading within {f['heading_tol_deg']:g} deg after (s)",
                 _settle_time(t, err, f["heading_tol_deg"]), allowed, "s")
             add("heading overshoot", overshoot(err), f["heading_overshoot_deg"], "deg")
+    if "phi" in sp:
+        err = log["phi_deg"][rows] - sp["phi"]
+        late = t - t[0] >= f["bank_within_s"]
+        add(f"|phi - phi_sp| max from {f['bank_within_s']:g} s",
+            np.max(np.abs(err[late]), initial=0.0), f["bank_tol_deg"], "deg")
     if speed_change:
         err = log["vt_mps"][rows] - sp["vt"]
         add(f"speed within {f['speed_tol_mps']:g} m/s after (s)",
@@ -174,6 +193,9 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
         rough_air = mission.initial.turbulence_severity > 0
     f = ROUGH_AIR if rough_air else CALM
     v = Verdict()
+    if len(log["t_s"]):
+        v.checks.append(Check("start", "first row |beta| (trimmed)",
+                              float(abs(log["beta_deg"][0])), f["first_beta_deg"], "deg"))
     for index, leg in enumerate(mission.legs):
         sel = np.flatnonzero(log["leg"] == index)
         if sel.size == 0:

@@ -510,6 +510,9 @@ def build_summary(mission: Mission, records, data: dict, status: str, reason: st
     ms = data.get("mpc_ms", np.zeros(0))
     summary = {
         "mission": mission.name,
+        "aircraft": mission.limits.aircraft if mission.limits is not None else mission.aircraft,
+        "aircraft_source": mission.aircraft,
+        "configuration": mission.configuration,
         "mission_file": mission.path,
         "description": mission.description,
         "status": status,

@@ -62,6 +62,8 @@ FCS_RUDDER_POS_DEG = "fcs/rudder-pos-deg"
 
 # --- propulsion ------------------------------------------------------------------------
 PROP_MAGNETO_CMD = "propulsion/magneto_cmd"
+#: 1 cuts every turbine's fuel (FGPropulsion), 0 opens it
+PROP_CUTOFF_CMD = "propulsion/cutoff_cmd"
 #: write -1 to start every engine; reads 1 while engine 0 runs, 0 when it has stopped
 PROP_SET_RUNNING = "propulsion/set-running"
 PROP_ENGINE_RUNNING = "propulsion/engine/set-running"
@@ -167,6 +169,21 @@ POINTMASS_WEIGHT_LBS = "inertia/pointmass-weight-lbs"
 POINTMASS_X_IN = "inertia/pointmass-location-X-inches"
 POINTMASS_Y_IN = "inertia/pointmass-location-Y-inches"
 POINTMASS_Z_IN = "inertia/pointmass-location-Z-inches"
+
+
+def engine(index: int, name: str) -> str:
+    """A property of engine ``index``, e.g. ``propulsion/engine[1]/set-running``."""
+    return f"propulsion/engine[{int(index)}]/{name}"
+
+
+#: the per-engine properties the plant reads (``engine(i, ...)``)
+ENGINE_SET_RUNNING = "set-running"
+
+
+def indexed(name: str, index: int) -> str:
+    """An indexed property, e.g. ``indexed(FCS_THROTTLE_CMD_NORM, 1)`` ->
+    ``fcs/throttle-cmd-norm[1]`` (engine 1's throttle)."""
+    return f"{name}[{int(index)}]"
 
 
 def pointmass(name: str, index: int) -> str:

@@ -1,66 +1,168 @@
-"""Input and state limits: the aircraft's physical ranges and the paper's bounds.
+"""Input and state limits: the paper's bounds, and an aircraft's own.
 
 Everything is in the units of the state/input vectors (``autopilot.states``):
-throttle 0..1, surfaces in Stevens-Lewis degrees, states in SI/radians.
+throttle 0..1, surfaces in Stevens-Lewis degrees, states in SI/radians.  The paper's
+bounds are constants here; an aircraft's are an :class:`AircraftLimits`, derived
+from its definition and its model (:func:`autopilot.model.envelope.limits_of`).
 """
 
+from __future__ import annotations
+
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
-# c172p's physical surface ranges in Stevens-Lewis signs. Source: JSBSim
-# aircraft/c172p/c172p.xml flight_control, scale factors measured in
-# docs/jsbsim-c172p.md ("Commanding the surfaces"): elevator +22.9957 /
-# -27.9947 deg per unit command, left aileron +14.9972 / -19.9962, rudder +-15.9970.
-# S-L delta_a = -(left aileron), so S-L da runs from -14.9972 to +19.9962.
-ELEVATOR_DEG_PER_CMD_POS = 22.9957   # +1 cmd -> +23 deg (S-L +de, nose down)
-ELEVATOR_DEG_PER_CMD_NEG = 27.9947   # -1 cmd -> -28 deg
-AILERON_DEG_PER_CMD_POS = 14.9972    # +1 cmd -> left aileron +15 deg -> S-L da = -15
-AILERON_DEG_PER_CMD_NEG = 19.9962    # -1 cmd -> left aileron -20 deg -> S-L da = +20
-RUDDER_DEG_PER_CMD = 15.9970
-
-PHYSICAL_U_MIN = np.array([0.0, -ELEVATOR_DEG_PER_CMD_NEG, -AILERON_DEG_PER_CMD_POS,
-                           -RUDDER_DEG_PER_CMD])
-PHYSICAL_U_MAX = np.array([1.0, ELEVATOR_DEG_PER_CMD_POS, AILERON_DEG_PER_CMD_NEG,
-                           RUDDER_DEG_PER_CMD])
-
 # The paper's input bounds (SPEC section 6): thtl 0..1, de +-20, da +-20, dr +-15 deg,
-# intersected with the physical ranges above.
+# intersected with an aircraft's physical ranges.
 PAPER_U_MIN = np.array([0.0, -20.0, -20.0, -15.0])
 PAPER_U_MAX = np.array([1.0, 20.0, 20.0, 15.0])
-U_MIN = np.maximum(PAPER_U_MIN, PHYSICAL_U_MIN)
-U_MAX = np.minimum(PAPER_U_MAX, PHYSICAL_U_MAX)
 
 # The paper's input rate bounds (SPEC section 6): thtl +-0.2 1/s, surfaces +-2 deg/s.
 UDOT_MAX = np.array([0.2, 2.0, 2.0, 2.0])
 UDOT_MIN = -UDOT_MAX
 
-# The paper's state bounds (SPEC section 6): vt 10..76 m/s, alpha, beta, h.
-# Indexed by state name; states not listed are unbounded.
-STATE_BOUNDS = {
+# The paper's state bounds (SPEC section 6): vt 10..76 m/s, alpha, beta, h; for the
+# c172p, as its missions state them.  An aircraft's own: ``AircraftLimits``.
+PAPER_STATE_BOUNDS = {
     "vt": (10.0, 76.0),
     "alpha": (-math.radians(16.0), math.radians(16.0)),
     "beta": (-math.radians(15.0), math.radians(15.0)),
     "h": (0.0, 4000.0),
 }
 
-# Where a mission's set points may lie (missions issue): vt 30..65 m/s,
-# h 100..3500 m, |bank| <= 45 deg, |beta| <= 10 deg.
-ENVELOPE = {
-    "vt": (30.0, 65.0),
-    "h": (100.0, 3500.0),
-    "phi": (-math.radians(45.0), math.radians(45.0)),
-    "beta": (-math.radians(10.0), math.radians(10.0)),
-}
+#: every aircraft's sideslip bound and the bank and sideslip a set point may ask for
+BETA_BOUND_RAD = math.radians(15.0)
+PHI_ENVELOPE_RAD = math.radians(45.0)
+BETA_ENVELOPE_RAD = math.radians(10.0)
+#: the typical airspeed deviation at the c172p's 45 m/s cruise (mpc.settings), and the
+#: step it is rounded to when scaled to another aircraft's cruise speed
+VT_TYPICAL_MPS, VT_TYPICAL_CRUISE_MPS, VT_TYPICAL_STEP_MPS = 2.5, 45.0, 0.5
 
-# Plant-only loading a mission may ask for (``plant:`` section; docs/missions.md).
-# payload_kg is mass added at the CG: down to -80 kg, i.e. without the c172p's 180 lb
-# (81.6 kg) pilot point mass (docs/jsbsim-c172p.md, "Loading"; the autopilot flies
-# without one; the fuel stays, the engine needs it), up to +235 kg, the 2400 lb
-# maximum weight of the Cessna 172P (Pilot's Operating Handbook, section 6) less the
-# c172p's 1880 lb default loading.
-PAYLOAD_KG = (-80.0, 235.0)
-# cg_x_m moves the CG along body x (positive forward) from the c172p's 42.12 in aft
-# of the datum (docs/jsbsim-c172p.md, "Loading") within the 172P's 35.0 to 47.3 in
-# CG range (Pilot's Operating Handbook, section 6): 0.13 m aft to 0.18 m forward.
-CG_X_M = (-0.13, 0.18)
+
+#: the c172p's loading ranges and the mass and chord they scale with (issue 12: the
+#: payload from one light crew member less, -80 kg (its 180 lb pilot point mass), to
+#: the 2400 lb maximum weight of the Cessna 172P (Pilot's Operating Handbook, sec. 6)
+#: less the c172p's 1880 lb default, +235 kg; the CG across the 172P's 35.0..47.3 in
+#: range from the c172p's 42.12 in: 0.13 m aft to 0.18 m forward; docs/jsbsim-c172p.md,
+#: "Loading")
+C172P_PAYLOAD_KG = (-80.0, 235.0)
+C172P_CG_X_M = (-0.13, 0.18)
+C172P_MASS_KG = 852.75
+C172P_CBAR_M = 1.4935
+
+
+def loading_ranges(mass_kg: float, cbar_m: float) -> dict:
+    """The payload and CG-shift ranges of an aircraft: the c172p's, scaled by the
+    aircraft's mass and mean chord.
+
+    Parameters
+    ----------
+    mass_kg : float
+        The aircraft's default mass.
+    cbar_m : float
+        Its mean aerodynamic chord.
+
+    Returns
+    -------
+    dict
+        ``payload_kg`` and ``cg_x_m``: (lo, hi), rounded to kg and cm.
+    """
+    km, kc = mass_kg / C172P_MASS_KG, cbar_m / C172P_CBAR_M
+    return {"payload_kg": tuple(round(v * km) * 1.0 for v in C172P_PAYLOAD_KG),
+            "cg_x_m": tuple(round(v * kc, 2) for v in C172P_CG_X_M)}
+
+
+def _pair(v) -> tuple:
+    return (float(v[0]), float(v[1]))
+
+
+@dataclass(frozen=True)
+class AircraftLimits:
+    """An aircraft's limits: controls, rates, soft state bounds, set-point envelope.
+
+    Attributes
+    ----------
+    aircraft : str
+    physical_u_min, physical_u_max : tuple of 4 float
+        The controls' physical ranges (the FCS's).
+    u_min, u_max : tuple of 4 float
+        The default input bounds: the paper's intersected with the physical ranges.
+    udot_min, udot_max : tuple of 4 float
+        The default rate bounds: the FCS's where it has them, else the paper's.
+    state_bounds : dict
+        State name -> (lo, hi): the controller's default soft bounds.
+    envelope : dict
+        State name -> (lo, hi): where a mission's set points may lie.
+    payload_kg, cg_x_m : tuple of 2 float
+        The plant loading a mission may ask for (``plant:``).
+    cruise : tuple
+        (h_m, vt_mps): the cruise point.
+    best_glide : tuple
+        (vt_mps, ratio) with the engines stopped.
+    alpha_stall_rad, cl_max, vs_mps, vt_level_max_mps, ceiling_m : float
+        What the envelope was derived from: the stall angle and CL max, the stall
+        speed and the largest level speed at the cruise altitude, the ceiling.
+    x_typ_vt_mps : float
+        The default typical airspeed deviation (eq. 41), scaled to the cruise speed.
+    climb_mps : float
+        The model's best steady climb rate at full throttle at the cruise altitude.
+    engine_tau_s : float
+        The engines' throttle lag, s (their tables' first-order fits): the default of
+        the controller's engine-lag state.
+    """
+
+    aircraft: str
+    physical_u_min: tuple
+    physical_u_max: tuple
+    u_min: tuple
+    u_max: tuple
+    udot_min: tuple
+    udot_max: tuple
+    state_bounds: dict
+    envelope: dict
+    payload_kg: tuple
+    cg_x_m: tuple
+    cruise: tuple
+    best_glide: tuple
+    alpha_stall_rad: float
+    cl_max: float
+    vs_mps: float
+    vt_level_max_mps: float
+    ceiling_m: float
+    x_typ_vt_mps: float = VT_TYPICAL_MPS
+    engine_tau_s: float = 1.3
+    climb_mps: float = float("nan")
+    notes: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> AircraftLimits:
+        """The limits from their JSON form (tuples restored)."""
+        d = dict(d)
+        for k in ("physical_u_min", "physical_u_max", "u_min", "u_max", "udot_min",
+                  "udot_max", "payload_kg", "cg_x_m", "cruise", "best_glide"):
+            d[k] = tuple(d[k])
+        d["state_bounds"] = {k: _pair(v) for k, v in d["state_bounds"].items()}
+        d["envelope"] = {k: _pair(v) for k, v in d["envelope"].items()}
+        return cls(**d)
+
+    def arrays(self) -> dict:
+        """The input and rate bounds as arrays (``u_min`` ... ``udot_max``, physical)."""
+        return {k: np.array(getattr(self, k), dtype=float)
+                for k in ("physical_u_min", "physical_u_max", "u_min", "u_max", "udot_min",
+                          "udot_max")}
+
+
+# -- the c172p's hand-written model (``autopilot.model.c172``), until it is retired ----
+# c172p's physical surface ranges in Stevens-Lewis signs. Source: JSBSim
+# aircraft/c172p/c172p.xml flight_control, scale factors measured in
+# docs/jsbsim-c172p.md ("Commanding the surfaces").
+ELEVATOR_DEG_PER_CMD_POS = 22.9957
+ELEVATOR_DEG_PER_CMD_NEG = 27.9947
+AILERON_DEG_PER_CMD_POS = 14.9972
+AILERON_DEG_PER_CMD_NEG = 19.9962
+RUDDER_DEG_PER_CMD = 15.9970
+PHYSICAL_U_MIN = np.array([0.0, -ELEVATOR_DEG_PER_CMD_NEG, -AILERON_DEG_PER_CMD_POS,
+                           -RUDDER_DEG_PER_CMD])
+PHYSICAL_U_MAX = np.array([1.0, ELEVATOR_DEG_PER_CMD_POS, AILERON_DEG_PER_CMD_NEG,
+                           RUDDER_DEG_PER_CMD])

@@ -164,3 +164,17 @@ def target_start(setpoints) -> int:
         if changed.size:
             k = max(k, int(changed[-1]) + 1)
     return k
+
+
+#: the bank the heading-rate floor is scaled with, deg, and the margin on its rate
+HEADING_BANK_DEG = 25.0
+HEADING_RATE_MARGIN = 0.8
+G_MPS2 = 9.80665
+
+
+def heading_rate_dps(vt_mps: float, floor_dps: float) -> float:
+    """The heading rate a heading change is given at vt: min(floor, 0.8 g tan(25)/V)."""
+    if not vt_mps > 0:
+        return floor_dps
+    turn = HEADING_RATE_MARGIN * G_MPS2 * math.tan(math.radians(HEADING_BANK_DEG)) / vt_mps
+    return float(min(floor_dps, math.degrees(turn)))

@@ -7,6 +7,9 @@
 #   autopilot fly missions/descent.yaml --set line_search=false  (the paper's iteration)
 mission: descent
 description: "Descend 1500 m -> 1200 m at constant speed (not a paper experiment)"
+configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine every
+                                     # figure since issue 6 was flown with
+                                     # (default: best power; docs/propulsion.md)
 initial: {h_m: 1500, vt_mps: 45, psi_deg: 0}
 controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
              tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's

@@ -6,6 +6,9 @@
 # error can never make the QP infeasible.
 mission: heading-bank30
 description: "Paper experiment 2 with a 30 deg bank limit (a soft state bound)"
+configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine every
+                                     # figure since issue 6 was flown with
+                                     # (default: best power; docs/propulsion.md)
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
              tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's

@@ -3,6 +3,9 @@
 mission: heading
 description: "Paper experiment 2: 90 deg heading change at constant altitude and speed"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine every
+                                     # figure since issue 6 was flown with
+                                     # (default: best power; docs/propulsion.md)
 controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
              tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's
              throttle_floor: false}                           # (MPCSettings.paper)

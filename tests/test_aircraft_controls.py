@@ -6,6 +6,7 @@ JSBSim's surface positions; FCS variants (a switch, a deadband, gains, a functio
 an actuator with a rate limit) are translated and compared with JSBSim flying them.
 """
 
+import c172p_facts as facts
 import numpy as np
 import pytest
 from aircraft_live import (
@@ -15,7 +16,6 @@ from aircraft_live import (
     new_fdm,
 )
 
-from autopilot import limits
 from autopilot.aircraft import load
 from autopilot.aircraft import vocabulary as voc
 from autopilot.aircraft.evaluate import values_from
@@ -43,14 +43,14 @@ ELEVATOR = ('<aerosurface_scale name="Elevator Control">\n'
 def test_c172p_maps_reproduce_the_measured_gains_and_ranges():
     ac = load("c172p")
     de, da, dr = (ac.controls[ch] for ch in (1, 2, 3))
-    assert round(de.gains()[0], 4) == limits.ELEVATOR_DEG_PER_CMD_POS
-    assert round(de.gains()[1], 4) == limits.ELEVATOR_DEG_PER_CMD_NEG
-    assert round(da.gains()[0], 4) == limits.AILERON_DEG_PER_CMD_POS
-    assert round(da.gains()[1], 4) == limits.AILERON_DEG_PER_CMD_NEG
-    assert round(dr.gains()[0], 4) == limits.RUDDER_DEG_PER_CMD
+    assert round(de.gains()[0], 4) == facts.ELEVATOR_DEG_PER_CMD_POS
+    assert round(de.gains()[1], 4) == facts.ELEVATOR_DEG_PER_CMD_NEG
+    assert round(da.gains()[0], 4) == facts.AILERON_DEG_PER_CMD_POS
+    assert round(da.gains()[1], 4) == facts.AILERON_DEG_PER_CMD_NEG
+    assert round(dr.gains()[0], 4) == facts.RUDDER_DEG_PER_CMD
     lo, hi = ac.u_range()
-    assert np.array_equal(np.round(lo, 4), limits.PHYSICAL_U_MIN)
-    assert np.array_equal(np.round(hi, 4), limits.PHYSICAL_U_MAX)
+    assert np.array_equal(np.round(lo, 4), facts.PHYSICAL_U_MIN)
+    assert np.array_equal(np.round(hi, 4), facts.PHYSICAL_U_MAX)
     # two pieces where the scale is asymmetric, one where it is not
     assert len(de.cmd) == 3 and len(dr.cmd) == 2
     assert ac.rate_limits() == [None, None, None, None]

@@ -7,6 +7,7 @@ short two-leg mission flown for real (JSBSim, OSQP) by every duel controller.
 import json
 import math
 
+import c172p_facts as facts
 import numpy as np
 import pytest
 
@@ -106,7 +107,10 @@ def test_climb_rate_from_the_state():
 
 
 def test_outputs_respect_bounds_and_rate_bounds():
-    s = MPCSettings()
+    from autopilot.model.envelope import limits_for
+
+    s = MPCSettings.for_aircraft(limits_for("c172p"))   # the paper's within the c172p's
+    assert s.u_min[2] == pytest.approx(-facts.AILERON_DEG_PER_CMD_POS, abs=1e-4)
     pid = PIDAutopilot(s)
     rng = np.random.default_rng(8)
     u = U_TRIM.copy()
@@ -121,10 +125,10 @@ def test_outputs_respect_bounds_and_rate_bounds():
                            q=rng.uniform(-0.5, 0.5), r=rng.uniform(-0.5, 0.5),
                            theta=rng.uniform(-0.6, 0.6))  # pitch errors to reach de bounds
         u_new, _ = pid.step(x, u, tgt)
-        assert np.all(u_new >= limits.U_MIN - 1e-12) and np.all(u_new <= limits.U_MAX + 1e-12)
+        assert np.all(u_new >= s.u_min - 1e-12) and np.all(u_new <= s.u_max + 1e-12)
         assert np.all(np.abs(u_new - u) <= limits.UDOT_MAX * s.dt_s + 1e-12)
-        lo_hit = lo_hit | (u_new <= limits.U_MIN + 1e-9)
-        hi_hit = hi_hit | (u_new >= limits.U_MAX - 1e-9)
+        lo_hit = lo_hit | (u_new <= s.u_min + 1e-9)
+        hi_hit = hi_hit | (u_new >= s.u_max - 1e-9)
         u = u_new
     # the random errors were large enough to drive every surface to a bound
     assert np.all(lo_hit[1:] | hi_hit[1:]) and hi_hit[THTL]
@@ -133,7 +137,7 @@ def test_outputs_respect_bounds_and_rate_bounds():
 def test_leg_bound_overrides_are_respected():
     pid = PIDAutopilot(MPCSettings())
     tgt = target(psi=(math.radians(90.0), 1))
-    tgt.u_min = limits.U_MIN.copy()
+    tgt.u_min = facts.U_MIN.copy()
     tgt.u_min[DA] = -3.0
     tgt.udot_max = limits.UDOT_MAX / 2
     tgt.udot_min = -tgt.udot_max

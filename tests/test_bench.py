@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from autopilot import bench, cli
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.mpc import INLMPC, MPCSettings, Target
 from autopilot.states import BETA, NU, NX, PHI, PSI, VT, H
 
@@ -154,7 +154,7 @@ def test_sparse_and_condensed_give_the_same_plan_on_a_c172_step():
     forms run at the controller's default OSQP settings (coarse ADMM plus polishing),
     so this checks the formulations and the solve the controller actually flies.
     """
-    model = C172Model()
+    model = model_for("c172p")
     x0, u0 = model.trim(vt_mps=45.0, h_m=1000.0)
     target = _paper_climb_target()
     diags = {}

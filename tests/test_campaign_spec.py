@@ -196,12 +196,12 @@ def test_a_run_that_cannot_trim_is_an_error_row_not_a_crash():
 
     text = (DATA / "short-mission.yaml").read_text()
     text = text.replace("initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}",
-                        "initial: {h_m: 3500, vt_mps: 30, psi_deg: 0}\nplant: {payload_kg: 235}")
-    text = text.replace("vt_mps: 45,", "vt_mps: 30,").replace("h_m: 1000}", "h_m: 3500}")
+                        "initial: {h_m: 5900, vt_mps: 33, psi_deg: 0}\nplant: {payload_kg: 235}")
+    text = text.replace("vt_mps: 45,", "vt_mps: 33,").replace("h_m: 1000}", "h_m: 5900}")
     res = fly_run({"run": 3, "mission_text": text, "shown": "m.yaml",
                    "criteria": {"settled": True}, "keep": False})
     assert res["status"] == "error" and res["figures"] == {} and res["files"] == {}
-    assert res["cause"].startswith("cannot trim c172p at vt = 30.0 m/s, h = 3500 m")
+    assert res["cause"].startswith("cannot trim c172p at vt = 33.0 m/s, h = 5900 m")
     campaign = load_campaign(SHORT)
     row = make_row(campaign, plan_runs(campaign, [3])[0], res)
     assert row["passed"] == "0" and row["status"] == "error" and "\n" not in row["cause"]

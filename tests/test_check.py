@@ -3,9 +3,9 @@ broken file gets exactly the line ``autopilot fly`` gives, exit 2."""
 
 from pathlib import Path
 
+import c172p_facts as facts
 import pytest
 
-from autopilot import limits
 from autopilot.check import describe_mission
 from autopilot.cli import main
 from autopilot.mission import load_mission
@@ -86,10 +86,11 @@ def test_paper_bounds_meet_the_c172p_range():
     d = describe_mission(load_mission(ROOT / "missions/climb.yaml"))
     (leg,) = d["legs"]
     b = leg["bounds"]
-    assert b["inputs"]["da_deg"] == {"min": -14.9972, "max": 19.9962,
-                                     "c172p_limit": ["min", "max"], "leg": False}
-    assert b["inputs"]["de_deg"]["min"] == -20.0 and b["inputs"]["de_deg"]["c172p_limit"] == []
-    assert b["inputs"]["thtl"]["c172p_limit"] == []
+    assert b["inputs"]["da_deg"] == {"min": pytest.approx(-14.9972, abs=1e-4),
+                                     "max": pytest.approx(19.9962, abs=1e-4),
+                                     "aircraft_limit": ["min", "max"], "leg": False}
+    assert b["inputs"]["de_deg"]["min"] == -20.0 and b["inputs"]["de_deg"]["aircraft_limit"] == []
+    assert b["inputs"]["thtl"]["aircraft_limit"] == []
     assert b["rates"]["de_dps"] == {"min": -2.0, "max": 2.0, "leg": False}
     assert b["states"]["alpha_deg"]["max"] == pytest.approx(16.0)
     assert set(b["states"]) == {"vt_mps", "alpha_deg", "beta_deg", "h_m"}
@@ -112,13 +113,14 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert hold["typical"] == pytest.approx({"vt_mps": 2.5, "beta_deg": 1.0, "psi_deg": 5.0,
                                              "h_m": 50.0})   # beta: held by default
     de = hold["bounds"]["inputs"]["de_deg"]  # asked -40..40: the elevator's whole travel
-    assert (de["min"], de["max"]) == (-limits.ELEVATOR_DEG_PER_CMD_NEG,
-                                      limits.ELEVATOR_DEG_PER_CMD_POS)
-    assert de["c172p_limit"] == ["min", "max"] and de["leg"] is False
+    assert (de["min"], de["max"]) == pytest.approx((-facts.ELEVATOR_DEG_PER_CMD_NEG,
+                                                    facts.ELEVATOR_DEG_PER_CMD_POS), abs=1e-4)
+    assert de["aircraft_limit"] == ["min", "max"] and de["leg"] is False
     assert hold["bounds"]["rates"]["de_dps"] == {"min": -1.0, "max": 3.0, "leg": True}
     assert hold["bounds"]["states"]["h_m"] == {"min": 1000.0, "max": 1400.0, "leg": True}
     assert hold["bounds"]["states"]["phi_deg"]["max"] == pytest.approx(25.0)
-    assert settle["bounds"]["states"]["h_m"] == {"min": 0.0, "max": 4000.0, "leg": False}
+    # the c172p's derived soft bound: 500 m above its ceiling (docs/aircraft.md)
+    assert settle["bounds"]["states"]["h_m"] == {"min": 0.0, "max": 6500.0, "leg": False}
     assert settle["bounds"]["rates"]["de_dps"]["max"] == 2.0
     assert hold["end"] == {"duration_s": 10.2, "flown_s": 10.5}  # whole periods of 0.5 s
     assert settle["end"]["max_s"] == 60.0 and settle["end"]["settled"]["ends_leg"] is True
@@ -126,8 +128,11 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert main(["check", str(path)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[0] == f"{path}: valid mission 'custom', 2 legs, at most 70.2 s"
-    assert "turbulence severity 2, seed 5" in out[1]
-    assert out[2].endswith("set in the file: hp 30, hc 25, engine_lag_s 0")
+    line = {ln.split()[0]: ln for ln in out[1:] if ln.startswith("  ") and
+            not ln.startswith("   ")}
+    assert "turbulence severity 2, seed 5" in line["initial"]
+    assert line["controller"].endswith("set in the file: hp 30, hc 25, engine_lag_s 0")
+    assert line["aircraft"].startswith("  aircraft    c172p")
     assert "    set points  vt_mps 50, beta_deg 0, psi_deg -30 (from the heading at the " \
            "leg's start), h_m 1200" in out
     assert "    ends        after 10.2 s (flown: 10.5 s, whole control periods)" in out
@@ -135,7 +140,7 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
                for ln in out)
     # the c172p's range, -27.9947..22.9957 deg, printed rounded (issue 19); the dict
     # above keeps the exact values
-    assert any("de_deg -27.99..23 (the c172p's range)" in ln for ln in out)
+    assert any("de_deg -27.99..23 (the aircraft's range)" in ln for ln in out)
     assert not any("27.9947" in ln or "22.9957" in ln for ln in out)
     assert "    ends        when settled (h_m within 2 for 5 s), at the latest after 60 s " \
            "(then marked not settled)" in out

@@ -44,7 +44,8 @@ def test_fly_writes_run_dir_and_prints_table(tiny, tmp_path, capsys):
     rc = cli.main(["fly", str(tiny), "--out", str(run), "--no-plots"])
     cap = capsys.readouterr()
     assert rc == 0
-    assert cap.err == ""  # not a terminal: no progress bar
+    # not a terminal: no progress bar (a cold cache's one-line compile notice only)
+    assert [ln for ln in cap.err.splitlines() if "compiling" not in ln] == [], cap.err
     lines = cap.out.splitlines()
     assert lines[0].startswith("leg ") and "ended by" in lines[0]
     assert lines[2].startswith("hold ") and "duration" in lines[2]
@@ -138,7 +139,7 @@ class _Dive:
 def test_plant_health_end_exits_3_and_keeps_log(tmp_path, capsys, monkeypatch):
     p = tmp_path / "low.yaml"
     p.write_text(LOW)
-    monkeypatch.setattr(flight, "make_controller", lambda settings: _Dive())
+    monkeypatch.setattr(flight, "make_controller", lambda settings, *aircraft: _Dive())
     run = tmp_path / "run"
     rc = cli.main(["fly", str(p), "--out", str(run)])
     cap = capsys.readouterr()

@@ -94,12 +94,12 @@ def test_modes_are_compared_by_frequency_and_damping(result):
 def test_every_part_reports_its_progress(result):
     _, s = result
     lines = s["_progress"]
-    for part in ("part 1/5 derivatives", "part 2/5 prediction", "part 3/5 responses",
-                 "part 4/5 modes", "part 5/5 simplifications"):
+    for part in ("part 0 trim", "part 1/5 derivatives", "part 2/5 prediction",
+                 "part 3/5 responses", "part 4/5 modes", "part 5/5 simplifications"):
         start = [ln for ln in lines if ln.startswith(f"compare: {part}: ")]
         done = [ln for ln in lines if ln.startswith(f"compare: {part}: done in ")]
         assert len(start) == 2 and len(done) == 1, (part, lines)
-    assert len(lines) == 10
+    assert len(lines) == 12
 
 
 def test_compare_imports_flow_one_way():
@@ -175,8 +175,8 @@ def test_every_simplification_is_measured_and_the_guards_can_fail(result):
     _, s = result
     simp = s["simplifications"]
     assert set(simp["options"]) == {"alpha_dot", "propwash", "prop_torque", "gyroscopic",
-                                    "p_factor", "thrust_offset", "moment_transfer",
-                                    "engine_lag"}
+                                    "p_factor", "thrust_offset", "rotation_inflow",
+                                    "tip_mach", "engine_lag"}
     # the controller's engine-lag state matters for the prediction only
     lag = simp["options"]["engine_lag"]
     assert lag["cost"]["derivatives"] == 0.0 and lag["cost"]["modes"] == 0.0
@@ -199,7 +199,7 @@ def test_table_prints_every_part(result):
     table = core.format_table(s)
     for head in ("1. derivative", "2. prediction", "3. step", "4. modes", "5. simplif"):
         assert head in table
-    assert "guards (model issue): all pass" in table
+    assert "guards (issues 6 and 21): all pass" in table
 
 
 def test_log_without_flight_csv_is_a_one_line_error(tmp_path, capsys):
@@ -236,7 +236,7 @@ def test_cli_exit_code_says_whether_the_guards_pass(result, tmp_path, capsys, mo
     assert cli.main(["compare", "--log", str(flight), "--out", str(tmp_path / "ok"),
                      "--samples", "10", "--starts", "2"]) == 0
     cap = capsys.readouterr()
-    assert "guards (model issue): all pass" in cap.out
+    assert "guards (issues 6 and 21): all pass" in cap.out
     # a line per part as it starts and ends, on stderr (it printed nothing for 12 s)
     assert "compare: part 1/5 derivatives: 10 envelope" in cap.err
     assert "compare: part 5/5 simplifications: done in " in cap.err
@@ -253,3 +253,31 @@ def test_cli_exit_code_says_whether_the_guards_pass(result, tmp_path, capsys, mo
     assert cli.main(["compare", "--log", str(flight), "--out", str(tmp_path / "bad"),
                      "--samples", "10", "--starts", "2"]) == 1
     assert "fails the model issue's guards" in capsys.readouterr().err
+
+
+def test_the_trim_guards_pass_on_the_aircraft_and_fail_on_another(tmp_path):
+    """Part 0: the c172p's model trims as JSBSim's c172p does (issue 21's guards), and the
+    same model against the c182 (another aircraft's plant) fails them."""
+    from autopilot.plant import JSBSimPlant
+
+    model = core.Scenario.of("c172p").model()
+    same = core.trim_comparison(model, JSBSimPlant("c172p", run_dir=tmp_path / "a"),
+                                1000.0, 45.0)
+    assert same["ok"], same["diff"]
+    assert abs(same["diff"]["thtl"]) < 0.005 and abs(same["diff"]["de_deg"]) < 0.05
+    other = core.trim_comparison(model, JSBSimPlant("c182", run_dir=tmp_path / "b"),
+                                 1000.0, 45.0)
+    assert not other["ok"] and not other["guards"]["thtl"]["ok"], other["diff"]  # +0.043
+
+
+def test_the_scenario_follows_the_aircraft():
+    """Trims and samples at each aircraft's own cruise point and envelope."""
+    c172 = core.Scenario.of("c172p")
+    assert (c172.trim_h_m, c172.cruise_vt_mps, c172.mode_trims_mps) == (1000.0, 45.0,
+                                                                        (35.0, 45.0, 55.0))
+    jet = core.Scenario.of("737")
+    assert jet.trim_h_m == 3000.0 and jet.mode_trims_mps == (130.0, 160.0, 195.0)
+    r = core.sample_ranges(jet.limits)
+    assert r["vt_mps"][0] > 100.0 and r["h_m"] == (2200.0, 5000.0)
+    X, _ = core.sample_states(50, 1, jet.limits)
+    assert X[:, 0].min() >= r["vt_mps"][0] and X[:, 11].max() <= 5000.0

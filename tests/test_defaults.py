@@ -13,7 +13,7 @@ import yaml
 
 from autopilot.mission import parse_mission
 from autopilot.mission.targets import bank_limit, make_target
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
 from autopilot.states import PHI, STATE_INDEX
 
@@ -75,7 +75,7 @@ def test_set_points_without_a_weight_get_the_default_ones():
 
 
 def test_the_least_thrust_throttle_is_where_the_windmilling_propeller_drags_most():
-    model = C172Model()
+    model = model_for("c172p")
     assert model.least_thrust_throttle(45.0, 1000.0) == 0.0   # thrust rises from idle
     at55 = model.least_thrust_throttle(55.0, 1000.0)
     assert 0.1 <= at55 <= 0.25                                # measured 0.16

@@ -29,11 +29,11 @@ def test_every_public_object_is_documented():
 
 def test_the_public_api_documents_its_parameters():
     """The entry points users call take numpydoc Parameters/Returns sections."""
-    from autopilot.model import C172Model
+    from autopilot.model import AircraftModel
     from autopilot.mpc import INLMPC
     from autopilot.plant import JSBSimPlant
 
-    for fn in (INLMPC.step, C172Model.f, C172Model.jacobians, JSBSimPlant.reset,
+    for fn in (INLMPC.step, AircraftModel.f, AircraftModel.jacobians, JSBSimPlant.reset,
                JSBSimPlant.apply):
         doc = inspect.getdoc(fn)
         assert "Parameters\n----------" in doc and "Returns\n-------" in doc, fn.__qualname__

@@ -9,11 +9,11 @@ import pytest
 from autopilot import cli
 from autopilot.errors import AutopilotError
 from autopilot.flightlog import read_log
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.model.engine_lag import THTL_EFF, EngineLagModel
 from autopilot.mpc import INLMPC, MPCSettings
 
-BASE = C172Model()
+BASE = model_for("c172p")
 LAG = EngineLagModel(BASE, 1.3)
 
 

@@ -13,7 +13,7 @@ import yaml
 from autopilot.cli import main
 from autopilot.duel import make_named_controller
 from autopilot.events import Events
-from autopilot.flight import Flight, fly, make_controller
+from autopilot.flight import Flight, controller_for, fly
 from autopilot.flight.faults import FlagEpisodes
 from autopilot.mission import load_mission, parse_mission
 from autopilot.mission.targets import (
@@ -92,7 +92,7 @@ def test_schedule_rounds_to_control_steps_and_orders_end_start_announce():
                   {"at_s": 2, "kind": "solver", "for_s": 1},
                   {"at_s": 3, "kind": "sensor", "state": "vt_mps", "mode": "nan",
                    "for_s": 1}])
-    flight = Flight(m, JSBSimPlant(), make_controller(m.settings), log=None)
+    flight = Flight(m, JSBSimPlant(), controller_for(m), log=None)
     flight.start()
     sched = flight.faults
     seen = {}

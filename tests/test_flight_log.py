@@ -194,12 +194,12 @@ class _InterruptAfter:
 
 
 def test_keyboard_interrupt_leaves_readable_log_and_incomplete_summary(tmp_path):
-    from autopilot.flight import make_controller
+    from autopilot.flight import controller_for
 
     path = tmp_path / "long.yaml"
     path.write_text(LONG_LEG)
     mission = load_mission(path)
-    ctrl = _InterruptAfter(make_controller(mission.settings), 7)
+    ctrl = _InterruptAfter(controller_for(mission), 7)
     with pytest.raises(KeyboardInterrupt):
         fly(mission, tmp_path / "run", controller=ctrl)
     log = read_log(tmp_path / "run" / "flight.csv")

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from flown import Flown
 
-from autopilot.flight import make_controller
+from autopilot.flight import controller_for
 from autopilot.flightlog import settled_from
 from autopilot.mission import load_mission
 from autopilot.states import wrap_180
@@ -42,7 +42,7 @@ class PlanRecorder:
 def _fly(tmp_path_factory, name):
     """The shipped mission ``name`` flown once, the QP's plans recorded (``.plans``)."""
     mission = load_mission(MISSIONS / f"{name}.yaml")
-    plans = PlanRecorder(make_controller(mission.settings))
+    plans = PlanRecorder(controller_for(mission))
     flown = Flown(mission, tmp_path_factory.mktemp(name) / "run", controller=plans)
     flown.plans = plans
     return flown

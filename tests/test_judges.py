@@ -21,7 +21,7 @@ from autopilot.campaign.report import make_row, summarize
 from autopilot.campaign.spec import Dispersion, load_campaign
 from autopilot.cli import main
 from autopilot.envelope import CALM, ROUGH_AIR, judge
-from autopilot.flight import make_controller
+from autopilot.flight import controller_for
 from autopilot.mission import Sequencer, load_mission, parse_mission
 from autopilot.mission.targets import JAM_SURFACE_RATE_DPS
 from autopilot.states import BETA, DA, NX, PSI, VT, H
@@ -132,7 +132,7 @@ def test_check_validates_every_run_of_a_campaign(tmp_path, capsys):
     (tmp_path / "m.yaml").write_text((ROOT / "tests" / "campaign_data" /
                                       "short-mission.yaml").read_text())
     text = ("campaign: late\nmission: m.yaml\nruns: 40\nseed: 1\ndispersions:\n"
-            "  - {path: \"legs[*].setpoints.vt_mps\", uniform: [40, 66]}\n")
+            "  - {path: \"legs[*].setpoints.vt_mps\", uniform: [40, 80]}\n")
     (tmp_path / "c.yaml").write_text(text)
     rc = main(["check", str(tmp_path / "c.yaml")])
     err = capsys.readouterr().err
@@ -192,7 +192,7 @@ def test_failed_polishes_are_corrected_by_the_dense_active_set_step(tmp_path):
     set wrong on some steps, and the dense step (autopilot/mpc/activeset.py) fixes them
     (without it: refinements to eps 1e-5, p99 iterations 204-277: docs/performance.md)."""
     mission = load_mission(ROOT / "missions" / "heading-bank30.yaml")
-    ctl = make_controller(mission.settings)
+    ctl = controller_for(mission)
     Flown(mission, tmp_path / "run", controller=ctl, plots=False, stop_after_s=40.0)
     fixes = sum(qp.dense_polish_fixes for qp in ctl._qp.values())
     assert fixes >= 1

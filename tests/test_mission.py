@@ -3,11 +3,11 @@
 import math
 from pathlib import Path
 
+import c172p_facts as facts
 import numpy as np
 import pytest
 import yaml
 
-from autopilot import limits
 from autopilot.errors import AutopilotError
 from autopilot.mission import Sequencer, load_mission, parse_mission
 from autopilot.mpc.settings import MPCSettings
@@ -57,10 +57,12 @@ def test_paper_missions_match_spec_section_6(name):
     assert leg.q == q
     np.testing.assert_array_equal(leg.r, np.full(4, 0.1))
     assert (m.initial.h_m, m.initial.vt_mps, m.initial.psi_deg) == (1000, 45, 0)
-    s, d = m.settings, MPCSettings()
+    s, d, paper = m.settings, MPCSettings.for_aircraft(m.limits), MPCSettings()
     assert (s.dt_s, s.hp, s.hc, s.max_iter) == (0.5, 20, 17, 3)
-    for f in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max"):
+    for f in ("u_min", "u_max", "udot_min", "udot_max"):   # the paper's within the c172p's
         np.testing.assert_array_equal(getattr(s, f), getattr(d, f), err_msg=f)
+    for f in ("x_min", "x_max"):                            # the paper's, as the files say
+        np.testing.assert_array_equal(getattr(s, f), getattr(paper, f), err_msg=f)
     np.testing.assert_array_equal(s.udot_max, [0.2, 2.0, 2.0, 2.0])
 
 
@@ -107,8 +109,8 @@ def test_r_per_input_and_typical_converted_to_radians():
 def test_input_bounds_intersect_physical_range():
     m = _mission([_leg()], bounds={"inputs": {"da_deg": [-20, 20]}})
     i = 2
-    assert m.settings.u_min[i] == pytest.approx(limits.PHYSICAL_U_MIN[i])
-    assert m.settings.u_max[i] == pytest.approx(limits.PHYSICAL_U_MAX[i])
+    assert m.settings.u_min[i] == pytest.approx(facts.PHYSICAL_U_MIN[i], abs=1e-4)
+    assert m.settings.u_max[i] == pytest.approx(facts.PHYSICAL_U_MAX[i], abs=1e-4)
 
 
 def test_controller_overrides_map_onto_settings():
@@ -136,8 +138,8 @@ def test_controller_override_errors(controller, fragment):
     ([_leg(setpoints={"alpha_deg": 20})],
      "legs[0].setpoints.alpha_deg: 20 is outside the envelope and bounds in force; "
      "allowed: -16 to 16 deg"),
-    ([_leg(setpoints={"h_m": 99})], "allowed: 100 to 3500 m"),
-    ([_leg(setpoints={"vt_mps": 65.5})], "allowed: 30 to 65 m/s"),
+    ([_leg(setpoints={"h_m": 99})], "allowed: 100 to 6000 m"),
+    ([_leg(setpoints={"vt_mps": 74})], "allowed: 32.7 to 73.7 m/s"),
     ([_leg(setpoints={"phi_deg": -45.5})], "allowed: -45 to 45 deg"),
     ([_leg(setpoints={"h_m": 1200}, q={"h_m": 0, "beta_deg": 0})],  # beta: held by default
      "legs[0].q: every weight is 0"),

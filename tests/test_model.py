@@ -4,15 +4,15 @@ import math
 
 import numpy as np
 import pytest
+from c172p_facts import U_MAX, U_MIN
 
 from autopilot.errors import AutopilotError
-from autopilot.limits import U_MAX, U_MIN
-from autopilot.model import C172Model
+from autopilot.model import AircraftModel, model_for
 
 
 @pytest.fixture(scope="module")
 def model():
-    return C172Model()
+    return model_for("c172p")
 
 
 def _random_points(n, seed=7):
@@ -150,13 +150,14 @@ def test_modes_named_and_stable(model):
 def test_options_switch_effects_off():
     x = np.array(SMOOTH_POINTS[0][0])
     u = np.array(SMOOTH_POINTS[0][1])
-    full = C172Model().accelerations(x, u)
+    full = model_for("c172p").accelerations(x, u)
     for name, k in (("alpha_dot", 4), ("propwash", 4), ("prop_torque", 3), ("gyroscopic", 5),
-                    ("p_factor", 5), ("thrust_offset", 4), ("moment_transfer", 3)):
-        other = C172Model(**{name: False}).accelerations(x, u)
+                    ("p_factor", 5), ("thrust_offset", 4), ("rotation_inflow", 0)):
+        # (tip_mach changes nothing on the c172p: its propeller has no Mach tables)
+        other = AircraftModel("c172p", **{name: False}).accelerations(x, u)
         assert abs(other[k] - full[k]) > 1e-4, name
     # no alpha_dot term: the closed form still returns alpha_dot, the lift no longer uses it
-    m0 = C172Model(alpha_dot=False)
+    m0 = AircraftModel("c172p", alpha_dot=False)
     assert m0.data.k_adot == 0.0
 
 
@@ -165,7 +166,7 @@ def test_throttle_jacobian_at_the_throttle_bounds_is_the_inside_slope(thtl):
     """At throttle 0 and 1 (where the MPC sits for long stretches) d f / d thtl is the
     one-sided slope from inside the range, not half of it (the rpm table's throttle
     axis extrapolates instead of clamping)."""
-    m = C172Model()
+    m = model_for("c172p")
     x, u = m.trim(vt_mps=45.0, h_m=1200.0)
     u = u.copy()
     u[0] = thtl

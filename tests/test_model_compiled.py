@@ -1,14 +1,12 @@
-"""The compiled model against the numpy/scalar model it replaced (issue 13).
+"""The compiled model's entry points against their definitions (issues 13 and 21).
 
-tests/data/model_reference.npz holds the old model's outputs at 200 seeded states
-across (and a little past) the envelope, written by tools/model_reference.py at
-commit 27ad909.  The compiled physics is the same formulas in the same order, so f,
-the accelerations, the propeller and the rollout agree to rounding (here they are
-bit-identical to the old scalar path; the old numpy batch path differed from it by
-<= 6e-16).  The old Jacobians were central differences of that numpy batch path:
-its last-bit differences divided by the 2e-5 relative step give up to ~1e-10, so
-they are compared at 1e-9, and the compiled Jacobians are checked exactly against
-their definition (central differences of the compiled f) instead.
+One compiled module per aircraft (``autopilot.model.generated``) serves f at a point
+and in a batch, the accelerations, the RK4 rollout and the Jacobians; the tests hold
+each to its definition on the generated c172p at the 200 seeded states of
+tests/data/model_reference.npz (across and a little past the envelope): the same
+arithmetic point or batch, Jacobians exactly the central differences they are
+defined as, the rollout exactly RK4 on f, the engine-lag state assembled from the
+base model.  How close the model is to JSBSim is tests/test_model_vs_jsbsim.py's.
 """
 
 from pathlib import Path
@@ -16,11 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from autopilot.model import C172Model
+from autopilot.model import AircraftModel, model_for
 from autopilot.model.engine_lag import EngineLagModel
 
 REF = np.load(Path(__file__).parent / "data" / "model_reference.npz")
-MODEL = C172Model()
+MODEL = model_for("c172p")
 LAG = EngineLagModel(MODEL, 1.3)
 
 
@@ -28,44 +26,40 @@ def _rel(a, b):
     return float(np.max(np.abs(np.asarray(a) - b) / np.maximum(1.0, np.abs(b))))
 
 
-def test_derivatives_equal_the_old_model_at_200_states():
+def test_one_physics_point_batch_and_list():
+    """f at a point, in a batch and on plain lists is the same compiled arithmetic."""
     X, U = REF["X"], REF["U"]
-    assert _rel(MODEL.f(X, U), REF["F_scalar"]) <= 1e-12
-    assert _rel(MODEL.f(X, U), REF["F"]) <= 1e-12
     point = np.array([MODEL.f(x, u) for x, u in zip(X, U, strict=True)])
-    assert np.array_equal(point, MODEL.f(X, U))          # one physics, point or batch
+    assert np.array_equal(point, MODEL.f(X, U))
     listed = np.array([MODEL.f_scalar(x.tolist(), u.tolist()) for x, u in zip(X, U,
                                                                               strict=True)])
     assert np.array_equal(listed, point)
-    assert _rel(MODEL.accelerations(X, U), REF["ACC"]) <= 1e-12
+    acc = np.array([MODEL.accelerations(x, u) for x, u in zip(X[:20], U[:20], strict=True)])
+    assert np.array_equal(acc, MODEL.accelerations(X[:20], U[:20]))
 
 
-def test_propeller_equals_the_old_model():
-    prop = MODEL.propulsion(REF["X"], REF["U"])
-    for key in ("rpm", "thrust_n", "power_w", "v_induced_mps"):
-        assert _rel(prop[key], REF["prop_" + key]) <= 1e-12, key
+def test_engine_lag_model_is_the_base_model_driven_by_the_lagged_throttle():
+    X13, U = REF["X13"], REF["U"]
+    U_eff = U.copy()
+    U_eff[:, 0] = X13[:, 12]
+    F13 = LAG.f(X13, U)
+    assert np.array_equal(F13[:, :12], MODEL.f(X13[:, :12], U_eff))
+    np.testing.assert_allclose(F13[:, 12], (U[:, 0] - X13[:, 12]) / 1.3, rtol=1e-15)
 
 
-@pytest.mark.parametrize("switch", [str(s) for s in REF["switches"]])
-def test_each_option_switch_equals_the_old_model(switch):
-    got = C172Model(**{switch: False}).f(REF["X"], REF["U"])
-    assert _rel(got, REF["F_no_" + switch]) <= 1e-12
-    assert not np.allclose(got, REF["F_scalar"])          # the switch does something
-
-
-def test_engine_lag_model_and_rollout_equal_the_old_model():
-    assert _rel(LAG.f(REF["X13"], REF["U"]), REF["F13"]) <= 1e-12
-    x0 = np.append(REF["x_trim"], REF["u_trim"][0])
-    X, F = LAG.rollout(x0, REF["plan"], 0.5, 3)
-    assert _rel(X, REF["X_roll"]) <= 1e-12 and _rel(F, REF["F_roll"]) <= 1e-12
-
-
-def test_jacobians_equal_the_old_model_within_the_differencing_noise():
-    n = len(REF["A"])
-    A, B = MODEL.jacobians(REF["X"][:n], REF["U"][:n])
-    assert _rel(A, REF["A"]) <= 1e-9 and _rel(B, REF["B"]) <= 1e-9
-    A13, B13 = LAG.jacobians(REF["X13"][:n], REF["U"][:n])
-    assert _rel(A13, REF["A13"]) <= 1e-9 and _rel(B13, REF["B13"]) <= 1e-9
+def test_lag_jacobians_are_assembled_from_the_base_model():
+    """A13 = [[A, B[:, 0]], [0, -1/tau]], B13 = [[0, B[:, 1:]], [1/tau, 0]] (engine_lag)."""
+    X13, U = REF["X13"][:5], REF["U"][:5]
+    U_eff = U.copy()
+    U_eff[:, 0] = X13[:, 12]
+    A, B = MODEL.jacobians(X13[:, :12], U_eff)
+    A13, B13 = LAG.jacobians(X13, U)
+    np.testing.assert_array_equal(A13[:, :12, :12], A)
+    np.testing.assert_array_equal(A13[:, :12, 12], B[:, :, 0])
+    np.testing.assert_array_equal(A13[:, 12, 12], -1.0 / 1.3)
+    np.testing.assert_array_equal(B13[:, :12, 1:], B[:, :, 1:])
+    np.testing.assert_array_equal(B13[:, :12, 0], 0.0)
+    np.testing.assert_array_equal(B13[:, 12, 0], 1.0 / 1.3)
 
 
 def _central_differences(model, x, u):
@@ -121,14 +115,13 @@ def test_stopped_engine_has_no_thrust_torque_or_angular_momentum():
 def test_a_stopped_engine_keeps_no_propeller_angular_momentum():
     """With a pitch rate the running propeller couples into roll and yaw (p' and r' get
     c4 q h_eng and c9 q h_eng); stopped, the rates move as without gyroscopics."""
-    from autopilot.model import C172Model
 
     x, u = MODEL.trim(45.0, 1000.0)
     x = np.array(x, dtype=float)
     x[7] = 0.2   # q, rad/s
     live_gyro = MODEL.f(x, u)
-    live_none = C172Model(gyroscopic=False).f(x, u)
+    live_none = AircraftModel("c172p", gyroscopic=False).f(x, u)
     assert abs(live_gyro[6] - live_none[6]) > 1e-4      # the running rotor couples (2.9e-4)
     dead_gyro = MODEL.with_engine(False).f(x, u)
-    dead_none = C172Model(gyroscopic=False).with_engine(False).f(x, u)
+    dead_none = AircraftModel("c172p", gyroscopic=False).with_engine(False).f(x, u)
     np.testing.assert_array_equal(dead_gyro, dead_none)

@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 
 from autopilot.compare import core as cmp
-from autopilot.model import C172Model
+from autopilot.model import AircraftModel, model_for
 from autopilot.plant import JSBSimPlant
 
 
 @pytest.fixture(scope="module")
 def model():
-    return C172Model()
+    return model_for("c172p")
 
 
 @pytest.fixture(scope="module")
@@ -65,5 +65,6 @@ def test_accelerations_match_jsbsim_over_envelope(model):
     for c in ("pdot_radps2", "qdot_radps2", "rdot_radps2"):
         assert stats[c]["median"] < 0.02 and stats[c]["p95"] < 0.1, (c, stats[c])
     # the guards are not vacuous: dropping the alpha-dot terms breaks the pitch guard
-    no_adot = cmp.derivative_stats(C172Model(alpha_dot=False), X, U, A_plant)["accelerations"]
+    no_adot = cmp.derivative_stats(AircraftModel("c172p", alpha_dot=False), X, U,
+                                   A_plant)["accelerations"]
     assert no_adot["qdot_radps2"]["median"] > 0.02

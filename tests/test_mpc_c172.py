@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from autopilot.errors import AutopilotError
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.mpc import INLMPC, MPCSettings, Target
 from autopilot.mpc.target import paper_target
 from autopilot.states import BETA, DA, DE, NX, PHI, PSI, STATE_NAMES, THTL, VT, H
 
-MODEL = C172Model()
+MODEL = model_for("c172p")
 X_TRIM, U_TRIM = MODEL.trim(vt_mps=45.0, h_m=1000.0)
 
 
@@ -76,17 +76,24 @@ def test_rollout_substeps_are_accurate_enough():
     assert not np.all(np.isfinite(one)) or np.degrees(np.abs(one - ref)[:, 6:9].max()) > 10.0
 
 
-def test_first_climb_plan_linear_prediction_matches_rollout(first_climb_step):
-    """After the iterations, the plan's linear prediction and nonlinear rollout agree.
+def test_first_climb_plan_linear_prediction_matches_rollout():
+    """Iterating brings the plan's linear prediction onto its nonlinear rollout.
 
-    At 10 s (the end of the horizon) within 2 m in h and 0.5 m/s in vt.
+    The first climb step from trim is the largest move of the flight.  Measured at 10
+    s (the end of the horizon), |h| rollout minus prediction after 3, 4 and 5
+    iterations: 4.73, 0.69, 0.16 m (vt 0.36, 0.08, 0.02 m/s); after 5 within 0.5 m
+    in h and 0.1 m/s in vt, and each further iteration closer than the paper's 3.
     """
-    _, _, diag = first_climb_step
-    X_nl = MODEL.rollout(X_TRIM, diag.u_plan, 0.5, 64)[0]
-    diff = X_nl[-1] - diag.x_pred[-1]
-    assert abs(diff[H]) < 2.0, dict(zip(STATE_NAMES, diff, strict=True))
-    assert abs(diff[VT]) < 0.5, dict(zip(STATE_NAMES, diff, strict=True))
-    assert np.degrees(np.abs(diff[1:6])).max() < 1.0
+    err = {}
+    for n in (3, 5):
+        _, diag = INLMPC(MODEL, own(max_iter=n)).step(X_TRIM, U_TRIM, paper_target("climb"))
+        X_nl = MODEL.rollout(X_TRIM, diag.u_plan, 0.5, 64)[0]
+        err[n] = X_nl[-1] - diag.x_pred[-1]
+    diff = err[5]
+    assert abs(diff[H]) < 0.5, dict(zip(STATE_NAMES, diff, strict=True))
+    assert abs(diff[VT]) < 0.1, dict(zip(STATE_NAMES, diff, strict=True))
+    assert np.degrees(np.abs(diff[1:6])).max() < 0.2
+    assert abs(err[5][H]) < 0.25 * abs(err[3][H])
 
 
 def test_first_climb_plan_climbs_within_every_bound(first_climb_step):
@@ -167,16 +174,19 @@ def _surface_effort(us):
 
 
 def test_line_search_stops_plan_cycling_in_a_descent_at_idle():
-    """1500 -> 1200 m at 45 m/s: throttle sits at idle, where the thrust map is flat.
+    """1500 -> 1200 m at 55 m/s: throttle sits at idle, where the thrust map is flat.
 
     Table 1 without the line search cycles between two extreme plans there (throttle
-    0 <-> 0.2 and the elevator alternating every step). Measured on the own model,
-    90 s: surface effort (sum |du|) de/da/dr 62/12/5.5 deg without, 10.8/1.0/0.8 deg
-    with; the airspeed excursion 2.5 m/s without, 1.44 m/s with.
+    0 <-> 0.2 and the elevator alternating every step). Measured on the own model
+    (the generated c172p), 90 s: surface effort (sum |du|) de/da/dr 42.6/11.4/6.5 deg
+    without, 13.0/1.1/0.9 deg with; the airspeed excursion 3.38 m/s without, 1.46 m/s
+    with.  (At 45 m/s, where the hand-written model cycled, the generated one, whose
+    windmilling propeller's thrust is less flat near idle, does not: 10.6 deg both.)
     """
-    x0, u0 = MODEL.trim(vt_mps=45.0, h_m=1500.0)
+    x0, u0 = MODEL.trim(vt_mps=55.0, h_m=1500.0)
     target = paper_target("climb")
     target.x_sp[H] = 1200.0
+    target.x_sp[VT] = 55.0
     runs = {}
     for ls in (False, True):
         xs, us, diags, s = fly_model(target, 90.0, x0=x0, u0=u0,
@@ -186,7 +196,7 @@ def test_line_search_stops_plan_cycling_in_a_descent_at_idle():
         runs[ls] = (xs, us)
     effort_off, effort_on = _surface_effort(runs[False][1]), _surface_effort(runs[True][1])
     assert effort_on[0] < 0.5 * effort_off[0]  # elevator
-    vt_dev = {ls: np.abs(runs[ls][0][:, VT] - 45.0).max() for ls in runs}
+    vt_dev = {ls: np.abs(runs[ls][0][:, VT] - 55.0).max() for ls in runs}
     assert vt_dev[True] < vt_dev[False]
     assert np.abs(runs[True][0][-1, H] - 1200.0) < 50.0  # still descending to 1200 m
 

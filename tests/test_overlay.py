@@ -34,7 +34,8 @@ def two_runs(tmp_path_factory):
     return base, lag, paper
 
 
-LABELS = ["short, inl-mpc, engine_lag_s 1.3", "short, inl-mpc, engine_lag_s 0"]
+# the c172p's engine lag is its engine tables' first-order fit (docs/propulsion.md)
+LABELS = ["short, inl-mpc, engine_lag_s 1.39", "short, inl-mpc, engine_lag_s 0"]
 
 
 def test_overlay_writes_the_plots(two_runs, capsys):

@@ -7,11 +7,11 @@ engine, trim", "Signs") unless said otherwise.
 import math
 import socket
 
+import c172p_facts as facts
 import numpy as np
 import pytest
 
 from autopilot import jsbsim_props as jp
-from autopilot import limits
 from autopilot.compare.probe import accelerations, state_derivative
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.plant import JSBSimPlant
@@ -59,10 +59,15 @@ def test_trim_matches_reference_with_mixture_at_one():
 
 
 def test_trim_leaned_mixture(trim45):
-    # With the mixture leaned to P/2117 (c172x rule) the IO-320 gives a little less
-    # power at 1000 m, so the trim needs more throttle (measured here: 0.6532).
+    # Leaned for best power (mixture = min(1, 1.14 P/2117): 1 at 1000 m) the IO-320
+    # trims as with a rich mixture (measured here: 0.6355); on c172x's leaner rule
+    # (gain 1: mixture 0.887 at 1000 m) it gives a little less power, so the trim needs
+    # more throttle (0.6532)
     x, u = trim45
-    assert u[THTL] == pytest.approx(0.653, abs=0.01)
+    assert u[THTL] == pytest.approx(0.6355, abs=0.003)
+    lean = JSBSimPlant(configuration={"mixture_gain": 1.0})
+    lean.reset()
+    assert lean.trim_controls()[THTL] == pytest.approx(0.6532, abs=0.003)
     assert u[DE] == pytest.approx(1.84, abs=0.1)
     assert math.degrees(x[ALPHA]) == pytest.approx(2.08, abs=0.05)
     assert x[VT] == pytest.approx(45.0, abs=1e-3)
@@ -101,16 +106,17 @@ def test_h_follows_a_climb(plant):
 
 
 @pytest.mark.parametrize("index, values", [
-    (DE, [-limits.ELEVATOR_DEG_PER_CMD_NEG, -12.0, -0.5, 0.5, 12.0,
-          limits.ELEVATOR_DEG_PER_CMD_POS]),
-    (DA, [-limits.AILERON_DEG_PER_CMD_POS, -7.0, -0.5, 0.5, 7.0,
-          limits.AILERON_DEG_PER_CMD_NEG]),
-    (DR, [-limits.RUDDER_DEG_PER_CMD, -8.0, -0.5, 0.5, 8.0, limits.RUDDER_DEG_PER_CMD]),
+    (DE, ["min", -12.0, -0.5, 0.5, 12.0, "max"]),
+    (DA, ["min", -7.0, -0.5, 0.5, 7.0, "max"]),
+    (DR, ["min", -8.0, -0.5, 0.5, 8.0, "max"]),
 ])
 def test_deflections_read_back(plant, trim45, index, values):
     plant.reset()
     u0 = plant.trim_controls()
-    for value in values:
+    ends = {"min": plant.u_min[index], "max": plant.u_max[index]}   # the FCS's range
+    assert ends["min"] == pytest.approx(facts.PHYSICAL_U_MIN[index], abs=1e-4)
+    assert ends["max"] == pytest.approx(facts.PHYSICAL_U_MAX[index], abs=1e-4)
+    for value in (ends.get(v, v) for v in values):
         u = u0.copy()
         u[index] = value
         assert plant.apply(u) == ()
@@ -126,14 +132,14 @@ def test_command_past_the_range_is_clipped_and_reported(plant):
     assert clipped == ("thtl", "de", "da", "dr")
     assert plant.last_clipped == clipped
     plant.advance(plant.dt_s)
-    np.testing.assert_allclose(plant.controls(), [1.0, limits.ELEVATOR_DEG_PER_CMD_POS,
-                                                  -limits.AILERON_DEG_PER_CMD_POS,
-                                                  limits.RUDDER_DEG_PER_CMD], atol=0.05)
+    np.testing.assert_allclose(plant.controls(), [1.0, facts.ELEVATOR_DEG_PER_CMD_POS,
+                                                  -facts.AILERON_DEG_PER_CMD_POS,
+                                                  facts.RUDDER_DEG_PER_CMD], atol=0.05)
     assert plant.apply([0.5, -40.0, 40.0, -30.0]) == ("de", "da", "dr")
     plant.advance(plant.dt_s)
-    np.testing.assert_allclose(plant.controls()[1:], [-limits.ELEVATOR_DEG_PER_CMD_NEG,
-                                                      limits.AILERON_DEG_PER_CMD_NEG,
-                                                      -limits.RUDDER_DEG_PER_CMD], atol=0.05)
+    np.testing.assert_allclose(plant.controls()[1:], [-facts.ELEVATOR_DEG_PER_CMD_NEG,
+                                                      facts.AILERON_DEG_PER_CMD_NEG,
+                                                      -facts.RUDDER_DEG_PER_CMD], atol=0.05)
 
 
 @pytest.mark.parametrize("index, rate", [(DE, Q), (DA, P), (DR, R)])

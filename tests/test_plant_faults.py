@@ -7,11 +7,11 @@ Expected figures are from docs/jsbsim-c172p.md ("Loading, engine failure, glide"
 
 import math
 
+import c172p_facts as facts
 import numpy as np
 import pytest
 
 from autopilot import jsbsim_props as jp
-from autopilot import limits
 from autopilot.flight.stages import Actuators
 from autopilot.plant import JSBSimPlant
 from autopilot.sensors.ideal import IdealSensors
@@ -48,7 +48,7 @@ def test_reset_restarts_a_failed_engine(plant):
 def test_a_jammed_surface_stays_where_it_is_stuck_until_unjammed(plant):
     """The actuator stage sticks the input; the plant flies what it is sent."""
     plant.reset()
-    act = Actuators(plant, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
+    act = Actuators(plant, facts.PHYSICAL_U_MIN, facts.PHYSICAL_U_MAX)
     u = plant.trim_controls()
     act.jam(DA, 3.0)
     asked = u.copy()
@@ -71,7 +71,7 @@ def test_a_jammed_surface_stays_where_it_is_stuck_until_unjammed(plant):
 def test_a_jam_outside_the_physical_range_is_refused(plant):
     from autopilot.errors import AutopilotError
 
-    act = Actuators(plant, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
+    act = Actuators(plant, facts.PHYSICAL_U_MIN, facts.PHYSICAL_U_MAX)
     with pytest.raises(AutopilotError, match=r"jam da at 25: allowed -14\.997.* to 19\.996"):
         act.jam(DA, 25.0)
 

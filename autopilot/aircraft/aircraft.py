@@ -30,6 +30,7 @@ from .locate import AircraftFiles, locate
 from .mass import MassProperties, read_mass
 from .metrics import Metrics, read_metrics, structural_to_body_ft
 from .model import AeroModel, build_aero
+from .propulsion_stand import BEST_POWER_MIXTURE_GAIN
 from .resolve import Resolver
 from .units import LBTOSLUG, PSF_PER_PA, SLUGFT3_PER_KGM3
 from .vocabulary import (
@@ -111,11 +112,16 @@ class Aircraft:
         the state the plant's aircraft must be put in for the model to describe it
         (e.g. ``gear/gear-cmd-norm`` and ``gear/gear-pos-norm`` 0: gear up).
     n_engines : int
+    mixture_gain : float
+        The pistons' mixture law, mixture = min(1, gain P/P_SL) (configuration key
+        ``mixture_gain``; default best power,
+        ``propulsion_stand.BEST_POWER_MIXTURE_GAIN``): the plant leans its engines by
+        it and the model's engine tables are measured with it.
     """
 
     def __init__(self, definition: Definition, metrics: Metrics, mass: MassProperties,
                  aero: AeroModel, configuration: dict, n_engines: int,
-                 frozen: dict | None = None):
+                 frozen: dict | None = None, mixture_gain: float = BEST_POWER_MIXTURE_GAIN):
         self.definition = definition
         self.files: AircraftFiles = definition.files
         self.name = self.files.name
@@ -125,6 +131,7 @@ class Aircraft:
         self.configuration = dict(configuration)
         self.frozen = dict(frozen or {})
         self.n_engines = n_engines
+        self.mixture_gain = float(mixture_gain)
         self._compiled = None
 
     # -- controls --------------------------------------------------------------------
@@ -180,8 +187,24 @@ class Aircraft:
         return f"<Aircraft {self.name} ({self.files.main})>"
 
 
+#: the mixture gains a configuration may ask for (JSBSim's FGPiston runs between them
+#: from sea level to 6000 m; docs/propulsion.md, Mixture)
+MIXTURE_GAIN_RANGE = (0.8, 1.3)
+
+
+def _mixture_gain(value: float) -> float:
+    lo, hi = MIXTURE_GAIN_RANGE
+    if not lo <= value <= hi:
+        raise AutopilotError(f"configuration mixture_gain: {value:g} is outside the "
+                             f"pistons' mixture law's range; allowed: {lo:g} to {hi:g} "
+                             f"(mixture = min(1, gain P/P_SL); best power "
+                             f"{BEST_POWER_MIXTURE_GAIN:g}, c172x's automatic control 1)")
+    return value
+
+
 def _configuration(config, resolver_factory, defaults: dict) -> dict:
-    """The frozen properties from a configuration mapping (named keys or properties)."""
+    """The frozen properties from a configuration mapping (named keys or properties);
+    ``mixture_gain`` is returned under its own name (it freezes no property)."""
     out = {}
     allowed = ", ".join([*NAMED_CONFIGURATION, *SPECIAL_CONFIGURATION,
                          "or a property name (a/b)"])
@@ -197,6 +220,8 @@ def _configuration(config, resolver_factory, defaults: dict) -> dict:
             out[GEAR_CMD] = out[GEAR_POS] = 1.0 if v else 0.0
         elif key == "flaps_deg":
             out.update(resolver_factory("flaps_deg", v))
+        elif key == "mixture_gain":
+            out["mixture_gain"] = _mixture_gain(v)
         elif "/" in key:
             out[normalize(key)] = v
         else:
@@ -214,7 +239,8 @@ def load(spec, configuration: dict | None = None, fcs: bool = True) -> Aircraft:
     configuration : dict, optional
         Frozen configuration: ``flaps_deg``, ``flaps_norm``, ``gear_down``,
         ``speedbrake_norm``, ``spoiler_norm``, ``stall_hyst``, or any property name;
-        the default is the aircraft as it starts, flaps up, gear up if retractable.
+        the default is the aircraft as it starts, flaps up, gear up if retractable;
+        and ``mixture_gain``, the pistons' mixture law (``Aircraft.mixture_gain``).
     fcs : bool
         False: the surface positions and every other FCS output the aero reads are
         inputs (``fcs:`` values given to the evaluator), not translated; the command
@@ -262,6 +288,7 @@ def load(spec, configuration: dict | None = None, fcs: bool = True) -> Aircraft:
         return _flaps_config(make({}), deg, end)
 
     config = _configuration(configuration, flaps, defaults)
+    gain = config.pop("mixture_gain", BEST_POWER_MIXTURE_GAIN)
     resolver = make(config)
     rp = structural_to_body_ft(metrics.aero_rp_in, mass.cg_in)
     consts = {"b": metrics.wingspan_ft, "c": metrics.chord_ft, "S": metrics.wingarea_ft2,
@@ -269,7 +296,7 @@ def load(spec, configuration: dict | None = None, fcs: bool = True) -> Aircraft:
               "rho_si": SLUGFT3_PER_KGM3, "p_si": PSF_PER_PA}
     model = build_aero(aero, resolver, rp, metrics.chord_ft, consts, end,
                        with_controls=fcs)
-    return Aircraft(d, metrics, mass, model, config, n_eng, {**defaults, **config})
+    return Aircraft(d, metrics, mass, model, config, n_eng, {**defaults, **config}, gain)
 
 
 def _flaps_config(resolver: Resolver, deg: float, end: int) -> dict:

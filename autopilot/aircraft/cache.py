@@ -97,7 +97,8 @@ def _safe(name: str) -> str:
     return "".join(ch if ch.isalnum() else "_" for ch in name)
 
 
-def _write_atomic(path: Path, text: str) -> None:
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
     with os.fdopen(fd, "w") as fh:
         fh.write(text)
@@ -121,7 +122,7 @@ def compiled_aero(aircraft) -> CompiledAero:
     title = f"Aircraft {aircraft.name}; cache key {key}."
     source, K = generate(aircraft.aero, title)
     if not path.is_file() or path.read_text() != source:
-        _write_atomic(path, source)
+        write_atomic(path, source)
     modname = f"autopilot_aero_{stem}"
     mod = sys.modules.get(modname)
     if mod is None:

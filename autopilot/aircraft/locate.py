@@ -142,7 +142,8 @@ def locate(spec) -> AircraftFiles:
             d = root / "aircraft" / text
             return AircraftFiles(text, d, d / f"{text}.xml", root / "engine",
                                  root / "systems", True)
-        raise AutopilotError(f"aircraft {text!r}: not an aircraft of the jsbsim wheel; "
+        shown = text if len(text) <= 20 else text[:17] + "..."   # a typo can be any length
+        raise AutopilotError(f"aircraft {shown!r}: not an aircraft of the jsbsim wheel; "
                              f"closest: {', '.join(closest(text, names)) or 'none'}; "
                              "or give a folder holding <name>.xml")
     if path.suffix == ".xml":

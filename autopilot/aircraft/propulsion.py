@@ -17,6 +17,7 @@ aircraft, engine files and stand version.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 from dataclasses import dataclass
 from pathlib import Path
@@ -134,7 +135,7 @@ class Propulsion:
 
 
 def load_propulsion(aircraft="c172p", recipe=None, use_cache: bool = True,
-                    cache_root=None) -> Propulsion:
+                    cache_root=None, mixture_gain: float | None = None) -> Propulsion:
     """Read an aircraft's propulsion and get its engine tables (cached, or measured).
 
     Parameters
@@ -147,6 +148,9 @@ def load_propulsion(aircraft="c172p", recipe=None, use_cache: bool = True,
         False: measure again and overwrite the cached tables.
     cache_root : path, optional
         The cache's root folder (default: ``propulsion_tables.cache_dir``'s).
+    mixture_gain : float, optional
+        The pistons' mixture law the tables are measured with (``Aircraft
+        .mixture_gain``); default the recipe's.
 
     Returns
     -------
@@ -165,6 +169,8 @@ def load_propulsion(aircraft="c172p", recipe=None, use_cache: bool = True,
     aircraft_file, engine_dir = locate(aircraft)
     spec = read_propulsion(aircraft_file, engine_dir)
     recipe = recipe or default_recipe(spec)
+    if mixture_gain is not None:
+        recipe = dataclasses.replace(recipe, mixture_gain=float(mixture_gain))
     key = cache.cache_key(cache_files(spec), recipe.to_dict(), jsbsim.__version__)
     path = cache.cache_path(spec.aircraft_dir.name, key, cache_root)
     tables = cache.load(path) if use_cache else None

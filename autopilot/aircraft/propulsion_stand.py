@@ -70,6 +70,13 @@ FT_M = 0.3048
 LBF_N = 0.45359237 * 9.80665           # N per lbf (exact)
 #: atmosphere/P-psf at which c172x's automatic mixture control reaches 1
 MIXTURE_P_REF_PSF = 2117.0
+#: the pistons' best-power mixture law's gain: mixture = min(1, gain P/P_SL).  Measured
+#: on JSBSim 1.3.3's FGPiston at full throttle, 45 m/s (c172p, c182, pa28 and J3Cub
+#: alike, one engine model): the thrust is greatest at mixture 1 up to 1000 m (gain
+#: >= 1.128), 0.80 at 3000 m (1.156), 0.69 at 4000 m (1.134), 0.61 at 5000 m (1.144);
+#: mixture 1 above ~1500 m stops the engine (docs/propulsion.md, Mixture).  c172x's
+#: automatic mixture control is the gain-1 law, leaner than best power.
+BEST_POWER_MIXTURE_GAIN = 1.14
 #: where engines are started: (h m, airspeed m/s), tried in order until all run
 START_POINTS = ((1000.0, 50.0), (0.0, 60.0), (2000.0, 80.0), (0.0, 100.0), (0.0, 150.0))
 #: the convergence check's block, s
@@ -113,7 +120,7 @@ class Recipe:
     settle_dt_s: float = 1.0 / 30.0
     tol_rpm: float = 0.02
     tol_thrust_lbf: float = 0.01
-    mixture_gain: float | tuple | None = 1.0
+    mixture_gain: float | tuple | None = BEST_POWER_MIXTURE_GAIN
     advance: float | None = None
     lag_h_m: float = 1000.0
     lag_speed_mps: float = 45.0

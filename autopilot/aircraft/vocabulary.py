@@ -220,7 +220,7 @@ NAMED_CONFIGURATION = {
     "stall_hyst": "aero/stall-hyst-norm",
 }
 #: named keys with their own handling (see aircraft.Configuration)
-SPECIAL_CONFIGURATION = ("flaps_deg", "gear_down")
+SPECIAL_CONFIGURATION = ("flaps_deg", "gear_down", "mixture_gain")
 
 
 def refused(name: str) -> str | None:

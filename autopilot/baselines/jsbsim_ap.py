@@ -82,7 +82,8 @@ class C172xAutopilotPlant(JSBSimPlant):
     can_jam = False
 
     def __init__(self, run_dir=None):
-        super().__init__(aircraft="c172x", run_dir=run_dir, lean_mixture=True)
+        super().__init__(aircraft="c172x", run_dir=run_dir, lean_mixture=True,
+                         controls_of="c172p")   # the same airframe and surfaces
 
     def reset(self, *args, **kwargs) -> np.ndarray:
         """Reset and trim as :meth:`JSBSimPlant.reset`, with every c172ap hold off."""

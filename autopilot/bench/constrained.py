@@ -97,7 +97,9 @@ def part_constrained(missions, work: Path, stop_after_s=None) -> dict:
     for path in missions:
         mission = load_mission(path)
         tight = dataclasses.replace(mission.settings, **TIGHT)
-        rec = TwinRecorder(make_controller(mission.settings), make_controller(tight),
+        rec = TwinRecorder(make_controller(mission.settings, mission.aircraft,
+                                           mission.configuration),
+                           make_controller(tight, mission.aircraft, mission.configuration),
                            mission.settings.u_max - mission.settings.u_min)
         run_dir = work / f"constrained-{path.stem}"
         result = fly(mission, run_dir, controller=rec, plots=False, stop_after_s=stop_after_s)

@@ -206,6 +206,37 @@ def parse_horizons(text: str) -> list[int]:
     return hps
 
 
+def retargeted_mission(path: Path, aircraft, out_dir: Path) -> Path:
+    """A copy of a mission file flown by another aircraft (``--aircraft``), validated:
+    a set point outside that aircraft's envelope is the usual one-line error."""
+    import yaml
+
+    from autopilot.mission import load_mission
+
+    load_mission(path, aircraft=aircraft)
+    raw = yaml.safe_load(Path(path).read_text())
+    raw["aircraft"] = str(aircraft)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    out = out_dir / Path(path).name
+    out.write_text(yaml.safe_dump(raw, sort_keys=False))
+    return out
+
+
+def standard_mission_files(aircraft, out_dir: Path) -> dict:
+    """The aircraft's standard missions (``autopilot.mission.standard``) as files in
+    ``out_dir``: {"climb": path, "heading": path, "turn": path}."""
+    import yaml
+
+    from autopilot.mission.standard import standard_missions
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for kind, m in standard_missions(aircraft).items():
+        out[kind] = out_dir / f"{kind}.yaml"
+        out[kind].write_text(yaml.safe_dump(m, sort_keys=False))
+    return out
+
+
 def truncated_mission(path: Path, seconds: float, out_dir: Path) -> Path:
     """A copy of a mission file whose first leg lasts ``seconds`` and ends there.
 
@@ -253,7 +284,7 @@ def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = No
     from autopilot.flightlog import read_log
 
     mission = _mission_with(path, **overrides)
-    ctrl = make_controller(mission.settings)
+    ctrl = make_controller(mission.settings, mission.aircraft, mission.configuration)
     rec = StepRecorder(ctrl, profiler)
     cpu0 = time.process_time()
     result = fly(mission, out_dir, controller=rec, plots=False, stop_after_s=stop_after_s)

@@ -64,7 +64,11 @@ def part_horizon(horizons, work: Path, mission: Path, seconds: float) -> dict:
             "rollout_linearize": fit_exponent(hp, [
                 r["split_ms"]["rollout"]["median"] + r["split_ms"]["linearize"]["median"]
                 for r in rs])}
-    return {"what": (f"{mission.stem}'s first {seconds:g} s, JSBSim c172p in the loop through "
+    import yaml
+
+    aircraft = (yaml.safe_load(Path(mission).read_text()) or {}).get("aircraft", "c172p")
+    return {"what": (f"{mission.stem}'s first {seconds:g} s, JSBSim {aircraft} in the loop "
+                     "through "
                      "autopilot.flight.fly (no turbulence: deterministic), paper settings "
                      "except hp and hc = hp - 3, for each QP form"),
             "mission_file": str(mission), "seconds": seconds, "runs": runs,

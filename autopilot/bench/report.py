@@ -45,7 +45,7 @@ QUICK_CONSTRAINED_SECONDS = 30.0
 
 def run_bench(out_dir, *, missions=None, horizons=None, quick: bool = False,
               profile: bool | None = None, argv=None, log=None,
-              constrained=None) -> dict:
+              constrained=None, aircraft=None) -> dict:
     """Run every part and write ``out_dir/bench.json``; returns the report.
 
     Parameters
@@ -67,12 +67,25 @@ def run_bench(out_dir, *, missions=None, horizons=None, quick: bool = False,
     constrained : list of Path, optional
         Flights of part 5 (default ``constrained.constrained_missions()``; ``quick``:
         the first 30 s of heading-bank30); an empty list skips the part.
+    aircraft : str or Path, optional
+        Fly every part with this aircraft (``--aircraft``): the default missions are
+        its standard climb, heading change and turn (``autopilot.mission.standard``),
+        the horizon sweep and profile fly its climb, given missions are flown with
+        it, and part 5 is skipped unless missions are given for it.
     """
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise AutopilotError(f"--out {out_dir}: exists and is not a directory")
+    if aircraft is not None:   # an unknown aircraft is refused before anything is written
+        from autopilot.model.envelope import limits_for
+
+        limits_for(aircraft)
     out_dir.mkdir(parents=True, exist_ok=True)
     say = log or (lambda msg: None)
+    if aircraft is not None:
+        return _run_bench_on(aircraft, out_dir, missions=missions, horizons=horizons,
+                             quick=quick, profile=profile, argv=argv, log=log,
+                             constrained=constrained)
     missions = list(missions) if missions else [
         resolve_mission(m) for m in (QUICK_MISSIONS if quick else DEFAULT_MISSIONS)]
     horizons = list(horizons) if horizons else list(QUICK_HORIZONS if quick
@@ -81,7 +94,39 @@ def run_bench(out_dir, *, missions=None, horizons=None, quick: bool = False,
     if constrained is None:
         constrained = ([MISSIONS_DIR / "heading-bank30.yaml"] if quick
                        else constrained_missions())
-    report = {"issues": [7, 13, 16], "command": list(sys.argv if argv is None else argv),
+    return _bench_parts(out_dir, missions, horizons, quick, profile, argv, say, constrained,
+                        resolve_mission(SWEEP_MISSION), None)
+
+
+def _run_bench_on(aircraft, out_dir, *, missions, horizons, quick, profile, argv, log,
+                  constrained) -> dict:
+    """``run_bench`` with ``aircraft``: its standard missions, or the given ones
+    retargeted to it, as files in a temporary folder."""
+    from .measure import retargeted_mission, standard_mission_files
+
+    say = log or (lambda msg: None)
+    horizons = list(horizons) if horizons else list(QUICK_HORIZONS if quick
+                                                     else DEFAULT_HORIZONS)
+    profile = (not quick) if profile is None else profile
+    with tempfile.TemporaryDirectory(prefix="autopilot-bench-aircraft-") as tmp:
+        work = Path(tmp)
+        std = standard_mission_files(aircraft, work / "standard")
+        if missions:
+            missions = [retargeted_mission(p, aircraft, work / "given") for p in missions]
+        else:
+            missions = list(std.values())[:1] if quick else list(std.values())
+        constrained = [retargeted_mission(p, aircraft, work / "constrained")
+                       for p in constrained or []]
+        report = _bench_parts(out_dir, missions, horizons, quick, profile, argv, say,
+                              constrained, std.get("climb", missions[0]), str(aircraft))
+    return report
+
+
+def _bench_parts(out_dir, missions, horizons, quick, profile, argv, say, constrained,
+                 sweep, aircraft) -> dict:
+    """Every part of the bench on the given mission files; writes bench.json."""
+    report = {"issues": [7, 13, 16, 21], "aircraft": aircraft or "c172p",
+              "command": list(sys.argv if argv is None else argv),
               "quick": quick, "cwd": os.getcwd(), "machine": machine_info(),
               "code": code_version(),
               "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
@@ -100,7 +145,6 @@ def run_bench(out_dir, *, missions=None, horizons=None, quick: bool = False,
         say("bench: real-time factor of the 'autopilot fly' process")
         report["realtime"] = part_realtime(missions, work)
         parts_load["realtime"] = loadavg()
-        sweep = resolve_mission(SWEEP_MISSION)
         seconds = min(SWEEP_SECONDS, QUICK_SECONDS) if quick else SWEEP_SECONDS
         say(f"bench: horizons {horizons} x {FORMS}")
         report["horizon"] = part_horizon(horizons, work, sweep, seconds)
@@ -160,7 +204,7 @@ def _paper_lines(r: dict) -> list:
              f"{m['numpy']} ({m.get('blas', '?')}, threads env {m.get('blas_thread_env')}), "
              f"scipy {m['scipy']}, osqp {m['osqp']}, jsbsim {m['jsbsim']}",
              f"load average before {r['loadavg_before']} after {r['loadavg_after']}: "
-             f"{r['load_note']}", "",
+             f"{r['load_note']}", f"aircraft: {r.get('aircraft', 'c172p')}", "",
              "1. per step at the paper's settings (dT 0.5, hp 20, hc 17, maxIter 3), ms"]
     head = (f"{'mission':<16}{'steps':>6}  {'mpc_ms med/p95/p99/max':>24}  {'iters':>6}  "
             f"{'rollout':>11} {'lin+disc':>11} {'condense':>11} {'QP':>11} {'other':>5}  "
@@ -272,6 +316,9 @@ def configure_cli(p: argparse.ArgumentParser) -> None:
     """Arguments of ``autopilot bench``."""
     p.add_argument("--out", metavar="DIR", default="runs/bench",
                    help="directory for bench.json (default runs/bench)")
+    p.add_argument("--aircraft", metavar="NAME", default=None,
+                   help="bench this aircraft (its standard climb, heading change and "
+                        "turn unless --missions); a JSBSim wheel aircraft or a folder")
     p.add_argument("--quick", action="store_true",
                    help="smoke run: climb's first 60 s, hp 10/20, no profile")
     p.add_argument("--missions", metavar="LIST",
@@ -293,12 +340,13 @@ def run_cli(args) -> int:
     if args.constrained is not None:
         constrained = [] if args.constrained.strip() == "none" else parse_missions(
             args.constrained, "--constrained")
-    from autopilot.console import compile_notice
+    from autopilot.console import aircraft_arg, compile_notice
 
     compile_notice()   # the bench's subprocesses compile; it measures the cold start itself
     report = run_bench(args.out, missions=missions, horizons=horizons, quick=args.quick,
                        profile=False if args.no_profile else None, constrained=constrained,
-                       log=lambda msg: print(msg, file=sys.stderr, flush=True))
+                       log=lambda msg: print(msg, file=sys.stderr, flush=True),
+                       aircraft=aircraft_arg(args.aircraft))
     print(format_table(report))
     print(f"\nwrote {Path(args.out) / 'bench.json'}")
     return 0

@@ -33,6 +33,9 @@ def configure_cli(p) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on an existing Dask cluster, e.g. tcp://10.0.0.5:8786")
     p.add_argument("--runs", type=int, metavar="N", help="run count (overrides the file's)")
+    p.add_argument("--aircraft", metavar="NAME", default=None,
+                   help="the aircraft every run flies (overrides the campaign's and the "
+                        "mission's aircraft:); a JSBSim wheel aircraft or a folder")
     p.add_argument("--resume", metavar="DIR", help="fly only the runs DIR does not have yet")
     p.add_argument("--keep-logs", action="store_true",
                    help="keep every run's log and plots (default: failed runs only)")
@@ -86,7 +89,10 @@ def _start(args):
     if args.campaign is None:
         raise AutopilotError("autopilot campaign: the following arguments are required: "
                              "CAMPAIGN (or --resume DIR)")
-    campaign = load_campaign(args.campaign, runs=args.runs)
+    from autopilot.console import aircraft_arg
+
+    campaign = load_campaign(args.campaign, runs=args.runs,
+                             aircraft=aircraft_arg(getattr(args, "aircraft", None)))
     out = Path(args.out) if args.out else _default_out(campaign.name)
     if out.is_dir() and any((out / n).exists() for n in ("campaign.json", "results.csv")):
         raise AutopilotError(f"--out {out}: already holds a campaign (campaign.json); "
@@ -127,9 +133,13 @@ def _resume(args):
     if runs < saved["runs"]:
         raise AutopilotError(f"--runs {runs} with --resume {out}: the campaign has "
                              f"{saved['runs']} runs; allowed: --runs >= {saved['runs']}")
+    if getattr(args, "aircraft", None) is not None:
+        raise AutopilotError(f"--aircraft with --resume {out}: a resumed campaign flies the "
+                             "aircraft it was started with; allowed: --resume DIR alone")
     campaign = load_campaign(saved["campaign_file"], runs=runs, text=saved["campaign_text"],
                              mission_text=saved["mission_text"],
-                             mission_path=saved["mission_file"])
+                             mission_path=saved["mission_file"],
+                             aircraft=saved.get("aircraft"))
     rows = []
     if (out / "results.csv").is_file():
         rows = read_results(out / "results.csv", result_columns(campaign))
@@ -146,7 +156,7 @@ def _write_start(campaign, out: Path, plans) -> None:
         "campaign": campaign.name, "campaign_file": campaign.path,
         "campaign_text": campaign.text, "mission_file": campaign.mission_path,
         "mission_text": campaign.mission_text, "runs": campaign.runs, "seed": campaign.seed,
-        "autopilot_version": __version__})
+        "aircraft": campaign.mission.aircraft, "autopilot_version": __version__})
     for plan in plans:
         d = out / "runs" / run_dir_name(plan.run, campaign.runs)
         d.mkdir(parents=True, exist_ok=True)

@@ -52,13 +52,23 @@ def parse_path(text: str) -> tuple:
     return tuple(steps)
 
 
-def path_text(steps) -> str:
-    """The text of a path or location, e.g. ``legs[0].setpoints.h_m``."""
+#: A key longer than this is shown cut in messages (a typo'd key can be any length).
+KEY_SHOWN_CHARS = 40
+
+
+def path_text(steps, cut: bool = False) -> str:
+    """The text of a path or location, e.g. ``legs[0].setpoints.h_m``.
+
+    With ``cut``, a key over :data:`KEY_SHOWN_CHARS` characters is shortened with
+    ``...``, so an error naming it stays one short line.
+    """
     out = ""
     for s in steps:
         if isinstance(s, int) or s == WILD:
             out += f"[{s}]"
         else:
+            if cut and len(s) > KEY_SHOWN_CHARS:
+                s = s[:KEY_SHOWN_CHARS] + "..."
             out += f".{s}" if out else s
     return out
 
@@ -94,14 +104,14 @@ def resolve(base: dict, steps) -> list:
     for step in steps:
         nxt = []
         for loc, node, wild in frontier:
-            where = path_text(loc) or "the mission"
+            where = path_text(loc, cut=True) or "the mission"
             if step == WILD or isinstance(step, int):
                 if not isinstance(node, list):
                     raise ValueError(f"{where} is {_kind(node)}, not a list")
                 if step == WILD:
                     nxt += [(loc + (j,), el, True) for j, el in enumerate(node)]
                 elif step >= len(node):
-                    raise ValueError(f"{path_text(loc + (step,))} does not exist: "
+                    raise ValueError(f"{path_text(loc + (step,), cut=True)} does not exist: "
                                      f"{where} has {len(node)} element(s)")
                 else:
                     nxt.append((loc + (step,), node[step], wild))
@@ -114,7 +124,7 @@ def resolve(base: dict, steps) -> list:
                 elif step in ADDABLE.get(_schema_key(loc), ()):
                     nxt.append((loc + (step,), MISSING, wild))
                 else:
-                    raise ValueError(f"{path_text(loc + (step,))} is not in the mission "
+                    raise ValueError(f"{path_text(loc + (step,), cut=True)} is not in the mission "
                                      "and not an optional key the mission format has there")
             elif not wild:
                 raise ValueError(f"{where} is {_kind(node)}, not a mapping")

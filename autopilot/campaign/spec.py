@@ -48,7 +48,7 @@ MAX_SEED = 2**63 - 1
 MAX_TURBULENCE_SEED = 2**31 - 1
 
 _TOP_REQUIRED = ("campaign", "mission", "runs", "seed")
-_TOP_OPTIONAL = ("description", "dispersions", "criteria")
+_TOP_OPTIONAL = ("description", "aircraft", "dispersions", "criteria")
 KINDS = ("uniform", "normal", "choice", "same_as", "wind", "turbulence")
 _CRITERIA = ("settled", "max_abs_dev", "max_abs", "fallbacks")
 #: what ``max_abs`` may bound: log columns with a meaningful magnitude
@@ -167,8 +167,8 @@ class Campaign:
 # ---------------------------------------------------------------------------------
 
 def load_campaign(path, *, runs: int | None = None, text: str | None = None,
-                  mission_text: str | None = None, mission_path: str | None = None
-                  ) -> Campaign:
+                  mission_text: str | None = None, mission_path: str | None = None,
+                  aircraft=None) -> Campaign:
     """Read and validate a campaign file and its base mission.
 
     Parameters
@@ -180,6 +180,9 @@ def load_campaign(path, *, runs: int | None = None, text: str | None = None,
     text, mission_text, mission_path : str, optional
         The campaign and mission texts to use instead of reading the files (a
         ``--resume`` uses the copies kept in the campaign directory).
+    aircraft : str, optional
+        The aircraft every run flies (``--aircraft``), overriding the campaign's
+        ``aircraft:``, which overrides the base mission's.
 
     Returns
     -------
@@ -217,8 +220,16 @@ def load_campaign(path, *, runs: int | None = None, text: str | None = None,
     if seed > MAX_SEED:  # shown as fmt does it: a hostile seed is not echoed in full
         c.fail("seed", f"{_fmt(seed)} is out of range; allowed: an integer from 0 to "
                "2^63 - 1")
+    if aircraft is None and data.get("aircraft") is not None:
+        raw = data["aircraft"]    # a model named by digits reads as a number: 737
+        aircraft = (str(raw) if isinstance(raw, int) and not isinstance(raw, bool)
+                    else c.string(raw, "aircraft"))
+        folder = Path(shown).parent / aircraft
+        if not Path(aircraft).is_absolute() and folder.is_dir():
+            aircraft = str(folder.resolve())   # a folder next to the campaign file
     mission_path, mission_text, base, mission = _load_base(c, data["mission"], shown,
-                                                           mission_text, mission_path)
+                                                           mission_text, mission_path,
+                                                           aircraft)
     raw = data.get("dispersions")
     if raw is None:
         raw = []
@@ -235,8 +246,9 @@ def load_campaign(path, *, runs: int | None = None, text: str | None = None,
                     description=description)
 
 
-def _load_base(c: _Checker, value, shown: str, mission_text, mission_path):
-    """The base mission: path relative to the campaign file, read and validated."""
+def _load_base(c: _Checker, value, shown: str, mission_text, mission_path, aircraft=None):
+    """The base mission: path relative to the campaign file, read and validated; flown
+    by ``aircraft`` when given (its document's ``aircraft:`` replaced)."""
     rel = c.string(value, "mission")
     if not rel.isprintable() or len(rel) > 200 or re.search(r"\d{21}", rel):
         c.fail("mission", f"{_show(rel)} is not a file name; allowed: a mission YAML "
@@ -249,9 +261,12 @@ def _load_base(c: _Checker, value, shown: str, mission_text, mission_path):
             mission_text = Path(mission_path).read_text(encoding="utf-8")
         else:
             base = parse_yaml(mission_text, mission_path)
+        if aircraft is not None and isinstance(base, dict):
+            base = {**base, "aircraft": str(aircraft)}
         mission = parse_mission(base, mission_path)
     except AutopilotError as exc:
-        c.fail("mission", str(exc))
+        c.fail("aircraft" if aircraft is not None and ": aircraft:" in str(exc)
+               else "mission", str(exc))
     return mission_path, mission_text, base, mission
 
 
@@ -358,7 +373,7 @@ def _check_overlaps(c: _Checker, dispersions) -> None:
             for other_loc, j in owner.items():
                 n = min(len(loc), len(other_loc))
                 if loc[:n] == other_loc[:n]:
-                    c.fail(f"dispersions[{d.index}].path", f"{path_text(loc)} is also "
+                    c.fail(f"dispersions[{d.index}].path", f"{path_text(loc, cut=True)} is also "
                            f"written by dispersions[{j}] ({dispersions[j].path}); allowed: "
                            "one dispersion per value")
         for loc in d.locations:

@@ -1,4 +1,5 @@
-"""Model against plant: ``autopilot compare [--log DIR] [--out DIR]`` (issue 6).
+"""Model against plant: ``autopilot compare [--aircraft NAME] [--log DIR] [--out DIR]``
+(issues 6 and 21).
 
 The work is in :mod:`autopilot.compare.core` (the five parts and the summary, with
 parts 1, 2 and 4 in :mod:`~autopilot.compare.derivatives`,
@@ -39,9 +40,13 @@ def __getattr__(name):
 
 def configure_cli(p) -> None:
     """Add ``autopilot compare``'s arguments to an argparse parser."""
+    p.add_argument("--aircraft", metavar="NAME", default="c172p",
+                   help="a JSBSim wheel aircraft (c172p, c182, 737, ...) or an aircraft "
+                        "folder (default c172p)")
     p.add_argument("--log", metavar="DIR", default=None,
-                   help="a run directory written by 'autopilot fly' (default: fly "
-                        "missions/tour.yaml first, into OUT/flight)")
+                   help="a run directory written by 'autopilot fly' with that aircraft "
+                        "(default: fly the aircraft's standard tour first, into "
+                        "OUT/flight)")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="output directory (default runs/compare-YYYYmmdd-HHMMSS)")
     p.add_argument("--samples", type=int, default=200,
@@ -72,11 +77,12 @@ def run_cli(args) -> int:
     else:
         out = Path("runs") / f"compare-{time.strftime('%Y%m%d-%H%M%S')}"
     from autopilot.compare.core import format_table, run_compare
-    from autopilot.console import compile_notice, mark_cache_warm
+    from autopilot.console import aircraft_arg, compile_notice, mark_cache_warm
 
     cold = compile_notice()
     summary = run_compare(out, args.log, n_envelope=args.samples, seed=args.seed,
-                          max_starts=args.starts, progress=_progress_line)
+                          max_starts=args.starts, progress=_progress_line,
+                          aircraft=aircraft_arg(args.aircraft))
     if cold:
         mark_cache_warm()
     print(format_table(summary))

@@ -1,7 +1,12 @@
-"""Model against plant: where the controller's C172Model and JSBSim's c172p disagree.
+"""Model against plant: where the controller's model of an aircraft and JSBSim disagree.
 
-``autopilot compare [--log DIR] [--out DIR]`` (issue 6) runs five parts and writes
+``autopilot compare [--aircraft NAME] [--log DIR] [--out DIR]`` (issues 6 and 21) runs
+the trim check and five parts on one aircraft (default the c172p; every figure at that
+aircraft's own cruise point and envelope, :class:`Scenario`) and writes
 ``summary.json``, ``plots/*.png`` and a printed table:
+
+0. trim -- the model's straight-and-level trim against JSBSim's at the cruise point
+   (throttle, elevator, alpha; issue 21's guards);
 
 1. derivatives -- the model's accelerations and state derivative against JSBSim's at
    seeded states across the envelope and at the states of a flown log, the plant put
@@ -11,10 +16,11 @@
    settings' ``dt_s`` and ``substeps``) and through JSBSim re-initialized at the same
    state, for hp * dT = 10 s: RMS and max error against look-ahead time;
 3. responses -- steps and doublets of throttle, elevator, aileron and rudder from each
-   side's own trim (45 m/s, 1000 m), model and plant side by side;
-4. modes -- the model's eigenvalues against ``jsbsim.FGLinearization`` at trims of 35,
-   45 and 55 m/s at 1000 m, on the submatrix without Rpm0, Psi, Latitude, Longitude
-   and Alt (docs/jsbsim-c172p.md, Modes at 45 m/s);
+   side's own trim at the cruise point, model and plant side by side;
+4. modes -- the model's eigenvalues against ``jsbsim.FGLinearization`` at trims of
+   0.8, 1 and 1.2 cruise speeds (rounded to 5 m/s: 35, 45 and 55 m/s at 1000 m on the
+   c172p), on the submatrix of Vt, alpha, theta, q, beta, phi, p, r
+   (docs/jsbsim-c172p.md, Modes at 45 m/s);
 5. simplifications -- parts 1, 2 and 4 again for a model with each ``ModelOptions``
    effect switched off, against the full model.
 
@@ -25,6 +31,7 @@ How the plant is put into a state, and what that leaves unmatched, is in
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from pathlib import Path
 
@@ -35,13 +42,15 @@ from autopilot.compare.derivatives import (  # noqa: F401 - part 1, as core's na
     derivative_stats,
     freeze_fuel,
     plant_derivatives,
+    sample_ranges,
     sample_states,
 )
 from autopilot.compare.modes import jsbsim_modes, mode_comparison, model_modes_at
 from autopilot.compare.names import (  # noqa: F401 - the shared names, as core's
     ACCEL_KEYS,
     MEDIAN_LIMIT,
-    MODE_TRIMS_MPS,
+    MODE_TRIM_FRACTIONS,
+    MODE_TRIM_ROUND_MPS,
     NAMED_MODES,
     P95_LIMIT,
     RESPONSE_DT_S,
@@ -49,10 +58,9 @@ from autopilot.compare.names import (  # noqa: F401 - the shared names, as core'
     RESPONSE_INPUTS,
     RESPONSE_START_S,
     RESPONSE_STATES,
-    RESPONSE_VT_MPS,
     SETTLE_S,
     STATE_KEYS,
-    TRIM_H_M,
+    TRIM_LIMITS,
     XDOT_KEYS,
 )
 from autopilot.compare.plots import plot_all
@@ -69,7 +77,7 @@ from autopilot.compare.prediction import (  # noqa: F401 - part 2, as core's nam
 from autopilot.compare.table import format_table  # noqa: F401 - as core's
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.flightlog import INPUT_COLUMNS, read_run_log, write_json_atomic
-from autopilot.model import C172Model, ModelOptions
+from autopilot.model import AircraftModel, ModelOptions
 from autopilot.mpc.settings import MPCSettings
 from autopilot.states import (
     NX,
@@ -155,15 +163,19 @@ def load_log(log_dir) -> dict:
             "dir": str(log_dir)}
 
 
-def fly_default_log(out_dir, mission_path=None) -> Path:
-    """Fly ``missions/tour.yaml`` (headless, quiet, no plots) into ``out_dir``.
+def fly_default_log(out_dir, mission_path=None, scenario=None) -> Path:
+    """Fly the aircraft's standard tour (headless, quiet, no plots) into ``out_dir``.
 
     Parameters
     ----------
     out_dir : str or Path
         Run directory for the flight (``flight.csv``, ``summary.json``).
     mission_path : str or Path, optional
-        Another mission file; default the repository's tour.
+        A mission file to fly instead (its ``aircraft:`` replaced by the scenario's).
+    scenario : Scenario, optional
+        The aircraft (default the c172p's): its standard missions chained
+        (:func:`autopilot.mission.standard.standard_tour`: a climb, a heading change
+        and a coordinated turn at its cruise point).
 
     Returns
     -------
@@ -171,13 +183,115 @@ def fly_default_log(out_dir, mission_path=None) -> Path:
         ``out_dir``.
     """
     from autopilot.flight import fly
-    from autopilot.mission import load_mission
+    from autopilot.mission import load_mission, parse_mission
+    from autopilot.mission.standard import standard_tour
 
-    if mission_path is None:
-        mission_path = Path(__file__).resolve().parents[2] / "missions" / "tour.yaml"
-    mission = load_mission(mission_path)
+    sc = scenario or Scenario.of("c172p")
+    if mission_path is not None:
+        mission = load_mission(mission_path, aircraft=sc.aircraft)
+    else:
+        mission = parse_mission(standard_tour(sc.aircraft, sc.configuration),
+                                f"<the {sc.name} standard tour>")
     fly(mission, out_dir, plots=False, progress=None)
     return Path(out_dir)
+
+
+@dataclasses.dataclass
+class Scenario:
+    """The aircraft a comparison is made on, and where: its cruise point and envelope.
+
+    Attributes
+    ----------
+    aircraft : str
+        A wheel model name or an aircraft folder.
+    configuration : dict or None
+    limits : autopilot.limits.AircraftLimits
+    name : str
+        The aircraft's name.
+    """
+
+    aircraft: str
+    configuration: dict | None
+    limits: object
+    name: str
+
+    @classmethod
+    def of(cls, aircraft="c172p", configuration: dict | None = None) -> Scenario:
+        """The scenario of an aircraft (its limits derived or read from the cache)."""
+        from autopilot.model.envelope import limits_for
+
+        lim = limits_for(aircraft, configuration)
+        return cls(str(aircraft), configuration or None, lim, lim.aircraft)
+
+    @property
+    def trim_h_m(self) -> float:
+        """The cruise altitude: every trim of parts 0, 3 and 4."""
+        return float(self.limits.cruise[0])
+
+    @property
+    def cruise_vt_mps(self) -> float:
+        """The cruise speed: parts 0 and 3."""
+        return float(self.limits.cruise[1])
+
+    @property
+    def mode_trims_mps(self) -> tuple:
+        """Part 4's speeds: MODE_TRIM_FRACTIONS of the cruise speed, rounded to
+        MODE_TRIM_ROUND_MPS, kept within the envelope's speeds (35, 45, 55 m/s on the
+        c172p)."""
+        lo, hi = self.limits.envelope["vt"]
+        out = []
+        for f in MODE_TRIM_FRACTIONS:
+            v = MODE_TRIM_ROUND_MPS * round(f * self.cruise_vt_mps / MODE_TRIM_ROUND_MPS)
+            v = float(min(max(v, MODE_TRIM_ROUND_MPS * math.ceil(lo / MODE_TRIM_ROUND_MPS)),
+                          hi))
+            if v not in out:
+                out.append(v)
+        return tuple(out)
+
+    def settings(self) -> MPCSettings:
+        """The controller's default settings for the aircraft (horizon, substeps,
+        engine lag, typical deviations)."""
+        return MPCSettings.for_aircraft(self.limits)
+
+    def model(self, **options) -> AircraftModel:
+        """The aircraft's model, with ``ModelOptions`` fields overridden."""
+        from autopilot.model import model_for
+
+        if not options:
+            return model_for(self.aircraft, self.configuration)
+        return AircraftModel(self.aircraft, configuration=self.configuration, **options)
+
+    def plant(self, run_dir):
+        """A JSBSim plant of the aircraft in its configuration."""
+        from autopilot.plant import JSBSimPlant
+
+        return JSBSimPlant(aircraft=self.aircraft, run_dir=run_dir,
+                           configuration=self.configuration)
+
+
+def trim_comparison(model, plant, h_m: float, vt_mps: float) -> dict:
+    """Part 0: the model's level trim against JSBSim's at (h, vt), with issue 21's guards.
+
+    Returns
+    -------
+    dict
+        ``model`` and ``jsbsim``: {thtl, de_deg, da_deg, dr_deg, alpha_deg}; ``diff``
+        (model minus JSBSim); ``guards``: {name: {value, limit, ok}} for
+        :data:`TRIM_LIMITS`; ``ok``; ``h_m``, ``vt_mps``.
+    """
+    x, u = model.trim(vt_mps=vt_mps, h_m=h_m)
+    xp = plant.reset(h_m=h_m, vt_mps=vt_mps)
+    up = plant.trim_controls()
+
+    def row(xx, uu):
+        return {"thtl": float(uu[0]), "de_deg": float(uu[1]), "da_deg": float(uu[2]),
+                "dr_deg": float(uu[3]), "alpha_deg": math.degrees(float(xx[1]))}
+    ours, theirs = row(x, u), row(xp, up)
+    diff = {k: ours[k] - theirs[k] for k in ours}
+    guards = {k: {"value": abs(diff[k]), "limit": lim_, "ok": bool(abs(diff[k]) <= lim_)}
+              for k, lim_ in TRIM_LIMITS.items()}
+    return {"h_m": h_m, "vt_mps": vt_mps, "model": ours, "jsbsim": theirs, "diff": diff,
+            "guards": guards, "ok": all(g["ok"] for g in guards.values())}
 
 
 # ---------------------------------------------------------------------------------
@@ -196,8 +310,9 @@ def response_plan(kind: str, amplitude: float, half_s: float, n: int, dt_s: floa
     return np.where(first, amplitude, 0.0) - np.where(second, amplitude, 0.0)
 
 
-def responses(model, plant) -> dict:
-    """Steps and doublets of each input from each side's own trim at 45 m/s, 1000 m.
+def responses(model, plant, h_m: float = 1000.0, vt_mps: float = 45.0) -> dict:
+    """Steps and doublets of each input from each side's own trim at (h, vt) (the
+    scenario's cruise point; the c172p's by default).
 
     Returns
     -------
@@ -206,7 +321,7 @@ def responses(model, plant) -> dict:
         trim in user units, {state key: list}), rms_diff}}}.
     """
     n = int(round(RESPONSE_DURATION_S / RESPONSE_DT_S))
-    xm0, um0 = model.trim(vt_mps=RESPONSE_VT_MPS, h_m=TRIM_H_M)
+    xm0, um0 = model.trim(vt_mps=vt_mps, h_m=h_m)
     out = {}
     for name, amp, half_s in RESPONSE_INPUTS:
         j = ("thtl", "de", "da", "dr").index(name)
@@ -216,7 +331,7 @@ def responses(model, plant) -> dict:
             Um = np.tile(um0, (n, 1))
             Um[:, j] += du
             Xm = rollout(model, xm0, Um, RESPONSE_DT_S, 2)
-            xp0 = plant.reset(h_m=TRIM_H_M, vt_mps=RESPONSE_VT_MPS)
+            xp0 = plant.reset(h_m=h_m, vt_mps=vt_mps)
             up0 = plant.trim_controls()
             Xp = np.full((n + 1, NX), np.nan)
             Xp[0] = xp0
@@ -246,13 +361,15 @@ def responses(model, plant) -> dict:
 
 @dataclasses.dataclass
 class _Bench:
-    """What the parts share: the log, the horizon, the models and the first plant."""
+    """What the parts share: the scenario, the log, the horizon, the model and the
+    first plant."""
 
+    scenario: Scenario
     log: dict
     settings: MPCSettings
     n_steps: int
     starts: np.ndarray
-    full: C172Model
+    full: AircraftModel
     plant: object
     say: object
 
@@ -268,11 +385,9 @@ def _check_out(out_dir: Path, log_dir):
     return None if log_dir is None else load_log(log_dir)
 
 
-def _bench(out_dir: Path, log: dict, max_starts, say) -> _Bench:
+def _bench(sc: Scenario, out_dir: Path, log: dict, max_starts, say) -> _Bench:
     """The horizon's start rows, the full model and a plant for parts 1 and 2."""
-    from autopilot.plant import JSBSimPlant
-
-    settings = MPCSettings()
+    settings = sc.settings()
     horizon_s = settings.hp * settings.dt_s
     n_steps = int(round(horizon_s / log["dt_s"]))
     starts = start_indices(len(log["t_s"]), n_steps, max_starts)
@@ -280,10 +395,10 @@ def _bench(out_dir: Path, log: dict, max_starts, say) -> _Bench:
         raise AutopilotError(f"--log {log['dir']}: {len(log['t_s'])} rows at dT = "
                              f"{log['dt_s']:g} s; allowed: a log longer than the horizon "
                              f"hp * dT = {horizon_s:g} s")
-    plant = JSBSimPlant(run_dir=out_dir / ".jsbsim")
-    plant.reset(h_m=TRIM_H_M, vt_mps=RESPONSE_VT_MPS)
-    return _Bench(log=log, settings=settings, n_steps=n_steps, starts=starts,
-                  full=C172Model(), plant=plant, say=say)
+    plant = sc.plant(out_dir / ".jsbsim")
+    plant.reset(h_m=sc.trim_h_m, vt_mps=sc.cruise_vt_mps)
+    return _Bench(scenario=sc, log=log, settings=settings, n_steps=n_steps, starts=starts,
+                  full=sc.model(), plant=plant, say=say)
 
 
 def _timed(b: _Bench, timings: dict, key: str, label: str, work):
@@ -298,7 +413,7 @@ def _timed(b: _Bench, timings: dict, key: str, label: str, work):
 
 def _part_derivatives(b: _Bench, n_envelope: int, seed: int, max_log_states) -> tuple:
     """Part 1 on the envelope samples and the log's rows; also the samples (part 5)."""
-    Xe, Ue = sample_states(n_envelope, seed)
+    Xe, Ue = sample_states(n_envelope, seed, b.scenario.limits)
     acc_e, xdot_e = plant_derivatives(b.plant, Xe, Ue)
     rows = np.arange(len(b.log["t_s"]))
     if max_log_states is not None and rows.size > max_log_states:
@@ -308,6 +423,8 @@ def _part_derivatives(b: _Bench, n_envelope: int, seed: int, max_log_states) -> 
     der = {"envelope": derivative_stats(b.full, Xe, Ue, acc_e, xdot_e),
            "log": derivative_stats(b.full, Xl, Ul, acc_l, xdot_l)}
     der["envelope"]["seed"] = seed
+    der["envelope"]["ranges"] = {k: (v.tolist() if hasattr(v, "tolist") else list(v))
+                                 for k, v in sample_ranges(b.scenario.limits).items()}
     return der, {"Xe": Xe, "Ue": Ue, "acc_e": acc_e, "Xl": Xl, "Ul": Ul, "acc_l": acc_l}
 
 
@@ -318,7 +435,7 @@ def _part_prediction(b: _Bench) -> tuple:
     Xm = model_predictions(b.full, log, b.starts, n, s.substeps, s.engine_lag_s)
     X_log = np.stack([log["x"][i:i + n + 1] for i in b.starts])
     pred = prediction_stats(Xm, Xp)
-    typ = x_typ_user()
+    typ = x_typ_user(s)
     look_s = (np.arange(n + 1) * log["dt_s"]).tolist()
     pred.update({
         "lookahead_s": look_s, "n_starts": int(b.starts.size),
@@ -344,27 +461,29 @@ def _part_prediction(b: _Bench) -> tuple:
 
 def _part_modes(b: _Bench, plant) -> tuple:
     """Part 4 at every trim; also JSBSim's modes (part 5 compares against them)."""
-    jsb = {vt: jsbsim_modes(plant, vt) for vt in MODE_TRIMS_MPS}
-    out = [{"vt_mps": vt, "h_m": TRIM_H_M,
+    h, trims = b.scenario.trim_h_m, b.scenario.mode_trims_mps
+    jsb = {vt: jsbsim_modes(plant, vt, h) for vt in trims}
+    out = [{"vt_mps": vt, "h_m": h,
             "jsbsim_eigenvalues": [[float(np.real(z)), float(np.imag(z))]
                                    for z in jsb[vt]["eigenvalues"]],
-            **mode_comparison(model_modes_at(b.full, vt), jsb[vt])}
-           for vt in MODE_TRIMS_MPS]
+            **mode_comparison(model_modes_at(b.full, vt, h), jsb[vt])}
+           for vt in trims]
     return out, jsb
 
 
 def _part_simplifications(b: _Bench, base: dict, samples: dict, Xp, jsb) -> dict:
     """Part 5: parts 1, 2 and 4 with each effect off, scored against the full model."""
-    log, s, typ = b.log, b.settings, x_typ_user()
+    log, s, typ = b.log, b.settings, x_typ_user(b.settings)
+    h, trims = b.scenario.trim_h_m, b.scenario.mode_trims_mps
     simp = {}
     for name in switchable_options():
-        m = C172Model(**{name: False})
+        m = b.scenario.model(**{name: False})
         d_env = derivative_stats(m, samples["Xe"], samples["Ue"], samples["acc_e"])
         d_log = derivative_stats(m, samples["Xl"], samples["Ul"], samples["acc_l"])
         p = prediction_stats(model_predictions(m, log, b.starts, b.n_steps, s.substeps,
                                                s.engine_lag_s), Xp)
-        md = [{"vt_mps": vt, **mode_comparison(model_modes_at(m, vt), jsb[vt])}
-              for vt in MODE_TRIMS_MPS]
+        md = [{"vt_mps": vt, **mode_comparison(model_modes_at(m, vt, h), jsb[vt])}
+              for vt in trims]
         score = {"derivatives": derivative_guard(d_env)["score"],
                  "derivatives_log": derivative_guard(d_log)["score"],
                  "prediction": prediction_score(p, typ),
@@ -417,7 +536,8 @@ def _guards(der: dict, modes_out: list) -> tuple[dict, bool]:
 
 def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
                 max_log_states: int | None = 400, max_starts: int | None = 300,
-                plots: bool = True, fly_mission=None, progress=None) -> dict:
+                plots: bool = True, fly_mission=None, progress=None,
+                aircraft="c172p", configuration: dict | None = None) -> dict:
     """Run all five parts and write ``summary.json`` and plots into ``out_dir``.
 
     Parameters
@@ -425,8 +545,8 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     out_dir : str or Path
         Output directory (created); must not hold a summary.json already.
     log_dir : str or Path, optional
-        A flown run directory; default: fly ``missions/tour.yaml`` into
-        ``out_dir/flight`` first.
+        A flown run directory; default: fly the aircraft's standard tour
+        (:func:`fly_default_log`) into ``out_dir/flight`` first.
     n_envelope : int
         Seeded envelope samples for part 1.
     seed : int
@@ -438,10 +558,14 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     plots : bool
         Write the PNGs into ``out_dir/plots``.
     fly_mission : str or Path, optional
-        Mission flown when no ``log_dir`` is given (default the tour).
+        Mission flown when no ``log_dir`` is given (default the standard tour).
     progress : callable, optional
         Called with one line of text as each part starts and ends (``autopilot
         compare`` prints them on stderr).
+    aircraft : str or Path
+        The aircraft compared (``--aircraft``): a wheel model or a folder.
+    configuration : dict, optional
+        Its frozen configuration.
 
     Returns
     -------
@@ -457,16 +581,18 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     say = progress or (lambda text: None)
     out_dir = Path(out_dir)
     log = _check_out(out_dir, log_dir)  # a given log is validated before anything heavy
+    sc = Scenario.of(aircraft, configuration)   # an unknown aircraft: before any write
     out_dir.mkdir(parents=True, exist_ok=True)
     timings = {}
     flown = log is None
     if flown:
-        say(f"compare: flying {fly_mission or 'missions/tour.yaml'} for the log ...")
+        say(f"compare: flying {fly_mission or f'the {sc.name} standard tour'} for the "
+            "log ...")
         t0 = time.perf_counter()
-        log = load_log(fly_default_log(out_dir / "flight", fly_mission))
+        log = load_log(fly_default_log(out_dir / "flight", fly_mission, sc))
         timings["fly_s"] = time.perf_counter() - t0
         say(f"compare: flight: done in {timings['fly_s']:.1f} s")
-    b = _bench(out_dir, log, max_starts, say)
+    b = _bench(sc, out_dir, log, max_starts, say)
     der, samples = _timed(b, timings, "derivatives_s", "part 1/5 derivatives: "
                           f"{n_envelope} envelope and up to {max_log_states} log states "
                           "on JSBSim", lambda: _part_derivatives(b, n_envelope, seed,
@@ -477,13 +603,17 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     # parts 4 and 3 trim a plant of their own, one that has never been through
     # set_state (JSBSimPlant.reset once kept the sideslip set_state wrote, and
     # FGLinearization then did not return; reset now clears it, tests/test_plant.py)
-    trim_plant = type(b.plant)(run_dir=out_dir / ".jsbsim-trim")
+    trim_plant = sc.plant(out_dir / ".jsbsim-trim")
     freeze_fuel(trim_plant)
+    trim = _timed(b, timings, "trim_s", "part 0 trim: model and JSBSim at "
+                  f"{sc.trim_h_m:g} m, {sc.cruise_vt_mps:g} m/s",
+                  lambda: trim_comparison(b.full, trim_plant, sc.trim_h_m,
+                                          sc.cruise_vt_mps))
     modes_out, jsb = _timed(b, timings, "modes_s", "part 4/5 modes: FGLinearization at "
-                            f"{', '.join(f'{v:g}' for v in MODE_TRIMS_MPS)} m/s",
+                            f"{', '.join(f'{v:g}' for v in sc.mode_trims_mps)} m/s",
                             lambda: _part_modes(b, trim_plant))
     resp = _timed(b, timings, "responses_s", "part 3/5 responses: steps and doublets",
-                  lambda: responses(b.full, trim_plant))
+                  lambda: responses(b.full, trim_plant, sc.trim_h_m, sc.cruise_vt_mps))
     base = {"derivatives": derivative_guard(der["envelope"])["score"],
             "derivatives_log": derivative_guard(der["log"])["score"],
             "prediction": pred["score"],
@@ -492,7 +622,11 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
                   f"{len(switchable_options())} effects off, parts 1, 2 and 4 again",
                   lambda: _part_simplifications(b, base, samples, Xp, jsb))
     guards, guards_ok = _guards(der, modes_out)
+    guards["trim"] = trim["guards"]
+    guards_ok = bool(guards_ok and trim["ok"])
     summary = {
+        "aircraft": sc.name, "configuration": sc.configuration or {},
+        "cruise": {"h_m": sc.trim_h_m, "vt_mps": sc.cruise_vt_mps}, "trim": trim,
         "log": {"dir": log["dir"], "flown_by_compare": flown, "rows": int(len(log["t_s"])),
                 "dt_s": log["dt_s"]},
         "plant_initialization": PLANT_INIT_NOTE,

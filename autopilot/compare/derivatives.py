@@ -19,7 +19,6 @@ from autopilot.compare.names import (
     XDOT_KEYS,
 )
 from autopilot.compare.probe import accelerations, state_derivative
-from autopilot.limits import U_MAX, U_MIN
 from autopilot.states import NX
 
 
@@ -31,12 +30,44 @@ def _stats(err: np.ndarray, keys) -> dict:
 
 
 
-def sample_states(n: int, seed: int):
-    """Seeded states and controls across the envelope.
+def sample_ranges(lim=None) -> dict:
+    """The ranges :func:`sample_states` draws from, for an aircraft's limits.
 
-    vt 30..65 m/s, alpha -4..12 deg, beta +-8 deg, bank +-45 deg, flight-path angle
-    +-5 deg (theta = alpha + gamma), heading 0..360 deg, rates +-0.3 rad/s, h 200..3000 m,
-    controls uniform within ``autopilot.limits.U_MIN..U_MAX``.
+    vt from the envelope's least set point to the largest level speed; alpha from -4
+    deg to 4 deg below the stall; h from 800 m below the cruise altitude (at least
+    200 m) to 2000 m above it (at most the ceiling); controls within the default input
+    bounds.  The c172p's (the default): vt 32.7..70.2 m/s, alpha -4..12 deg, h
+    200..3000 m.
+
+    Parameters
+    ----------
+    lim : autopilot.limits.AircraftLimits, optional
+        Default the c172p's.
+
+    Returns
+    -------
+    dict
+        ``vt_mps``, ``alpha_deg``, ``h_m`` (lo, hi) and ``u_min``, ``u_max`` (4,).
+    """
+    if lim is None:
+        from autopilot.model.envelope import limits_for
+
+        lim = limits_for("c172p")
+    h_c = float(lim.cruise[0])
+    top = max(float(lim.ceiling_m), h_c)
+    return {"vt_mps": (float(lim.envelope["vt"][0]), float(lim.vt_level_max_mps)),
+            "alpha_deg": (-4.0, min(12.0, math.degrees(lim.alpha_stall_rad) - 4.0)),
+            "h_m": (max(200.0, h_c - 800.0), min(top, h_c + 2000.0)),
+            "u_min": np.array(lim.u_min, dtype=float),
+            "u_max": np.array(lim.u_max, dtype=float)}
+
+
+def sample_states(n: int, seed: int, lim=None):
+    """Seeded states and controls across an aircraft's envelope.
+
+    vt, alpha, h and the controls uniform in :func:`sample_ranges`; beta +-8 deg, bank
+    +-45 deg, flight-path angle +-5 deg (theta = alpha + gamma), heading 0..360 deg,
+    rates +-0.3 rad/s.
 
     Parameters
     ----------
@@ -44,24 +75,27 @@ def sample_states(n: int, seed: int):
         Number of samples.
     seed : int
         Seed of numpy's default generator.
+    lim : autopilot.limits.AircraftLimits, optional
+        The aircraft's limits (default the c172p's).
 
     Returns
     -------
     X : numpy.ndarray, shape (n, 12)
     U : numpy.ndarray, shape (n, 4)
     """
+    r = sample_ranges(lim)
     rng = np.random.default_rng(seed)
     d = math.radians
     X = np.zeros((n, NX))
-    X[:, 0] = rng.uniform(30.0, 65.0, n)
-    X[:, 1] = rng.uniform(d(-4.0), d(12.0), n)
+    X[:, 0] = rng.uniform(*r["vt_mps"], n)
+    X[:, 1] = rng.uniform(d(r["alpha_deg"][0]), d(r["alpha_deg"][1]), n)
     X[:, 2] = rng.uniform(d(-8.0), d(8.0), n)
     X[:, 3] = rng.uniform(d(-45.0), d(45.0), n)
     X[:, 4] = X[:, 1] + rng.uniform(d(-5.0), d(5.0), n)
     X[:, 5] = rng.uniform(0.0, 2.0 * math.pi, n)
     X[:, 6:9] = rng.uniform(-0.3, 0.3, (n, 3))
-    X[:, 11] = rng.uniform(200.0, 3000.0, n)
-    U = rng.uniform(U_MIN, U_MAX, (n, 4))
+    X[:, 11] = rng.uniform(*r["h_m"], n)
+    U = rng.uniform(r["u_min"], r["u_max"], (n, 4))
     return X, U
 
 
@@ -119,7 +153,7 @@ def derivative_stats(model, X, U, acc_plant, xdot_plant=None) -> dict:
 
     Parameters
     ----------
-    model : C172Model
+    model : AircraftModel
     X, U : array_like, shapes (n, 12), (n, 4)
     acc_plant : array_like, shape (n, 6)
         From :func:`plant_derivatives`.

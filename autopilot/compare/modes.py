@@ -14,7 +14,6 @@ import numpy as np
 
 from autopilot.compare.names import (
     FT_TO_M,
-    JSBSIM_DROPPED_STATES,
     MODE_REL_LIMIT,
     NAMED_MODES,
     SPIRAL_ABS_LIMIT_PER_S,
@@ -22,6 +21,10 @@ from autopilot.compare.names import (
 )
 from autopilot.errors import AutopilotError
 from autopilot.states import NX
+
+#: the FGLinearization states the modes are taken on, in autopilot.model.modes'
+#: MODE_STATES order
+KEPT_STATES = ("Vt", "Alpha", "Theta", "Q", "Beta", "Phi", "P", "R")
 
 
 class _GivenJacobian:
@@ -39,16 +42,17 @@ def jsbsim_modes(plant, vt_mps: float, h_m: float = TRIM_H_M) -> dict:
     """JSBSim's own linearization at a fresh trim, labelled like the model's modes.
 
     The plant is reset (trimmed) at (vt_mps, h_m) and ``jsbsim.FGLinearization`` taken
-    about it; states Rpm0, Psi, Latitude, Longitude and Alt are dropped (docs/jsbsim-c172p.md,
-    Modes at 45 m/s), Vt is converted from ft/s to m/s (a similarity transform: the
-    eigenvalues do not change), and the remaining 8 states, which are in the order of
+    about it; every state but the 8 of :data:`KEPT_STATES` is dropped (the rpm of each
+    propeller, Psi, Latitude, Longitude and Alt: docs/jsbsim-c172p.md, Modes at 45
+    m/s), Vt is converted from ft/s to m/s (a similarity transform: the eigenvalues do
+    not change), and the 8 states, in the order of
     ``autopilot.model.modes.MODE_STATES``, go through the same labelling as the model.
     FGLinearization leaves JSBSim's integration suspended; it is resumed here.
 
     Returns
     -------
     dict
-        As ``C172Model.modes``: named modes and ``eigenvalues``.
+        As ``AircraftModel.modes``: named modes and ``eigenvalues``.
     """
     import jsbsim
 
@@ -67,12 +71,13 @@ def jsbsim_modes(plant, vt_mps: float, h_m: float = TRIM_H_M) -> dict:
         if plant.fdm.get_delta_t() != dt_s:
             plant.fdm.set_dt(dt_s)
     names = list(lin.x_names)
-    keep = [i for i, nm in enumerate(names) if nm not in JSBSIM_DROPPED_STATES]
+    missing = [nm for nm in KEPT_STATES if nm not in names]
+    if missing:
+        raise AutopilotError(f"FGLinearization states {names}: missing {missing}; expected "
+                             "JSBSim 1.3.3's Vt Alpha Theta Q Beta Phi P Psi R Latitude "
+                             "Longitude Alt (and an Rpm per propeller)")
+    keep = [names.index(nm) for nm in KEPT_STATES]
     A = np.asarray(lin.system_matrix, float)[np.ix_(keep, keep)]
-    kept = [names[i] for i in keep]
-    if kept != ["Vt", "Alpha", "Theta", "Q", "Beta", "Phi", "P", "R"]:
-        raise AutopilotError(f"FGLinearization states {names}: expected JSBSim 1.3.3's "
-                             "Vt Alpha Theta Q Rpm0 Beta Phi P Psi R Latitude Longitude Alt")
     S = np.ones(8)
     S[0] = FT_TO_M
     A = (S[:, None] * A) / S[None, :]
@@ -101,7 +106,7 @@ def mode_comparison(model_modes: dict, jsb_modes: dict) -> dict:
     Parameters
     ----------
     model_modes, jsb_modes : dict
-        Named eigenvalues (``C172Model.modes``, :func:`jsbsim_modes`).
+        Named eigenvalues (``AircraftModel.modes``, :func:`jsbsim_modes`).
 
     Returns
     -------

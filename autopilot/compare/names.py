@@ -21,9 +21,10 @@ XDOT_KEYS = ("vt_dot_mps2", "alpha_dot_radps", "beta_dot_radps", "phi_dot_radps"
 #: the log's state columns (user units: deg, deg/s), in state order
 STATE_KEYS = tuple(STATE_KEY_OF[n] for n in STATE_NAMES)
 
-#: the model issue's derivative guards: median and p95 of |model - JSBSim|,
-#: 0.1 / 0.5 m/s^2 for udot..wdot and 0.02 / 0.1 rad/s^2 for pdot..rdot
-MEDIAN_LIMIT = {k: (0.1 if k.endswith("mps2") else 0.02) for k in ACCEL_KEYS}
+#: the derivative guards (issue 21's floors, the model issue's tightened): median and
+#: p95 of |model - JSBSim|, 0.05 / 0.5 m/s^2 for udot..wdot and 0.02 / 0.1 rad/s^2
+#: for pdot..rdot
+MEDIAN_LIMIT = {k: (0.05 if k.endswith("mps2") else 0.02) for k in ACCEL_KEYS}
 P95_LIMIT = {k: (0.5 if k.endswith("mps2") else 0.1) for k in ACCEL_KEYS}
 #: the model issue's mode guards: oscillatory modes and roll within 10 % in magnitude
 #: with the same stability; the spiral within 0.01 1/s absolute
@@ -31,13 +32,18 @@ MODE_REL_LIMIT = 0.10
 SPIRAL_ABS_LIMIT_PER_S = 0.01
 NAMED_MODES = ("short_period", "phugoid", "dutch_roll", "roll", "spiral")
 
-#: trims of part 4 (issue 6: at least 35, 45 and 55 m/s at 1000 m)
+#: trims of part 4, in cruise speeds, each rounded to MODE_TRIM_ROUND_MPS (issue 6:
+#: at least 35, 45 and 55 m/s at 1000 m on the c172p, whose cruise point is 45 m/s at
+#: 1000 m); parts 3 and 4 at the cruise altitude, part 3 at the cruise speed
+MODE_TRIM_FRACTIONS = (0.8, 1.0, 1.2)
+MODE_TRIM_ROUND_MPS = 5.0
+#: the c172p's (the defaults of the functions that take a trim)
 MODE_TRIMS_MPS = (35.0, 45.0, 55.0)
 TRIM_H_M = 1000.0
 RESPONSE_VT_MPS = 45.0
+#: the trim guards of issue 21: model against JSBSim at the cruise point
+TRIM_LIMITS = {"thtl": 0.03, "de_deg": 0.5, "alpha_deg": 0.3}
 
-#: FGLinearization states dropped before the eigenvalues (docs/jsbsim-c172p.md, Modes)
-JSBSIM_DROPPED_STATES = ("Rpm0", "Psi", "Latitude", "Longitude", "Alt")
 FT_TO_M = 0.3048
 
 #: engine settling time at each state, s (docs/jsbsim-c172p.md, Propulsion, thrust t95 ~ 3 s; 4 s

@@ -158,8 +158,9 @@ def prediction_score(stats: dict, x_typ_user: dict, k: int = -1) -> float:
     return float(math.sqrt(np.mean(np.square(r))))
 
 
-def x_typ_user() -> dict:
-    """MPCSettings' typical deviations in user units, keyed like the log columns."""
-    typ = MPCSettings().x_typ
+def x_typ_user(settings: MPCSettings | None = None) -> dict:
+    """The settings' typical deviations in user units, keyed like the log columns
+    (default ``MPCSettings()``, the c172p's)."""
+    typ = (settings or MPCSettings()).x_typ
     return {key: float(to_user_units(n, typ[i])) for i, (n, key) in
             enumerate(zip(STATE_NAMES, STATE_KEYS, strict=True))}

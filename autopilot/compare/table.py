@@ -23,8 +23,8 @@ def _fmt_mode(z) -> str:
 
 
 def format_table(summary: dict) -> str:
-    """The printed table of a comparison summary (all five parts)."""
-    lines = []
+    """The printed table of a comparison summary (the trim and all five parts)."""
+    lines = _trim_lines(summary)
     der = summary["derivatives"]
     lines.append("1. derivative mismatch |model - JSBSim| (median / p95 / max; guard "
                  "median / p95)")
@@ -78,8 +78,25 @@ def format_table(summary: dict) -> str:
             f"{s['score'][p]:>10.3f} ({s['cost'][p]:+7.2f})" for p in parts))
     lines.append("   costliest: " + ", ".join(f"{p} {n}" for p, n in simp["costliest"].items()))
     lines.append("")
-    lines.append("guards (model issue): " + ("all pass" if summary["guards_ok"] else "FAIL"))
+    lines.append("guards (issues 6 and 21): " + ("all pass" if summary["guards_ok"]
+                                                  else "FAIL"))
     return "\n".join(lines)
+
+
+def _trim_lines(summary: dict) -> list[str]:
+    """The aircraft and part 0: model and JSBSim trims at the cruise point."""
+    cr = summary.get("cruise", {})
+    lines = [f"aircraft {summary.get('aircraft', 'c172p')}, cruise point "
+             f"{cr.get('h_m', 1000):g} m, {cr.get('vt_mps', 45):g} m/s"]
+    trim = summary.get("trim")
+    if trim is None:          # a summary written before issue 21
+        return lines + [""]
+    lines.append("0. trim: model vs JSBSim (guard |diff|)")
+    for k, g in trim["guards"].items():
+        lines.append(f"   {k:<10}{trim['model'][k]:>10.3f}{trim['jsbsim'][k]:>10.3f}"
+                     f"{trim['diff'][k]:>+10.3f}   <= {g['limit']:g}  "
+                     f"{'ok' if g['ok'] else 'NO'}")
+    return lines + [""]
 
 
 def _pct(v) -> str:
@@ -88,8 +105,8 @@ def _pct(v) -> str:
 
 def _mode_lines(modes: list) -> list[str]:
     """Part 4's rows: each mode's frequency (|z|) and damping (Re z) error, the guard."""
-    lines = ["4. modes: model vs JSBSim FGLinearization (8 states without Rpm0, Psi, Lat, "
-             "Lon, Alt)",
+    lines = ["4. modes: model vs JSBSim FGLinearization (8 states: Vt, alpha, theta, q, "
+             "beta, phi, p, r)",
              "   freq = |z|, damp = Re z, errors against JSBSim's; the guard (ok) is on freq "
              "and stability",
              f"   {'vt':>4} {'mode':<13}{'model':>18}{'JSBSim':>18}{'freq err':>10}"

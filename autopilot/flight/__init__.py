@@ -14,10 +14,11 @@ from autopilot.flight.loop import (
     EXIT_USER_ERROR,
     Flight,
     FlightResult,
+    controller_for,
     fly,
     make_controller,
     make_plant,
 )
 
 __all__ = ["EXIT_INTERRUPTED", "EXIT_OK", "EXIT_PLANT_HEALTH", "EXIT_USER_ERROR", "Flight",
-           "FlightResult", "fly", "make_controller", "make_plant"]
+           "FlightResult", "controller_for", "fly", "make_controller", "make_plant"]

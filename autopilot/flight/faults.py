@@ -103,7 +103,7 @@ class FaultSchedule:
         else:
             reaction = self._solver(flight.controller, True)
         self._active[f.index] = f
-        self.events.add(t_s, "start", f.index, f.describe(), reaction)
+        self.events.add(t_s, "start", f.index, f.describe(flight.mission.limits), reaction)
 
     def _end(self, t_s, f: Fault, flight):
         reaction = None

@@ -28,7 +28,6 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot import limits
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.events import Events
 from autopilot.flight.faults import FaultSchedule, FlagEpisodes
@@ -43,28 +42,38 @@ from autopilot.sensors.ideal import IdealSensors
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
 
 
-def make_controller(settings: MPCSettings):
-    """The project's controller: INL-MPC on the Stevens-Lewis c172 model.
+def make_controller(settings: MPCSettings, aircraft="c172p", configuration=None):
+    """The project's controller: INL-MPC on the aircraft's own Stevens-Lewis model.
 
     Parameters
     ----------
     settings : MPCSettings
+    aircraft : str or Path
+        The aircraft (``autopilot.model.AircraftModel``; the c172p by default).
+    configuration : dict, optional
 
     Returns
     -------
     autopilot.mpc.INLMPC
     """
-    from autopilot.model import C172Model
+    from autopilot.model import model_for
     from autopilot.mpc import INLMPC
 
-    return INLMPC(C172Model(), settings)
+    return INLMPC(model_for(aircraft, configuration), settings)
 
 
-def make_plant(run_dir=None):
-    """The project's plant: JSBSim's stock c172p (:class:`autopilot.plant.JSBSimPlant`)."""
+def controller_for(mission):
+    """The project's controller for a mission: its settings, aircraft and configuration
+    (the model's engine tables follow the configuration's mixture law, as the plant's
+    engine does)."""
+    return make_controller(mission.settings, mission.aircraft, mission.configuration)
+
+
+def make_plant(run_dir=None, aircraft="c172p", configuration=None):
+    """The project's plant: a JSBSim aircraft (:class:`autopilot.plant.JSBSimPlant`)."""
     from autopilot.plant import JSBSimPlant
 
-    return JSBSimPlant(run_dir=run_dir)
+    return JSBSimPlant(aircraft=aircraft, run_dir=run_dir, configuration=configuration)
 
 
 @dataclass
@@ -127,7 +136,7 @@ class Flight:
         self.estimator = MeasuredState()
         self.sequencer = Sequencer(mission)
         self.controller = GuardedController(controller)
-        self.actuators = Actuators(plant, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
+        self.actuators = Actuators(plant, plant.u_min, plant.u_max)
         self.faults = FaultSchedule(mission.faults, self.dt_s, self.events)
         self.flags = FlagEpisodes(self.events)
         self.log = log
@@ -246,9 +255,9 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     if controller is None:
-        controller = make_controller(mission.settings)
+        controller = controller_for(mission)
     if plant is None:
-        plant = make_plant(run_dir=out_dir / ".jsbsim")
+        plant = make_plant(out_dir / ".jsbsim", mission.aircraft, mission.configuration)
     if plant_log:
         plant.enable_csv_log(out_dir / "plant.csv")
     if flightgear is not None:

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from autopilot import limits
 from autopilot.mission.keys import (
     INPUT_KEYS,
     STATE_KEYS,
@@ -21,9 +20,9 @@ from autopilot.mission.keys import (
     state_key,
 )
 from autopilot.mission.targets import (
-    BEST_GLIDE_VT_MPS,
     JAM_BANK_LIMIT_DEG,
     JAM_SURFACE_RATE_DPS,
+    best_glide_vt_mps,
     jam_sideslip_limit_deg,
 )
 from autopilot.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_USER_UNIT
@@ -99,14 +98,15 @@ class Fault:
                 out[key] = getattr(self, key)
         return out
 
-    def describe(self) -> str:
-        """One line for ``autopilot check``: what happens when."""
+    def describe(self, lim=None) -> str:
+        """One line for ``autopilot check``: what happens when (``lim``: the aircraft's
+        limits, for the glide's speed; default the c172p's)."""
         until = "to the end" if self.for_s is None else f"for {fmt(self.for_s)} s"
         told = (f"; the controller is told {fmt(self.announce_s)} s later"
                 if self.announce_s is not None else "")
         if self.kind == "engine":
             return (f"at {fmt(self.at_s)} s the engine stops for good{told} and glides "
-                    f"from then on ({fmt(BEST_GLIDE_VT_MPS)} m/s, wings level, the heading "
+                    f"from then on ({fmt(_glide(lim))} m/s, wings level, the heading "
                     "held, the altitude free)")
         if self.kind == "jam":
             unit = " deg" if INPUT_USER_UNIT[self.input] else ""
@@ -150,7 +150,7 @@ _KIND_KEYS = {
 }
 
 
-def parse_faults(c, raw, longest_s: float) -> tuple[Fault, ...]:
+def parse_faults(c, raw, longest_s: float, lim) -> tuple[Fault, ...]:
     """Validate a mission's ``faults:`` list.
 
     Parameters
@@ -161,6 +161,8 @@ def parse_faults(c, raw, longest_s: float) -> tuple[Fault, ...]:
         The parsed ``faults:`` value.
     longest_s : float
         The longest the mission can last: no fault may start at or after it.
+    lim : autopilot.limits.AircraftLimits
+        The aircraft's: where a jam may stick an input.
 
     Returns
     -------
@@ -178,13 +180,13 @@ def parse_faults(c, raw, longest_s: float) -> tuple[Fault, ...]:
                "[{at_s: 30, kind: engine}]")
     if len(raw) > MAX_FAULTS:
         c.fail("faults", f"lists {len(raw)} faults; allowed: at most {MAX_FAULTS}")
-    faults = tuple(_parse_fault(c, item, f"faults[{i}]", i, longest_s)
+    faults = tuple(_parse_fault(c, item, f"faults[{i}]", i, longest_s, lim)
                    for i, item in enumerate(raw))
     _check_together(c, faults)
     return faults
 
 
-def _parse_fault(c, raw, kp: str, index: int, longest_s: float) -> Fault:
+def _parse_fault(c, raw, kp: str, index: int, longest_s: float, lim) -> Fault:
     if not isinstance(raw, dict):
         c.fail(kp, f"is {kind(raw)}; allowed: a mapping with keys at_s, kind and the "
                "kind's own keys")
@@ -215,8 +217,8 @@ def _parse_fault(c, raw, kp: str, index: int, longest_s: float) -> Fault:
     if k == "jam":
         fields["input"] = _pick(c, raw["input"], f"{kp}.input", INPUT_KEYS, "an input")
         i = INPUT_NAMES.index(fields["input"])
-        lo, hi = float(limits.PHYSICAL_U_MIN[i]), float(limits.PHYSICAL_U_MAX[i])
-        unit = "deg (Stevens-Lewis signs, the c172p's range)" if INPUT_USER_UNIT[
+        lo, hi = float(lim.physical_u_min[i]), float(lim.physical_u_max[i])
+        unit = f"deg (Stevens-Lewis signs, the {lim.aircraft}'s range)" if INPUT_USER_UNIT[
             fields["input"]] else "(the throttle's range)"
         fields["value"] = c.number(raw["value"], f"{kp}.value", lo, hi, unit)
     if k == "sensor":
@@ -283,3 +285,11 @@ def _check_together(c, faults) -> None:
 
 def _until(f: Fault) -> str:
     return "the end" if f.for_s is None else f"{fmt(f.end_s)} s"
+
+
+def _glide(lim) -> float:
+    if lim is None:
+        from autopilot.model.envelope import limits_for
+
+        lim = limits_for("c172p")
+    return best_glide_vt_mps(lim)

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot import limits
 from autopilot.errors import AutopilotError
 from autopilot.mission.faultfile import parse_faults
 from autopilot.mission.keys import (
@@ -40,6 +39,7 @@ from autopilot.mission.legs import (
     SettledCondition,
 )
 from autopilot.mission.targets import apply_bounds
+from autopilot.model.envelope import limits_for
 from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
 from autopilot.states import (
     INPUT_NAMES,
@@ -93,13 +93,14 @@ MAX_NAME_CHARS = 100
 # ---------------------------------------------------------------------------------
 
 _TOP_REQUIRED = ("mission", "initial", "legs")
-_TOP_OPTIONAL = ("description", "controller", "bounds", "plant", "faults")
+_TOP_OPTIONAL = ("description", "aircraft", "configuration", "controller", "bounds", "plant",
+                 "faults")
 _LEG_REQUIRED = ("name", "setpoints", "end")
 _LEG_OPTIONAL = ("q", "r", "typical", "bounds")
 
 
 def load_mission(path, *, seed: int | None = None,
-                 controller_overrides: dict | None = None) -> Mission:
+                 controller_overrides: dict | None = None, aircraft=None) -> Mission:
     """Read, safely parse and fully validate a mission file.
 
     Parameters
@@ -111,6 +112,9 @@ def load_mission(path, *, seed: int | None = None,
     controller_overrides : dict, optional
         Controller settings overriding the file's ``controller:`` section (the CLI's
         ``--set NAME=VALUE``); validated like the file's.
+    aircraft : str or Path, optional
+        The aircraft overriding the file's ``aircraft:`` (the CLI's ``--aircraft``);
+        the set points are then checked against its envelope.
 
     Returns
     -------
@@ -123,6 +127,13 @@ def load_mission(path, *, seed: int | None = None,
     """
     shown = str(path)
     data = _read_yaml(Path(path), shown)
+    if aircraft is not None and isinstance(data, dict):
+        data = {**data, "aircraft": str(aircraft)}
+        try:
+            parse_mission(data, shown, seed=seed)
+        except AutopilotError as exc:   # say where the aircraft came from
+            raise AutopilotError(str(exc).replace(": aircraft:", ": aircraft (--aircraft):")
+                                 ) from None
     if controller_overrides and isinstance(data, dict):
         # Overrides from the command line (autopilot fly --set NAME=VALUE) win over the
         # file's controller: section and are validated with it (the file's own
@@ -157,19 +168,20 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
     description = ""
     if data.get("description") is not None:
         description = c.string(data["description"], "description")
-    initial = _parse_initial(c, data["initial"], seed)
-    loading = _parse_plant(c, data.get("plant")) if "plant" in data else PlantLoading()
+    aircraft, configuration, lim = _parse_aircraft(c, data)
+    initial = _parse_initial(c, data["initial"], seed, lim)
+    loading = _parse_plant(c, data.get("plant"), lim) if "plant" in data else PlantLoading()
     overrides = _parse_controller(c, data.get("controller"))
-    bounds = _parse_bounds(c, data.get("bounds"), "bounds") if "bounds" in data else ({}, {},
+    bounds = _parse_bounds(c, data.get("bounds"), "bounds", lim) if "bounds" in data else ({}, {},
                                                                                       {})
-    settings = _make_settings(c, overrides, bounds)
+    settings = _make_settings(c, overrides, bounds, lim)
 
     legs_raw = data["legs"]
     if not isinstance(legs_raw, list):
         c.fail("legs", f"is {_kind(legs_raw)}; allowed: a non-empty list of legs")
     if not legs_raw:
         c.fail("legs", "is an empty list; allowed: a non-empty list of legs")
-    legs = [_parse_leg(c, raw, f"legs[{i}]", settings) for i, raw in enumerate(legs_raw)]
+    legs = [_parse_leg(c, raw, f"legs[{i}]", settings, lim) for i, raw in enumerate(legs_raw)]
     seen = {}
     for i, leg in enumerate(legs):
         if leg.name in seen:
@@ -178,31 +190,65 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
                    "allowed: a name unique within the mission")
         seen[leg.name] = i
     longest_s = float(sum(leg.end.longest_s for leg in legs))
-    faults = parse_faults(c, data["faults"], longest_s) if "faults" in data else ()
+    faults = parse_faults(c, data["faults"], longest_s, lim) if "faults" in data else ()
     return Mission(name=name, path=shown, initial=initial, settings=settings, legs=legs,
                    overrides=overrides, description=description, plant=loading,
-                   faults=faults)
+                   faults=faults, aircraft=aircraft, configuration=configuration,
+                   limits=lim)
 
 
-def _parse_plant(c: _Checker, raw) -> PlantLoading:
-    """``plant: {payload_kg: .., cg_x_m: ..}``, both optional (limits.PAYLOAD_KG, CG_X_M)."""
+#: the aircraft a mission flies when it names none (the paper's)
+DEFAULT_AIRCRAFT = "c172p"
+
+
+def _parse_aircraft(c: _Checker, data):
+    """``aircraft:`` (a wheel model or a folder) and ``configuration:``; their limits."""
+    aircraft = DEFAULT_AIRCRAFT
+    if data.get("aircraft") is not None:
+        raw = data["aircraft"]   # a model named by digits reads as a number: 737
+        aircraft = (str(raw) if isinstance(raw, int) and not isinstance(raw, bool)
+                    else c.string(raw, "aircraft"))
+        path = Path(aircraft)
+        if not path.is_absolute() and (Path(c.shown).parent / path).is_dir():
+            aircraft = str(Path(c.shown).parent / path)   # a folder next to the file
+    configuration = {}
+    if data.get("configuration") is not None:
+        raw = data["configuration"]
+        if not isinstance(raw, dict) or not raw:
+            c.fail("configuration", f"is {_kind(raw)}; allowed: a mapping such as "
+                   "{flaps_deg: 10, gear_down: true} (docs/missions.md)")
+        for key, value in raw.items():
+            if isinstance(value, bool):
+                value = 1.0 if value else 0.0
+            configuration[str(key)] = c.number(value, _join("configuration", key))
+    try:
+        lim = limits_for(aircraft, configuration or None)
+    except AutopilotError as exc:
+        key = "configuration" if str(exc).startswith("configuration") else "aircraft"
+        c.fail(key, str(exc))
+    return aircraft, configuration, lim
+
+
+def _parse_plant(c: _Checker, raw, lim) -> PlantLoading:
+    """``plant: {payload_kg: .., cg_x_m: ..}``, both optional (the aircraft's ranges)."""
     c.mapping(raw, "plant", (), ("payload_kg", "cg_x_m"))
     out = PlantLoading()
     if raw.get("payload_kg") is not None:
-        out.payload_kg = c.number(raw["payload_kg"], "plant.payload_kg", *limits.PAYLOAD_KG,
+        out.payload_kg = c.number(raw["payload_kg"], "plant.payload_kg", *lim.payload_kg,
                                   "kg")
     if raw.get("cg_x_m") is not None:
-        out.cg_x_m = c.number(raw["cg_x_m"], "plant.cg_x_m", *limits.CG_X_M,
+        out.cg_x_m = c.number(raw["cg_x_m"], "plant.cg_x_m", *lim.cg_x_m,
                               "m (positive forward)")
     return out
 
 
-def _parse_initial(c: _Checker, raw, seed) -> InitialCondition:
+def _parse_initial(c: _Checker, raw, seed, lim) -> InitialCondition:
     c.mapping(raw, "initial", ("h_m", "vt_mps", "psi_deg"), ("wind_ned_mps", "turbulence"))
-    lo, hi = limits.ENVELOPE["h"]
-    h = c.number(raw["h_m"], "initial.h_m", lo, hi, "m")
-    lo, hi = limits.ENVELOPE["vt"]
-    vt = c.number(raw["vt_mps"], "initial.vt_mps", lo, hi, "m/s")
+    lo, hi = lim.envelope["h"]
+    h = c.number(raw["h_m"], "initial.h_m", lo, hi, f"m (the {lim.aircraft}'s envelope)")
+    lo, hi = lim.envelope["vt"]
+    vt = c.number(raw["vt_mps"], "initial.vt_mps", lo, hi,
+                  f"m/s (the {lim.aircraft}'s envelope)")
     psi = c.number(raw["psi_deg"], "initial.psi_deg", 0.0, 360.0, "deg")
     wind = (0.0, 0.0, 0.0)
     if raw.get("wind_ned_mps") is not None:
@@ -255,7 +301,7 @@ def _parse_controller(c: _Checker, raw) -> dict:
     return out
 
 
-def _parse_bounds(c: _Checker, raw, keypath):
+def _parse_bounds(c: _Checker, raw, keypath, lim):
     """Parse ``bounds: {inputs: .., rates: .., states: ..}`` into vector units."""
     c.mapping(raw, keypath, (), ("inputs", "rates", "states"))
     u, udot, xb = {}, {}, {}
@@ -269,7 +315,7 @@ def _parse_bounds(c: _Checker, raw, keypath):
             lo, hi = c.pair(v, _join(kp, key), unit)
             # intersected with the aircraft's physical range, as autopilot.limits does
             # for the paper's bounds (da -20..20 deg becomes -15..20 on the c172p)
-            plo, phi_ = limits.PHYSICAL_U_MIN[i], limits.PHYSICAL_U_MAX[i]
+            plo, phi_ = lim.physical_u_min[i], lim.physical_u_max[i]
             if hi < plo or lo > phi_:
                 c.fail(_join(kp, key), f"[{_fmt(lo)}, {_fmt(hi)}] lies outside what the "
                        f"aircraft can do; allowed: overlapping [{plo:g}, {phi_:g}]"
@@ -296,9 +342,9 @@ def _parse_bounds(c: _Checker, raw, keypath):
     return u, udot, xb
 
 
-def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
+def _make_settings(c: _Checker, overrides: dict, bounds, lim) -> MPCSettings:
     u, udot, xb = bounds
-    base = MPCSettings()
+    base = MPCSettings.for_aircraft(lim)
     kwargs = dict(overrides)
     if u:
         kwargs["u_min"], kwargs["u_max"] = apply_bounds(base.u_min, base.u_max, u,
@@ -310,7 +356,7 @@ def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
         kwargs["x_min"], kwargs["x_max"] = apply_bounds(base.x_min, base.x_max, xb,
                                                          STATE_NAMES)
     try:
-        settings = MPCSettings(**kwargs)
+        settings = MPCSettings.for_aircraft(lim, **kwargs)
     except AutopilotError as exc:
         # MPCSettings names the setting and echoes its value with repr(); the value is
         # the user's (a 130-digit hc, a 5000-character qp_form), so it is shown again
@@ -334,12 +380,12 @@ def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
     return settings
 
 
-def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
+def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings, lim) -> Leg:
     c.mapping(raw, kp, _LEG_REQUIRED, _LEG_OPTIONAL)
     name = c.string(raw["name"], f"{kp}.name")
     u_b, udot_b, x_b = ({}, {}, {})
     if raw.get("bounds") is not None:
-        u_b, udot_b, x_b = _parse_bounds(c, raw["bounds"], f"{kp}.bounds")
+        u_b, udot_b, x_b = _parse_bounds(c, raw["bounds"], f"{kp}.bounds", lim)
     x_lo, x_hi = apply_bounds(settings.x_min, settings.x_max, x_b, STATE_NAMES)
 
     # set points
@@ -372,12 +418,12 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
                    "(only psi_deg may be relative, like '+90')")
         v = c.number(value, kpk, unit=_unit_word(n))
         v_si = float(from_user_units(n, v))
-        lo_env, hi_env = limits.ENVELOPE.get(n, (-np.inf, np.inf))
+        lo_env, hi_env = lim.envelope.get(n, (-np.inf, np.inf))
         lo, hi = max(lo_env, x_lo[STATE_INDEX[n]]), min(hi_env, x_hi[STATE_INDEX[n]])
         if not lo - 1e-12 <= v_si <= hi + 1e-12:
             lo_u, hi_u = float(to_user_units(n, lo)), float(to_user_units(n, hi))
             c.fail(kpk, f"{_fmt(v)} is outside the envelope and bounds in force; allowed: "
-                   f"{_fmt(lo_u)} to {_fmt(hi_u)} {_unit_word(n)}")
+                   f"{_fmt(lo_u)} to {_fmt(hi_u)} {_unit_word(n)} (the {lim.aircraft}'s)")
         setpoints[n] = v_si
     implied = tuple(n for n in DEFAULT_HELD if n not in setpoints and n not in released)
     for n in implied:

@@ -192,6 +192,12 @@ class Mission:
         The plant-only loading (``plant:``; default: the aircraft as it comes).
     faults : tuple of autopilot.mission.faultfile.Fault
         The ``faults:`` list, in time order (default: none).
+    aircraft : str
+        The aircraft flown (``aircraft:``: a ``jsbsim`` wheel model, or a folder).
+    configuration : dict
+        Its frozen configuration (``configuration:``: ``flaps_deg`` ...).
+    limits : autopilot.limits.AircraftLimits
+        Its limits, derived from its model (``autopilot.model.envelope``).
     """
 
     name: str
@@ -203,6 +209,9 @@ class Mission:
     description: str = ""
     plant: PlantLoading = field(default_factory=PlantLoading)
     faults: tuple = ()
+    aircraft: str = "c172p"
+    configuration: dict = field(default_factory=dict)
+    limits: object = None
 
     def plant_kwargs(self) -> dict:
         """Keyword arguments for ``JSBSimPlant.reset``: initial condition and loading."""

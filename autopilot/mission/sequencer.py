@@ -19,7 +19,7 @@ import numpy as np
 from autopilot.mission.keys import setpoint_column
 from autopilot.mission.legs import Leg, Mission
 from autopilot.mission.targets import (
-    BEST_GLIDE_VT_MPS,
+    best_glide_vt_mps,
     glide_target,
     jam_target,
     make_target,
@@ -143,8 +143,7 @@ class Sequencer:
             self._targets[key] = t
         return t
 
-    def engine_failed(self, t_s: float, psi_rad: float,
-                      vt_mps: float = BEST_GLIDE_VT_MPS) -> str:
+    def engine_failed(self, t_s: float, psi_rad: float, vt_mps: float | None = None) -> str:
         """An engine failure was announced: every leg glides from now on.
 
         Parameters
@@ -153,14 +152,17 @@ class Sequencer:
             Mission time of the announcement.
         psi_rad : float
             The heading to hold (the estimate's now).
-        vt_mps : float
-            The glide's airspeed.
+        vt_mps : float, optional
+            The glide's airspeed; default the aircraft's best glide
+            (:func:`autopilot.mission.targets.best_glide_vt_mps`).
 
         Returns
         -------
         str
             What every leg flies from now on, for the flight's events.
         """
+        if vt_mps is None:
+            vt_mps = best_glide_vt_mps(self.mission.limits)
         self.glide = {"from_s": float(t_s), "vt_mps": float(vt_mps),
                       "psi_deg": math.degrees(psi_rad), "_psi_rad": float(psi_rad)}
         return (f"every leg from now on: glide at {vt_mps:g} m/s, wings level, heading "

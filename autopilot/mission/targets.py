@@ -22,10 +22,18 @@ from autopilot.states import INPUT_NAMES, NX, STATE_INDEX, STATE_NAMES, wrap_2pi
 #: the c172p's best-glide true airspeed with the engine stopped, m/s, gliding from 1500
 #: m down to ~850 m in the default loading (docs/jsbsim-c172p.md, "Loading, engine
 #: failure, glide": measured by ``python tools/glide.py``, 41.9 m/s; the best glide
-#: sits where the glide's elevator trim crosses 0, the minimum of the 0.06 |de| drag)
+#: sits where the glide's elevator trim crosses 0, the minimum of the 0.06 |de| drag).
+#: Its model derives 41.9 m/s too (docs/aircraft.md); a glide flies an aircraft's own
+#: (:func:`best_glide_vt_mps`)
 BEST_GLIDE_VT_MPS = 42.0
 #: its glide ratio (horizontal distance flown over height lost), same source
 BEST_GLIDE_RATIO = 10.36
+
+
+def best_glide_vt_mps(lim) -> float:
+    """The glide set point of an aircraft: its derived best-glide speed
+    (``AircraftLimits.best_glide``) to the whole m/s (the c172p: 42)."""
+    return float(round(lim.best_glide[0]))
 
 
 def apply_bounds(base_lo, base_hi, overrides, names):
@@ -131,7 +139,7 @@ def speed_guard(target: Target, vt_start_mps: float, settings: MPCSettings) -> T
 def glide_target(leg, settings, psi_rad: float, vt_mps: float = BEST_GLIDE_VT_MPS):
     """The target a leg is flown on once an engine failure has been announced.
 
-    Airspeed at the c172p's best glide, wings level, the heading held, no sideslip;
+    Airspeed at the aircraft's best glide (``vt_mps``), wings level, the heading held, no sideslip;
     the altitude free (no weight).  Weights and typical deviations are the
     controller's defaults (``autopilot.mpc.settings.DEFAULT_Q``); the leg's own
     bounds and R stay in force, and so does the default bank limit.

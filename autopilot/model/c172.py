@@ -59,6 +59,7 @@ from types import SimpleNamespace
 import numpy as np
 import yaml
 
+from .. import limits
 from . import kernels
 from .layout import K_ENGINE, pack
 
@@ -247,6 +248,8 @@ class C172Model(CompiledModel):
 
     #: u[0] drives an engine whose lag ``autopilot.model.engine_lag`` can add
     has_engine = True
+    #: the c172p's physical control ranges (the trim's bounds)
+    u_min, u_max = limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX
 
     def __init__(self, options: ModelOptions | None = None, data_path=DATA_FILE, **overrides):
         opts = options or ModelOptions()

@@ -18,8 +18,9 @@ being computed from ``thtl_eff``.  Stevens & Lewis carry an engine power-lag
 state the same way in their F-16 model (13 states, "pow").  The controller does
 not measure ``thtl_eff``: it knows the throttle it commanded, so it observes the
 state by running the same first-order filter on its own commands (``observe``).
-The physics is the base model's compiled kernels with ``tau_s > 0``
-(``autopilot.model.kernels``).
+The physics is the base model's compiled module with ``tau_s > 0``
+(``autopilot.model.drivers``); the lag of any aircraft is the one its engines show on
+the test stand (``AircraftModel.engine_tau_s``).
 """
 
 from __future__ import annotations
@@ -28,8 +29,8 @@ import math
 
 import numpy as np
 
-from .c172 import CompiledModel
-from .kernels import THTL_EFF
+from .aircraft_model import CompiledModel
+from .drivers import THTL_EFF
 
 NX_BASE = 12
 
@@ -42,7 +43,8 @@ class EngineLagModel(CompiledModel):
     Parameters
     ----------
     base : CompiledModel
-        The 12-state model (``C172Model``), whose constants the physics uses.
+        The 12-state model (``AircraftModel``), whose module and constants the
+        physics uses.
     tau_s : float
         Time constant of the lag, s (> 0).
 
@@ -60,8 +62,9 @@ class EngineLagModel(CompiledModel):
             raise ValueError(f"engine lag tau_s = {tau_s!r}: allowed a positive number")
         self.base = base
         self.tau_s = float(tau_s)
-        self.K, self.I = base.K, base.I
+        self.K, self.kernels = base.K, base.kernels
         self.fd_step = base.fd_step
+        self.u_min, self.u_max = base.u_min, base.u_max
 
     def with_engine(self, running: bool) -> EngineLagModel:
         """The same lag around ``base.with_engine(running)``."""

@@ -18,6 +18,7 @@ from .atmosphere import atmosphere
 from .dynamics import eom
 from .forces import forces_moments, propulsion
 from .jit import jit
+from .layout import MASS
 
 #: index of the effective throttle in the 13-state model
 THTL_EFF = 12
@@ -31,7 +32,9 @@ def derivative(x, u, tau_s, K, I, xd, acc):
     thtl = x[THTL_EFF] if tau_s > 0.0 else u[0]
     rho = atmosphere(x[11])[0]
     fm = forces_moments(K, I, x, thtl, u[1], u[2], u[3], rho)
-    eom(x, fm, K, xd, acc)
+    # the hand-written c172p's rotor spins about body x; its mass, g and c1..c9 sit at
+    # layout.MASS on in dynamics.BODY_FIELDS' order
+    eom(x, fm[:12] + (fm[12], 0.0, 0.0), K, MASS, xd, acc)
     if tau_s > 0.0:
         xd[THTL_EFF] = (u[0] - x[THTL_EFF]) / tau_s
 

@@ -1,4 +1,4 @@
-"""Trim of the c172 model: straight and level flight, and steady coordinated turns.
+"""Trim of the model: straight and level flight, and steady coordinated turns.
 
 Definition (the same as JSBSim's full trim): zero sideslip (beta = 0) and zero
 flight-path angle; in straight flight the bank angle phi is free, so the small side
@@ -21,7 +21,6 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..errors import AutopilotError
-from ..limits import PHYSICAL_U_MAX, PHYSICAL_U_MIN
 
 # residual scales: vt' (m/s^2), alpha', beta' (rad/s), p', q', r' (rad/s^2), h' (m/s)
 _RES_SCALE = np.array([1.0, 0.1, 0.1, 1.0, 1.0, 1.0, 10.0])
@@ -57,8 +56,8 @@ def _solve(model, vt_mps, h_m, psi_rad, phi_fixed, what):
     g = model.data.g
     w0 = g * math.tan(phi_fixed) / vt_mps if turning else 0.0
     z0 = np.array([0.6, 0.0, 0.0, 0.0, 0.05, 0.05, w0])
-    lo = np.concatenate([[0.0], PHYSICAL_U_MIN[1:], [-0.1, -0.5, -1.0]])
-    hi = np.concatenate([[1.0], PHYSICAL_U_MAX[1:], [0.36, 0.8, 1.0]])
+    lo = np.concatenate([[0.0], model.u_min[1:], [-0.1, -0.5, -1.0]])
+    hi = np.concatenate([[1.0], model.u_max[1:], [0.36, 0.8, 1.0]])
     best = None
     for start in (z0, np.array([0.9, -5.0, 0.0, 0.0, 0.15, 0.15, w0])):
         sol = least_squares(resid, start, bounds=(lo, hi), xtol=1e-14, ftol=1e-14,
@@ -74,7 +73,7 @@ def _solve(model, vt_mps, h_m, psi_rad, phi_fixed, what):
             f"trim: no {what} trim at vt = {vt_mps:g} m/s, h = {h_m:g} m (best residual "
             f"{res:.2g}: thtl {u[0]:.2f}, de {u[1]:.1f} deg, alpha "
             f"{math.degrees(x[1]):.1f} deg) within the limits "
-            f"thtl 0..1, de {PHYSICAL_U_MIN[1]:.0f}..{PHYSICAL_U_MAX[1]:.0f} deg, alpha below "
+            f"thtl 0..1, de {model.u_min[1]:.0f}..{model.u_max[1]:.0f} deg, alpha below "
             f"the CLmax angle")
     return unpack(best.x)
 

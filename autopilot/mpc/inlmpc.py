@@ -92,7 +92,7 @@ class INLMPC:
                 raise AutopilotError(
                     f"controller setting 'engine_lag_s' = {self.s.engine_lag_s!r}: the "
                     f"model {type(model).__name__} has no throttle-driven engine; allowed "
-                    "0 for it (engine_lag_s applies to C172Model)")
+                    "0 for it (engine_lag_s applies to a model whose throttle drives engines)")
             from autopilot.model.engine_lag import EngineLagModel
 
             model = EngineLagModel(model, self.s.engine_lag_s)

@@ -66,13 +66,18 @@ DEFAULT_Q = {"vt": 10.0, "alpha": 1.0, "beta": 30.0, "phi": 1.0, "theta": 1.0,
 DEFAULT_R = np.array([10.0, 0.1, 0.1, 0.1])
 
 
-def _default_x_bounds():
+def _x_bounds(bounds: dict):
+    """(x_min, x_max) from state name -> (lo, hi); states not listed are unbounded."""
     lo = np.full(NX, -np.inf)
     hi = np.full(NX, np.inf)
-    for name, (a, b) in limits.STATE_BOUNDS.items():
+    for name, (a, b) in bounds.items():
         lo[STATE_INDEX[name]] = a
         hi[STATE_INDEX[name]] = b
     return lo, hi
+
+
+def _default_x_bounds():
+    return _x_bounds(limits.PAPER_STATE_BOUNDS)
 
 
 @dataclass
@@ -101,7 +106,8 @@ class MPCSettings:
     qp_form : str
         ``"condensed"`` (the paper's, eq. 34-40) or ``"sparse"`` (states as variables).
     u_min, u_max, udot_min, udot_max : (4,) arrays
-        Input and input-rate bounds (hard).
+        Input and input-rate bounds (hard); the paper's here, an aircraft's own with
+        :meth:`for_aircraft`.
     x_min, x_max : (12,) arrays
         State bounds (soft, through slacks); +-inf where unbounded.
     x_typ : (12,) array
@@ -209,8 +215,8 @@ class MPCSettings:
     substeps: int = 3
     initial_plan: str = "shift"
     qp_form: str = "condensed"
-    u_min: np.ndarray = field(default_factory=lambda: limits.U_MIN.copy())
-    u_max: np.ndarray = field(default_factory=lambda: limits.U_MAX.copy())
+    u_min: np.ndarray = field(default_factory=lambda: limits.PAPER_U_MIN.copy())
+    u_max: np.ndarray = field(default_factory=lambda: limits.PAPER_U_MAX.copy())
     udot_min: np.ndarray = field(default_factory=lambda: limits.UDOT_MIN.copy())
     udot_max: np.ndarray = field(default_factory=lambda: limits.UDOT_MAX.copy())
     x_min: np.ndarray = field(default_factory=lambda: _default_x_bounds()[0])
@@ -319,7 +325,7 @@ class MPCSettings:
             int(self.hp), int(self.hc), int(self.max_iter), int(self.substeps))
 
     @classmethod
-    def paper(cls, **overrides) -> "MPCSettings":
+    def paper(cls, lim=None, **overrides) -> "MPCSettings":
         """The paper's settings (SPEC section 6) where the project's defaults differ.
 
         Typical deviations and R = 0.1 on every input as the paper's, no default bank
@@ -329,6 +335,28 @@ class MPCSettings:
         """
         base = dict(x_typ=paper_x_typ(), r_default=np.full(4, 0.1), bank_limit_deg=0.0,
                     tol=0.01, air_data_gain=1.0, throttle_floor=False, speed_guard_mps=0.0)
+        if lim is not None:   # the paper's input bounds within the aircraft's ranges
+            arr = lim.arrays()
+            base.update(u_min=arr["u_min"], u_max=arr["u_max"])
+        return cls(**{**base, **overrides})
+
+    @classmethod
+    def for_aircraft(cls, lim, **overrides) -> "MPCSettings":
+        """The defaults on an aircraft's limits (:class:`autopilot.limits.AircraftLimits`).
+
+        Input bounds: the paper's intersected with the aircraft's physical ranges; rate
+        bounds: its FCS's or the paper's; soft state bounds: its envelope's
+        (``state_bounds``); the typical airspeed deviation scaled to its cruise speed;
+        the engine-lag state's time constant from its engines' tables.
+        ``overrides`` are fields as for the constructor (a mission's own).
+        """
+        arr = lim.arrays()
+        x_min, x_max = _x_bounds(lim.state_bounds)
+        x_typ = _default_x_typ()
+        x_typ[STATE_INDEX["vt"]] = lim.x_typ_vt_mps
+        base = dict(u_min=arr["u_min"], u_max=arr["u_max"], udot_min=arr["udot_min"],
+                    udot_max=arr["udot_max"], x_min=x_min, x_max=x_max, x_typ=x_typ,
+                    engine_lag_s=lim.engine_tau_s)
         return cls(**{**base, **overrides})
 
     @classmethod

@@ -12,8 +12,7 @@
 * :mod:`~autopilot.plant.outputs`: JSBSim's CSV and FlightGear outputs.
 """
 
-from autopilot.plant.plant import MIN_H_AGL_M, JSBSimPlant, sl_to_jsbsim_cmd
+from autopilot.plant.plant import MIN_H_AGL_M, JSBSimPlant
 from autopilot.plant.session import FT_TO_M, IN_TO_M, KG_TO_LB, M_TO_FT
 
-__all__ = ["FT_TO_M", "IN_TO_M", "KG_TO_LB", "MIN_H_AGL_M", "M_TO_FT", "JSBSimPlant",
-           "sl_to_jsbsim_cmd"]
+__all__ = ["FT_TO_M", "IN_TO_M", "KG_TO_LB", "MIN_H_AGL_M", "M_TO_FT", "JSBSimPlant"]

@@ -1,65 +1,89 @@
-"""The engine as the plant runs it: started for the trim, its mixture leaned, failed.
+"""The engines as the plant runs them: started for the trim, leaned, failed.
 
-The c172p's piston engine (docs/jsbsim-c172p.md, "Initial condition, engine, trim" and
-"Propulsion"): magnetos on and ``propulsion/set-running = -1`` start it; the mixture
-follows P/P_SL as c172x's automatic mixture control does (JSBSim
-aircraft/c172x/c172x.xml, system "Mixture control": P-psf / 2117, capped at 1), set
-before every JSBSim step; an engine failure is the magnetos off (the propeller stops
-with it).
+Every engine of the aircraft (docs/jsbsim-c172p.md, "Initial condition, engine, trim"
+and "Propulsion"): the magnetos on (pistons) and ``propulsion/set-running = -1`` start
+them all; a piston's mixture follows the law the engine tables were measured with
+(:func:`autopilot.aircraft.propulsion_stand.mixture`: min(1, gain P/P_SL), best
+power; gain 1 is c172x's automatic mixture control, JSBSim aircraft/c172x/c172x.xml),
+set before every JSBSim step; an engine failure stops every engine: the magnetos off
+(a propeller stops with its piston) and the turbines' fuel cut off.
 """
 
 from __future__ import annotations
 
 from autopilot import jsbsim_props as jp
+from autopilot.aircraft.propulsion_stand import (
+    BEST_POWER_MIXTURE_GAIN,
+    MIXTURE_P_REF_PSF,
+    mixture,
+)
 from autopilot.plant.session import Session
 
-#: atmosphere/P-psf at which c172x's automatic mixture control reaches 1.0
-#: (JSBSim aircraft/c172x/c172x.xml, system "Mixture control": table 0 -> 0, 2117 -> 1)
-MIXTURE_P_REF_PSF = 2117.0
+__all__ = ["MIXTURE_P_REF_PSF", "Engine"]
 
 
 class Engine:
-    """Start, mixture and failure of the aircraft's engine.
+    """Start, mixture and failure of the aircraft's engines.
 
     Parameters
     ----------
     session : Session
+    pistons : sequence of int
+        The piston engines (their mixture is the plant's to set).
+    n_engines : int
     lean_mixture : bool
-        True: the mixture follows P/P_SL (the c172x's automatic mixture); False: held at
-        1 (over-rich with height; docs/jsbsim-c172p.md's trim table was measured so).
+        True: the pistons' mixture follows ``mixture_gain``'s law; False: held at 1
+        (over-rich with height; docs/jsbsim-c172p.md's trim table was measured so).
+    mixture_gain : float or tuple of float
+        The law's gain, one or one per engine: the engine tables' recipe's
+        (``propulsion_stand.BEST_POWER_MIXTURE_GAIN``; 1 is c172x's leaner law).
     """
 
-    def __init__(self, session: Session, lean_mixture: bool = True):
+    def __init__(self, session: Session, pistons=(0,), n_engines: int = 1,
+                 lean_mixture: bool = True, mixture_gain=BEST_POWER_MIXTURE_GAIN):
         self.session = session
         self.lean_mixture = bool(lean_mixture)
-        self._n_running = session.node(jp.PROP_ENGINE_RUNNING)
+        self.gain = mixture_gain
+        self.n_engines = int(n_engines)
+        self._running = [session.node(jp.engine(i, jp.ENGINE_SET_RUNNING))
+                         for i in range(self.n_engines)]
         self._n_p_psf = session.node(jp.ATM_P_PSF)
-        self._n_mixture = session.node(jp.FCS_MIXTURE_CMD_NORM)
+        self._pistons = tuple(pistons)
+        self._mixtures = [session.node(jp.indexed(jp.FCS_MIXTURE_CMD_NORM, i))
+                          for i in pistons]
+        self._has_magnetos = bool(pistons)
+        self._has_cutoff = len(pistons) < self.n_engines
 
     def start(self) -> None:
-        """Magnetos on and every engine running (``set-running`` also resets the mixture
-        command to 1, so the mixture law follows at once)."""
-        self.session.set(jp.PROP_MAGNETO_CMD, 3)
+        """Every engine running (``set-running`` resets the mixture command to 1, so the
+        mixture law follows at once)."""
+        if self._has_magnetos:
+            self.session.set(jp.PROP_MAGNETO_CMD, 3)
+        if self._has_cutoff:
+            self.session.set(jp.PROP_CUTOFF_CMD, 0)
         self.session.set(jp.PROP_SET_RUNNING, -1)
         self.update_mixture()
 
     def update_mixture(self) -> None:
-        """Set the mixture for the air the engine breathes now (before a JSBSim step)."""
-        if not self.lean_mixture:
-            self._n_mixture.set_double_value(1.0)
+        """Set the pistons' mixture for the air they breathe now (before a JSBSim step)."""
+        if not self._mixtures:
             return
         ratio = self._n_p_psf.get_double_value() / MIXTURE_P_REF_PSF
-        self._n_mixture.set_double_value(min(1.0, max(0.0, ratio)))
+        for i, node in zip(self._pistons, self._mixtures, strict=True):
+            node.set_double_value(mixture(self.gain, i, ratio) if self.lean_mixture else 1.0)
 
     def fail(self) -> None:
-        """Stop the engine for good: the magnetos off.
+        """Stop every engine for good: magnetos off, fuel cut off.
 
-        docs/jsbsim-c172p.md, "Loading, engine failure, glide": the propeller stops with
-        it (no windmilling) and ``propulsion/engine/set-running`` reads 0.
+        docs/jsbsim-c172p.md, "Loading, engine failure, glide": the c172p's propeller
+        stops with its engine (no windmilling) and its ``set-running`` reads 0.
         """
-        self.session.set(jp.PROP_MAGNETO_CMD, 0)
+        if self._has_magnetos:
+            self.session.set(jp.PROP_MAGNETO_CMD, 0)
+        if self._has_cutoff:
+            self.session.set(jp.PROP_CUTOFF_CMD, 1)
 
     @property
     def running(self) -> bool:
-        """Whether JSBSim's engine runs (``propulsion/engine/set-running``)."""
-        return self._n_running.get_double_value() >= 0.5
+        """Whether every engine runs (``propulsion/engine[i]/set-running``)."""
+        return all(n.get_double_value() >= 0.5 for n in self._running)

@@ -2,8 +2,10 @@
 
 :class:`JSBSimPlant` speaks the paper's units at its boundary (``autopilot.states``):
 x = [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] in SI and radians and
-u = [thtl, de_deg, da_deg, dr_deg] with Stevens-Lewis signs.  Conversion to JSBSim's
-normalized, asymmetric, sign-flipped commands lives here and nowhere else.  It is
+u = [thtl, de_deg, da_deg, dr_deg] with Stevens-Lewis signs: the surface positions the
+aircraft's command paths give (:attr:`autopilot.aircraft.Aircraft.controls`, read from
+its flight-control system).  Conversion to JSBSim's normalized, asymmetric,
+sign-flipped commands lives here and nowhere else.  It is
 composed of the JSBSim instance (:mod:`~autopilot.plant.session`), the engine
 (:mod:`~autopilot.plant.engine`), the loading (:mod:`~autopilot.plant.loading`), the
 wind (:mod:`~autopilot.plant.disturbances`) and JSBSim's own outputs
@@ -23,8 +25,11 @@ import jsbsim
 import numpy as np
 
 from autopilot import jsbsim_props as jp
-from autopilot import limits
+from autopilot.aircraft import load as load_aircraft
+from autopilot.aircraft.propulsion_xml import read_propulsion
+from autopilot.aircraft.vocabulary import SURFACE_SIGN
 from autopilot.errors import AutopilotError, PlantHealthError
+from autopilot.limits import loading_ranges
 from autopilot.plant import disturbances, outputs
 from autopilot.plant.engine import Engine
 from autopilot.plant.loading import Loading
@@ -37,44 +42,11 @@ MIN_H_AGL_M = 10.0
 _STATE_PROPS = (jp.VT_FPS, jp.ALPHA_RAD, jp.BETA_RAD, jp.PHI_RAD, jp.THETA_RAD, jp.PSI_RAD,
                 jp.P_RAD_SEC, jp.Q_RAD_SEC, jp.R_RAD_SEC, jp.NORTH_FROM_START_FT,
                 jp.EAST_FROM_START_FT, jp.H_SL_M)
-_CMD_PROPS = (jp.FCS_THROTTLE_CMD_NORM, jp.FCS_ELEVATOR_CMD_NORM, jp.FCS_AILERON_CMD_NORM,
-              jp.FCS_RUDDER_CMD_NORM)
 _TRIM_PROPS = (jp.FCS_PITCH_TRIM_CMD_NORM, jp.FCS_ROLL_TRIM_CMD_NORM,
                jp.FCS_YAW_TRIM_CMD_NORM)
-_POS_PROPS = (jp.FCS_THROTTLE_POS_NORM, jp.FCS_ELEVATOR_POS_DEG, jp.FCS_LEFT_AILERON_POS_DEG,
-              jp.FCS_RUDDER_POS_DEG)
 #: IC properties zeroed before a trim (see ``JSBSimPlant._initial_condition``)
 _STRAIGHT_IC = (jp.IC_BETA_RAD, jp.IC_PHI_RAD, jp.IC_P_RAD_SEC, jp.IC_Q_RAD_SEC,
                 jp.IC_R_RAD_SEC)
-
-
-def sl_to_jsbsim_cmd(u) -> np.ndarray:
-    """Convert u in Stevens-Lewis degrees to JSBSim's normalized c172p commands.
-
-    Parameters
-    ----------
-    u : array_like, shape (4,)
-        [thtl, de_deg, da_deg, dr_deg], already inside the physical range.
-
-    Returns
-    -------
-    numpy.ndarray, shape (4,)
-        [throttle-cmd-norm, elevator-cmd-norm, aileron-cmd-norm, rudder-cmd-norm].
-
-    Notes
-    -----
-    docs/jsbsim-c172p.md, Commanding the surfaces / Signs: elevator cmd = de/23 (de >= 0)
-    or de/28; aileron cmd = -da/15 (da <= 0) or -da/20 (da > 0); rudder cmd = dr/16,
-    with the exact scale factors of autopilot.limits.
-    """
-    thtl, de, da, dr = (float(v) for v in u)
-    de_cmd = de / (limits.ELEVATOR_DEG_PER_CMD_POS if de >= 0.0
-                   else limits.ELEVATOR_DEG_PER_CMD_NEG)
-    left_ail_deg = -da  # S-L +da (left roll) is a negative JSBSim left-aileron position
-    da_cmd = left_ail_deg / (limits.AILERON_DEG_PER_CMD_POS if left_ail_deg >= 0.0
-                             else limits.AILERON_DEG_PER_CMD_NEG)
-    dr_cmd = dr / limits.RUDDER_DEG_PER_CMD
-    return np.array([thtl, de_cmd, da_cmd, dr_cmd])
 
 
 class JSBSimPlant:
@@ -89,7 +61,14 @@ class JSBSimPlant:
         Where filled-in output directives are written (default: a fresh temporary
         directory).
     lean_mixture : bool, optional
-        True (default): the mixture follows P/P_SL (:class:`autopilot.plant.engine.Engine`).
+        True (default): the pistons' mixture follows P/P_SL
+        (:class:`autopilot.plant.engine.Engine`).
+    configuration : dict, optional
+        The configuration the flight is flown in (flaps, gear, ...:
+        :func:`autopilot.aircraft.load`); the plant puts JSBSim in it.
+    controls_of : str, optional
+        The aircraft whose command paths map u to commands (default: this one's; the
+        c172x baseline flies with the c172p's, the same airframe).
 
     Attributes
     ----------
@@ -103,23 +82,35 @@ class JSBSimPlant:
         JSBSim's integration step, seconds (1/120).
     """
 
-    def __init__(self, aircraft: str = "c172p", run_dir=None, lean_mixture: bool = True):
-        self.aircraft = aircraft
+    def __init__(self, aircraft: str = "c172p", run_dir=None, lean_mixture: bool = True,
+                 configuration: dict | None = None, controls_of: str | None = None):
+        self.definition = ac = load_aircraft(controls_of or aircraft, configuration)
+        self.aircraft = str(aircraft) if controls_of else ac.name
         self._run_dir = Path(run_dir) if run_dir is not None else Path(
             tempfile.mkdtemp(prefix="autopilot-plant-"))
         self._run_dir.mkdir(parents=True, exist_ok=True)
-        self.session = s = Session(aircraft)
+        self.session = s = Session(self.aircraft, None if controls_of else ac.files)
         self.dt_s = s.dt_s
-        self.engine = Engine(s, lean_mixture)
-        self.loading = Loading(s)
+        spec = read_propulsion(ac.files.main, ac.files.engine_dir)
+        pistons = [e.index for e in spec.engines if e.kind == "piston"]
+        self.n_engines = len(spec.engines)
+        self.engine = Engine(s, pistons, self.n_engines, lean_mixture, ac.mixture_gain)
+        self.loading = Loading(s, loading_ranges(ac.mass.mass_kg, ac.metrics.cbar_m))
+        self.frozen = dict(ac.frozen)
+        #: the aircraft's physical control ranges (u_min, u_max), from its FCS
+        self.u_min, self.u_max = ac.u_range()
+        self._maps = [ac.controls[ch] for ch in (1, 2, 3)]
         self.last_clipped: tuple[str, ...] = ()
         self._u = np.zeros(NU)
         self._u_trim = np.zeros(NU)
         self._pos_offset_m = np.zeros(2)
         self._state_nodes = s.nodes(_STATE_PROPS)
-        self._cmd_nodes = s.nodes(_CMD_PROPS)
-        self._trim_nodes = s.nodes(_TRIM_PROPS)
-        self._pos_nodes = s.nodes(_POS_PROPS)
+        self._throttle_nodes = [s.node(jp.indexed(jp.FCS_THROTTLE_CMD_NORM, i))
+                                for i in range(max(1, self.n_engines))]
+        self._surface_nodes = [s.node(m.command) for m in self._maps]
+        self._trim_nodes = [s.node(n) for n in _TRIM_PROPS if s.has(n)]
+        self._pos_nodes = [s.node(jp.FCS_THROTTLE_POS_NORM)] + [s.node(m.surface)
+                                                               for m in self._maps]
         self._n_vt = self._state_nodes[VT]
         self._n_h_agl = s.node(jp.H_AGL_FT)
 
@@ -171,10 +162,10 @@ class JSBSimPlant:
             turbulent flight of a plant reproduces from its seed; JSBSim's Dryden
             filter state survives run_ic, so use a fresh plant per seeded run.
         payload_kg : float
-            Mass added at the default loading's CG, kg (``limits.PAYLOAD_KG``; negative
+            Mass added at the default loading's CG, kg (``loading.ranges``; negative
             lightens the aircraft).  The CG and the inertia about it do not move.
         cg_x_m : float
-            CG shift along body x, m, positive forward (``limits.CG_X_M``); the mass
+            CG shift along body x, m, positive forward (``loading.ranges``); the mass
             does not change (:meth:`autopilot.plant.loading.Loading.apply`).  Only the
             plant is loaded: a controller's model keeps its own (nominal) mass.
 
@@ -244,9 +235,18 @@ class JSBSimPlant:
         self.set(jp.IC_GAMMA_DEG, gamma_deg)
         # Neutral commands: the trim moves throttle, pitch trim, aileron and rudder but
         # never elevator-cmd-norm, so a deflection left from the last flight would stay.
-        for n in self._cmd_nodes[1:] + self._trim_nodes:
+        for n in self._surface_nodes + self._trim_nodes:
             n.set_double_value(0.0)
-        self._cmd_nodes[0].set_double_value(0.5)
+        for n in self._throttle_nodes:
+            n.set_double_value(0.5)
+        self._configure()
+
+    def _configure(self) -> None:
+        """Put JSBSim in the configuration the model is frozen at (gear up where it
+        retracts, flaps as given: ``Aircraft.frozen``)."""
+        for name, value in self.frozen.items():
+            if self.session.has(name):
+                self.set(name, value)
 
     def _trim(self, what: str) -> None:
         """Start the engine, one run(), full trim; the trim becomes the commanded u.
@@ -264,7 +264,7 @@ class JSBSimPlant:
                                  ) from exc
         # Fold the trim tabs into the surface commands: apply() owns the deflection.
         u_trim = self.controls()
-        lo, hi = limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX
+        lo, hi = self.u_min, self.u_max
         if np.any(u_trim < lo - 1e-6) or np.any(u_trim > hi + 1e-6) or not np.all(
                 np.isfinite(u_trim)):
             raise AutopilotError(f"cannot trim {what}: the trim needs u = "
@@ -300,10 +300,12 @@ class JSBSimPlant:
         """Actual surface positions and throttle, [thtl, de_deg, da_deg, dr_deg] (S-L).
 
         docs/jsbsim-c172p.md, Signs -- S-L readback is [throttle-pos-norm,
-        elevator-pos-deg, -left-aileron-pos-deg, rudder-pos-deg].
+        elevator-pos, -left-aileron-pos, rudder-pos] in degrees (the positions the
+        command maps end at, ``ControlMap.surface``).
         """
-        thtl, de, left_ail, dr = (n.get_double_value() for n in self._pos_nodes)
-        return np.array([thtl, de, -left_ail, dr])
+        v = [n.get_double_value() for n in self._pos_nodes]
+        return np.array([v[0]] + [math.degrees(v[ch]) * SURFACE_SIGN[ch]
+                                  for ch in (1, 2, 3)])
 
     def commanded(self) -> np.ndarray:
         """The last commanded u after clipping, [thtl, de_deg, da_deg, dr_deg]."""
@@ -312,8 +314,10 @@ class JSBSimPlant:
     def apply(self, u) -> tuple[str, ...]:
         """Command u = [thtl, de_deg, da_deg, dr_deg] (Stevens-Lewis), held until changed.
 
-        Clips to the aircraft's physical range (``autopilot.limits.PHYSICAL_U_MIN/MAX``)
-        and zeroes JSBSim's pitch/roll/yaw trim commands so this owns the deflection.
+        Clips to the aircraft's physical range (:attr:`u_min`, :attr:`u_max`), turns
+        each surface into its normalized command (the aircraft's command maps) and
+        zeroes JSBSim's pitch/roll/yaw trim commands so this owns the deflection; the
+        throttle goes to every engine.
 
         Parameters
         ----------
@@ -327,10 +331,12 @@ class JSBSimPlant:
         u = np.asarray(u, dtype=float).reshape(NU)
         if not np.all(np.isfinite(u)):
             raise ValueError(f"apply: non-finite input u = {u.tolist()}")
-        uc = np.clip(u, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
+        uc = np.clip(u, self.u_min, self.u_max)
         self.last_clipped = tuple(INPUT_NAMES[i] for i in range(NU) if uc[i] != u[i])
-        for node, cmd in zip(self._cmd_nodes, sl_to_jsbsim_cmd(uc), strict=True):
-            node.set_double_value(float(cmd))
+        for node in self._throttle_nodes:
+            node.set_double_value(float(uc[0]))
+        for node, m, v in zip(self._surface_nodes, self._maps, uc[1:], strict=True):
+            node.set_double_value(float(min(1.0, max(-1.0, m.to_cmd(v)))))
         for node in self._trim_nodes:
             node.set_double_value(0.0)
         self._u = uc

@@ -36,6 +36,8 @@ class Session:
     aircraft : str
         JSBSim model name under the wheel's ``aircraft/`` directory; the stock files are
         loaded from ``jsbsim.get_default_root_dir()``, never copied.
+    files : autopilot.aircraft.locate.AircraftFiles, optional
+        Where a user's aircraft lives (its folder, engines and systems folders).
 
     Attributes
     ----------
@@ -44,15 +46,21 @@ class Session:
         JSBSim's integration step, seconds (1/120 for the stock aircraft).
     """
 
-    def __init__(self, aircraft: str):
-        self.aircraft = aircraft
+    def __init__(self, aircraft: str, files=None):
+        self.aircraft = str(aircraft)
         # docs/jsbsim-c172p.md, Quiet start: the logger at FATAL before FGFDMExec, then
         # debug level 0
         jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
         self.fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
         self.fdm.set_debug_level(0)
-        if not self.fdm.load_model(aircraft):
-            raise AutopilotError(f"cannot load JSBSim aircraft {aircraft!r} from "
+        if files is None or files.in_wheel:
+            loaded = self.fdm.load_model(self.aircraft)
+        else:   # a user's aircraft: <folder>/<name>.xml, its engines and systems
+            loaded = self.fdm.load_model_with_paths(
+                files.name, str(files.directory), str(files.engine_dir),
+                str(files.systems_dir), False)
+        if not loaded:
+            raise AutopilotError(f"cannot load JSBSim aircraft {self.aircraft!r} from "
                                  f"{jsbsim.get_default_root_dir()}")
         self._pm = self.fdm.get_property_manager()
         self._nodes: dict[str, object] = {}
@@ -74,6 +82,10 @@ class Session:
                 raise KeyError(f"JSBSim has no property {name!r} on {self.aircraft}")
             self._nodes[name] = node
         return node
+
+    def has(self, name: str) -> bool:
+        """Whether the model has the property ``name``."""
+        return name in self._nodes or self._pm.get_node(name) is not None
 
     def nodes(self, names) -> list:
         """The cached nodes of several names, in order."""

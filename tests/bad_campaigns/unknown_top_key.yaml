@@ -1,4 +1,4 @@
-# expect: dispersion: unknown key; allowed: campaign, mission, runs, seed, description, dispersions, criteria
+# expect: dispersion: unknown key; allowed: campaign, mission, runs, seed, description, aircraft, dispersions, criteria
 campaign: bad
 mission: ../campaign_data/short-mission.yaml
 runs: 4

@@ -1,4 +1,4 @@
-# expect: initial.vt_mps: is the boolean true; allowed: a number from 30 to 65 m/s
+# expect: initial.vt_mps: is the boolean true; allowed: a number from 32.7 to 73.7 m/s
 mission: bad
 initial: {h_m: 1000, vt_mps: yes, psi_deg: 0}
 legs:

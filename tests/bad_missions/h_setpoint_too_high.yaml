@@ -1,4 +1,4 @@
-# expect: legs[1].setpoints.h_m: 5000 is outside the envelope
+# expect: legs[1].setpoints.h_m: 7000 is outside the envelope
 mission: bad
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
@@ -7,6 +7,6 @@ legs:
     q: {vt_mps: 10, h_m: 10}
     end: {duration_s: 10}
   - name: b
-    setpoints: {h_m: 5000}
+    setpoints: {h_m: 7000}
     q: {h_m: 10}
     end: {duration_s: 10}

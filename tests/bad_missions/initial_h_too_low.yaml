@@ -1,4 +1,4 @@
-# expect: initial.h_m: 50 is out of range; allowed: from 100 to 3500 m
+# expect: initial.h_m: 50 is out of range; allowed: from 100 to 6000 m
 mission: bad
 initial: {h_m: 50, vt_mps: 45, psi_deg: 0}
 legs:

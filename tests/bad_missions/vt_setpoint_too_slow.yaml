@@ -1,4 +1,4 @@
-# expect: legs[0].setpoints.vt_mps: 20 is outside the envelope and bounds in force; allowed: 30 to 65 m/s
+# expect: legs[0].setpoints.vt_mps: 20 is outside the envelope and bounds in force; allowed: 32.7 to 73.7 m/s
 mission: bad
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:

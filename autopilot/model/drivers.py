@@ -1,0 +1,226 @@
+"""The compiled entry points of an aircraft's model: a point, a batch, a rollout, Jacobians.
+
+This file is a module of its own and the template of every aircraft's model module
+(:mod:`autopilot.model.generated`): an aircraft's module is this text followed by the
+aircraft's aero function (:mod:`autopilot.aircraft.codegen`), its ``aero_inputs``
+and its constants, which take the place of the stand-ins below.  numba compiles a
+function when it is first called, with the globals of the module it lives in, so in
+an aircraft's module every entry point calls that aircraft's aerodynamics; one
+source serves the dynamics, the rollout and the Jacobians, and a single point, a
+batch, the rollout and the Jacobians agree to the last bit wherever they meet the
+same (x, u).
+
+The state has 12 entries, or 13 with the engine-lag state (``tau_s > 0``,
+:mod:`autopilot.model.engine_lag`): then x[12] is the effective throttle that drives
+the engines and x[12]' = (u[0] - x[12]) / tau_s.  ``K`` is the model's constant array:
+the aero's constants from 0, the propulsion block at ``P_BASE``
+(:mod:`autopilot.aircraft.propulsion_layout`), the body constants at ``B_BASE``
+(:data:`autopilot.model.dynamics.BODY_FIELDS`).
+"""
+
+import numpy as np
+
+from autopilot.aircraft.propulsion_kernel import propulsion
+from autopilot.aircraft.propulsion_layout import N_OUT
+from autopilot.model.atmosphere import atmosphere
+from autopilot.model.dynamics import BODY_K_ADOT, eom
+from autopilot.model.jit import jit
+
+#: index of the effective throttle in the 13-state model
+THTL_EFF = 12
+#: number of body accelerations ``derivative`` reports (see ``dynamics.eom``)
+N_ACC = 7
+
+# -- the aircraft's own: stand-ins here, defined again in the aircraft's module -------
+#: where the propulsion block and the body constants start in K
+P_BASE = 0
+B_BASE = 0
+#: engines, and the propulsion outputs the aerodynamics reads (at least 1 entry)
+N_ENGINES = 1
+N_PROP = 1
+
+
+@jit
+def forces_moments(K, x, u, atm, prop):   # pragma: no cover - the aircraft's (codegen)
+    """The aircraft's aero force and CG moment, affine in alpha_dot (a stand-in)."""
+    return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@jit
+def aero_inputs(K, out, prop):   # pragma: no cover - the aircraft's (generated)
+    """The propulsion outputs ``out`` the aerodynamics reads, into ``prop`` (a stand-in)."""
+    prop[0] = 0.0
+
+
+# -- the entry points ---------------------------------------------------------------
+
+@jit
+def derivative(x, u, tau_s, K, xd, acc, ue, out, prop):
+    """x_dot of one point into ``xd`` (and the body accelerations into ``acc``).
+
+    ``ue`` (4), ``out`` (N_ENGINES, N_OUT) and ``prop`` (N_PROP) are scratch arrays.
+    """
+    thtl = x[THTL_EFF] if tau_s > 0.0 else u[0]
+    atm = atmosphere(x[11])
+    fp = propulsion(K, P_BASE, x, thtl, atm[0], atm[3], out)
+    aero_inputs(K, out, prop)
+    ue[0], ue[1], ue[2], ue[3] = thtl, u[1], u[2], u[3]
+    fa = forces_moments(K, x, ue, atm, prop)
+    k = K[B_BASE + BODY_K_ADOT]
+    fm = (fa[0] + fp[0], fa[1] + fp[1], fa[2] + fp[2], k * fa[3], k * fa[4], k * fa[5],
+          fa[6] + fp[3], fa[7] + fp[4], fa[8] + fp[5], k * fa[9], k * fa[10], k * fa[11],
+          fp[6], fp[7], fp[8])
+    eom(x, fm, K, B_BASE, xd, acc)
+    if tau_s > 0.0:
+        xd[THTL_EFF] = (u[0] - x[THTL_EFF]) / tau_s
+
+
+@jit
+def _scratch():
+    return np.empty(4), np.zeros((N_ENGINES, N_OUT)), np.zeros(N_PROP), np.empty(N_ACC)
+
+
+@jit
+def f_point(x, u, tau_s, K):
+    """x_dot at one point (a new array)."""
+    ue, out, prop, acc = _scratch()
+    xd = np.empty(x.shape[0])
+    derivative(x, u, tau_s, K, xd, acc, ue, out, prop)
+    return xd
+
+
+@jit
+def f_batch(X, U, tau_s, K):
+    """x_dot at every row of X under the matching row of U -> (N, nx)."""
+    ue, out, prop, acc = _scratch()
+    n, nx = X.shape
+    F = np.empty((n, nx))
+    for k in range(n):
+        derivative(X[k], U[k], tau_s, K, F[k], acc, ue, out, prop)
+    return F
+
+
+@jit
+def accelerations_batch(X, U, K):
+    """Body accelerations (udot, vdot, wdot, pdot, qdot, rdot, alpha_dot) per row."""
+    ue, out, prop, _ = _scratch()
+    n = X.shape[0]
+    acc = np.empty((n, N_ACC))
+    xd = np.empty(X.shape[1])
+    for k in range(n):
+        derivative(X[k], U[k], 0.0, K, xd, acc[k], ue, out, prop)
+    return acc
+
+
+@jit
+def propulsion_batch(X, U, K):
+    """Per row: the propulsion's 9 totals (force, moment, angular momentum) and the
+    engines' outputs (N, N_ENGINES, N_OUT) (``propulsion_layout.OUTPUTS``)."""
+    n = X.shape[0]
+    totals = np.empty((n, 9))
+    per_engine = np.zeros((n, N_ENGINES, N_OUT))
+    for k in range(n):
+        atm = atmosphere(X[k, 11])
+        res = propulsion(K, P_BASE, X[k], U[k, 0], atm[0], atm[3], per_engine[k])
+        for j in range(9):
+            totals[k, j] = res[j]
+    return totals, per_engine
+
+
+@jit
+def rollout(x0, U, dt, substeps, tau_s, K):
+    """RK4 under a piecewise-constant plan: X (hp+1, nx) and F = f(x^k, u^(k+1)) (hp, nx).
+
+    ``substeps`` RK4 steps of dt / substeps per interval; F holds the first RK4 stage
+    of each interval, which the linearization's affine term needs (SPEC sec. 2).
+    """
+    ue, out, prop, acc = _scratch()
+    hp = U.shape[0]
+    nx = x0.shape[0]
+    X = np.empty((hp + 1, nx))
+    F = np.empty((hp, nx))
+    X[0] = x0
+    h = dt / substeps
+    h2, h6 = 0.5 * h, h / 6.0
+    x = x0.copy()
+    xt = np.empty(nx)
+    k1, k2, k3, k4 = np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx)
+    for k in range(hp):
+        u = U[k]
+        for j in range(substeps):
+            derivative(x, u, tau_s, K, k1, acc, ue, out, prop)
+            if j == 0:
+                F[k] = k1
+            for i in range(nx):
+                xt[i] = x[i] + h2 * k1[i]
+            derivative(xt, u, tau_s, K, k2, acc, ue, out, prop)
+            for i in range(nx):
+                xt[i] = x[i] + h2 * k2[i]
+            derivative(xt, u, tau_s, K, k3, acc, ue, out, prop)
+            for i in range(nx):
+                xt[i] = x[i] + h * k3[i]
+            derivative(xt, u, tau_s, K, k4, acc, ue, out, prop)
+            for i in range(nx):
+                x[i] = x[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        X[k + 1] = x
+    return X, F
+
+
+@jit
+def jacobians(X, U, tau_s, fd_step, K):
+    """A = df/dx (N, nx, nx), B = df/du (N, nx, 4) by central differences at each row.
+
+    The 12-state part perturbs every component of z = [x^12, u] except xN and yE (on
+    which f does not depend: their columns are exactly 0) by
+    ``fd_step * max(1, |z_j|)``, dividing by the perturbation as rounded.  With the
+    engine-lag state the 12-state Jacobians are taken at the effective throttle and
+    assembled exactly: A13 = [[A, B[:, 0]], [0, -1/tau]], B13 = [[0, B[:, 1:]],
+    [1/tau, 0]].
+    """
+    ue, out, prop, acc = _scratch()
+    n, nx = X.shape
+    A = np.zeros((n, nx, nx))
+    Bm = np.zeros((n, nx, 4))
+    z = np.empty(16)
+    xp, xm = np.empty(12), np.empty(12)
+    up, um = np.empty(4), np.empty(4)
+    fp, fm = np.empty(12), np.empty(12)
+    lag = tau_s > 0.0
+    for k in range(n):
+        for i in range(12):
+            z[i] = X[k, i]
+        z[12] = X[k, THTL_EFF] if lag else U[k, 0]
+        for i in range(1, 4):
+            z[12 + i] = U[k, i]
+        for j in range(16):
+            if j == 9 or j == 10:
+                continue
+            step = fd_step * max(1.0, abs(z[j]))
+            for i in range(12):
+                xp[i] = z[i]
+                xm[i] = z[i]
+            for i in range(4):
+                up[i] = z[12 + i]
+                um[i] = z[12 + i]
+            if j < 12:
+                xp[j] = z[j] + step
+                xm[j] = z[j] - step
+                h2 = xp[j] - xm[j]
+            else:
+                up[j - 12] = z[j] + step
+                um[j - 12] = z[j] - step
+                h2 = up[j - 12] - um[j - 12]
+            derivative(xp, up, 0.0, K, fp, acc, ue, out, prop)
+            derivative(xm, um, 0.0, K, fm, acc, ue, out, prop)
+            for i in range(12):
+                d = (fp[i] - fm[i]) / h2
+                if j < 12:
+                    A[k, i, j] = d
+                elif j == 12 and lag:
+                    A[k, i, THTL_EFF] = d
+                else:
+                    Bm[k, i, j - 12] = d
+        if lag:
+            A[k, THTL_EFF, THTL_EFF] = -1.0 / tau_s
+            Bm[k, THTL_EFF, 0] = 1.0 / tau_s
+    return A, Bm

@@ -1,0 +1,116 @@
+"""An aircraft's model module: the entry points of ``drivers`` on its aerodynamics.
+
+``model_module(aircraft, aero_source, ...)`` writes (once) and imports the module that
+holds the compiled entry points (``f_point``, ``f_batch``, ``rollout``,
+``jacobians``, ...) for one aircraft: the text of :mod:`autopilot.model.drivers`,
+then the aircraft's generated aero function (:mod:`autopilot.aircraft.codegen`),
+then its ``aero_inputs`` and its constants.  The file goes to the aircraft cache
+(``autopilot.aircraft.cache.cache_dir``), named by a hash of its whole text and of
+every compiled source of this package (:func:`autopilot.model.jit.sources_digest`), so
+numba's cache, keyed on the file, never runs machine code of an older definition,
+translator or driver: a change anywhere is another file, compiled afresh.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import re
+import sys
+from pathlib import Path
+
+from autopilot.aircraft.cache import cache_dir, write_atomic
+from autopilot.errors import AutopilotError
+
+from . import drivers
+from .jit import sources_digest
+
+#: propulsion outputs an aerodynamics may read: JSBSim's property (per engine) -> the
+#: kernel's output and the factor to the property's unit
+#: (``autopilot.aircraft.propulsion_layout.OUTPUTS``)
+PROP_OUTPUTS = {"prop-induced-velocity_fps": ("OUT_V_IND_MPS", "/ 0.3048", True),
+                "thrust-coefficient": ("OUT_CT", "", False)}
+_ENGINE = re.compile(r"^propulsion/engine(?:\[(\d+)\])?/(.+)$")
+
+
+def _aero_inputs(names, n_engines: int) -> list[str]:
+    """The generated ``aero_inputs``: each propulsion output the aerodynamics reads."""
+    lines = ["@jit", "def aero_inputs(K, out, prop):",
+             '    """The propulsion outputs the aerodynamics reads, in its units."""']
+    wash = "K[B_BASE + BODY_K_WASH]"
+    for k, name in enumerate(names):
+        m = _ENGINE.match(name)
+        quantity = m.group(2) if m else None
+        if quantity not in PROP_OUTPUTS:
+            raise AutopilotError(f"the aerodynamics reads {name}; allowed propulsion "
+                                 f"outputs: {', '.join(PROP_OUTPUTS)} of an engine")
+        engine = int(m.group(1) or 0)
+        if engine >= n_engines:
+            raise AutopilotError(f"the aerodynamics reads {name}, of engine {engine}; the "
+                                 f"aircraft has {n_engines} engine(s)")
+        col, unit, washed = PROP_OUTPUTS[quantity]
+        expr = " ".join(p for p in (f"out[{engine}, {col}]", unit,
+                                    f"* {wash}" if washed else "") if p)
+        lines.append(f"    prop[{k}] = {expr}")
+    if not names:
+        lines.append("    prop[0] = 0.0")
+    return lines
+
+
+def module_text(aero_source: str, prop_names, n_engines: int, p_base: int,
+                b_base: int, title: str) -> str:
+    """The whole text of an aircraft's model module.
+
+    Parameters
+    ----------
+    aero_source : str
+        The generated aero module (``codegen.generate``).
+    prop_names : sequence of str
+        The propulsion outputs its aerodynamics reads (``AeroModel.propulsion``).
+    n_engines : int
+    p_base, b_base : int
+        Where the propulsion block and the body constants start in the model's K.
+    title : str
+        Names the aircraft in a comment.
+
+    Returns
+    -------
+    str
+    """
+    parts = [Path(drivers.__file__).read_text(encoding="utf-8"),
+             "", "", f"# {'=' * 80}", f"# {title}: the aircraft's own", f"# {'=' * 80}",
+             aero_source, "",
+             "from autopilot.aircraft.propulsion_layout import OUT_CT, OUT_V_IND_MPS  "
+             "# noqa: E402", "from autopilot.model.dynamics import BODY_K_WASH  # noqa: E402",
+             "", f"P_BASE = {int(p_base)}", f"B_BASE = {int(b_base)}",
+             f"N_ENGINES = {max(1, int(n_engines))}", f"N_PROP = {max(1, len(prop_names))}",
+             "", ""] + _aero_inputs(list(prop_names), int(n_engines)) + [""]
+    return "\n".join(parts)
+
+
+def model_module(name: str, text: str):
+    """Write (once) and import an aircraft's model module of ``module_text``.
+
+    Parameters
+    ----------
+    name : str
+        The aircraft's name (in the file name).
+    text : str
+
+    Returns
+    -------
+    module
+    """
+    key = hashlib.sha256((text + sources_digest()).encode()).hexdigest()[:24]
+    stem = "".join(ch if ch.isalnum() else "_" for ch in name) + f"_model_{key}"
+    path = cache_dir() / f"{stem}.py"
+    if not path.is_file() or path.read_text(encoding="utf-8") != text:
+        write_atomic(path, text)
+    modname = f"autopilot_model_{stem}"
+    mod = sys.modules.get(modname)
+    if mod is None:
+        spec = importlib.util.spec_from_file_location(modname, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[modname] = mod
+        spec.loader.exec_module(mod)
+    return mod

@@ -1,0 +1,10 @@
+# Written by tools/aircraft_missions.py from the aircraft's derived limits
+# (docs/aircraft.md): set points only, the controller's defaults.
+mission: 737-heading
+description: "737: a 90 deg heading change at its cruise point, 3000 m and 161 m/s"
+aircraft: 737
+initial: {h_m: 3000, vt_mps: 161, psi_deg: 0}
+legs:
+  - name: heading-change
+    setpoints: {vt_mps: 161, psi_deg: 90, h_m: 3000}
+    end: {duration_s: 130}

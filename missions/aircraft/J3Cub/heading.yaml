@@ -1,0 +1,10 @@
+# Written by tools/aircraft_missions.py from the aircraft's derived limits
+# (docs/aircraft.md): set points only, the controller's defaults.
+mission: J3Cub-heading
+description: "J3Cub: a 90 deg heading change at its cruise point, 1000 m and 29 m/s"
+aircraft: J3Cub
+initial: {h_m: 1000, vt_mps: 29, psi_deg: 0}
+legs:
+  - name: heading-change
+    setpoints: {vt_mps: 29, psi_deg: 90, h_m: 1000}
+    end: {duration_s: 90}

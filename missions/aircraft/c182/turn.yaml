@@ -1,0 +1,13 @@
+# Written by tools/aircraft_missions.py from the aircraft's derived limits
+# (docs/aircraft.md): set points only, the controller's defaults.
+mission: c182-turn
+description: "c182: a coordinated 20 deg turn at its cruise point, 1000 m and 50 m/s"
+aircraft: c182
+initial: {h_m: 1000, vt_mps: 50, psi_deg: 0}
+legs:
+  - name: turn
+    setpoints: {vt_mps: 50, phi_deg: 20, h_m: 1000}
+    end: {duration_s: 90}
+  - name: roll-out
+    setpoints: {vt_mps: 50, phi_deg: 0, h_m: 1000}
+    end: {duration_s: 30}
