@@ -176,7 +176,11 @@ class CompiledModel:
         return kernels.f_point(np.array(x, dtype=np.float64), np.array(u, dtype=np.float64),
                                self.tau_s, self.K, self.I).tolist()
 
-    def rollout(self, x0, U, dt, substeps):
+    #: ``rollout`` takes ``xdot_bias`` (the offset-free controller's disturbances)
+    takes_xdot_bias = True
+    _NO_BIAS = np.zeros(0)
+
+    def rollout(self, x0, U, dt, substeps, xdot_bias=None):
         """RK4 rollout of plan U from x0 (step 3 of the paper's Table 1), compiled.
 
         Parameters
@@ -188,6 +192,10 @@ class CompiledModel:
             Interval length, s.
         substeps : int
             RK4 steps per interval.
+        xdot_bias : (nx,) array, optional
+            A constant added to the state derivative everywhere, x' = f(x, u) + bias
+            (the disturbances of the offset-free controller, ``autopilot.mpc.
+            disturbance``); None: f itself, exactly.
 
         Returns
         -------
@@ -196,8 +204,12 @@ class CompiledModel:
         F : (hp, nx) array
             f(x^k, u^(k+1)), the first RK4 stage of each interval.
         """
+        bias = self._NO_BIAS if xdot_bias is None else _as_f64(xdot_bias)
+        if bias.shape[0] not in (0, np.shape(x0)[-1]):
+            raise ValueError(f"rollout: xdot_bias has {bias.shape[0]} entries; allowed "
+                             f"{np.shape(x0)[-1]} (one per state) or None")
         return kernels.rollout(_as_f64(x0), _as_f64(U), float(dt), int(substeps),
-                               self.tau_s, self.K, self.I)
+                               self.tau_s, self.K, self.I, bias)
 
     def _jacobians(self, X, U):
         X, U = self._pair(X, U)

@@ -82,11 +82,13 @@ def propulsion_batch(X, U, K, I):
 
 
 @jit
-def rollout(x0, U, dt, substeps, tau_s, K, I):
+def rollout(x0, U, dt, substeps, tau_s, K, I, bias):
     """RK4 under a piecewise-constant plan: X (hp+1, nx) and F = f(x^k, u^(k+1)) (hp, nx).
 
     ``substeps`` RK4 steps of dt / substeps per interval; F holds the first RK4 stage
     of each interval, which the linearization's affine term needs (SPEC sec. 2).
+    ``bias``: a constant added to every derivative (length nx), or an empty array for
+    none (the derivative exactly as ``derivative`` gives it).
     """
     hp = U.shape[0]
     nx = x0.shape[0]
@@ -99,21 +101,30 @@ def rollout(x0, U, dt, substeps, tau_s, K, I):
     xt = np.empty(nx)
     k1, k2, k3, k4 = np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx)
     acc = np.empty(N_ACC)
+    nb = bias.shape[0]
     for k in range(hp):
         u = U[k]
         for j in range(substeps):
             derivative(x, u, tau_s, K, I, k1, acc)
+            for i in range(nb):
+                k1[i] += bias[i]
             if j == 0:
                 F[k] = k1
             for i in range(nx):
                 xt[i] = x[i] + h2 * k1[i]
             derivative(xt, u, tau_s, K, I, k2, acc)
+            for i in range(nb):
+                k2[i] += bias[i]
             for i in range(nx):
                 xt[i] = x[i] + h2 * k2[i]
             derivative(xt, u, tau_s, K, I, k3, acc)
+            for i in range(nb):
+                k3[i] += bias[i]
             for i in range(nx):
                 xt[i] = x[i] + h * k3[i]
             derivative(xt, u, tau_s, K, I, k4, acc)
+            for i in range(nb):
+                k4[i] += bias[i]
             for i in range(nx):
                 x[i] = x[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         X[k + 1] = x

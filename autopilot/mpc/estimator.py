@@ -14,11 +14,25 @@ rollout's arithmetic), then looks at the measurement state by state:
   can follow, are blended: prediction + ``air_data_gain`` x (measurement -
   prediction), a first-order filter with the model as its predictor (gain 1: the
   measurement as it is, the paper's).  In rough air the controller then stops
-  chasing gusts it cannot beat; in calm air the innovation is the model-plant
-  mismatch (~0.01 m/s per step) and the filter changes nothing that shows.
+  chasing gusts it cannot beat; in calm air (gusts below ``CALM_GUSTS_MPS``) it does
+  not blend: the innovation there is the model-plant mismatch (~0.01 m/s per step)
+  or a state estimator's noise, and blending would only delay the state
+  (:meth:`StateEstimator.blend_gain`).
 
 The other states are used as measured.  A 13-state model (engine lag) has its 13th
 state from the controller's own observer, not from here.
+
+With the offset-free controller the prediction includes its disturbances (``bias``,
+set by the controller each step) and the innovation of every period feeds their
+estimate (``disturbance``, :class:`autopilot.mpc.disturbance.DisturbanceObserver`),
+unless a disturbed state was flagged or missing.
+
+Behind an estimator of real sensors (:mod:`autopilot.estimation`) the checks still
+run: its estimate neither reads NaN, freezes nor jumps (the sensors' faults are found
+in the raw streams, where they show), so they stay quiet (measured: no flag in any
+flight with realistic sensors, docs/offset-free.md) and remain a guard should it ever
+misbehave; the air-data filter is a choice of the controller (it does not chase
+gusts) and stays too.
 """
 
 from __future__ import annotations
@@ -27,6 +41,7 @@ import math
 
 import numpy as np
 
+from autopilot.mpc.disturbance import DISTURBED, biased_rollout
 from autopilot.states import ALPHA, BETA, NX, PSI, STATE_NAMES, VT, wrap_pi
 
 #: largest difference between a measurement and the model's 0.5 s prediction that is
@@ -45,6 +60,10 @@ AIR_DATA = (VT, ALPHA, BETA)
 #: time constant of the innovations' running RMS (``StateEstimator.gusts``), s: long
 #: against a gust, short against a leg
 GUST_WINDOW_S = 10.0
+#: airspeed gusts (m/s RMS, ``StateEstimator.gusts``) below which the air-data filter
+#: does not blend (calm air: the model's mismatch, a state estimator's noise: measured
+#: at most 0.03 m/s) and from which it blends fully (severity-1 turbulence: 0.14-0.16)
+CALM_GUSTS_MPS, GUSTY_MPS = 0.05, 0.15
 #: more states than this suspect at once (jumping or frozen) means the estimate is
 #: off, not that many sensors failed together: then the measurement is taken as it is
 MAX_SUSPECT = 2
@@ -67,10 +86,21 @@ class StateEstimator:
         Whether implausible measurements are replaced by the prediction.
     max_blind_s : float
         The longest a state is flown on the prediction alone.
+    disturbance : DisturbanceObserver, optional
+        The offset-free controller's disturbance estimate, fed with the innovations.
+
+    Attributes
+    ----------
+    bias : (nx,) array or None
+        The constant the controller added to its model's derivative over the last
+        period (its disturbances and the wind); the prediction uses it.
+    gamma : (12, nd) array or None
+        How a change of the disturbances moves their rows over one period, from the
+        controller's last linearization (``autopilot.mpc.disturbance.gamma_of``).
     """
 
     def __init__(self, model, dt_s, substeps, air_data_gain=1.0, checks=True,
-                 max_blind_s=20.0):
+                 max_blind_s=20.0, disturbance=None):
         self.model = model
         self.dt_s = float(dt_s)
         self.substeps = int(substeps)
@@ -78,21 +108,27 @@ class StateEstimator:
         self.gain[list(AIR_DATA)] = float(air_data_gain)
         self.checks = bool(checks)
         self.max_blind_s = float(max_blind_s)
+        self.disturbance = disturbance
         self.reset()
 
     def reset(self):
-        """Forget the last estimate (a new flight)."""
+        """Forget the last estimate and the disturbances (a new flight)."""
         self._x = None          # last estimate, the model's state (12 or 13)
         self._raw = None        # last measurement as received
         self._blind_s = np.zeros(NX)
         self._innov_last = np.full(NX, np.nan)   # the last innovation
         self._innov_ms = np.zeros(NX)   # running mean square of its step-to-step change
         self.flags: dict[str, str] = {}
+        self.bias = None
+        self.gamma = None
+        if self.disturbance is not None:
+            self.disturbance.reset()
 
     @property
     def active(self) -> bool:
-        """Whether the estimator does anything (a filter or checks)."""
-        return self.checks or bool(np.any(self.gain != 1.0))
+        """Whether the estimator does anything (a filter, checks or disturbances)."""
+        return (self.checks or bool(np.any(self.gain != 1.0))
+                or self.disturbance is not None)
 
     def update(self, x_meas, u_applied) -> np.ndarray:
         """The 12-state estimate for this step from the measurement.
@@ -117,8 +153,8 @@ class StateEstimator:
                 return x_meas   # nothing to predict from: the controller falls back
             self._raw = x_meas.copy()
             return x_meas.copy()
-        pred = self.model.rollout(self._x, np.asarray(u_applied, dtype=float)[None, :],
-                                  self.dt_s, self.substeps)[0][-1][:NX]
+        pred = biased_rollout(self.model, self._x, np.asarray(u_applied, dtype=float)[None, :],
+                              self.dt_s, self.substeps, self.bias)[0][-1][:NX]
         if not np.all(np.isfinite(pred)):   # nothing to compare with: as measured
             self._raw = x_meas.copy()
             return x_meas.copy()
@@ -132,8 +168,10 @@ class StateEstimator:
         ok = np.isfinite(step)
         self._innov_ms[ok] += a * (step[ok] ** 2 - self._innov_ms[ok])
         self._innov_last = np.where(seen, innov, self._innov_last)
-        blended = pred + self.gain * np.where(np.isfinite(innov), innov, 0.0)
-        est = np.where(self.gain == 1.0, x_meas, blended)   # gain 1: exactly as measured
+        gain = self.blend_gain()
+        blended = pred + gain * np.where(np.isfinite(innov), innov, 0.0)
+        est = np.where(gain == 1.0, x_meas, blended)   # gain 1: exactly as measured
+        suspect = set()
         if self.checks:
             moved = np.abs(pred - self._x[:NX]) > FREEZE_MOTION
             why = {}
@@ -148,6 +186,7 @@ class StateEstimator:
                 # the estimate is off (a disturbance the model did not see, a restart),
                 # not that many sensors at once: take the measurement as it is
                 why = {i: w for i, w in why.items() if w == "nan"}
+            suspect = set(why)
             for i in range(NX):
                 if i in why and self._blind_s[i] < self.max_blind_s:
                     est[i] = pred[i]
@@ -157,8 +196,37 @@ class StateEstimator:
                     self._blind_s[i] = 0.0
         elif not np.all(np.isfinite(x_meas)):
             est = x_meas.copy()  # unchecked: a NaN reaches the controller (fallback)
+        if self.disturbance is not None and not suspect.intersection(DISTURBED):
+            self.disturbance.update(innov, self.gamma, self.innovation_noise,
+                                    float(self.gusts[VT]))
         self._raw = x_meas.copy()
         return est
+
+    def blend_gain(self) -> np.ndarray:
+        """The blending gain per state now: ``air_data_gain`` on vt, alpha and beta in
+        gusts, 1 (the measurement as it is) in calm air.
+
+        The gain goes from 1 at airspeed gusts of ``CALM_GUSTS_MPS`` to the setting at
+        ``GUSTY_MPS`` and beyond (severity-1 turbulence).  Below it the innovations are
+        the model's mismatch or a state estimator's noise, and blending them only
+        delays the state: measured with realistic sensors in calm air, level at
+        1000 m, the altitude the controller held wandered 0.156 m RMS with the blend
+        and 0.105 m without (docs/offset-free.md); in severity-3 turbulence the blend
+        still saves throttle and altitude (missions/envelope/gusty-changes.yaml:
+        throttle effort 5.3 against 8.0, largest altitude deviation 11.6 against
+        14.9 m).
+        """
+        if np.all(self.gain == 1.0):
+            return self.gain
+        g = float(self.gusts[VT])
+        w = min(1.0, max(0.0, (g - CALM_GUSTS_MPS) / (GUSTY_MPS - CALM_GUSTS_MPS)))
+        return 1.0 - w * (1.0 - self.gain)
+
+    @property
+    def innovation_noise(self) -> np.ndarray:
+        """The one-period innovation's noise per state (state units): the running RMS of
+        its change from period to period over sqrt(2); the disturbance fit's weights."""
+        return np.sqrt(self._innov_ms / 2.0)
 
     @property
     def gusts(self) -> np.ndarray:
@@ -174,13 +242,17 @@ class StateEstimator:
 
     def state(self):
         """What ``update`` depends on, for ``restore`` (INLMPC.prepare)."""
-        return (None if self._x is None else self._x.copy(),
-                None if self._raw is None else self._raw.copy(), self._blind_s.copy(),
-                self._innov_last.copy(), self._innov_ms.copy())
+        copy = lambda a: None if a is None else np.array(a, copy=True)  # noqa: E731
+        d = None if self.disturbance is None else self.disturbance.d.copy()
+        return (copy(self._x), copy(self._raw), self._blind_s.copy(), self._innov_last.copy(),
+                self._innov_ms.copy(), copy(self.bias), copy(self.gamma), d)
 
     def restore(self, saved):
         """Go back to a ``state()``."""
-        self._x, self._raw, self._blind_s, self._innov_last, self._innov_ms = saved
+        (self._x, self._raw, self._blind_s, self._innov_last, self._innov_ms, self.bias,
+         self.gamma, d) = saved
+        if d is not None:
+            self.disturbance.d = d
 
     def accept(self, x_model):
         """Record the model-state estimate the controller used (the next prediction's start)."""

@@ -16,6 +16,12 @@ import time
 import numpy as np
 
 from autopilot.errors import AutopilotError
+from autopilot.mpc.disturbance import (
+    DisturbanceObserver,
+    biased_rollout,
+    gamma_of,
+    xdot_bias,
+)
 from autopilot.mpc.estimator import StateEstimator
 from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
 from autopilot.mpc.qp import FORMS, StageData, input_scale
@@ -101,9 +107,16 @@ class INLMPC:
         self._observe = getattr(model, "observe", None)
         self._obs = None
         self._fixed: dict[int, float] = {}  # inputs stuck at a value (announced jams)
+        #: the offset-free disturbance estimate (None: the paper's prediction model)
+        self.disturbance = (DisturbanceObserver(self.s.dt_s, self.s.disturbance_tau_s)
+                            if self.s.offset_free else None)
         self.estimator = StateEstimator(model, self.s.dt_s, self.s.substeps,
                                         air_data_gain=self.s.air_data_gain,
-                                        checks=self.s.sensor_checks)
+                                        checks=self.s.sensor_checks,
+                                        disturbance=self.disturbance)
+        self._wind_ne = np.zeros(2)   # the estimated horizontal wind (set_wind)
+        self._bias = None             # this step's derivative offset (offset-free)
+        self._gt0 = None              # Gt of the last linearization's first stage
         self._qp = {}
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
         self._uses_rollout = True  # LinearMPC predicts with fixed matrices only
@@ -115,7 +128,21 @@ class INLMPC:
         self._qp = {}
         self._obs = None
         self._same_instant = False
+        self._bias = self._gt0 = None
+        self._wind_ne = np.zeros(2)
         self.estimator.reset()
+
+    def set_wind(self, wind_ned_mps) -> None:
+        """The wind the state estimate comes with (north, east, down; m/s, toward).
+
+        The offset-free controller predicts the ground track with the horizontal wind
+        (the position rows of its model are air-relative); the vertical wind is a gust
+        estimate of zero mean, which the h disturbance averages instead.  A non-finite
+        wind is ignored; without ``offset_free`` the wind is not used.
+        """
+        w = np.asarray(wind_ned_mps, dtype=float).reshape(-1)[:2]
+        if np.all(np.isfinite(w)):
+            self._wind_ne = w.copy()
 
     def prepare(self, x0, u_prev, target: Target) -> StepDiagnostics:
         """Do the first step's one-time work before the flight's clock starts.
@@ -189,6 +216,10 @@ class INLMPC:
                 self.model = with_engine(False)
                 self.estimator.model = self.model
             self._fixed[THTL] = 0.0
+            if self.disturbance is not None:   # learnt on the model with thrust
+                self.disturbance.reset()
+                return ("model without engine thrust; throttle fixed at 0; disturbances "
+                        "learnt again")
             return "model without engine thrust; throttle fixed at 0"
         if kind == "jam":
             self._fixed[int(input_index)] = float(value)
@@ -234,10 +265,17 @@ class INLMPC:
         if self.estimator.active and np.all(np.isfinite(u_prev)):
             x0 = self.estimator.update(x0, u_prev)
             flags = self.estimator.flags
+        if self.disturbance is not None:   # the prediction's offsets for this step
+            self._bias = xdot_bias(self.disturbance.d, self._wind_ne, self.nx)
+            self.estimator.bias = self._bias
         if np.all(np.isfinite(x0)) and np.all(np.isfinite(u_prev)):
             try:
                 u, diag = self._step(x0, u_prev, target, t_start)
                 diag.sensor_flags = flags
+                if self.disturbance is not None:
+                    diag.disturbance = self.disturbance.d.copy()
+                    if self._gt0 is not None:
+                        self.estimator.gamma = gamma_of(self._gt0, self.nx)
                 return u, diag
             except Exception as exc:  # never raise in flight: a flagged fallback instead
                 status = f"error: {type(exc).__name__}: {exc}"
@@ -469,7 +507,10 @@ class INLMPC:
         return U_try, X_try, J_try, dataclasses.replace(res, U=U_try, X_lin=X_lin)
 
     def _rollout(self, x0, U, dt, substeps):
-        """Step 3 of Table 1: the nonlinear rollout X of plan U, with f(x^k, u^(k+1))."""
+        """Step 3 of Table 1: the nonlinear rollout X of plan U, with f(x^k, u^(k+1))
+        (plus the offset-free controller's disturbances and wind)."""
+        if self._bias is not None:
+            return biased_rollout(self.model, x0, U, dt, substeps, self._bias)
         rollout = getattr(self.model, "rollout", None)
         if rollout is not None:  # the model's own compiled rollout: one call per plan
             return rollout(x0, U, dt, substeps)
@@ -486,6 +527,7 @@ class INLMPC:
         A, B = self.model.jacobians(Xk, U)
         D = affine_terms(self.model.f, A, B, Xk, U, F)
         At, Bt, Gt = discretize(A, B, dt)
+        self._gt0 = Gt[0]
         # The linear prediction under the plan it was linearized along (eq. 16).
         X_ref = free_response(At, Gt, D, x0, Bt, U)
         return At, Bt, X_ref

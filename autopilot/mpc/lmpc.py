@@ -47,5 +47,8 @@ class LinearMPC(INLMPC):
         self.x_trim, self.u_trim = x_trim, u_trim
 
     def _linearize(self, x0, XF, U, dt):
-        X_ref = free_response(self._At, self._Gt, self._D, x0, self._Bt, U)
+        # the offset-free disturbances are a constant derivative offset: the affine term
+        D = self._D if self._bias is None else self._D + self._bias[None, :]
+        self._gt0 = self._Gt[0]
+        X_ref = free_response(self._At, self._Gt, D, x0, self._Bt, U)
         return self._At, self._Bt, X_ref

@@ -194,6 +194,17 @@ class MPCSettings:
     sensor_checks : bool
         Replace a non-finite, jumping or frozen measurement by the model's prediction
         until it agrees again (``autopilot.mpc.estimator``).
+    offset_free : bool
+        Predict with constant disturbances on the derivatives of vt, alpha, beta, p,
+        q, r and h, estimated online from the model's one-period prediction errors,
+        and with the estimated horizontal wind on the position (``autopilot.mpc.
+        disturbance``; Pannocchia & Rawlings 2003): a steady force or moment the model
+        gets wrong (a payload, a CG, a thrust error) or a steady vertical wind leaves
+        no steady error on the held outputs.  Measured: level at 1000 m with +150 kg
+        and the CG 8 cm forward, -6.5 m and +0.7 m/s without, docs/offset-free.md.
+        False: the paper's prediction model as it is.
+    disturbance_tau_s : float
+        The time constant of the disturbance estimate (``offset_free``), s.
     state_screen_margin : float
         State-bound rows whose reference is farther than this many typical
         deviations inside the bound are left out of the QP until the solution
@@ -236,6 +247,8 @@ class MPCSettings:
     throttle_floor: bool = True
     air_data_gain: float = 0.3
     sensor_checks: bool = True
+    offset_free: bool = True
+    disturbance_tau_s: float = 5.0
     time_budget_ms: float = 0.0
     engine_lag_s: float = 1.3
     line_search: bool = True
@@ -292,6 +305,9 @@ class MPCSettings:
         if not (0 < self.air_data_gain <= 1):
             bad("air_data_gain", "a number > 0 and <= 1 (1: no filtering)")
         self.sensor_checks = bool(self.sensor_checks)
+        self.offset_free = bool(self.offset_free)
+        if not (0.5 <= self.disturbance_tau_s <= 600):
+            bad("disturbance_tau_s", "a time constant from 0.5 to 600 s")
         self.throttle_floor = bool(self.throttle_floor)
         if not (self.state_screen_margin >= 0):
             bad("state_screen_margin", "a number >= 0")
@@ -324,11 +340,13 @@ class MPCSettings:
 
         Typical deviations and R = 0.1 on every input as the paper's, no default bank
         limit, Table 1's tolerance 0.01, no air-data filtering, the throttle's whole
-        0..1, no speed guard (the missions in
-        ``missions/{climb,heading,turn}.yaml`` state the same in their files).
+        0..1, no speed guard, the paper's prediction model without disturbances (the
+        missions in ``missions/{climb,heading,turn}.yaml`` state the same in their
+        files).
         """
         base = dict(x_typ=paper_x_typ(), r_default=np.full(4, 0.1), bank_limit_deg=0.0,
-                    tol=0.01, air_data_gain=1.0, throttle_floor=False, speed_guard_mps=0.0)
+                    tol=0.01, air_data_gain=1.0, throttle_floor=False, speed_guard_mps=0.0,
+                    offset_free=False)
         return cls(**{**base, **overrides})
 
     @classmethod
@@ -376,6 +394,9 @@ class StepDiagnostics:
     sensor_flags : dict of str to str
         States the estimator did not take as measured, and why (``nan``, ``jump``,
         ``frozen``): they were flown on the model's prediction.
+    disturbance : (7,) array or None
+        The offset-free controller's disturbance estimate the step planned with
+        (``autopilot.mpc.disturbance.DISTURBED`` order, SI); None without.
     t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
         Wall time split; the total covers the whole step, all iterations.
     """
@@ -395,6 +416,7 @@ class StepDiagnostics:
     fallback: bool = False
     budget_stop: bool = False
     sensor_flags: dict = field(default_factory=dict)
+    disturbance: np.ndarray | None = None
     t_rollout_ms: float = 0.0
     t_linearize_ms: float = 0.0
     t_condense_ms: float = 0.0
