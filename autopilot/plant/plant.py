@@ -101,6 +101,10 @@ class JSBSimPlant:
         Names (``autopilot.states.INPUT_NAMES``) of the inputs the last ``apply`` clipped.
     dt_s : float
         JSBSim's integration step, seconds (1/120).
+    step_hook : callable or None
+        Called with no argument after every JSBSim step of :meth:`advance` (the
+        sensors' truth recorder, :class:`autopilot.plant.truth.TruthRecorder`); None,
+        the default, calls nothing.
     """
 
     def __init__(self, aircraft: str = "c172p", run_dir=None, lean_mixture: bool = True):
@@ -113,6 +117,7 @@ class JSBSimPlant:
         self.engine = Engine(s, lean_mixture)
         self.loading = Loading(s)
         self.last_clipped: tuple[str, ...] = ()
+        self.step_hook = None
         self._u = np.zeros(NU)
         self._u_trim = np.zeros(NU)
         self._pos_offset_m = np.zeros(2)
@@ -131,6 +136,11 @@ class JSBSimPlant:
     def set(self, name: str, value: float) -> None:
         """Write a JSBSim property (a name from ``autopilot.jsbsim_props``)."""
         self.session.set(name, value)
+
+    @property
+    def position_offset_m(self) -> np.ndarray:
+        """xN, yE added to JSBSim's distances from the start (moved by ``set_state``)."""
+        return self._pos_offset_m.copy()
 
     @property
     def fdm(self):
@@ -428,12 +438,15 @@ class JSBSimPlant:
         mixture = self.engine.update_mixture
         n_vt, n_agl = self._n_vt, self._n_h_agl
         min_agl_ft = MIN_H_AGL_M * M_TO_FT
+        hook = self.step_hook
         for _ in range(n_steps):
             mixture()
             run()
             vt = n_vt.get_double_value()
             if not math.isfinite(vt) or n_agl.get_double_value() < min_agl_ft:
                 self._check_health(self.state())
+            if hook is not None:
+                hook()
         self.session.touch()
         x = self.state()
         self._check_health(x)

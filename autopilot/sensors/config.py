@@ -1,10 +1,12 @@
 """What the sensors are like: the ``ideal`` and ``realistic`` presets and their keys.
 
-A mission's ``sensors:`` value is ``ideal`` (the truth, exactly: today's flights),
-``realistic`` (the figures below) or a mapping that overrides any figure of the
-``realistic`` preset, e.g. ``sensors: {gps_latency_s: 0.2, mag_noise_deg: 1}``.
-:func:`sensor_config` validates it into a :class:`SensorConfig`; every mistake is one
-line naming the key and what is allowed (``autopilot.errors.AutopilotError``).
+A mission's ``sensors:`` value is ``ideal`` (the truth, exactly: the flights before
+issue 22), ``realistic`` (the figures below; a mission without the key flies these) or
+a mapping that overrides any figure of the ``realistic`` preset, e.g. ``sensors:
+{gps_latency_s: 0.2, mag_noise_deg: 1}``, and may give the noise's ``seed``.
+:func:`sensor_setting` validates it into a :class:`SensorConfig` and the seed
+(:func:`sensor_config` the figures alone); every mistake is one line naming the key
+and what is allowed (``autopilot.errors.AutopilotError``).
 
 Where the figures come from (docs/sensors.md, "The figures"): the noise of PX4's
 sensor simulation (accelerometer 0.1 m/s^2 and gyro 0.01 rad/s per axis, PX4
@@ -61,6 +63,10 @@ FIGURES = {
                       "1-sigma"),
 }
 PRESETS = ("ideal", "realistic")
+#: the key of a ``sensors:`` mapping that seeds the noise (not a figure)
+SEED_KEY = "seed"
+#: seeds a mission accepts, as ``--seed`` does
+MAX_SEED = 2**31 - 1
 #: the 10-minute figures are random walks: sigma(t) = figure * sqrt(t / 600 s)
 WALK_REFERENCE_S = 600.0
 
@@ -129,8 +135,7 @@ def sensor_config(value, shown: str = "mission", keypath: str = "sensors") -> Se
     value : str or dict or SensorConfig or None
         ``"ideal"``, ``"realistic"``, a mapping of :data:`FIGURES` keys to numbers
         (overriding the realistic preset), or a SensorConfig (returned as it is).
-        None means ``ideal`` (no ``sensors:`` key: today's behaviour; the default
-        may change with the integration, issue 22).
+        None means ``realistic`` (a mission without a ``sensors:`` key, issue 22).
     shown : str
         The file as the user named it, first in every error.
     keypath : str
@@ -147,9 +152,9 @@ def sensor_config(value, shown: str = "mission", keypath: str = "sensors") -> Se
     """
     if isinstance(value, SensorConfig):
         return value
-    if value is None or value == "ideal":
+    if value == "ideal":
         return IDEAL
-    if value == "realistic":
+    if value is None or value == "realistic":
         return REALISTIC
     c = Checker(shown)
     if isinstance(value, str):
@@ -166,6 +171,37 @@ def sensor_config(value, shown: str = "mission", keypath: str = "sensors") -> Se
     return dataclasses.replace(REALISTIC, **fields)
 
 
+def sensor_setting(value, shown: str = "mission",
+                   keypath: str = "sensors") -> tuple[SensorConfig, int | None]:
+    """A mission's ``sensors:`` value: the figures and the seed it gives (or None).
+
+    Parameters
+    ----------
+    value : str or dict or None
+        As :func:`sensor_config`; a mapping may also hold ``seed`` (an integer 0 to
+        2**31 - 1), which seeds the sensors' noise (``--seed`` overrides it).
+    shown, keypath : str
+        As :func:`sensor_config`.
+
+    Returns
+    -------
+    (SensorConfig, int or None)
+
+    Raises
+    ------
+    autopilot.errors.AutopilotError
+        One line naming the key, as :func:`sensor_config`.
+    """
+    seed = None
+    if isinstance(value, dict):
+        c = Checker(shown)
+        c.mapping(value, keypath, (), (*FIGURES, SEED_KEY))
+        if SEED_KEY in value:
+            value = dict(value)
+            seed = c.integer(value.pop(SEED_KEY), f"{keypath}.{SEED_KEY}", 0, MAX_SEED)
+    return sensor_config(value, shown, keypath), seed
+
+
 def describe_figures() -> list[str]:
     """One line per key (for docs and ``--help`` texts): name, realistic value, range."""
     out = []
@@ -174,5 +210,5 @@ def describe_figures() -> list[str]:
     return out
 
 
-__all__ = ["FIGURES", "IDEAL", "PRESETS", "REALISTIC", "SensorConfig", "describe_figures",
-           "sensor_config"]
+__all__ = ["FIGURES", "IDEAL", "MAX_SEED", "PRESETS", "REALISTIC", "SEED_KEY", "SensorConfig",
+           "describe_figures", "sensor_config", "sensor_setting"]

@@ -92,12 +92,64 @@ def sample_times(t_start: float, t_end: float, rate_hz: float) -> np.ndarray:
 
 
 def interpolate(trace_t: np.ndarray, values: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Values (rows over ``trace_t``) linearly interpolated at the times ``t``."""
-    j = np.clip(np.searchsorted(trace_t, t - _T_EPS), 1, len(trace_t) - 1)
-    w = (t - trace_t[j - 1]) / (trace_t[j] - trace_t[j - 1])
-    w = np.where(np.abs(w - 1.0) < 1e-6, 1.0, np.where(np.abs(w) < 1e-6, 0.0, w))
+    """Values (rows over ``trace_t``) linearly interpolated at the times ``t``.
+
+    A time on a record (within 1e-6 of the spacing) takes that record's value exactly
+    (the 20 Hz and 5 Hz sensors on the 120 Hz grid: a plain lookup).
+    """
+    j = trace_t.searchsorted(t - _T_EPS)
+    np.maximum(j, 1, out=j)
+    np.minimum(j, len(trace_t) - 1, out=j)
+    t_lo = trace_t[j - 1]
+    w = (t - t_lo) / (trace_t[j] - t_lo)
+    on_hi = np.abs(w - 1.0) < 1e-6
+    if on_hi.all():
+        return values[j]
+    w[on_hi] = 1.0
+    w[np.abs(w) < 1e-6] = 0.0
     w = w.reshape((-1,) + (1,) * (values.ndim - 1))
     return values[j - 1] * (1.0 - w) + values[j] * w
+
+
+#: the columns of a period's truth the sensors sample (:class:`_Sampler`)
+_C_GYRO, _C_ACCEL, _C_POS, _C_VEL = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
+_C_H, _C_VT, _C_PSI = 8, 12, 13
+
+
+def _unwrapped(psi: np.ndarray) -> np.ndarray:
+    """A heading trace made continuous (numpy's ``unwrap`` for jumps past pi, cheaper)."""
+    d = np.diff(psi)
+    jump = np.abs(d) >= math.pi
+    if not jump.any():
+        return psi
+    out = psi.copy()
+    out[1:] -= np.cumsum(np.where(jump, 2.0 * math.pi * np.round(d / (2.0 * math.pi)), 0.0))
+    return out
+
+
+class _Sampler:
+    """One period's truth as a matrix of the sampled quantities, interpolated once per
+    sample rate (the sensors sharing a rate share the work)."""
+
+    def __init__(self, trace, t, t0, t1):
+        x = trace["x"]
+        v = np.empty((len(t), 14))
+        v[:, _C_GYRO] = trace["omega_body_rps"]
+        v[:, _C_ACCEL] = trace["f_body_mps2"]
+        v[:, _C_POS] = x[:, XN:H + 1]
+        v[:, _C_VEL] = trace["v_ned_mps"]
+        v[:, _C_VT] = x[:, VT]
+        v[:, _C_PSI] = _unwrapped(x[:, PSI])
+        self.values, self.t, self.t0, self.t1 = v, t, t0, t1
+        self._done: dict[float, tuple] = {}
+
+    def __call__(self, rate_hz: float):
+        """(sample times, rows of the quantities at them) of one rate."""
+        got = self._done.get(rate_hz)
+        if got is None:
+            ts = sample_times(self.t0, self.t1, rate_hz)
+            got = self._done[rate_hz] = (ts, interpolate(self.t, self.values, ts))
+        return got
 
 
 class SensorSuite:
@@ -164,16 +216,16 @@ class SensorSuite:
         if self.config.ideal:
             return self._observe_ideal(trace, t1)
         c = self.config
-        imu = self._imu(trace, t, sample_times(t0, t1, c.imu_rate_hz))
-        self._gps_fixes(trace, t, sample_times(t0, t1, c.gps_rate_hz))
+        at = _Sampler(trace, t, t0, t1)
+        imu = self._imu(*at(c.imu_rate_hz))
+        self._gps_fixes(*at(c.gps_rate_hz))
         arrived = self._gps_queue["t_arrival_s"] <= t1 + _T_EPS
         gps, self._gps_queue = self._gps_queue[arrived], self._gps_queue[~arrived]
-        baro = self._baro(trace, t, sample_times(t0, t1, c.baro_rate_hz))
-        pitot = self._scalar("pitot", trace["x"][:, VT], t,
-                             sample_times(t0, t1, c.pitot_rate_hz), c.pitot_noise_mps)
-        psi = np.unwrap(trace["x"][:, PSI])
-        mag = self._scalar("mag", psi, t, sample_times(t0, t1, c.mag_rate_hz),
-                           math.radians(c.mag_noise_deg))
+        baro = self._baro(*at(c.baro_rate_hz))
+        ts, rows = at(c.pitot_rate_hz)
+        pitot = self._scalar("pitot", rows[:, _C_VT], ts, c.pitot_noise_mps)
+        ts, rows = at(c.mag_rate_hz)
+        mag = self._scalar("mag", rows[:, _C_PSI], ts, math.radians(c.mag_noise_deg))
         mag["value"] = wrap_2pi(mag["value"])
         return Measurements(t1, imu, gps, baro, pitot, mag)
 
@@ -200,7 +252,7 @@ class SensorSuite:
                             exact_wind_ned_mps=np.array(trace["wind_ned_mps"][-1], dtype=float))
 
     # ------------------------------------------------------------------ streams
-    def _imu(self, trace, t, ts) -> np.ndarray:
+    def _imu(self, ts, rows) -> np.ndarray:
         c, rng, n = self.config, self._rng["imu"], len(ts)
         out = np.zeros(n, dtype=IMU_DTYPE)
         out["t_s"] = ts
@@ -208,19 +260,19 @@ class SensorSuite:
             return out
         dt = 1.0 / c.imu_rate_hz
         for field, truth, bias, noise, walk in (
-                ("gyro_rps", trace["omega_body_rps"], "_gyro_bias", c.gyro_noise_rps,
+                ("gyro_rps", rows[:, _C_GYRO], "_gyro_bias", c.gyro_noise_rps,
                  c.gyro_bias_10min_rps),
-                ("accel_mps2", trace["f_body_mps2"], "_accel_bias", c.accel_noise_mps2,
+                ("accel_mps2", rows[:, _C_ACCEL], "_accel_bias", c.accel_noise_mps2,
                  c.accel_bias_10min_mps2)):
             steps = rng.normal(0.0, 1.0, (n, 3)) * (SensorConfig.walk_density(walk)
                                                     * math.sqrt(dt))
             b = getattr(self, bias) + np.cumsum(steps, axis=0)
             setattr(self, bias, b[-1].copy())
-            out[field] = interpolate(t, truth, ts) + b + rng.normal(0.0, 1.0, (n, 3)) * noise
+            out[field] = truth + b + rng.normal(0.0, 1.0, (n, 3)) * noise
         self._apply_faults(out, ("gyro", "gyro_rps", True), ("accel", "accel_mps2", True))
         return out
 
-    def _gps_fixes(self, trace, t, ts) -> None:
+    def _gps_fixes(self, ts, rows) -> None:
         c, rng, n = self.config, self._rng["gps"], len(ts)
         if n == 0:
             return
@@ -237,15 +289,14 @@ class SensorSuite:
             e = a * e + steps[k]
             err[k] = e
         self._gps_err = e
-        pos = interpolate(t, trace["x"][:, XN:H + 1], ts)
-        fixes["pos_m"] = pos + err
-        fixes["vel_ned_mps"] = (interpolate(t, trace["v_ned_mps"], ts)
+        fixes["pos_m"] = rows[:, _C_POS] + err
+        fixes["vel_ned_mps"] = (rows[:, _C_VEL]
                                 + rng.normal(0.0, 1.0, (n, 3)) * c.gps_vel_noise_mps)
         self._apply_faults(fixes, ("gps", "pos_m", True), ("gps", "vel_ned_mps", False))
         fixes = fixes[~self._lost("gps", ts)]
         self._gps_queue = np.concatenate([self._gps_queue, fixes])
 
-    def _baro(self, trace, t, ts) -> np.ndarray:
+    def _baro(self, ts, rows) -> np.ndarray:
         c, rng = self.config, self._rng["baro"]
         dt = 1.0 / c.baro_rate_hz
         steps = rng.normal(0.0, 1.0, len(ts)) * (SensorConfig.walk_density(
@@ -253,12 +304,12 @@ class SensorSuite:
         drift = self._baro_drift + np.cumsum(steps)
         if len(ts):
             self._baro_drift = float(drift[-1])
-        return self._scalar("baro", trace["x"][:, H], t, ts, c.baro_noise_m, offset=drift)
+        return self._scalar("baro", rows[:, _C_H], ts, c.baro_noise_m, offset=drift)
 
-    def _scalar(self, name, truth, t, ts, noise, offset=0.0) -> np.ndarray:
+    def _scalar(self, name, truth, ts, noise, offset=0.0) -> np.ndarray:
         out = np.zeros(len(ts), dtype=SCALAR_DTYPE)
         out["t_s"] = ts
-        out["value"] = (interpolate(t, truth, ts) + offset
+        out["value"] = (truth + offset
                         + self._rng[name].normal(0.0, 1.0, len(ts)) * noise)
         self._apply_faults(out, (name, "value", True))
         return out[~self._lost(name, ts)]

@@ -24,9 +24,10 @@ a trace (one control period, JSBSim step by JSBSim step) is a 1-D array of them,
     the direction the air moves toward.
 
 :func:`read_truth` reads one record from a :class:`autopilot.plant.JSBSimPlant`
-through ``plant.get`` (the plant will produce it itself later: keep it one
-function); :func:`advance_traced` steps the plant through one control period and
-returns the trace, the record before the first step included.
+through ``plant.get`` (the reference; in flight the plant stage records them itself,
+:class:`autopilot.plant.truth.TruthRecorder`, and a test checks the two agree);
+:func:`advance_traced` steps the plant through one control period with that recorder
+and returns the trace, the record before the first step included.
 
 Why f = F/m (docs/sensors.md, "The truth"): JSBSim's FGAccelerations computes the
 body acceleration as Force / Mass and adds gravity on its own
@@ -41,21 +42,16 @@ import numpy as np
 
 from autopilot import jsbsim_props as jp
 from autopilot.plant import FT_TO_M
+from autopilot.plant.truth import (
+    F_BODY_PROPS,
+    OMEGA_PROPS,
+    TRUTH_DTYPE,
+    V_NED_PROPS,
+    WIND_PROPS,
+    TruthRecorder,
+)
 
-#: one truth record (see the module docstring for the fields and units)
-TRUTH_DTYPE = np.dtype([
-    ("t_s", np.float64),
-    ("x", np.float64, (12,)),
-    ("v_ned_mps", np.float64, (3,)),
-    ("f_body_mps2", np.float64, (3,)),
-    ("omega_body_rps", np.float64, (3,)),
-    ("wind_ned_mps", np.float64, (3,)),
-])
-
-_V_NED = (jp.V_NORTH_FPS, jp.V_EAST_FPS, jp.V_DOWN_FPS)
-_F_BODY = (jp.FBX_TOTAL_LBS, jp.FBY_TOTAL_LBS, jp.FBZ_TOTAL_LBS)
-_OMEGA_I = (jp.PI_RAD_SEC, jp.QI_RAD_SEC, jp.RI_RAD_SEC)
-_WIND = (jp.TOTAL_WIND_NORTH_FPS, jp.TOTAL_WIND_EAST_FPS, jp.TOTAL_WIND_DOWN_FPS)
+_V_NED, _F_BODY, _OMEGA_I, _WIND = V_NED_PROPS, F_BODY_PROPS, OMEGA_PROPS, WIND_PROPS
 
 
 def read_truth(plant) -> np.ndarray:
@@ -117,13 +113,14 @@ def advance_traced(plant, seconds: float, u=None) -> np.ndarray:
     """
     if u is not None:
         plant.apply(u)
-    n_steps = max(1, int(round(float(seconds) / plant.dt_s)))
-    trace = np.empty(n_steps + 1, dtype=TRUTH_DTYPE)
-    trace[0] = read_truth(plant)
-    for k in range(1, n_steps + 1):
-        plant.advance(plant.dt_s)
-        trace[k] = read_truth(plant)
-    return trace
+    rec = TruthRecorder(plant)
+    hook = plant.step_hook
+    rec.install()
+    try:
+        plant.advance(float(seconds))
+    finally:
+        plant.step_hook = hook
+    return rec.take()
 
 
 def steady_history(rec, seconds: float, dt_s: float = 1.0 / 120.0) -> np.ndarray:
