@@ -17,8 +17,11 @@ leg's, or the glide's after an engine failure), empty for a state that target
 leaves free (weight 0); ``mpc_ms`` is the wall time of that whole
 controller step (all iterations); ``fault`` names the faults active in the plant or
 the solver (``engine;jam:da_deg=3;sensor:vt_mps=nan``, empty when none) and
-``sensor`` the states the controller's estimator did not take as measured
-(``vt:nan``; :mod:`autopilot.flight.faults`).
+``sensor`` the estimator's flags of its sensors (``pitot:frozen``) and the states
+the controller's checks did not take as measured (``vt:nan``;
+:mod:`autopilot.flight.faults`).  After the set points come the estimate, the true and
+the estimated wind and the offset-free controller's disturbances
+(:mod:`autopilot.flightlog_estimate`).
 """
 
 from __future__ import annotations
@@ -33,6 +36,12 @@ from pathlib import Path
 import numpy as np
 
 from autopilot.errors import AutopilotError
+from autopilot.flightlog_estimate import (
+    ESTIMATE_COLUMNS,
+    estimate_cells,
+    estimation_summary,
+    steady_errors,
+)
 from autopilot.mission import (
     STATE_KEY_OF,
     LegRecord,
@@ -170,7 +179,7 @@ class FlightLog:
         self.summary_path = self.dir / "summary.json"
         self.sp_states = setpoint_states(mission)
         self.sp_columns = tuple(setpoint_column(n) for n in self.sp_states)
-        self.columns = BASE_COLUMNS + FAULT_COLUMNS + self.sp_columns
+        self.columns = BASE_COLUMNS + FAULT_COLUMNS + self.sp_columns + ESTIMATE_COLUMNS
         self._file = open(self.csv_path, "w", newline="", encoding="utf-8")  # noqa: SIM115
         self._writer = csv.writer(self._file)
         self._writer.writerow(self.columns)
@@ -181,7 +190,8 @@ class FlightLog:
         self.write_summary([], status="running")
 
     def record(self, t_s: float, leg_index: int, x, u, diag, mpc_ms: float,
-               x_sp_user: dict, fault: str = "", sensor: str = "") -> None:
+               x_sp_user: dict, fault: str = "", sensor: str = "", estimate=None,
+               true_wind_ned_mps=None) -> None:
         """Append one control step's row and flush it to disk.
 
         Parameters
@@ -202,7 +212,11 @@ class FlightLog:
         fault : str
             The active faults (``FaultSchedule.label``); empty when none.
         sensor : str
-            The estimator's flags of this step (``FaultSchedule.observe``).
+            The estimator's flags of this step (``FlagEpisodes.observe``).
+        estimate : autopilot.estimation.Estimate, optional
+            The estimate the step flew on (its columns empty without).
+        true_wind_ned_mps : (3,) array, optional
+            The true wind at ``t_s``.
         """
         xs = [float(to_user_units(n, x[i])) for i, n in enumerate(STATE_NAMES)]
         i_psi = STATE_NAMES.index("psi")
@@ -213,6 +227,7 @@ class FlightLog:
             float(mpc_ms), int(diag.iterations), str(diag.qp_status), int(bool(diag.fallback)),
             str(fault), str(sensor)]
         row += [x_sp_user.get(c, "") for c in self.sp_columns]
+        row += estimate_cells(estimate, true_wind_ned_mps, diag)
         self._writer.writerow([_cell(v) for v in row])
         self._file.flush()
         self.rows.append(row)
@@ -528,7 +543,11 @@ def build_summary(mission: Mission, records, data: dict, status: str, reason: st
     glide = (extra or {}).get("glide")
     for leg in summary["legs"]:
         leg["target"] = _target_flown(leg, glide)
+        if t.size and "states" in leg:
+            for col, steady in steady_errors(leg, data).items():
+                leg["states"][col]["steady_error"] = steady
     summary["fallbacks"] = fallback_counts(data)
+    summary["estimation"] = estimation_summary(data) if t.size else None
     summary.update(extra or {})
     return summary
 

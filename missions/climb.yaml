@@ -7,7 +7,8 @@ description: "Paper experiment 1: climb from 1000 m to 1500 m at constant speed"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
              tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's
-             throttle_floor: false}                           # (MPCSettings.paper)
+             throttle_floor: false, offset_free: false}       # (MPCSettings.paper)
+sensors: ideal        # the truth, as the paper's controller had it (issue 22)
 bounds:                                                 # SPEC section 6
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}

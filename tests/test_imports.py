@@ -17,7 +17,8 @@ LAYERS = [
     ("model", ("model", "aircraft")),
     ("controller and plant", ("mpc", "plant", "sensors", "estimation")),
     ("mission", ("mission",)),
-    ("flight", ("flightlog", "flight", "envelope", "baselines", "plots", "overlay")),
+    ("flight", ("flightlog", "flightlog_estimate", "flight", "envelope", "baselines", "plots",
+                "overlay")),
     ("commands", ("console", "compare", "bench", "campaign", "duel", "check", "cli")),
 ]
 

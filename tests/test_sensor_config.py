@@ -12,12 +12,13 @@ from autopilot.sensors.config import (
     SensorConfig,
     describe_figures,
     sensor_config,
+    sensor_setting,
 )
 
 
 def test_presets_and_overrides():
     assert sensor_config("ideal") is IDEAL and IDEAL.ideal and IDEAL.name == "ideal"
-    assert sensor_config(None) is IDEAL
+    assert sensor_config(None) is REALISTIC   # a mission without sensors: (issue 22)
     assert sensor_config("realistic") is REALISTIC and REALISTIC.name == "realistic"
     # issue 22's figures
     assert (REALISTIC.imu_rate_hz, REALISTIC.gyro_noise_rps, REALISTIC.accel_noise_mps2) == (
@@ -62,6 +63,29 @@ def test_presets_and_overrides():
 def test_a_bad_sensors_value_is_one_line_naming_the_key(value, expect):
     with pytest.raises(AutopilotError) as exc:
         sensor_config(value, "missions/x.yaml")
+    msg = str(exc.value)
+    assert msg.startswith("missions/x.yaml: ") and "\n" not in msg
+    assert expect in msg, msg
+
+
+def test_a_mapping_may_seed_the_noise():
+    assert sensor_setting("realistic") == (REALISTIC, None)
+    assert sensor_setting(None) == (REALISTIC, None)
+    assert sensor_setting("ideal") == (IDEAL, None)
+    assert sensor_setting({"seed": 7}) == (REALISTIC, 7)
+    cfg, seed = sensor_setting({"seed": 0, "gps_rate_hz": 10})
+    assert seed == 0 and cfg.gps_rate_hz == 10.0 and cfg.name == "custom"
+
+
+@pytest.mark.parametrize("value, expect", [
+    ({"seed": -1}, "sensors.seed: -1 is out of range; allowed: from 0 to 2147483647"),
+    ({"seed": 1.5}, "sensors.seed: is the number 1.5; allowed: an integer"),
+    ({"sed": 3}, "sensors.sed: unknown key; allowed: imu_rate_hz"),
+    ({"seed": 3, "gps_rate_hz": 50}, "sensors.gps_rate_hz: 50 is out of range"),
+])
+def test_a_bad_seed_is_one_line_naming_the_key(value, expect):
+    with pytest.raises(AutopilotError) as exc:
+        sensor_setting(value, "missions/x.yaml")
     msg = str(exc.value)
     assert msg.startswith("missions/x.yaml: ") and "\n" not in msg
     assert expect in msg, msg

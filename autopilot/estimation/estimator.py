@@ -92,7 +92,10 @@ class Estimator:
         their figures set its noise model (``autopilot.estimation.tuning``).
     model : object, optional
         The controller's model (``C172Model``: ``K``, ``I``, ``data.mass``,
-        ``options.g_mps2``) for the sideslip aid and gravity; default ``C172Model()``.
+        ``options.g_mps2``) for the aerodynamic aid and gravity; default
+        ``C172Model()`` with the aid ``model``.  With the aid ``zero-beta`` or
+        ``none`` the model is not needed (gravity: its ``options.g_mps2`` if it has
+        one, else ``ModelOptions``'s); in flight :func:`estimator_for` chooses.
     tuning : EKFTuning, optional
     """
 
@@ -103,13 +106,20 @@ class Estimator:
         self.aligned = self.config.ideal
         if self.config.ideal:
             return
-        if model is None:
-            from autopilot.model import C172Model
+        if self.tuning.aid == "model":
+            if model is None:
+                from autopilot.model import C172Model
 
-            model = C172Model()
-        self._K, self._I = model.K, model.I
-        self._prm = parameters(self.config, self.tuning, float(model.options.g_mps2),
-                               float(model.data.mass))
+                model = C172Model()
+            self._K, self._I = model.K, model.I
+            g, mass = float(model.options.g_mps2), float(model.data.mass)
+        else:   # no force model: gravity only
+            from autopilot.model.c172 import ModelOptions
+
+            options = getattr(model, "options", None)
+            g = float(getattr(options, "g_mps2", ModelOptions().g_mps2))
+            self._K, self._I, mass = np.zeros(1), np.zeros(1, dtype=np.int64), 1.0
+        self._prm = parameters(self.config, self.tuning, g, mass)
         self._n_rate = max(1, int(round(self.tuning.rate_window_s * self.config.imu_rate_hz)))
         self._scratch = new_scratch() + (np.zeros((3, 3)), np.zeros(3), np.zeros(L.N_ERR),
                                          np.zeros(L.N_ERR), np.zeros((2, L.N_ERR)),
@@ -261,4 +271,32 @@ class Estimator:
                         {"estimator": float(t)})
 
 
-__all__ = ["Estimate", "Estimator"]
+def estimator_for(config, model) -> Estimator:
+    """The flight's estimator, given the controller's prediction model.
+
+    The one place where the estimator depends on the controller's model: the
+    aerodynamic aid evaluates the c172p model's forces (``K``, ``I`` in
+    ``autopilot.model``'s layout), so it is used with a :class:`C172Model` (also
+    inside the engine-lag model, its ``base``); any other model, or none (a PID),
+    gets the ``zero-beta`` aid (sideslip assumed 0, as ArduPilot's and PX4's EKFs:
+    docs/sensors.md, "The aerodynamic aid").
+
+    Parameters
+    ----------
+    config : str or dict or SensorConfig
+    model : object or None
+        The controller's ``model``.
+
+    Returns
+    -------
+    Estimator
+    """
+    from autopilot.model import C172Model
+
+    base = getattr(model, "base", model)
+    if isinstance(base, C172Model):
+        return Estimator(config, model=base)
+    return Estimator(config, model=base, tuning=EKFTuning(aid="zero-beta"))
+
+
+__all__ = ["Estimate", "Estimator", "estimator_for"]

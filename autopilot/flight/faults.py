@@ -6,7 +6,9 @@ belongs to (DESIGN.md, "The flow"):
 
 * an engine failure to the plant (``fail_engine``);
 * a jam to the actuator stage (:class:`autopilot.flight.stages.Actuators`);
-* a sensor fault to the sensor stage (:class:`autopilot.flight.stages.IdealSensors`);
+* a sensor fault to the sensor stage (:mod:`autopilot.flight.sensing`: with ideal
+  sensors the reading of the state it measures fails at once; real sensors apply it
+  to their samples at the samples' own times);
 * a solver fault to the guard around the controller
   (:class:`autopilot.flight.stages.GuardedController`).
 
@@ -14,9 +16,10 @@ A fault starts at ``at_s`` and ends at ``at_s + for_s`` (both rounded to whole c
 steps).  Engine and jam faults are announced ``announce_s`` later (a detection delay):
 the controller is told (``announce``: its model or its plan changes) and so is the
 sequencer, whose target is the reaction (a glide, a jam-adapted target:
-:mod:`autopilot.mission.targets`).  Sensor faults are never announced: the controller's
-estimator has to notice them (:mod:`autopilot.mpc.estimator`); :class:`FlagEpisodes`
-records the first and last step of each episode it flags.  Every start, end,
+:mod:`autopilot.mission.targets`).  Sensor faults are never announced: the estimator
+has to notice them (with real sensors the EKF, :mod:`autopilot.estimation`; with ideal
+ones the controller's checks, :mod:`autopilot.mpc.estimator`); :class:`FlagEpisodes`
+records the first and last step of each episode either flags.  Every start, end,
 announcement and reaction is an event (:class:`autopilot.events.Events`).
 """
 
@@ -31,7 +34,7 @@ from autopilot.mission.targets import (
     JAM_SURFACE_RATE_DPS,
     jam_sideslip_limit_deg,
 )
-from autopilot.states import INPUT_NAMES, PSI, STATE_INDEX, from_user_units
+from autopilot.states import INPUT_NAMES
 from autopilot.yamldoc import fmt
 
 
@@ -97,9 +100,7 @@ class FaultSchedule:
         elif f.kind == "jam":
             flight.actuators.jam(INPUT_NAMES.index(f.input), f.value)
         elif f.kind == "sensor":
-            i = STATE_INDEX[f.state]
-            bias = None if f.value is None else float(from_user_units(f.state, f.value))
-            flight.sensors.fail(i, f.mode, bias, flight.truth)
+            flight.fail_sensor(f)
         else:
             reaction = self._solver(flight.controller, True)
         self._active[f.index] = f
@@ -110,7 +111,7 @@ class FaultSchedule:
         if f.kind == "jam":
             flight.actuators.unjam(INPUT_NAMES.index(f.input))
         elif f.kind == "sensor":
-            flight.sensors.repair(STATE_INDEX[f.state])
+            flight.repair_sensor(f)
         elif f.kind == "solver":
             reaction = self._solver(flight.controller, False)
         self._active.pop(f.index, None)
@@ -141,7 +142,7 @@ class FaultSchedule:
         self.events.add(t_s, "announce", f.index, f"{f.label} announced to the controller",
                         reaction)
         if f.kind == "engine":
-            what = flight.sequencer.engine_failed(t_s, float(flight.truth[PSI]))
+            what = flight.sequencer.engine_failed(t_s, flight.heading_estimate_rad)
             self.events.add(t_s, "target", f.index, what)
 
     def _unannounce(self, t_s, f: Fault, flight):
@@ -173,10 +174,16 @@ def _jam_reaction(f: Fault) -> str:
     return text + f"; the free surfaces' rate bound {JAM_SURFACE_RATE_DPS:g} deg/s"
 
 
-class FlagEpisodes:
-    """Episodes of the controller's sensor flags, as events.
+#: what a flag of each source means, for its event
+_FLAG_MEANS = {"controller": "flown on the model's prediction",
+               "ekf": "not fused by the estimator"}
 
-    An episode of a state starts at its first flagged step and ends at the last one
+
+class FlagEpisodes:
+    """Episodes of the sensor flags, as events: the controller's checks of its state
+    (``vt:nan``) and the estimator's of its sensors (``pitot:frozen``, ``gps:lost``).
+
+    An episode of a name starts at its first flagged step and ends at the last one
     before a step without a flag; both are events.
 
     Parameters
@@ -188,28 +195,36 @@ class FlagEpisodes:
         self.events = events
         self._episodes: dict[str, dict] = {}
 
-    def observe(self, t_s: float, diag) -> str:
-        """Record this step's flags (``diag.sensor_flags``); the ``sensor`` column's text.
+    def observe(self, t_s: float, diag, sensors: dict | None = None) -> str:
+        """Record this step's flags; the ``sensor`` column's text.
 
         Parameters
         ----------
         t_s : float
         diag : StepDiagnostics
+            Its ``sensor_flags``: the states the controller did not take as measured.
+        sensors : dict, optional
+            The estimator's flags: sensor -> ``nan``, ``frozen``, ``inconsistent``,
+            ``lost`` (``Estimate.flags``).
 
         Returns
         -------
         str
-            ``name:why`` pairs, ``;``-separated (empty without flags).
+            ``name:why`` pairs, ``;``-separated (empty without flags): the estimator's
+            first, then the controller's.
         """
         t_s = round(float(t_s), 6)
-        flags = dict(getattr(diag, "sensor_flags", None) or {})
+        source = {name: "ekf" for name in (sensors or {})}
+        flags = dict(sensors or {})
+        for name, why in (getattr(diag, "sensor_flags", None) or {}).items():
+            flags[name], source[name] = why, "controller"
         for name, why in flags.items():
             ep = self._episodes.get(name)
             if ep is None:
                 self._episodes[name] = {"first_s": t_s, "last_s": t_s, "steps": 1,
                                         "why": [why]}
-                self.events.add(t_s, "estimator", None, f"{name}: {why}; flown on the "
-                                "model's prediction")
+                self.events.add(t_s, "estimator", None,
+                                f"{name}: {why}; {_FLAG_MEANS[source[name]]}")
             else:
                 ep["last_s"], ep["steps"] = t_s, ep["steps"] + 1
                 if why not in ep["why"]:

@@ -3,14 +3,16 @@
 Every control period is one straight pass::
 
     truth    = plant.state()                      the plant (JSBSim): the true state
+                                                  (and, for real sensors, the truth
+                                                  of every JSBSim step of the period)
     faults.update(t)                              faults due now, each to its stage
-    measured = sensors.read(truth)                sensor stage (faults act here)
-    estimate = estimator.update(measured)         estimator stage
-    leg      = sequencer.update(t, estimate)      legs, ends, fault reactions
-    u, diag  = controller.step(estimate, u, sequencer.target)   (a solver fault
-                                                  acts around it)
+    estimate = sensing.sense(t, truth, u)         sensor stage (faults act here) and
+                                                  estimator stage: state, wind, flags
+    leg      = sequencer.update(t, estimate.x)    legs, ends, fault reactions
+    u, diag  = controller.step(estimate.x, u, sequencer.target)   (with the estimated
+                                                  wind; a solver fault acts around it)
     flown    = actuators.command(u)               jams act here; -> plant.apply
-    log.record(t, truth, flown, diag, target, ...)
+    log.record(t, truth, flown, diag, target, estimate, ...)
     plant.advance(dT)                             (paced to wall time with --realtime)
 
 :class:`Flight` holds the stages and does a period in two halves, :meth:`Flight.sense`
@@ -32,12 +34,13 @@ from autopilot import limits
 from autopilot.errors import AutopilotError, PlantHealthError
 from autopilot.events import Events
 from autopilot.flight.faults import FaultSchedule, FlagEpisodes
-from autopilot.flight.stages import Actuators, GuardedController, MeasuredState
+from autopilot.flight.sensing import make_sensing
+from autopilot.flight.stages import Actuators, GuardedController
 from autopilot.flightlog import FlightLog, setpoint_row
 from autopilot.mission import Mission, Sequencer
 from autopilot.mpc.settings import MPCSettings
 from autopilot.pacing import Pacer
-from autopilot.sensors.ideal import IdealSensors
+from autopilot.states import PSI
 
 #: exit codes of ``autopilot fly`` (missions issue)
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -112,10 +115,18 @@ class Flight:
 
     Attributes
     ----------
-    truth, estimate : (12,) arrays
-        This period's true state and the estimator's.
+    truth : (12,) array
+        This period's true state.
+    estimate : autopilot.estimation.Estimate
+        This period's estimate (``x``, ``wind_ned_mps``, flags): all the sequencer and
+        the controller see.
+    sensing : IdealSensing or RealSensing
+        The sensor and estimator stages (:mod:`autopilot.flight.sensing`);
+        ``sensors`` and ``estimator`` are its two parts.
     u : (4,) array
         The controls the controller last commanded (u^0 of its next step).
+    sense_ms : list of float
+        The wall time of the sensor and estimator stages, per period.
     """
 
     def __init__(self, mission: Mission, plant, controller, log: FlightLog):
@@ -123,8 +134,9 @@ class Flight:
         self.dt_s = float(mission.settings.dt_s)
         self.plant = plant
         self.events = Events()
-        self.sensors = IdealSensors()
-        self.estimator = MeasuredState()
+        self.sensing = make_sensing(mission, plant, getattr(controller, "model", None))
+        self.sensors, self.estimator = self.sensing.sensors, self.sensing.estimator
+        self.sense_ms: list[float] = []
         self.sequencer = Sequencer(mission)
         self.controller = GuardedController(controller)
         self.actuators = Actuators(plant, limits.PHYSICAL_U_MIN, limits.PHYSICAL_U_MAX)
@@ -143,12 +155,13 @@ class Flight:
         """Reset and trim the plant; warm the controller on the first leg's target."""
         self.truth = self.plant.reset(**self.mission.plant_kwargs())
         self.u = np.asarray(self.plant.trim_controls(), dtype=float)
-        self.estimate = self.estimator.update(self.sensors.read(self.truth))
-        first = self.sequencer.update(self.t_s, self.estimate)
+        self.estimate = self.sensing.start(self.truth, self.u)
+        first = self.sequencer.update(self.t_s, self.estimate.x)
         ctl = self.controller.controller
         if first is not None and hasattr(ctl, "prepare"):
             # the first step's one-time work (compiled code, OSQP set-up), off the clock
-            ctl.prepare(self.estimate, self.u, self.sequencer.target)
+            self.controller.set_wind(self.estimate.wind_ned_mps)
+            ctl.prepare(self.estimate.x, self.u, self.sequencer.target)
 
     @property
     def t_s(self) -> float:
@@ -166,9 +179,10 @@ class Flight:
         t_s = self.t_s
         self.truth = self.plant.state()
         self.faults.update(t_s, self)
-        self.estimate = self.estimator.update(self.sensors.read(self.truth))
+        self.estimate = self.sensing.sense(t_s, self.truth, self.u)
+        self.sense_ms.append(self.sensing.last_ms)
         n_legs = len(self.sequencer.records)
-        active = self.sequencer.update(t_s, self.estimate)
+        active = self.sequencer.update(t_s, self.estimate.x)
         if len(self.sequencer.records) != n_legs and n_legs > 0:
             self.write_summary("running")   # a leg ended: the summary says so at once
         return active
@@ -183,16 +197,42 @@ class Flight:
         """
         t_s = self.t_s
         target = self.sequencer.target
-        u, diag = self.controller.step(self.estimate, self.u, target)
+        est = self.estimate
+        self.controller.set_wind(est.wind_ned_mps)
+        u, diag = self.controller.step(est.x, self.u, target)
         self.u = np.asarray(u, dtype=float)
         flown = self.actuators.command(self.u)
         self.log.record(t_s, active.index, self.truth, flown, diag, self.controller.last_ms,
                         setpoint_row(target, self.log.sp_states), fault=self.faults.label(),
-                        sensor=self.flags.observe(t_s, diag))
+                        sensor=self.flags.observe(t_s, diag, est.flags), estimate=est,
+                        true_wind_ned_mps=self.sensing.true_wind)
+
+    def fail_sensor(self, fault) -> None:
+        """A sensor fault of the mission starts (the schedule's call): the sensor stage's."""
+        self.sensing.fail(fault, self.truth)
+
+    def repair_sensor(self, fault) -> None:
+        """A sensor fault ends."""
+        self.sensing.repair(fault)
+
+    @property
+    def heading_estimate_rad(self) -> float:
+        """The estimated heading now (where a glide after an engine failure points)."""
+        return float(self.estimate.x[PSI])
 
     def summary_extra(self) -> dict:
-        """What the stages add to the summary: the events and the glide, if any."""
-        return {"events": self.events.items, "glide": self.sequencer.glide_report()}
+        """What the stages add to the summary: the events, the glide, the sensors."""
+        ms = np.asarray(self.sense_ms, dtype=float)
+        cfg = self.mission.sensors
+        sensors = {"preset": cfg.name, "overrides": cfg.overrides(),
+                   "seed": None if cfg.ideal else self.mission.sensor_seed,
+                   "estimator": None if cfg.ideal else self.estimator.tuning.aid}
+        if ms.size:
+            sensors["sense_ms"] = {"median": float(np.median(ms)),
+                                   "p95": float(np.percentile(ms, 95)),
+                                   "max": float(np.max(ms))}
+        return {"events": self.events.items, "glide": self.sequencer.glide_report(),
+                "sensors": sensors}
 
     def write_summary(self, status: str, reason: str = "", extra: dict | None = None) -> dict:
         """Rewrite ``summary.json`` (:meth:`FlightLog.write_summary`) with the stages' part."""

@@ -1,12 +1,9 @@
-"""The stages of one control period besides the plant, the sensors and the sequencer.
+"""The stages of one control period besides the plant, the sensing and the sequencer.
 
 Each is a small object with one job (DESIGN.md, "The flow"); :mod:`autopilot.flight.loop`
-composes them, and a fault acts in the stage where it lives
-(:mod:`autopilot.flight.faults`):
+composes them (the sensor and estimator stages are :mod:`autopilot.flight.sensing`'s),
+and a fault acts in the stage where it lives (:mod:`autopilot.flight.faults`):
 
-* :class:`MeasuredState`: the estimator stage of ideal sensors: the measurement is the
-  state estimate (the controller's own checks, :mod:`autopilot.mpc.estimator`, still
-  look at it);
 * :class:`Actuators`: what reaches the plant: the controller's command, a jammed input
   where it is stuck;
 * :class:`GuardedController`: the controller, timed, with an injected solver failure
@@ -21,23 +18,6 @@ import numpy as np
 
 from autopilot.errors import AutopilotError
 from autopilot.states import INPUT_NAMES
-
-
-class MeasuredState:
-    """The estimator stage of ideal sensors: the state estimate is the measurement."""
-
-    def update(self, measurement) -> np.ndarray:
-        """The estimate from this period's measurement (the measurement itself).
-
-        Parameters
-        ----------
-        measurement : (12,) array
-
-        Returns
-        -------
-        (12,) array
-        """
-        return measurement
 
 
 class Actuators:
@@ -129,6 +109,12 @@ class GuardedController:
     def can_fail(self) -> bool:
         """Whether the controller solves QPs that an injected fault can fail."""
         return hasattr(self.controller, "fallback_step")
+
+    def set_wind(self, wind_ned_mps) -> None:
+        """Hand the controller the estimate's wind, if it takes one (``set_wind``)."""
+        set_wind = getattr(self.controller, "set_wind", None)
+        if set_wind is not None:
+            set_wind(wind_ned_mps)
 
     def step(self, x, u_prev, target):
         """One controller step (or its fallback while failing); ``last_ms`` its time.

@@ -26,6 +26,14 @@ from autopilot.mission.targets import (
     JAM_SURFACE_RATE_DPS,
     jam_sideslip_limit_deg,
 )
+from autopilot.sensors.faults import (
+    SENSOR_AXES,
+    SENSOR_UNITS,
+    STATE_SENSOR,
+    SensorFault,
+    from_state_fault,
+    parse_sensor_fault,
+)
 from autopilot.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_USER_UNIT
 from autopilot.yamldoc import fmt, kind, names, show
 
@@ -59,7 +67,11 @@ class Fault:
     state : str or None
         Sensor: the state name (``autopilot.states.STATE_NAMES``, e.g. ``"vt"``).
     mode : str or None
-        Sensor: ``"nan"``, ``"freeze"`` (the value at ``at_s``) or ``"bias"``.
+        Sensor: ``"nan"``, ``"freeze"`` (the value at ``at_s``) or ``"bias"``; with
+        ``sensor:`` also ``"lost"``.
+    sensor_fault : autopilot.sensors.SensorFault or None
+        A fault that names its sensor (``{kind: sensor, sensor: gps, ...}``, SI units);
+        None for the issue-14 form that names a state.
     """
 
     index: int
@@ -71,6 +83,7 @@ class Fault:
     value: float | None = None
     state: str | None = None
     mode: str | None = None
+    sensor_fault: SensorFault | None = None
 
     @property
     def end_s(self) -> float:
@@ -84,8 +97,19 @@ class Fault:
             return f"jam:{input_key(self.input)}={fmt(self.value)}"
         if self.kind == "sensor":
             what = f"bias{self.value:+g}" if self.mode == "bias" else self.mode
-            return f"sensor:{state_key(self.state)}={what}"
+            return f"sensor:{self.measures}={what}"
         return self.kind
+
+    @property
+    def measures(self) -> str:
+        """A sensor fault's reading: the state key (``vt_mps``), or the sensor and its
+        axis (``gps``, ``gyro.r_dps``)."""
+        sf = self.sensor_fault
+        if sf is None:
+            return state_key(self.state)
+        if sf.axis is None:
+            return sf.sensor
+        return f"{sf.sensor}.{_axis_key(sf)}"
 
     def to_dict(self) -> dict:
         """The fault as a file would write it (user keys), for the summary."""
@@ -94,6 +118,10 @@ class Fault:
             out["input"] = input_key(self.input)
         if self.state is not None:
             out["state"] = state_key(self.state)
+        if self.sensor_fault is not None:
+            out["sensor"] = self.sensor_fault.sensor
+            if self.sensor_fault.axis is not None:
+                out["axis"] = _axis_key(self.sensor_fault)
         for key in ("mode", "value", "for_s", "announce_s"):
             if getattr(self, key) is not None:
                 out[key] = getattr(self, key)
@@ -122,10 +150,13 @@ class Fault:
             return (f"at {fmt(self.at_s)} s {input_key(self.input)} jams at "
                     f"{fmt(self.value)}{unit} {until}{told}{then}")
         if self.kind == "sensor":
-            what = {"nan": "reads NaN", "freeze": "freezes at its value"}.get(self.mode)
+            what = {"nan": "reads NaN", "freeze": "freezes at its value",
+                    "lost": "gives no samples"}.get(self.mode)
             if self.mode == "bias":
-                what = f"reads {self.value:+g} {UNIT_WORD[STATE_USER_UNIT[self.state]]} off"
-            return (f"at {fmt(self.at_s)} s the {state_key(self.state)} sensor {what} "
+                unit = (SENSOR_UNITS[self.sensor_fault.sensor] if self.sensor_fault
+                        else UNIT_WORD[STATE_USER_UNIT[self.state]])
+                what = f"reads {self.value:+g} {unit} off"
+            return (f"at {fmt(self.at_s)} s the {self.measures} sensor {what} "
                     f"{until} (not announced)")
         return f"at {fmt(self.at_s)} s every QP of the controller fails {until}"
 
@@ -195,6 +226,8 @@ def _parse_fault(c, raw, kp: str, index: int, longest_s: float) -> Fault:
         c.fail(f"{kp}.kind", f"{show(k) if isinstance(k, str) else kind(k)} is not a fault "
                f"kind; allowed: {names(FAULT_KINDS)}")
     required, optional = _KIND_KEYS[k]
+    if k == "sensor" and "sensor" in raw:
+        required, optional = ("sensor", "mode"), ("axis", "value", "for_s")
     if k == "engine" and "for_s" in raw:
         c.fail(f"{kp}.for_s", "an engine fault lasts to the end (the engine stays "
                f"stopped); allowed keys: {names(_COMMON_KEYS + optional)}")
@@ -219,6 +252,12 @@ def _parse_fault(c, raw, kp: str, index: int, longest_s: float) -> Fault:
         unit = "deg (Stevens-Lewis signs, the c172p's range)" if INPUT_USER_UNIT[
             fields["input"]] else "(the throttle's range)"
         fields["value"] = c.number(raw["value"], f"{kp}.value", lo, hi, unit)
+    if k == "sensor" and "sensor" in raw:   # the form that names its sensor
+        sf = parse_sensor_fault(c, raw, kp)
+        fields.update(mode=sf.mode, sensor_fault=sf, for_s=sf.for_s)
+        if sf.mode == "bias":
+            fields["value"] = float(raw["value"])
+        return Fault(**fields)
     if k == "sensor":
         fields["state"] = n = _pick(c, raw["state"], f"{kp}.state", STATE_KEYS, "a state")
         mode = raw["mode"]
@@ -262,13 +301,14 @@ def _check_together(c, faults) -> None:
         for other in faults[:k]:
             same = (f.kind == other.kind and (
                 (f.kind == "jam" and f.input == other.input)
-                or (f.kind == "sensor" and f.state == other.state)
+                or (f.kind == "sensor" and _same_reading(f, other))
                 or f.kind == "solver"))
             if same and other.end_s > f.at_s + 1e-9:
                 where, what = {"jam": ("input", f"{input_key(f.input or 'thtl')} is "
                                                 "jammed"),
-                               "sensor": ("state", f"the {state_key(f.state or 'vt')} "
-                                                   "sensor has failed")
+                               "sensor": ("sensor" if f.sensor_fault else "state",
+                                          f"the {f.measures if f.kind == 'sensor' else ''} "
+                                          "sensor has failed")
                                }.get(f.kind, ("at_s", "the solver is failing"))
                 c.fail(f"{kp}.{where}", f"{what} already, by faults[{other.index}] until "
                        f"{_until(other)}; allowed: one such fault at a time (this one "
@@ -283,3 +323,55 @@ def _check_together(c, faults) -> None:
 
 def _until(f: Fault) -> str:
     return "the end" if f.for_s is None else f"{fmt(f.end_s)} s"
+
+
+def _axis_key(sf: SensorFault) -> str:
+    """The file's name of a sensor fault's axis (``r_dps``, ``xN_m``)."""
+    return next(k for k, v in SENSOR_AXES[sf.sensor].items() if v == sf.axis)
+
+
+def _reading(f: Fault) -> tuple:
+    """(sensor, axis or None) a sensor fault acts on, for either form."""
+    if f.sensor_fault is not None:
+        return f.sensor_fault.sensor, f.sensor_fault.axis
+    return STATE_SENSOR.get(f.state, (f"state:{f.state}", None))
+
+
+def _same_reading(f: Fault, other: Fault) -> bool:
+    """Whether two sensor faults act on one reading (a sensor, or one axis of it)."""
+    if f.sensor_fault is None and other.sensor_fault is None:
+        return f.state == other.state
+    (s1, a1), (s2, a2) = _reading(f), _reading(other)
+    return s1 == s2 and (a1 is None or a2 is None or a1 == a2)
+
+
+def check_sensor_faults(c, faults, sensors) -> None:
+    """Refuse, with real sensors, an issue-14 sensor fault on a state no sensor measures.
+
+    Parameters
+    ----------
+    c : autopilot.yamldoc.Checker
+    faults : tuple of Fault
+    sensors : autopilot.sensors.SensorConfig
+        With ``ideal`` every state has its sensor and anything goes.
+
+    Raises
+    ------
+    autopilot.errors.AutopilotError
+        One line naming ``faults[i].state`` and the states that have a sensor
+        (:func:`autopilot.sensors.faults.from_state_fault`).
+    """
+    if sensors.ideal:
+        return
+    for f in faults:
+        if f.kind == "sensor" and f.sensor_fault is None:
+            from_state_fault(f, c.shown)
+
+
+def sensor_faults(faults) -> tuple[SensorFault, ...]:
+    """The mission's sensor faults as faults of real sensors (both forms, SI units)."""
+    out = []
+    for f in faults:
+        if f.kind == "sensor":
+            out.append(f.sensor_fault if f.sensor_fault is not None else from_state_fault(f))
+    return tuple(out)

@@ -21,7 +21,7 @@ import numpy as np
 
 from autopilot import limits
 from autopilot.errors import AutopilotError
-from autopilot.mission.faultfile import parse_faults
+from autopilot.mission.faultfile import check_sensor_faults, parse_faults
 from autopilot.mission.keys import (
     INPUT_KEYS,
     RATE_KEYS,
@@ -41,6 +41,7 @@ from autopilot.mission.legs import (
 )
 from autopilot.mission.targets import apply_bounds
 from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
+from autopilot.sensors.config import sensor_setting
 from autopilot.states import (
     INPUT_NAMES,
     INPUT_USER_UNIT,
@@ -93,7 +94,7 @@ MAX_NAME_CHARS = 100
 # ---------------------------------------------------------------------------------
 
 _TOP_REQUIRED = ("mission", "initial", "legs")
-_TOP_OPTIONAL = ("description", "controller", "bounds", "plant", "faults")
+_TOP_OPTIONAL = ("description", "controller", "bounds", "plant", "sensors", "faults")
 _LEG_REQUIRED = ("name", "setpoints", "end")
 _LEG_OPTIONAL = ("q", "r", "typical", "bounds")
 
@@ -107,7 +108,8 @@ def load_mission(path, *, seed: int | None = None,
     path : str or Path
         The mission YAML file.
     seed : int, optional
-        Turbulence seed overriding the file's (the CLI's ``--seed``).
+        The flight's seed (the CLI's ``--seed``): overrides the file's turbulence seed
+        and the sensors' (``sensors.seed``).
     controller_overrides : dict, optional
         Controller settings overriding the file's ``controller:`` section (the CLI's
         ``--set NAME=VALUE``); validated like the file's.
@@ -178,10 +180,13 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
                    "allowed: a name unique within the mission")
         seen[leg.name] = i
     longest_s = float(sum(leg.end.longest_s for leg in legs))
+    sensors, sensor_seed = sensor_setting(data.get("sensors"), shown)
     faults = parse_faults(c, data["faults"], longest_s) if "faults" in data else ()
+    check_sensor_faults(c, faults, sensors)
+    sensor_seed = seed if seed is not None else (sensor_seed or 0)
     return Mission(name=name, path=shown, initial=initial, settings=settings, legs=legs,
                    overrides=overrides, description=description, plant=loading,
-                   faults=faults)
+                   faults=faults, sensors=sensors, sensor_seed=int(sensor_seed))
 
 
 def _parse_plant(c: _Checker, raw) -> PlantLoading:

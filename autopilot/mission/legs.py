@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.mpc.settings import MPCSettings
+from autopilot.sensors.config import REALISTIC, SensorConfig
 from autopilot.states import STATE_NAMES
 
 #: states every leg holds unless it says otherwise, at these set points (SI): beta 0,
@@ -192,6 +193,10 @@ class Mission:
         The plant-only loading (``plant:``; default: the aircraft as it comes).
     faults : tuple of autopilot.mission.faultfile.Fault
         The ``faults:`` list, in time order (default: none).
+    sensors : autopilot.sensors.SensorConfig
+        The sensors the flight has (``sensors:``; default: the realistic preset).
+    sensor_seed : int
+        Seeds the sensors' noise: ``--seed``, else the file's ``sensors.seed``, else 0.
     """
 
     name: str
@@ -203,6 +208,8 @@ class Mission:
     description: str = ""
     plant: PlantLoading = field(default_factory=PlantLoading)
     faults: tuple = ()
+    sensors: SensorConfig = REALISTIC
+    sensor_seed: int = 0
 
     def plant_kwargs(self) -> dict:
         """Keyword arguments for ``JSBSimPlant.reset``: initial condition and loading."""

@@ -5,6 +5,7 @@
 # tests/test_fault_missions.py flies it and the fault-free flight and compares them.
 mission: vt-nan
 description: "Airspeed reads NaN for 5 s as a 90 deg heading change rolls out"
+sensors: ideal   # issue 14's sensors: the controller's own checks find the fault
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
   - name: heading-change

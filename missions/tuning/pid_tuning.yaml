@@ -7,6 +7,7 @@
 # Fixed leg durations, so every candidate gain set is scored over the same windows.
 mission: pid-tuning
 description: "PID tuning: climb 1000->1300 m at 50 m/s, +60 deg heading, 20 deg bank, descent to 1150 m at 42 m/s, -45 deg heading"
+sensors: ideal   # the gains were tuned on the truth (issue 8)
 initial: {h_m: 1000, vt_mps: 50, psi_deg: 0}
 controller: {dt_s: 0.5}
 bounds:                                                 # SPEC section 6

@@ -1,0 +1,201 @@
+"""The sensor and estimator stages of a flight, as the mission's ``sensors:`` asks.
+
+Two pipelines behind one interface (``start``, ``sense``, ``fail``, ``repair``), each
+giving the period's :class:`autopilot.estimation.Estimate` (the state, the wind and
+the estimator's flags), which is all the sequencer and the controller see:
+
+* :class:`IdealSensing` (``sensors: ideal``): the true state through issue 14's
+  :class:`autopilot.sensors.ideal.IdealSensors` (a failed sensor reads NaN, frozen or
+  biased), the measurement taken as the estimate (:class:`MeasuredState`), and the
+  true wind.  It reads nothing per JSBSim step: the flights before issue 22, bit for
+  bit;
+* :class:`RealSensing` (``realistic`` or a mapping): the plant stage records the truth
+  at every JSBSim step (:class:`autopilot.plant.truth.TruthRecorder`), the sensor
+  suite samples it (:class:`autopilot.sensors.SensorSuite`, the sensor faults acting
+  on the samples at their own times) and the EKF estimates
+  (:class:`autopilot.estimation.Estimator`).  The estimator starts aligned: before the
+  clock starts it has seen ``PREROLL_S`` of steady flight at the trimmed state, as a
+  real one has run since before take-off.
+
+The EKF's aerodynamic aid needs the controller's model of the forces; where the
+controller's model is not one it knows, it assumes zero sideslip instead
+(:func:`autopilot.estimation.estimator_for`, the one place that couples the two).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from autopilot.estimation import Estimate, estimator_for
+from autopilot.estimation.layout import N_ERR
+from autopilot.mission.faultfile import sensor_faults
+from autopilot.plant.truth import WIND_PROPS, TruthRecorder
+from autopilot.sensors import SensorSuite, steady_history
+from autopilot.sensors.faults import state_index
+from autopilot.sensors.ideal import IdealSensors
+from autopilot.states import STATE_INDEX, XN, YE, from_user_units
+
+#: seconds of steady flight the EKF sees before the clock starts
+PREROLL_S = 10.0
+_FT_TO_M = 0.3048
+
+
+class MeasuredState:
+    """The estimator stage of ideal sensors: the state estimate is the measurement."""
+
+    def update(self, measurement) -> np.ndarray:
+        """The estimate from this period's measurement (the measurement itself).
+
+        Parameters
+        ----------
+        measurement : (12,) array
+
+        Returns
+        -------
+        (12,) array
+        """
+        return measurement
+
+
+class IdealSensing:
+    """``sensors: ideal``: the true state, issue 14's sensor faults, the true wind.
+
+    Parameters
+    ----------
+    plant : object
+        ``state()``-like plant; its wind is read through ``get`` when it has one.
+    """
+
+    ideal = True
+
+    def __init__(self, plant):
+        self.plant = plant
+        self.sensors = IdealSensors()
+        self.estimator = MeasuredState()
+        self.last_ms = 0.0
+        #: the true wind now (north, east, down, m/s)
+        self.true_wind = np.zeros(3)
+
+    def start(self, truth, u) -> Estimate:
+        """The first estimate (the truth at the start)."""
+        return self.sense(float(self.plant.t_s), truth, u)
+
+    def sense(self, t_s: float, truth, u_applied) -> Estimate:
+        """This period's estimate: the reading of the true state, the true wind."""
+        t0 = time.perf_counter()
+        x = self.estimator.update(self.sensors.read(truth))
+        get = getattr(self.plant, "get", None)
+        wind = (np.array([get(n) * _FT_TO_M for n in WIND_PROPS]) if get is not None
+                else np.zeros(3))
+        self.true_wind = wind
+        self.last_ms = (time.perf_counter() - t0) * 1e3
+        return Estimate(float(t_s), x, wind.copy(), np.zeros(N_ERR))
+
+    def fail(self, fault, truth) -> None:
+        """A sensor fault starts: the states its sensor measures read wrong."""
+        sf = fault.sensor_fault
+        if sf is None:   # issue 14's form: the state itself
+            i = STATE_INDEX[fault.state]
+            bias = None if fault.value is None else float(from_user_units(fault.state,
+                                                                          fault.value))
+            self.sensors.fail(i, fault.mode, bias, truth)
+            return
+        if sf.mode == "lost":
+            return   # the truth has no samples to lose
+        for i in _ideal_states(sf):
+            self.sensors.fail(i, sf.mode, sf.value, truth)
+
+    def repair(self, fault) -> None:
+        """A sensor fault ends."""
+        sf = fault.sensor_fault
+        for i in ([STATE_INDEX[fault.state]] if sf is None else _ideal_states(sf)):
+            self.sensors.repair(i)
+
+
+def _ideal_states(sf) -> list[int]:
+    """The states a real sensor's fault acts on with ideal sensors (none: accel)."""
+    i = state_index(sf)
+    if i is not None:
+        return [i]
+    return [XN, YE] if sf.sensor == "gps" else []
+
+
+class RealSensing:
+    """Real sensors: truth recorder, sensor suite and EKF (module docstring).
+
+    Parameters
+    ----------
+    plant : autopilot.plant.JSBSimPlant
+    mission : autopilot.mission.Mission
+        Its ``sensors``, ``sensor_seed`` and sensor faults.
+    model : object or None
+        The controller's prediction model (for the EKF's aerodynamic aid).
+    """
+
+    ideal = False
+
+    def __init__(self, plant, mission, model=None):
+        self.plant = plant
+        self.recorder = TruthRecorder(plant)
+        self.sensors = SensorSuite(mission.sensors, seed=mission.sensor_seed,
+                                   faults=sensor_faults(mission.faults))
+        self.estimator = estimator_for(mission.sensors, model)
+        self.last_ms = 0.0
+        #: the true wind now (north, east, down, m/s; the trace's last record)
+        self.true_wind = np.zeros(3)
+        self._surfaces_own = not getattr(plant, "can_jam", True)
+
+    def _applied(self, u):
+        """The control held over the period: as sent, or as the plant's own autopilot
+        set the surfaces (a plant that moves them itself)."""
+        return self.plant.controls() if self._surfaces_own else self.plant.commanded()
+
+    def start(self, truth, u) -> Estimate:
+        """Align the estimator on a pre-roll of steady flight; record from now on."""
+        self.sensors.reset()
+        self.estimator.reset()
+        self.recorder.install()
+        first = self.recorder.take()[-1]
+        self.true_wind = np.array(first["wind_ned_mps"], dtype=float)
+        m = self.sensors.observe(steady_history(first, PREROLL_S, self.plant.dt_s))
+        return self.estimator.update(m, self._applied(u))
+
+    def sense(self, t_s: float, truth, u_applied) -> Estimate:
+        """This period's estimate from the period's truth trace."""
+        t0 = time.perf_counter()
+        trace = self.recorder.take()
+        self.true_wind = np.array(trace["wind_ned_mps"][-1], dtype=float)
+        m = self.sensors.observe(trace)
+        est = self.estimator.update(m, self._applied(u_applied))
+        self.last_ms = (time.perf_counter() - t0) * 1e3
+        return est
+
+    def fail(self, fault, truth) -> None:
+        """Nothing to do: the suite applies each fault at its samples' own times."""
+
+    def repair(self, fault) -> None:
+        """Nothing to do (as :meth:`fail`)."""
+
+
+def make_sensing(mission, plant, model=None):
+    """The sensing stages a mission asks for (``mission.sensors``).
+
+    Parameters
+    ----------
+    mission : autopilot.mission.Mission
+    plant : object
+    model : object, optional
+        The controller's model, for the EKF's aid.
+
+    Returns
+    -------
+    IdealSensing or RealSensing
+    """
+    if mission.sensors.ideal:
+        return IdealSensing(plant)
+    return RealSensing(plant, mission, model)
+
+
+__all__ = ["PREROLL_S", "IdealSensing", "MeasuredState", "RealSensing", "make_sensing"]
