@@ -150,7 +150,16 @@ def describe_mission(mission: Mission) -> dict:
     return {"name": mission.name, "path": mission.path, "description": mission.description,
             "initial": dict(vars(mission.initial)), "controller": scalars,
             "overrides": dict(mission.overrides), "longest_s": mission.longest_s,
+            "sensors": _sensors_description(mission),
             "legs": legs, "faults": [f.describe() for f in mission.faults]}
+
+
+def _sensors_description(mission: Mission) -> dict:
+    """The sensors a mission flies with: preset, the figures it changes, the seed."""
+    cfg = mission.sensors
+    return {"preset": cfg.name, "overrides": cfg.overrides(),
+            "seed": None if cfg.ideal else mission.sensor_seed,
+            "offset_free": bool(mission.settings.offset_free)}
 
 
 def _pairs(d: dict, fmt=_g) -> str:
@@ -266,6 +275,13 @@ def format_mission(desc: dict) -> str:
             f"severity {ini['turbulence_severity']}, seed {ini['seed']}")
     lines.append(f"  initial     h_m {_g(ini['h_m'])}, vt_mps {_g(ini['vt_mps'])}, psi_deg "
                  f"{_g(ini['psi_deg'])}; wind_ned_mps [{wind}]; turbulence {turb}")
+    sen = desc.get("sensors")
+    if sen:
+        what = ("ideal (the truth)" if sen["preset"] == "ideal" else
+                f"{sen['preset']}" + (f" ({_pairs(sen['overrides'])})" if sen["overrides"]
+                                      else "") + f", noise seed {sen['seed']}")
+        lines.append(f"  sensors     {what}; offset-free "
+                     f"{'on' if sen['offset_free'] else 'off'}")
     shown = ("dt_s", "hp", "hc", "max_iter", "engine_lag_s", "line_search", "qp_form",
              "time_budget_ms")
     lines.append("  controller  " + _pairs({k: c[k] for k in shown}, _setting_text)

@@ -166,7 +166,8 @@ def _configure_fly(p: argparse.ArgumentParser) -> None:
                    "(default runs/<mission>-<timestamp>/); must not hold a flight already")
     p.add_argument("--no-plots", action="store_true", help="don't draw plots at the end")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
-    p.add_argument("--seed", type=int, metavar="N", help="turbulence seed (overrides the file)")
+    p.add_argument("--seed", type=int, metavar="N", help="seed of the turbulence and of the "
+                   "sensors' noise (overrides the file's)")
     p.add_argument("--plant-log", action="store_true",
                    help="also write JSBSim's own CSV at full rate (DIR/plant.csv)")
     p.add_argument("--flightgear", nargs="?", const="localhost:5550", metavar="HOST:PORT",

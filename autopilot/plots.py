@@ -7,6 +7,9 @@ sideslip, MPC step time and iterations (:func:`run_figures` builds them).
 
 What each figure shows (issue 19):
 
+- the true state solid and, with real sensors, the estimate the controller flew on
+  beside it (``est_`` columns); ``estimation.png`` draws the estimate's errors, the
+  true and the estimated wind, and the offset-free controller's disturbances;
 - the set points dashed: the log's set-point columns, i.e. the target the
   controller was given at each step (after an engine failure the glide's: the
   altitude free, the airspeed at best glide), with gaps where it left a state free;
@@ -38,14 +41,16 @@ from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
 from matplotlib.transforms import blended_transform_factory  # noqa: E402
 
 from autopilot.errors import AutopilotError  # noqa: E402
-from autopilot.flightlog import BASE_COLUMNS, read_run_log  # noqa: E402
+from autopilot.flightlog import BASE_COLUMNS, STATE_COLUMNS, read_run_log  # noqa: E402
 from autopilot.states import wrap_180  # noqa: E402
 
 PLOT_FILES = ("altitude_airspeed.png", "ground_track.png", "controls.png",
-              "attitude.png", "mpc.png")
+              "attitude.png", "mpc.png", "estimation.png")
 _SP_STYLE = {"color": "tab:red", "linestyle": "--", "linewidth": 1.2,
              "drawstyle": "steps-post", "label": "set point (target flown)"}
 _BOUND_STYLE = {"color": "0.4", "linestyle": ":", "linewidth": 1.0}
+_EST_STYLE = {"color": "tab:orange", "linewidth": 0.9, "alpha": 0.9,
+              "label": "estimate (what the controller flew on)"}
 
 
 def load_run(run_dir: Path):
@@ -282,9 +287,26 @@ def _leg_lines(ax, data):
         ax.axvline(data["t_s"][k], color="0.6", linestyle=":", linewidth=1.0)
 
 
+def _estimate_of(data, col, y=None):
+    """The estimate's series of a state column, when it differs from the truth's."""
+    est = data.get(f"est_{col}")
+    if est is None or not np.any(np.isfinite(est)):
+        return None
+    truth = data[col]
+    if np.array_equal(est, truth, equal_nan=True):
+        return None     # ideal sensors: the estimate is the truth
+    if y is not None:   # the heading drawn continuous: the estimate on the same branch
+        est = y + wrap_180(est - truth)
+    return est
+
+
 def _series(ax, data, col, label, sp_col=None, y=None, sp=None):
     t = data["t_s"]
-    ax.plot(t, data[col] if y is None else y, color="tab:blue", linewidth=1.4, label=label)
+    ax.plot(t, data[col] if y is None else y, color="tab:blue", linewidth=1.4,
+            label=label + (" (true)" if f"est_{col}" in data else ""))
+    est = _estimate_of(data, col, y) if col in STATE_COLUMNS else None
+    if est is not None:
+        ax.plot(t, est, **_EST_STYLE)
     if sp_col and sp_col in data and np.any(np.isfinite(data[sp_col])):
         ax.plot(t, data[sp_col] if sp is None else sp, **_SP_STYLE)
     _leg_lines(ax, data)
@@ -402,9 +424,54 @@ def _fig_mpc(data, summary):
     return _time_figure(summary, axes, "INL-MPC step time and iterations")
 
 
+def _fig_estimation(data, summary):
+    """The estimate against the truth: its errors, the wind, the disturbances."""
+    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    t = data["t_s"]
+    have = all(f"est_{c}" in data for c in STATE_COLUMNS)
+    for col, colour in (("alpha_deg", "tab:blue"), ("beta_deg", "tab:green"),
+                        ("phi_deg", "tab:purple"), ("theta_deg", "tab:brown"),
+                        ("psi_deg", "tab:red")):
+        if have:
+            e = data[f"est_{col}"] - data[col]
+            axes[0].plot(t, wrap_180(e) if col == "psi_deg" else e, color=colour,
+                         linewidth=1.0, label=col[:-4])
+    axes[0].set_ylabel("estimate - truth [deg]")
+    for col, colour, label in (("vt_mps", "tab:blue", "vt [m/s]"), ("h_m", "tab:red", "h [m]")):
+        if have:
+            axes[1].plot(t, data[f"est_{col}"] - data[col], color=colour, linewidth=1.0,
+                         label=label)
+    axes[1].set_ylabel("estimate - truth\n[m/s], [m]")
+    for k, (col, colour) in enumerate((("wind_n_mps", "tab:blue"), ("wind_e_mps", "tab:green"))):
+        if col in data and f"est_{col}" in data:
+            axes[2].plot(t, data[col], color=colour, linewidth=1.0, alpha=0.6,
+                         label=f"wind {'NE'[k]} (true)")
+            axes[2].plot(t, data[f"est_{col}"], color=colour, linewidth=1.4, linestyle="--",
+                         label=f"wind {'NE'[k]} (estimate)")
+    axes[2].set_ylabel("wind [m/s]")
+    for col, colour in (("dist_vt_mps2", "tab:blue"), ("dist_alpha_dps", "tab:green"),
+                        ("dist_h_mps", "tab:red")):
+        if col in data and np.any(np.isfinite(data[col])):
+            axes[3].plot(t, data[col], color=colour, linewidth=1.0, label=col[5:])
+    if "dist_q_dps2" in data and np.any(np.isfinite(data["dist_q_dps2"])):
+        twin = axes[3].twinx()
+        twin.plot(t, data["dist_q_dps2"], color="tab:purple", linewidth=1.0, label="q_dps2")
+        twin.set_ylabel("q disturbance [deg/s^2]", color="tab:purple")
+    axes[3].set_ylabel("disturbances\n(offset-free)")
+    for ax in axes:
+        _leg_lines(ax, data)
+        ax.grid(True, alpha=0.3)
+        if ax is not axes[0] and ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="best", fontsize=7)
+    if not have:
+        axes[0].text(0.5, 0.5, "no estimate in this log", transform=axes[0].transAxes,
+                     ha="center")
+    return _time_figure(summary, axes, "estimate against truth")
+
+
 #: the builder of each figure, by file name
 _FIGURES = dict(zip(PLOT_FILES, (_fig_altitude_airspeed, _fig_ground_track, _fig_controls,
-                                 _fig_attitude, _fig_mpc), strict=True))
+                                 _fig_attitude, _fig_mpc, _fig_estimation), strict=True))
 
 
 def run_figures(data: dict, summary: dict) -> dict:

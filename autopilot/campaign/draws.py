@@ -16,10 +16,15 @@ import yaml
 
 from autopilot.campaign.paths import path_text, write_at
 from autopilot.campaign.spec import MAX_TURBULENCE_SEED, Campaign, Dispersion
+from autopilot.sensors.config import MAX_SEED as _MAX_SENSOR_SEED
 from autopilot.errors import AutopilotError
 from autopilot.mission import parse_mission
 from autopilot.yamldoc import SignedNumber, parse_yaml
 from autopilot.yamldoc import fmt as _fmt
+
+
+#: the sensor seeds a run draws from (those a mission accepts)
+SENSOR_SEEDS = _MAX_SENSOR_SEED + 1
 
 
 @dataclass
@@ -116,7 +121,24 @@ def draw(campaign: Campaign, run: int) -> tuple[dict, dict]:
     for d in campaign.dispersions:
         for loc in d.locations:
             write_at(doc, loc, copy.deepcopy(written[d.path]))
+    seed_sensors(doc, campaign.seed, run)
     return doc, {col: values[col] for col in campaign.dispersion_columns}
+
+
+def seed_sensors(doc: dict, seed: int, run: int) -> None:
+    """Give run ``run``'s real sensors a noise seed of their own, in its mission.
+
+    Drawn from ``SeedSequence([seed, run, 1])`` (a stream apart from the dispersions',
+    whose draws stay as they were), written as ``sensors: {seed: N}`` (merged into a
+    mapping of figures), so ``autopilot fly runs/<k>/mission.yaml`` flies run k's
+    noise.  Ideal sensors, or a mission that seeds its sensors itself, stay as they are.
+    """
+    sensors = doc.get("sensors")
+    if sensors == "ideal" or (isinstance(sensors, dict) and "seed" in sensors):
+        return
+    rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(run), 1]))
+    drawn = int(rng.integers(0, SENSOR_SEEDS))
+    doc["sensors"] = {**(sensors if isinstance(sensors, dict) else {}), "seed": drawn}
 
 
 def _plain(obj, key=None, parent=None):

@@ -29,7 +29,7 @@ import math
 from dataclasses import dataclass
 
 from autopilot.errors import AutopilotError
-from autopilot.states import STATE_INDEX, from_user_units
+from autopilot.states import STATE_INDEX, STATE_USER_UNIT, from_user_units
 from autopilot.yamldoc import Checker, fmt, kind, names, show
 
 #: the sensors a fault can name, with the unit of a bias in a file and the modes
@@ -117,7 +117,8 @@ def from_state_fault(fault, shown: str = "mission") -> SensorFault:
                                                     ("h", "m"), ("p", "dps"), ("q", "dps"),
                                                     ("r", "dps"), ("xN", "m"), ("yE", "m")))
         raise AutopilotError(
-            f"{shown}: faults[{fault.index}].state: {fault.state} has no sensor of its own "
+            f"{shown}: faults[{fault.index}].state: {fault.state}_"
+            f"{STATE_USER_UNIT[fault.state]} has no sensor of its own "
             "with real sensors (the estimator computes it); allowed: " + allowed
             + ", or name the sensor (sensor: gps|pitot|baro|mag|gyro|accel)")
     sensor, axis = STATE_SENSOR[fault.state]

@@ -1,0 +1,8 @@
+# expect: sensors: 'realistc' is not a preset; allowed: ideal, realistic or a mapping
+mission: bad
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: a
+    setpoints: {h_m: 1000}
+    end: {duration_s: 60}
+sensors: realistc
