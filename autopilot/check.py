@@ -275,6 +275,11 @@ def format_mission(desc: dict) -> str:
             f"severity {ini['turbulence_severity']}, seed {ini['seed']}")
     lines.append(f"  initial     h_m {_g(ini['h_m'])}, vt_mps {_g(ini['vt_mps'])}, psi_deg "
                  f"{_g(ini['psi_deg'])}; wind_ned_mps [{wind}]; turbulence {turb}")
+    shown = ("dt_s", "hp", "hc", "max_iter", "engine_lag_s", "line_search", "qp_form",
+             "time_budget_ms")
+    lines.append("  controller  " + _pairs({k: c[k] for k in shown}, _setting_text)
+                 + "; set in the file: "
+                 + (_pairs(desc["overrides"], _setting_text) or "nothing"))
     sen = desc.get("sensors")
     if sen:
         what = ("ideal (the truth)" if sen["preset"] == "ideal" else
@@ -282,11 +287,6 @@ def format_mission(desc: dict) -> str:
                                       else "") + f", noise seed {sen['seed']}")
         lines.append(f"  sensors     {what}; offset-free "
                      f"{'on' if sen['offset_free'] else 'off'}")
-    shown = ("dt_s", "hp", "hc", "max_iter", "engine_lag_s", "line_search", "qp_form",
-             "time_budget_ms")
-    lines.append("  controller  " + _pairs({k: c[k] for k in shown}, _setting_text)
-                 + "; set in the file: "
-                 + (_pairs(desc["overrides"], _setting_text) or "nothing"))
     for k, leg in enumerate(desc["legs"]):
         b = leg["bounds"]
         lines += [

@@ -138,6 +138,10 @@ def _setpoint_checks(add, log, rows, sp, f) -> None:
     if "psi" in sp:
         err = wrap_180(log["psi_deg"][rows] - sp["psi"])
         err = np.degrees(np.unwrap(np.radians(err)))
+        # continuous, on the branch where the leg ends: a 180 deg change starts at
+        # +-180 and the side it unwraps from is a coin toss (the estimated heading the
+        # set point was taken from against the true one the log holds)
+        err -= 360.0 * np.round(err[-1] / 360.0)
         change = abs(err[0])
         if change > 2.0:
             allowed = change / f["heading_rate_dps"] + f["heading_extra_s"]

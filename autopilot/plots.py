@@ -302,8 +302,7 @@ def _estimate_of(data, col, y=None):
 
 def _series(ax, data, col, label, sp_col=None, y=None, sp=None):
     t = data["t_s"]
-    ax.plot(t, data[col] if y is None else y, color="tab:blue", linewidth=1.4,
-            label=label + (" (true)" if f"est_{col}" in data else ""))
+    ax.plot(t, data[col] if y is None else y, color="tab:blue", linewidth=1.4, label=label)
     est = _estimate_of(data, col, y) if col in STATE_COLUMNS else None
     if est is not None:
         ax.plot(t, est, **_EST_STYLE)
@@ -426,7 +425,7 @@ def _fig_mpc(data, summary):
 
 def _fig_estimation(data, summary):
     """The estimate against the truth: its errors, the wind, the disturbances."""
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
     t = data["t_s"]
     have = all(f"est_{c}" in data for c in STATE_COLUMNS)
     for col, colour in (("alpha_deg", "tab:blue"), ("beta_deg", "tab:green"),
@@ -453,11 +452,12 @@ def _fig_estimation(data, summary):
                         ("dist_h_mps", "tab:red")):
         if col in data and np.any(np.isfinite(data[col])):
             axes[3].plot(t, data[col], color=colour, linewidth=1.0, label=col[5:])
-    if "dist_q_dps2" in data and np.any(np.isfinite(data["dist_q_dps2"])):
-        twin = axes[3].twinx()
-        twin.plot(t, data["dist_q_dps2"], color="tab:purple", linewidth=1.0, label="q_dps2")
-        twin.set_ylabel("q disturbance [deg/s^2]", color="tab:purple")
-    axes[3].set_ylabel("disturbances\n(offset-free)")
+    for col, colour in (("dist_p_dps2", "tab:orange"), ("dist_q_dps2", "tab:purple"),
+                        ("dist_r_dps2", "tab:brown")):
+        if col in data and np.any(np.isfinite(data[col])):
+            axes[4].plot(t, data[col], color=colour, linewidth=1.0, label=col[5:])
+    axes[3].set_ylabel("disturbances\n[m/s^2], [deg/s], [m/s]")
+    axes[4].set_ylabel("disturbances\n[deg/s^2]")
     for ax in axes:
         _leg_lines(ax, data)
         ax.grid(True, alpha=0.3)

@@ -174,6 +174,7 @@ SHORT_MISSION = """\
 mission: duel-short
 description: "test: +30 deg heading change, then a 15 deg bank"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+sensors: ideal   # the gains' limit cycle, not the sensors' noise (which flips du too)
 controller: {bank_limit_deg: 0}   # the PID banks to 30 deg: no soft bank bound to judge
 legs:
   - name: heading-30

@@ -128,6 +128,7 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert out[0] == f"{path}: valid mission 'custom', 2 legs, at most 70.2 s"
     assert "turbulence severity 2, seed 5" in out[1]
     assert out[2].endswith("set in the file: hp 30, hc 25, engine_lag_s 0")
+    assert out[3] == "  sensors     realistic, noise seed 0; offset-free on"   # the defaults
     assert "    set points  vt_mps 50, beta_deg 0, psi_deg -30 (from the heading at the " \
            "leg's start), h_m 1200" in out
     assert "    ends        after 10.2 s (flown: 10.5 s, whole control periods)" in out

@@ -10,6 +10,7 @@ import pytest
 from autopilot import cli, flight
 from autopilot.flightlog import read_log
 from autopilot.mpc.settings import StepDiagnostics
+from autopilot.plots import PLOT_FILES
 
 TINY = """
 mission: tiny
@@ -150,7 +151,7 @@ def test_plant_health_end_exits_3_and_keeps_log(tmp_path, capsys, monkeypatch):
     assert s["legs"][0]["ended_by"] == "plant_health"
     log = read_log(run / "flight.csv")
     assert 2 <= log["t_s"].size < 240 and log["h_m"][-1] < 60.0
-    assert len(list((run / "plots").glob("*.png"))) == 5
+    assert len(list((run / "plots").glob("*.png"))) == len(PLOT_FILES)
 
 
 def test_plant_log_writes_jsbsim_csv_at_full_rate(tiny, tmp_path):

@@ -92,8 +92,9 @@ def test_the_paper_settings_differ_from_the_defaults_only_where_documented():
               if not np.array_equal(np.asarray(getattr(paper, f)),
                                     np.asarray(getattr(default, f)))}
     assert differ == {"tol", "x_typ", "r_default", "bank_limit_deg", "throttle_floor",
-                      "air_data_gain", "speed_guard_mps"}
+                      "air_data_gain", "speed_guard_mps", "offset_free"}
     assert paper.tol == 0.01 and paper.bank_limit_deg == 0 and paper.air_data_gain == 1
+    assert default.offset_free and not paper.offset_free   # issue 22
     assert paper.x_typ[STATE_INDEX["h"]] == 100.0 and paper.x_typ[STATE_INDEX["vt"]] == 5.0
     assert np.all(paper.r_default == 0.1)
 

@@ -4,7 +4,9 @@ Each flight is a separate ``autopilot fly`` process (the installed console scrip
 nothing is shared but the files: JSBSim, its turbulence generator, the model and OSQP
 all start from scratch. ``flight.csv`` must be identical apart from ``mpc_ms``, the
 controller's wall time. A third flight with another seed must differ, so the
-turbulence is really on and the comparison can fail.
+turbulence is really on and the comparison can fail; a fourth with the same
+turbulence but another sensor seed (``sensors: {seed: N}``) too: the flight flies on
+its realistic sensors (issue 22), and their noise comes from the seed alone.
 """
 
 import csv
@@ -57,12 +59,16 @@ def _rows(run: Path):
 def test_same_seed_in_two_processes_flies_the_same_flight(tmp_path):
     mission = tmp_path / "determinism.yaml"
     mission.write_text(MISSION)
-    runs = {name: tmp_path / name for name in ("first", "second", "other_seed")}
+    noise = tmp_path / "other-noise.yaml"
+    noise.write_text(MISSION + "sensors: {seed: 3}\n")
+    runs = {name: tmp_path / name for name in ("first", "second", "other_seed", "noise")}
     procs = [_fly(mission, runs["first"]), _fly(mission, runs["second"])]
     procs.append(_fly(mission, runs["other_seed"], "--seed", "12"))
     for p in procs:
         out, err = p.communicate(timeout=300)
         assert p.returncode == 0, err
+    p = _fly(noise, runs["noise"])
+    assert p.communicate(timeout=300) and p.returncode == 0
 
     first, second, other = (_rows(runs[n]) for n in ("first", "second", "other_seed"))
     assert len(first) == 72  # 36 s at dT 0.5 s: rows at t = 0, 0.5, .., 35.5
@@ -74,3 +80,8 @@ def test_same_seed_in_two_processes_flies_the_same_flight(tmp_path):
     assert len(other) == len(first)
     differs = [i for i, (a, b) in enumerate(zip(first, other, strict=True)) if a["h_m"] != b["h_m"]]
     assert len(differs) > len(first) // 2
+    # the sensors are in the loop: their estimate is logged, and other noise (same
+    # gusts) is another flight
+    assert first[0]["est_h_m"] != "" and first[5]["est_h_m"] != first[5]["h_m"]
+    noisy = _rows(runs["noise"])
+    assert sum(a["h_m"] != b["h_m"] for a, b in zip(first, noisy, strict=True)) > len(first) // 2

@@ -81,6 +81,7 @@ def test_a_soft_bank_bound_limits_the_heading_change(tmp_path):
 
 WIND_START = """
 mission: wind-start
+sensors: ideal   # the plant's trim in a wind, not the sensors' noise
 initial: {{h_m: 1200, vt_mps: 45, psi_deg: 30, wind_ned_mps: [{n}, {e}, 0]}}
 legs:
   - name: hold

@@ -10,7 +10,13 @@ import numpy as np
 import pytest
 
 from autopilot.model import C172Model
-from autopilot.mpc.estimator import JUMP_LIMIT, MAX_SUSPECT, StateEstimator
+from autopilot.mpc.estimator import (
+    CALM_GUSTS_MPS,
+    GUSTY_MPS,
+    JUMP_LIMIT,
+    MAX_SUSPECT,
+    StateEstimator,
+)
 from autopilot.states import BETA, PHI, PSI, STATE_NAMES, VT, H
 
 MODEL = C172Model()
@@ -93,15 +99,32 @@ def test_blind_for_at_most_max_blind_s_then_the_measurement_again():
     assert flagged[:4] == [True] * 4 and flagged[4] is False
 
 
-def test_air_data_are_blended_with_the_prediction():
+def test_air_data_are_blended_with_the_prediction_in_gusts_only():
+    """In calm air the measurement is used as it is (blending a state estimator's
+    noise only delays the state); once the innovations move like gusts (their RMS
+    change past GUSTY_MPS) the air data are blended with gain ``air_data_gain``."""
     est, x, u = _estimator(air_data_gain=0.3)
     pred = _predict(x, u)
     meas = pred.copy()
-    meas[VT] += 1.0                              # a gust: 1 m/s the model did not see
-    meas[H] += 0.5                               # not air data: used as measured
+    meas[VT] += 0.01                             # calm: the model's own mismatch
     got = est.update(meas, u)
-    assert got[VT] == pytest.approx(pred[VT] + 0.3, abs=1e-12)
+    assert got[VT] == meas[VT] and est.blend_gain()[VT] == 1.0
+    for k in range(30):                          # gusts of +-1 m/s, period to period
+        est.accept(got)
+        pred = _predict(got, u)
+        meas = pred.copy()
+        meas[VT] += 1.0 if k % 2 else -1.0
+        meas[H] += 0.5                           # not air data: used as measured
+        got = est.update(meas, u)
+    assert est.gusts[VT] > GUSTY_MPS
+    assert got[VT] == pytest.approx(pred[VT] + 0.3 * (meas[VT] - pred[VT]), abs=1e-12)
     assert got[H] == meas[H] and est.flags == {}
+    # between calm and gusty the gain goes from 1 to the setting
+    est._innov_ms[VT] = 2.0 * (0.5 * (CALM_GUSTS_MPS + GUSTY_MPS)) ** 2
+    assert est.blend_gain()[VT] == pytest.approx(0.65)
+    paper, _, _ = _estimator(air_data_gain=1.0)
+    paper._innov_ms[VT] = 10.0
+    assert np.all(paper.blend_gain() == 1.0)     # the paper's: never blended
 
 
 def test_many_suspects_at_once_mean_the_estimate_is_off_not_the_sensors():

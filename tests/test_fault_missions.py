@@ -88,7 +88,8 @@ def test_engine_failure_events_and_the_glide_target(engine):
     (start,), (told,), (target,) = (engine.events(k) for k in ("start", "announce",
                                                                 "target"))
     assert start["t_s"] == 10.0 and told["t_s"] == 11.0 and target["t_s"] == 11.0
-    assert told["reaction"] == "model without engine thrust; throttle fixed at 0"
+    assert told["reaction"] == ("model without engine thrust; throttle fixed at 0; "
+                                "disturbances learnt again")
     glide = engine.summary["glide"]
     assert glide["from_s"] == 11.0 and glide["vt_mps"] == BEST_GLIDE_VT_MPS
     assert engine.summary["legs"][0]["target"] == "leg, then glide from 11 s"
@@ -99,12 +100,12 @@ def test_engine_failure_events_and_the_glide_target(engine):
 def test_engine_out_glides_wings_level_on_the_heading(engine):
     after = engine.t >= engine.mission.faults[0].at_s
     psi_told = engine.summary["glide"]["psi_deg"]
-    # floors about 2x the measured figures (python tools/fault_figures.py: 0.83 deg,
-    # 0.28 deg, 0.0015 m/s); issue 14's floors were 5 deg, 3 deg and 3 m/s
+    # floors about 2x the measured figures (python tools/fault_figures.py: 0.80 deg,
+    # 0.31 deg, 0.004 m/s); issue 14's floors were 5 deg, 3 deg and 3 m/s
     assert np.max(np.abs(engine["phi_deg"][after])) <= 1.7
     assert np.max(np.abs(wrap_180(engine["psi_deg"][after] - psi_told))) <= 0.6
     late = engine.t >= engine.mission.faults[0].at_s + 20.0
-    assert np.max(np.abs(engine["vt_mps"][late] - BEST_GLIDE_VT_MPS)) <= 0.005
+    assert np.max(np.abs(engine["vt_mps"][late] - BEST_GLIDE_VT_MPS)) <= 0.008
     assert np.max(engine["alpha_deg"][after]) <= ALPHA_CLMAX_DEG - STALL_MARGIN_DEG
     assert engine.summary["fallbacks"]["total"] == 0
 
@@ -170,7 +171,7 @@ def test_aileron_jam_heading_change_within_2_deg_by_60_s(aileron):
     leg = aileron.summary["legs"][1]
     sel = aileron.t >= leg["t_start_s"]
     err = wrap_180(aileron["psi_deg"][sel] - 90.0)
-    # measured 32 s, 17.4 deg, 17.7 m (tools/fault_figures.py); issue 14: 90 s, 35, 30
+    # measured 33 s, 17.2 deg, 7.1 m (tools/fault_figures.py); issue 14: 90 s, 35, 30
     assert settled_from(aileron.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
     assert np.max(np.abs(aileron["phi_deg"])) <= 30.0
     assert np.max(np.abs(aileron["h_m"] - 1000.0)) <= 30.0
@@ -191,7 +192,7 @@ def test_rudder_jam_heading_change_within_2_deg_by_60_s(rudder):
     leg = rudder.summary["legs"][1]
     sel = rudder.t >= leg["t_start_s"]
     err = wrap_180(rudder["psi_deg"][sel] - 90.0)
-    # measured 42.5 s (tools/fault_figures.py); issue 14: 60 s
+    # measured 46.5 s (tools/fault_figures.py); issue 14: 60 s
     assert settled_from(rudder.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
     assert np.all(rudder["dr_deg"][rudder.t >= 5.0] == 5.0)
     assert rudder.summary["fallbacks"]["total"] == 0
@@ -230,8 +231,8 @@ def test_the_sensor_and_solver_missions_differ_only_in_their_fault():
 
 def test_vt_nan_flies_on_the_prediction_as_without_the_fault(vt_nan, fault_free):
     dh, dpsi = _compare(vt_nan, fault_free)
-    # measured 0.010 m and 0.0011 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
-    assert dh <= 0.025 and dpsi <= 0.003
+    # measured 0.021 m and 0.0088 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
+    assert dh <= 0.045 and dpsi <= 0.018
     flagged = vt_nan.t[vt_nan["sensor"] == "vt:nan"]
     np.testing.assert_allclose(flagged, np.arange(14.0, 19.0, 0.5))  # exactly the fault
     assert set(vt_nan["sensor"][(vt_nan.t < 14.0) | (vt_nan.t >= 19.0)]) == {""}
@@ -243,8 +244,8 @@ def test_vt_nan_flies_on_the_prediction_as_without_the_fault(vt_nan, fault_free)
 
 def test_psi_freeze_flies_on_the_prediction_as_without_the_fault(psi_freeze, fault_free):
     dh, dpsi = _compare(psi_freeze, fault_free)
-    # measured 0.00084 m and 0.013 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
-    assert dh <= 0.002 and dpsi <= 0.03
+    # measured 0.0026 m and 0.024 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
+    assert dh <= 0.0055 and dpsi <= 0.05
     during = (psi_freeze.t >= 14.0) & (psi_freeze.t < 19.0)
     assert np.ptp(psi_freeze["psi_deg"][during]) > 20.0  # rolling out meanwhile
     flags = psi_freeze["sensor"]
@@ -277,8 +278,8 @@ def test_solver_fault_flags_fallbacks_on_its_steps_only(solver):
 
 def test_solver_fault_back_to_normal_tracking_within_10_s(solver, fault_free):
     later = solver.t >= 17.0 + 10.0
-    # measured 0.0046 m and 0.0037 deg (tools/fault_figures.py); issue 14: 1 m, 0.5 deg
-    assert np.max(np.abs(solver["h_m"][later] - fault_free["h_m"][later])) <= 0.01
+    # measured 0.012 m and 0.0045 deg (tools/fault_figures.py); issue 14: 1 m, 0.5 deg
+    assert np.max(np.abs(solver["h_m"][later] - fault_free["h_m"][later])) <= 0.025
     assert np.max(np.abs(wrap_180(solver["psi_deg"][later]
-                                   - fault_free["psi_deg"][later]))) <= 0.008
+                                   - fault_free["psi_deg"][later]))) <= 0.009
     assert set(solver["qp_status"][solver.t >= 17.0]) == {"solved"}

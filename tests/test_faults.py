@@ -40,9 +40,12 @@ legs:
 """
 
 
-def _mission(faults, base=BASE):
+def _mission(faults, base=BASE, sensors="ideal"):
+    """The base mission with these faults, on issue 14's ideal sensors (the state
+    form of a sensor fault acts on the state itself)."""
     doc = yaml.safe_load(base)
     doc["faults"] = faults
+    doc.setdefault("sensors", sensors)
     return parse_mission(doc, "m.yaml")
 
 
@@ -114,8 +117,9 @@ def test_schedule_rounds_to_control_steps_and_orders_end_start_announce():
                      (2.0, "start", 1), (2.0, "announce", 0), (3.0, "end", 1),
                      (3.0, "start", 2), (4.0, "end", 2)]
     reactions = [e.get("reaction") for e in flight.events.items if e["kind"] == "announce"]
-    assert reactions[0].startswith("da fixed at 3 in the plan; sideslip free")
-    assert reactions[1] == "da free again"
+    assert reactions[0].startswith("da fixed at 3 in the plan; disturbances learnt again; "
+                                   "sideslip free")
+    assert reactions[1] == "da free again; disturbances learnt again"
 
 
 def test_a_controller_without_announce_is_not_told(tmp_path):

@@ -14,6 +14,7 @@ import pytest
 
 from autopilot.flight import fly
 from autopilot.flightlog import BASE_COLUMNS, overshoot, read_log
+from autopilot.flightlog_estimate import ESTIMATE_COLUMNS
 from autopilot.mission import load_mission
 from autopilot.plots import PLOT_FILES
 
@@ -58,7 +59,10 @@ def test_csv_has_the_issue_columns_and_one_row_per_step(short_run):
         header = next(csv.reader(f))
     assert tuple(header[:len(BASE_COLUMNS)]) == BASE_COLUMNS
     assert header[len(BASE_COLUMNS):] == ["fault", "sensor", "vt_sp_mps", "beta_sp_deg",
-                                          "phi_sp_deg", "psi_sp_deg", "h_sp_m"]
+                                          "phi_sp_deg", "psi_sp_deg", "h_sp_m",
+                                          *ESTIMATE_COLUMNS]
+    assert ESTIMATE_COLUMNS[:3] == ("est_vt_mps", "est_alpha_deg", "est_beta_deg")
+    assert ESTIMATE_COLUMNS[-1] == "dist_h_mps"
     log = read_log(run / "flight.csv")
     assert set(log["fault"]) == {""} and set(log["sensor"]) == {""}  # no fault, calm air
     np.testing.assert_allclose(log["t_s"], np.arange(40) * 0.5)
@@ -79,8 +83,11 @@ def test_row_values_are_in_user_units(short_run):
     # on leg 0 (empty cells on leg 1)
     assert np.all(log["h_sp_m"] == 1100.0)
     assert np.all(np.isnan(log["phi_sp_deg"][24:])) and np.all(log["phi_sp_deg"][:24] == 0)
-    psi_start = log["psi_deg"][24]
+    # relative to the heading the sequencer knew then: the estimate (realistic
+    # sensors: within a fraction of a degree of the truth)
+    psi_start = log["est_psi_deg"][24]
     assert log["psi_sp_deg"][24] == pytest.approx((psi_start + 30.0) % 360.0, abs=1e-6)
+    assert abs(log["est_psi_deg"][24] - log["psi_deg"][24]) < 0.5
 
 
 def test_summary_metrics_per_leg(short_run):

@@ -90,7 +90,7 @@ def test_heading_is_drawn_without_a_jump_over_180_deg(figures):
 def test_the_fault_is_marked_on_every_time_axis(figures):
     _, _, figs = figures
     axes = _time_axes(figs)
-    assert len(axes) == 2 + 4 + 4 + 2
+    assert len(axes) == 2 + 4 + 4 + 2 + 5
     for ax in axes:
         xs = {float(ln.get_xdata()[0]) for ln in ax.get_lines() if ln.get_gid() == EVENT_GID}
         assert {FAULT_S, TOLD_S} <= xs, ax.get_ylabel()

@@ -97,7 +97,7 @@ def test_issue_14_faults_map_onto_the_sensors():
     with pytest.raises(AutopilotError) as exc:
         from_state_fault(Fault(4, "sensor", 1.0, state="alpha", mode="nan"), "m.yaml")
     msg = str(exc.value)
-    assert msg.startswith("m.yaml: faults[4].state: alpha has no sensor of its own")
+    assert msg.startswith("m.yaml: faults[4].state: alpha_deg has no sensor of its own")
     assert "allowed: vt_mps, psi_deg, h_m" in msg and "\n" not in msg
 
 

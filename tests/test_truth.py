@@ -113,3 +113,33 @@ def test_steady_history_flies_back_along_the_ground_velocity():
     assert hist["x"][0, YE] == pytest.approx(rec["x"][YE] - 2.0 * v[1])
     assert hist["x"][0, H] == pytest.approx(rec["x"][H] + 2.0 * v[2])
     assert np.all(hist["f_body_mps2"] == rec["f_body_mps2"])
+
+
+def test_the_plant_stages_recorder_gives_read_truths_records(manoeuvre):
+    """The flight's recorder (a step hook reading property nodes, converted in bulk)
+    against the reference reader, record for record, in a manoeuvre in a wind; and the
+    hook is off again after a traced period (the ideal path reads nothing more)."""
+    plant, _ = manoeuvre
+    from autopilot.plant.truth import TruthRecorder
+
+    rec = TruthRecorder(plant)
+    rec.install()
+    ref = [read_truth(plant)]
+    for _ in range(30):
+        plant.advance(plant.dt_s)
+        ref.append(read_truth(plant))
+    got = rec.take()
+    rec.uninstall()
+    assert plant.step_hook is None and len(got) == 31
+    for name in TRUTH_DTYPE.names:
+        np.testing.assert_allclose(got[name], np.array([r[name] for r in ref]), rtol=1e-12,
+                                   atol=1e-12, err_msg=name)
+    assert got[-1]["t_s"] == pytest.approx(plant.t_s)
+    # the next take starts on this one's last record
+    plant.step_hook = rec.record
+    plant.advance(2 * plant.dt_s)
+    plant.step_hook = None
+    nxt = rec.take()
+    assert len(nxt) == 3 and nxt[0]["t_s"] == got[-1]["t_s"]
+    advance_traced(plant, 0.5)
+    assert plant.step_hook is None

@@ -10,7 +10,9 @@ Flies every mission of ``missions/faults/`` once with ``autopilot.flight.fly`` (
 c172p, INL-MPC, no plots) and the sensor and solver missions' flight without its
 fault (``vt-nan.yaml`` with its ``faults:`` emptied; the three differ only in their
 fault), then measures from each ``flight.csv`` the figures
-``tests/test_fault_missions.py`` asserts.  Each run directory is
+``tests/test_fault_missions.py`` asserts; the faults of real sensors
+(``gps-lost``, ``pitot-freeze``, ``mag-bias``: issue 22) give the figures of
+``tests/test_sensor_faults_flown.py``.  Each run directory is
 ``--out/<mission>``; ``autopilot fly missions/faults/<mission>.yaml`` flies the same
 flight.  Writes ``fault_figures.json`` and prints one line per figure.
 
@@ -92,6 +94,42 @@ def compare_figures(log, ref, summary) -> dict:
             "fallbacks": summary["fallbacks"]}
 
 
+def _flagged_s(log, what):
+    """Times of the rows whose ``sensor`` column names ``what`` (e.g. ``gps:lost``)."""
+    return log["t_s"][[what in str(v).split(";") for v in log["sensor"]]]
+
+
+def real_sensor_figures(name, log, summary, fault) -> dict:
+    """Issue 22's figures of a fault on the realistic sensors: when the estimator
+    flagged it, the estimate's errors, and the held outputs' largest errors."""
+    t = log["t_s"]
+    late = t >= 10.0
+    flag = {"gps-lost": "gps:lost", "pitot-freeze": "pitot:frozen",
+            "mag-bias": "mag:inconsistent"}[name]
+    flagged = _flagged_s(log, flag)
+    pos = np.hypot(log["est_xN_m"] - log["xN_m"], log["est_yE_m"] - log["yE_m"])
+    end = fault.at_s + (fault.for_s or 0.0)
+    out = {"status": summary["status"], "fallbacks": summary["fallbacks"]["total"],
+           "flagged_after_s": float(flagged[0] - fault.at_s) if flagged.size else None,
+           "max_abs_dh_m": float(np.max(np.abs(log["h_m"] - log["h_sp_m"])[late])),
+           "max_abs_dvt_mps": float(np.max(np.abs(log["vt_mps"] - log["vt_sp_mps"])[late])),
+           "max_abs_vt_est_err_mps": float(np.max(np.abs(log["est_vt_mps"]
+                                                         - log["vt_mps"])[late])),
+           "max_abs_psi_est_err_deg": float(np.max(np.abs(wrap_180(
+               log["est_psi_deg"] - log["psi_deg"]))))}
+    if name == "gps-lost":
+        k = int(np.searchsorted(t, end))
+        out.update(pos_err_at_fault_end_m=float(pos[k]), pos_err_end_m=float(pos[-1]),
+                   pos_err_before_m=float(pos[int(np.searchsorted(t, fault.at_s)) - 1]))
+    if name == "pitot-freeze":
+        out["max_abs_dvt_mps_from_40_s"] = float(np.max(np.abs(
+            log["vt_mps"] - log["vt_sp_mps"])[t >= 40.0]))
+    if name == "mag-bias":
+        out["max_abs_psi_minus_90_deg_from_60_s"] = float(np.max(np.abs(wrap_180(
+            log["psi_deg"] - 90.0))[t >= 60.0]))
+    return out
+
+
 def main(argv=None) -> int:
     """Fly, measure, print and write ``fault_figures.json``; exit 0."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -130,6 +168,9 @@ def main(argv=None) -> int:
                 "max_abs_dh_m": float(np.max(np.abs(log["h_m"][later] - ref["h_m"][later]))),
                 "max_abs_dpsi_deg": float(np.max(np.abs(wrap_180(
                     log["psi_deg"][later] - ref["psi_deg"][later]))))}
+    for name in ("gps-lost", "pitot-freeze", "mag-bias"):   # issue 22: real sensors
+        m, log, s = _run(out, name)
+        figures[name] = real_sensor_figures(name, log, s, m.faults[0])
     _report(figures, out)
     return 0
 

@@ -225,19 +225,23 @@ def truncated_mission(path: Path, seconds: float, out_dir: Path) -> Path:
     return out
 
 
-def _mission_with(path: Path, **overrides):
-    """The mission of a file with controller settings replaced (validated)."""
+def _mission_with(path: Path, sensors=None, **overrides):
+    """The mission of a file with controller settings (and the sensors) replaced."""
     from autopilot.mission import load_mission
+    from autopilot.sensors import sensor_config
 
     mission = load_mission(str(path))
     if overrides:
         settings = dataclasses.replace(mission.settings, **overrides)
         mission = dataclasses.replace(mission, settings=settings)
+    if sensors is not None:
+        mission = dataclasses.replace(mission, sensors=sensor_config(sensors))
     return mission
 
 
 def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = None,
-                   profiler: cProfile.Profile | None = None, **overrides) -> dict:
+                   profiler: cProfile.Profile | None = None, sensors=None,
+                   **overrides) -> dict:
     """Fly a mission with the flight runner in this process; record every step.
 
     Returns
@@ -246,13 +250,17 @@ def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = No
         ``rows`` (the recorder's per-step diagnostics), ``mpc_ms`` (the runner's
         per-step wall time from flight.csv), ``summary``, ``sim_s``, ``loop_wall_s``,
         ``loop_cpu_s``, ``controller`` (the INLMPC).
+
+    Notes
+    -----
+    ``sensors`` (a ``sensors:`` value) replaces the mission's sensors.
     """
     import numpy as np
 
     from autopilot.flight import fly, make_controller
     from autopilot.flightlog import read_log
 
-    mission = _mission_with(path, **overrides)
+    mission = _mission_with(path, sensors, **overrides)
     ctrl = make_controller(mission.settings)
     rec = StepRecorder(ctrl, profiler)
     cpu0 = time.process_time()

@@ -37,6 +37,7 @@ from autopilot.bench.parts import (
     part_profile,
     part_realtime,
 )
+from autopilot.bench.sensing import part_sensing, sensing_lines
 from autopilot.errors import AutopilotError
 
 #: --quick flies part 5 for this long
@@ -81,7 +82,7 @@ def run_bench(out_dir, *, missions=None, horizons=None, quick: bool = False,
     if constrained is None:
         constrained = ([MISSIONS_DIR / "heading-bank30.yaml"] if quick
                        else constrained_missions())
-    report = {"issues": [7, 13, 16], "command": list(sys.argv if argv is None else argv),
+    report = {"issues": [7, 13, 16, 22], "command": list(sys.argv if argv is None else argv),
               "quick": quick, "cwd": os.getcwd(), "machine": machine_info(),
               "code": code_version(),
               "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
@@ -114,6 +115,9 @@ def run_bench(out_dir, *, missions=None, horizons=None, quick: bool = False,
             report["constrained"] = part_constrained(
                 constrained, work, QUICK_CONSTRAINED_SECONDS if quick else None)
             parts_load["constrained"] = loadavg()
+        say(f"bench: ideal and realistic sensors over {', '.join(p.stem for p in missions)}")
+        report["sensing"] = part_sensing(missions, work)
+        parts_load["sensing"] = loadavg()
     report["loadavg_after_each_part"] = parts_load
     report["loadavg_after"] = loadavg()
     report["bench_wall_s"] = time.perf_counter() - t0
@@ -146,6 +150,8 @@ def format_table(r: dict) -> str:
         lines += _profile_lines(r["profile"])
     if "constrained" in r:
         lines += _constrained_lines(r["constrained"])
+    if "sensing" in r:
+        lines += sensing_lines(r["sensing"], _f)
     lines += ["", f"bench wall time {r['bench_wall_s']:.0f} s; command: "
               + " ".join(r["command"])]
     return "\n".join(lines)

@@ -16,12 +16,11 @@ import yaml
 
 from autopilot.campaign.paths import path_text, write_at
 from autopilot.campaign.spec import MAX_TURBULENCE_SEED, Campaign, Dispersion
-from autopilot.sensors.config import MAX_SEED as _MAX_SENSOR_SEED
 from autopilot.errors import AutopilotError
 from autopilot.mission import parse_mission
+from autopilot.sensors.config import MAX_SEED as _MAX_SENSOR_SEED
 from autopilot.yamldoc import SignedNumber, parse_yaml
 from autopilot.yamldoc import fmt as _fmt
-
 
 #: the sensor seeds a run draws from (those a mission accepts)
 SENSOR_SEEDS = _MAX_SENSOR_SEED + 1

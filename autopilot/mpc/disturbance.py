@@ -77,7 +77,7 @@ SIGMA_FLOOR = SIGMA_FLOOR_ALL[list(FITTED)]
 #: (0.14-0.16 m/s)
 GUST_REF_MPS = 0.05
 #: the longest the observer's time constant is stretched to in turbulence, s
-TAU_MAX_S = 60.0
+TAU_MAX_S = 300.0
 
 
 def disturbance_matrix(nx: int = NX, rows=DISTURBED) -> np.ndarray:
@@ -218,17 +218,19 @@ class DisturbanceObserver:
     def time_constant_s(self, gust_vt_mps: float = 0.0) -> float:
         """The observer's time constant in gusts of this airspeed RMS (m/s).
 
-        ``tau_s`` in calm air, stretched in proportion to the gusts above
-        ``GUST_REF_MPS`` (up to ``TAU_MAX_S``): the gain of a Kalman filter for a
-        random-walk disturbance falls as the square root of its measurement noise's
-        variance, i.e. as the noise's RMS, and turbulence is noise to it.  Measured in
-        severity-3 turbulence (missions/envelope/gusty-changes.yaml, realistic
-        sensors): with 5 s throughout, the altitude's largest deviation was 17-22 m
-        against 11-14 m without the disturbances; stretched, 12 m.
+        ``tau_s`` in calm air, stretched by the square of the gusts' ratio to
+        ``GUST_REF_MPS`` above it (up to ``TAU_MAX_S``).  Turbulence is noise to the
+        observer: a Kalman filter's gain for a random-walk disturbance falls as the
+        noise's RMS, and gusts are coloured noise (Dryden: correlated over L/V ~ 10 s at
+        1 km, MIL-F-8785C), a period's innovation worth a fraction of an independent
+        one, which stretches it further.  Measured in severity-3 turbulence
+        (missions/envelope/gusty-changes.yaml): with 5 s throughout, the largest
+        altitude deviation 17-22 m against 11-14 m without the disturbances; stretched
+        linearly (to 60 s), 12 m, but the speed-up's largest overshoot 4.1-4.4 m/s
+        against 3.8-4.0; stretched as the square (to 300 s), 3.8-4.0 m/s and 12 m.
         """
-        stretch = max(1.0, float(gust_vt_mps) / GUST_REF_MPS) if math.isfinite(
-            gust_vt_mps) else 1.0
-        return min(TAU_MAX_S, max(self.tau_s, self.tau_s * stretch))
+        ratio = float(gust_vt_mps) / GUST_REF_MPS if math.isfinite(gust_vt_mps) else 0.0
+        return min(TAU_MAX_S, self.tau_s * max(1.0, ratio * ratio))
 
     def update(self, innovation, gamma=None, sigma=None, gust_vt_mps: float = 0.0) -> bool:
         """Take a fraction of the step that best explains one period's innovation.

@@ -6,6 +6,7 @@
 # tests/test_fault_missions.py flies it.
 mission: aileron-jam
 description: "Aileron jammed at +3 deg (S-L) 5 s before a 90 deg heading change"
+sensors: ideal   # issue 14's floors measure the fault's reaction on the truth
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
   - name: straight

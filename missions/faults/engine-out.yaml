@@ -4,6 +4,7 @@
 # held, the altitude free.  tests/test_fault_missions.py flies it.
 mission: engine-out
 description: "Engine failure at 1500 m, level at 45 m/s: glide on the heading at best glide"
+sensors: ideal   # issue 14's floors measure the fault's reaction on the truth
 initial: {h_m: 1500, vt_mps: 45, psi_deg: 0}
 legs:
   - name: cruise

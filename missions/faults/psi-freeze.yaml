@@ -7,6 +7,7 @@
 mission: psi-freeze
 description: "Heading frozen for 5 s as a 90 deg heading change rolls out"
 sensors: ideal   # issue 14's sensors: the controller's own checks find the fault
+#                  (missions/faults/{gps-lost,pitot-freeze,mag-bias}.yaml: real ones)
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
   - name: heading-change

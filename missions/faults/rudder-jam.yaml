@@ -5,6 +5,7 @@
 # tests/test_fault_missions.py flies it.
 mission: rudder-jam
 description: "Rudder jammed at +5 deg (S-L) 5 s before a 90 deg heading change"
+sensors: ideal   # issue 14's floors measure the fault's reaction on the truth
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
   - name: straight

@@ -4,6 +4,7 @@
 # The same flight as vt-nan.yaml and psi-freeze.yaml but for the fault.
 mission: solver
 description: "The solver fails for 3 s as a 90 deg heading change rolls out"
+sensors: ideal   # issue 14's floors measure the fault's reaction on the truth
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
   - name: heading-change
