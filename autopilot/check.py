@@ -152,6 +152,7 @@ def describe_mission(mission: Mission) -> dict:
             "limits": limits_summary(mission.limits),
             "initial": dict(vars(mission.initial)), "controller": scalars,
             "overrides": dict(mission.overrides), "longest_s": mission.longest_s,
+            "sensors": _sensors_description(mission),
             "legs": legs, "faults": [f.describe(mission.limits) for f in mission.faults]}
 
 
@@ -204,6 +205,14 @@ def format_limits(summary: dict, indent: str = "  ") -> list[str]:
         f"{rng(sb['alpha_deg'])}, h_m {rng(sb['h_m'])}; typical vt_mps "
         f"{_g(d['x_typ_vt_mps'])}; engine lag {_g(d['engine_tau_s'])} s; plant payload_kg "
         f"{rng(d['payload_kg'])}, cg_x_m {rng(d['cg_x_m'])}"]
+
+
+def _sensors_description(mission: Mission) -> dict:
+    """The sensors a mission flies with: preset, the figures it changes, the seed."""
+    cfg = mission.sensors
+    return {"preset": cfg.name, "overrides": cfg.overrides(),
+            "seed": None if cfg.ideal else mission.sensor_seed,
+            "offset_free": bool(mission.settings.offset_free)}
 
 
 def _pairs(d: dict, fmt=_g) -> str:
@@ -327,6 +336,13 @@ def format_mission(desc: dict) -> str:
     lines.append("  controller  " + _pairs({k: c[k] for k in shown}, _setting_text)
                  + "; set in the file: "
                  + (_pairs(desc["overrides"], _setting_text) or "nothing"))
+    sen = desc.get("sensors")
+    if sen:
+        what = ("ideal (the truth)" if sen["preset"] == "ideal" else
+                f"{sen['preset']}" + (f" ({_pairs(sen['overrides'])})" if sen["overrides"]
+                                      else "") + f", noise seed {sen['seed']}")
+        lines.append(f"  sensors     {what}; offset-free "
+                     f"{'on' if sen['offset_free'] else 'off'}")
     for k, leg in enumerate(desc["legs"]):
         b = leg["bounds"]
         lines += [

@@ -1,7 +1,8 @@
 """Build a Target and step INL-MPC against its own model, without JSBSim.
 
-The plant here is the controller's own prediction model (the paper's 12-state
-Stevens-Lewis c172, ``engine_lag_s = 0``), integrated with the same RK4 the
+The plant here is the controller's own prediction model (the 12-state
+Stevens-Lewis model of the c172p, generated from its JSBSim files, ``engine_lag_s =
+0``), integrated with the same RK4 the
 controller rolls its plans out with: the nominal case, where the prediction is
 exact and what remains is the controller's own behaviour.
 
@@ -12,12 +13,12 @@ import math
 
 import numpy as np
 
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.mpc import INLMPC, MPCSettings, Target
 from autopilot.mpc.linearize import rk4_rollout
 from autopilot.states import BETA, PHI, PSI, VT, H
 
-model = C172Model()
+model = model_for("c172p")
 settings = MPCSettings(engine_lag_s=0.0)  # the paper's 12-state model: plant == model
 ctrl = INLMPC(model, settings)
 

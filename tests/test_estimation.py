@@ -16,13 +16,13 @@ import numpy as np
 import pytest
 
 from autopilot.estimation import EKFTuning, Estimator
-from autopilot.estimation.aero_aid import aero_force, chain
+from autopilot.estimation.aero_aid import aero_force, chain, force_table
 from autopilot.estimation.ins import air_body, dcm, inject, set_euler
 from autopilot.estimation.layout import E_LIFT, E_WIND, N_ERR, N_XS, XS_VEL, XS_WIND
 from autopilot.estimation.shadow import ShadowPlant
 from autopilot.flight import fly, make_plant
 from autopilot.mission import PlantLoading, load_mission
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.sensors import SensorFault, SensorSuite
 from autopilot.states import STATE_NAMES
 
@@ -196,25 +196,28 @@ def test_no_estimate_until_the_sensors_can_align_it():
 
 def test_the_aerodynamic_aid_rows_are_the_derivatives_of_its_prediction():
     """The chained measurement rows against central differences on the error state."""
-    model = C172Model()
+    model = model_for("c172p")
     xs = np.zeros(N_XS)
     set_euler(xs, 0.2, 0.05, 0.7)
     xs[XS_VEL:XS_VEL + 3] = (30.0, 25.0, -1.0)
     xs[XS_WIND:XS_WIND + 3] = (3.0, -2.0, 0.3)
     xs[2] = -1000.0
     u, rates = np.array([0.6, 1.0, 0.5, 2.0]), np.array([0.02, 0.03, -0.01])
-    R, va, x12 = np.zeros((3, 3)), np.zeros(3), np.zeros(12)
+    R, va = np.zeros((3, 3)), np.zeros(3)
+    dcm(xs, R)
+    air_body(xs, R, va)
+    table = force_table(model, va.copy(), rates, 1000.0, u)
 
     def forces(x):
-        return np.array(aero_force(x, R, va, rates, u, model.K, model.I, np.zeros(3), x12))
+        return np.array(aero_force(x, R, va, rates, u, table, np.zeros(3)))
 
     grads = np.zeros((2, 3))
     for k in range(3):
         dv = np.zeros(3)
         dv[k] = 0.01
-        hi = aero_force(xs, R, va, rates, u, model.K, model.I, dv, x12)
+        hi = aero_force(xs, R, va, rates, u, table, dv)
         dv[k] = -0.01
-        lo = aero_force(xs, R, va, rates, u, model.K, model.I, dv, x12)
+        lo = aero_force(xs, R, va, rates, u, table, dv)
         grads[:, k] = (np.array(hi) - np.array(lo)) / 0.02
     dcm(xs, R)
     an, ae, ad = air_body(xs, R, va)
@@ -229,8 +232,8 @@ def test_the_aerodynamic_aid_rows_are_the_derivatives_of_its_prediction():
         inject(xp, dx)
         inject(xm, -dx)
         numeric[:, i] = (forces(xp) - forces(xm)) / 2e-5
-    # the rows leave out the air density's change with height (0.04 N per m)
-    numeric[:, 2] = 0.0
+    # the table leaves out the air density's change with height (0.04 N per m)
+    assert np.all(numeric[:, 2] == 0.0)
     assert np.allclose(rows, numeric, rtol=1e-4, atol=1e-2)
     assert np.abs(rows[1, E_WIND + 2]) > 1000.0         # N per m/s of vertical gust
     assert rows[0, E_LIFT] == 0.0                       # (the bias columns are added later)
@@ -255,3 +258,37 @@ def test_tuning_choices_are_honoured():
     fly(mission, out, plant=plant, plots=False, stop_after_s=30.0)
     without = rms_errors(plant)
     assert without["beta"] > 1.5 * with_aid["beta"]
+
+
+def test_the_force_table_is_the_model_at_its_point_and_linear_near_it():
+    """At the table's point the aid's force is the model's own (``body_forces``); a
+    period's worth away (1 m/s of side velocity, 1.3 deg of sideslip; 0.05 rad/s of
+    roll rate; 2 deg of rudder) the linear table stays within 0.5 % of the model's
+    side force change, the part the aid measures sideslip with."""
+    model = model_for("c172p")
+    x, u = model.trim(45.0, 1000.0)
+    va = np.array([45.0 * np.cos(x[1]), 0.0, 45.0 * np.sin(x[1])])
+    rates = np.zeros(3)
+    table = force_table(model, va, rates, 1000.0, u)
+    xs = np.zeros(N_XS)
+    set_euler(xs, 0.0, 0.0, 0.0)
+    xs[XS_VEL:XS_VEL + 3] = va          # level, heading north: body = NED
+    xs[2] = -1000.0
+    R, scratch = np.zeros((3, 3)), np.zeros(3)
+    fy0, fz0 = aero_force(xs, R, scratch, rates, u, table, np.zeros(3))
+    F = model.body_forces(x, u)[0]
+    assert (fy0, fz0) == pytest.approx((F[1], F[2]), rel=1e-12)
+    for dv, drates, du in (((0.0, 1.0, 0.0), (0, 0, 0), (0, 0, 0, 0)),
+                           ((0.0, 0.0, 0.0), (0.05, 0, 0), (0, 0, 0, 0)),
+                           ((0.0, 0.0, 0.0), (0, 0, 0), (0, 0, 0, 2.0))):
+        v = va + np.array(dv)
+        vt = np.linalg.norm(v)
+        xp = x.copy()
+        xp[0], xp[1], xp[2] = vt, np.arctan2(v[2], v[0]), np.arcsin(v[1] / vt)
+        xp[6:9] = drates
+        up = u + np.array(du)
+        exact = model.body_forces(xp, up)[0, 1] - F[1]
+        lin = aero_force(xs, R, scratch, np.array(drates, float), up, table,
+                         np.array(dv))[0] - fy0
+        assert abs(exact) > 5.0                       # N: a change the aid sees
+        assert lin == pytest.approx(exact, rel=5e-3)

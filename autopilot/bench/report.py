@@ -37,6 +37,7 @@ from autopilot.bench.parts import (
     part_profile,
     part_realtime,
 )
+from autopilot.bench.sensing import part_sensing, sensing_lines
 from autopilot.errors import AutopilotError
 
 #: --quick flies part 5 for this long
@@ -125,7 +126,7 @@ def _run_bench_on(aircraft, out_dir, *, missions, horizons, quick, profile, argv
 def _bench_parts(out_dir, missions, horizons, quick, profile, argv, say, constrained,
                  sweep, aircraft) -> dict:
     """Every part of the bench on the given mission files; writes bench.json."""
-    report = {"issues": [7, 13, 16, 21], "aircraft": aircraft or "c172p",
+    report = {"issues": [7, 13, 16, 21, 22], "aircraft": aircraft or "c172p",
               "command": list(sys.argv if argv is None else argv),
               "quick": quick, "cwd": os.getcwd(), "machine": machine_info(),
               "code": code_version(),
@@ -158,6 +159,9 @@ def _bench_parts(out_dir, missions, horizons, quick, profile, argv, say, constra
             report["constrained"] = part_constrained(
                 constrained, work, QUICK_CONSTRAINED_SECONDS if quick else None)
             parts_load["constrained"] = loadavg()
+        say(f"bench: ideal and realistic sensors over {', '.join(p.stem for p in missions)}")
+        report["sensing"] = part_sensing(missions, work)
+        parts_load["sensing"] = loadavg()
     report["loadavg_after_each_part"] = parts_load
     report["loadavg_after"] = loadavg()
     report["bench_wall_s"] = time.perf_counter() - t0
@@ -190,6 +194,8 @@ def format_table(r: dict) -> str:
         lines += _profile_lines(r["profile"])
     if "constrained" in r:
         lines += _constrained_lines(r["constrained"])
+    if "sensing" in r:
+        lines += sensing_lines(r["sensing"], _f)
     lines += ["", f"bench wall time {r['bench_wall_s']:.0f} s; command: "
               + " ".join(r["command"])]
     return "\n".join(lines)

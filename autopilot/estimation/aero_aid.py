@@ -1,19 +1,25 @@
 """The aerodynamic aid, compiled: the accelerometer as a sideslip and gust sensor.
 
-An accelerometer at the CG measures the aerodynamic force over the mass.  Its
-lateral part is the side force (CYb(beta), CYdr, CYp, CYr) and its normal part the
-lift (CLwbh(alpha), CLDe, CLq), both known to the controller's own model
-(``autopilot.model.forces.forces_moments``, the same coefficients as JSBSim's
-c172p.xml: it matches JSBSim's lateral specific force to 1e-5 m/s^2 and the normal
-one to 0.01 m/s^2 in calm air, 0.07 in turbulence, where the alpha-dot term it
-leaves out shows).  Every ``P_AID_INTERVAL_S`` the means of the lateral and normal
-specific force over the interval are fused against::
+An accelerometer at the CG measures the aerodynamic (and propulsive) force over the
+mass.  Its lateral part is the side force and its normal part the lift, both known to
+the controller's own model of the aircraft (``AircraftModel.body_forces``: the
+aircraft's aero function trees and engines, :mod:`autopilot.model.drivers`).  At the
+start of every control period the model's force is tabulated around the estimate
+(:func:`force_table`: the value and its central-difference gradient in the body air
+velocity, the rates and the controls, one batch of 21 points), and every
+``P_AID_INTERVAL_S`` within the period the means of the lateral and normal specific
+force are fused against that table's::
 
-    f_y = F_y(vt, alpha, beta, p, r, dr) / m + b_ay
-    f_z = F_z(vt, alpha, beta, q, de) / m + b_az + b_lift
+    f_y = F_y(u, v, w, p, q, r, controls) / m + b_ay
+    f_z = F_z(u, v, w, p, q, r, controls) / m + b_az + b_lift
 
 at the estimate's air velocity (ground velocity less the wind, in body axes), the
-gyro's mean rates and the applied controls (m: the model's mass).
+gyro's mean rates and the applied controls (m: the model's mass).  Over a period of
+0.5 s the table's linearity costs nothing measurable: the estimate moves by tenths of
+a degree of sideslip, where the side force is linear.  On the c172p the model's
+lateral specific force matches JSBSim's to about 1e-5 m/s^2 and the normal one to
+0.01 m/s^2 in calm air, 0.07 in turbulence, where the alpha-dot term it leaves out
+shows.
 
 * The lateral force makes beta, and with it the crosswind, observable in straight
   flight (without it sideslip and crosswind cannot be told apart); it updates the
@@ -36,6 +42,8 @@ instead and needs no model.
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from autopilot.estimation.fusion import fuse, health, nis_only
 from autopilot.estimation.ins import air_body, dcm, inject
@@ -73,10 +81,7 @@ from autopilot.estimation.layout import (
     XS_BA,
     XS_BG,
     XS_LIFT,
-    XS_POS,
 )
-from autopilot.model.atmosphere import atmosphere
-from autopilot.model.forces import forces_moments
 from autopilot.model.jit import jit
 
 #: central-difference step of the forces' Jacobian in the air velocity, m/s
@@ -85,25 +90,75 @@ STEP_MPS = 0.01
 MIN_VT_MPS = 5.0
 
 
-@jit
-def aero_force(xs, R, va, rates, u, K, I, dv, x12):
-    """The model's side and normal force (N) at the estimate, air velocity + ``dv``.
+#: the force table's inputs: body air velocity (3), rates (3), controls (4)
+N_TABLE_IN = 10
+#: the table: inputs at its point (10), (F_y, F_z) there (2), their gradients (2 x 10)
+N_TABLE = N_TABLE_IN + 2 + 2 * N_TABLE_IN
+#: central-difference steps of the table: m/s, rad/s, throttle and deg
+TABLE_STEPS = (0.5, 0.5, 0.5, 0.01, 0.01, 0.01, 0.01, 0.1, 0.1, 0.1)
 
-    ``va`` gets the unperturbed air velocity in body axes; ``rates`` is (p, q, r);
-    ``x12`` is scratch for the model's state vector.
+
+def force_table(model, va_body, rates, h_m: float, u) -> np.ndarray:
+    """The model's side and normal force around a point, for :func:`aero_force`.
+
+    Parameters
+    ----------
+    model : object
+        With ``body_forces(X, U) -> (N, 3)`` (:class:`autopilot.model.AircraftModel`).
+    va_body : (3,) array
+        Air velocity in body axes, m/s.
+    rates : (3,) array
+        p, q, r, rad/s.
+    h_m : float
+    u : (4,) array
+        [thtl, de_deg, da_deg, dr_deg], as the model takes them.
+
+    Returns
+    -------
+    (N_TABLE,) array
+        The point, the forces there (N) and their central-difference gradients.
+    """
+    z0 = np.concatenate([np.asarray(va_body, float), np.asarray(rates, float),
+                         np.asarray(u, float)])
+    steps = np.asarray(TABLE_STEPS)
+    Z = np.repeat(z0[None, :], 2 * N_TABLE_IN + 1, axis=0)
+    idx = np.arange(N_TABLE_IN)
+    Z[1 + idx, idx] += steps
+    Z[1 + N_TABLE_IN + idx, idx] -= steps
+    ub, vb, wb = Z[:, 0], Z[:, 1], Z[:, 2]
+    vt = np.sqrt(ub * ub + vb * vb + wb * wb)
+    X = np.zeros((len(Z), 12))
+    X[:, 0] = vt
+    X[:, 1] = np.arctan2(wb, ub)
+    X[:, 2] = np.arcsin(np.clip(vb / vt, -1.0, 1.0))
+    X[:, 6:9] = Z[:, 3:6]
+    X[:, 11] = h_m
+    F = model.body_forces(X, Z[:, 6:10])[:, 1:3]
+    grad = (F[1:1 + N_TABLE_IN] - F[1 + N_TABLE_IN:]) / (2.0 * steps[:, None])
+    return np.concatenate([z0, F[0], grad[:, 0], grad[:, 1]])
+
+
+@jit
+def aero_force(xs, R, va, rates, u, FT, dv):
+    """The model's side and normal force (N) at the estimate, air velocity + ``dv``,
+    from the period's force table ``FT`` (:func:`force_table`).
+
+    ``va`` gets the unperturbed air velocity in body axes; ``rates`` is (p, q, r).
     """
     dcm(xs, R)
     air_body(xs, R, va)
-    ub, vb, wb = va[0] + dv[0], va[1] + dv[1], va[2] + dv[2]
-    vt = math.sqrt(ub * ub + vb * vb + wb * wb)
-    x12[0] = vt
-    x12[1] = math.atan2(wb, ub)
-    x12[2] = math.asin(max(-1.0, min(1.0, vb / vt)))
-    x12[6], x12[7], x12[8] = rates[0], rates[1], rates[2]
-    x12[11] = -xs[XS_POS + 2]
-    rho = atmosphere(x12[11])[0]
-    fm = forces_moments(K, I, x12, u[0], u[1], u[2], u[3], rho)
-    return fm[1], fm[2]
+    fy, fz = FT[N_TABLE_IN], FT[N_TABLE_IN + 1]
+    gy, gz = N_TABLE_IN + 2, 2 * N_TABLE_IN + 2
+    for j in range(N_TABLE_IN):
+        if j < 3:
+            z = va[j] + dv[j]
+        elif j < 6:
+            z = rates[j - 3]
+        else:
+            z = u[j - 6]
+        fy += FT[gy + j] * (z - FT[j])
+        fz += FT[gz + j] * (z - FT[j])
+    return fy, fz
 
 
 @jit
@@ -126,7 +181,7 @@ def chain(R, d, an, ae, ad, H):
 
 
 @jit
-def fuse_aero(xs, P, hs, acc, u, prm, K, I, R, va, H, H2, w, dv, x12, d):
+def fuse_aero(xs, P, hs, acc, u, prm, FT, R, va, H, H2, w, dv, d):
     """Fuse the interval's mean lateral and normal specific force (module docstring).
 
     The two share one linearization: the second innovation is moved by the first
@@ -165,14 +220,14 @@ def fuse_aero(xs, P, hs, acc, u, prm, K, I, R, va, H, H2, w, dv, x12, d):
         return
     mass = prm[P_MASS]
     dv[:] = 0.0
-    fy0, fz0 = aero_force(xs, R, va, rates, u, K, I, dv, x12)
+    fy0, fz0 = aero_force(xs, R, va, rates, u, FT, dv)
     gy = d[3:6]
     for k in range(3):           # gradients of the lateral (gy) and normal (H2) force
         dv[:] = 0.0
         dv[k] = STEP_MPS
-        y_hi, z_hi = aero_force(xs, R, va, rates, u, K, I, dv, x12)
+        y_hi, z_hi = aero_force(xs, R, va, rates, u, FT, dv)
         dv[k] = -STEP_MPS
-        y_lo, z_lo = aero_force(xs, R, va, rates, u, K, I, dv, x12)
+        y_lo, z_lo = aero_force(xs, R, va, rates, u, FT, dv)
         gy[k] = (y_hi - y_lo) / (2.0 * STEP_MPS * mass)
         H2[k] = (z_hi - z_lo) / (2.0 * STEP_MPS * mass)
     for k in range(3):

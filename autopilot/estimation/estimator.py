@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.estimation import layout as L
-from autopilot.estimation.ins import dcm, new_scratch, set_euler
+from autopilot.estimation.aero_aid import N_TABLE, force_table
+from autopilot.estimation.ins import air_body, dcm, new_scratch, set_euler
 from autopilot.estimation.loop import output, run_period
 from autopilot.estimation.tuning import EKFTuning, initial_covariance, parameters
 from autopilot.sensors.config import SensorConfig, sensor_config
@@ -91,8 +92,12 @@ class Estimator:
         The sensors it is told about (``autopilot.sensors.config.sensor_config``):
         their figures set its noise model (``autopilot.estimation.tuning``).
     model : object, optional
-        The controller's model (``C172Model``: ``K``, ``I``, ``data.mass``,
-        ``options.g_mps2``) for the sideslip aid and gravity; default ``C172Model()``.
+        The controller's model (``body_forces``, ``data.mass``, ``options.g_mps2``:
+        an :class:`autopilot.model.AircraftModel`) for the aerodynamic aid and
+        gravity; default the c172p's with the aid ``model``.  With the aid
+        ``zero-beta`` or ``none`` the model is not needed (gravity: its
+        ``options.g_mps2`` if it has one, else ``ModelOptions``'s); in flight
+        :func:`estimator_for` chooses.
     tuning : EKFTuning, optional
     """
 
@@ -103,17 +108,27 @@ class Estimator:
         self.aligned = self.config.ideal
         if self.config.ideal:
             return
-        if model is None:
-            from autopilot.model import C172Model
+        self._force_model = None
+        if self.tuning.aid == "model":
+            if model is None:
+                from autopilot.model import model_for
 
-            model = C172Model()
-        self._K, self._I = model.K, model.I
-        self._prm = parameters(self.config, self.tuning, float(model.options.g_mps2),
-                               float(model.data.mass))
+                model = model_for("c172p")
+            self._force_model = model
+            g, mass = float(model.options.g_mps2), float(model.data.mass)
+        else:   # no force model: gravity only
+            from autopilot.model import ModelOptions
+
+            options = getattr(model, "options", None)
+            g = float(getattr(options, "g_mps2", ModelOptions().g_mps2))
+            mass = 1.0
+        #: the period's force table (``aero_aid.force_table``; zeros without the aid)
+        self._table = np.zeros(N_TABLE)
+        self._prm = parameters(self.config, self.tuning, g, mass)
         self._n_rate = max(1, int(round(self.tuning.rate_window_s * self.config.imu_rate_hz)))
         self._scratch = new_scratch() + (np.zeros((3, 3)), np.zeros(3), np.zeros(L.N_ERR),
                                          np.zeros(L.N_ERR), np.zeros((2, L.N_ERR)),
-                                         np.zeros(3), np.zeros(NX), np.zeros(6))
+                                         np.zeros(3), np.zeros(6))
         self.reset()
 
     def reset(self) -> None:
@@ -153,18 +168,32 @@ class Estimator:
         self._append(m, np.asarray(u_applied, dtype=float))
         if not self.aligned and not self._align():
             return self._nan_estimate(m.t_s)
-        S, T, col, row, R, va, H, H2, w, dv, x12, d = self._scratch
+        S, T, col, row, R, va, H, H2, w, dv, d = self._scratch
         t_h = m.t_s - self.config.gps_latency_s
+        if self._force_model is not None and len(self._imu):
+            self._tabulate(R, va)
         n_used, e_used = run_period(self._xs, self._P, self._hs, self._acc, self._imu,
                                     len(self._imu), self._ev, len(self._ev), t_h, self._prm,
-                                    self._K, self._I, S, T, col, row, R, va, H, H2, w, dv,
-                                    x12, d)
+                                    self._table, S, T, col, row, R, va, H, H2, w, dv, d)
         x = np.empty(NX)
         t = output(self._xs, self._acc[L.A_T], self._imu, n_used, len(self._imu),
                    self._n_rate, self._prm, R, va, x, self._xo)
         self._imu = self._imu[n_used:]
         self._ev = self._ev[e_used:]
         return self._estimate(t, x)
+
+    def _tabulate(self, R, va) -> None:
+        """The model's force around the estimate at the period's start, for the aid:
+        the air velocity of the estimate, the rates of the first gyro sample less the
+        bias, the controls the period holds (``aero_aid.force_table``)."""
+        dcm(self._xs, R)
+        air_body(self._xs, R, va)
+        if not np.all(np.isfinite(va)) or np.linalg.norm(va) < 1.0:
+            return
+        rates = self._imu[0, 1:4] - self._xs[L.XS_BG:L.XS_BG + 3]
+        rates = np.where(np.isfinite(rates), rates, 0.0)
+        self._table = force_table(self._force_model, va.copy(), rates,
+                                  -float(self._xs[L.XS_POS + 2]), self._imu[0, 7:11])
 
     def _append(self, m, u) -> None:
         """Add the period's samples to the buffers (IMU rows, measurement rows)."""
@@ -261,4 +290,30 @@ class Estimator:
                         {"estimator": float(t)})
 
 
-__all__ = ["Estimate", "Estimator"]
+def estimator_for(config, model) -> Estimator:
+    """The flight's estimator, given the controller's prediction model.
+
+    The one place where the estimator depends on the controller's model: the
+    aerodynamic aid tabulates the model's forces (``body_forces``: any
+    :class:`autopilot.model.AircraftModel`, also inside the engine-lag model, its
+    ``base``); a model without them, or none (a PID), gets the ``zero-beta`` aid
+    (sideslip assumed 0, as ArduPilot's and PX4's EKFs: docs/sensors.md, "The
+    aerodynamic aid").
+
+    Parameters
+    ----------
+    config : str or dict or SensorConfig
+    model : object or None
+        The controller's ``model``.
+
+    Returns
+    -------
+    Estimator
+    """
+    base = getattr(model, "base", model)
+    if hasattr(base, "body_forces"):
+        return Estimator(config, model=base)
+    return Estimator(config, model=base, tuning=EKFTuning(aid="zero-beta"))
+
+
+__all__ = ["Estimate", "Estimator", "estimator_for"]

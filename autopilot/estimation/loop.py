@@ -51,8 +51,8 @@ T_EPS = 1e-7
 
 
 @jit
-def run_period(xs, P, hs, acc, imu, n_imu, ev, n_ev, t_h, prm, K, I, S, T, col, row, R,
-               va, H, H2, w, dv, x12, d):
+def run_period(xs, P, hs, acc, imu, n_imu, ev, n_ev, t_h, prm, FT, S, T, col, row, R,
+               va, H, H2, w, dv, d):
     """Process, in time order, every IMU row and measurement up to the horizon t_h.
 
     IMU rows predict (the gyro and accelerometer of a row act over the interval
@@ -87,7 +87,7 @@ def run_period(xs, P, hs, acc, imu, n_imu, ev, n_ev, t_h, prm, K, I, S, T, col, 
         acc[A_SUM_R] += acc[A_GYRO + 2]
         acc[A_N] += 1.0
         if t_i - acc[A_T_AID] >= prm[P_AID_INTERVAL_S] - T_EPS:
-            fuse_aero(xs, P, hs, acc, imu[i, 7:11], prm, K, I, R, va, H, H2, w, dv, x12, d)
+            fuse_aero(xs, P, hs, acc, imu[i, 7:11], prm, FT, R, va, H, H2, w, dv, d)
         while e < n_ev and ev[e, 0] <= t_i + T_EPS:
             fuse_event(xs, P, hs, ev[e], prm, R, va, H, w)
             e += 1

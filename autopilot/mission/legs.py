@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from autopilot.mpc.settings import MPCSettings
+from autopilot.sensors.config import REALISTIC, SensorConfig
 from autopilot.states import STATE_NAMES
 
 #: states every leg holds unless it says otherwise, at these set points (SI): beta 0,
@@ -198,6 +199,10 @@ class Mission:
         Its frozen configuration (``configuration:``: ``flaps_deg`` ...).
     limits : autopilot.limits.AircraftLimits
         Its limits, derived from its model (``autopilot.model.envelope``).
+    sensors : autopilot.sensors.SensorConfig
+        The sensors the flight has (``sensors:``; default: the realistic preset).
+    sensor_seed : int
+        Seeds the sensors' noise: ``--seed``, else the file's ``sensors.seed``, else 0.
     """
 
     name: str
@@ -212,6 +217,8 @@ class Mission:
     aircraft: str = "c172p"
     configuration: dict = field(default_factory=dict)
     limits: object = None
+    sensors: SensorConfig = REALISTIC
+    sensor_seed: int = 0
 
     def plant_kwargs(self) -> dict:
         """Keyword arguments for ``JSBSimPlant.reset``: initial condition and loading."""

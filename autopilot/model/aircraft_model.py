@@ -143,7 +143,11 @@ class CompiledModel:
                                     np.array(u, dtype=np.float64), self.tau_s,
                                     self.K).tolist()
 
-    def rollout(self, x0, U, dt, substeps):
+    #: ``rollout`` takes ``xdot_bias`` (the offset-free controller's disturbances)
+    takes_xdot_bias = True
+    _NO_BIAS = np.zeros(0)
+
+    def rollout(self, x0, U, dt, substeps, xdot_bias=None):
         """RK4 rollout of plan U from x0 (step 3 of the paper's Table 1), compiled.
 
         Parameters
@@ -155,6 +159,10 @@ class CompiledModel:
             Interval length, s.
         substeps : int
             RK4 steps per interval.
+        xdot_bias : (nx,) array, optional
+            A constant added to the state derivative everywhere, x' = f(x, u) + bias
+            (the disturbances of the offset-free controller, ``autopilot.mpc.
+            disturbance``); None: f itself, exactly.
 
         Returns
         -------
@@ -163,8 +171,12 @@ class CompiledModel:
         F : (hp, nx) array
             f(x^k, u^(k+1)), the first RK4 stage of each interval.
         """
+        bias = self._NO_BIAS if xdot_bias is None else _as_f64(xdot_bias)
+        if bias.shape[0] not in (0, np.shape(x0)[-1]):
+            raise ValueError(f"rollout: xdot_bias has {bias.shape[0]} entries; allowed "
+                             f"{np.shape(x0)[-1]} (one per state) or None")
         return self.kernels.rollout(_as_f64(x0), _as_f64(U), float(dt), int(substeps),
-                                    self.tau_s, self.K)
+                                    self.tau_s, self.K, bias)
 
     def _jacobians(self, X, U):
         X, U = self._pair(X, U)
@@ -300,6 +312,23 @@ class AircraftModel(CompiledModel):
                "power_w": per[:, :, OUT_POWER_W].sum(1),
                "v_induced_mps": per[:, 0, OUT_V_IND_MPS]}
         return {k: float(v[0]) for k, v in out.items()} if single else out
+
+    def body_forces(self, x, u):
+        """The aero and propulsion force in body axes, N (alpha-dot term left out).
+
+        Parameters
+        ----------
+        x : array_like, shape (12,) or (N, 12)
+        u : array_like, shape (4,) or (N, 4)
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            One row per point (u broadcast): what the estimator's aerodynamic aid
+            compares the accelerometer with (``autopilot.estimation.aero_aid``).
+        """
+        x, u = self._pair(np.asarray(x, dtype=float)[..., :12], u)
+        return self.kernels.body_forces_batch(x, u, self.K)
 
     def jacobians(self, X, U):
         """Jacobians A = df/dx and B = df/du on a batch, by central differences (compiled).

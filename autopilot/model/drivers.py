@@ -113,6 +113,25 @@ def accelerations_batch(X, U, K):
 
 
 @jit
+def body_forces_batch(X, U, K):
+    """Per row: the aero and propulsion force in body axes (N), the alpha-dot term left
+    out (what an accelerometer at the CG measures, times the mass, in steady flight);
+    the throttle is U's (no engine lag)."""
+    ue, out, prop, _ = _scratch()
+    n = X.shape[0]
+    F = np.empty((n, 3))
+    for k in range(n):
+        x = X[k]
+        atm = atmosphere(x[11])
+        fp = propulsion(K, P_BASE, x, U[k, 0], atm[0], atm[3], out)
+        aero_inputs(K, out, prop)
+        ue[0], ue[1], ue[2], ue[3] = U[k, 0], U[k, 1], U[k, 2], U[k, 3]
+        fa = forces_moments(K, x, ue, atm, prop)
+        F[k, 0], F[k, 1], F[k, 2] = fa[0] + fp[0], fa[1] + fp[1], fa[2] + fp[2]
+    return F
+
+
+@jit
 def propulsion_batch(X, U, K):
     """Per row: the propulsion's 9 totals (force, moment, angular momentum) and the
     engines' outputs (N, N_ENGINES, N_OUT) (``propulsion_layout.OUTPUTS``)."""
@@ -128,11 +147,13 @@ def propulsion_batch(X, U, K):
 
 
 @jit
-def rollout(x0, U, dt, substeps, tau_s, K):
+def rollout(x0, U, dt, substeps, tau_s, K, bias):
     """RK4 under a piecewise-constant plan: X (hp+1, nx) and F = f(x^k, u^(k+1)) (hp, nx).
 
     ``substeps`` RK4 steps of dt / substeps per interval; F holds the first RK4 stage
     of each interval, which the linearization's affine term needs (SPEC sec. 2).
+    ``bias``: a constant added to every derivative (length nx: the offset-free
+    controller's disturbances), or an empty array for none (f exactly).
     """
     ue, out, prop, acc = _scratch()
     hp = U.shape[0]
@@ -145,21 +166,30 @@ def rollout(x0, U, dt, substeps, tau_s, K):
     x = x0.copy()
     xt = np.empty(nx)
     k1, k2, k3, k4 = np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx)
+    nb = bias.shape[0]
     for k in range(hp):
         u = U[k]
         for j in range(substeps):
             derivative(x, u, tau_s, K, k1, acc, ue, out, prop)
+            for i in range(nb):
+                k1[i] += bias[i]
             if j == 0:
                 F[k] = k1
             for i in range(nx):
                 xt[i] = x[i] + h2 * k1[i]
             derivative(xt, u, tau_s, K, k2, acc, ue, out, prop)
+            for i in range(nb):
+                k2[i] += bias[i]
             for i in range(nx):
                 xt[i] = x[i] + h2 * k2[i]
             derivative(xt, u, tau_s, K, k3, acc, ue, out, prop)
+            for i in range(nb):
+                k3[i] += bias[i]
             for i in range(nx):
                 xt[i] = x[i] + h * k3[i]
             derivative(xt, u, tau_s, K, k4, acc, ue, out, prop)
+            for i in range(nb):
+                k4[i] += bias[i]
             for i in range(nx):
                 x[i] = x[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         X[k + 1] = x
