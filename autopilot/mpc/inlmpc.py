@@ -18,10 +18,31 @@ import numpy as np
 from autopilot.errors import AutopilotError
 from autopilot.mpc.estimator import StateEstimator
 from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
+from autopilot.mpc.pathcost import RouteCost, route_weights
 from autopilot.mpc.qp import FORMS, StageData, input_scale
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
-from autopilot.states import INPUT_NAMES, NU, NX, PSI, THTL, VT, H, wrap_pi
+from autopilot.mpc.wind import WindEstimator
+from autopilot.states import (
+    ALPHA,
+    BETA,
+    INPUT_NAMES,
+    NU,
+    NX,
+    PHI,
+    PSI,
+    THETA,
+    THTL,
+    VT,
+    XN,
+    YE,
+    H,
+    wrap_pi,
+)
+
+#: the states a path's outputs depend on (``autopilot.mpc.pathcost``): the ground
+#: velocity's and the position's
+PATH_STATES = (VT, ALPHA, BETA, PHI, THETA, PSI, XN, YE)
 
 
 def _ms(t0, t1):
@@ -53,6 +74,7 @@ class _Problem:
     u_range: np.ndarray     # the convergence norm's unit per input
     qp: object
     dt: float
+    route: RouteCost | None = None   # a route leg's path cost and the wind it predicts in
 
 
 class INLMPC:
@@ -71,6 +93,13 @@ class INLMPC:
     ``step`` never raises for a numerical failure: when no QP of the step returns
     "solved", it applies the previous plan's next control (clipped to the bounds and
     rate bounds) and flags ``fallback`` in the diagnostics.
+
+    A target with a ``path`` (a route leg) adds the predicted cross-track and course
+    errors to the cost (``autopilot.mpc.pathcost``) and predicts over the ground, in
+    the wind :attr:`wind` estimates from the states it is given
+    (``autopilot.mpc.wind``; replace it by anything with the same interface, e.g.
+    an :class:`autopilot.mpc.wind.ExternalWind` fed by an estimator with a wind
+    state).
     """
 
     def __init__(self, model, settings: MPCSettings | None = None):
@@ -94,6 +123,7 @@ class INLMPC:
                                         air_data_gain=self.s.air_data_gain,
                                         checks=self.s.sensor_checks)
         self._qp = {}
+        self.wind = WindEstimator(self.s.dt_s, self.s.wind_filter_s)
         self.plan = None  # (hp, NU): the last applied plan, u^1 .. u^hp
         self._uses_rollout = True  # LinearMPC predicts with fixed matrices only
         self._same_instant = False  # the next step is at the instant of the last (prepare)
@@ -105,6 +135,12 @@ class INLMPC:
         self._obs = None
         self._same_instant = False
         self.estimator.reset()
+        self.wind.reset()
+
+    @property
+    def wind_ne_mps(self):
+        """The wind estimate the prediction uses (north, east), m/s."""
+        return self.wind.ne_mps
 
     def prepare(self, x0, u_prev, target: Target) -> StepDiagnostics:
         """Do the first step's one-time work before the flight's clock starts.
@@ -123,10 +159,11 @@ class INLMPC:
         StepDiagnostics
             The diagnostics of the preparatory step (its control is not applied).
         """
-        plan, obs, est = self.plan, self._obs, self.estimator.state()
+        plan, obs, est, wind = self.plan, self._obs, self.estimator.state(), self.wind.state()
         _, diag = self.step(x0, u_prev, target)
         self.plan, self._obs = plan, obs
         self.estimator.restore(est)
+        self.wind.restore(wind)
         self._same_instant = True  # the next step's duals are not shifted a stage
         return diag
 
@@ -224,6 +261,7 @@ class INLMPC:
             x0 = self.estimator.update(x0, u_prev)
             flags = self.estimator.flags
         if np.all(np.isfinite(x0)) and np.all(np.isfinite(u_prev)):
+            self.wind.update(x0)
             try:
                 u, diag = self._step(x0, u_prev, target, t_start)
                 diag.sensor_flags = flags
@@ -263,6 +301,7 @@ class INLMPC:
         is no basis for predicting the next one.
         """
         self.estimator.forget()
+        self.wind.skip()
         diag = StepDiagnostics(qp_status=status, fallback=True, sensor_flags=flags or {})
         u_min, u_max, ud_min, ud_max, _, _ = self._bounds(target)
         u0 = np.clip(np.nan_to_num(u_prev, nan=0.0), u_min, u_max)
@@ -325,18 +364,25 @@ class INLMPC:
         if s.terminal_weight != 1.0:      # a terminal cost on the last stages
             w_stage = np.ones(s.hp)
             w_stage[s.hp - min(s.terminal_stages, s.hp):] = s.terminal_weight
+        route = None
+        if target.path is not None:       # a route leg: its path, in the estimated wind
+            q_out, typ_out, approach_m = route_weights(s)
+            route = RouteCost(target.path, self.wind.ne_mps, x0, q_out, typ_out, s.dt_s,
+                              w_stage, approach_m)
         return _Problem(
             x0=x0, u0=u0, u_min=u_min, u_max=u_max, ud_min=ud_min, ud_max=ud_max,
             x_min=x_min, x_max=x_max, x_sp=x_sp, x_typ=x_typ, iq=iq, qt=qt, qt_full=qt_full,
             rt=(s.r_default if target.r is None else target.r) * s.dt_s**-1,  # eq. 32
             ib=ib, w_stage=w_stage,
             w_nl=np.ones((s.hp, 1)) if w_stage is None else w_stage[:, None],
-            u_range=input_scale(u_min, u_max), qp=self._qp_for(ib), dt=s.dt_s)
+            u_range=input_scale(u_min, u_max), qp=self._qp_for(ib, route is not None),
+            dt=s.dt_s, route=route)
 
-    def _qp_for(self, ib):
-        """The cached QP instance of the current form, horizons and bounded states."""
+    def _qp_for(self, ib, outputs=False):
+        """The cached QP instance of the current form, horizons, bounded states and
+        path outputs (a route leg's)."""
         s = self.s
-        key = (s.qp_form, s.hp, s.hc, tuple(ib))
+        key = (s.qp_form, s.hp, s.hc, tuple(ib)) + (("path",) if outputs else ())
         if key not in self._qp:
             self._qp[key] = FORMS[s.qp_form](s.hp, s.hc, self.nx, NU, ib, dict(
                 verbose=False, eps_abs=s.osqp_eps_abs, eps_rel=s.osqp_eps_rel,
@@ -344,7 +390,8 @@ class INLMPC:
                 rho=s.osqp_rho, adaptive_rho_interval=s.osqp_adaptive_rho_interval),
                 s.slack_weight, eps_refine=s.osqp_eps_refine,
                 slack_linear=s.slack_linear_weight,
-                screen_margin=s.state_screen_margin)
+                screen_margin=s.state_screen_margin,
+                out_states=PATH_STATES if outputs else None)
         return self._qp[key]
 
     def _nl_cost(self, pb: _Problem, X, U_plan) -> float:
@@ -358,13 +405,20 @@ class INLMPC:
             viol = np.maximum(X[1:, ib] - pb.x_max[ib], pb.x_min[ib] - X[1:, ib]) / pb.x_typ[ib]
             sb = np.maximum(viol.max(axis=0), 0.0)
             J += float(np.sum(s.slack_weight * sb * sb + s.slack_linear_weight * sb))
+        if pb.route is not None:
+            J += pb.route.cost(X[1:])
         return J
+
+    def _predict(self, pb: _Problem, U):
+        """The nonlinear rollout (X, F) of plan U; over the ground on a route leg."""
+        X, F = self._rollout(pb.x0, U, pb.dt, self.s.substeps)
+        return (X, F) if pb.route is None else pb.route.ground(X, F)
 
     def _iterate(self, pb: _Problem, U, diag, t_start):
         """Table 1's iterations from plan U: (the best QP result, its nonlinear cost)."""
         s = self.s
         t0 = time.perf_counter()
-        X = self._rollout(pb.x0, U, pb.dt, s.substeps) if self._uses_rollout else None
+        X = self._predict(pb, U) if self._uses_rollout else None
         line_search = s.line_search and self._uses_rollout
         J_U = self._nl_cost(pb, X[0], U) if line_search else float("nan")
         diag.t_rollout_ms += _ms(t0, time.perf_counter())
@@ -378,11 +432,17 @@ class INLMPC:
                 diag.budget_stop = True  # another iteration would overrun the budget
                 break
             t_prev = t1
-            At, Bt, X_ref = self._linearize(pb.x0, X, U, pb.dt)
+            At, Bt, X_ref = self._linearize(pb.x0, X, U, pb.dt,
+                                            None if pb.route is None else pb.route.wind)
+            out = {}
+            if pb.route is not None:   # the path's rows, linearized along the rollout
+                X_bar = X_ref if X is None else X[0][1:]
+                out = dict(zip(("C_out", "e_out", "w_out"),
+                               pb.route.outputs(X_bar, X_ref), strict=True))
             t2 = time.perf_counter()
             res = pb.qp.solve(StageData(At, Bt, X_ref, U, pb.u0, pb.x_sp, pb.qt_full, pb.rt,
                                         pb.x_typ, pb.u_min, pb.u_max, pb.ud_min, pb.ud_max,
-                                        pb.x_min, pb.x_max, pb.ib, pb.dt, pb.w_stage))
+                                        pb.x_min, pb.x_max, pb.ib, pb.dt, pb.w_stage, **out))
             diag.t_linearize_ms += _ms(t1, t2)
             diag.t_condense_ms += res.t_build_ms
             diag.t_qp_ms += res.t_solve_ms
@@ -401,7 +461,7 @@ class INLMPC:
                     break
                 if self._uses_rollout:
                     t3 = time.perf_counter()
-                    X = self._rollout(pb.x0, U, pb.dt, s.substeps)
+                    X = self._predict(pb, U)
                     diag.t_rollout_ms += _ms(t3, time.perf_counter())
                 continue
             U, X, J_U, best = self._line_search(pb, U, res, X_ref, J_U, diag, t_start,
@@ -435,7 +495,7 @@ class INLMPC:
                 diag.budget_stop = True  # no time for a smaller step: the best tried
                 break
             U_try = U + alpha * (res.U - U)
-            X_try = self._rollout(pb.x0, U_try, pb.dt, s.substeps)
+            X_try = self._predict(pb, U_try)
             tries.append((self._nl_cost(pb, X_try[0], U_try), alpha, U_try, X_try))
             t_try = time.perf_counter() - t4
             if tries[-1][0] <= J_U:
@@ -458,10 +518,11 @@ class INLMPC:
         F = np.empty((len(U), self.nx))
         return rk4_rollout(self.model.f, x0, U, dt, substeps, F), F
 
-    def _linearize(self, x0, XF, U, dt):
+    def _linearize(self, x0, XF, U, dt, wind_ne=None):
         """Step 4 of Table 1: linearize along the rollout (X, F) of plan U, discretize.
 
-        Returns At, Bt and the linear prediction X_ref (x^1..x^hp) under U.
+        Returns At, Bt and the linear prediction X_ref (x^1..x^hp) under U.  The
+        wind of a route leg is in F already (``RouteCost.ground``).
         """
         X, F = XF
         Xk = X[:-1]

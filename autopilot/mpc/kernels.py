@@ -159,3 +159,110 @@ def balance(M):
         if converged:
             break
     return d
+
+
+@jit
+def path_outputs(X, wind, prims, jac, fade_radius):
+    """A route leg's path errors along states X and, with ``jac``, their Jacobian.
+
+    The compiled form of ``autopilot.mpc.pathcost.RouteCost.errors`` (the same
+    geometry as :class:`autopilot.mpc.path.Path`, whose ``table`` ``prims`` is): per
+    stage the primitive it is measured against (the current one until the state has
+    passed its end gate, never an earlier one), the ground velocity (air-relative
+    velocity of S-L eq. 1.4-10 plus ``wind``), the cross-track and course errors,
+    and their derivatives with respect to the state.  One loop over the stages: in
+    numpy the same work is ~40 calls on 20-element arrays per evaluation, and it is
+    evaluated three to five times a step.
+
+    Parameters
+    ----------
+    X : (k, n) array
+        States (SI, radians), ground positions in columns 9, 10.
+    wind : (2,) array
+        North, east, m/s.
+    prims : (p, 10) array
+        ``Path.table``: per primitive [kind (0 line, 1 arc), a or centre (2), tangent
+        (2) or (radius, turn), gate point (2), has a gate, gate direction (2)].
+    jac : bool
+        Whether to fill C.
+    fade_radius : float
+        Inside this fraction of an arc's radius the course weight fades.
+
+    Returns
+    -------
+    E : (k, 2) array
+    C : (k, 2, n) array
+        Zeros unless ``jac``.
+    fade : (k,) array
+    idx : (k,) int array
+    """
+    k, n = X.shape
+    E = np.zeros((k, 2))
+    C = np.zeros((k, 2, n))
+    fade = np.ones(k)
+    idx = np.zeros(k, dtype=np.int64)
+    J = np.empty((2, 6))
+    cur = 0
+    npr = prims.shape[0]
+    for s in range(k):
+        pn, pe = X[s, 9], X[s, 10]
+        while cur < npr - 1 and prims[cur, 7] > 0.5 and (
+                (pn - prims[cur, 5]) * prims[cur, 8] + (pe - prims[cur, 6]) * prims[cur, 9]
+                > 0.0):
+            cur += 1
+        idx[s] = cur
+        vt, al, be = X[s, 0], X[s, 1], X[s, 2]
+        ph, th, ps = X[s, 3], X[s, 4], X[s, 5]
+        ca, sa, cb, sb = np.cos(al), np.sin(al), np.cos(be), np.sin(be)
+        cph, sph, cth, sth = np.cos(ph), np.sin(ph), np.cos(th), np.sin(th)
+        cps, sps = np.cos(ps), np.sin(ps)
+        u, v, w = vt * ca * cb, vt * sb, vt * sa * cb
+        fwd = u * cth + v * sph * sth + w * cph * sth
+        right = v * cph - w * sph
+        vn = fwd * cps - right * sps
+        ve = fwd * sps + right * cps
+        gn, ge = vn + wind[0], ve + wind[1]
+        row = prims[cur]
+        dxn, dxe, dcn, dce = 0.0, 0.0, 0.0, 0.0
+        if row[0] < 0.5:                                   # a line
+            tn, te = row[3], row[4]
+            E[s, 0] = -(pn - row[1]) * te + (pe - row[2]) * tn
+            dxn, dxe = -te, tn
+        else:                                              # an arc
+            dn, de = pn - row[1], pe - row[2]
+            r = np.sqrt(dn * dn + de * de)
+            safe = max(r, 1e-6)
+            rn, re = dn / safe, de / safe
+            if r < 1e-6:
+                rn, re = 1.0, 0.0
+            radius, turn = row[3], row[4]
+            E[s, 0] = turn * (radius - r)
+            dxn, dxe = -turn * rn, -turn * re
+            tn, te = -turn * re, turn * rn
+            dcn, dce = re / safe, -rn / safe               # - d(bearing)/dp
+            f = min(1.0, r / (fade_radius * radius))
+            fade[s] = f * f
+        E[s, 1] = np.arctan2(tn * ge - te * gn, tn * gn + te * ge)
+        if not jac:
+            continue
+        C[s, 0, 9], C[s, 0, 10] = dxn, dxe
+        C[s, 1, 9], C[s, 1, 10] = dcn, dce
+        sp2 = max(gn * gn + ge * ge, 1e-9)
+        dvn, dve = -ge / sp2, gn / sp2
+        # d(vn, ve) / d(vt, alpha, beta, phi, theta, psi): heading frame, then rotated
+        du = (ca * cb, -vt * sa * cb, -vt * ca * sb)
+        dv = (sb, 0.0, vt * cb)
+        dw = (sa * cb, vt * ca * cb, -vt * sa * sb)
+        for i in range(3):
+            f_i = du[i] * cth + dv[i] * sph * sth + dw[i] * cph * sth
+            r_i = dv[i] * cph - dw[i] * sph
+            J[0, i] = f_i * cps - r_i * sps
+            J[1, i] = f_i * sps + r_i * cps
+        f_ph, r_ph = v * cph * sth - w * sph * sth, -v * sph - w * cph
+        f_th = -u * sth + v * sph * cth + w * cph * cth
+        J[0, 3], J[1, 3] = f_ph * cps - r_ph * sps, f_ph * sps + r_ph * cps
+        J[0, 4], J[1, 4] = f_th * cps, f_th * sps
+        J[0, 5], J[1, 5] = -ve, vn
+        for i in range(6):
+            C[s, 1, i] = dvn * J[0, i] + dve * J[1, i]
+    return E, C, fade, idx

@@ -12,6 +12,7 @@ import numpy as np
 from autopilot.mpc.inlmpc import INLMPC
 from autopilot.mpc.linearize import discretize, free_response
 from autopilot.mpc.settings import MPCSettings
+from autopilot.states import XN, YE
 
 
 class LinearMPC(INLMPC):
@@ -46,6 +47,11 @@ class LinearMPC(INLMPC):
         self._D = np.repeat(d[None, :], hp, axis=0)
         self.x_trim, self.u_trim = x_trim, u_trim
 
-    def _linearize(self, x0, XF, U, dt):
-        X_ref = free_response(self._At, self._Gt, self._D, x0, self._Bt, U)
+    def _linearize(self, x0, XF, U, dt, wind_ne=None):
+        D = self._D
+        if wind_ne is not None:   # a route leg predicts over the ground (the xN, yE rows)
+            D = D.copy()
+            D[:, XN] += wind_ne[0]
+            D[:, YE] += wind_ne[1]
+        X_ref = free_response(self._At, self._Gt, D, x0, self._Bt, U)
         return self._At, self._Bt, X_ref

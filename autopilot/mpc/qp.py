@@ -63,6 +63,10 @@ class StageData:
     weights (0 for unweighted states); ``rt``: (m,) eq. 32 weights.  ``ib``: indices
     of bounded states.  ``w_stage``: (hp,) factors on ``qt`` per stage (a terminal
     cost; ``MPCSettings.terminal_weight``), or None for the paper's equal stages.
+    ``C_out, e_out, w_out``: a route leg's path outputs (``autopilot.mpc.pathcost``):
+    (hp, no, n) Jacobians of the outputs of x^1..x^hp, (hp, no) their linearized
+    values at X_ref and (hp, no) their weights; the cost adds
+    sum_k sum_o w_out (e_out + C_out (x^k - X_ref^k))^2.  None: no outputs.
     """
 
     At: np.ndarray
@@ -83,6 +87,9 @@ class StageData:
     ib: np.ndarray
     dt: float
     w_stage: np.ndarray | None = None   # (hp,) factors on qt per stage; None: all 1
+    C_out: np.ndarray | None = None     # (hp, no, n) output Jacobians (a route leg's path)
+    e_out: np.ndarray | None = None     # (hp, no) outputs at X_ref
+    w_out: np.ndarray | None = None     # (hp, no) their weights
 
 
 @dataclass
@@ -460,11 +467,16 @@ class _QPForm(_OSQPForm):
         The finest tolerance of the refinement (see ``_OSQPForm._solve``).
     screen_margin : float
         See ``_ScreenedStateRows``.
+    out_states : sequence of int, optional
+        The states a route leg's path outputs depend on (``StageData.C_out``'s nonzero
+        columns): the sparse form keeps their per-stage blocks in P's pattern.  None:
+        a QP without outputs.
     """
 
     def __init__(self, hp, hc, n, m, ib, osqp_settings, slack_weight, eps_refine=1e-5,
-                 screen_margin=3.0, slack_linear=100.0):
+                 screen_margin=3.0, slack_linear=100.0, out_states=None):
         ib = np.asarray(ib, dtype=np.int64)
+        self.out_states = None if out_states is None else np.asarray(out_states, np.int64)
         super().__init__(dict(osqp_settings), eps_refine)
         self.screen = _ScreenedStateRows(screen_margin)
         self.ib = ib
@@ -644,6 +656,11 @@ class CondensedQP(_QPForm):
         H2 += EtRE2                                   # OSQP's P = 2 H (eq. 34-36)
         q = np.empty(self.nz)
         q[:nc] = GtQ2 @ e0 + EtR @ (2.0 * du0)
+        if d.C_out is not None:                       # the path outputs: Gy' W Gy
+            Gy = np.einsum("kon,knc->koc", d.C_out, G).reshape(-1, nc)
+            GyW2 = Gy.T * (2.0 * d.w_out.reshape(-1))
+            H2 += GyW2 @ Gy
+            q[:nc] += GyW2 @ d.e_out.reshape(-1)
         q[nc:] = self.w_l
         Pvals = np.concatenate([H2.ravel().take(self._triu_flat), self._slack_P])
         pairs = []
@@ -698,6 +715,9 @@ class CondensedQP(_QPForm):
         e = e0 + Gq @ delta
         du = du0 + Esc @ delta
         cost = float(e @ (qt_stack * e) + du @ (rt_stack * du))
+        if d.C_out is not None:
+            ey = d.e_out.reshape(-1) + Gy @ delta
+            cost += float(ey @ (d.w_out.reshape(-1) * ey))
         dU = (S * delta).reshape(hc, m)[self._tmap]
         X_lin = d.X_ref + (G.reshape(hp * self.n, nc) @ delta).reshape(hp, self.n)
         return QPResult(d.U_ref + dU, X_lin, cost, float(np.max(z[nc:], initial=0.0)),
@@ -723,6 +743,13 @@ class SparseQP(_QPForm):
         self._bi, self._bj = bi, bj
         self.P.add(cu + bi, cu + bj)
         self.P.add(cs + np.arange(ns), cs + np.arange(ns))
+        if self.out_states is not None:
+            # a path's output cost couples the states it depends on within a stage:
+            # the upper triangle of each stage's block on them (the diagonal is there)
+            J = self.out_states
+            self._oi, self._oj = np.triu_indices(len(J), 1)
+            kk = np.repeat(np.arange(hp), len(self._oi))
+            self.P.add(kk * n + np.tile(J[self._oi], hp), kk * n + np.tile(J[self._oj], hp))
         self.P.freeze()
         # A rows: dynamics (nxi), box (nc), rate (nc), state lo/hi (2 hp nb), slack (ns).
         n_rows = nxi + 2 * nc + 2 * hp * nb + ns
@@ -768,9 +795,12 @@ class SparseQP(_QPForm):
         EtRE2 = 2.0 * (Esc.T * rt_stack) @ Esc
         qt_t = _stage_weights(d, d.qt * typ**2, hp)
         e0 = (d.X_ref - d.x_sp).reshape(-1)
-        Pvals = np.concatenate([2.0 * qt_t, EtRE2[self._bi, self._bj], np.full(ns, 2.0 * self.w_s)])
+        Pvals = [2.0 * qt_t, EtRE2[self._bi, self._bj], np.full(ns, 2.0 * self.w_s)]
         q = np.empty(self.nz)
         q[:nxi] = 2.0 * _stage_weights(d, d.qt * typ, hp) * e0
+        if self.out_states is not None:
+            self._output_terms(d, typ, Pvals, q)
+        Pvals = np.concatenate(Pvals)
         q[nxi:nxi + nc] = 2.0 * (Esc.T * rt_stack) @ du0
         q[nxi + nc:] = self.w_l
         if nb:
@@ -807,9 +837,28 @@ class SparseQP(_QPForm):
         e = e0 + dX.reshape(-1)
         du = du0 + Esc @ delta
         cost = float(e @ (_stage_weights(d, d.qt, hp) * e) + du @ (rt_stack * du))
+        if d.C_out is not None:
+            ey = d.e_out + np.einsum("kon,kn->ko", d.C_out, dX)
+            cost += float(np.sum(d.w_out * ey * ey))
         dU = (S * delta).reshape(hc, m)[self._tmap]
         return QPResult(d.U_ref + dU, d.X_ref + dX, cost, float(np.max(z[nxi + nc:], initial=0.0)),
                         status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+
+    def _output_terms(self, d: StageData, typ, Pvals: list, q) -> None:
+        """A path's output cost in the scaled states: C' W C into each stage's block
+        on ``out_states`` (diagonal added to ``Pvals[0]``, the upper triangle appended)
+        and 2 C' W e_out into q."""
+        hp, n, J = self.hp, self.n, self.out_states
+        if d.C_out is None:                     # the pattern's entries, kept as zeros
+            Pvals.append(np.zeros(hp * len(self._oi)))
+            return
+        Ct = d.C_out[:, :, J] * typ[J]                                    # (hp, no, nJ)
+        M2 = 2.0 * np.einsum("koi,ko,koj->kij", Ct, d.w_out, Ct)           # (hp, nJ, nJ)
+        diag = (np.arange(hp)[:, None] * n + J[None, :]).ravel()
+        Pvals[0] = Pvals[0].copy()
+        Pvals[0][diag] += M2[:, np.arange(len(J)), np.arange(len(J))].ravel()
+        Pvals.append(M2[:, self._oi, self._oj].ravel())
+        q[diag] += 2.0 * np.einsum("koi,ko,ko->ki", Ct, d.w_out, d.e_out).ravel()
 
 
 FORMS = {"condensed": CondensedQP, "sparse": SparseQP}

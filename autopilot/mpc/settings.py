@@ -191,6 +191,19 @@ class MPCSettings:
         deviations inside the bound are left out of the QP until the solution
         violates them (then they are added and the QP solved again).  The answer is
         the full QP's for any margin; it only changes how often rows are added.
+    route_q_xtrack, route_q_course : float
+        Q weights of a route leg's predicted cross-track and course errors against
+        its path (``autopilot.mpc.pathcost``; docs/routes.md), normalized like eq. 41
+        by the typical errors below.
+    route_typical_xtrack_m, route_typical_course_deg : float
+        The typical cross-track (m) and course (deg) errors of eq. 41's
+        normalization on route legs.
+    route_approach_m : float
+        How far off the path the typical course error is 45 deg: it grows with the
+        cross-track error at x^0 as atan(|e_x| / route_approach_m), so an aircraft
+        far off turns back toward the path (``autopilot.mpc.pathcost``), m.
+    wind_filter_s : float
+        Time constant of the controller's wind estimate (``autopilot.mpc.wind``), s.
     """
 
     dt_s: float = 0.5
@@ -233,6 +246,13 @@ class MPCSettings:
     line_search_halvings: int = 2
     terminal_weight: float = 1.0
     terminal_stages: int = 1
+    # route legs (issue 23; docs/routes.md, "Weights"): measured on missions/routes
+    route_q_xtrack: float = 1.0
+    route_typical_xtrack_m: float = 10.0
+    route_q_course: float = 2.0
+    route_typical_course_deg: float = 5.0
+    route_approach_m: float = 200.0
+    wind_filter_s: float = 10.0
 
     def __post_init__(self):
         for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
@@ -290,6 +310,17 @@ class MPCSettings:
                 or not 1 <= self.terminal_stages <= self.hp):
             bad("terminal_stages", "an integer from 1 to hp")
         self.terminal_stages = int(self.terminal_stages)
+        for name in ("route_q_xtrack", "route_q_course"):
+            if not (0 <= getattr(self, name) <= 1e6):
+                bad(name, "a weight from 0 to 1e6")
+        if not (0.01 <= self.route_typical_xtrack_m <= 1e4):
+            bad("route_typical_xtrack_m", "a typical cross-track error from 0.01 to 1e4 m")
+        if not (0.01 <= self.route_typical_course_deg <= 180):
+            bad("route_typical_course_deg", "a typical course error from 0.01 to 180 deg")
+        if not (1.0 <= self.route_approach_m <= 1e5):
+            bad("route_approach_m", "a distance from 1 to 1e5 m")
+        if not (0.5 <= self.wind_filter_s <= 3600):
+            bad("wind_filter_s", "a time constant from 0.5 to 3600 s")
         if int(self.substeps) != self.substeps or self.substeps < 1:
             bad("substeps", "an integer >= 1")
         if self.initial_plan not in ("shift", "hold"):

@@ -30,6 +30,9 @@ class Target:
     x_min, x_max : (12,) arrays or None
         State bound overrides (use -inf/+inf for unbounded); None keeps the
         controller's.
+    path : autopilot.mpc.path.Path or None
+        A route leg's path: the predicted cross-track and course errors against it
+        are weighted (``autopilot.mpc.pathcost``); None: no path (a set-point leg).
     """
 
     x_sp: np.ndarray
@@ -42,6 +45,7 @@ class Target:
     udot_max: np.ndarray | None = None
     x_min: np.ndarray | None = None
     x_max: np.ndarray | None = None
+    path: object | None = None
 
     def __post_init__(self):
         self.x_sp = np.asarray(self.x_sp, dtype=float).reshape(NX)
