@@ -150,6 +150,8 @@ class JSBSimAutopilot:
     """
 
     name = "jsbsim-ap"
+    #: c172ap holds headings and altitudes; it has no path to follow (route legs refuse it)
+    follows_paths = False
 
     def __init__(self, plant: C172xAutopilotPlant, dt_s: float = 0.5):
         self.plant = plant

@@ -131,6 +131,12 @@ class Flight:
         self.flags = FlagEpisodes(self.events)
         self.log = log
         self.truth = self.estimate = self.u = None
+        routes = [i for i, leg in enumerate(mission.legs) if leg.route is not None]
+        if routes and not getattr(controller, "follows_paths", True):
+            raise AutopilotError(
+                f"{mission.path}: legs[{routes[0]}]: a route leg needs a controller that "
+                f"follows paths, and {type(controller).__name__} holds headings only; "
+                "allowed: a route with inl-mpc, lmpc or pid")
         jams = [f.index for f in mission.faults if f.kind == "jam"]
         if jams and not self.actuators.can_jam:
             raise AutopilotError(
@@ -143,11 +149,19 @@ class Flight:
         self.truth = self.plant.reset(**self.mission.plant_kwargs())
         self.u = np.asarray(self.plant.trim_controls(), dtype=float)
         self.estimate = self.estimator.update(self.sensors.read(self.truth))
-        first = self.sequencer.update(self.t_s, self.estimate)
+        first = self.sequencer.update(self.t_s, self.estimate, self.wind_estimate())
         ctl = self.controller.controller
         if first is not None and hasattr(ctl, "prepare"):
             # the first step's one-time work (compiled code, OSQP set-up), off the clock
             ctl.prepare(self.estimate, self.u, self.sequencer.target)
+
+    def wind_estimate(self):
+        """The controller's wind estimate (north, east), m/s, or None if it has none.
+
+        The sequencer plans a route's turns in it; it is the controller's own estimate
+        from what it measures (``autopilot.mpc.wind``), never the plant's wind.
+        """
+        return getattr(self.controller.controller, "wind_ne_mps", None)
 
     @property
     def t_s(self) -> float:
@@ -167,7 +181,7 @@ class Flight:
         self.faults.update(t_s, self)
         self.estimate = self.estimator.update(self.sensors.read(self.truth))
         n_legs = len(self.sequencer.records)
-        active = self.sequencer.update(t_s, self.estimate)
+        active = self.sequencer.update(t_s, self.estimate, self.wind_estimate())
         if len(self.sequencer.records) != n_legs and n_legs > 0:
             self.write_summary("running")   # a leg ended: the summary says so at once
         return active

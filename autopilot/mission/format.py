@@ -21,6 +21,7 @@ import numpy as np
 
 from autopilot import limits
 from autopilot.errors import AutopilotError
+from autopilot.mission import routefile
 from autopilot.mission.faultfile import parse_faults
 from autopilot.mission.keys import (
     INPUT_KEYS,
@@ -94,8 +95,8 @@ MAX_NAME_CHARS = 100
 
 _TOP_REQUIRED = ("mission", "initial", "legs")
 _TOP_OPTIONAL = ("description", "controller", "bounds", "plant", "faults")
-_LEG_REQUIRED = ("name", "setpoints", "end")
-_LEG_OPTIONAL = ("q", "r", "typical", "bounds")
+_LEG_REQUIRED = ("name", "setpoints", "end")      # (a route leg needs only its name)
+_LEG_OPTIONAL = ("q", "r", "typical", "bounds") + routefile.ROUTE_KEYS
 
 
 def load_mission(path, *, seed: int | None = None,
@@ -170,6 +171,7 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
     if not legs_raw:
         c.fail("legs", "is an empty list; allowed: a non-empty list of legs")
     legs = [_parse_leg(c, raw, f"legs[{i}]", settings) for i, raw in enumerate(legs_raw)]
+    routefile.check_routes(c, legs, initial, settings)
     seen = {}
     for i, leg in enumerate(legs):
         if leg.name in seen:
@@ -335,16 +337,24 @@ def _make_settings(c: _Checker, overrides: dict, bounds) -> MPCSettings:
 
 
 def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
-    c.mapping(raw, kp, _LEG_REQUIRED, _LEG_OPTIONAL)
+    c.mapping(raw, kp, _LEG_REQUIRED[:1], _LEG_REQUIRED[1:] + _LEG_OPTIONAL)
+    route = routefile.parse_route(c, raw, kp)
+    if route is None:
+        for key in _LEG_REQUIRED[1:]:
+            if key not in raw:
+                c.fail(f"{kp}.{key}", "missing; this key is required")
     name = c.string(raw["name"], f"{kp}.name")
     u_b, udot_b, x_b = ({}, {}, {})
     if raw.get("bounds") is not None:
         u_b, udot_b, x_b = _parse_bounds(c, raw["bounds"], f"{kp}.bounds")
     x_lo, x_hi = apply_bounds(settings.x_min, settings.x_max, x_b, STATE_NAMES)
 
-    # set points
-    sp_raw = c.mapping(raw["setpoints"], f"{kp}.setpoints", (), tuple(STATE_KEYS))
-    if not sp_raw:
+    # set points (a route leg may give none: it holds its path, and beta by default)
+    sp_raw = c.mapping(raw.get("setpoints", {}) if route is not None else raw["setpoints"],
+                       f"{kp}.setpoints", (), tuple(STATE_KEYS))
+    if route is not None:
+        routefile.check_setpoints(c, sp_raw, kp, STATE_KEYS)
+    elif not sp_raw:
         c.fail(f"{kp}.setpoints", "is empty; allowed: at least one state set point, "
                f"keys {_names(STATE_KEYS)}")
     setpoints, psi_rel, released = {}, None, []
@@ -395,7 +405,7 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
     for n in STATE_NAMES:
         if n in held and n not in q:
             q[n] = DEFAULT_Q[n]
-    if not any(w > 0 for w in q.values()):
+    if route is None and not any(w > 0 for w in q.values()):
         c.fail(f"{kp}.q", "every weight is 0; allowed: at least one positive Q weight")
 
     # R weights: one number for all inputs, or one per input (default: the controller's)
@@ -423,10 +433,11 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
                 n, c.number(value, f"{kp}.typical.{key}", lo=0.0, unit=_unit_word(n),
                             lo_open=True)))
 
-    end = _parse_end(c, raw["end"], f"{kp}.end", held)
+    end = (_parse_end(c, raw["end"], f"{kp}.end", held, route) if "end" in raw
+           else EndCondition())
     return Leg(name=name, setpoints=setpoints, psi_relative_rad=psi_rel, q=q, r=r,
                typical=typical, u_bounds=u_b, udot_bounds=udot_b, x_bounds=x_b, end=end,
-               implied=implied, released=tuple(released))
+               implied=implied, released=tuple(released), route=route)
 
 
 def _parse_heading(c: _Checker, value, kp):
@@ -452,12 +463,18 @@ def _parse_heading(c: _Checker, value, kp):
     return None, math.radians(rel)
 
 
-def _parse_end(c: _Checker, raw, kp, held) -> EndCondition:
-    c.mapping(raw, kp, (), ("duration_s", "settled", "max_s"))
-    if "duration_s" not in raw and "settled" not in raw:
+def _parse_end(c: _Checker, raw, kp, held, route=None) -> EndCondition:
+    if route is not None and isinstance(raw, dict) and "turns" in raw \
+            and not isinstance(route, routefile.Loiter):
+        c.fail(f"{kp}.turns", "only a loiter leg counts turns; allowed on a goto leg: "
+               "duration_s, settled, max_s")
+    c.mapping(raw, kp, (), routefile.end_keys(route))
+    if route is None and "duration_s" not in raw and "settled" not in raw:
         c.fail(kp, "has neither duration_s nor settled; allowed: duration_s, and/or "
                "settled with max_s")
     end = EndCondition()
+    if route is not None:
+        end.turns = routefile.parse_turns(c, raw, kp, route)
     if "duration_s" in raw:
         end.duration_s = c.number(raw["duration_s"], f"{kp}.duration_s", 0.0, 3600.0, "s",
                                   lo_open=True)
@@ -477,20 +494,25 @@ def _parse_end(c: _Checker, raw, kp, held) -> EndCondition:
         for_s = c.number(s["for_s"], f"{kp}.settled.for_s", 0.0, 3600.0, "s")
         end.settled = SettledCondition(tolerances=tol, for_s=for_s)
         if end.duration_s is None:
-            if "max_s" not in raw:
+            if "max_s" not in raw and route is None:
                 c.fail(f"{kp}.max_s", "missing; a leg that ends when settled needs max_s, "
                        "the longest it may last")
         elif "max_s" in raw:
             c.fail(f"{kp}.max_s", "with duration_s the leg lasts exactly duration_s; "
                    "allowed: max_s only when the leg ends on settled")
-        if end.duration_s is None:
+        if end.duration_s is None and "max_s" in raw:
             end.max_s = c.number(raw["max_s"], f"{kp}.max_s", 0.0, 3600.0, "s", lo_open=True)
             if end.max_s < for_s:
                 c.fail(f"{kp}.max_s", f"{_fmt(end.max_s)} s is shorter than settled.for_s "
                        f"{_fmt(for_s)} s; allowed: max_s >= for_s")
-    elif "max_s" in raw:
+    elif "max_s" in raw and route is None:
         c.fail(f"{kp}.max_s", "without settled it has no meaning; allowed: max_s only "
                "together with settled")
+    elif "max_s" in raw:
+        if end.duration_s is not None:
+            c.fail(f"{kp}.max_s", "with duration_s the leg lasts at most duration_s; "
+                   "allowed: one of duration_s and max_s")
+        end.max_s = c.number(raw["max_s"], f"{kp}.max_s", 0.0, 3600.0, "s", lo_open=True)
     return end
 
 

@@ -95,17 +95,26 @@ class EndCondition:
     ``duration_s`` alone: a fixed length. ``settled`` with ``max_s``: the leg ends
     when settled, or at ``max_s`` marked not settled. ``duration_s`` with ``settled``:
     a fixed length, with settling measured and reported but not ending the leg.
+    A route leg also ends on its route (a goto at its point or turn, a loiter after
+    ``turns``), whichever comes first; without ``duration_s`` or ``max_s`` it gets an
+    implied ``max_s`` (:func:`autopilot.mission.routefile.time_cap_s`).
 
     Attributes
     ----------
     duration_s : float or None
     settled : SettledCondition or None
     max_s : float or None
+    turns : float or None
+        A loiter's turns around its centre, counted from the leg's start.
+    max_implied : bool
+        ``max_s`` is the route leg's implied time cap, not the file's.
     """
 
     duration_s: float | None = None
     settled: SettledCondition | None = None
     max_s: float | None = None
+    turns: float | None = None
+    max_implied: bool = False
 
     @property
     def ends_on_settled(self) -> bool:
@@ -116,6 +125,55 @@ class EndCondition:
     def longest_s(self) -> float:
         """The longest this leg can last."""
         return self.duration_s if self.duration_s is not None else self.max_s
+
+
+@dataclass(frozen=True)
+class Goto:
+    """A route leg to a point: its track runs from the previous goto point (or from
+    where the aircraft is when the leg starts) to this one.
+
+    Attributes
+    ----------
+    north_m, east_m : float
+        The point, metres north and east of where the mission starts.
+    """
+
+    north_m: float
+    east_m: float
+
+    @property
+    def point(self) -> np.ndarray:
+        """(north, east), m."""
+        return np.array([self.north_m, self.east_m])
+
+
+@dataclass(frozen=True)
+class Loiter:
+    """A route leg circling a point.
+
+    Attributes
+    ----------
+    north_m, east_m : float
+        The centre, metres north and east of where the mission starts.
+    radius_m : float
+    direction : str
+        ``"left"`` (counter-clockwise seen from above, north up) or ``"right"``.
+    """
+
+    north_m: float
+    east_m: float
+    radius_m: float
+    direction: str
+
+    @property
+    def point(self) -> np.ndarray:
+        """The centre (north, east), m."""
+        return np.array([self.north_m, self.east_m])
+
+    @property
+    def turn(self) -> int:
+        """+1 right (clockwise), -1 left."""
+        return 1 if self.direction == "right" else -1
 
 
 @dataclass
@@ -144,6 +202,8 @@ class Leg:
         (they are in ``setpoints`` too).
     released : tuple of str
         States the leg set ``free`` (not held, only bounded).
+    route : Goto or Loiter or None
+        A route leg's path (docs/missions.md, "Routes"); None: a set-point leg.
     """
 
     name: str
@@ -158,6 +218,7 @@ class Leg:
     x_bounds: dict = field(default_factory=dict)
     implied: tuple = ()
     released: tuple = ()
+    route: Goto | Loiter | None = None
 
     @property
     def held_states(self) -> tuple[str, ...]:

@@ -11,6 +11,7 @@ every leg glides after an engine failure, a jam adapts the target
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -18,6 +19,7 @@ import numpy as np
 
 from autopilot.mission.keys import setpoint_column
 from autopilot.mission.legs import Leg, Mission
+from autopilot.mission.routing import RouteLeg
 from autopilot.mission.targets import (
     BEST_GLIDE_VT_MPS,
     glide_target,
@@ -76,6 +78,13 @@ class LegRecord:
         they then stayed in for ``for_s``.
     x_sp : dict of str to float
         Resolved set points in user units, keyed like log columns (``h_sp_m``).
+    route : dict or None
+        A route leg's route as flown (``RouteLeg.record``: the track or the circle,
+        the turn at its end); None for a set-point leg.
+    reached_at_s : float or None
+        A route leg: the time since its start at which it reached its point (a goto:
+        where its turn began, or the point itself) or its circle (a loiter, within
+        ``routing.CAPTURE_M``); None if it did not.
     """
 
     index: int
@@ -86,6 +95,8 @@ class LegRecord:
     settled: bool | None = None
     settled_at_s: float | None = None
     x_sp: dict = field(default_factory=dict)
+    route: dict | None = None
+    reached_at_s: float | None = None
 
 
 def state_errors(x: np.ndarray, x_sp: np.ndarray, states) -> dict:
@@ -121,6 +132,10 @@ class Sequencer:
         self._in_band_since: float | None = None
         self._jams: dict[str, float] = {}   # announced jammed inputs: name -> value
         self._targets: dict[tuple, Target] = {}
+        self.route: RouteLeg | None = None   # the active route leg's route
+        self._entry = None                   # the fly-by turn the last goto leg ended on
+        self._version = 0                    # bumped when the active target changes
+        self._wind = np.zeros(2)             # the controller's wind estimate (north, east)
 
     # -- the target flown ------------------------------------------------------------
     @property
@@ -130,7 +145,8 @@ class Sequencer:
         a = self.active
         if self.glide is None and not self._jams:
             return a.target
-        key = (a.index, self.glide is not None, frozenset(self._jams.items()))
+        key = (a.index, self._version, self.glide is not None,
+               frozenset(self._jams.items()))
         t = self._targets.get(key)
         if t is None:
             t = a.target
@@ -177,7 +193,7 @@ class Sequencer:
             return None
         return {k: v for k, v in self.glide.items() if not k.startswith("_")}
 
-    def update(self, t_s: float, x: np.ndarray) -> ActiveLeg | None:
+    def update(self, t_s: float, x: np.ndarray, wind_ne=None) -> ActiveLeg | None:
         """Advance the sequencer to time ``t_s`` with state ``x``.
 
         Parameters
@@ -186,6 +202,9 @@ class Sequencer:
             Mission time, seconds since the start of the first leg.
         x : (12,) array
             The state estimate (SI, radians): what the aircraft knows.
+        wind_ne : (2,) array, optional
+            The controller's wind estimate (north, east), m/s: a route leg plans its
+            fly-by turns in it (``autopilot.mission.routing``).  Default calm air.
 
         Returns
         -------
@@ -194,8 +213,11 @@ class Sequencer:
         """
         if self.done:
             return None
+        self._wind = np.zeros(2) if wind_ne is None else np.asarray(wind_ne, float)[:2]
         if self.active is None:
             self._start(0, t_s, x)
+        elif self.route is not None and self.route.update(x, self._wind):
+            self._retarget()
         # a leg may end the instant it starts only on an already-met zero-length hold;
         # loop so consecutive legs that end at once are all recorded in order
         while True:
@@ -218,6 +240,13 @@ class Sequencer:
         self.done = True
 
     # -- internals ---------------------------------------------------------------
+    def _retarget(self) -> None:
+        """The route's path changed (a new wind estimate): the active target follows."""
+        a = self.active
+        a.target = dataclasses.replace(a.target, path=self.route.path)
+        self._version += 1
+        self.records[-1].route = self.route.record()
+
     def _start(self, index: int, t_s: float, x: np.ndarray) -> None:
         leg = self.mission.legs[index]
         x_sp = np.array(x, dtype=float)  # states without a set point: irrelevant (q=0)
@@ -226,13 +255,19 @@ class Sequencer:
         if leg.psi_relative_rad is not None:
             x_sp[PSI] = wrap_2pi(float(x[PSI]) + leg.psi_relative_rad)
         held = leg.held_states
-        target = make_target(leg, x_sp, self.mission.settings)
+        self.route = None
+        if leg.route is not None:
+            self.route = RouteLeg(self.mission, index, t_s, x, self._entry, self._wind)
+        self._entry = None
+        target = make_target(leg, x_sp, self.mission.settings,
+                             path=None if self.route is None else self.route.path)
         self.active = ActiveLeg(index=index, leg=leg, t_start_s=float(t_s), x_sp=x_sp,
                                 held=held, target=target)
         rec = LegRecord(index=index, name=leg.name, t_start_s=float(t_s),
                         settled=(False if leg.end.settled is not None else None),
                         x_sp={setpoint_column(n): float(to_user_units(n, x_sp[STATE_INDEX[n]]))
-                              for n in held})
+                              for n in held},
+                        route=None if self.route is None else self.route.record())
         self.records.append(rec)
         self._in_band_since = None
 
@@ -241,6 +276,13 @@ class Sequencer:
         end = a.leg.end
         elapsed = t_s - a.t_start_s
         rec = self.records[-1]
+        if self.route is not None:
+            by_route = self.route.ended(t_s, x)
+            rec.reached_at_s = self.route.reached_at_s
+            if by_route is not None:
+                if by_route == "turn":
+                    self._entry = self.route.corner   # the next leg begins with it
+                return by_route
         if end.settled is not None and not rec.settled:
             # against the target flown: after an engine failure the glide's set points,
             # and a state the flown target leaves free (the glide's altitude) is no

@@ -57,11 +57,50 @@ def bank_limit(leg: Leg, settings: MPCSettings) -> float | None:
     return float(lim)
 
 
-def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
+#: a route leg's soft bank bound lies this far beyond the default bank limit, deg:
+#: the fly-by turns and the loiter radii are planned at the limit itself
+#: (:func:`route_bank_limit`), and the controller needs room above it to correct a
+#: turn entered late (its 2 deg/s aileron rate rolls in over 4-5 s); issue 23's floor
+#: is the limit plus 5 deg in calm air
+ROUTE_BANK_MARGIN_DEG = 4.0
+#: the bank limit of a route leg neither the settings nor the file give one: the
+#: envelope's (``limits.ENVELOPE``)
+ROUTE_BANK_FALLBACK_DEG = 45.0
+
+
+def route_bank_limit(leg: Leg, settings: MPCSettings) -> tuple[float, bool]:
+    """The bank limit a route leg's turns are planned at, rad, and whether it is the file's.
+
+    The mission's or the leg's own bank bound (the smaller side) when they give one,
+    else ``settings.bank_limit_deg``, else :data:`ROUTE_BANK_FALLBACK_DEG`.  The
+    fly-by turn radius and the smallest loiter radius are V^2 / (g tan(limit)).
+
+    Returns
+    -------
+    limit_rad : float
+    explicit : bool
+        True when the file bounds the bank itself (then that bound is the soft
+        bound as is; else the route leg's soft bound is the limit plus
+        :data:`ROUTE_BANK_MARGIN_DEG`).
+    """
+    i = STATE_INDEX["phi"]
+    lo, hi = settings.x_min[i], settings.x_max[i]
+    if "phi" in leg.x_bounds:
+        lo, hi = leg.x_bounds["phi"]
+    if np.isfinite(lo) or np.isfinite(hi):
+        return float(min(abs(lo), abs(hi))), True
+    if settings.bank_limit_deg > 0:
+        return math.radians(settings.bank_limit_deg), False
+    return math.radians(ROUTE_BANK_FALLBACK_DEG), False
+
+
+def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings, path=None) -> Target:
     """Build the controller target of a leg (SI, radians).
 
     The leg's own bounds override the mission's; a leg the mission and the leg leave
-    without a bank bound gets the default bank limit (:func:`bank_limit`).
+    without a bank bound gets the default bank limit (:func:`bank_limit`), a route
+    leg that limit plus :data:`ROUTE_BANK_MARGIN_DEG` (:func:`route_bank_limit`).
+    ``path`` (an :class:`autopilot.mpc.path.Path`) is a route leg's path.
     """
     q = np.zeros(NX)
     for n, w in leg.q.items():
@@ -80,13 +119,16 @@ def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings) -> Target:
                                                        leg.udot_bounds, INPUT_NAMES)
     x_bounds = dict(leg.x_bounds)
     lim = bank_limit(leg, settings)
+    if leg.route is not None:
+        lim, explicit = route_bank_limit(leg, settings)
+        lim = None if explicit else lim + math.radians(ROUTE_BANK_MARGIN_DEG)
     if lim is not None:
         x_bounds["phi"] = (-lim, lim)
     if x_bounds:
         kw["x_min"], kw["x_max"] = apply_bounds(settings.x_min, settings.x_max,
                                                  x_bounds, STATE_NAMES)
     r = None if leg.r is None else np.array(leg.r, dtype=float)
-    return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=r, x_typ=x_typ, **kw)
+    return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=r, x_typ=x_typ, path=path, **kw)
 
 
 # -- reactions to announced faults ------------------------------------------------
@@ -116,7 +158,7 @@ def glide_target(leg, settings, psi_rad: float, vt_mps: float = BEST_GLIDE_VT_MP
     sp = {"vt": float(vt_mps), "beta": 0.0, "phi": 0.0, "psi": float(wrap_2pi(psi_rad))}
     glide = dataclasses.replace(leg, name=f"{leg.name} (glide)", setpoints=sp,
                                 psi_relative_rad=None, q={n: DEFAULT_Q[n] for n in sp},
-                                typical={})
+                                typical={}, route=None)   # a glide leaves the route
     x_sp = np.zeros(NX)
     for n, v in sp.items():
         x_sp[STATE_INDEX[n]] = v

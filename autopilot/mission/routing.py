@@ -1,0 +1,244 @@
+"""Flying a route leg: its path from the mission and the aircraft, its end, its record.
+
+The sequencer (:mod:`autopilot.mission.sequencer`) starts a :class:`RouteLeg` for
+every ``goto`` or ``loiter`` leg.  It holds the leg's path (an
+:class:`autopilot.mpc.path.Path`, handed to the controller in the leg's target) and
+says when the route ends the leg:
+
+* a **goto** leg's track runs from the previous goto point when the leg before is a
+  goto, else from where the aircraft is when the leg starts, to the leg's point.
+  When the next leg is a goto too, the turn onto its track is flown by
+  (:func:`autopilot.mpc.path.fly_by`): the arc tangent to both tracks at the radius
+  the turn can be flown at, ``R = Vg_max^2 / (g tan(phi_max))``, with Vg_max the
+  largest ground speed over the turn's courses at the leg's airspeed in the wind
+  the controller estimates.  The leg ends where that arc begins,
+  ``R tan(|turn| / 2)`` before the point along the track (``ended_by: turn``);
+  the next leg's path starts with the arc.  A turn sharper than
+  :data:`MAX_FLY_BY_DEG` (a reversal) and a last goto end when the along-track
+  distance reaches the point (``ended_by: waypoint``).
+* a **loiter** leg circles its point; it ends on its ``end:`` (``duration_s``, or
+  ``turns`` counted around the centre from the leg's start: ``ended_by: turns``).
+
+The controller's horizon looks ahead across a waypoint: a goto leg's path goes on
+with the turn and the next track(s), up to :data:`LOOKAHEAD_M` past the leg's end.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from autopilot.mission.legs import Goto, Loiter, Mission
+from autopilot.mission.targets import route_bank_limit
+from autopilot.mpc.path import (
+    Arc,
+    Corner,
+    Line,
+    Path,
+    direction,
+    fly_by,
+    max_ground_speed_mps,
+    turn_radius_m,
+)
+from autopilot.states import VT, XN, YE
+
+#: the sharpest turn at a waypoint that is flown by, deg (issue 23 calls sharper
+#: turns reversals: one cannot join the next track without overshooting it)
+MAX_FLY_BY_DEG = 120.0
+#: how far past the leg's end the path goes on (the next turn and tracks), m: more
+#: than the controller's horizon covers (hp dT = 10 s at up to 65 m/s and a wind)
+LOOKAHEAD_M = 1500.0
+#: the exit turn is planned again when the wind estimate has moved by more than this
+#: since it was planned (m/s) ...
+REPLAN_WIND_MPS = 0.5
+#: ... while the turn is still farther ahead than this along the track, m
+FREEZE_M = 1000.0
+#: a loiter is "reached" once the aircraft is within this of its circle, m
+CAPTURE_M = 10.0
+
+
+def _speed(leg, x) -> float:
+    return float(leg.setpoints.get("vt", x[VT]))
+
+
+def corner_radius_m(mission: Mission, i: int, track_in: Line, track_out: Line, x,
+                    wind_ne) -> float:
+    """The fly-by radius of the turn from leg ``i``'s track onto leg ``i + 1``'s.
+
+    The turn radius at the bank limit of the leg that flies the turn (``i + 1``)
+    and the largest ground speed over the turn's courses at the faster of the two
+    legs' airspeeds (set points, else the airspeed now) in the wind ``wind_ne``.
+    """
+    legs = mission.legs
+    va = max(_speed(legs[i], x), _speed(legs[i + 1], x))
+    turn = math.remainder(track_out.course - track_in.course, 2.0 * math.pi)
+    vg = max_ground_speed_mps(va, wind_ne, track_in.course, turn)
+    limit, _ = route_bank_limit(legs[i + 1], mission.settings)
+    return turn_radius_m(max(vg, 1.0), limit)
+
+
+def goto_chain(mission: Mission, i: int, a, x, wind_ne):
+    """The tracks and turns from goto leg ``i`` on: [(track, corner or None), ...].
+
+    The first entry is leg ``i``'s own track from ``a``; the chain goes on through the
+    following goto legs while the turns are flown by and the distance past leg
+    ``i``'s end is under :data:`LOOKAHEAD_M`.  Each entry's corner is the turn at its
+    track's end (None: no goto follows).
+    """
+    legs = mission.legs
+    chain = []
+    start = np.asarray(a, dtype=float)
+    ahead = 0.0
+    k = i
+    while True:
+        track = Line(start, legs[k].route.point)
+        nxt = k + 1
+        corner = None
+        if nxt < len(legs) and isinstance(legs[nxt].route, Goto):
+            track_out = Line(track.b, legs[nxt].route.point)
+            radius = corner_radius_m(mission, k, track, track_out, x, wind_ne)
+            corner = fly_by(track, track_out, radius, math.radians(MAX_FLY_BY_DEG))
+        chain.append((track, corner))
+        if k > i:
+            ahead += track.length
+        if corner is None or corner.arc is None or ahead > LOOKAHEAD_M:
+            return chain
+        start, k = track.b, nxt
+
+
+def chain_path(chain, entry: Corner | None) -> Path:
+    """The path of a goto chain's first leg, in flying order.
+
+    [the entry turn (the leg before ended on it)], the track up to where its turn
+    begins, the turn, the next track up to its turn, ... ; the chain's last track (or
+    the track after its last turn) extends past its end: the last primitive is never
+    passed.  The leg's ``track`` is the first track, from its start to its point.
+    """
+    prims = [entry.arc] if entry is not None and entry.arc is not None else []
+    for j, (track, corner) in enumerate(chain):
+        if corner is None or corner.arc is None:     # no fly-by: the track goes on
+            prims.append(Line(track.a, track.b))
+            break
+        prims += [Line(track.a, corner.arc.start), corner.arc]
+        if j == len(chain) - 1:                      # the lookahead ends after the turn
+            end = corner.arc.end
+            prims.append(Line(end, end + corner.arc.tangent(end[None, :])[0]))
+    return Path(tuple(prims), chain[0][0])
+
+
+class RouteLeg:
+    """The route of an active route leg: its path, its end, its record.
+
+    Parameters
+    ----------
+    mission : Mission
+    index : int
+        The leg.
+    t_s : float
+        Mission time at the leg's start.
+    x : (12,) array
+        The state estimate at the leg's start.
+    entry : Corner or None
+        The fly-by turn the leg before ended on (a goto after a goto), else None.
+    wind_ne : (2,) array
+        The controller's wind estimate now.
+    """
+
+    def __init__(self, mission: Mission, index: int, t_s: float, x, entry, wind_ne):
+        self.mission, self.index = mission, index
+        self.leg = mission.legs[index]
+        self.route = self.leg.route
+        self.t_start_s = float(t_s)
+        self.entry = entry
+        self.reached_at_s = None
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        if isinstance(self.route, Loiter):
+            self.track = Arc(self.route.point, self.route.radius_m, self.route.turn)
+            self.path = Path((self.track,), self.track)
+            self.corner = None
+            d = p - self.route.point
+            self._theta = math.atan2(d[1], d[0])
+            self.swept_rad = 0.0
+            return
+        prev = mission.legs[index - 1] if index > 0 else None
+        a = prev.route.point if isinstance(getattr(prev, "route", None), Goto) else p
+        b = self.route.point
+        if np.hypot(*(b - a)) < 1.0:     # already there: a track along the ground track
+            a = b - direction(float(x[5]))
+        self._a = a
+        self._plan(x, wind_ne)
+
+    def _plan(self, x, wind_ne) -> None:
+        chain = goto_chain(self.mission, self.index, self._a, x, wind_ne)
+        self.track, self.corner = chain[0]
+        self.path = chain_path(chain, self.entry)
+        self.wind_planned = np.asarray(wind_ne, dtype=float).copy()
+        d = self.corner.anticipation_m if self.corner is not None else 0.0
+        self.end_along_m = self.track.length - d
+
+    @property
+    def flies_by(self) -> bool:
+        """Whether the leg ends on a fly-by turn onto the next goto's track."""
+        return self.corner is not None and self.corner.arc is not None
+
+    def update(self, x, wind_ne) -> bool:
+        """Plan the exit turn again for a new wind estimate; whether the path changed.
+
+        Only while the turn is more than :data:`FREEZE_M` ahead, and only when the wind
+        estimate moved by more than :data:`REPLAN_WIND_MPS` since the last plan.
+        """
+        if isinstance(self.route, Loiter) or self.corner is None:
+            return False
+        wind_ne = np.asarray(wind_ne, dtype=float)
+        if np.hypot(*(wind_ne - self.wind_planned)) <= REPLAN_WIND_MPS:
+            return False
+        along = float(self.track.along(np.asarray(x)[[XN, YE]])[0])
+        if self.end_along_m - along < FREEZE_M:
+            return False
+        self._plan(x, wind_ne)
+        return True
+
+    def ended(self, t_s: float, x) -> str | None:
+        """``"turn"``, ``"waypoint"`` or ``"turns"`` when the route ends the leg now."""
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        elapsed = t_s - self.t_start_s
+        if isinstance(self.route, Loiter):
+            d = p - self.route.point
+            theta = math.atan2(d[1], d[0])
+            self.swept_rad += self.route.turn * math.remainder(theta - self._theta,
+                                                               2.0 * math.pi)
+            self._theta = theta
+            if self.reached_at_s is None and abs(np.hypot(*d) - self.route.radius_m) \
+                    <= CAPTURE_M:
+                self.reached_at_s = elapsed
+            turns = self.leg.end.turns
+            if turns is not None and self.swept_rad >= 2.0 * math.pi * turns - 1e-9:
+                return "turns"
+            return None
+        if float(self.track.along(p)[0]) >= self.end_along_m - 1e-9:
+            self.reached_at_s = elapsed
+            return "turn" if self.flies_by else "waypoint"
+        return None
+
+    def record(self) -> dict:
+        """The leg's route for ``summary.json`` (user units: m, deg)."""
+        if isinstance(self.route, Loiter):
+            return {**self.track.describe(), "kind": "loiter",
+                    "turns": self.leg.end.turns}
+        out = {**self.track.describe(), "kind": "goto", "turn": None,
+               "entry": None if self.entry is None or self.entry.arc is None
+               else {"radius_m": float(self.entry.arc.radius),
+                     "turn_deg": math.degrees(self.entry.turn_rad)}}
+        if self.corner is not None:
+            out["turn"] = {"at_ne_m": self.track.b.tolist(),
+                           "turn_deg": math.degrees(self.corner.turn_rad),
+                           "fly_by": self.flies_by,
+                           "radius_m": (float(self.corner.arc.radius) if self.flies_by
+                                        else None),
+                           "anticipation_m": float(self.corner.anticipation_m)}
+        return out
+
+
+__all__ = ["CAPTURE_M", "FREEZE_M", "LOOKAHEAD_M", "MAX_FLY_BY_DEG", "REPLAN_WIND_MPS",
+           "RouteLeg", "chain_path", "corner_radius_m", "goto_chain"]
