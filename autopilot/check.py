@@ -96,6 +96,34 @@ def _end_description(mission: Mission, leg) -> dict:
             "for_s": end.settled.for_s, "ends_leg": end.ends_on_settled}
     if end.max_s is not None:
         out["max_s"] = end.max_s
+        out["max_implied"] = end.max_implied
+    if end.turns is not None:
+        out["turns"] = end.turns
+    return out
+
+
+def _route_description(mission: Mission, k: int) -> dict | None:
+    """A route leg's route as ``autopilot check`` shows it (None for a set-point leg)."""
+    from autopilot.mission.legs import Goto
+    from autopilot.mission.routefile import describe
+    from autopilot.mission.routing import MAX_FLY_BY_DEG
+    from autopilot.mission.targets import route_bank_limit
+
+    leg = mission.legs[k]
+    if leg.route is None:
+        return None
+    out = describe(leg.route)
+    limit, explicit = route_bank_limit(leg, mission.settings)
+    out["bank_limit_deg"] = math.degrees(limit)
+    out["bank_limit_is_the_files"] = explicit
+    if isinstance(leg.route, Goto):
+        prev = mission.legs[k - 1].route if k > 0 else None
+        nxt = mission.legs[k + 1].route if k + 1 < len(mission.legs) else None
+        out["from"] = (f"the goto point of leg {k}" if isinstance(prev, Goto)
+                       else "where the aircraft is when the leg starts")
+        out["ends"] = (f"where the turn onto leg {k + 2}'s track begins (flown by when it "
+                       f"turns {MAX_FLY_BY_DEG:g} deg or less, else at the point)"
+                       if isinstance(nxt, Goto) else "at the point (along-track)")
     return out
 
 
@@ -116,7 +144,9 @@ def describe_mission(mission: Mission) -> dict:
         as ``{"relative_deg": D}``), ``holds`` (the held states' keys), ``by_default``
         (those held because the leg gave no set point: coordinated flight),
         ``released`` (set ``free`` by the leg), ``free`` (every state not held),
-        ``q``, ``r``, ``typical`` (held states),
+        ``q``, ``r``, ``typical`` (held states), ``route`` (a route leg's goto or
+        loiter, the bank limit its turns are planned at, where a goto's track starts
+        and what ends it; None for a set-point leg),
         ``bounds`` (``inputs`` / ``rates`` / ``states``: ``min``, ``max``, ``leg`` when
         the leg overrides it, and for inputs ``c172p_limit``: the ends set by the
         aircraft's physical range) and ``end``; ``faults``: one line per fault of the
@@ -144,7 +174,8 @@ def describe_mission(mission: Mission) -> dict:
             "typical": {STATE_KEY_OF[n]: _state_value(n, typ[STATE_INDEX[n]])
                         for n in leg.held_states},
             "bounds": _bounds_in_force(mission, k),
-            "end": _end_description(mission, leg)})
+            "end": _end_description(mission, leg),
+            "route": _route_description(mission, k)})
     scalars = {n: getattr(s, n) for n in s.field_names()
                if not isinstance(getattr(s, n), np.ndarray)}
     return {"name": mission.name, "path": mission.path, "description": mission.description,
@@ -207,10 +238,18 @@ def _bound_text(b: dict) -> str:
     return text + (f" ({'; '.join(notes)})" if notes else "")
 
 
+#: what a route leg's path holds instead of set points (its cross-track and course)
+_PATH_HELD = ("psi_deg", "xN_m", "yE_m")
+
+
 def _holds_text(leg: dict) -> str:
-    """The held states, those held by default marked."""
-    return ", ".join(k + (" (by default: coordinated flight)" if k in leg["by_default"]
+    """The held states, those held by default marked; a route leg's path."""
+    text = ", ".join(k + (" (by default: coordinated flight)" if k in leg["by_default"]
                           else "") for k in leg["holds"])
+    if leg.get("route"):
+        text = (text + "; " if text else "") + ("the path: cross-track and course errors "
+                                                "(heading and position follow it)")
+    return text
 
 
 def _free_text(leg: dict) -> str:
@@ -218,6 +257,8 @@ def _free_text(leg: dict) -> str:
     bounded = leg["bounds"]["states"]
     parts = []
     for k in leg["free"]:
+        if leg.get("route") and k in _PATH_HELD:
+            continue
         note = " (set free by this leg)" if k in leg["released"] else ""
         if k in bounded:
             note += f" within {_bound_text(bounded[k])}"
@@ -225,8 +266,26 @@ def _free_text(leg: dict) -> str:
     return ", ".join(parts) or "none"
 
 
+def _route_text(route: dict) -> str:
+    """A route leg's path in words."""
+    lim = f"turns planned at the {_g(round(route['bank_limit_deg'], 2))} deg bank limit"
+    if "goto" in route:
+        g = route["goto"]
+        return (f"goto ({_g(g['north_m'])}, {_g(g['east_m'])}) m north, east: the track "
+                f"from {route['from']}; ends {route['ends']}; {lim}; heading and bank "
+                "follow the path")
+    lo = route["loiter"]
+    way = "counter-clockwise" if lo["direction"] == "left" else "clockwise"
+    return (f"loiter {lo['direction']} ({way} seen from above) around ({_g(lo['north_m'])}, "
+            f"{_g(lo['east_m'])}) m north, east, radius {_g(lo['radius_m'])} m; {lim}; "
+            "heading and bank follow the path")
+
+
 def _end_text(end: dict) -> str:
     parts = []
+    if "turns" in end:
+        parts.append(f"after {_g(end['turns'])} turn{'s' * (end['turns'] != 1)} around "
+                     "the centre (counted from the leg's start)")
     if "duration_s" in end:
         t = f"after {_g(end['duration_s'])} s"
         if abs(end["flown_s"] - end["duration_s"]) > 1e-9:
@@ -241,7 +300,11 @@ def _end_text(end: dict) -> str:
         else:
             parts.append(f"settling ({band} for {_g(st['for_s'])} s) is measured, it "
                          "does not end the leg")
-    return "; ".join(parts)
+    if end.get("max_s") is not None and not st:
+        parts.append(f"at the latest after {_g(round(end['max_s'], 1))} s"
+                     + (" (a safety cap: 3x the distance at the leg's speed + 300 s)"
+                        if end.get("max_implied") else ""))
+    return "; ".join(parts) or "on its route"
 
 
 def format_mission(desc: dict) -> str:
@@ -273,9 +336,11 @@ def format_mission(desc: dict) -> str:
                  + (_pairs(desc["overrides"], _setting_text) or "nothing"))
     for k, leg in enumerate(desc["legs"]):
         b = leg["bounds"]
+        lines.append(f"  leg {k + 1} '{leg['name']}'")
+        if leg.get("route"):
+            lines.append("    route       " + _route_text(leg["route"]))
         lines += [
-            f"  leg {k + 1} '{leg['name']}'",
-            "    set points  " + _pairs(leg["setpoints"], _setpoint_text),
+            "    set points  " + (_pairs(leg["setpoints"], _setpoint_text) or "none"),
             "    holds       " + _holds_text(leg),
             "    free        " + _free_text(leg),
             "    Q           " + _pairs(leg["q"]),

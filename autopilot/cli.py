@@ -302,7 +302,20 @@ def _leg_states_text(leg: dict) -> str:
     target = leg.get("target", "leg")
     if target and target != "leg":
         parts.append(f"[{target}]")
+    xt = leg.get("cross_track")
+    if xt:
+        parts.append(_route_text(leg, xt))
     return "  ".join(parts)
+
+
+def _route_text(leg: dict, xt: dict) -> str:
+    """A route leg's cross-track figures in the leg table."""
+    reached = leg.get("reached_at_s")
+    tail = f", reached at {reached:.1f} s" if reached is not None else ", not reached"
+    if xt.get("rms_m") is None:
+        return f"xtrack never within 10 m (max {xt['max_abs_all_m']:.1f} m){tail}"
+    return (f"xtrack rms {xt['rms_m']:.2f} max {xt['max_abs_m']:.2f} m from "
+            f"{xt['captured_at_s']:.1f} s{tail}")
 
 
 def results_table(summary: dict) -> str:

@@ -41,6 +41,7 @@ from autopilot.mission import (
     setpoint_column,
 )
 from autopilot.mission.targets import glide_target
+from autopilot.routelog import cross_track, cross_track_metrics, track_from_record
 from autopilot.settling import (  # noqa: F401 - overshoot, settled_from: as before
     SETTLE_BAND,
     SETTLE_FOR_S,
@@ -363,7 +364,9 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
         ``left_free``: states the leg's rows held before that target left them free;
         ``peaks``: the largest |beta|, |phi|, |alpha| whether held or not; control
         effort (sum of |du| per input), bound violations, fallbacks, MPC step time
-        statistics.
+        statistics; a route leg adds ``route`` (its track or circle as flown, the turn
+        at its end), ``reached_at_s`` and ``cross_track``
+        (:func:`autopilot.routelog.cross_track_metrics`: RMS and max after capture).
     """
     leg = mission.legs[rec.index]
     t = data.get("t_s", np.zeros(0))
@@ -378,6 +381,12 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
             "tolerances": {STATE_KEY_OF[n]: float(to_user_units(n, v))
                            for n, v in leg.end.settled.tolerances.items()},
             "for_s": leg.end.settled.for_s}
+    if rec.route is not None:
+        out["route"], out["reached_at_s"] = rec.route, rec.reached_at_s
+        track = track_from_record(rec.route)
+        if track is not None and idx.size:
+            out["cross_track"] = cross_track_metrics(cross_track(track, data, idx), t[idx],
+                                                     rec.t_start_s)
     if idx.size == 0:
         return out
     out.update(held_state_metrics(mission, rec, data, idx))

@@ -39,10 +39,13 @@ from matplotlib.transforms import blended_transform_factory  # noqa: E402
 
 from autopilot.errors import AutopilotError  # noqa: E402
 from autopilot.flightlog import BASE_COLUMNS, read_run_log  # noqa: E402
+from autopilot.routeplots import draw_routes, fig_cross_track  # noqa: E402
 from autopilot.states import wrap_180  # noqa: E402
 
 PLOT_FILES = ("altitude_airspeed.png", "ground_track.png", "controls.png",
               "attitude.png", "mpc.png")
+#: the plot a run with route legs adds (:mod:`autopilot.routeplots`)
+ROUTE_PLOT_FILES = ("cross_track.png",)
 _SP_STYLE = {"color": "tab:red", "linestyle": "--", "linewidth": 1.2,
              "drawstyle": "steps-post", "label": "set point (target flown)"}
 _BOUND_STYLE = {"color": "0.4", "linestyle": ":", "linewidth": 1.0}
@@ -324,6 +327,7 @@ def _fig_altitude_airspeed(data, summary):
 def _fig_ground_track(data, summary):
     """The ground track (Figs. 6, 8), the events marked where they happened."""
     fig, ax = plt.subplots(figsize=(7, 6))
+    routes = draw_routes(ax, summary)
     ax.plot(data["yE_m"], data["xN_m"], color="tab:blue", linewidth=1.4, label="track")
     ax.plot(data["yE_m"][0], data["xN_m"][0], "o", color="tab:green", label="start")
     ax.plot(data["yE_m"][-1], data["xN_m"][-1], "s", color="tab:red", label="end")
@@ -339,7 +343,8 @@ def _fig_ground_track(data, summary):
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    ax.set_title(_title(summary, "ground track" + (" (diamonds: events)" if events else "")))
+    what = "ground track" + (" and route" if routes else "")
+    ax.set_title(_title(summary, what + (" (diamonds: events)" if events else "")))
     add_caption(fig, caption_text([summary]))
     return fig
 
@@ -410,6 +415,9 @@ _FIGURES = dict(zip(PLOT_FILES, (_fig_altitude_airspeed, _fig_ground_track, _fig
 def run_figures(data: dict, summary: dict) -> dict:
     """The figures of one run, by file name (not saved, not closed).
 
+    A run with route legs (their ``route`` in ``summary.json``) adds
+    :data:`ROUTE_PLOT_FILES`: the cross-track error of every route leg's rows.
+
     Parameters
     ----------
     data : dict
@@ -420,9 +428,14 @@ def run_figures(data: dict, summary: dict) -> dict:
     Returns
     -------
     dict of str to matplotlib.figure.Figure
-        Keys :data:`PLOT_FILES`.
+        Keys :data:`PLOT_FILES` (and :data:`ROUTE_PLOT_FILES`).
     """
-    return {name: build(data, summary) for name, build in _FIGURES.items()}
+    figs = {name: build(data, summary) for name, build in _FIGURES.items()}
+    fig = fig_cross_track(data, summary, _leg_lines, lambda axes, what: _time_figure(
+        summary, axes, what))
+    if fig is not None:
+        figs[ROUTE_PLOT_FILES[0]] = fig
+    return figs
 
 
 def plot_run(run_dir, out_dir=None) -> list[Path]:

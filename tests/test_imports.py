@@ -17,7 +17,8 @@ LAYERS = [
     ("model", ("model",)),
     ("controller and plant", ("mpc", "plant")),
     ("mission", ("mission",)),
-    ("flight", ("flightlog", "flight", "envelope", "baselines", "plots", "overlay")),
+    ("flight", ("routelog", "flightlog", "flight", "envelope", "routejudge", "baselines",
+                "routeplots", "plots", "overlay")),
     ("commands", ("console", "compare", "bench", "campaign", "duel", "check", "cli")),
 ]
 
