@@ -56,9 +56,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from autopilot.baselines.l1 import L1Guidance
 from autopilot.errors import AutopilotError
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
+from autopilot.mpc.wind import WindEstimator, air_velocity_ne
 from autopilot.states import (
     ALPHA,
     BETA,
@@ -70,6 +72,8 @@ from autopilot.states import (
     THETA,
     THTL,
     VT,
+    XN,
+    YE,
     H,
     P,
     Q,
@@ -230,7 +234,10 @@ class PIDAutopilot:
 
     Notes
     -----
-    What it holds is decided by the target's Q weights: ``q[psi] > 0`` -> heading hold;
+    What it holds is decided by the target: a ``path`` (a route leg) -> ArduPlane's L1
+    law on the leg's track or circle gives the bank command (:mod:`autopilot.baselines.l1`,
+    the ground velocity from its own wind estimate, :class:`autopilot.mpc.wind.WindEstimator`);
+    else by the Q weights: ``q[psi] > 0`` -> heading hold;
     else ``q[phi] > 0`` -> bank hold at ``x_sp[phi]``; else wings level.  ``q[vt] > 0`` ->
     airspeed by throttle, else the throttle is held.  ``q[h] > 0`` -> altitude hold, else
     zero climb rate.  The rudder always drives beta to ``x_sp[beta]`` (0 if unweighted).
@@ -242,10 +249,19 @@ class PIDAutopilot:
         self.s = settings if settings is not None else MPCSettings()
         self.g = gains if gains is not None else PIDGains.load()
         self.last: dict = {}
+        self.wind = WindEstimator(self.s.dt_s, self.s.wind_filter_s)
+        self.l1 = L1Guidance(self.s.dt_s)
         self.reset()
+
+    @property
+    def wind_ne_mps(self) -> np.ndarray:
+        """The wind it estimates (north, east), m/s: the L1 law's ground velocity."""
+        return self.wind.ne_mps
 
     def reset(self) -> None:
         """Forget the integrators; the next step engages bumplessly at ``u_prev``."""
+        self.wind.reset()
+        self.l1.reset()
         self._engaged = False
         self._i_thtl = 0.0      # throttle (absolute, includes trim)
         self._i_theta = 0.0     # rad, pitch-command offset from theta_ref
@@ -284,6 +300,33 @@ class PIDAutopilot:
         self._pqr_f = np.array([x[P], x[Q], x[R]], dtype=float)
         self._engaged = True
 
+    def _bank_limits_deg(self, target: Target) -> tuple[float, float]:
+        """The bank command's limits: the gains' own, or the target's bank bound if
+        tighter (the same bounds as the MPC's: a mission's default bank limit)."""
+        phi_hi, phi_lo = self.g.phi_max_deg, -self.g.phi_max_deg
+        if target.x_max is not None and math.isfinite(target.x_max[PHI]):
+            phi_hi = min(phi_hi, math.degrees(float(target.x_max[PHI])))
+        if target.x_min is not None and math.isfinite(target.x_min[PHI]):
+            phi_lo = max(phi_lo, math.degrees(float(target.x_min[PHI])))
+        return phi_lo, phi_hi
+
+    def _bank_command(self, x, target: Target) -> tuple[float, str]:
+        """The bank command (deg) and the lateral mode: the L1 law on a route leg
+        (:mod:`autopilot.baselines.l1`), heading hold, a bank set point or wings level."""
+        q, sp = target.q, target.x_sp
+        if target.path is not None:
+            v_ne = air_velocity_ne(x) + self.wind.ne_mps
+            phi = self.l1.bank_rad(target.path, x[[XN, YE]], v_ne, float(x[THETA]))
+            phi_lo, phi_hi = self._bank_limits_deg(target)
+            return min(max(math.degrees(phi), phi_lo), phi_hi), "route (L1)"
+        if q[PSI] > 0:
+            e_psi = math.degrees(wrap_pi(float(sp[PSI] - x[PSI])))
+            phi_lo, phi_hi = self._bank_limits_deg(target)
+            return min(max(self.g.phi_per_psi * e_psi, phi_lo), phi_hi), "heading"
+        if q[PHI] > 0:
+            return math.degrees(float(sp[PHI])), "bank"
+        return 0.0, "wings-level"
+
     def step(self, x, u_prev, target: Target):
         """One control step: the controls to hold over the next dT.
 
@@ -307,6 +350,7 @@ class PIDAutopilot:
         u_prev = np.asarray(u_prev, dtype=float)
         if not self._engaged:
             self._engage(x, u_prev)
+        self.wind.update(x)
         g, dt = self.g, float(self.s.dt_s)
         u_min = self.s.u_min if target.u_min is None else target.u_min
         u_max = self.s.u_max if target.u_max is None else target.u_max
@@ -365,24 +409,8 @@ class PIDAutopilot:
         self._i_theta += d_ith
         limited["de"] = excess != 0
 
-        # ---- heading -> bank -> aileron -------------------------------------------
-        if q[PSI] > 0:
-            e_psi = math.degrees(wrap_pi(float(sp[PSI] - x[PSI])))
-            # the bank limit: the gains' own, or the target's bank bound if tighter (the
-            # same bounds as the MPC's: a mission's default bank limit)
-            phi_hi, phi_lo = g.phi_max_deg, -g.phi_max_deg
-            if target.x_max is not None and math.isfinite(target.x_max[PHI]):
-                phi_hi = min(phi_hi, math.degrees(float(target.x_max[PHI])))
-            if target.x_min is not None and math.isfinite(target.x_min[PHI]):
-                phi_lo = max(phi_lo, math.degrees(float(target.x_min[PHI])))
-            phi_cmd_deg = min(max(g.phi_per_psi * e_psi, phi_lo), phi_hi)
-            mode_lat = "heading"
-        elif q[PHI] > 0:
-            phi_cmd_deg = math.degrees(float(sp[PHI]))
-            mode_lat = "bank"
-        else:
-            phi_cmd_deg = 0.0
-            mode_lat = "wings-level"
+        # ---- heading (or the L1 law on a route leg) -> bank -> aileron -------------
+        phi_cmd_deg, mode_lat = self._bank_command(x, target)
         e_phi = math.degrees(phi) - phi_cmd_deg   # > 0: banked too far right -> +da
         d_ia = g.da_per_phi_s * e_phi * dt
         raw = self._i_da + d_ia + g.da_per_phi * e_phi + g.da_per_p_dps * math.degrees(p_f)
