@@ -41,7 +41,12 @@ from autopilot.mission import (
     setpoint_column,
 )
 from autopilot.mission.targets import glide_target
-from autopilot.routelog import cross_track, cross_track_metrics, track_from_record
+from autopilot.routelog import (
+    course_error,
+    cross_track,
+    cross_track_metrics,
+    track_from_record,
+)
 from autopilot.settling import (  # noqa: F401 - overshoot, settled_from: as before
     SETTLE_BAND,
     SETTLE_FOR_S,
@@ -386,7 +391,8 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
         track = track_from_record(rec.route)
         if track is not None and idx.size:
             out["cross_track"] = cross_track_metrics(cross_track(track, data, idx), t[idx],
-                                                     rec.t_start_s)
+                                                     rec.t_start_s,
+                                                     course_error(track, data, idx))
     if idx.size == 0:
         return out
     out.update(held_state_metrics(mission, rec, data, idx))

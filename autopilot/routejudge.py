@@ -36,7 +36,7 @@ from autopilot.envelope import Check, Verdict
 from autopilot.mission import Mission
 from autopilot.mission.legs import Goto, Loiter
 from autopilot.mission.targets import route_bank_limit
-from autopilot.mpc.path import Line
+from autopilot.mpc.path import TURN_SLACK_RAD, Line
 from autopilot.routelog import cross_track, leg_rows, leg_tracks, positions
 
 #: issue 23's floors in calm air and in wind
@@ -112,7 +112,7 @@ def judge(mission: Mission, log: dict, complete: bool | None = None,
 def _straight_checks(add, mission, tracks, log, i, rows, f) -> None:
     track = tracks[i]
     turn_in = turn_at_start(mission, tracks, i)
-    sharp = turn_in is not None and abs(turn_in) > math.radians(SHARP_TURN_DEG)
+    sharp = turn_in is not None and abs(turn_in) > math.radians(SHARP_TURN_DEG) + TURN_SLACK_RAD
     start = STRAIGHT_FROM_SHARP_M if sharp else STRAIGHT_FROM_M
     along = track.along(positions(log, rows))
     win = rows[(along >= start) & (along <= track.length - STRAIGHT_TO_END_M)]

@@ -21,8 +21,12 @@ from autopilot.mission.legs import Goto, Loiter
 from autopilot.mpc.path import Arc, Line
 
 #: a leg has captured its path once the cross-track error is within this, m (the
-#: 10 m floor of issue 23 in a 10 m/s wind); its figures are taken from then on
+#: 10 m floor of issue 23 in a 10 m/s wind) ...
 CAPTURE_M = 10.0
+#: ... and its ground track within this of the path's direction, deg (a reversal's
+#: next leg starts on its track, flying the other way: not a capture); its figures
+#: are taken from then on
+CAPTURE_COURSE_DEG = 30.0
 
 
 def leg_rows(log: dict, index: int) -> np.ndarray:
@@ -94,7 +98,25 @@ def cross_track(track, log: dict, rows) -> np.ndarray:
     return track.xtrack(positions(log, rows))
 
 
-def cross_track_metrics(err, t, t_start_s: float) -> dict:
+def course_error(track, log: dict, rows) -> np.ndarray:
+    """The ground track's angle to the track's direction, rad, of consecutive rows.
+
+    The ground track from the positions' differences over time (central differences
+    inside, one-sided at the ends), against the direction of travel at each row's
+    nearest track point; wrapped to (-pi, pi].  Zero for a single row.
+    """
+    rows = np.asarray(rows)
+    if rows.size < 2:
+        return np.zeros(rows.size)
+    P = positions(log, rows)
+    t = np.asarray(log["t_s"], dtype=float)[rows]
+    v = np.column_stack([np.gradient(P[:, 0], t), np.gradient(P[:, 1], t)])
+    T = track.tangent(P)
+    return np.arctan2(T[:, 0] * v[:, 1] - T[:, 1] * v[:, 0],
+                      T[:, 0] * v[:, 0] + T[:, 1] * v[:, 1])
+
+
+def cross_track_metrics(err, t, t_start_s: float, course_err=None) -> dict:
     """RMS and largest |cross-track| of a leg after it captured its path.
 
     Parameters
@@ -105,16 +127,22 @@ def cross_track_metrics(err, t, t_start_s: float) -> dict:
         Their times, s.
     t_start_s : float
         The leg's start (mission time).
+    course_err : (k,) array, optional
+        The ground track's angle to the path (:func:`course_error`), rad: capture also
+        asks it within :data:`CAPTURE_COURSE_DEG`.
 
     Returns
     -------
     dict
         ``captured_at_s`` (since the leg's start: the first row within
-        :data:`CAPTURE_M`; None if never), ``rms_m``, ``max_abs_m`` (after capture;
-        None if never), ``max_abs_all_m`` (every row).
+        :data:`CAPTURE_M`, heading along the path; None if never), ``rms_m``,
+        ``max_abs_m`` (after capture; None if never), ``max_abs_all_m`` (every row).
     """
     err = np.asarray(err, dtype=float)
-    inside = np.flatnonzero(np.abs(err) <= CAPTURE_M)
+    ok = np.abs(err) <= CAPTURE_M
+    if course_err is not None:
+        ok &= np.abs(np.asarray(course_err)) <= np.radians(CAPTURE_COURSE_DEG)
+    inside = np.flatnonzero(ok)
     out = {"captured_at_s": None, "rms_m": None, "max_abs_m": None,
            "max_abs_all_m": float(np.max(np.abs(err))) if err.size else None}
     if inside.size:

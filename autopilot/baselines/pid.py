@@ -56,7 +56,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from autopilot.baselines.l1 import L1Guidance
+from autopilot.baselines.l1 import L1Guidance, L1Settings
 from autopilot.errors import AutopilotError
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
@@ -133,6 +133,14 @@ class PIDGains:
     rate_filter_tau_s : float
         Time constant of the first-order low-pass filter on the body rates p, q, r
         before their damping gains, s (0: no filter).
+    l1_period_s, l1_damping : float
+        The L1 law's period and damping on route legs (:mod:`autopilot.baselines.l1`).
+        ArduPlane's default period is 20 s for airframes whose roll loop is fast; this
+        one's is slow (the paper's 2 deg/s aileron rate at dT 0.5 s), and in the 10 m/s
+        crosswind of missions/routes/out-and-back.yaml the loop is unstable at 20, 21
+        and 23 s (banks past 100 deg), stable at 25 s (``python tools/route_figures.py
+        --missions out-and-back --controllers pid --l1-period 23``): 30 s keeps a
+        margin.
     """
 
     thtl_per_mps: float = 0.05
@@ -154,6 +162,8 @@ class PIDGains:
     dr_per_beta_s: float = 0.1
     dr_per_r_dps: float = 0.3
     rate_filter_tau_s: float = 0.5
+    l1_period_s: float = 30.0
+    l1_damping: float = 0.75
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
@@ -250,7 +260,8 @@ class PIDAutopilot:
         self.g = gains if gains is not None else PIDGains.load()
         self.last: dict = {}
         self.wind = WindEstimator(self.s.dt_s, self.s.wind_filter_s)
-        self.l1 = L1Guidance(self.s.dt_s)
+        self.l1 = L1Guidance(self.s.dt_s, L1Settings(period_s=self.g.l1_period_s,
+                                                     damping=self.g.l1_damping))
         self.reset()
 
     @property

@@ -32,15 +32,17 @@ import numpy as np
 from autopilot.mission.legs import Goto, Loiter, Mission
 from autopilot.mission.targets import route_bank_limit
 from autopilot.mpc.path import (
+    INTERCEPT_RAD,
     Arc,
-    Corner,
     Line,
     Path,
     direction,
     fly_by,
     max_ground_speed_mps,
+    turn_onto,
     turn_radius_m,
 )
+from autopilot.mpc.wind import air_velocity_ne
 from autopilot.states import VT, XN, YE
 
 #: the sharpest turn at a waypoint that is flown by, deg (issue 23 calls sharper
@@ -56,6 +58,20 @@ REPLAN_WIND_MPS = 0.5
 FREEZE_M = 1000.0
 #: a loiter is "reached" once the aircraft is within this of its circle, m
 CAPTURE_M = 10.0
+#: a goto leg whose track starts where the aircraft is, and whose direction is more
+#: than this from the aircraft's ground track, begins with a turn onto it (the short
+#: way round, at the turn radius), deg: a track behind the aircraft is otherwise met
+#: by turning away from its cross-track error, the long way (measured: 240 deg of
+#: turn for a track 120 deg to the right)
+START_TURN_DEG = 90.0
+#: the aircraft moves on to the next primitive of its path once it is this much nearer
+#: to it than to the current one, m (:meth:`RouteLeg.update`)
+SKIP_M = 10.0
+#: a loiter entered from farther than this many radii from its centre flies the line
+#: tangent to the circle first (joining it in its direction), then the circle; closer,
+#: the circle's own errors bring the aircraft onto it.  Without it a loiter 3.7 radii
+#: away was joined by turning with the circle's direction first: a 2 km loop, 146 s
+ENTRY_RATIO = 1.5
 
 
 def _speed(leg, x) -> float:
@@ -73,6 +89,8 @@ def corner_radius_m(mission: Mission, i: int, track_in: Line, track_out: Line, x
     legs = mission.legs
     va = max(_speed(legs[i], x), _speed(legs[i + 1], x))
     turn = math.remainder(track_out.course - track_in.course, 2.0 * math.pi)
+    if abs(turn) > math.radians(MAX_FLY_BY_DEG):   # a fly-over turns past, to intercept
+        turn += math.copysign(INTERCEPT_RAD, turn)
     vg = max_ground_speed_mps(va, wind_ne, track_in.course, turn)
     limit, _ = route_bank_limit(legs[i + 1], mission.settings)
     return turn_radius_m(max(vg, 1.0), limit)
@@ -107,23 +125,33 @@ def goto_chain(mission: Mission, i: int, a, x, wind_ne):
         start, k = track.b, nxt
 
 
-def chain_path(chain, entry: Corner | None) -> Path:
+def _onward(arc: Arc) -> Line:
+    """The line a partial arc ends on (a 1 m step; it extends past its end)."""
+    end = arc.end
+    return Line(end, end + arc.tangent(end[None, :])[0])
+
+
+def chain_path(chain, entry: tuple = ()) -> Path:
     """The path of a goto chain's first leg, in flying order.
 
-    [the entry turn (the leg before ended on it)], the track up to where its turn
-    begins, the turn, the next track up to its turn, ... ; the chain's last track (or
-    the track after its last turn) extends past its end: the last primitive is never
-    passed.  The leg's ``track`` is the first track, from its start to its point.
+    [the entry: the fly-by or the turn onto the track the leg before ended on, or the
+    turn from the aircraft's course], the track up to where its turn begins, the
+    turn, the next track up to its turn, ...; a fly-over's track to its point, the
+    turn onto the next track (``Corner.turnaround``) and that track.  The last
+    primitive extends past its end (it is never passed).  The leg's ``track`` is the
+    first track, from its start to its point.
     """
-    prims = [entry.arc] if entry is not None and entry.arc is not None else []
+    prims = list(entry)
     for j, (track, corner) in enumerate(chain):
-        if corner is None or corner.arc is None:     # no fly-by: the track goes on
-            prims.append(Line(track.a, track.b))
-            break
-        prims += [Line(track.a, corner.arc.start), corner.arc]
-        if j == len(chain) - 1:                      # the lookahead ends after the turn
-            end = corner.arc.end
-            prims.append(Line(end, end + corner.arc.tangent(end[None, :])[0]))
+        if corner is not None and corner.arc is not None:      # a fly-by
+            prims += [Line(track.a, corner.arc.start), corner.arc]
+            if j == len(chain) - 1:                      # the lookahead ends here
+                prims.append(_onward(corner.arc))
+            continue
+        prims.append(Line(track.a, track.b))
+        if corner is not None and corner.turnaround:    # a fly-over: the turn after it
+            prims += list(corner.turnaround) + [_onward(corner.turnaround[-1])]
+        break
     return Path(tuple(prims), chain[0][0])
 
 
@@ -155,19 +183,61 @@ class RouteLeg:
         p = np.asarray(x, dtype=float)[[XN, YE]]
         if isinstance(self.route, Loiter):
             self.track = Arc(self.route.point, self.route.radius_m, self.route.turn)
-            self.path = Path((self.track,), self.track)
+            self.entry = self._loiter_entry(x, wind_ne)
+            self.path = Path(self.entry + (self.track,), self.track)
             self.corner = None
+            self._entry_desc = [e.describe() for e in self.entry] or None
             d = p - self.route.point
             self._theta = math.atan2(d[1], d[0])
             self.swept_rad = 0.0
             return
         prev = mission.legs[index - 1] if index > 0 else None
-        a = prev.route.point if isinstance(getattr(prev, "route", None), Goto) else p
+        after_goto = isinstance(getattr(prev, "route", None), Goto)
+        a = prev.route.point if after_goto else p
         b = self.route.point
         if np.hypot(*(b - a)) < 1.0:     # already there: a track along the ground track
             a = b - direction(float(x[5]))
         self._a = a
+        self.entry = ()
+        if entry is not None:            # the turn the goto leg before ended on
+            self.entry = (entry.arc,) if entry.arc is not None else entry.turnaround
+        elif not after_goto:
+            self.entry = self._start_turn(x, wind_ne, Line(a, b))
+        self._entry_desc = [e.describe() for e in self.entry] or None
         self._plan(x, wind_ne)
+
+    def _loiter_entry(self, x, wind_ne) -> tuple:
+        """How a loiter entered from outside joins its circle: [a start turn], the line
+        from the aircraft tangent to the circle in its direction (:data:`ENTRY_RATIO`).
+
+        From inside (or near) the circle, nothing: the circle's own errors lead there.
+        """
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        c, radius, turn = self.route.point, self.route.radius_m, self.route.turn
+        d = float(np.hypot(*(c - p)))
+        if d <= ENTRY_RATIO * radius:
+            return ()
+        to_center = math.atan2(c[1] - p[1], c[0] - p[0])
+        # the circle on the side of the turn: a right (clockwise) circle lies right of
+        # the line, which then points left of the centre by asin(R / d)
+        chi = to_center - turn * math.asin(radius / d)
+        line = Line(p, p + math.sqrt(d * d - radius * radius) * direction(chi))
+        return self._start_turn(x, wind_ne, line) + (line,)
+
+    def _start_turn(self, x, wind_ne, track: Line) -> tuple:
+        """The turn onto a track behind the aircraft (:data:`START_TURN_DEG`;
+        :func:`autopilot.mpc.path.turn_onto`), or nothing."""
+        v = air_velocity_ne(np.asarray(x, dtype=float)) + np.asarray(wind_ne, float)[:2]
+        course = math.atan2(v[1], v[0])
+        turn = math.remainder(track.course - course, 2.0 * math.pi)
+        if abs(turn) <= math.radians(START_TURN_DEG):
+            return ()
+        va = _speed(self.leg, x)
+        vg = max_ground_speed_mps(va, wind_ne, course, turn + math.copysign(
+            INTERCEPT_RAD, turn))
+        limit, _ = route_bank_limit(self.leg, self.mission.settings)
+        return turn_onto(np.asarray(x, dtype=float)[[XN, YE]], course, track,
+                         turn_radius_m(max(vg, 1.0), limit))
 
     def _plan(self, x, wind_ne) -> None:
         chain = goto_chain(self.mission, self.index, self._a, x, wind_ne)
@@ -183,20 +253,42 @@ class RouteLeg:
         return self.corner is not None and self.corner.arc is not None
 
     def update(self, x, wind_ne) -> bool:
-        """Plan the exit turn again for a new wind estimate; whether the path changed.
+        """Follow the aircraft along its path; whether the path changed.
 
-        Only while the turn is more than :data:`FREEZE_M` ahead, and only when the wind
-        estimate moved by more than :data:`REPLAN_WIND_MPS` since the last plan.
+        A primitive the aircraft has passed is dropped (the controller measures every
+        predicted point from the path's first primitive on, so the path must move on
+        with the aircraft: once round a loiter's far side, the entry line would
+        otherwise be "not passed" again).  The exit turn is planned again for a new
+        wind estimate while it is more than :data:`FREEZE_M` ahead, when the estimate
+        moved by more than :data:`REPLAN_WIND_MPS` since the last plan.
         """
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        changed = self._prune(p)
         if isinstance(self.route, Loiter) or self.corner is None:
-            return False
+            return changed
         wind_ne = np.asarray(wind_ne, dtype=float)
         if np.hypot(*(wind_ne - self.wind_planned)) <= REPLAN_WIND_MPS:
-            return False
-        along = float(self.track.along(np.asarray(x)[[XN, YE]])[0])
-        if self.end_along_m - along < FREEZE_M:
-            return False
+            return changed
+        if self.end_along_m - float(self.track.along(p)[0]) < FREEZE_M:
+            return changed
         self._plan(x, wind_ne)
+        self._prune(p)
+        return True
+
+    def _prune(self, p) -> bool:
+        """Drop the leading primitives the aircraft at ``p`` has passed, or left for the
+        next one (nearer to it by :data:`SKIP_M`: a turn cut short by a turn ahead
+        that never reaches the end of the one before)."""
+        prims = self.path.primitives
+        k = 0
+        q = p[None, :]
+        while k < len(prims) - 1 and (bool(prims[k].passed(q)[0]) or float(
+                prims[k + 1].gap(q)[0]) < float(prims[k].gap(q)[0]) - SKIP_M):
+            k += 1
+        if k == 0:
+            return False
+        self.path = Path(prims[k:], self.path.track)
+        self.entry = tuple(e for e in self.entry if any(q is e for q in prims[k:]))
         return True
 
     def ended(self, t_s: float, x) -> str | None:
@@ -225,11 +317,9 @@ class RouteLeg:
         """The leg's route for ``summary.json`` (user units: m, deg)."""
         if isinstance(self.route, Loiter):
             return {**self.track.describe(), "kind": "loiter",
-                    "turns": self.leg.end.turns}
+                    "turns": self.leg.end.turns, "entry": self._entry_desc}
         out = {**self.track.describe(), "kind": "goto", "turn": None,
-               "entry": None if self.entry is None or self.entry.arc is None
-               else {"radius_m": float(self.entry.arc.radius),
-                     "turn_deg": math.degrees(self.entry.turn_rad)}}
+               "entry": self._entry_desc}
         if self.corner is not None:
             out["turn"] = {"at_ne_m": self.track.b.tolist(),
                            "turn_deg": math.degrees(self.corner.turn_rad),

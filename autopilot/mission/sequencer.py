@@ -280,8 +280,7 @@ class Sequencer:
             by_route = self.route.ended(t_s, x)
             rec.reached_at_s = self.route.reached_at_s
             if by_route is not None:
-                if by_route == "turn":
-                    self._entry = self.route.corner   # the next leg begins with it
+                self._entry = self.route.corner   # the next goto leg begins with its turn
                 return by_route
         if end.settled is not None and not rec.settled:
             # against the target flown: after an engine failure the glide's set points,

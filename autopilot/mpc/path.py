@@ -59,7 +59,7 @@ def direction(chi: float) -> np.ndarray:
     return np.array([math.cos(chi), math.sin(chi)])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Line:
     """A straight track from ``a`` to ``b`` (north, east, m).
 
@@ -122,13 +122,20 @@ class Line:
         """Whether points (k, 2) are past the end's perpendicular (k,)."""
         return (_rows(P) - self.b) @ self.t > 0.0
 
+    def gap(self, P) -> np.ndarray:
+        """Distance of points (k, 2) from the segment (not the line), m."""
+        P = _rows(P)
+        s = np.clip((P - self.a) @ self.t, 0.0, self.length)
+        q = self.a + s[:, None] * self.t
+        return np.hypot(*(P - q).T)
+
     def describe(self) -> dict:
         """The geometry in plain numbers (``summary.json``)."""
         return {"kind": "line", "from_ne_m": self.a.tolist(), "to_ne_m": self.b.tolist(),
                 "length_m": self.length, "course_deg": math.degrees(self.course) % 360.0}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Arc:
     """A circle about ``center`` flown in ``turn`` direction, whole or start to end.
 
@@ -204,6 +211,18 @@ class Arc:
         t_end = self.tangent(self.end[None, :])[0]
         return (P - self.end) @ t_end > 0.0
 
+    def gap(self, P) -> np.ndarray:
+        """Distance of points (k, 2) from the arc (its circle within its sweep), m."""
+        P = _rows(P)
+        r, _, rhat = self._radial(P)
+        if self.end is None:
+            return np.abs(r - self.radius)
+        a0, a1 = (math.atan2(*(q - self.center)[::-1]) for q in (self.start, self.end))
+        sweep = (self.turn * (a1 - a0)) % (2.0 * math.pi)
+        ang = (self.turn * (np.arctan2(rhat[:, 1], rhat[:, 0]) - a0)) % (2.0 * math.pi)
+        ends = np.minimum(np.hypot(*(P - self.start).T), np.hypot(*(P - self.end).T))
+        return np.where(ang <= sweep, np.abs(r - self.radius), ends)
+
     def swept(self, P) -> np.ndarray:
         """Angle swept in the turn direction from the first point, rad, unwrapped (k,)."""
         d = _rows(P) - self.center
@@ -220,7 +239,7 @@ class Arc:
         return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Path:
     """What a route leg's prediction is measured against, and the leg's own track.
 
@@ -324,6 +343,77 @@ class Path:
         return E, dP, dV, rel
 
 
+def rotate(v, angle_rad: float) -> np.ndarray:
+    """A (north, east) vector turned by ``angle_rad`` (+ clockwise seen from above)."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+def turn_around(p, course_rad: float, turn_rad: float, radius_m: float) -> Arc:
+    """The arc that turns from ``course_rad`` at point ``p`` by ``turn_rad`` (+ right).
+
+    Tangent to the course at ``p``, of ``radius_m``, turning the way the sign of
+    ``turn_rad`` says; it ends where the direction of travel is the new course.
+    """
+    side = 1 if turn_rad >= 0 else -1
+    n = np.array([-math.sin(course_rad), math.cos(course_rad)])   # right of the course
+    center = np.asarray(p, dtype=float) + side * radius_m * n
+    end = center + rotate(-side * radius_m * n, turn_rad)
+    return Arc(center, radius_m, side, np.asarray(p, dtype=float), end)
+
+
+#: the angle a turn onto a track behind the aircraft intercepts it at, rad (the
+#: textbook 45 deg intercept)
+INTERCEPT_RAD = math.radians(45.0)
+
+
+def turn_onto(p, course_rad: float, track: Line, radius_m: float,
+              intercept_rad: float = INTERCEPT_RAD) -> tuple:
+    """How an aircraft at ``p`` on ``course_rad`` joins a track far off its course.
+
+    A reversal at a fly-over waypoint, or a track that starts where the aircraft is
+    and points behind it: turning onto the track's direction alone ends two radii off
+    the track (a reversal), which then takes kilometres to capture.  Instead: turn
+    the short way round at ``radius_m`` past the track's direction by
+    ``intercept_rad``, fly straight to the track, and turn onto it (a fly-by of the
+    intercept angle).  Where the intercept meets the track too soon for its turn (or
+    never), the plain turn onto the track's direction.
+
+    Parameters
+    ----------
+    p : (2,) array
+        The aircraft (on, or near, the track's line).
+    course_rad : float
+        Its ground track.
+    track : Line
+    radius_m : float
+    intercept_rad : float
+
+    Returns
+    -------
+    tuple of Line and Arc
+        The primitives from ``p`` to the track, in flying order (the track itself not
+        included).
+    """
+    p = np.asarray(p, dtype=float)
+    turn = wrap_angle(track.course - course_rad)
+    side = 1 if turn >= 0 else -1
+    arc1 = turn_around(p, course_rad, side * (abs(turn) + intercept_rad), radius_m)
+    u = direction(course_rad + side * (abs(turn) + intercept_rad))
+    # arc1.end + lam u = track.a + tau t
+    M = np.column_stack([u, -track.t])
+    if abs(np.linalg.det(M)) > 1e-9:
+        lam, _tau = np.linalg.solve(M, track.a - arc1.end)
+        cross = arc1.end + lam * u
+        d = radius_m * math.tan(intercept_rad / 2.0)
+        if lam > d + 1.0:
+            join = Line(cross, cross + track.t * max(track.length, 10.0 * d))
+            corner = fly_by(Line(arc1.end, cross), join, radius_m, math.pi, max_share=1.0)
+            if corner.arc is not None:
+                return (arc1, Line(arc1.end, corner.arc.start), corner.arc)
+    return (turn_around(p, course_rad, turn, radius_m),)
+
+
 def turn_radius_m(speed_mps: float, bank_rad: float) -> float:
     """The radius of a level coordinated turn at ``speed_mps`` and ``bank_rad``.
 
@@ -390,7 +480,18 @@ def wrap_angle(a: float) -> float:
     return math.pi if w == -math.pi else w
 
 
-@dataclass(frozen=True)
+#: a fly-over's turn begins this share of its radius past the waypoint
+#: (:class:`Corner`): the controller rolls into a turn it sees ahead before the turn
+#: begins; begun at the waypoint, the roll-in cut inside it, the aircraft never got to
+#: the point, and flew on along its perpendicular (measured on
+#: missions/routes/out-and-back.yaml)
+FLY_OVER_ROLL_SHARE = 0.5
+#: a turn within this of the fly-by limit is flown by (a route whose points are
+#: written to the metre makes 120.0007 deg of an equilateral triangle's 120), rad
+TURN_SLACK_RAD = 1e-3
+
+
+@dataclass(frozen=True, eq=False)
 class Corner:
     """How a goto leg turns onto the next goto's track at its point.
 
@@ -403,11 +504,18 @@ class Corner:
         leg ends there); 0 for a fly-over (a turn sharper than the fly-by limit).
     arc : Arc or None
         The fly-by turn, tangent to both tracks; None for a fly-over or a straight on.
+    turnaround : tuple
+        A fly-over's turn onto the next track: a straight :data:`FLY_OVER_ROLL_SHARE`
+        of the turn radius past the waypoint (the roll into the turn, which the controller begins
+        ahead of it, is over by the point), then :func:`turn_onto`: the short way
+        round and past the track's direction, a straight intercept, a turn onto the
+        track; empty for a fly-by or a straight on.
     """
 
     turn_rad: float
     anticipation_m: float
     arc: Arc | None
+    turnaround: tuple = ()
 
 
 def fly_by(track_in: Line, track_out: Line, radius_m: float, max_turn_rad: float,
@@ -440,8 +548,12 @@ def fly_by(track_in: Line, track_out: Line, radius_m: float, max_turn_rad: float
     turn = wrap_angle(track_out.course - track_in.course)
     if abs(turn) < 1e-6:
         return Corner(turn, 0.0, None)
-    if abs(turn) > max_turn_rad:
-        return Corner(turn, 0.0, None)
+    if abs(turn) > max_turn_rad + TURN_SLACK_RAD:
+        # (the roll-in stub as a share of the turn radius: R / 4 is 2.3-3.3 s of
+        # flight at 25-30 deg of bank and 40-60 m/s, as long as the roll into it takes)
+        stub = Line(track_in.b, track_in.b + track_in.t * FLY_OVER_ROLL_SHARE * radius_m)
+        return Corner(turn, 0.0, None, (stub,) + turn_onto(stub.b, track_in.course,
+                                                           track_out, radius_m))
     half = math.tan(abs(turn) / 2.0)
     d = min(radius_m * half, max_share * track_in.length, max_share * track_out.length)
     radius = d / half

@@ -251,7 +251,7 @@ class MPCSettings:
     route_typical_xtrack_m: float = 10.0
     route_q_course: float = 2.0
     route_typical_course_deg: float = 5.0
-    route_approach_m: float = 200.0
+    route_approach_m: float = 100.0
     wind_filter_s: float = 10.0
 
     def __post_init__(self):
