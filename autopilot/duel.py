@@ -46,7 +46,8 @@ NOTES = {
     "pid": "Classical cascade (vt->throttle PI; h->hdot->theta->elevator with q damping; "
            "psi->phi->aileron with p damping; beta PI + yaw damper on rudder), dT = "
            "0.5 s, same bounds and rates; gains: autopilot/baselines/pid_gains.yaml "
-           "(tools/tune_pid.py on missions/tuning/pid_tuning.yaml).",
+           "(tools/tune_pid.py on missions/tuning/pid_tuning.yaml); route legs: "
+           "ArduPlane's L1 law (period 30 s, damping 0.75) -> phi (docs/routes.md).",
     "jsbsim-ap": "DIFFERENT AIRFRAME: JSBSim's c172x with its stock c172ap (altitude hold "
                  "+ heading hold); no autothrottle: throttle fixed per leg (trim throttle, "
                  "full throttle on a leg climbing > 30 m); bank legs: heading set point "
@@ -150,7 +151,8 @@ def duel_row(summary: dict, data: dict, dt_s: float) -> dict:
         ``max_abs_dvt_mps``, ``max_abs_dh_lateral_m`` (None without a lateral leg),
         ``max_abs_beta_deg``, ``control_effort`` (per input, sum |du|),
         ``surface_effort_deg`` (de + da + dr), ``bound_violations`` (per bound) and
-        ``bound_violations_total``, ``throttle_per_leg``, ``ctl_ms_median``.
+        ``bound_violations_total``, ``throttle_per_leg``, ``ctl_ms_median``,
+        ``cross_track`` (:func:`route_cross_track`; None without route legs).
     """
     import numpy as np
 
@@ -212,7 +214,43 @@ def duel_row(summary: dict, data: dict, dt_s: float) -> dict:
         "throttle_per_leg": thtl_per_leg,
         "ctl_ms_median": (float(np.median(ms)) if ms is not None and ms.size else None),
         "dt_s": dt_s,
+        "cross_track": route_cross_track(summary, data),
     }
+
+
+def route_cross_track(summary: dict, data: dict) -> dict | None:
+    """The route legs' cross-track error after capture, pooled: ``max_m``, ``rms_m``.
+
+    Each route leg's rows from its capture (``summary.json``'s
+    ``cross_track.captured_at_s``) to its end, against its track
+    (:func:`autopilot.routelog.tracks_from_summary`); ``legs`` and
+    ``never_captured`` (route legs that never came within 10 m of their track, left
+    out of the figures); None without route legs.
+    """
+    import numpy as np
+
+    from autopilot.routelog import cross_track, tracks_from_summary
+
+    tracks = tracks_from_summary(summary)
+    if not tracks or data.get("t_s") is None:
+        return None
+    legs = summary.get("legs") or []
+    parts, missed = [], 0
+    for k, track in tracks.items():
+        cap = ((legs[k].get("cross_track") or {}).get("captured_at_s")
+               if k < len(legs) else None)
+        rows = np.flatnonzero(np.asarray(data["leg"]) == k)
+        if cap is None or not rows.size:
+            missed += 1
+            continue
+        rows = rows[data["t_s"][rows] >= legs[k]["t_start_s"] + cap - 1e-9]
+        parts.append(cross_track(track, data, rows))
+    if not parts:
+        return {"max_m": None, "rms_m": None, "rows": 0, "legs": len(tracks),
+                "never_captured": missed}
+    e = np.concatenate(parts)
+    return {"max_m": float(np.max(np.abs(e))), "rms_m": float(np.sqrt(np.mean(e * e))),
+            "rows": int(e.size), "legs": len(tracks), "never_captured": missed}
 
 
 def _fmt(v, spec=".1f", none="-"):
@@ -244,6 +282,12 @@ def format_table(rows: dict, mission_name: str) -> str:
             f"{_fmt(r['max_abs_beta_deg'], '.2f'):>9} {eff_txt:>14} "
             f"{r['bound_violations_total']:>5d} {_fmt(r['ctl_ms_median'], '.1f'):>6}  "
             f"{r['why']}")
+    routes = {n: r["cross_track"] for n, r in rows.items() if r.get("cross_track")}
+    if routes:
+        lines.append("route legs, cross-track after capture (max / RMS, m): " + ", ".join(
+            f"{n} {_fmt(x['max_m'], '.2f')} / {_fmt(x['rms_m'], '.2f')}"
+            + (f" ({x['never_captured']} of {x['legs']} legs never captured)"
+               if x["never_captured"] else "") for n, x in routes.items()))
     lines.append("")
     lines.append("settle s: sum over legs of the time each leg took to enter the tolerance band "
                  "it then stayed in (the mission's settled condition); '-' if a leg did not "

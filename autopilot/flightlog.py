@@ -397,7 +397,8 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
         return out
     out.update(held_state_metrics(mission, rec, data, idx))
     out["peaks"] = {col: float(np.max(np.abs(data[col][idx]))) for col in PEAK_COLUMNS}
-    out.update(_control_metrics(mission, leg, data, idx, u_start))
+    out.update(_control_metrics(mission, leg, data, idx, u_start,
+                                (rec.route or {}).get("bank_bound_deg")))
     ms = data["mpc_ms"][idx]
     it = data["mpc_iters"][idx]
     out["mpc_ms"] = {"median": float(np.median(ms)), "p95": float(np.percentile(ms, 95)),
@@ -470,9 +471,10 @@ def held_state_metrics(mission: Mission, rec: LegRecord, data: dict, idx) -> dic
     return {"scored_from_s": float(t[0]), "left_free": freed, "states": states}
 
 
-def _control_metrics(mission: Mission, leg, data: dict, idx, u_start) -> dict:
+def _control_metrics(mission: Mission, leg, data: dict, idx, u_start,
+                     bank_bound_deg=None) -> dict:
     """Effort, rates and bound violations of a leg's rows (the first du from the row
-    before, or from ``u_start``)."""
+    before, or from ``u_start``; a route leg's bank bound as its target had it)."""
     settings = mission.settings
     u = np.column_stack([data[c] for c in INPUT_COLUMNS])
     first = idx[0]
@@ -481,7 +483,9 @@ def _control_metrics(mission: Mission, leg, data: dict, idx, u_start) -> dict:
     else:
         u_prev = u[first] if u_start is None else np.asarray(u_start, dtype=float)
     du = np.diff(np.vstack([u_prev, u[idx]]), axis=0)
-    tgt = make_target(leg, np.zeros(len(STATE_NAMES)), settings)  # the leg's bounds
+    tgt = make_target(leg, np.zeros(len(STATE_NAMES)), settings,  # the leg's bounds
+                      bank_bound_rad=None if bank_bound_deg is None
+                      else math.radians(bank_bound_deg))
 
     def pick(name):
         v = getattr(tgt, name)

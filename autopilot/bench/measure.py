@@ -262,6 +262,9 @@ def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = No
     steps = len(rec.rows)
     sim_s = steps * mission.settings.dt_s
     return {"rows": rec.rows, "mpc_ms": np.asarray(log["mpc_ms"], dtype=float),
+            "leg": np.asarray(log["leg"], dtype=int),
+            "route_legs": tuple(i for i, leg in enumerate(mission.legs)
+                                if leg.route is not None),
             "summary": result.summary, "status": result.status, "sim_s": sim_s,
             "loop_wall_s": result.wall_s, "loop_cpu_s": cpu_s, "controller": ctrl,
             "settings": mission.settings}
@@ -328,6 +331,30 @@ def step_figures(run: dict) -> dict:
     tot = sum(r["t_total_ms"] for r in rows)
     out["split_share"] = {k[2:-3]: sum(r[k] for r in rows) / tot for k in SPLIT_KEYS}
     out["split_share"]["other"] = sum(other) / tot
+    kinds = leg_kind_figures(run)
+    if kinds is not None:
+        out["by_leg_kind"] = kinds
+    return out
+
+
+def leg_kind_figures(run: dict) -> dict | None:
+    """Step time on a mission's route legs against its set-point legs (issue 23).
+
+    ``route`` and ``setpoint``: :func:`stats` of ``mpc_ms`` over the rows of each kind
+    of leg (the first step of the flight left out: it sets OSQP up), and
+    ``median_ratio`` route / set-point (``setpoint`` and ``median_ratio`` only when the
+    mission has both kinds); None for a mission without route legs.
+    """
+    if not run.get("route_legs"):
+        return None
+    import numpy as np
+
+    ms, leg = np.asarray(run["mpc_ms"])[1:], np.asarray(run["leg"])[1:]
+    route = np.isin(leg, run["route_legs"])
+    out = {"route": stats(ms[route])}
+    if np.any(~route):
+        out["setpoint"] = stats(ms[~route])
+        out["median_ratio"] = out["route"]["median"] / out["setpoint"]["median"]
     return out
 
 

@@ -171,6 +171,12 @@ def format_table(r: dict) -> str:
     lines.append("   (max at step " + ", ".join(
         f"{n} {p['max_at_step']} (first step {_f(p['first_step_ms'])} ms, max after it "
         f"{_f(p['mpc_ms_after_first']['max'])})" for n, p in r["paper"].items()) + ")")
+    kinds = {n: p["by_leg_kind"] for n, p in r["paper"].items() if p.get("by_leg_kind")}
+    for n, k in kinds.items():
+        sp_ = k.get("setpoint")
+        lines.append(f"   {n}: route legs {_f(k['route']['median'], '.2f')} ms median"
+                     + (f", set-point legs {_f(sp_['median'], '.2f')} ms: ratio "
+                        f"{_f(k['median_ratio'], '.2f')}" if sp_ else " (no set-point legs)"))
     lines.append("   (split cells: median/p95; iters: mean Table-1 iterations per step; "
                  "share of step time: " + ", ".join(f"{k} {v:.0%}" for k, v in shares.items())
                  + ")")

@@ -50,7 +50,7 @@ MAX_TURBULENCE_SEED = 2**31 - 1
 _TOP_REQUIRED = ("campaign", "mission", "runs", "seed")
 _TOP_OPTIONAL = ("description", "dispersions", "criteria")
 KINDS = ("uniform", "normal", "choice", "same_as", "wind", "turbulence")
-_CRITERIA = ("settled", "max_abs_dev", "max_abs", "fallbacks")
+_CRITERIA = ("settled", "max_abs_dev", "max_abs", "fallbacks", "route")
 #: what ``max_abs`` may bound: log columns with a meaningful magnitude
 MAX_ABS_KEYS = tuple(k for k in STATE_COLUMNS if k not in ("psi_deg", "xN_m", "yE_m")) \
     + INPUT_COLUMNS
@@ -106,17 +106,21 @@ class Criteria:
         Log column -> limit on |value| over the whole flight.
     fallbacks : int or None
         Most controller fallbacks allowed over the flight.
+    route : bool
+        The route legs meet issue 23's floors (:func:`autopilot.routejudge.judge`).
     """
 
     settled: bool = False
     max_abs_dev: dict = field(default_factory=dict)
     max_abs: dict = field(default_factory=dict)
     fallbacks: int | None = None
+    route: bool = False
 
     def as_dict(self) -> dict:
         """The criteria as plain data (what a worker gets)."""
         return {"settled": self.settled, "max_abs_dev": dict(self.max_abs_dev),
-                "max_abs": dict(self.max_abs), "fallbacks": self.fallbacks}
+                "max_abs": dict(self.max_abs), "fallbacks": self.fallbacks,
+                **({"route": True} if self.route else {})}
 
 
 @dataclass
@@ -419,6 +423,13 @@ def _parse_criteria(c: _Checker, raw, mission: Mission) -> Criteria:
             getattr(out, key)[k] = c.number(v, f"criteria.{key}.{k}", lo=0.0, lo_open=True)
     if raw.get("fallbacks") is not None:
         out.fallbacks = c.integer(raw["fallbacks"], "criteria.fallbacks", 0)
+    if raw.get("route") is not None:
+        if not isinstance(raw["route"], bool):
+            c.fail("criteria.route", f"is {_kind(raw['route'])}; allowed: true or false")
+        out.route = raw["route"]
+        if out.route and not any(leg.route is not None for leg in mission.legs):
+            c.fail("criteria.route", f"no leg of {mission.path} is a route leg; allowed: "
+                   "route: true with a mission that has goto or loiter legs")
     return out
 
 

@@ -68,6 +68,8 @@ def criteria_columns(criteria: dict) -> tuple[str, ...]:
     cols += [f"crit.max_abs.{k}" for k in criteria.get("max_abs", {})]
     if criteria.get("fallbacks") is not None:
         cols.append("crit.fallbacks")
+    if criteria.get("route"):
+        cols.append("crit.route_floors_failed")
     return tuple(cols)
 
 
@@ -80,6 +82,8 @@ def criteria_limits(criteria: dict) -> dict:
     out.update({f"crit.max_abs.{k}": v for k, v in criteria.get("max_abs", {}).items()})
     if criteria.get("fallbacks") is not None:
         out["crit.fallbacks"] = criteria["fallbacks"]
+    if criteria.get("route"):
+        out["crit.route_floors_failed"] = 0
     return out
 
 
@@ -119,7 +123,7 @@ def _abs_error(data: dict, key: str) -> np.ndarray:
     return np.abs(err)
 
 
-def evaluate_run_dir(run_dir, criteria: dict) -> dict:
+def evaluate_run_dir(run_dir, criteria: dict, mission: Mission | None = None) -> dict:
     """A run's figures from its ``summary.json`` and ``flight.csv``.
 
     Parameters
@@ -128,6 +132,8 @@ def evaluate_run_dir(run_dir, criteria: dict) -> dict:
         A directory written by :func:`autopilot.flight.fly`.
     criteria : dict
         :meth:`autopilot.campaign.spec.Criteria.as_dict`.
+    mission : Mission, optional
+        The run's mission (the ``route`` criterion judges the flight against it).
 
     Returns
     -------
@@ -142,7 +148,9 @@ def evaluate_run_dir(run_dir, criteria: dict) -> dict:
     point| over the flight.csv rows whose set point column is filled (the legs that
     hold the state; heading wrapped to +-180 deg). ``crit.max_abs.<col>``: the largest
     |value| of the column over all rows. ``crit.fallbacks``: the sum of the fallback
-    column. A flight that did not complete fails whatever its figures.
+    column. ``crit.route_floors_failed``: the route judge's failed checks
+    (:func:`autopilot.routejudge.judge`; each named in the failures). A flight that
+    did not complete fails whatever its figures.
     """
     run_dir = Path(run_dir)
     summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
@@ -163,11 +171,19 @@ def evaluate_run_dir(run_dir, criteria: dict) -> dict:
         figures[f"crit.max_abs.{key}"] = float(np.max(np.abs(col))) if col.size else None
     if criteria.get("fallbacks") is not None:
         figures["crit.fallbacks"] = int(np.nansum(data.get("fallback", np.zeros(0))))
+    route_failed = []
+    if criteria.get("route") and mission is not None:
+        from autopilot.routejudge import judge
+
+        route_failed = judge(mission, data, status == "complete").failures()
+        figures["crit.route_floors_failed"] = len(route_failed)
     for col, limit in limits.items():
         v = figures.get(col)
         if v is None or v > limit:
             shown = "none" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v))
             failures.append(f"{col[len('crit.'):]} {shown} > {limit:g}")
+    failures += [f"route: {c.leg}: {c.what} {c.measured:.2f} > {c.floor:g}"
+                 for c in route_failed[:3]]
     return {"flight_status": status, "reason": summary.get("reason", ""),
             "metrics": _flatten_legs(summary), "figures": figures, "failures": failures}
 
@@ -242,7 +258,7 @@ def fly_run(task: dict) -> dict:
         shown = task["shown"]
         mission = parse_mission(parse_yaml(task["mission_text"], shown), shown)
         fly(mission, tmp / "run", plots=False)
-        ev = evaluate_run_dir(tmp / "run", task["criteria"])
+        ev = evaluate_run_dir(tmp / "run", task["criteria"], mission)
         out.update(flight_status=ev["flight_status"], metrics=ev["metrics"],
                    figures=ev["figures"], series=error_series(tmp / "run"))
         out["status"] = "failed" if ev["failures"] else "ok"

@@ -343,6 +343,9 @@ def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings) -> Leg:
         for key in _LEG_REQUIRED[1:]:
             if key not in raw:
                 c.fail(f"{kp}.{key}", "missing; this key is required")
+    elif isinstance(route, routefile.Loiter) and "end" not in raw:
+        c.fail(f"{kp}.end", "missing; a loiter leg needs end: with duration_s or turns "
+               "(it circles until then)")
     name = c.string(raw["name"], f"{kp}.name")
     u_b, udot_b, x_b = ({}, {}, {})
     if raw.get("bounds") is not None:

@@ -30,8 +30,9 @@ import math
 import numpy as np
 
 from autopilot.mission.legs import Goto, Loiter, Mission
-from autopilot.mission.targets import route_bank_limit
+from autopilot.mission.targets import ROUTE_BANK_MARGIN_DEG, route_bank_limit
 from autopilot.mpc.path import (
+    G0_MPS2,
     INTERCEPT_RAD,
     Arc,
     Line,
@@ -64,6 +65,10 @@ CAPTURE_M = 10.0
 #: by turning away from its cross-track error, the long way (measured: 240 deg of
 #: turn for a track 120 deg to the right)
 START_TURN_DEG = 90.0
+#: a loiter's bank bound in wind: what its downwind side needs plus this, deg, ...
+LOITER_BANK_EXTRA_DEG = 2.0
+#: ... and at most the bank limit plus this, deg (issue 23's floor in wind: + 10)
+LOITER_BANK_WIND_MAX_DEG = 9.0
 #: the aircraft moves on to the next primitive of its path once it is this much nearer
 #: to it than to the current one, m (:meth:`RouteLeg.update`)
 SKIP_M = 10.0
@@ -155,6 +160,29 @@ def chain_path(chain, entry: tuple = ()) -> Path:
     return Path(tuple(prims), chain[0][0])
 
 
+def route_bank_bound(mission: Mission, i: int, wind_ne) -> float | None:
+    """The soft bank bound of route leg ``i``'s target, rad (None: the file's own).
+
+    The bank limit plus ``targets.ROUTE_BANK_MARGIN_DEG``; a loiter in wind needs
+    more where it flies downwind (its ground speed up to the airspeed plus the wind's:
+    atan((Va + |w|)^2 / (g R))), so its bound is at least that plus
+    :data:`LOITER_BANK_EXTRA_DEG`, and at most the limit plus
+    :data:`LOITER_BANK_WIND_MAX_DEG` (issue 23's floor in wind is the limit + 10 deg).
+    """
+    leg = mission.legs[i]
+    limit, explicit = route_bank_limit(leg, mission.settings)
+    if explicit:
+        return None
+    bound = limit + math.radians(ROUTE_BANK_MARGIN_DEG)
+    if isinstance(leg.route, Loiter):
+        va = float(leg.setpoints.get("vt", mission.initial.vt_mps))
+        vg = va + float(np.hypot(*np.asarray(wind_ne, dtype=float)[:2]))
+        need = math.atan(vg * vg / (G0_MPS2 * leg.route.radius_m))
+        bound = min(max(bound, need + math.radians(LOITER_BANK_EXTRA_DEG)),
+                    limit + math.radians(LOITER_BANK_WIND_MAX_DEG))
+    return bound
+
+
 class RouteLeg:
     """The route of an active route leg: its path, its end, its record.
 
@@ -181,6 +209,7 @@ class RouteLeg:
         self.entry = entry
         self.reached_at_s = None
         p = np.asarray(x, dtype=float)[[XN, YE]]
+        self.bank_bound_rad = route_bank_bound(mission, index, wind_ne)
         if isinstance(self.route, Loiter):
             self.track = Arc(self.route.point, self.route.radius_m, self.route.turn)
             self.entry = self._loiter_entry(x, wind_ne)
@@ -313,13 +342,18 @@ class RouteLeg:
             return "turn" if self.flies_by else "waypoint"
         return None
 
+    def _bank_record(self) -> dict:
+        b = self.bank_bound_rad
+        return {"bank_bound_deg": None if b is None else math.degrees(b)}
+
     def record(self) -> dict:
         """The leg's route for ``summary.json`` (user units: m, deg)."""
         if isinstance(self.route, Loiter):
             return {**self.track.describe(), "kind": "loiter",
-                    "turns": self.leg.end.turns, "entry": self._entry_desc}
+                    "turns": self.leg.end.turns, "entry": self._entry_desc,
+                    **self._bank_record()}
         out = {**self.track.describe(), "kind": "goto", "turn": None,
-               "entry": self._entry_desc}
+               "entry": self._entry_desc, **self._bank_record()}
         if self.corner is not None:
             out["turn"] = {"at_ne_m": self.track.b.tolist(),
                            "turn_deg": math.degrees(self.corner.turn_rad),

@@ -260,7 +260,9 @@ class Sequencer:
             self.route = RouteLeg(self.mission, index, t_s, x, self._entry, self._wind)
         self._entry = None
         target = make_target(leg, x_sp, self.mission.settings,
-                             path=None if self.route is None else self.route.path)
+                             path=None if self.route is None else self.route.path,
+                             bank_bound_rad=None if self.route is None
+                             else self.route.bank_bound_rad)
         self.active = ActiveLeg(index=index, leg=leg, t_start_s=float(t_s), x_sp=x_sp,
                                 held=held, target=target)
         rec = LegRecord(index=index, name=leg.name, t_start_s=float(t_s),

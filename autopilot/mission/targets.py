@@ -94,12 +94,14 @@ def route_bank_limit(leg: Leg, settings: MPCSettings) -> tuple[float, bool]:
     return math.radians(ROUTE_BANK_FALLBACK_DEG), False
 
 
-def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings, path=None) -> Target:
+def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings, path=None,
+                bank_bound_rad: float | None = None) -> Target:
     """Build the controller target of a leg (SI, radians).
 
     The leg's own bounds override the mission's; a leg the mission and the leg leave
     without a bank bound gets the default bank limit (:func:`bank_limit`), a route
-    leg that limit plus :data:`ROUTE_BANK_MARGIN_DEG` (:func:`route_bank_limit`).
+    leg that limit plus :data:`ROUTE_BANK_MARGIN_DEG` (:func:`route_bank_limit`), or
+    ``bank_bound_rad`` when given (a loiter in wind: ``routing.route_bank_bound``).
     ``path`` (an :class:`autopilot.mpc.path.Path`) is a route leg's path.
     """
     q = np.zeros(NX)
@@ -122,6 +124,8 @@ def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings, path=None) ->
     if leg.route is not None:
         lim, explicit = route_bank_limit(leg, settings)
         lim = None if explicit else lim + math.radians(ROUTE_BANK_MARGIN_DEG)
+        if lim is not None and bank_bound_rad is not None:
+            lim = float(bank_bound_rad)
     if lim is not None:
         x_bounds["phi"] = (-lim, lim)
     if x_bounds:
