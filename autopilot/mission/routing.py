@@ -69,6 +69,12 @@ START_TURN_DEG = 90.0
 LOITER_BANK_EXTRA_DEG = 2.0
 #: ... and at most the bank limit plus this, deg (issue 23's floor in wind: + 10)
 LOITER_BANK_WIND_MAX_DEG = 9.0
+#: a loiter whose circle goes through a goto leg's point in the track's direction
+#: (within this angle, deg, and a tenth of its radius) is the goto path's lookahead; a
+#: loiter that ends on its turns where the next goto's track leaves it so is joined
+#: to that track the last :data:`EXIT_LOOKAHEAD_DEG` of its sweep
+TANGENT_DEG = 20.0
+EXIT_LOOKAHEAD_DEG = 170.0
 #: the aircraft moves on to the next primitive of its path once it is this much nearer
 #: to it than to the current one, m (:meth:`RouteLeg.update`)
 SKIP_M = 10.0
@@ -217,8 +223,9 @@ class RouteLeg:
             self.corner = None
             self._entry_desc = [e.describe() for e in self.entry] or None
             d = p - self.route.point
-            self._theta = math.atan2(d[1], d[0])
+            self._theta = self._theta0 = math.atan2(d[1], d[0])
             self.swept_rad = 0.0
+            self._exit = self._loiter_exit()
             return
         prev = mission.legs[index - 1] if index > 0 else None
         after_goto = isinstance(getattr(prev, "route", None), Goto)
@@ -253,6 +260,40 @@ class RouteLeg:
         line = Line(p, p + math.sqrt(d * d - radius * radius) * direction(chi))
         return self._start_turn(x, wind_ne, line) + (line,)
 
+    def _loiter_exit(self):
+        """(exit point, the next goto's track from it) when the loiter ends on its turns
+        where that track leaves the circle in its direction, else None."""
+        legs, k = self.mission.legs, self.index + 1
+        turns = self.leg.end.turns
+        if (turns is None or self.leg.end.duration_s is not None or k >= len(legs)
+                or not isinstance(legs[k].route, Goto)):
+            return None
+        c, radius, turn = self.route.point, self.route.radius_m, self.route.turn
+        theta = self._theta0 + turn * 2.0 * math.pi * turns
+        e = c + radius * direction(theta)
+        nxt = legs[k].route.point
+        if np.hypot(*(nxt - e)) < 2.0 * radius:
+            return None
+        line = Line(e, nxt)
+        t_e = self.track.tangent(e[None, :])[0]
+        return (e, line) if float(t_e @ line.t) >= math.cos(math.radians(TANGENT_DEG)) \
+            else None
+
+    def _tangent_loiter(self) -> Arc | None:
+        """The next leg's circle when it goes through this goto's point in its track's
+        direction (:data:`TANGENT_DEG`), for the path's lookahead; else None."""
+        legs, k = self.mission.legs, self.index + 1
+        if k >= len(legs) or not isinstance(legs[k].route, Loiter):
+            return None
+        lo = legs[k].route
+        circle = Arc(lo.point, lo.radius_m, lo.turn)
+        b = self.track.b
+        if abs(float(np.hypot(*(b - lo.point))) - lo.radius_m) > 0.1 * lo.radius_m:
+            return None
+        t = circle.tangent(b[None, :])[0]
+        return circle if float(t @ self.track.t) >= math.cos(math.radians(TANGENT_DEG)) \
+            else None
+
     def _start_turn(self, x, wind_ne, track: Line) -> tuple:
         """The turn onto a track behind the aircraft (:data:`START_TURN_DEG`;
         :func:`autopilot.mpc.path.turn_onto`), or nothing."""
@@ -272,6 +313,9 @@ class RouteLeg:
         chain = goto_chain(self.mission, self.index, self._a, x, wind_ne)
         self.track, self.corner = chain[0]
         self.path = chain_path(chain, self.entry)
+        circle = self._tangent_loiter() if self.corner is None else None
+        if circle is not None:              # the loiter ahead, joined at the point
+            self.path = Path(self.path.primitives + (circle,), self.path.track)
         self.wind_planned = np.asarray(wind_ne, dtype=float).copy()
         d = self.corner.anticipation_m if self.corner is not None else 0.0
         self.end_along_m = self.track.length - d
@@ -293,7 +337,9 @@ class RouteLeg:
         """
         p = np.asarray(x, dtype=float)[[XN, YE]]
         changed = self._prune(p)
-        if isinstance(self.route, Loiter) or self.corner is None:
+        if isinstance(self.route, Loiter):
+            return self._join_exit(p) or changed
+        if self.corner is None:
             return changed
         wind_ne = np.asarray(wind_ne, dtype=float)
         if np.hypot(*(wind_ne - self.wind_planned)) <= REPLAN_WIND_MPS:
@@ -302,6 +348,20 @@ class RouteLeg:
             return changed
         self._plan(x, wind_ne)
         self._prune(p)
+        return True
+
+    def _join_exit(self, p) -> bool:
+        """The last part of a loiter that ends on its turns: the circle to its exit,
+        then the next goto's track (:meth:`_loiter_exit`); once, when it is near."""
+        if self._exit is None:
+            return False
+        left = 2.0 * math.pi * self.leg.end.turns - self.swept_rad
+        if left > math.radians(EXIT_LOOKAHEAD_DEG) or left <= 0.0:
+            return False
+        e, line = self._exit
+        self._exit = None
+        arc = Arc(self.route.point, self.route.radius_m, self.route.turn, p, e)
+        self.path = Path((arc, line), self.track)
         return True
 
     def _prune(self, p) -> bool:

@@ -123,7 +123,7 @@ class MPCSettings:
         Linear penalty w_l on the slacks: it makes the soft bound exact (no slack
         while the bound can be held) as long as it exceeds the bound's multipliers
         (measured <= 2.5); larger values widen the range of the QP's duals and slow
-        OSQP down (``autopilot/mpc/qp.py``).
+        OSQP down (``autopilot/mpc/qp.py``, ``autopilot/mpc/osqp_form.py``).
     osqp_eps_abs, osqp_eps_rel : float
         OSQP's (coarse) tolerances, used together with polishing.
     osqp_eps_refine : float
@@ -225,7 +225,7 @@ class MPCSettings:
     bank_limit_deg: float = 25.0
     slack_weight: float = 1e4
     slack_linear_weight: float = 100.0
-    # Coarse ADMM + certified polishing, refined when polishing fails (mpc/qp.py _solve):
+    # Coarse ADMM + certified polishing, refined when polishing fails (mpc/osqp_form.py _solve):
     # measured on a bank limit, a descent at idle and a 180 deg reversal with a bank
     # limit, the applied controls stay within 2e-6 of each input's range of an
     # eps 1e-8 solve at the same steps (autopilot bench, part "constrained").
