@@ -40,6 +40,7 @@ from autopilot.mpc.path import (
     direction,
     fly_by,
     max_ground_speed_mps,
+    s_turn_onto,
     turn_onto,
     turn_radius_m,
 )
@@ -60,11 +61,17 @@ FREEZE_M = 1000.0
 #: a loiter is "reached" once the aircraft is within this of its circle, m
 CAPTURE_M = 10.0
 #: a goto leg whose track starts where the aircraft is, and whose direction is more
-#: than this from the aircraft's ground track, begins with a turn onto it (the short
-#: way round, at the turn radius), deg: a track behind the aircraft is otherwise met
-#: by turning away from its cross-track error, the long way (measured: 240 deg of
-#: turn for a track 120 deg to the right)
-START_TURN_DEG = 90.0
+#: than this from the aircraft's ground track, begins with the turns onto it (an
+#: S-turn at the turn radius, :func:`autopilot.mpc.path.s_turn_onto`), deg.  A track
+#: 120 deg to the right was otherwise met by turning the long way (240 deg); one 33
+#: deg off was 16 m off at 1000 m along (the S-turn joins it at 590 m)
+START_TURN_DEG = 10.0
+#: the farthest a fly-by turn may begin before its waypoint, m: the turn then ends
+#: at most this far along the next track, before the straight floors begin (1000 m,
+#: issue 23) with room to roll out; a 120 deg turn in a 10 m/s wind at 45 m/s would
+#: begin 1146 m before (R 662 m) and was 13 m off the next track at 1000 m; its radius
+#: shrinks instead, the bank bound rising with it (:func:`route_bank_bound`)
+MAX_ANTICIPATION_M = 850.0
 #: a loiter's bank bound in wind: what its downwind side needs plus this, deg, ...
 LOITER_BANK_EXTRA_DEG = 2.0
 #: ... and at most the bank limit plus this, deg (issue 23's floor in wind: + 10)
@@ -127,7 +134,8 @@ def goto_chain(mission: Mission, i: int, a, x, wind_ne):
         if nxt < len(legs) and isinstance(legs[nxt].route, Goto):
             track_out = Line(track.b, legs[nxt].route.point)
             radius = corner_radius_m(mission, k, track, track_out, x, wind_ne)
-            corner = fly_by(track, track_out, radius, math.radians(MAX_FLY_BY_DEG))
+            corner = fly_by(track, track_out, radius, math.radians(MAX_FLY_BY_DEG),
+                            max_anticipation_m=MAX_ANTICIPATION_M)
         chain.append((track, corner))
         if k > i:
             ahead += track.length
@@ -166,12 +174,22 @@ def chain_path(chain, entry: tuple = ()) -> Path:
     return Path(tuple(prims), chain[0][0])
 
 
-def route_bank_bound(mission: Mission, i: int, wind_ne) -> float | None:
+def arc_bank_need_rad(arc: Arc, va: float, wind_ne) -> float:
+    """The bank a partial arc needs where its ground speed is largest, rad."""
+    a0, a1 = (math.atan2(*(q - arc.center)[::-1]) for q in (arc.start, arc.end))
+    sweep = (arc.turn * (a1 - a0)) % (2.0 * math.pi)
+    chi0 = math.atan2(*arc.tangent(arc.start[None, :])[0][::-1])
+    vg = max_ground_speed_mps(va, wind_ne, chi0, arc.turn * sweep)
+    return math.atan(vg * vg / (G0_MPS2 * arc.radius))
+
+
+def route_bank_bound(mission: Mission, i: int, wind_ne, arcs=()) -> float | None:
     """The soft bank bound of route leg ``i``'s target, rad (None: the file's own).
 
-    The bank limit plus ``targets.ROUTE_BANK_MARGIN_DEG``; a loiter in wind needs
-    more where it flies downwind (its ground speed up to the airspeed plus the wind's:
-    atan((Va + |w|)^2 / (g R))), so its bound is at least that plus
+    The bank limit plus ``targets.ROUTE_BANK_MARGIN_DEG``.  A turn that needs more
+    (a loiter in wind where it flies downwind, its ground speed up to the airspeed plus
+    the wind's: atan((Va + |w|)^2 / (g R)); a fly-by ``arcs`` of the leg whose radius
+    was cut to :data:`MAX_ANTICIPATION_M`) gets at least what it needs plus
     :data:`LOITER_BANK_EXTRA_DEG`, and at most the limit plus
     :data:`LOITER_BANK_WIND_MAX_DEG` (issue 23's floor in wind is the limit + 10 deg).
     """
@@ -180,10 +198,14 @@ def route_bank_bound(mission: Mission, i: int, wind_ne) -> float | None:
     if explicit:
         return None
     bound = limit + math.radians(ROUTE_BANK_MARGIN_DEG)
+    va = float(leg.setpoints.get("vt", mission.initial.vt_mps))
     if isinstance(leg.route, Loiter):
-        va = float(leg.setpoints.get("vt", mission.initial.vt_mps))
         vg = va + float(np.hypot(*np.asarray(wind_ne, dtype=float)[:2]))
-        need = math.atan(vg * vg / (G0_MPS2 * leg.route.radius_m))
+        needs = [math.atan(vg * vg / (G0_MPS2 * leg.route.radius_m))]
+    else:
+        needs = [arc_bank_need_rad(a, va, wind_ne) for a in arcs
+                 if isinstance(a, Arc) and a.end is not None]
+    for need in needs:
         bound = min(max(bound, need + math.radians(LOITER_BANK_EXTRA_DEG)),
                     limit + math.radians(LOITER_BANK_WIND_MAX_DEG))
     return bound
@@ -216,6 +238,7 @@ class RouteLeg:
         self.reached_at_s = None
         p = np.asarray(x, dtype=float)[[XN, YE]]
         self.bank_bound_rad = route_bank_bound(mission, index, wind_ne)
+        self._wind_start = np.asarray(wind_ne, dtype=float)
         if isinstance(self.route, Loiter):
             self.track = Arc(self.route.point, self.route.radius_m, self.route.turn)
             self.entry = self._loiter_entry(x, wind_ne)
@@ -295,8 +318,9 @@ class RouteLeg:
             else None
 
     def _start_turn(self, x, wind_ne, track: Line) -> tuple:
-        """The turn onto a track behind the aircraft (:data:`START_TURN_DEG`;
-        :func:`autopilot.mpc.path.turn_onto`), or nothing."""
+        """The turns onto a track the aircraft does not fly along
+        (:data:`START_TURN_DEG`): the S-turn, else the turn past and the intercept
+        (:func:`autopilot.mpc.path.turn_onto`); or nothing."""
         v = air_velocity_ne(np.asarray(x, dtype=float)) + np.asarray(wind_ne, float)[:2]
         course = math.atan2(v[1], v[0])
         turn = math.remainder(track.course - course, 2.0 * math.pi)
@@ -306,13 +330,15 @@ class RouteLeg:
         vg = max_ground_speed_mps(va, wind_ne, course, turn + math.copysign(
             INTERCEPT_RAD, turn))
         limit, _ = route_bank_limit(self.leg, self.mission.settings)
-        return turn_onto(np.asarray(x, dtype=float)[[XN, YE]], course, track,
-                         turn_radius_m(max(vg, 1.0), limit))
+        p, radius = np.asarray(x, dtype=float)[[XN, YE]], turn_radius_m(max(vg, 1.0), limit)
+        return s_turn_onto(p, course, track, radius) or turn_onto(p, course, track, radius)
 
     def _plan(self, x, wind_ne) -> None:
         chain = goto_chain(self.mission, self.index, self._a, x, wind_ne)
         self.track, self.corner = chain[0]
         self.path = chain_path(chain, self.entry)
+        arcs = list(self.entry[:1]) + ([self.corner.arc] if self.flies_by else [])
+        self.bank_bound_rad = route_bank_bound(self.mission, self.index, wind_ne, arcs)
         circle = self._tangent_loiter() if self.corner is None else None
         if circle is not None:              # the loiter ahead, joined at the point
             self.path = Path(self.path.primitives + (circle,), self.path.track)

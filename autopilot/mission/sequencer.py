@@ -25,6 +25,7 @@ from autopilot.mission.targets import (
     glide_target,
     jam_target,
     make_target,
+    with_bank_bound,
 )
 from autopilot.mpc.target import Target
 from autopilot.states import (
@@ -243,7 +244,8 @@ class Sequencer:
     def _retarget(self) -> None:
         """The route's path changed (a new wind estimate): the active target follows."""
         a = self.active
-        a.target = dataclasses.replace(a.target, path=self.route.path)
+        a.target = with_bank_bound(dataclasses.replace(a.target, path=self.route.path),
+                                   self.route.bank_bound_rad)
         self._version += 1
         self.records[-1].route = self.route.record()
 

@@ -135,6 +135,16 @@ def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings, path=None,
     return Target(x_sp=np.array(x_sp, dtype=float), q=q, r=r, x_typ=x_typ, path=path, **kw)
 
 
+def with_bank_bound(target: Target, bound_rad: float | None) -> Target:
+    """A target whose soft bank bound is +-``bound_rad`` (None: the target as it is)."""
+    if bound_rad is None or target.x_min is None or target.x_max is None:
+        return target
+    i = STATE_INDEX["phi"]
+    x_min, x_max = np.array(target.x_min, dtype=float), np.array(target.x_max, dtype=float)
+    x_min[i], x_max[i] = -bound_rad, bound_rad
+    return dataclasses.replace(target, x_min=x_min, x_max=x_max)
+
+
 # -- reactions to announced faults ------------------------------------------------
 
 def glide_target(leg, settings, psi_rad: float, vt_mps: float = BEST_GLIDE_VT_MPS):

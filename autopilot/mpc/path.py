@@ -414,6 +414,52 @@ def turn_onto(p, course_rad: float, track: Line, radius_m: float,
     return (turn_around(p, course_rad, turn, radius_m),)
 
 
+def s_turn_onto(p, course_rad: float, track: Line, radius_m: float) -> tuple:
+    """Two turns of ``radius_m`` from ``p`` on ``course_rad`` onto ``track``'s line.
+
+    The short way round past the track's direction by theta, then back by theta, the
+    second turn ending tangent to the track: theta is found by bisection on the
+    second turn's end's cross-track error (0 to 150 deg).  The tightest join of a
+    track that starts where the aircraft is but points elsewhere: a plain turn onto
+    the track's direction ends off it (R (1 - cos turn): 71 m for 33 deg at 443 m),
+    and the capture from there took more than the 1000 m the floors give.
+
+    Returns
+    -------
+    tuple of Arc
+        (first turn, second turn), or () when no theta joins the track ahead of ``p``.
+    """
+    p = np.asarray(p, dtype=float)
+    turn = wrap_angle(track.course - course_rad)
+    side = 1 if turn >= 0 else -1
+
+    def arcs(theta):
+        a1 = turn_around(p, course_rad, side * (abs(turn) + theta), radius_m)
+        a2 = turn_around(a1.end, course_rad + side * (abs(turn) + theta), -side * theta,
+                         radius_m)
+        return a1, a2
+
+    def offset(theta):
+        return float(track.xtrack(arcs(theta)[1].end[None, :])[0])
+
+    grid = np.radians(np.linspace(1.0, 150.0, 60))
+    vals = [offset(t) for t in grid]
+    for k in range(len(grid) - 1):
+        if vals[k] == 0.0 or vals[k] * vals[k + 1] < 0.0:
+            lo, hi = grid[k], grid[k + 1]
+            for _ in range(40):
+                mid = 0.5 * (lo + hi)
+                if offset(lo) * offset(mid) <= 0.0:
+                    hi = mid
+                else:
+                    lo = mid
+            a1, a2 = arcs(0.5 * (lo + hi))
+            if float(track.along(a2.end[None, :])[0]) > float(track.along(p[None, :])[0]):
+                return (a1, a2)
+            return ()
+    return ()
+
+
 def turn_radius_m(speed_mps: float, bank_rad: float) -> float:
     """The radius of a level coordinated turn at ``speed_mps`` and ``bank_rad``.
 
@@ -519,7 +565,7 @@ class Corner:
 
 
 def fly_by(track_in: Line, track_out: Line, radius_m: float, max_turn_rad: float,
-           max_share: float = 0.5) -> Corner:
+           max_share: float = 0.5, max_anticipation_m: float = math.inf) -> Corner:
     """The fly-by turn from one track onto the next at their common point.
 
     The turn is the arc of ``radius_m`` tangent to both tracks: it begins
@@ -540,6 +586,9 @@ def fly_by(track_in: Line, track_out: Line, radius_m: float, max_turn_rad: float
         The sharpest turn flown by.
     max_share : float
         The largest part of either track the turn may take.
+    max_anticipation_m : float
+        The farthest before the waypoint the turn may begin (the radius shrinks to
+        fit, as for a short track).
 
     Returns
     -------
@@ -555,7 +604,8 @@ def fly_by(track_in: Line, track_out: Line, radius_m: float, max_turn_rad: float
         return Corner(turn, 0.0, None, (stub,) + turn_onto(stub.b, track_in.course,
                                                            track_out, radius_m))
     half = math.tan(abs(turn) / 2.0)
-    d = min(radius_m * half, max_share * track_in.length, max_share * track_out.length)
+    d = min(radius_m * half, max_share * track_in.length, max_share * track_out.length,
+            max_anticipation_m)
     radius = d / half
     side = 1 if turn > 0 else -1
     start = track_in.b - d * track_in.t
