@@ -327,8 +327,8 @@ def _fig_altitude_airspeed(data, summary):
 def _fig_ground_track(data, summary):
     """The ground track (Figs. 6, 8), the events marked where they happened."""
     fig, ax = plt.subplots(figsize=(7, 6))
-    routes = draw_routes(ax, summary)
     ax.plot(data["yE_m"], data["xN_m"], color="tab:blue", linewidth=1.4, label="track")
+    routes = draw_routes(ax, summary)          # on top: the route the track was to fly
     ax.plot(data["yE_m"][0], data["xN_m"][0], "o", color="tab:green", label="start")
     ax.plot(data["yE_m"][-1], data["xN_m"][-1], "s", color="tab:red", label="end")
     events = summary.get("events") if isinstance(summary.get("events"), list) else []

@@ -238,7 +238,6 @@ class RouteLeg:
         self.reached_at_s = None
         p = np.asarray(x, dtype=float)[[XN, YE]]
         self.bank_bound_rad = route_bank_bound(mission, index, wind_ne)
-        self._wind_start = np.asarray(wind_ne, dtype=float)
         if isinstance(self.route, Loiter):
             self.track = Arc(self.route.point, self.route.radius_m, self.route.turn)
             self.entry = self._loiter_entry(x, wind_ne)
