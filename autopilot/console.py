@@ -47,5 +47,6 @@ def aircraft_arg(value):
         return None
     from pathlib import Path
 
-    p = Path(value)
-    return str(p.resolve()) if p.is_dir() else str(value)
+    from autopilot.aircraft.locate import is_dir
+
+    return str(Path(value).resolve()) if is_dir(value) else str(value)

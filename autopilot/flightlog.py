@@ -50,6 +50,12 @@ from autopilot.mission import (
     setpoint_column,
 )
 from autopilot.mission.targets import glide_target
+from autopilot.routelog import (
+    course_error,
+    cross_track,
+    cross_track_metrics,
+    track_from_record,
+)
 from autopilot.settling import (  # noqa: F401 - overshoot, settled_from: as before
     SETTLE_BAND,
     SETTLE_FOR_S,
@@ -378,7 +384,9 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
         ``left_free``: states the leg's rows held before that target left them free;
         ``peaks``: the largest |beta|, |phi|, |alpha| whether held or not; control
         effort (sum of |du| per input), bound violations, fallbacks, MPC step time
-        statistics.
+        statistics; a route leg adds ``route`` (its track or circle as flown, the turn
+        at its end), ``reached_at_s`` and ``cross_track``
+        (:func:`autopilot.routelog.cross_track_metrics`: RMS and max after capture).
     """
     leg = mission.legs[rec.index]
     t = data.get("t_s", np.zeros(0))
@@ -393,11 +401,19 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
             "tolerances": {STATE_KEY_OF[n]: float(to_user_units(n, v))
                            for n, v in leg.end.settled.tolerances.items()},
             "for_s": leg.end.settled.for_s}
+    if rec.route is not None:
+        out["route"], out["reached_at_s"] = rec.route, rec.reached_at_s
+        track = track_from_record(rec.route)
+        if track is not None and idx.size:
+            out["cross_track"] = cross_track_metrics(cross_track(track, data, idx), t[idx],
+                                                     rec.t_start_s,
+                                                     course_error(track, data, idx))
     if idx.size == 0:
         return out
     out.update(held_state_metrics(mission, rec, data, idx))
     out["peaks"] = {col: float(np.max(np.abs(data[col][idx]))) for col in PEAK_COLUMNS}
-    out.update(_control_metrics(mission, leg, data, idx, u_start))
+    out.update(_control_metrics(mission, leg, data, idx, u_start,
+                                (rec.route or {}).get("bank_bound_deg")))
     ms = data["mpc_ms"][idx]
     it = data["mpc_iters"][idx]
     out["mpc_ms"] = {"median": float(np.median(ms)), "p95": float(np.percentile(ms, 95)),
@@ -470,9 +486,10 @@ def held_state_metrics(mission: Mission, rec: LegRecord, data: dict, idx) -> dic
     return {"scored_from_s": float(t[0]), "left_free": freed, "states": states}
 
 
-def _control_metrics(mission: Mission, leg, data: dict, idx, u_start) -> dict:
+def _control_metrics(mission: Mission, leg, data: dict, idx, u_start,
+                     bank_bound_deg=None) -> dict:
     """Effort, rates and bound violations of a leg's rows (the first du from the row
-    before, or from ``u_start``)."""
+    before, or from ``u_start``; a route leg's bank bound as its target had it)."""
     settings = mission.settings
     u = np.column_stack([data[c] for c in INPUT_COLUMNS])
     first = idx[0]
@@ -481,7 +498,9 @@ def _control_metrics(mission: Mission, leg, data: dict, idx, u_start) -> dict:
     else:
         u_prev = u[first] if u_start is None else np.asarray(u_start, dtype=float)
     du = np.diff(np.vstack([u_prev, u[idx]]), axis=0)
-    tgt = make_target(leg, np.zeros(len(STATE_NAMES)), settings)  # the leg's bounds
+    tgt = make_target(leg, np.zeros(len(STATE_NAMES)), settings,  # the leg's bounds
+                      bank_bound_rad=None if bank_bound_deg is None
+                      else math.radians(bank_bound_deg))
 
     def pick(name):
         v = getattr(tgt, name)

@@ -17,8 +17,8 @@ LAYERS = [
     ("model", ("model", "aircraft")),
     ("controller and plant", ("mpc", "plant", "sensors", "estimation")),
     ("mission", ("mission",)),
-    ("flight", ("flightlog", "flightlog_estimate", "flight", "envelope", "baselines", "plots",
-                "overlay")),
+    ("flight", ("routelog", "flightlog", "flightlog_estimate", "flight", "envelope",
+                "routejudge", "baselines", "routeplots", "plots", "overlay")),
     ("commands", ("console", "compare", "bench", "campaign", "duel", "check", "cli")),
 ]
 

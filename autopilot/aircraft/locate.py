@@ -26,6 +26,7 @@ JSBSim's search rules, reproduced here (its C++ is the reference):
 from __future__ import annotations
 
 import difflib
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -110,6 +111,23 @@ def _check(base: Path, file: str) -> Path | None:
     return full if full.is_file() else None
 
 
+
+def is_dir(path) -> bool:
+    """``Path(path).is_dir()``, False where the OS refuses the name (too long, bad
+    bytes): a typo in a file must get its one-line error, not an OSError."""
+    try:
+        return Path(path).is_dir()
+    except (OSError, ValueError):
+        return False
+
+
+def _is_file(path) -> bool:
+    try:
+        return Path(path).is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def locate(spec) -> AircraftFiles:
     """Find an aircraft by wheel name or by path.
 
@@ -133,32 +151,33 @@ def locate(spec) -> AircraftFiles:
     if not text:
         raise AutopilotError("aircraft: empty name; allowed: a jsbsim aircraft name "
                              "(e.g. c172p) or a folder holding <name>/<name>.xml")
+    # a typo can be any length: shown cut, and no long run of digits echoed back
+    shown = re.sub(r"(\d{17})\d{4,}", r"\1...", text if len(text) <= 60 else text[:57] + "...")
     path = Path(text).expanduser()
     looks_like_path = ("/" in text or "\\" in text or text.endswith(".xml")
-                       or path.is_dir() and not (root / "aircraft" / text).is_dir())
+                       or is_dir(path) and not is_dir(root / "aircraft" / text))
     if not looks_like_path:
         names = wheel_aircraft()
         if text in names:
             d = root / "aircraft" / text
             return AircraftFiles(text, d, d / f"{text}.xml", root / "engine",
                                  root / "systems", True)
-        shown = text if len(text) <= 20 else text[:17] + "..."   # a typo can be any length
         raise AutopilotError(f"aircraft {shown!r}: not an aircraft of the jsbsim wheel; "
                              f"closest: {', '.join(closest(text, names)) or 'none'}; "
                              "or give a folder holding <name>.xml")
     if path.suffix == ".xml":
-        if not path.is_file():
-            raise AutopilotError(f"aircraft {text!r}: no such file")
+        if not _is_file(path):
+            raise AutopilotError(f"aircraft {shown!r}: no such file")
         d, name = path.resolve().parent, path.stem
     else:
-        if not path.is_dir():
-            raise AutopilotError(f"aircraft {text!r}: no such folder; allowed: a jsbsim "
+        if not is_dir(path):
+            raise AutopilotError(f"aircraft {shown!r}: no such folder; allowed: a jsbsim "
                                  "aircraft name or a folder holding <name>.xml")
         d = path.resolve()
         name = d.name
     main = d / f"{name}.xml"
-    if not main.is_file():
-        raise AutopilotError(f"aircraft {text!r}: {main} does not exist; allowed: a "
+    if not _is_file(main):
+        raise AutopilotError(f"aircraft {shown!r}: {main} does not exist; allowed: a "
                              "folder <name>/ holding <name>.xml")
     return AircraftFiles(name, d, main, root / "engine", root / "systems", False)
 

@@ -56,9 +56,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from autopilot.baselines.l1 import L1Guidance, L1Settings
 from autopilot.errors import AutopilotError
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
+from autopilot.mpc.wind import WindEstimator, air_velocity_ne
 from autopilot.states import (
     ALPHA,
     BETA,
@@ -70,6 +72,8 @@ from autopilot.states import (
     THETA,
     THTL,
     VT,
+    XN,
+    YE,
     H,
     P,
     Q,
@@ -129,6 +133,14 @@ class PIDGains:
     rate_filter_tau_s : float
         Time constant of the first-order low-pass filter on the body rates p, q, r
         before their damping gains, s (0: no filter).
+    l1_period_s, l1_damping : float
+        The L1 law's period and damping on route legs (:mod:`autopilot.baselines.l1`).
+        ArduPlane's default period is 20 s for airframes whose roll loop is fast; this
+        one's is slow (the paper's 2 deg/s aileron rate at dT 0.5 s), and in the 10 m/s
+        crosswind of missions/routes/out-and-back.yaml the loop is unstable at 20, 21
+        and 23 s (banks past 100 deg), stable at 25 s (``python tools/route_figures.py
+        --missions out-and-back --controllers pid --l1-period 23``): 30 s keeps a
+        margin.
     """
 
     thtl_per_mps: float = 0.05
@@ -150,6 +162,8 @@ class PIDGains:
     dr_per_beta_s: float = 0.1
     dr_per_r_dps: float = 0.3
     rate_filter_tau_s: float = 0.5
+    l1_period_s: float = 30.0
+    l1_damping: float = 0.75
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
@@ -230,7 +244,10 @@ class PIDAutopilot:
 
     Notes
     -----
-    What it holds is decided by the target's Q weights: ``q[psi] > 0`` -> heading hold;
+    What it holds is decided by the target: a ``path`` (a route leg) -> ArduPlane's L1
+    law on the leg's track or circle gives the bank command (:mod:`autopilot.baselines.l1`,
+    the ground velocity from its own wind estimate, :class:`autopilot.mpc.wind.WindEstimator`);
+    else by the Q weights: ``q[psi] > 0`` -> heading hold;
     else ``q[phi] > 0`` -> bank hold at ``x_sp[phi]``; else wings level.  ``q[vt] > 0`` ->
     airspeed by throttle, else the throttle is held.  ``q[h] > 0`` -> altitude hold, else
     zero climb rate.  The rudder always drives beta to ``x_sp[beta]`` (0 if unweighted).
@@ -242,10 +259,20 @@ class PIDAutopilot:
         self.s = settings if settings is not None else MPCSettings()
         self.g = gains if gains is not None else PIDGains.load()
         self.last: dict = {}
+        self.wind = WindEstimator(self.s.dt_s, self.s.wind_filter_s)
+        self.l1 = L1Guidance(self.s.dt_s, L1Settings(period_s=self.g.l1_period_s,
+                                                     damping=self.g.l1_damping))
         self.reset()
+
+    @property
+    def wind_ne_mps(self) -> np.ndarray:
+        """The wind it estimates (north, east), m/s: the L1 law's ground velocity."""
+        return self.wind.ne_mps
 
     def reset(self) -> None:
         """Forget the integrators; the next step engages bumplessly at ``u_prev``."""
+        self.wind.reset()
+        self.l1.reset()
         self._engaged = False
         self._i_thtl = 0.0      # throttle (absolute, includes trim)
         self._i_theta = 0.0     # rad, pitch-command offset from theta_ref
@@ -284,6 +311,33 @@ class PIDAutopilot:
         self._pqr_f = np.array([x[P], x[Q], x[R]], dtype=float)
         self._engaged = True
 
+    def _bank_limits_deg(self, target: Target) -> tuple[float, float]:
+        """The bank command's limits: the gains' own, or the target's bank bound if
+        tighter (the same bounds as the MPC's: a mission's default bank limit)."""
+        phi_hi, phi_lo = self.g.phi_max_deg, -self.g.phi_max_deg
+        if target.x_max is not None and math.isfinite(target.x_max[PHI]):
+            phi_hi = min(phi_hi, math.degrees(float(target.x_max[PHI])))
+        if target.x_min is not None and math.isfinite(target.x_min[PHI]):
+            phi_lo = max(phi_lo, math.degrees(float(target.x_min[PHI])))
+        return phi_lo, phi_hi
+
+    def _bank_command(self, x, target: Target) -> tuple[float, str]:
+        """The bank command (deg) and the lateral mode: the L1 law on a route leg
+        (:mod:`autopilot.baselines.l1`), heading hold, a bank set point or wings level."""
+        q, sp = target.q, target.x_sp
+        if target.path is not None:
+            v_ne = air_velocity_ne(x) + self.wind.ne_mps
+            phi = self.l1.bank_rad(target.path, x[[XN, YE]], v_ne, float(x[THETA]))
+            phi_lo, phi_hi = self._bank_limits_deg(target)
+            return min(max(math.degrees(phi), phi_lo), phi_hi), "route (L1)"
+        if q[PSI] > 0:
+            e_psi = math.degrees(wrap_pi(float(sp[PSI] - x[PSI])))
+            phi_lo, phi_hi = self._bank_limits_deg(target)
+            return min(max(self.g.phi_per_psi * e_psi, phi_lo), phi_hi), "heading"
+        if q[PHI] > 0:
+            return math.degrees(float(sp[PHI])), "bank"
+        return 0.0, "wings-level"
+
     def step(self, x, u_prev, target: Target):
         """One control step: the controls to hold over the next dT.
 
@@ -307,6 +361,7 @@ class PIDAutopilot:
         u_prev = np.asarray(u_prev, dtype=float)
         if not self._engaged:
             self._engage(x, u_prev)
+        self.wind.update(x)
         g, dt = self.g, float(self.s.dt_s)
         u_min = self.s.u_min if target.u_min is None else target.u_min
         u_max = self.s.u_max if target.u_max is None else target.u_max
@@ -365,24 +420,8 @@ class PIDAutopilot:
         self._i_theta += d_ith
         limited["de"] = excess != 0
 
-        # ---- heading -> bank -> aileron -------------------------------------------
-        if q[PSI] > 0:
-            e_psi = math.degrees(wrap_pi(float(sp[PSI] - x[PSI])))
-            # the bank limit: the gains' own, or the target's bank bound if tighter (the
-            # same bounds as the MPC's: a mission's default bank limit)
-            phi_hi, phi_lo = g.phi_max_deg, -g.phi_max_deg
-            if target.x_max is not None and math.isfinite(target.x_max[PHI]):
-                phi_hi = min(phi_hi, math.degrees(float(target.x_max[PHI])))
-            if target.x_min is not None and math.isfinite(target.x_min[PHI]):
-                phi_lo = max(phi_lo, math.degrees(float(target.x_min[PHI])))
-            phi_cmd_deg = min(max(g.phi_per_psi * e_psi, phi_lo), phi_hi)
-            mode_lat = "heading"
-        elif q[PHI] > 0:
-            phi_cmd_deg = math.degrees(float(sp[PHI]))
-            mode_lat = "bank"
-        else:
-            phi_cmd_deg = 0.0
-            mode_lat = "wings-level"
+        # ---- heading (or the L1 law on a route leg) -> bank -> aileron -------------
+        phi_cmd_deg, mode_lat = self._bank_command(x, target)
         e_phi = math.degrees(phi) - phi_cmd_deg   # > 0: banked too far right -> +da
         d_ia = g.da_per_phi_s * e_phi * dt
         raw = self._i_da + d_ia + g.da_per_phi * e_phi + g.da_per_p_dps * math.degrees(p_f)

@@ -34,6 +34,9 @@ class Target:
         States whose bound on the set point's far side is an overshoot guard
         (``autopilot.mission.targets.speed_guard``): the controller widens it by the
         gusts it measures, since a band narrower than the turbulence cannot be held.
+    path : autopilot.mpc.path.Path or None
+        A route leg's path: the predicted cross-track and course errors against it
+        are weighted (``autopilot.mpc.pathcost``); None: no path (a set-point leg).
     """
 
     x_sp: np.ndarray
@@ -47,6 +50,7 @@ class Target:
     x_min: np.ndarray | None = None
     x_max: np.ndarray | None = None
     guard: tuple = ()
+    path: object | None = None
 
     def __post_init__(self):
         self.x_sp = np.asarray(self.x_sp, dtype=float).reshape(NX)

@@ -1,0 +1,453 @@
+"""Flying a route leg: its path from the mission and the aircraft, its end, its record.
+
+The sequencer (:mod:`autopilot.mission.sequencer`) starts a :class:`RouteLeg` for
+every ``goto`` or ``loiter`` leg.  It holds the leg's path (an
+:class:`autopilot.mpc.path.Path`, handed to the controller in the leg's target) and
+says when the route ends the leg:
+
+* a **goto** leg's track runs from the previous goto point when the leg before is a
+  goto, else from where the aircraft is when the leg starts, to the leg's point.
+  When the next leg is a goto too, the turn onto its track is flown by
+  (:func:`autopilot.mpc.path.fly_by`): the arc tangent to both tracks at the radius
+  the turn can be flown at, ``R = Vg_max^2 / (g tan(phi_max))``, with Vg_max the
+  largest ground speed over the turn's courses at the leg's airspeed in the wind
+  the controller estimates.  The leg ends where that arc begins,
+  ``R tan(|turn| / 2)`` before the point along the track (``ended_by: turn``);
+  the next leg's path starts with the arc.  A turn sharper than
+  :data:`MAX_FLY_BY_DEG` (a reversal) and a last goto end when the along-track
+  distance reaches the point (``ended_by: waypoint``).
+* a **loiter** leg circles its point; it ends on its ``end:`` (``duration_s``, or
+  ``turns`` counted around the centre from the leg's start: ``ended_by: turns``).
+
+The controller's horizon looks ahead across a waypoint: a goto leg's path goes on
+with the turn and the next track(s), up to :data:`LOOKAHEAD_M` past the leg's end.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from autopilot.mission.legs import Goto, Loiter, Mission
+from autopilot.mission.targets import ROUTE_BANK_MARGIN_DEG, route_bank_limit
+from autopilot.mpc.path import (
+    G0_MPS2,
+    INTERCEPT_RAD,
+    Arc,
+    Line,
+    Path,
+    direction,
+    fly_by,
+    max_ground_speed_mps,
+    s_turn_onto,
+    turn_onto,
+    turn_radius_m,
+)
+from autopilot.mpc.wind import air_velocity_ne
+from autopilot.states import VT, XN, YE
+
+#: the sharpest turn at a waypoint that is flown by, deg (issue 23 calls sharper
+#: turns reversals: one cannot join the next track without overshooting it)
+MAX_FLY_BY_DEG = 120.0
+#: how far past the leg's end the path goes on (the next turn and tracks), m: more
+#: than the controller's horizon covers (hp dT = 10 s at up to 65 m/s and a wind)
+LOOKAHEAD_M = 1500.0
+#: the exit turn is planned again when the wind estimate has moved by more than this
+#: since it was planned (m/s) ...
+REPLAN_WIND_MPS = 0.5
+#: ... while the turn is still farther ahead than this along the track, m
+FREEZE_M = 1000.0
+#: a loiter is "reached" once the aircraft is within this of its circle, m
+CAPTURE_M = 10.0
+#: a goto leg whose track starts where the aircraft is, and whose direction is more
+#: than this from the aircraft's ground track, begins with the turns onto it (an
+#: S-turn at the turn radius, :func:`autopilot.mpc.path.s_turn_onto`), deg.  A track
+#: 120 deg to the right was otherwise met by turning the long way (240 deg); one 33
+#: deg off was 16 m off at 1000 m along (the S-turn joins it at 590 m)
+START_TURN_DEG = 10.0
+#: the farthest a fly-by turn may begin before its waypoint, m: the turn then ends
+#: at most this far along the next track, before the straight floors begin (1000 m,
+#: issue 23) with room to roll out; a 120 deg turn in a 10 m/s wind at 45 m/s would
+#: begin 1146 m before (R 662 m) and was 13 m off the next track at 1000 m; its radius
+#: shrinks instead, the bank bound rising with it (:func:`route_bank_bound`)
+MAX_ANTICIPATION_M = 850.0
+#: a loiter's bank bound in wind: what its downwind side needs plus this, deg, ...
+LOITER_BANK_EXTRA_DEG = 2.0
+#: ... and at most the bank limit plus this, deg (issue 23's floor in wind: + 10)
+LOITER_BANK_WIND_MAX_DEG = 9.0
+#: a loiter whose circle goes through a goto leg's point in the track's direction
+#: (within this angle, deg, and a tenth of its radius) is the goto path's lookahead; a
+#: loiter that ends on its turns where the next goto's track leaves it so is joined
+#: to that track the last :data:`EXIT_LOOKAHEAD_DEG` of its sweep
+TANGENT_DEG = 20.0
+EXIT_LOOKAHEAD_DEG = 170.0
+#: the aircraft moves on to the next primitive of its path once it is this much nearer
+#: to it than to the current one, m (:meth:`RouteLeg.update`)
+SKIP_M = 10.0
+#: a loiter entered from farther than this many radii from its centre flies the line
+#: tangent to the circle first (joining it in its direction), then the circle; closer,
+#: the circle's own errors bring the aircraft onto it.  Without it a loiter 3.7 radii
+#: away was joined by turning with the circle's direction first: a 2 km loop, 146 s
+ENTRY_RATIO = 1.5
+
+
+def _speed(leg, x) -> float:
+    return float(leg.setpoints.get("vt", x[VT]))
+
+
+def corner_radius_m(mission: Mission, i: int, track_in: Line, track_out: Line, x,
+                    wind_ne) -> float:
+    """The fly-by radius of the turn from leg ``i``'s track onto leg ``i + 1``'s.
+
+    The turn radius at the bank limit of the leg that flies the turn (``i + 1``)
+    and the largest ground speed over the turn's courses at the faster of the two
+    legs' airspeeds (set points, else the airspeed now) in the wind ``wind_ne``.
+    """
+    legs = mission.legs
+    va = max(_speed(legs[i], x), _speed(legs[i + 1], x))
+    turn = math.remainder(track_out.course - track_in.course, 2.0 * math.pi)
+    if abs(turn) > math.radians(MAX_FLY_BY_DEG):   # a fly-over turns past, to intercept
+        turn += math.copysign(INTERCEPT_RAD, turn)
+    vg = max_ground_speed_mps(va, wind_ne, track_in.course, turn)
+    limit, _ = route_bank_limit(legs[i + 1], mission.settings)
+    return turn_radius_m(max(vg, 1.0), limit)
+
+
+def goto_chain(mission: Mission, i: int, a, x, wind_ne):
+    """The tracks and turns from goto leg ``i`` on: [(track, corner or None), ...].
+
+    The first entry is leg ``i``'s own track from ``a``; the chain goes on through the
+    following goto legs while the turns are flown by and the distance past leg
+    ``i``'s end is under :data:`LOOKAHEAD_M`.  Each entry's corner is the turn at its
+    track's end (None: no goto follows).
+    """
+    legs = mission.legs
+    chain = []
+    start = np.asarray(a, dtype=float)
+    ahead = 0.0
+    k = i
+    while True:
+        track = Line(start, legs[k].route.point)
+        nxt = k + 1
+        corner = None
+        if nxt < len(legs) and isinstance(legs[nxt].route, Goto):
+            track_out = Line(track.b, legs[nxt].route.point)
+            radius = corner_radius_m(mission, k, track, track_out, x, wind_ne)
+            corner = fly_by(track, track_out, radius, math.radians(MAX_FLY_BY_DEG),
+                            max_anticipation_m=MAX_ANTICIPATION_M)
+        chain.append((track, corner))
+        if k > i:
+            ahead += track.length
+        if corner is None or corner.arc is None or ahead > LOOKAHEAD_M:
+            return chain
+        start, k = track.b, nxt
+
+
+def _onward(arc: Arc) -> Line:
+    """The line a partial arc ends on (a 1 m step; it extends past its end)."""
+    end = arc.end
+    return Line(end, end + arc.tangent(end[None, :])[0])
+
+
+def chain_path(chain, entry: tuple = ()) -> Path:
+    """The path of a goto chain's first leg, in flying order.
+
+    [the entry: the fly-by or the turn onto the track the leg before ended on, or the
+    turn from the aircraft's course], the track up to where its turn begins, the
+    turn, the next track up to its turn, ...; a fly-over's track to its point, the
+    turn onto the next track (``Corner.turnaround``) and that track.  The last
+    primitive extends past its end (it is never passed).  The leg's ``track`` is the
+    first track, from its start to its point.
+    """
+    prims = list(entry)
+    for j, (track, corner) in enumerate(chain):
+        if corner is not None and corner.arc is not None:      # a fly-by
+            prims += [Line(track.a, corner.arc.start), corner.arc]
+            if j == len(chain) - 1:                      # the lookahead ends here
+                prims.append(_onward(corner.arc))
+            continue
+        prims.append(Line(track.a, track.b))
+        if corner is not None and corner.turnaround:    # a fly-over: the turn after it
+            prims += list(corner.turnaround) + [_onward(corner.turnaround[-1])]
+        break
+    return Path(tuple(prims), chain[0][0])
+
+
+def arc_bank_need_rad(arc: Arc, va: float, wind_ne) -> float:
+    """The bank a partial arc needs where its ground speed is largest, rad."""
+    a0, a1 = (math.atan2(*(q - arc.center)[::-1]) for q in (arc.start, arc.end))
+    sweep = (arc.turn * (a1 - a0)) % (2.0 * math.pi)
+    chi0 = math.atan2(*arc.tangent(arc.start[None, :])[0][::-1])
+    vg = max_ground_speed_mps(va, wind_ne, chi0, arc.turn * sweep)
+    return math.atan(vg * vg / (G0_MPS2 * arc.radius))
+
+
+def route_bank_bound(mission: Mission, i: int, wind_ne, arcs=()) -> float | None:
+    """The soft bank bound of route leg ``i``'s target, rad (None: the file's own).
+
+    The bank limit plus ``targets.ROUTE_BANK_MARGIN_DEG``.  A turn that needs more
+    (a loiter in wind where it flies downwind, its ground speed up to the airspeed plus
+    the wind's: atan((Va + |w|)^2 / (g R)); a fly-by ``arcs`` of the leg whose radius
+    was cut to :data:`MAX_ANTICIPATION_M`) gets at least what it needs plus
+    :data:`LOITER_BANK_EXTRA_DEG`, and at most the limit plus
+    :data:`LOITER_BANK_WIND_MAX_DEG` (issue 23's floor in wind is the limit + 10 deg).
+    """
+    leg = mission.legs[i]
+    limit, explicit = route_bank_limit(leg, mission.settings)
+    if explicit:
+        return None
+    bound = limit + math.radians(ROUTE_BANK_MARGIN_DEG)
+    va = float(leg.setpoints.get("vt", mission.initial.vt_mps))
+    if isinstance(leg.route, Loiter):
+        vg = va + float(np.hypot(*np.asarray(wind_ne, dtype=float)[:2]))
+        needs = [math.atan(vg * vg / (G0_MPS2 * leg.route.radius_m))]
+    else:
+        needs = [arc_bank_need_rad(a, va, wind_ne) for a in arcs
+                 if isinstance(a, Arc) and a.end is not None]
+    for need in needs:
+        bound = min(max(bound, need + math.radians(LOITER_BANK_EXTRA_DEG)),
+                    limit + math.radians(LOITER_BANK_WIND_MAX_DEG))
+    return bound
+
+
+class RouteLeg:
+    """The route of an active route leg: its path, its end, its record.
+
+    Parameters
+    ----------
+    mission : Mission
+    index : int
+        The leg.
+    t_s : float
+        Mission time at the leg's start.
+    x : (12,) array
+        The state estimate at the leg's start.
+    entry : Corner or None
+        The fly-by turn the leg before ended on (a goto after a goto), else None.
+    wind_ne : (2,) array
+        The controller's wind estimate now.
+    """
+
+    def __init__(self, mission: Mission, index: int, t_s: float, x, entry, wind_ne):
+        self.mission, self.index = mission, index
+        self.leg = mission.legs[index]
+        self.route = self.leg.route
+        self.t_start_s = float(t_s)
+        self.entry = entry
+        self.reached_at_s = None
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        self.bank_bound_rad = route_bank_bound(mission, index, wind_ne)
+        if isinstance(self.route, Loiter):
+            self.track = Arc(self.route.point, self.route.radius_m, self.route.turn)
+            self.entry = self._loiter_entry(x, wind_ne)
+            self.path = Path(self.entry + (self.track,), self.track)
+            self.corner = None
+            self._entry_desc = [e.describe() for e in self.entry] or None
+            d = p - self.route.point
+            self._theta = self._theta0 = math.atan2(d[1], d[0])
+            self.swept_rad = 0.0
+            self._exit = self._loiter_exit()
+            return
+        prev = mission.legs[index - 1] if index > 0 else None
+        after_goto = isinstance(getattr(prev, "route", None), Goto)
+        a = prev.route.point if after_goto else p
+        b = self.route.point
+        if np.hypot(*(b - a)) < 1.0:     # already there: a track along the ground track
+            a = b - direction(float(x[5]))
+        self._a = a
+        self.entry = ()
+        if entry is not None:            # the turn the goto leg before ended on
+            self.entry = (entry.arc,) if entry.arc is not None else entry.turnaround
+        elif not after_goto:
+            self.entry = self._start_turn(x, wind_ne, Line(a, b))
+        self._entry_desc = [e.describe() for e in self.entry] or None
+        self._plan(x, wind_ne)
+
+    def _loiter_entry(self, x, wind_ne) -> tuple:
+        """How a loiter entered from outside joins its circle: [a start turn], the line
+        from the aircraft tangent to the circle in its direction (:data:`ENTRY_RATIO`).
+
+        From inside (or near) the circle, nothing: the circle's own errors lead there.
+        """
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        c, radius, turn = self.route.point, self.route.radius_m, self.route.turn
+        d = float(np.hypot(*(c - p)))
+        if d <= ENTRY_RATIO * radius:
+            return ()
+        to_center = math.atan2(c[1] - p[1], c[0] - p[0])
+        # the circle on the side of the turn: a right (clockwise) circle lies right of
+        # the line, which then points left of the centre by asin(R / d)
+        chi = to_center - turn * math.asin(radius / d)
+        line = Line(p, p + math.sqrt(d * d - radius * radius) * direction(chi))
+        return self._start_turn(x, wind_ne, line) + (line,)
+
+    def _loiter_exit(self):
+        """(exit point, the next goto's track from it) when the loiter ends on its turns
+        where that track leaves the circle in its direction, else None."""
+        legs, k = self.mission.legs, self.index + 1
+        turns = self.leg.end.turns
+        if (turns is None or self.leg.end.duration_s is not None or k >= len(legs)
+                or not isinstance(legs[k].route, Goto)):
+            return None
+        c, radius, turn = self.route.point, self.route.radius_m, self.route.turn
+        theta = self._theta0 + turn * 2.0 * math.pi * turns
+        e = c + radius * direction(theta)
+        nxt = legs[k].route.point
+        if np.hypot(*(nxt - e)) < 2.0 * radius:
+            return None
+        line = Line(e, nxt)
+        t_e = self.track.tangent(e[None, :])[0]
+        return (e, line) if float(t_e @ line.t) >= math.cos(math.radians(TANGENT_DEG)) \
+            else None
+
+    def _tangent_loiter(self) -> Arc | None:
+        """The next leg's circle when it goes through this goto's point in its track's
+        direction (:data:`TANGENT_DEG`), for the path's lookahead; else None."""
+        legs, k = self.mission.legs, self.index + 1
+        if k >= len(legs) or not isinstance(legs[k].route, Loiter):
+            return None
+        lo = legs[k].route
+        circle = Arc(lo.point, lo.radius_m, lo.turn)
+        b = self.track.b
+        if abs(float(np.hypot(*(b - lo.point))) - lo.radius_m) > 0.1 * lo.radius_m:
+            return None
+        t = circle.tangent(b[None, :])[0]
+        return circle if float(t @ self.track.t) >= math.cos(math.radians(TANGENT_DEG)) \
+            else None
+
+    def _start_turn(self, x, wind_ne, track: Line) -> tuple:
+        """The turns onto a track the aircraft does not fly along
+        (:data:`START_TURN_DEG`): the S-turn, else the turn past and the intercept
+        (:func:`autopilot.mpc.path.turn_onto`); or nothing."""
+        v = air_velocity_ne(np.asarray(x, dtype=float)) + np.asarray(wind_ne, float)[:2]
+        course = math.atan2(v[1], v[0])
+        turn = math.remainder(track.course - course, 2.0 * math.pi)
+        if abs(turn) <= math.radians(START_TURN_DEG):
+            return ()
+        va = _speed(self.leg, x)
+        vg = max_ground_speed_mps(va, wind_ne, course, turn + math.copysign(
+            INTERCEPT_RAD, turn))
+        limit, _ = route_bank_limit(self.leg, self.mission.settings)
+        p, radius = np.asarray(x, dtype=float)[[XN, YE]], turn_radius_m(max(vg, 1.0), limit)
+        return s_turn_onto(p, course, track, radius) or turn_onto(p, course, track, radius)
+
+    def _plan(self, x, wind_ne) -> None:
+        chain = goto_chain(self.mission, self.index, self._a, x, wind_ne)
+        self.track, self.corner = chain[0]
+        self.path = chain_path(chain, self.entry)
+        arcs = list(self.entry[:1]) + ([self.corner.arc] if self.flies_by else [])
+        self.bank_bound_rad = route_bank_bound(self.mission, self.index, wind_ne, arcs)
+        circle = self._tangent_loiter() if self.corner is None else None
+        if circle is not None:              # the loiter ahead, joined at the point
+            self.path = Path(self.path.primitives + (circle,), self.path.track)
+        self.wind_planned = np.asarray(wind_ne, dtype=float).copy()
+        d = self.corner.anticipation_m if self.corner is not None else 0.0
+        self.end_along_m = self.track.length - d
+
+    @property
+    def flies_by(self) -> bool:
+        """Whether the leg ends on a fly-by turn onto the next goto's track."""
+        return self.corner is not None and self.corner.arc is not None
+
+    def update(self, x, wind_ne) -> bool:
+        """Follow the aircraft along its path; whether the path changed.
+
+        A primitive the aircraft has passed is dropped (the controller measures every
+        predicted point from the path's first primitive on, so the path must move on
+        with the aircraft: once round a loiter's far side, the entry line would
+        otherwise be "not passed" again).  The exit turn is planned again for a new
+        wind estimate while it is more than :data:`FREEZE_M` ahead, when the estimate
+        moved by more than :data:`REPLAN_WIND_MPS` since the last plan.
+        """
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        changed = self._prune(p)
+        if isinstance(self.route, Loiter):
+            return self._join_exit(p) or changed
+        if self.corner is None:
+            return changed
+        wind_ne = np.asarray(wind_ne, dtype=float)
+        if np.hypot(*(wind_ne - self.wind_planned)) <= REPLAN_WIND_MPS:
+            return changed
+        if self.end_along_m - float(self.track.along(p)[0]) < FREEZE_M:
+            return changed
+        self._plan(x, wind_ne)
+        self._prune(p)
+        return True
+
+    def _join_exit(self, p) -> bool:
+        """The last part of a loiter that ends on its turns: the circle to its exit,
+        then the next goto's track (:meth:`_loiter_exit`); once, when it is near."""
+        if self._exit is None:
+            return False
+        left = 2.0 * math.pi * self.leg.end.turns - self.swept_rad
+        if left > math.radians(EXIT_LOOKAHEAD_DEG) or left <= 0.0:
+            return False
+        e, line = self._exit
+        self._exit = None
+        arc = Arc(self.route.point, self.route.radius_m, self.route.turn, p, e)
+        self.path = Path((arc, line), self.track)
+        return True
+
+    def _prune(self, p) -> bool:
+        """Drop the leading primitives the aircraft at ``p`` has passed, or left for the
+        next one (nearer to it by :data:`SKIP_M`: a turn cut short by a turn ahead
+        that never reaches the end of the one before)."""
+        prims = self.path.primitives
+        k = 0
+        q = p[None, :]
+        while k < len(prims) - 1 and (bool(prims[k].passed(q)[0]) or float(
+                prims[k + 1].gap(q)[0]) < float(prims[k].gap(q)[0]) - SKIP_M):
+            k += 1
+        if k == 0:
+            return False
+        self.path = Path(prims[k:], self.path.track)
+        self.entry = tuple(e for e in self.entry if any(q is e for q in prims[k:]))
+        return True
+
+    def ended(self, t_s: float, x) -> str | None:
+        """``"turn"``, ``"waypoint"`` or ``"turns"`` when the route ends the leg now."""
+        p = np.asarray(x, dtype=float)[[XN, YE]]
+        elapsed = t_s - self.t_start_s
+        if isinstance(self.route, Loiter):
+            d = p - self.route.point
+            theta = math.atan2(d[1], d[0])
+            self.swept_rad += self.route.turn * math.remainder(theta - self._theta,
+                                                               2.0 * math.pi)
+            self._theta = theta
+            if self.reached_at_s is None and abs(np.hypot(*d) - self.route.radius_m) \
+                    <= CAPTURE_M:
+                self.reached_at_s = elapsed
+            turns = self.leg.end.turns
+            if turns is not None and self.swept_rad >= 2.0 * math.pi * turns - 1e-9:
+                return "turns"
+            return None
+        if float(self.track.along(p)[0]) >= self.end_along_m - 1e-9:
+            self.reached_at_s = elapsed
+            return "turn" if self.flies_by else "waypoint"
+        return None
+
+    def _bank_record(self) -> dict:
+        b = self.bank_bound_rad
+        return {"bank_bound_deg": None if b is None else math.degrees(b)}
+
+    def record(self) -> dict:
+        """The leg's route for ``summary.json`` (user units: m, deg)."""
+        if isinstance(self.route, Loiter):
+            return {**self.track.describe(), "kind": "loiter",
+                    "turns": self.leg.end.turns, "entry": self._entry_desc,
+                    **self._bank_record()}
+        out = {**self.track.describe(), "kind": "goto", "turn": None,
+               "entry": self._entry_desc, **self._bank_record()}
+        if self.corner is not None:
+            out["turn"] = {"at_ne_m": self.track.b.tolist(),
+                           "turn_deg": math.degrees(self.corner.turn_rad),
+                           "fly_by": self.flies_by,
+                           "radius_m": (float(self.corner.arc.radius) if self.flies_by
+                                        else None),
+                           "anticipation_m": float(self.corner.anticipation_m)}
+        return out
+
+
+__all__ = ["CAPTURE_M", "FREEZE_M", "LOOKAHEAD_M", "MAX_FLY_BY_DEG", "REPLAN_WIND_MPS",
+           "RouteLeg", "chain_path", "corner_radius_m", "goto_chain"]
