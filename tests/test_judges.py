@@ -102,6 +102,81 @@ def test_a_fallback_fails(flown):
 
 # -- campaign summary, draws and check ---------------------------------------------------
 
+CLIMB_TURN = """
+mission: judged-climb-turn
+initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
+legs:
+  - name: climb
+    setpoints: {vt_mps: 45, psi_deg: 0, h_m: 1060}
+    end: {duration_s: 40}
+  - name: bank
+    setpoints: {vt_mps: 45, phi_deg: 20, h_m: 1060}
+    end: {duration_s: 30}
+"""
+
+
+@pytest.fixture(scope="module")
+def climb_turn(tmp_path_factory):
+    base = tmp_path_factory.mktemp("judged-climb-turn")
+    (base / "m.yaml").write_text(CLIMB_TURN)
+    return Flown(load_mission(base / "m.yaml"), base / "run", plots=False)
+
+
+def _in_leg(log, index, t_from=0.0, t_to=math.inf):
+    """Rows of leg ``index`` from ``t_from`` to ``t_to`` s after the leg's start."""
+    rows = np.flatnonzero(log["leg"] == index)
+    t = log["t_s"][rows] - log["t_s"][rows[0]]
+    return rows[(t >= t_from) & (t <= t_to)]
+
+
+def test_the_climb_and_bank_flight_passes_with_issue_21s_checks(climb_turn):
+    v = judge(climb_turn.mission, climb_turn.log)
+    assert v.ok, [str(c) for c in v.failures()]
+    assert {"first row |beta| (trimmed)", "climb/descent |h - h_sp| at the end",
+            "climb/descent |vt - vt_sp| max", "|phi - phi_sp| max from 15 s"} <= {
+        c.what for c in v.checks}
+
+
+def test_an_untrimmed_first_row_fails(climb_turn):
+    log = copy.deepcopy(climb_turn.log)
+    log["beta_deg"][0] = 0.8                   # over the 0.5 deg a trimmed start allows
+    assert _failing(judge(climb_turn.mission, log)) == ["first row |beta| (trimmed)"]
+
+
+def test_a_climb_off_its_speed_band_fails(climb_turn):
+    """The band is max(2 m/s, 4 % of the set point): 2.5 m/s fast at 45 m/s fails."""
+    log = copy.deepcopy(climb_turn.log)
+    log["vt_mps"][_in_leg(log, 0, 10.0, 12.0)] = 45.0 + 2.5
+    assert _failing(judge(climb_turn.mission, log)) == ["climb/descent |vt - vt_sp| max"]
+
+
+def test_a_climb_that_ends_short_of_its_set_point_fails(climb_turn):
+    log = copy.deepcopy(climb_turn.log)
+    log["h_m"][_in_leg(log, 0, 38.0)] = 1060.0 - 2.5     # 2.5 m short at its end
+    assert _failing(judge(climb_turn.mission, log)) == [
+        "climb/descent |h - h_sp| at the end"]
+
+
+def test_a_bank_off_its_set_point_fails_only_after_15_s(climb_turn):
+    log = copy.deepcopy(climb_turn.log)
+    log["phi_deg"][_in_leg(log, 1, 5.0, 8.0)] = 20.0 + 4.0    # rolling in: not judged
+    assert judge(climb_turn.mission, log).ok
+    log["phi_deg"][_in_leg(log, 1, 20.0, 22.0)] = 20.0 + 2.0  # held: over 1.5 deg
+    assert _failing(judge(climb_turn.mission, log)) == ["|phi - phi_sp| max from 15 s"]
+
+
+def test_a_fast_aircraft_is_given_the_heading_rate_it_can_turn_at():
+    """min(4 deg/s, 0.8 g tan(25 deg) / V): the c172p's 45 m/s gets 4 deg/s, a 737's
+    160 m/s 1.31 deg/s (a 90 deg change: 84 s, not 37.5 s)."""
+    from autopilot.settling import heading_rate_dps
+
+    assert heading_rate_dps(45.0, 4.0) == 4.0
+    rate = heading_rate_dps(160.0, 4.0)
+    assert rate == pytest.approx(math.degrees(0.8 * 9.80665 * math.tan(math.radians(25))
+                                              / 160.0), rel=1e-3)
+    assert 1.2 < rate < 1.4
+
+
 def test_an_error_row_is_not_a_passed_run():
     campaign = load_campaign(ROOT / "tests" / "campaign_data" / "short.yaml")
     from autopilot.campaign.draws import plan_runs

@@ -1,6 +1,7 @@
 """Duel INL-MPC against the linear MPC and the PID on every envelope mission (issue 12).
 
     python tools/envelope_duel.py [--out DIR] [--missions a,b,...]
+                                  [--controllers inl-mpc,lmpc,pid] [--aircraft NAME]
 
 For each missions/envelope/*.yaml, ``autopilot duel``'s runner flies inl-mpc, lmpc and
 pid (the same mission, bounds, rates and, for the PID, the same bank limit); every
@@ -8,6 +9,9 @@ flight is judged by autopilot.envelope.  Written: DIR/envelope_duel.json (per mi
 and controller: the worst level-leg altitude error, the settle times of the heading
 and speed changes, the floors failed) and a markdown table on stdout, the table of
 docs/results.md, "Flying the whole envelope".  About 35 s on this project's machine.
+``--aircraft`` flies the same files on another aircraft (as ``autopilot fly
+--aircraft``); a mission outside that aircraft's envelope is reported as such, not
+flown.
 """
 
 from __future__ import annotations
@@ -34,24 +38,32 @@ def figures(verdict) -> dict:
                        for c in verdict.failures()]}
 
 
-def run(out: Path, names=None) -> dict:
+def run(out: Path, names=None, controllers=CONTROLLERS, aircraft=None) -> dict:
     """Fly every envelope mission with each controller; the report."""
     from autopilot.duel import run_duel
     from autopilot.envelope import judge
+    from autopilot.errors import AutopilotError
     from autopilot.flightlog import read_log
     from autopilot.mission import load_mission
 
     paths = sorted((REPO / "missions" / "envelope").glob("*.yaml"))
     if names:
         paths = [p for p in paths if p.stem in names]
-    report = {"what": "missions/envelope/* flown by inl-mpc, lmpc and pid; figures from "
-                      "autopilot.envelope.judge on each flight.csv", "missions": {}}
+    report = {"what": f"missions/envelope/* flown by {', '.join(controllers)}; figures "
+                      "from autopilot.envelope.judge on each flight.csv",
+              "aircraft": aircraft or "c172p", "controllers": list(controllers),
+              "missions": {}, "not_flown": {}}
     for path in paths:
-        mission = load_mission(path)
+        try:
+            mission = load_mission(path, aircraft=aircraft)
+        except AutopilotError as exc:   # outside this aircraft's envelope
+            report["not_flown"][path.stem] = str(exc)
+            print(f"{path.stem}: not flown: {exc}", file=sys.stderr)
+            continue
         t0 = time.perf_counter()
-        run_duel(mission, out / path.stem, CONTROLLERS)
+        run_duel(mission, out / path.stem, list(controllers))
         rows = {}
-        for name in CONTROLLERS:
+        for name in controllers:
             csv = out / path.stem / name / "flight.csv"
             rows[name] = figures(judge(mission, read_log(csv))) if csv.is_file() else {
                 "error": "no flight log"}
@@ -67,13 +79,14 @@ def _f(v, spec=".1f"):
 
 def table(report: dict) -> str:
     """Markdown: per mission, max level |dh| and summed settle time per controller."""
-    head = ("| mission | " + " | ".join(f"{c} max\\|dh\\| m / settle s" for c in CONTROLLERS)
+    ctrls = report.get("controllers", CONTROLLERS)
+    head = ("| mission | " + " | ".join(f"{c} max\\|dh\\| m / settle s" for c in ctrls)
             + " | INL-MPC no worse |")
-    lines = [head, "|" + "---|" * (len(CONTROLLERS) + 2)]
+    lines = [head, "|" + "---|" * (len(ctrls) + 2)]
     for name, m in report["missions"].items():
         r = m["rows"]
         cells = []
-        for c in CONTROLLERS:
+        for c in ctrls:
             x = r[c]
             cell = f"{_f(x.get('max_level_dh_m'))} / {_f(x.get('settle_s'))}"
             if x.get("failed"):
@@ -81,7 +94,7 @@ def table(report: dict) -> str:
             cells.append(cell)
         mine = r["inl-mpc"]
         ok = True
-        for c in CONTROLLERS[1:]:
+        for c in ctrls[1:]:
             for key in ("max_level_dh_m", "settle_s"):
                 a, b = mine.get(key), r[c].get(key)
                 if a is not None and b is not None and a > b + 1e-9:
@@ -95,13 +108,18 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", default="runs/envelope-duel", help="output directory")
     p.add_argument("--missions", help="comma-separated envelope mission names (default all)")
+    p.add_argument("--controllers", default=",".join(CONTROLLERS),
+                   help="comma-separated controllers (default inl-mpc,lmpc,pid)")
+    p.add_argument("--aircraft", default=None, help="fly the files on this aircraft")
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     names = set(args.missions.split(",")) if args.missions else None
-    report = run(out, names)
+    report = run(out, names, tuple(args.controllers.split(",")), args.aircraft)
     (out / "envelope_duel.json").write_text(json.dumps(report, indent=2) + "\n")
     print(table(report))
+    for name, why in report["not_flown"].items():
+        print(f"not flown: {name}: {why}")
     return 0
 
 
