@@ -9,6 +9,8 @@ Source: docs/jsbsim-c172p.md ("Commanding the surfaces", "The 12 states",
 catalogue (``fdm.query_property_catalog``).
 """
 
+import re
+
 # --- initial conditions (read by run_ic) ------------------------------------------
 IC_H_SL_FT = "ic/h-sl-ft"
 IC_VT_FPS = "ic/vt-fps"
@@ -189,3 +191,37 @@ def indexed(name: str, index: int) -> str:
 def pointmass(name: str, index: int) -> str:
     """The property of point mass ``index``, e.g. ``inertia/pointmass-weight-lbs[2]``."""
     return f"{name}[{int(index)}]"
+
+
+#: how many missing outside properties :func:`run_ic` defines before it gives up
+MAX_OUTSIDE_PROPERTIES = 32
+_MISSING = re.compile(r"The property (/\S+) does not exist")
+
+
+def run_ic(fdm) -> list:
+    """``fdm.run_ic()``, defining the FlightGear properties an aircraft's systems read.
+
+    Some stock aircraft read properties FlightGear provides and standalone JSBSim does
+    not (the fokker100's pushback system reads ``/sim/model/pushback/position-norm``
+    and ``/gear/gear/wow``): JSBSim then raises "The property ... does not exist" from
+    ``run_ic``.  An absolute property (outside JSBSim's own tree, which has no leading
+    ``/``) that is missing is created at 0, FlightGear's value for a sim that is not
+    pushing back or on the ground, and ``run_ic`` is tried again.  Any other error
+    is raised as JSBSim raised it.
+
+    Returns
+    -------
+    list of str
+        The properties it defined (empty for an aircraft JSBSim runs as it is).
+    """
+    defined = []
+    while True:
+        try:
+            fdm.run_ic()
+            return defined
+        except Exception as exc:  # JSBSim's own LogExceptionError (no public class)
+            m = _MISSING.search(str(exc))
+            if m is None or len(defined) >= MAX_OUTSIDE_PROPERTIES or m.group(1) in defined:
+                raise
+            fdm[m.group(1)] = 0.0
+            defined.append(m.group(1))

@@ -112,7 +112,7 @@ class _Live:
         fdm[jp.IC_H_SL_FT], fdm[jp.IC_VT_FPS], fdm[jp.IC_GAMMA_DEG] = h_m / FT_M, vt_mps / FT_M, 0
         for name in (IC_P, IC_Q, IC_R):
             fdm[name] = 0.0
-        fdm.run_ic()
+        jp.run_ic(fdm)
         fdm[jp.PROP_MAGNETO_CMD] = 3
         fdm[jp.PROP_SET_RUNNING] = -1
         self.lean()
@@ -213,7 +213,7 @@ def compare_live(prop, points, mixture_gain=1.0, throttle_steps=(-0.2, 0.2),
         fdm[jp.IC_U_FPS] = vt_mps * np.sqrt(1.0 - side * side) / FT_M
         fdm[jp.IC_V_FPS] = vt_mps * side / FT_M
         fdm[jp.IC_W_FPS] = 0.0
-        fdm.run_ic()
+        jp.run_ic(fdm)
         live.settle()
         out.append(live.compare(f"{h_m:g} m {vt_mps:g} m/s rates", options))
         live.freeze(False)

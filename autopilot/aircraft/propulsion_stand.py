@@ -289,7 +289,7 @@ class EngineStand:
             fdm[IC_MACH] = speed
         else:
             fdm[jp.IC_U_FPS] = speed / FT_M
-        fdm.run_ic()
+        jp.run_ic(fdm)
 
     def controls(self, thtl: float) -> None:
         """Throttle of every engine, the pistons' mixture law and the governors' advance."""

@@ -91,5 +91,5 @@ def start_in_wind(session: Session, x_trim, wind_ned_mps) -> None:
     session.set(jp.IC_VW_NORTH_FPS, w_fps[0])
     session.set(jp.IC_VW_EAST_FPS, w_fps[1])
     session.set(jp.IC_VW_DOWN_FPS, w_fps[2])
-    session.fdm.run_ic()
+    jp.run_ic(session.fdm)
     set_wind(session, wind_ned_mps)  # the atmosphere's wind as asked, vertical included

@@ -391,7 +391,7 @@ class JSBSimPlant:
         self.set(jp.IC_H_SL_FT, x[H] * M_TO_FT)
         disturbances.write_ic_motion(s, x, (0.0, 0.0, 0.0))
         self.apply(u)
-        fdm.run_ic()
+        jp.run_ic(fdm)
         self._pos_offset_m[:] = (x[XN], x[YE])
         s.freeze(True)
         # No fuel burn while the engine settles: repeated set_state calls would
@@ -409,7 +409,7 @@ class JSBSimPlant:
         # Without it, the first step after a settle mixes in the derivative of the
         # unsettled engine (measured: a 0.35 m/s^2 kick in vt_dot after a 1965 -> 2389
         # rpm settle).
-        fdm.run_ic()
+        jp.run_ic(fdm)
         fdm.set_sim_time(t0)
         s.touch()
         s.evaluate()
