@@ -5,15 +5,28 @@ import os
 import numba
 import numpy as np
 import pytest
-from aircraft_live import aero_cache  # noqa: F401 - a fixture
+from aircraft_live import (
+    FORCES,
+    MOMENTS,
+    aero_cache,  # noqa: F401 - a fixture
+    alpha_dot,
+    atmosphere_si,
+    gear_of,
+    live_state,
+    state_vector,
+)
 
 from autopilot.aircraft import cache, load
 from autopilot.aircraft.codegen import generate
 from autopilot.aircraft.evaluate import definitions, forces_moments, state_inputs
 from autopilot.aircraft.locate import wheel_root
+from autopilot.aircraft.units import N_PER_LBF, NM_PER_LBFFT
+from autopilot.jsbsim_props import (
+    FCS_AILERON_CMD_NORM,
+    FCS_ELEVATOR_CMD_NORM,
+    FCS_RUDDER_CMD_NORM,
+)
 from autopilot.model.atmosphere import atmosphere
-from autopilot.model.c172 import C172Model
-from autopilot.model.forces import forces_moments as handwritten
 
 SHIPPED = ["c172p", "c182", "pa28", "J3Cub", "t6texan2", "737"]
 
@@ -64,20 +77,47 @@ def test_every_definition_of_the_compiled_code(aero_cache):  # noqa: F811
             assert d1[k] == pytest.approx(float(np.ravel(env["d1:" + key])[0]), rel=1e-12)
 
 
-def test_generated_c172p_equals_the_handwritten_aero(aero_cache):  # noqa: F811
-    """The hand-written c172p model with its engine stopped (no thrust, torque or
-    propwash) against the generated c172p fed zero induced velocity: the same
-    aerodynamics, to rounding (flaps up, above ground effect, the controls within the
-    surfaces' ranges: the hand-written model does not clip them)."""
-    c = load("c172p").compile()
-    hw = C172Model().with_engine(False)
-    X, U = _states(200, 4, vt=(30.0, 65.0), h=(200.0, 3000.0))
-    U[:, 1:] = np.clip(U[:, 1:], -14.0, 14.0)
-    for x, u in zip(X, U, strict=True):
-        atm = atmosphere(x[11])
-        g = np.array(c.forces_moments(c.K, x, u, atm, np.zeros(1)))
-        h = np.array(handwritten(hw.K, hw.I, x, u[0], u[1], u[2], u[3], atm[0]))
-        assert np.max(np.abs(g - h)) <= 1e-12 * np.max(np.abs(h))
+#: (h m, vt m/s) of the live c172p states: slow and fast, low and high
+LIVE_POINTS = ((300.0, 30.0), (1000.0, 45.0), (2000.0, 55.0), (3000.0, 40.0), (1500.0, 62.0))
+#: commands added to the kicked trim (elevator, aileron, rudder; normalized)
+LIVE_KICKS = ((0.0, 0.0, 0.0), (0.3, -0.4, 0.5), (-0.4, 0.6, -0.7))
+
+
+def test_generated_c172p_equals_jsbsim_across_the_envelope(aero_cache):  # noqa: F811
+    """The compiled c172p, fed only the state, the controls (JSBSim's commands through
+    the inverse maps), JSBSim's air, its propeller's induced velocity and alpha-dot,
+    gives JSBSim's own ``forces/fb{x,y,z}-aero-lbs`` and ``moments/{l,m,n}-aero-lbsft``
+    at 15 frozen live states: five trims from 30 to 62 m/s and 300 to 3000 m (alpha
+    -1..6.4 deg, beta 1.2..2.2 deg, rates from the kick), each with three sets of
+    surfaces (elevator -14..+14 deg, aileron and rudder +-11 deg).  Flaps up, above
+    ground effect.  Measured: 3.9e-16 (forces) and 8.7e-15 (moments) of the largest."""
+    ac = load("c172p")
+    c, m = ac.compile(), ac.aero
+    surfaces = (FCS_ELEVATOR_CMD_NORM, FCS_AILERON_CMD_NORM, FCS_RUDDER_CMD_NORM)
+    seen = []
+    for h_m, vt_mps in LIVE_POINTS:
+        fdm = live_state("c172p", h_m, vt_mps, frozen=gear_of(ac))
+        trim = [fdm[n] for n in surfaces]
+        for kick in LIVE_KICKS:
+            for name, v, dv in zip(surfaces, trim, kick, strict=True):
+                fdm[name] = float(np.clip(v + dv, -1.0, 1.0))
+            for _ in range(40):          # the frozen airframe: surfaces and alpha-dot settle
+                fdm.run()
+            x = state_vector(fdm)
+            u = ac.commands_to_u({n: fdm[n] for n in m.commands})
+            prop = np.array([fdm[n] for n in m.propulsion])
+            adot = alpha_dot(fdm)
+            r = np.array(c.forces_moments(c.K, x, u, atmosphere_si(fdm), prop))
+            force = (r[0:3] + r[3:6] * adot) / N_PER_LBF
+            moment = (r[6:9] + r[9:12] * adot) / NM_PER_LBFFT
+            f_js = np.array([fdm[n] for n in FORCES])
+            m_js = np.array([fdm[n] for n in MOMENTS])
+            assert np.max(np.abs(force - f_js)) <= 1e-12 * np.max(np.abs(f_js)), (x, u)
+            assert np.max(np.abs(moment - m_js)) <= 1e-12 * np.max(np.abs(m_js)), (x, u)
+            seen.append(np.concatenate([x[1:3], u[1:]]))
+    # the states differ: the comparison is not one state 15 times
+    spread = np.ptp(np.array(seen), axis=0)
+    assert spread[0] > np.radians(5.0) and np.all(spread[2:] > 15.0)
 
 
 def test_atm_as_a_tuple_or_an_array(aero_cache):  # noqa: F811
