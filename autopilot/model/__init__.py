@@ -4,9 +4,25 @@
 ``m.f(x, u)``, ``m.jacobians(X, U)``, ``m.trim(vt_mps, h_m)``, ``m.trim_turn(...)``,
 ``m.modes(x, u)``.  ``model_for(aircraft)`` shares one per process.  The hand-written
 c172p model (``C172Model``) remains for the estimator's aid until it is retired.
+
+The names are imported on first use: the compiled code of ``autopilot.aircraft``
+(``propulsion_kernel``) imports ``autopilot.model.jit``, and the model imports that
+kernel, so importing the kernel first must not load the model.
 """
 
-from .aircraft_model import AircraftModel, CompiledModel, ModelOptions, model_for
-from .c172 import C172Model
+_MODEL_NAMES = ("AircraftModel", "CompiledModel", "ModelOptions", "model_for")
+
+
+def __getattr__(name):
+    if name in _MODEL_NAMES:
+        from . import aircraft_model
+
+        return getattr(aircraft_model, name)
+    if name == "C172Model":
+        from .c172 import C172Model
+
+        return C172Model
+    raise AttributeError(f"module 'autopilot.model' has no attribute {name!r}")
+
 
 __all__ = ["AircraftModel", "C172Model", "CompiledModel", "ModelOptions", "model_for"]
