@@ -1,17 +1,23 @@
-"""The compiled propulsion kernel: the hand-written c172p model to the last bit, FGTable
-semantics, the packed layout, stopped engines and the effect switches.
+"""The compiled propulsion kernel: its definition (FGPropeller's equations) on the
+c172p and the J3Cub, FGTable semantics, the packed layout, stopped engines and the
+effect switches.
 
-No JSBSim run here: the c172p comparison feeds the kernel the committed rpm table of
-``autopilot/model/c172.yaml`` (the hand-written model's own) and compares with
-``autopilot.model.forces`` at the 200 seeded states of tests/data/model_reference.npz.
+No JSBSim run here (tests/test_propulsion_vs_jsbsim.py compares with JSBSim): the
+kernel is fed a synthetic rpm grid, linear in altitude, axial speed and throttle, so
+its trilinear lookup is exact and the rpm at any state is known in closed form; the
+kernel's force, moment, angular momentum and per-engine outputs are compared with
+the propeller's equations written out in numpy at the 200 seeded states of
+tests/data/model_reference.npz (across and a little past the envelope).
 """
 
+import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.interpolate import RegularGridInterpolator
 
+from autopilot.aircraft import load
 from autopilot.aircraft.propulsion import locate
 from autopilot.aircraft.propulsion_kernel import (
     propulsion,
@@ -22,9 +28,13 @@ from autopilot.aircraft.propulsion_kernel import (
 )
 from autopilot.aircraft.propulsion_layout import (
     N_OUT,
+    OUT_CT,
+    OUT_J,
     OUT_OMEGA,
     OUT_POWER_W,
+    OUT_PROP_RPM,
     OUT_THRUST_N,
+    OUT_TORQUE_NM,
     OUT_V_IND_MPS,
     PropulsionOptions,
     pack,
@@ -32,22 +42,25 @@ from autopilot.aircraft.propulsion_layout import (
 )
 from autopilot.aircraft.propulsion_tables import EngineTable
 from autopilot.aircraft.propulsion_xml import read_propulsion
-from autopilot.model import C172Model, forces
 from autopilot.model.atmosphere import atmosphere
-from autopilot.model.c172 import load_data
-from autopilot.model.layout import K_ENGINE
 
 REF = np.load(Path(__file__).parent / "data" / "model_reference.npz")
-RAW = load_data()
-CG = RAW["airframe"]["cg_m"]["value"]
-#: what the hand-written model leaves out: rotational inflow and tip-Mach tables
-AS_HAND_WRITTEN = PropulsionOptions(rotation_inflow=False, tip_mach=False)
+IN_M = 0.0254
+#: the synthetic grid's axes: altitude (m), axial air speed (m/s), throttle
+GRID = (np.arange(0.0, 5001.0, 1000.0), np.arange(0.0, 101.0, 10.0),
+        np.round(np.arange(0.0, 1.01, 0.1), 2))
 
 
-def _c172_table():
-    en = RAW["engine"]
-    return EngineTable("axial_mps", np.array(en["h_m"]), np.array(en["u_mps"]),
-                       np.array(en["thtl"]), rpm=np.array(en["rpm"]))
+def _linear_rpm(h_m, u_mps, thtl):
+    """The synthetic steady rpm: 500 + 2300 thtl + 6 u - 0.03 h (3320 at full
+    throttle, 68 m/s, sea level: tip Mach ~0.98, past the CT_MACH / CP_MACH knee)."""
+    return 500.0 + 2300.0 * thtl + 6.0 * u_mps - 0.03 * h_m
+
+
+def _linear_table():
+    h, u, t = GRID
+    rpm = _linear_rpm(h[:, None, None], u[None, :, None], t[None, None, :])
+    return EngineTable("axial_mps", h, u, t, rpm=rpm)
 
 
 def _spec(name):
@@ -55,6 +68,7 @@ def _spec(name):
 
 
 C172 = _spec("c172p")
+CG = load("c172p").mass.cg_m
 
 
 def _run(P, x, thtl, n=1, base=0):
@@ -67,33 +81,75 @@ def _rel(a, b):
     return float(np.max(np.abs(np.asarray(a) - b) / np.maximum(1.0, np.abs(b))))
 
 
-def test_c172p_equals_the_hand_written_propulsion_to_round_off():
-    P = pack(C172.engines, [_c172_table()], CG, AS_HAND_WRITTEN)
-    model = C172Model(propwash=False)     # the propwash would move aero terms too
-    k_off = model.K.copy()
-    k_off[K_ENGINE] = 0.0
-    worst = {"prop": 0.0, "fm": 0.0}
+def _fgpropeller(engine, cg_m, x, thtl):
+    """One propeller engine as FGPropeller computes it, in numpy (the definition).
+
+    Returns the 9 totals of ``propulsion`` and (omega, thrust, power, v_induced, CT, J,
+    torque, prop rpm).
+    """
+    thr, pr = engine.thruster, engine.thruster.propeller
+    rho, _, _, a = atmosphere(x[11])
+    vt, alpha, beta = x[0], x[1], x[2]
+    pqr = x[6:9]
+    # the thruster's location: structural (x aft, y right, z up, in) -> body from the CG
+    loc = np.array(thr.location_in) * IN_M - np.array(cg_m)
+    r_t = np.array([-loc[0], loc[1], -loc[2]])
+    v_cg = vt * np.array([math.cos(alpha) * math.cos(beta), math.sin(beta),
+                          math.sin(alpha) * math.cos(beta)])
+    T = np.array(thr.transform).reshape(3, 3)     # thruster axes -> body axes
+    lu, lv, lw = T.T @ (v_cg + np.cross(pqr, r_t))  # FGPropeller: vH + AeroPQR x r
+    rpm = _linear_rpm(x[11], lu, thtl)
+    n, d = rpm / 60.0, pr.diameter_m
+    J = lu / (n * d)
+    tip_mach = math.hypot(math.pi * n * d, lu) / a
+    ct = (np.interp(J, pr.c_thrust.rows, pr.c_thrust.data) * pr.ct_factor
+          * np.interp(tip_mach, pr.ct_mach.rows, pr.ct_mach.data))
+    cp = (np.interp(J, pr.c_power.rows, pr.c_power.data) * pr.cp_factor
+          * np.interp(tip_mach, pr.cp_mach.rows, pr.cp_mach.data))
+    thrust = ct * rho * n ** 2 * d ** 4
+    power = cp * rho * n ** 3 * d ** 5
+    # momentum theory: T = 2 rho A v_i (u + v_i)
+    v_ind = -0.5 * lu + math.sqrt(0.25 * lu * lu + thrust / (2.0 * rho * math.pi * d * d / 4))
+    # P-factor: the acting point moves sense p_factor x inflow angle (in) along the
+    # tangential air velocity: structural y by its w share, z by its v share
+    tang = math.hypot(lv, lw)
+    shift = pr.sense * pr.p_factor_in * IN_M * math.atan2(tang, lu + v_ind) / tang
+    r_act = r_t + np.array([0.0, shift * lw, -shift * lv])
+    omega = 2.0 * math.pi * n
+    force = T[:, 0] * thrust
+    torque = -pr.sense * power / omega
+    moment = np.cross(r_act, force) + T[:, 0] * torque
+    h = -pr.sense * pr.sense_multiplier * pr.ixx_kgm2 * omega * T[:, 0]
+    return (np.concatenate([force, moment, h]),
+            np.array([omega, thrust, power, v_ind, ct, J, torque, rpm]))
+
+
+@pytest.mark.parametrize("name", ["c172p", "J3Cub"])
+def test_the_kernel_is_fgpropellers_equations(name):
+    """Every effect on (rotation inflow, tip Mach, P-factor, torque, h); the J3Cub's
+    propeller file (version 1.01) flips the angular momentum's sense."""
+    engine = _spec(name).engines[0]
+    cg = load(name).mass.cg_m
+    P = pack((engine,), [_linear_table()], cg)
+    worst = {"totals": 0.0, "outputs": 0.0}
+    machs = []
     for x, u in zip(REF["X"], REF["U"], strict=True):
-        rho, _, _, _ = atmosphere(x[11])
         got, out = _run(P, x, u[0])
-        ub = x[0] * np.cos(x[1]) * np.cos(x[2])
-        omega, thrust, power, v_ind = forces.propulsion(model.K, model.I, u[0], ub, x[11], rho)
+        ref, per = _fgpropeller(engine, cg, x, u[0])
         e = out[0]
-        worst["prop"] = max(worst["prop"], _rel([e[OUT_OMEGA], e[OUT_THRUST_N],
-                                                 e[OUT_POWER_W], e[OUT_V_IND_MPS]],
-                                                [omega, thrust, power, v_ind]))
-        # the propeller's share of forces_moments: engine on minus engine off
-        on = np.array(forces.forces_moments(model.K, model.I, x, *u, rho))
-        off = np.array(forces.forces_moments(k_off, model.I, x, *u, rho))
-        d = on - off
-        ref = [d[0], d[1], d[2], d[6], d[7], d[8], d[12], 0.0, 0.0]
-        worst["fm"] = max(worst["fm"], _rel(got, ref))
-    assert worst["prop"] <= 1e-15           # measured 0: bit-identical
-    assert worst["fm"] <= 1e-12             # measured 2.6e-13 (the subtraction's rounding)
+        worst["totals"] = max(worst["totals"], _rel(got, ref))
+        worst["outputs"] = max(worst["outputs"], _rel(
+            [e[OUT_OMEGA], e[OUT_THRUST_N], e[OUT_POWER_W], e[OUT_V_IND_MPS], e[OUT_CT],
+             e[OUT_J], e[OUT_TORQUE_NM], e[OUT_PROP_RPM]], per))
+        # the blade tip's speed of rotation (omega D / 2) in Mach
+        machs.append(0.5 * per[0] * engine.thruster.propeller.diameter_m
+                     / atmosphere(x[11])[3])
+    assert worst["totals"] <= 1e-12 and worst["outputs"] <= 1e-12, worst  # measured 2.4e-14
+    assert max(machs) > 0.9          # the tip-Mach tables are in play (measured 0.95)
 
 
 def test_stopped_engines_give_no_thrust_torque_or_angular_momentum():
-    P = pack(C172.engines, [_c172_table()], CG)
+    P = pack(C172.engines, [_linear_table()], CG)
     stopped = set_running(P, False)
     for x, u in zip(REF["X"][:20], REF["U"][:20], strict=True):
         running, _ = _run(P, x, u[0])
@@ -141,7 +197,7 @@ def test_angular_momentum_follows_sense_and_the_propeller_version():
 
 
 def test_block_appended_to_a_model_array_reads_the_same():
-    P = pack(C172.engines, [_c172_table()], CG)
+    P = pack(C172.engines, [_linear_table()], CG)
     K = np.concatenate([np.random.default_rng(3).normal(size=57), P])
     for x, u in zip(REF["X"][:10], REF["U"][:10], strict=True):
         alone, out_a = _run(P, x, u[0])
@@ -150,7 +206,7 @@ def test_block_appended_to_a_model_array_reads_the_same():
 
 
 def test_batch_equals_points():
-    P = pack(C172.engines, [_c172_table()], CG)
+    P = pack(C172.engines, [_linear_table()], CG)
     X, U = REF["X"][:30], REF["U"][:30]
     rho = np.array([atmosphere(h)[0] for h in X[:, 11]])
     a = np.array([atmosphere(h)[3] for h in X[:, 11]])
@@ -189,8 +245,8 @@ def test_tables_follow_fgtable():
                                     "rotation_inflow", "tip_mach"])
 def test_each_switch_changes_the_result(switch):
     x = np.array([55.0, 0.08, 0.06, 0, 0, 0, 0.2, 0.3, -0.2, 0, 0, 1000.0])
-    on, _ = _run(pack(C172.engines, [_c172_table()], CG), x, 1.0)
-    off, _ = _run(pack(C172.engines, [_c172_table()], CG,
+    on, _ = _run(pack(C172.engines, [_linear_table()], CG), x, 1.0)
+    off, _ = _run(pack(C172.engines, [_linear_table()], CG,
                        PropulsionOptions(**{switch: False})), x, 1.0)
     assert not np.allclose(on, off, rtol=1e-9, atol=0.0)
 
@@ -200,13 +256,13 @@ def test_the_kernel_source_reads_the_current_layout():
     from autopilot.aircraft import propulsion_kernel, propulsion_layout
 
     assert propulsion_kernel.LAYOUT_READ == propulsion_layout.LAYOUT_VERSION
-    P = pack(C172.engines, [_c172_table()], CG)
+    P = pack(C172.engines, [_linear_table()], CG)
     assert P[0] == 1.0 and P[1] == propulsion_layout.LAYOUT_VERSION
 
 
 def test_pack_refuses_mismatched_tables():
     with pytest.raises(ValueError, match="1 engines but 2 tables"):
-        pack(C172.engines, [_c172_table()] * 2, CG)
+        pack(C172.engines, [_linear_table()] * 2, CG)
     with pytest.raises(ValueError, match="shape"):
         EngineTable("axial_mps", np.array([0.0, 1.0]), np.array([0.0, 1.0]),
                     np.array([0.0, 1.0]), rpm=np.zeros((2, 2, 3)))
