@@ -7,11 +7,12 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 import pytest
-import yaml
 from stand_cache import cache_root, propulsion_of, recipe
 
+from autopilot import jsbsim_props as jp
 from autopilot.aircraft import propulsion_tables as cache
 from autopilot.aircraft.propulsion import cache_files, load_propulsion, locate
+from autopilot.aircraft.propulsion_props import PROP_PROPELLER_RPM
 from autopilot.aircraft.propulsion_stand import (
     MIXTURE_P_REF_PSF,
     fill_dead,
@@ -22,29 +23,74 @@ from autopilot.aircraft.propulsion_xml import read_propulsion
 from autopilot.errors import AutopilotError
 
 ROOT = Path(jsbsim.get_default_root_dir())
-C172_YAML = Path(__file__).resolve().parent.parent / "autopilot" / "model" / "c172.yaml"
+FT = 0.3048
+#: where the stand's c172p table is checked against long settles: grid points from
+#: sea level to 6000 m, 10 to 80 m/s (near the windmilling kink at low throttle), throttle
+#: 0.2 to 1
+LONG_SETTLE_POINTS = [(h, u, t) for h in (0.0, 2000.0, 4000.0, 6000.0)
+                      for u in (10.0, 30.0, 45.0, 60.0, 80.0) for t in (0.2, 0.5, 0.8, 1.0)]
 
 
-def test_c172p_rpm_equals_the_committed_table_measured_by_long_settles():
-    """tools/extract_c172_data.py settled each point for >= 3.5 s at 1/120 s to 0.005 rpm."""
+def _long_settles(points) -> list[float]:
+    """JSBSim's c172p propeller rpm at (h m, axial m/s, throttle), each settled long.
+
+    The airframe frozen at zero alpha and beta (FGPropagate and FGAccelerations off),
+    mixture min(1, P / P_SL) (the stand's default gain of 1), JSBSim's own 1/120 s step:
+    3 s first (the manifold-pressure lag starts the rpm slowly), then 0.5 s blocks
+    until one changes the rpm by less than 0.005.  Independent of the stand's faster
+    settle (its steady-state guess, 1/30 s steps, 0.02 rpm per 0.25 s).
+    """
+    jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
+    fdm = jsbsim.FGFDMExec(str(ROOT))
+    fdm.set_debug_level(0)
+    assert fdm.load_model("c172p")
+    fdm[jp.IC_H_SL_FT] = 1000.0 / FT
+    fdm[jp.IC_VT_FPS] = 45.0 / FT
+    fdm.run_ic()
+    fdm[jp.PROP_MAGNETO_CMD] = 3
+    fdm[jp.PROP_SET_RUNNING] = -1
+    fdm.run()
+    fdm[jp.SIM_PROPAGATE_ENABLED] = 0
+    fdm[jp.SIM_ACCELERATIONS_ENABLED] = 0
+    fdm[jp.PROP_FUEL_FREEZE] = 1
+    rpm = fdm.get_property_manager().get_node(PROP_PROPELLER_RPM)
+    out = []
+    for h_m, u_mps, thtl in points:
+        fdm[jp.IC_H_SL_FT] = h_m / FT
+        fdm[jp.IC_U_FPS] = u_mps / FT
+        fdm[jp.IC_V_FPS] = 0.0
+        fdm[jp.IC_W_FPS] = 0.0
+        fdm.run_ic()
+        fdm[jp.FCS_MIXTURE_CMD_NORM] = min(1.0, fdm[jp.ATM_P_PSF] / MIXTURE_P_REF_PSF)
+        fdm[jp.FCS_THROTTLE_CMD_NORM] = thtl
+        for _ in range(360):
+            fdm.run()
+        last = rpm.get_double_value()
+        for _ in range(100):
+            for _ in range(60):
+                fdm.run()
+            now = rpm.get_double_value()
+            if abs(now - last) < 0.005:
+                break
+            last = now
+        assert now > 0.0, (h_m, u_mps, thtl)      # the engine kept running
+        out.append(now)
+    return out
+
+
+def test_c172p_rpm_equals_long_settles_in_jsbsim():
+    """The stand's table at 80 of its grid points against JSBSim settled long there."""
     table = propulsion_of("c172p").tables.engines[0]
-    old = yaml.load(C172_YAML.read_text(), Loader=yaml.CSafeLoader)["engine"]
-    ref = np.array(old["rpm"])
+    live = _long_settles(LONG_SETTLE_POINTS)
     diffs = []
-    for a, h_m in enumerate(old["h_m"]):
-        if h_m not in table.h_m:
-            continue
-        i = list(table.h_m).index(h_m)
-        for b, u in enumerate(old["u_mps"]):
-            j = list(table.speed).index(u)
-            for c in range(len(old["thtl"])):
-                if ref[a, b, c] > 0.0:   # the old table holds 0 where its engine died
-                    diffs.append(abs(table.rpm[i, j, c] - ref[a, b, c]))
+    for (h_m, u_mps, thtl), rpm in zip(LONG_SETTLE_POINTS, live, strict=True):
+        i, j = list(table.h_m).index(h_m), list(table.speed).index(u_mps)
+        k = int(np.argmin(np.abs(table.thtl - thtl)))
+        assert table.thtl[k] == pytest.approx(thtl)
+        diffs.append(abs(table.rpm[i, j, k] - rpm))
     diffs = np.array(diffs)
-    assert len(diffs) >= 1600
-    assert np.median(diffs) <= 0.02            # measured 0.0065 rpm
-    assert np.percentile(diffs, 99) <= 1.5     # measured 0.74 rpm
-    assert diffs.max() <= 20.0                 # measured 9.5 rpm (near the windmill kink)
+    assert np.median(diffs) <= 0.02            # measured 0.006 rpm
+    assert diffs.max() <= 1.5                  # measured 0.27 rpm (2000 m, 10 m/s, 0.8)
 
 
 def test_tables_are_complete_and_say_how_they_were_made():
