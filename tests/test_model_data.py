@@ -1,74 +1,85 @@
-"""c172.yaml agrees with the installed jsbsim wheel (XML part exactly, engine table and
-inertia against a live JSBSim)."""
+"""The constants the c172p's model is built with, against a live JSBSim after run_ic().
 
-import importlib.util
-from pathlib import Path
+What the rigid body reads from the model's constant array (mass, gravity, the
+Stevens-Lewis inertia coefficients c1..c9) and the metrics the model reports, from
+JSBSim's own mass balance and metrics; the coefficients held to their definition (the
+rotational equations solved with the inertia tensor).  docs/jsbsim-c172p.md ("Mass")
+states the figures checked at the end.
+"""
 
 import numpy as np
 import pytest
-import yaml
+from aircraft_live import new_fdm
 
-from autopilot.model.c172 import DATA_FILE
+from autopilot.aircraft.units import KG_PER_LB, KGM2_PER_SLUGFT2, M_PER_FT
+from autopilot.jsbsim_props import INERTIA_WEIGHT_LBS
+from autopilot.model import ModelOptions, model_for
+from autopilot.model.dynamics import BODY_FIELDS
 
-TOOL = Path(__file__).resolve().parent.parent / "tools" / "extract_c172_data.py"
-
-
-@pytest.fixture(scope="module")
-def tool():
-    spec = importlib.util.spec_from_file_location("extract_c172_data", TOOL)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+M2_PER_FT2 = M_PER_FT * M_PER_FT
 
 
 @pytest.fixture(scope="module")
-def committed():
-    return yaml.safe_load(DATA_FILE.read_text())
-
-
-def test_xml_data_matches_wheel(tool, committed):
-    fresh = tool.extract_xml_data()
-    for section in ("airframe", "aero", "propeller"):
-        assert fresh[section] == committed[section], section
-    # spot values from docs/jsbsim-c172p.md (measured there)
-    af = committed["airframe"]
-    assert af["mass_kg"]["value"] == pytest.approx(852.75, abs=0.01)
-    assert af["S_m2"]["value"] == pytest.approx(16.165, abs=0.001)
-    assert committed["aero"]["Cmadot"]["value"] == -7.27
-
-
-def test_every_entry_cites_a_source(committed):
-    for section, entries in committed.items():
-        if section == "engine":
-            assert "measured" in entries["source"]
-            continue
-        for name, e in entries.items():
-            assert e.get("source"), f"{section}.{name}"
-
-
-def test_inertia_matches_jsbsim_mass_balance(committed):
-    import jsbsim
-
-    jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
-    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
-    fdm.set_debug_level(0)
-    fdm.load_model("c172p")
+def jsbsim_c172p():
+    fdm = new_fdm()
+    assert fdm.load_model("c172p")
     fdm.run_ic()
-    J = np.asarray(fdm.get_mass_balance().get_J()) * 14.593902937 * 0.3048 ** 2
-    af = committed["airframe"]
-    assert af["Jx_kgm2"]["value"] == pytest.approx(J[0, 0], rel=2e-3)
-    assert af["Jy_kgm2"]["value"] == pytest.approx(J[1, 1], rel=2e-3)
-    assert af["Jz_kgm2"]["value"] == pytest.approx(J[2, 2], rel=2e-3)
-    assert af["Jxz_kgm2"]["value"] == pytest.approx(-J[0, 2], rel=0.05)   # get_J: -Jxz
+    return fdm
 
 
-def test_engine_table_matches_live_jsbsim(tool, committed):
-    en = committed["engine"]
-    # re-measure a small sub-grid (same procedure as the tool) and compare
-    h = [en["h_m"][2], en["h_m"][6]]
-    u = [en["u_mps"][7]]
-    t = [en["thtl"][4], en["thtl"][13], en["thtl"][20]]
-    live = tool.measure_engine_rpm(t, u, h)["rpm"]
-    for a, ia in enumerate((2, 6)):
-        for c, ic in enumerate((4, 13, 20)):
-            assert live[a][0][c] == pytest.approx(en["rpm"][ia][7][ic], abs=2.0)
+@pytest.fixture(scope="module")
+def model():
+    return model_for("c172p")
+
+
+def _body(model) -> dict:
+    """The body constants as the compiled rigid body reads them from K."""
+    return {name: float(model.K[model.b_base + k]) for k, name in enumerate(BODY_FIELDS)}
+
+
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")  # get_J's np.matrix
+def test_mass_inertia_and_metrics_are_jsbsims(model, jsbsim_c172p):
+    fdm = jsbsim_c172p
+    body = _body(model)
+    # the weight's mass (JSBSim's own mass-slugs divides by its 32.174049 ft/s^2,
+    # 1.4e-8 from the pound's definition)
+    assert body["mass"] == pytest.approx(fdm[INERTIA_WEIGHT_LBS] * KG_PER_LB, rel=1e-12)
+    assert body["mass"] == model.data.mass
+    assert body["g"] == ModelOptions().g_mps2
+    J = np.asarray(fdm.get_mass_balance().get_J()) * KGM2_PER_SLUGFT2
+    assert model.data.Jx == pytest.approx(J[0, 0], rel=1e-12)
+    assert model.data.Jy == pytest.approx(J[1, 1], rel=1e-12)
+    assert model.data.Jz == pytest.approx(J[2, 2], rel=1e-12)
+    assert model.data.Jxz == pytest.approx(-J[0, 2], rel=1e-12)   # S-L sign: -J13
+    assert model.data.S == pytest.approx(fdm["metrics/Sw-sqft"] * M2_PER_FT2, rel=1e-12)
+    assert model.data.b == pytest.approx(fdm["metrics/bw-ft"] * M_PER_FT, rel=1e-12)
+    assert model.data.cbar == pytest.approx(fdm["metrics/cbarw-ft"] * M_PER_FT, rel=1e-12)
+
+
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")
+def test_the_inertia_coefficients_solve_eulers_equations(model, jsbsim_c172p):
+    """c1..c9 in K give J w' = M - w x J w with JSBSim's tensor (Jxy, Jyz left out:
+    the symmetric-aircraft form of S-L eq. 2.4-6 the model uses)."""
+    body = _body(model)
+    c = [body[f"c{k}"] for k in range(1, 10)]
+    J = np.asarray(jsbsim_c172p.get_mass_balance().get_J()) * KGM2_PER_SLUGFT2
+    J[0, 1] = J[1, 0] = J[1, 2] = J[2, 1] = 0.0
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        p, q, r = w = rng.normal(0.0, 0.5, 3)
+        L, M, N = moment = rng.normal(0.0, 2000.0, 3)
+        ref = np.linalg.solve(J, moment - np.cross(w, J @ w))
+        pd = (c[0] * r + c[1] * p) * q + c[2] * L + c[3] * N
+        qd = c[4] * p * r - c[5] * (p * p - r * r) + c[6] * M
+        rd = (c[7] * p - c[1] * r) * q + c[3] * L + c[8] * N
+        np.testing.assert_allclose([pd, qd, rd], ref, rtol=1e-10, atol=1e-12)
+
+
+def test_the_documented_figures(model):
+    """docs/jsbsim-c172p.md: 1880 lb = 852.75 kg, S 16.165 m^2, b 10.912 m, cbar
+    1.494 m; Jx 2066.9, Jy 1876.8, Jz 3424.2, Jxz 22.6 kg m^2."""
+    d = model.data
+    assert d.mass == pytest.approx(852.75, abs=0.01)
+    assert (d.S, d.b, d.cbar) == pytest.approx((16.165, 10.912, 1.494), abs=1e-3)
+    assert (d.Jx, d.Jy, d.Jz, d.Jxz) == pytest.approx((2066.9, 1876.8, 3424.2, 22.6),
+                                                      abs=0.1)
