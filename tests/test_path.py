@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.mpc.path import Arc, Line, Path, fly_by, ground_speed_mps, turn_onto
 from autopilot.mpc.pathcost import RouteCost
 from autopilot.mpc.wind import air_velocity_jacobian, air_velocity_ne
@@ -83,7 +83,7 @@ def test_the_compiled_errors_are_the_paths_and_their_jacobian_is_finite_differen
 
 
 def test_the_ground_velocity_is_the_models_position_rates():
-    model = C172Model()
+    model = model_for("c172p")
     rng = np.random.default_rng(1)
     X = _states(rng, 6, n=NX)
     F = np.array([model.f(x, np.array([0.5, 0.0, 0.0, 0.0])) for x in X])
@@ -134,7 +134,7 @@ def test_both_qp_forms_plan_the_same_with_a_path():
     blocks) as the same QP: one step from the same state gives the same plan."""
     from autopilot.mpc import INLMPC, MPCSettings, Target
 
-    model = C172Model()
+    model = model_for("c172p")
     x0, u0 = model.trim(vt_mps=45.0, h_m=1000.0, psi_rad=0.0)
     x0 = np.array(x0, dtype=float)
     x0[YE] = 30.0                                            # 30 m right of the track
@@ -146,7 +146,7 @@ def test_both_qp_forms_plan_the_same_with_a_path():
     target = Target(x_sp=x_sp, q=q, path=Path((line,), line))
     plans = {}
     for form in ("condensed", "sparse"):
-        ctl = INLMPC(C172Model(), MPCSettings(qp_form=form, max_iter=1, line_search=False))
+        ctl = INLMPC(model, MPCSettings(qp_form=form, max_iter=1, line_search=False))
         _, diag = ctl.step(x0, u0, target)
         assert not diag.fallback
         plans[form] = diag.u_plan

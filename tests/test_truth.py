@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.model.c172 import ModelOptions
+from autopilot.model import ModelOptions
 from autopilot.plant import JSBSimPlant
 from autopilot.sensors.truth import TRUTH_DTYPE, advance_traced, read_truth, steady_history
 from autopilot.states import ALPHA, BETA, PHI, PSI, THETA, VT, XN, YE, H, P, R
 
 #: the plant's effective gravity (JSBSim's WGS84 gravity at latitude 0 less the
-#: earth's centrifugal term; autopilot.model.c172.ModelOptions.g_mps2)
+#: earth's centrifugal term; autopilot.model.ModelOptions.g_mps2)
 G_EFF = ModelOptions().g_mps2
 
 
