@@ -7,12 +7,13 @@ Usage, from the repository root with the package installed (``pip install -e .``
 
 For a surface stuck at a value (Stevens-Lewis degrees), two sets of figures:
 
-* **model trims** (the controller's own model, ``autopilot.model.C172Model``): steady
+* **model trims** (the controller's own model, ``autopilot.model.model_for("c172p")``): steady
   level flight at ``--vt`` m/s and ``--h`` m with that surface fixed, straight and in
   steady turns at the given heading rates (deg/s, + to the right).  Unknowns: alpha,
   beta, bank, pitch, throttle, elevator and the free lateral surface; the body rates
-  are the turn's components.  The sideslip and bank the jam leaves, and how much of
-  the free surfaces' range the trim takes;
+  are the turn's components, the free surfaces within their physical ranges (the
+  model's ``u_min``/``u_max``, from the c172p's FCS).  The sideslip and bank the jam
+  leaves, and how much of the free surfaces' range the trim takes;
 * **JSBSim's response** (``autopilot.plant.JSBSimPlant``): the c172p trimmed straight and
   level, the surface jammed, every other control held at the trim, for ``--hold-s``
   seconds: the largest sideslip, bank and roll rate -- what happens before any
@@ -35,8 +36,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from autopilot.flight.stages import Actuators
-from autopilot.limits import PHYSICAL_U_MAX, PHYSICAL_U_MIN
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.plant import JSBSimPlant
 from autopilot.states import ALPHA, BETA, INPUT_NAMES, PHI, THETA, VT, H, P, Q, R
 
@@ -71,8 +71,8 @@ def model_trim(model, vt_mps: float, h_m: float, i_jam: int, value: float,
         f = model.f(x, u)
         return [f[VT], 10 * f[ALPHA], 10 * f[BETA], f[P], f[Q], f[R], 0.1 * f[H]]
 
-    lo = [-0.2, -0.5, -1.2, -0.5, 0.0, PHYSICAL_U_MIN[free[0]], PHYSICAL_U_MIN[free[1]]]
-    hi = [0.3, 0.5, 1.2, 0.5, 1.0, PHYSICAL_U_MAX[free[0]], PHYSICAL_U_MAX[free[1]]]
+    lo = [-0.2, -0.5, -1.2, -0.5, 0.0, model.u_min[free[0]], model.u_min[free[1]]]
+    hi = [0.3, 0.5, 1.2, 0.5, 1.0, model.u_max[free[0]], model.u_max[free[1]]]
     z0 = np.array([0.036, 0.0, 0.0, 0.036, 0.65, 0.0, 0.0]) if z0 is None else z0
     sol = least_squares(resid, np.clip(z0, lo, hi), bounds=(lo, hi), xtol=1e-12,
                         ftol=1e-12, gtol=1e-12)
@@ -86,11 +86,12 @@ def model_trim(model, vt_mps: float, h_m: float, i_jam: int, value: float,
 
 
 def jsbsim_hold(plant: JSBSimPlant, vt_mps: float, h_m: float, i_jam: int, value: float,
-                hold_s: float) -> dict:
-    """JSBSim's response to the jam with the other controls held at the trim."""
+                hold_s: float, u_min, u_max) -> dict:
+    """JSBSim's response to the jam with the other controls held at the trim (the
+    actuators clip to ``u_min``..``u_max``, the physical ranges)."""
     plant.reset(h_m=h_m, vt_mps=vt_mps)
     u = plant.trim_controls()
-    actuators = Actuators(plant, PHYSICAL_U_MIN, PHYSICAL_U_MAX)
+    actuators = Actuators(plant, u_min, u_max)
     actuators.jam(i_jam, value)   # the actuator stage, as in flight
     actuators.command(u)
     xs, ts = [], []
@@ -125,7 +126,7 @@ def main(argv=None) -> int:
                     strict=False))
     out = args.out or Path("runs") / f"jam-trim-{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
-    model, plant = C172Model(), JSBSimPlant(run_dir=out / ".jsbsim")
+    model, plant = model_for("c172p"), JSBSimPlant(run_dir=out / ".jsbsim")
     result = {"command": " ".join(["python", "tools/jam_trim.py", *(argv or sys.argv[1:])]),
               "vt_mps": args.vt, "h_m": args.h, "jams": []}
     for key, value in jams:
@@ -143,7 +144,8 @@ def main(argv=None) -> int:
             print(f"  model trim, heading rate {r['psi_dot_dps']:+5.1f} deg/s: beta "
                   f"{r['beta_deg']:+6.2f}  phi {r['phi_deg']:+6.2f}  thtl {r['thtl']:.3f}  "
                   f"{free}  (residual {r['residual']:.1e})")
-        hold = jsbsim_hold(plant, args.vt, args.h, i, value, args.hold_s)
+        hold = jsbsim_hold(plant, args.vt, args.h, i, value, args.hold_s, model.u_min,
+                           model.u_max)
         print(f"  JSBSim, other controls held at the trim for {args.hold_s:g} s: max |beta| "
               f"{hold['max_abs_beta_deg']:.2f} deg (at {hold['at_s']:.2f} s), max |phi| "
               f"{hold['max_abs_phi_deg']:.1f} deg, max |p| {hold['max_abs_p_dps']:.1f} deg/s")

@@ -19,7 +19,8 @@ import json
 import sys
 
 from autopilot.compare import core
-from autopilot.model import C172Model
+from autopilot.compare.names import RESPONSE_VT_MPS, TRIM_H_M
+from autopilot.model import AircraftModel
 
 
 def main(argv=None) -> int:
@@ -34,14 +35,14 @@ def main(argv=None) -> int:
     from autopilot.plant import JSBSimPlant
 
     plant = JSBSimPlant()
-    plant.reset(h_m=core.TRIM_H_M, vt_mps=core.RESPONSE_VT_MPS)
+    plant.reset(h_m=TRIM_H_M, vt_mps=RESPONSE_VT_MPS)
     X, U = core.sample_states(args.n, args.seed)
     acc, _ = core.plant_derivatives(plant, X, U)
     result = {"n": args.n, "seed": args.seed}
-    result["full"] = core.derivative_stats(C172Model(), X, U, acc)["accelerations"]
+    result["full"] = core.derivative_stats(AircraftModel("c172p"), X, U, acc)["accelerations"]
     for name in filter(None, args.off.split(",")):
         result["without_" + name] = core.derivative_stats(
-            C172Model(**{name: False}), X, U, acc)["accelerations"]
+            AircraftModel("c172p", **{name: False}), X, U, acc)["accelerations"]
     for key, stats in result.items():
         if isinstance(stats, dict):
             print(key)

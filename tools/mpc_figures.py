@@ -2,7 +2,7 @@
 
     python tools/mpc_figures.py        (about 11 s)
 
-All of it runs on the controller's own C172 model (no JSBSim), with the paper's
+All of it runs on the controller's own model of the c172p (no JSBSim), with the paper's
 settings and engine_lag_s = 0, since the plant here is the 12-state model itself:
 
 1. the first climb step: iterations, the plan's climb and throttle, and the nonlinear
@@ -22,12 +22,12 @@ import math
 
 import numpy as np
 
-from autopilot.model import C172Model
+from autopilot.model import model_for
 from autopilot.mpc import INLMPC, MPCSettings
 from autopilot.mpc.target import paper_target
 from autopilot.states import ANGLE_STATES, BETA, DA, DE, PHI, PSI, STATE_NAMES, VT, H
 
-MODEL = C172Model()
+MODEL = model_for("c172p")
 X0, U0 = MODEL.trim(vt_mps=45.0, h_m=1000.0)
 
 

@@ -13,8 +13,8 @@ Usage, from the repository root with the package installed (``pip install -e .``
 Method (deterministic; about 70 s and 93 flights on one core):
 
 1. **Analytic gate** (no flight): every candidate's closed loop is first checked on the
-   controller's own linear model, :func:`closed_loop_poles`: C172Model jacobians at
-   its straight-and-level trim at 42, 45 and 50 m/s (the tuning mission's speeds),
+   controller's own linear model, :func:`closed_loop_poles`: the c172p model's Jacobians
+   at its straight-and-level trim at 42, 45 and 50 m/s (the tuning mission's speeds),
    exact ZOH at dT = 0.5 s (``autopilot.mpc.linearize.discretize``), and the PID's own
    ``step`` linearized by central differences as the map (x_k, c_k) -> (u_k, c_k+1),
    both lateral modes (heading hold, bank hold).  A candidate is rejected (cost
@@ -183,7 +183,8 @@ def _kept_states(lateral: str) -> list[int]:
 
 @functools.lru_cache(maxsize=16)
 def linear_plant(vt_mps: float, h_m: float, dt_s: float):
-    """C172Model trim at (vt, h) and its exact-ZOH discretization at ``dt_s`` (cached).
+    """The c172p model's trim at (vt, h) and its exact-ZOH discretization at ``dt_s``
+    (cached).
 
     Returns
     -------
@@ -192,10 +193,10 @@ def linear_plant(vt_mps: float, h_m: float, dt_s: float):
     Ad : (12, 12) array
     Bd : (12, 4) array
     """
-    from autopilot.model import C172Model
+    from autopilot.model import model_for
     from autopilot.mpc.linearize import discretize
 
-    model = C172Model()
+    model = model_for("c172p")
     x0, u0 = model.trim(vt_mps=vt_mps, h_m=h_m)
     x0, u0 = np.asarray(x0, dtype=float), np.asarray(u0, dtype=float)
     A, B = model.jacobians(x0, u0)
@@ -207,9 +208,10 @@ def closed_loop_poles(gains, vt_mps: float = 45.0, h_m: float = 1000.0,
                       dt_s: float = 0.5, lateral: str = "heading") -> np.ndarray:
     """Poles of the PID closed loop on the controller's own linear model, in the z-plane.
 
-    The plant is :class:`autopilot.model.C172Model` linearized at its straight-and-level
-    trim (``jacobians``) and discretized with the exact zero-order hold at ``dt_s``
-    (:func:`autopilot.mpc.linearize.discretize`), the hold the flight runner applies.
+    The plant is the c172p's :class:`autopilot.model.AircraftModel` linearized at its
+    straight-and-level trim (``jacobians``) and discretized with the exact zero-order
+    hold at ``dt_s`` (:func:`autopilot.mpc.linearize.discretize`), the hold the flight
+    runner applies.
     The controller is :class:`autopilot.baselines.pid.PIDAutopilot` itself: one
     ``step`` is the map (x_k, c_k) -> (u_k, c_k+1) with c its integrators and rate
     filters (``controller_state``), linearized by central differences at the trim
@@ -429,7 +431,7 @@ def write_gains(path: Path, gains, cost: float, terms: dict, counts: dict, sweep
     doc = {
         "tool": "tools/tune_pid.py",
         "tuning_mission": str(TUNING_MISSION.relative_to(REPO)),
-        "method": f"analytic gate (closed-loop z-poles on C172Model, exact ZOH at dT: "
+        "method": f"analytic gate (closed-loop z-poles on the c172p model, exact ZOH at dT: "
                   f"radius < {MAX_RADIUS}, alternating radius <= {MAX_ALTERNATING_RADIUS} "
                   f"at {', '.join(f'{v:g}' for v in GATE_SPEEDS_MPS)} m/s); hand-set start "
                   f"+ {n_lhs} Latin-hypercube samples (seed {SEED}) in log-space over "

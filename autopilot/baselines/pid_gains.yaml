@@ -5,7 +5,7 @@
 # refinement on missions/tuning/pid_tuning.yaml, real JSBSim c172p in the loop).
 tool: tools/tune_pid.py
 tuning_mission: missions/tuning/pid_tuning.yaml
-method: 'analytic gate (closed-loop z-poles on C172Model, exact ZOH at dT: radius
+method: 'analytic gate (closed-loop z-poles on the c172p model, exact ZOH at dT: radius
   < 0.995, alternating radius <= 0.6 at 42, 45, 50 m/s); hand-set start + 64 Latin-hypercube
   samples (seed 8) in log-space over BOUNDS; 3 coordinate sweeps, factor sqrt 2 then
   square-rooted; design limits fixed: hdot_max_mps, phi_max_deg, theta_max_dev_deg'
@@ -25,7 +25,7 @@ cost_terms:
   incomplete: 0.0
 poles:
   radius: 0.9884
-  alternating_radius: 0.511
+  alternating_radius: 0.5112
 gains:
   thtl_per_mps: 0.2255
   thtl_per_m: 0.02629
