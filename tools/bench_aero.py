@@ -1,4 +1,4 @@
-"""Time the generated aero function against the hand-written c172p forces_moments.
+"""Time the generated model's aero function, with its propulsion, and its whole f.
 
 Usage, from the repository root with the package installed (``pip install -e .``)::
 
@@ -7,20 +7,20 @@ Usage, from the repository root with the package installed (``pip install -e .``
 
 Each function is called ``--calls`` times from a compiled loop over a fixed set of
 states spread over the c172p's envelope (airspeed 30..65 m/s, alpha, beta, rates,
-surfaces), so both run as the model's kernels call them.  The figures, per call:
+surfaces), as the model's entry points call them.  The figures, per call and per
+aircraft (its model module, ``autopilot.model.generated``):
 
-* ``handwritten``: ``autopilot.model.forces.forces_moments`` (the c172p's hand-written
-  aero *and* its propulsion: rpm table, thrust, torque, propwash);
-* ``handwritten_propulsion``: its ``propulsion`` alone (what the generated aero does
-  not contain);
-* ``generated`` per aircraft: ``autopilot.aircraft``'s generated ``forces_moments``
-  (aero only; the propulsion outputs it reads are given);
-* ``generated_plus_propulsion``: the generated c172p aero plus the hand-written
-  propulsion, the like-for-like comparison with ``handwritten``.
+* ``generated``: the aircraft's generated ``forces_moments`` (aero only; the
+  propulsion outputs it reads are given);
+* ``generated_plus_propulsion``: the propulsion kernel
+  (``autopilot.aircraft.propulsion_kernel.propulsion``), the outputs the aero reads
+  (``aero_inputs``), then the aero: every force and moment of the aircraft;
+* ``derivative``: the model's whole x_dot at a point (``drivers.derivative``: the
+  above, the atmosphere and the rigid body).
 
 Every case runs once per round, back to back, for ``--repeats`` rounds (after a
-warm-up that compiles); the median and the minimum per call are reported, and the
-ratio of the like-for-like pair.  Writes ``aero_bench.json`` and prints a table.
+warm-up that compiles); the median and the minimum per call are reported.  Writes
+``aero_bench.json`` and prints a table.
 """
 
 from __future__ import annotations
@@ -34,38 +34,13 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from autopilot.aircraft import load
+from autopilot.aircraft.propulsion_kernel import propulsion
+from autopilot.model import AircraftModel
 from autopilot.model.atmosphere import atmosphere
-from autopilot.model.c172 import C172Model
-from autopilot.model.forces import forces_moments, propulsion
 
 
 @njit(cache=False)
-def _loop_handwritten(K, I, X, U, rho):
-    acc = 0.0
-    n = X.shape[0]
-    for k in range(U.shape[0]):
-        x = X[k % n]
-        u = U[k % n]
-        r = forces_moments(K, I, x, u[0], u[1], u[2], u[3], rho)
-        acc += r[0] + r[7]
-    return acc
-
-
-@njit(cache=False)
-def _loop_propulsion(K, I, X, U, rho):
-    acc = 0.0
-    n = X.shape[0]
-    for k in range(U.shape[0]):
-        x = X[k % n]
-        ub = x[0] * np.cos(x[1]) * np.cos(x[2])
-        r = propulsion(K, I, U[k % n, 0], ub, x[11], rho)
-        acc += r[1]
-    return acc
-
-
-@njit(cache=False)
-def _loop_generated(fn, K, X, U, atm, prop):
+def _loop_aero(fn, K, X, U, atm, prop):
     acc = 0.0
     n = X.shape[0]
     for k in range(U.shape[0]):
@@ -75,16 +50,26 @@ def _loop_generated(fn, K, X, U, atm, prop):
 
 
 @njit(cache=False)
-def _loop_generated_prop(fn, K, X, U, atm, prop, KH, IH, rho):
+def _loop_aero_propulsion(fn, inputs, K, p_base, X, U, atm, out, prop):
     acc = 0.0
     n = X.shape[0]
     for k in range(U.shape[0]):
         x = X[k % n]
-        ub = x[0] * np.cos(x[1]) * np.cos(x[2])
-        pr = propulsion(KH, IH, U[k % n, 0], ub, x[11], rho)
-        prop[0] = pr[3] / 0.3048
-        r = fn(K, x, U[k % n], atm, prop)
-        acc += r[0] + r[7] + pr[1]
+        u = U[k % n]
+        fp = propulsion(K, p_base, x, u[0], atm[0], atm[3], out)
+        inputs(K, out, prop)
+        r = fn(K, x, u, atm, prop)
+        acc += r[0] + r[7] + fp[0] + fp[4]
+    return acc
+
+
+@njit(cache=False)
+def _loop_derivative(fn, K, X, U, xd, ac, ue, out, prop):
+    acc = 0.0
+    n = X.shape[0]
+    for k in range(U.shape[0]):
+        fn(X[k % n], U[k % n], 0.0, K, xd, ac, ue, out, prop)
+        acc += xd[0] + xd[7]
     return acc
 
 
@@ -120,6 +105,25 @@ def _interleaved(cases: dict, repeats: int, calls: int) -> dict:
                    "runs": [round(x, 2) for x in v]} for name, v in runs.items()}
 
 
+def _cases(name: str, X, Ucalls, atm) -> dict:
+    """The three cases of one aircraft, on its model module."""
+    model = AircraftModel(name)
+    mod, K = model.kernels, model.K
+    n_prop = max(1, len(model.definition.aero.propulsion))
+    out = np.zeros((max(1, model.n_engines), mod.N_OUT))
+    prop = np.zeros(n_prop)
+    scratch = (np.empty(12), np.empty(mod.N_ACC), np.empty(4), out.copy(), prop.copy())
+    return {
+        f"generated_{name}": (_loop_aero, (mod.forces_moments, K, X, Ucalls, atm,
+                                           prop.copy())),
+        f"generated_plus_propulsion_{name}": (
+            _loop_aero_propulsion, (mod.forces_moments, mod.aero_inputs, K, model.p_base,
+                                    X, Ucalls, atm, out, prop.copy())),
+        f"derivative_{name}": (_loop_derivative, (mod.derivative, K, X, Ucalls,
+                                                  *scratch)),
+    }
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--aircraft", nargs="+", default=["c172p"])
@@ -132,37 +136,17 @@ def main(argv=None) -> int:
     h = 1000.0
     atm = atmosphere(h)
     X[:, 11] = h
-    rho = atm[0]
-    hw = C172Model()
-    cases = {"handwritten": (_loop_handwritten, (hw.K, hw.I, X, Ucalls, rho)),
-             "handwritten_propulsion": (_loop_propulsion, (hw.K, hw.I, X, Ucalls, rho))}
+    cases = {}
     for name in args.aircraft:
-        c = load(name).compile()
-        prop = np.zeros(max(1, c.n_prop))
-        cases[f"generated_{name}"] = (_loop_generated, (c.forces_moments, c.K, X, Ucalls,
-                                                        atm, prop))
-        if name == "c172p":
-            cases["generated_plus_propulsion_c172p"] = (
-                _loop_generated_prop, (c.forces_moments, c.K, X, Ucalls, atm, prop.copy(),
-                                       hw.K, hw.I, rho))
+        cases.update(_cases(name, X, Ucalls, atm))
     timing = _interleaved(cases, args.repeats, args.calls)
     res = {"calls": args.calls, "repeats": args.repeats, "states": len(X),
            "h_m": h, "python": sys.version.split()[0], "ns_per_call": timing}
-    ns = {k: v["median"] for k, v in timing.items()}
-    hw_aero = ns["handwritten"] - ns["handwritten_propulsion"]
-    res["handwritten_aero_only_estimate"] = hw_aero
-    if "generated_c172p" in ns:
-        res["ratio_generated_plus_propulsion_to_handwritten"] = (
-            ns["generated_plus_propulsion_c172p"] / ns["handwritten"])
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / "aero_bench.json"
     path.write_text(json.dumps(res, indent=2) + "\n")
     for k, v in timing.items():
         print(f"{k:36s} median {v['median']:8.1f}  min {v['min']:8.1f} ns/call")
-    for k in ("handwritten_aero_only_estimate",
-              "ratio_generated_plus_propulsion_to_handwritten"):
-        if k in res:
-            print(f"{k:46s} {res[k]:.3f}")
     print(f"wrote {path}")
     return 0
 

@@ -1,28 +1,25 @@
-"""Benchmark: the generic propulsion kernel against the hand-written c172p propeller.
+"""Benchmark: the compiled propulsion kernel, per aircraft.
 
-Times, inside compiled loops over the 200 seeded states of
+Times, inside a compiled loop over the 200 seeded states of
 tests/data/model_reference.npz, one call of
-
-* ``legacy``: ``autopilot.model.forces.propulsion`` plus the propeller terms of
-  ``forces_moments`` (P-factor shift, thrust moment, reaction torque, h_eng), as the
-  hand-written c172p model computes them;
-* ``generic``: ``autopilot.aircraft.propulsion_kernel.propulsion`` on the same
-  c172p data (its committed rpm table, the hand-written model's switches), and on
-  the c172p with every effect on, and on other aircraft (tables from the cache).
+``autopilot.aircraft.propulsion_kernel.propulsion`` (force, moment and angular
+momentum of every engine, and the per-engine outputs) on each aircraft's packed
+block: its engines and the tables measured on the engine stand (from the cache, or
+measured), every effect on.  The c172p is always timed; ``--aircraft`` adds others.
 
 Usage::
 
     python tools/bench_propulsion.py                       # c172p; JSON on stdout
     python tools/bench_propulsion.py --aircraft 737 DHC6 --out runs/bench_propulsion.json
 
-Figures are ns per call: the median of ``--repeats`` timings of ``--calls`` calls.
+Figures are ns per call: the minimum and the median of ``--repeats`` timings of
+``--calls`` calls, the aircraft's runs interleaved.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -33,42 +30,7 @@ import numpy as np
 REF = Path(__file__).resolve().parent.parent / "tests" / "data" / "model_reference.npz"
 
 
-def _legacy_kernel():
-    from autopilot.model import forces
-    from autopilot.model.layout import IXX_PROP, K_ENGINE, K_GYRO, K_TORQUE, KPF, SENSE, TY, TZ
-
-    propulsion = forces.propulsion
-
-    @numba.njit(error_model="numpy")   # as autopilot.model.jit compiles the model
-    def legacy(K, I, x, thtl, rho):
-        vt, alpha, beta = x[0], x[1], x[2]
-        ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-        ub, vb, wb = vt * ca * cb, vt * sb, vt * sa * cb
-        omega, thrust, power, v_ind = propulsion(K, I, thtl, ub, x[11], rho)
-        tang = math.sqrt(vb * vb + wb * wb)
-        vax = ub + v_ind
-        ang_per_tang = math.atan2(tang, vax) / tang if tang > 1e-9 else 1.0 / vax
-        dy = K[KPF] * ang_per_tang * wb
-        dz = -K[KPF] * ang_per_tang * vb
-        lp = -K[SENSE] * K[K_TORQUE] * power / omega
-        mp = (K[TZ] + dz) * thrust
-        np_ = -(K[TY] + dy) * thrust
-        h_eng = -K[SENSE] * K[K_GYRO] * K[IXX_PROP] * omega * K[K_ENGINE]
-        return thrust + lp + mp + np_ + h_eng
-
-    @numba.njit(error_model="numpy")   # as autopilot.model.jit compiles the model
-    def loop(K, I, X, thtl, rho, calls):
-        acc = 0.0
-        n = X.shape[0]
-        for k in range(calls):
-            i = k % n
-            acc += legacy(K, I, X[i], thtl[i], rho[i])
-        return acc
-
-    return loop
-
-
-def _generic_kernel():
+def _kernel_loop():
     from autopilot.aircraft.propulsion_kernel import propulsion
 
     @numba.njit(error_model="numpy")   # as autopilot.model.jit compiles the model
@@ -110,52 +72,29 @@ def _states():
 
 
 def bench(aircraft, calls: int, repeats: int, cache_root=None) -> dict:
-    """ns per call of the legacy and generic kernels (see the module docstring)."""
-    from autopilot.aircraft.propulsion import load_propulsion, locate
-    from autopilot.aircraft.propulsion_layout import N_OUT, PropulsionOptions, pack
-    from autopilot.aircraft.propulsion_tables import EngineTable
-    from autopilot.aircraft.propulsion_xml import read_propulsion
-    from autopilot.model import C172Model
-    from autopilot.model.c172 import load_data
+    """ns per call of the kernel on the c172p and ``aircraft`` (see the module docstring)."""
+    from autopilot.aircraft.propulsion import load_propulsion
+    from autopilot.aircraft.propulsion_layout import N_OUT
 
     X, thtl, rho, a = _states()
-    legacy, generic = _legacy_kernel(), _generic_kernel()
-    model = C172Model()
-    raw = load_data()
-    en = raw["engine"]
-    table = EngineTable("axial_mps", np.array(en["h_m"]), np.array(en["u_mps"]),
-                        np.array(en["thtl"]), rpm=np.array(en["rpm"]))
-    spec = read_propulsion(*locate("c172p"))
-    cg = raw["airframe"]["cg_m"]["value"]
-    out1 = np.zeros((1, N_OUT))
-    same = pack(spec.engines, [table], cg, PropulsionOptions(rotation_inflow=False,
-                                                             tip_mach=False))
-    full = pack(spec.engines, [table], cg)
-    cases = {"c172p legacy": (legacy, (model.K, model.I, X, thtl, rho, calls)),
-             "c172p generic, same effects": (generic, (same, X, thtl, rho, a, calls, out1)),
-             "c172p generic, all effects": (generic, (full, X, thtl, rho, a, calls, out1))}
-    engines = {}
-    for name in aircraft:
+    loop = _kernel_loop()
+    cases, engines = {}, {}
+    for name in dict.fromkeys(["c172p", *aircraft]):
         prop = load_propulsion(name, cache_root=cache_root)
         out = np.zeros((prop.n_engines, N_OUT))
-        cases[f"{name} generic"] = (generic, (prop.pack((0.0, 0.0, 0.0)), X, thtl, rho, a,
-                                              calls, out))
+        cases[name] = (loop, (prop.pack((0.0, 0.0, 0.0)), X, thtl, rho, a, calls, out))
         engines[name] = prop.n_engines
     for fn, args in cases.values():
-        fn(*args[:-2], 10, args[-1]) if fn is generic else fn(*args[:-1], 10)  # compile
-    res = {"calls": calls, "repeats": repeats, "engines": engines,
-           "ns_per_call": _time_interleaved(cases, calls, repeats)}
-    ns = res["ns_per_call"]
-    res["ratio_same_over_legacy"] = {
-        k: ns["c172p generic, same effects"][k] / ns["c172p legacy"][k]
-        for k in ("min_ns", "median_ns")}
-    return res
+        fn(*args[:-2], 10, args[-1])                 # compile, warm up
+    return {"calls": calls, "repeats": repeats, "engines": engines,
+            "ns_per_call": _time_interleaved(cases, calls, repeats)}
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--aircraft", nargs="*", default=[],
-                    help="other aircraft to time (tables from the cache or measured)")
+                    help="aircraft to time besides the c172p (tables from the cache or "
+                         "measured)")
     ap.add_argument("--calls", type=int, default=2_000_000)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--cache-root", type=Path, default=None)
