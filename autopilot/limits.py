@@ -152,17 +152,3 @@ class AircraftLimits:
                 for k in ("physical_u_min", "physical_u_max", "u_min", "u_max", "udot_min",
                           "udot_max")}
 
-
-# -- the c172p's hand-written model (``autopilot.model.c172``), until it is retired ----
-# c172p's physical surface ranges in Stevens-Lewis signs. Source: JSBSim
-# aircraft/c172p/c172p.xml flight_control, scale factors measured in
-# docs/jsbsim-c172p.md ("Commanding the surfaces").
-ELEVATOR_DEG_PER_CMD_POS = 22.9957
-ELEVATOR_DEG_PER_CMD_NEG = 27.9947
-AILERON_DEG_PER_CMD_POS = 14.9972
-AILERON_DEG_PER_CMD_NEG = 19.9962
-RUDDER_DEG_PER_CMD = 15.9970
-PHYSICAL_U_MIN = np.array([0.0, -ELEVATOR_DEG_PER_CMD_NEG, -AILERON_DEG_PER_CMD_POS,
-                           -RUDDER_DEG_PER_CMD])
-PHYSICAL_U_MAX = np.array([1.0, ELEVATOR_DEG_PER_CMD_POS, AILERON_DEG_PER_CMD_NEG,
-                           RUDDER_DEG_PER_CMD])

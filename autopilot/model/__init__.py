@@ -2,8 +2,8 @@
 
 ``from autopilot.model import AircraftModel``; ``m = AircraftModel("c172p")``;
 ``m.f(x, u)``, ``m.jacobians(X, U)``, ``m.trim(vt_mps, h_m)``, ``m.trim_turn(...)``,
-``m.modes(x, u)``.  ``model_for(aircraft)`` shares one per process.  The hand-written
-c172p model (``C172Model``) remains for the estimator's aid until it is retired.
+``m.modes(x, u)``.  ``model_for(aircraft)`` shares one per process.  The model is
+generated from the aircraft's own JSBSim files (:mod:`autopilot.model.aircraft_model`).
 
 The names are imported on first use: the compiled code of ``autopilot.aircraft``
 (``propulsion_kernel``) imports ``autopilot.model.jit``, and the model imports that
@@ -18,11 +18,7 @@ def __getattr__(name):
         from . import aircraft_model
 
         return getattr(aircraft_model, name)
-    if name == "C172Model":
-        from .c172 import C172Model
-
-        return C172Model
     raise AttributeError(f"module 'autopilot.model' has no attribute {name!r}")
 
 
-__all__ = ["AircraftModel", "C172Model", "CompiledModel", "ModelOptions", "model_for"]
+__all__ = ["AircraftModel", "CompiledModel", "ModelOptions", "model_for"]
