@@ -81,8 +81,8 @@ def test_si_views_and_stevens_lewis_signs():
 
 
 def test_the_empty_mass_parallel_axis_term_is_there():
-    """Without the empty mass's parallel-axis term (as tools/extract_c172_data.py
-    computes it) the c172p's Jx is 2065.44 kg m^2, against JSBSim's 2066.9."""
+    """Without the empty mass's parallel-axis term (the empty mass taken at the CG)
+    the c172p's Jx would be 2065.44 kg m^2, against JSBSim's 2066.9."""
     d = read_definition(locate("c172p"))
     J = read_mass(d.mass_balance, d.propulsion).inertia_kgm2()
     assert J["Jx"] - 2065.4407224911215 > 1.0

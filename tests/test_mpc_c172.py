@@ -180,8 +180,8 @@ def test_line_search_stops_plan_cycling_in_a_descent_at_idle():
     0 <-> 0.2 and the elevator alternating every step). Measured on the own model
     (the generated c172p), 90 s: surface effort (sum |du|) de/da/dr 42.6/11.4/6.5 deg
     without, 13.0/1.1/0.9 deg with; the airspeed excursion 3.38 m/s without, 1.46 m/s
-    with.  (At 45 m/s, where the hand-written model cycled, the generated one, whose
-    windmilling propeller's thrust is less flat near idle, does not: 10.6 deg both.)
+    with.  (At 45 m/s, where the windmilling propeller's thrust is less flat near
+    idle, it does not cycle: 10.6 deg both.)
     """
     x0, u0 = MODEL.trim(vt_mps=55.0, h_m=1500.0)
     target = paper_target("climb")

@@ -14,10 +14,10 @@ The generated module holds ``forces_moments(K, x, u, atm, prop)``, compiled with
 * ``prop``: float array of the propulsion outputs the aero reads, in the order and
   the units of ``AeroModel.propulsion`` (their JSBSim names carry the unit).
 
-It returns the 13-tuple of ``autopilot.model.forces.forces_moments`` without the
-propeller's terms: (Fx0, Fy0, Fz0, Fx1, Fy1, Fz1, L0, M0, N0, L1, M1, N1, 0.0), the
-body-axis aero force (N) and moment about the CG (N m) at alpha_dot = 0 and their
-alpha_dot coefficients; the 13th entry (the engine's angular momentum) is 0.
+It returns a 13-tuple (Fx0, Fy0, Fz0, Fx1, Fy1, Fz1, L0, M0, N0, L1, M1, N1, 0.0):
+the body-axis aero force (N) and moment about the CG (N m) at alpha_dot = 0 and their
+alpha_dot coefficients, the form the rigid body takes (``autopilot.model.dynamics``);
+the 13th entry is 0 (the engines' angular momentum is the propulsion kernel's).
 
 ``definitions(K, x, u, atm, prop, out0, out1)`` fills ``out0``/``out1`` with every
 definition's alpha-dot-free part and coefficient, in ``AeroModel.defs`` order (tests).

@@ -27,8 +27,8 @@ FGThruster.cpp, FGForce.cpp; read, not copied):
 A stopped engine (``E_RUNNING = 0``, ``propulsion_layout.set_running``) gives no
 thrust, power, torque or angular momentum.  Tables follow FGTable (clamped, linear);
 the identified grid is trilinear, clamped on altitude and speed and extrapolated
-along the throttle (as ``autopilot.model.tables.interp3``: the controller sits on the
-throttle bounds, where a clamped table would halve a central difference).
+along the throttle (the controller sits on the throttle bounds, where a clamped table
+would halve a central difference: d rpm / d throttle flat on one side).
 """
 
 from __future__ import annotations
@@ -139,8 +139,7 @@ def table1s(K, r, n, x):
     """A 1-D table laid out as ``n`` keys at K[r:], ``n`` values, ``n - 1`` slopes.
 
     FGTable's linear lookup, clamped at both ends; the stored slopes make it a
-    multiply instead of a division (the form of ``autopilot.model.tables.interp1``,
-    equal to FGTable's to rounding).
+    multiply instead of a division (equal to FGTable's to rounding).
     """
     if x <= K[r]:
         return K[r + n]

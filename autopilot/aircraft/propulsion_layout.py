@@ -2,9 +2,9 @@
 
 ``pack(engines, tables, cg_m, options)`` lays every engine's constants and tables
 into one float64 array ``P`` that can stand alone or be appended to the model's
-``K`` (``autopilot.model.layout``): every position inside it is stored relative to
-its first element, ``base``, so ``propulsion_kernel.propulsion(K, base, ...)`` reads
-the block wherever it sits.  Integers (counts, positions) are stored as exact floats.
+``K`` (``autopilot.model.aircraft_model``): every position inside it is stored
+relative to its first element, ``base``, so ``propulsion_kernel.propulsion(K, base,
+...)`` reads the block wherever it sits.  Integers (counts, positions) are stored as exact floats.
 
 Layout, relative to ``base``::
 
@@ -51,7 +51,7 @@ _ENGINE_FIELDS = (
     "SENSE", "SENSE_H", "KPF", "D", "D4", "D5", "AREA", "IXX", "GEAR", "CTF", "CPF",
     "VPITCH", "PMIN",
     # C_THRUST, C_POWER: start, n rows, n cols (0: 1-D).  From the start: 1-D: the n
-    # row keys, n values, n - 1 segment slopes (as model/tables.py); 2-D: the row
+    # row keys, n values, n - 1 segment slopes (a multiply per lookup); 2-D: the row
     # keys, the column keys, the row-major values
     "CT_R", "CT_NR", "CT_NC", "CP_R", "CP_NR", "CP_NC",
     # CT_MACH, CP_MACH: start, n (0: absent); n keys, n values, n - 1 slopes
@@ -102,11 +102,10 @@ class PropulsionOptions:
         Thrust acts at the thruster's location (off: at the CG).
     rotation_inflow : bool
         The thruster's local air velocity includes the body rates' part
-        (``AeroPQR x r``, as FGPropeller does); off: the CG's air velocity, as the
-        hand-written c172p model (``autopilot.model.forces``) does.
+        (``AeroPQR x r``, as FGPropeller does); off: the CG's air velocity.
     tip_mach : bool
         The propellers' helical-tip-Mach corrections CT_MACH / CP_MACH where the
-        propeller file has them (off: as the hand-written c172p model).
+        propeller file has them (off: none).
     """
 
     prop_torque: bool = True

@@ -111,7 +111,8 @@ def switchable_options() -> tuple[str, ...]:
     -------
     tuple of str
         Every boolean field of :class:`autopilot.model.ModelOptions` (alpha_dot,
-        propwash, prop_torque, gyroscopic, p_factor, thrust_offset, moment_transfer).
+        propwash, prop_torque, gyroscopic, p_factor, thrust_offset, rotation_inflow,
+        tip_mach).
     """
     return tuple(f.name for f in dataclasses.fields(ModelOptions)
                  if isinstance(f.default, bool) and f.default)

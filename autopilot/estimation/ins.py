@@ -1,7 +1,7 @@
 """The inertial part of the EKF, compiled: attitude algebra, INS prediction, covariance.
 
 Strapdown navigation on a flat, non-rotating earth (the controller's model makes
-the same approximation, ``autopilot.model.c172``; the earth's rate and Coriolis,
+the same approximation, ``autopilot.model.dynamics``; the earth's rate and Coriolis,
 < 0.01 m/s^2 and 7.3e-5 rad/s here, end up in the bias estimates)::
 
     q+   = q (x) dq((gyro - b_g) dt)            body-frame rotation increment

@@ -1,8 +1,8 @@
 """Stevens & Lewis's inertia coefficients c1..c9 (eq. 2.4-6), from the body inertia.
 
-The packing of the constants (``autopilot.model.layout``) computes them into ``K``,
-where the compiled rigid body (``autopilot.model.dynamics``) reads them; tools and
-tests build them here from an inertia they have.
+An aircraft's model (``autopilot.model.aircraft_model``) computes them from its
+definition's inertia into the body constants of ``K``, where the compiled rigid body
+(``autopilot.model.dynamics``) reads them.
 """
 
 from __future__ import annotations

@@ -5,15 +5,18 @@ processes load the machine code from ``__pycache__`` (or numba's user cache when
 the package directory is read-only).  ``error_model="numpy"``: a division by zero
 gives inf/NaN as numpy would, and the controller's finiteness checks take it from
 there, instead of raising inside a rollout.  No ``fastmath``: the compiled physics
-rounds exactly like the Python it replaced (tests/test_model_compiled.py).
+rounds in source order, like the numpy evaluator and definitions the tests hold it to
+(tests/test_aircraft_codegen.py, tests/test_model_compiled.py).
 
 The cache is keyed on every source the kernels compile.  numba keys a cached
 function on its own file only, so an edit to a function it calls from another module
-(``model/forces.py``, called from ``model/kernels.py``) would leave the old machine
-code running until the cache is deleted (REFERENCE-beyond-c172.md, "numba's cache";
-docs/performance.md).  Here every function compiled from a file of this package is
-stamped with a digest of all the package's compiled sources (:data:`COMPILED_SOURCES`):
-any edit to any of them is a cache miss and a fresh compile.
+(``eom`` of ``model/dynamics.py``, called by the entry points of ``model/drivers.py``)
+would leave the old machine code running until the cache is deleted
+(REFERENCE-beyond-c172.md, "numba's cache"; docs/performance.md).  Here every function
+compiled from a file of this package is stamped with a digest of all the package's
+compiled sources (:data:`COMPILED_SOURCES`): any edit to any of them is a cache miss
+and a fresh compile.  An aircraft's model module, written outside the package, has
+that digest in its file name (``autopilot.model.generated``).
 
 Start-up: the first compiled call makes numba load its typing registries, and one of
 them (numba.np.arraymath) probes for a BLAS by importing scipy.linalg, 60-150 ms of

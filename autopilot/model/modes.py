@@ -27,7 +27,7 @@ def modes(model, x, u):
 
     Parameters
     ----------
-    model : C172Model
+    model : AircraftModel
     x : array_like (12,)
     u : array_like (4,)
 

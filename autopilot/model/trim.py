@@ -83,7 +83,7 @@ def trim(model, vt_mps=45.0, h_m=1000.0, psi_rad=0.0):
 
     Parameters
     ----------
-    model : C172Model
+    model : AircraftModel
     vt_mps : float
         True airspeed, m/s.
     h_m : float
@@ -109,7 +109,7 @@ def trim_turn(model, vt_mps=45.0, h_m=1000.0, phi_rad=None, bank_deg=None, psi_r
 
     Parameters
     ----------
-    model : C172Model
+    model : AircraftModel
     vt_mps, h_m : float
         True airspeed (m/s), altitude (m).
     phi_rad, bank_deg : float

@@ -101,7 +101,7 @@ class INLMPC:
     ----------
     model : object
         The prediction model: ``model.f(x, u)`` on a single point and on batches,
-        and ``model.jacobians(X, U) -> (A, B)`` on batches (``C172Model``).
+        and ``model.jacobians(X, U) -> (A, B)`` on batches (``AircraftModel``).
     settings : MPCSettings, optional
         Defaults are the paper's.
 

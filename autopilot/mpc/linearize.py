@@ -18,7 +18,7 @@ def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
     """Integrate ``x' = f(x, u)`` with RK4 under a piecewise-constant plan.
 
     The generic rollout for a model without its own compiled ``rollout``
-    (``C172Model.rollout`` is the same arithmetic, compiled).
+    (``AircraftModel.rollout`` is the same arithmetic, compiled).
 
     Parameters
     ----------

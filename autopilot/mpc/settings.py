@@ -182,10 +182,10 @@ class MPCSettings:
         1.2-1.3 s).  0 predicts with the paper's 12-state model, whose instant thrust
         leaves a lightly damped airspeed/throttle oscillation on JSBSim
         (docs/results.md, "Beyond the paper").  Needs a model with a throttle-driven engine
-        (``C172Model``); other models take 0.
+        (``AircraftModel``); other models take 0.
     throttle_floor : bool
         Raise the throttle's lower bound to the throttle of least thrust at the
-        current airspeed and altitude (``C172Model.least_thrust_throttle``: 0 up to
+        current airspeed and altitude (``AircraftModel.least_thrust_throttle``: 0 up to
         45 m/s, 0.16 at 55 m/s).  Below it the windmilling propeller's thrust rises as
         the throttle closes, so a linearizing controller at idle sees "more throttle,
         less thrust" and stays there: measured in a 3200 -> 900 m descent at 55 m/s,
