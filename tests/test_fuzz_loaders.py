@@ -48,10 +48,11 @@ MIN_DOCUMENTS = 2000
 #: is far above any honest load on 2 busy cores and far below a hang)
 DEADLINE_S = 5.0
 #: the cap on an error message after "<file>: ": the longest honest one lists the
-#: controller settings a mission may set (24 of them: ~390 characters, "controller.x:
-#: unknown controller setting; allowed: dt_s, hp, ..."; the median is ~80); 600 leaves
-#: room for more settings and a deeper key path and still reads as one line of a log
-MAX_MESSAGE_CHARS = 600
+#: controller settings a mission may set (37 of them since the routes' and the
+#: offset-free settings: ~600 characters, "controller.x: unknown controller setting;
+#: allowed: dt_s, hp, ..."; the median is ~80); 800 leaves room for a few more and a
+#: deeper key path and still reads as one line of a log
+MAX_MESSAGE_CHARS = 800
 #: no number the user wrote is echoed back with more digits than this
 MAX_ECHOED_DIGITS = 20
 
