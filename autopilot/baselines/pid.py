@@ -225,6 +225,14 @@ def climb_rate_mps(x) -> float:
             - w * math.cos(phi) * math.cos(th))
 
 
+def _limit(box, j, raw: float) -> tuple[float, float]:
+    """Clip control ``j`` into ``box = (lo, hi)``; the value and the excess (> 0:
+    wanted more than allowed)."""
+    lo, hi = box
+    val = float(min(max(raw, lo[j]), hi[j]))
+    return val, raw - val
+
+
 class PIDAutopilot:
     """Classical cascaded autopilot with the interface of :class:`autopilot.mpc.INLMPC`.
 
@@ -338,6 +346,107 @@ class PIDAutopilot:
             return math.degrees(float(sp[PHI])), "bank"
         return 0.0, "wings-level"
 
+    def _rate_box(self, u_prev, target: Target) -> tuple[np.ndarray, np.ndarray]:
+        """The box ``[lo, hi]`` this step's controls may take: the input bounds (the
+        target's overrides, else the settings') intersected with the rate bounds
+        around ``u_prev``."""
+        dt = float(self.s.dt_s)
+        u_min = self.s.u_min if target.u_min is None else target.u_min
+        u_max = self.s.u_max if target.u_max is None else target.u_max
+        ud_min = self.s.udot_min if target.udot_min is None else target.udot_min
+        ud_max = self.s.udot_max if target.udot_max is None else target.udot_max
+        lo = np.maximum(u_min, u_prev + ud_min * dt)
+        hi = np.minimum(u_max, u_prev + ud_max * dt)
+        lo = np.minimum(lo, hi)  # u_prev outside the bounds: move toward them at max rate
+        return lo, hi
+
+    def _filter_rates(self, x) -> tuple[float, float, float]:
+        """Advance the first-order low-pass on the body rates (unit DC gain, backward
+        Euler) by one step; the filtered p, q, r, rad/s."""
+        dt = float(self.s.dt_s)
+        a_f = dt / (max(self.g.rate_filter_tau_s, 0.0) + dt)
+        self._pqr_f = self._pqr_f + a_f * (np.array([x[P], x[Q], x[R]]) - self._pqr_f)
+        p_f, q_f, r_f = (float(v) for v in self._pqr_f)
+        return p_f, q_f, r_f
+
+    def _throttle(self, x, u_prev, target: Target, box) -> tuple[float, bool | None]:
+        """Airspeed -> throttle (PI), or the throttle held when airspeed is unweighted;
+        the throttle and whether it was limited (None: held)."""
+        g, dt = self.g, float(self.s.dt_s)
+        q, sp = target.q, target.x_sp
+        if not q[VT] > 0:
+            return float(min(max(u_prev[THTL], box[0][THTL]), box[1][THTL])), None
+        e_v = float(sp[VT] - x[VT])
+        d_i = g.thtl_per_m * e_v * dt
+        raw = self._i_thtl + d_i + g.thtl_per_mps * e_v
+        thtl, excess = _limit(box, THTL, raw)
+        if excess * d_i > 0:   # anti-windup: the limit stops the direction it pushes
+            d_i = 0.0
+        self._i_thtl += d_i
+        return thtl, excess != 0
+
+    def _elevator(self, x, target: Target, box, q_f: float) -> tuple[float, bool, dict]:
+        """Altitude -> climb rate -> pitch -> elevator; the elevator, whether it was
+        limited and the inner commands (``hdot_cmd_mps``, ``hdot_mps``,
+        ``theta_cmd_deg``)."""
+        g, dt = self.g, float(self.s.dt_s)
+        q, sp = target.q, target.x_sp
+        hdot = climb_rate_mps(x)
+        if q[H] > 0:
+            hdot_cmd = g.hdot_per_h_per_s * float(sp[H] - x[H])
+            hdot_cmd = min(max(hdot_cmd, -g.hdot_max_mps), g.hdot_max_mps)
+        else:
+            hdot_cmd = 0.0
+        e_hd = hdot_cmd - hdot
+        th_lim = math.radians(g.theta_max_dev_deg)
+        d_ith = math.radians(g.theta_deg_per_m) * e_hd * dt
+        th_off_raw = self._i_theta + d_ith + math.radians(g.theta_deg_per_hdot_mps) * e_hd
+        th_off = min(max(th_off_raw, -th_lim), th_lim)
+        theta_cmd = self._theta_ref + th_off
+        turn = 1.0 / max(math.cos(float(x[PHI])), 0.5) - 1.0
+        raw = (self._de_ref + g.de_per_theta * math.degrees(float(x[THETA]) - theta_cmd)
+               + g.de_per_q_dps * math.degrees(q_f) - g.de_turn_deg * turn)
+        de, excess = _limit(box, DE, raw)
+        # more pitch command needs less de: the elevator limit stops the pitch integrator
+        # when it is limited on the side the integrator pushes toward
+        if (th_off_raw - th_off) * d_ith > 0 or (-excess) * d_ith > 0:
+            d_ith = 0.0
+        self._i_theta += d_ith
+        inner = {"hdot_cmd_mps": hdot_cmd, "hdot_mps": hdot,
+                 "theta_cmd_deg": math.degrees(theta_cmd)}
+        return de, excess != 0, inner
+
+    def _aileron(self, x, box, phi_cmd_deg: float, p_f: float) -> tuple[float, bool]:
+        """Bank error -> aileron (PI with roll-rate damping); the aileron and whether
+        it was limited."""
+        g, dt = self.g, float(self.s.dt_s)
+        e_phi = math.degrees(float(x[PHI])) - phi_cmd_deg   # > 0: banked too far right -> +da
+        d_ia = g.da_per_phi_s * e_phi * dt
+        raw = self._i_da + d_ia + g.da_per_phi * e_phi + g.da_per_p_dps * math.degrees(p_f)
+        da, excess = _limit(box, DA, raw)
+        if excess * d_ia > 0:
+            d_ia = 0.0
+        self._i_da += d_ia
+        return da, excess != 0
+
+    def _rudder(self, x, target: Target, box, r_f: float) -> tuple[float, bool]:
+        """Turn coordinator / yaw damper: sideslip and the yaw rate beyond the
+        coordinated-turn rate -> rudder; the rudder and whether it was limited."""
+        g, dt = self.g, float(self.s.dt_s)
+        q, sp = target.q, target.x_sp
+        phi = float(x[PHI])
+        beta_sp = float(sp[BETA]) if q[BETA] > 0 else 0.0
+        e_beta = math.degrees(float(x[BETA]) - beta_sp)  # > 0: nose left of path -> -dr
+        r_turn = G0_MPS2 * math.sin(phi) * math.cos(float(x[THETA])) / max(float(x[VT]), 1.0)
+        d_ir = -g.dr_per_beta_s * e_beta * dt
+        raw = (self._i_dr + d_ir - g.dr_per_beta * e_beta
+               + g.dr_per_r_dps * math.degrees(r_f - r_turn))
+        dr, excess = _limit(box, DR, raw)
+        if excess * d_ir > 0:
+            d_ir = 0.0
+        self._i_dr += d_ir
+        return dr, excess != 0
+
     def step(self, x, u_prev, target: Target):
         """One control step: the controls to hold over the next dT.
 
@@ -362,94 +471,21 @@ class PIDAutopilot:
         if not self._engaged:
             self._engage(x, u_prev)
         self.wind.update(x)
-        g, dt = self.g, float(self.s.dt_s)
-        u_min = self.s.u_min if target.u_min is None else target.u_min
-        u_max = self.s.u_max if target.u_max is None else target.u_max
-        ud_min = self.s.udot_min if target.udot_min is None else target.udot_min
-        ud_max = self.s.udot_max if target.udot_max is None else target.udot_max
-        lo = np.maximum(u_min, u_prev + ud_min * dt)
-        hi = np.minimum(u_max, u_prev + ud_max * dt)
-        lo = np.minimum(lo, hi)  # u_prev outside the bounds: move toward them at max rate
-        q, sp = target.q, target.x_sp
+        box = self._rate_box(u_prev, target)
         u = u_prev.copy()
         limited = {}
-        # first-order low-pass on the body rates (unit DC gain, backward Euler)
-        a_f = dt / (max(g.rate_filter_tau_s, 0.0) + dt)
-        self._pqr_f = self._pqr_f + a_f * (np.array([x[P], x[Q], x[R]]) - self._pqr_f)
-        p_f, q_f, r_f = (float(v) for v in self._pqr_f)
-
-        def limit(j, raw):
-            val = float(min(max(raw, lo[j]), hi[j]))
-            return val, raw - val  # excess > 0: wanted more than allowed
-
-        # ---- airspeed -> throttle (PI) ------------------------------------------
-        if q[VT] > 0:
-            e_v = float(sp[VT] - x[VT])
-            d_i = g.thtl_per_m * e_v * dt
-            raw = self._i_thtl + d_i + g.thtl_per_mps * e_v
-            u[THTL], excess = limit(THTL, raw)
-            if excess * d_i > 0:   # anti-windup: the limit stops the direction it pushes
-                d_i = 0.0
-            self._i_thtl += d_i
-            limited["thtl"] = excess != 0
-        else:
-            u[THTL] = float(min(max(u_prev[THTL], lo[THTL]), hi[THTL]))
-
-        # ---- altitude -> climb rate -> pitch -> elevator ---------------------------
-        hdot = climb_rate_mps(x)
-        if q[H] > 0:
-            hdot_cmd = g.hdot_per_h_per_s * float(sp[H] - x[H])
-            hdot_cmd = min(max(hdot_cmd, -g.hdot_max_mps), g.hdot_max_mps)
-        else:
-            hdot_cmd = 0.0
-        e_hd = hdot_cmd - hdot
-        th_lim = math.radians(g.theta_max_dev_deg)
-        d_ith = math.radians(g.theta_deg_per_m) * e_hd * dt
-        th_off_raw = self._i_theta + d_ith + math.radians(g.theta_deg_per_hdot_mps) * e_hd
-        th_off = min(max(th_off_raw, -th_lim), th_lim)
-        theta_cmd = self._theta_ref + th_off
-        phi = float(x[PHI])
-        turn = 1.0 / max(math.cos(phi), 0.5) - 1.0
-        raw = (self._de_ref + g.de_per_theta * math.degrees(float(x[THETA]) - theta_cmd)
-               + g.de_per_q_dps * math.degrees(q_f) - g.de_turn_deg * turn)
-        u[DE], excess = limit(DE, raw)
-        # more pitch command needs less de: the elevator limit stops the pitch integrator
-        # when it is limited on the side the integrator pushes toward
-        if (th_off_raw - th_off) * d_ith > 0 or (-excess) * d_ith > 0:
-            d_ith = 0.0
-        self._i_theta += d_ith
-        limited["de"] = excess != 0
-
-        # ---- heading (or the L1 law on a route leg) -> bank -> aileron -------------
+        p_f, q_f, r_f = self._filter_rates(x)
+        u[THTL], thtl_limited = self._throttle(x, u_prev, target, box)
+        if thtl_limited is not None:
+            limited["thtl"] = thtl_limited
+        u[DE], limited["de"], inner = self._elevator(x, target, box, q_f)
         phi_cmd_deg, mode_lat = self._bank_command(x, target)
-        e_phi = math.degrees(phi) - phi_cmd_deg   # > 0: banked too far right -> +da
-        d_ia = g.da_per_phi_s * e_phi * dt
-        raw = self._i_da + d_ia + g.da_per_phi * e_phi + g.da_per_p_dps * math.degrees(p_f)
-        u[DA], excess = limit(DA, raw)
-        if excess * d_ia > 0:
-            d_ia = 0.0
-        self._i_da += d_ia
-        limited["da"] = excess != 0
-
-        # ---- turn coordinator / yaw damper -----------------------------------------
-        beta_sp = float(sp[BETA]) if q[BETA] > 0 else 0.0
-        e_beta = math.degrees(float(x[BETA]) - beta_sp)  # > 0: nose left of path -> -dr
-        r_turn = G0_MPS2 * math.sin(phi) * math.cos(float(x[THETA])) / max(float(x[VT]), 1.0)
-        d_ir = -g.dr_per_beta_s * e_beta * dt
-        raw = (self._i_dr + d_ir - g.dr_per_beta * e_beta
-               + g.dr_per_r_dps * math.degrees(r_f - r_turn))
-        u[DR], excess = limit(DR, raw)
-        if excess * d_ir > 0:
-            d_ir = 0.0
-        self._i_dr += d_ir
-        limited["dr"] = excess != 0
-
-        self.last = {"hdot_cmd_mps": hdot_cmd, "hdot_mps": hdot,
-                     "theta_cmd_deg": math.degrees(theta_cmd), "phi_cmd_deg": phi_cmd_deg,
-                     "mode_lat": mode_lat, "limited": limited}
+        u[DA], limited["da"] = self._aileron(x, box, phi_cmd_deg, p_f)
+        u[DR], limited["dr"] = self._rudder(x, target, box, r_f)
+        self.last = {**inner, "phi_cmd_deg": phi_cmd_deg, "mode_lat": mode_lat,
+                     "limited": limited}
         diag = StepDiagnostics(iterations=0, qp_status="pid",
                                t_total_ms=(time.perf_counter() - t0) * 1e3)
         return u, diag
-
 
 __all__ = ["DEFAULT_GAINS_FILE", "PIDAutopilot", "PIDGains", "climb_rate_mps"]
