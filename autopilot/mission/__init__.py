@@ -5,6 +5,7 @@
 * :mod:`~autopilot.mission.keys`: the keys a file writes (``h_m``, ``de_deg``, ...);
 * :mod:`~autopilot.mission.legs`: the validated mission as data;
 * :mod:`~autopilot.mission.format`: loading and validating a file (one-line errors);
+* :mod:`~autopilot.mission.legfile`: its legs and ``bounds:`` sections;
 * :mod:`~autopilot.mission.faultfile`: the ``faults:`` list;
 * :mod:`~autopilot.mission.targets`: what a leg asks of the controller, and the
   reactions to announced faults (glide, jams);

@@ -4,7 +4,8 @@ A mission file (format in ``docs/missions.md``) names an initial condition, opti
 controller-setting overrides and bounds, and an ordered list of legs. Everything a
 user writes is in user units with the unit in the key (``h_m``, ``vt_mps``,
 ``psi_deg``; :mod:`autopilot.mission.keys`); everything stored is in the state
-vector's units (SI, radians).
+vector's units (SI, radians). Each leg (and a ``bounds:`` section) is read by
+:mod:`autopilot.mission.legfile`.
 
 Every mistake a user can make in a file raises :class:`autopilot.errors.AutopilotError`
 with one line ``<file>: <key path>: <what is wrong>; allowed <what is allowed>``,
@@ -17,44 +18,18 @@ import math
 import re
 from pathlib import Path
 
-import numpy as np
-
 from autopilot.aircraft.locate import is_dir
 from autopilot.errors import AutopilotError
 from autopilot.mission import routefile
 from autopilot.mission.faultfile import check_sensor_faults, parse_faults
-from autopilot.mission.keys import (
-    INPUT_KEYS,
-    RATE_KEYS,
-    STATE_KEY_OF,
-    STATE_KEYS,
-)
-from autopilot.mission.keys import unit_word as _unit_word
-from autopilot.mission.legs import (
-    DEFAULT_HELD,
-    FREE,
-    EndCondition,
-    InitialCondition,
-    Leg,
-    Mission,
-    PlantLoading,
-    SettledCondition,
-)
+from autopilot.mission.legfile import parse_bounds, parse_leg
+from autopilot.mission.legs import InitialCondition, Mission, PlantLoading
 from autopilot.mission.targets import apply_bounds
 from autopilot.model.envelope import limits_for
-from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
+from autopilot.mpc.settings import MPCSettings
 from autopilot.sensors.config import sensor_setting
-from autopilot.states import (
-    INPUT_NAMES,
-    INPUT_USER_UNIT,
-    STATE_INDEX,
-    STATE_NAMES,
-    from_user_units,
-    to_user_units,
-    wrap_2pi,
-)
+from autopilot.states import INPUT_NAMES, STATE_NAMES
 from autopilot.yamldoc import Checker as _Checker
-from autopilot.yamldoc import SignedNumber
 from autopilot.yamldoc import fmt as _fmt
 from autopilot.yamldoc import join as _join
 from autopilot.yamldoc import kind as _kind
@@ -66,8 +41,6 @@ from autopilot.yamldoc import show as _show
 #: in SI units; missions give them in user units under ``bounds:`` / ``typical:``)
 _ARRAY_SETTINGS = ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
                    "r_default")
-
-_RELATIVE_HEADING = re.compile(r"^\s*([+-])\s*(\d+(?:\.\d*)?|\.\d+)\s*$")
 
 #: turbulence severities JSBSim's MIL-spec model accepts (docs/jsbsim-c172p.md, Wind and turbulence)
 TURBULENCE_SEVERITIES = range(0, 8)
@@ -98,8 +71,6 @@ MAX_NAME_CHARS = 100
 _TOP_REQUIRED = ("mission", "initial", "legs")
 _TOP_OPTIONAL = ("description", "aircraft", "configuration", "controller", "bounds", "plant",
                  "sensors", "faults")
-_LEG_REQUIRED = ("name", "setpoints", "end")      # (a route leg needs only its name)
-_LEG_OPTIONAL = ("q", "r", "typical", "bounds") + routefile.ROUTE_KEYS
 
 
 def load_mission(path, *, seed: int | None = None,
@@ -176,7 +147,7 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
     initial = _parse_initial(c, data["initial"], seed, lim)
     loading = _parse_plant(c, data.get("plant"), lim) if "plant" in data else PlantLoading()
     overrides = _parse_controller(c, data.get("controller"))
-    bounds = _parse_bounds(c, data.get("bounds"), "bounds", lim) if "bounds" in data else ({}, {},
+    bounds = parse_bounds(c, data.get("bounds"), "bounds", lim) if "bounds" in data else ({}, {},
                                                                                       {})
     settings = _make_settings(c, overrides, bounds, lim)
 
@@ -185,7 +156,7 @@ def parse_mission(data, shown: str = "<mission>", *, seed: int | None = None) ->
         c.fail("legs", f"is {_kind(legs_raw)}; allowed: a non-empty list of legs")
     if not legs_raw:
         c.fail("legs", "is an empty list; allowed: a non-empty list of legs")
-    legs = [_parse_leg(c, raw, f"legs[{i}]", settings, lim) for i, raw in enumerate(legs_raw)]
+    legs = [parse_leg(c, raw, f"legs[{i}]", settings, lim) for i, raw in enumerate(legs_raw)]
     routefile.check_routes(c, legs, initial, settings, lim)
     seen = {}
     for i, leg in enumerate(legs):
@@ -309,47 +280,6 @@ def _parse_controller(c: _Checker, raw) -> dict:
     return out
 
 
-def _parse_bounds(c: _Checker, raw, keypath, lim):
-    """Parse ``bounds: {inputs: .., rates: .., states: ..}`` into vector units."""
-    c.mapping(raw, keypath, (), ("inputs", "rates", "states"))
-    u, udot, xb = {}, {}, {}
-    if raw.get("inputs") is not None:
-        kp = f"{keypath}.inputs"
-        c.mapping(raw["inputs"], kp, (), tuple(INPUT_KEYS))
-        for key, v in raw["inputs"].items():
-            n = INPUT_KEYS[key]
-            i = INPUT_NAMES.index(n)
-            unit = "deg" if INPUT_USER_UNIT[n] else ""
-            lo, hi = c.pair(v, _join(kp, key), unit)
-            # intersected with the aircraft's physical range, as autopilot.limits does
-            # for the paper's bounds (da -20..20 deg becomes -15..20 on the c172p)
-            plo, phi_ = lim.physical_u_min[i], lim.physical_u_max[i]
-            if hi < plo or lo > phi_:
-                c.fail(_join(kp, key), f"[{_fmt(lo)}, {_fmt(hi)}] lies outside what the "
-                       f"aircraft can do; allowed: overlapping [{plo:g}, {phi_:g}]"
-                       + (f" {unit}" if unit else ""))
-            u[n] = (max(lo, plo), min(hi, phi_))
-    if raw.get("rates") is not None:
-        kp = f"{keypath}.rates"
-        c.mapping(raw["rates"], kp, (), tuple(RATE_KEYS))
-        for key, v in raw["rates"].items():
-            n = RATE_KEYS[key]
-            unit = "deg/s" if INPUT_USER_UNIT[n] else "1/s"
-            lo, hi = c.pair(v, _join(kp, key), unit)
-            if lo > 0 or hi < 0:
-                c.fail(_join(kp, key), f"[{_fmt(lo)}, {_fmt(hi)}] excludes 0; allowed: "
-                       f"[min, max] with min <= 0 <= max in {unit}")
-            udot[n] = (lo, hi)
-    if raw.get("states") is not None:
-        kp = f"{keypath}.states"
-        c.mapping(raw["states"], kp, (), tuple(STATE_KEYS))
-        for key, v in raw["states"].items():
-            n = STATE_KEYS[key]
-            lo, hi = c.pair(v, _join(kp, key), _unit_word(n))
-            xb[n] = (float(from_user_units(n, lo)), float(from_user_units(n, hi)))
-    return u, udot, xb
-
-
 def _make_settings(c: _Checker, overrides: dict, bounds, lim) -> MPCSettings:
     u, udot, xb = bounds
     base = MPCSettings.for_aircraft(lim)
@@ -386,188 +316,3 @@ def _make_settings(c: _Checker, overrides: dict, bounds, lim) -> MPCSettings:
     if settings.hp > MAX_HP:
         c.fail("controller.hp", f"{_fmt(settings.hp)}; allowed: 1 to {MAX_HP}")
     return settings
-
-
-def _parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings, lim) -> Leg:
-    c.mapping(raw, kp, _LEG_REQUIRED[:1], _LEG_REQUIRED[1:] + _LEG_OPTIONAL)
-    route = routefile.parse_route(c, raw, kp)
-    if route is None:
-        for key in _LEG_REQUIRED[1:]:
-            if key not in raw:
-                c.fail(f"{kp}.{key}", "missing; this key is required")
-    elif isinstance(route, routefile.Loiter) and "end" not in raw:
-        c.fail(f"{kp}.end", "missing; a loiter leg needs end: with duration_s or turns "
-               "(it circles until then)")
-    name = c.string(raw["name"], f"{kp}.name")
-    u_b, udot_b, x_b = ({}, {}, {})
-    if raw.get("bounds") is not None:
-        u_b, udot_b, x_b = _parse_bounds(c, raw["bounds"], f"{kp}.bounds", lim)
-    x_lo, x_hi = apply_bounds(settings.x_min, settings.x_max, x_b, STATE_NAMES)
-
-    # set points (a route leg may give none: it holds its path, and beta by default)
-    sp_raw = c.mapping(raw.get("setpoints", {}) if route is not None else raw["setpoints"],
-                       f"{kp}.setpoints", (), tuple(STATE_KEYS))
-    if route is not None:
-        routefile.check_setpoints(c, sp_raw, kp, STATE_KEYS)
-    elif not sp_raw:
-        c.fail(f"{kp}.setpoints", "is empty; allowed: at least one state set point, "
-               f"keys {_names(STATE_KEYS)}")
-    setpoints, psi_rel, released = {}, None, []
-    for key, value in sp_raw.items():
-        n = STATE_KEYS[key]
-        kpk = f"{kp}.setpoints.{key}"
-        if isinstance(value, str) and value.strip() == FREE:
-            if n not in DEFAULT_HELD:
-                held_by_default = _names([STATE_KEY_OF[m] for m in DEFAULT_HELD])
-                c.fail(kpk, f"'{FREE}' releases a state every leg holds by default, and "
-                       f"{key} is free unless a leg gives it a set point; allowed "
-                       f"'{FREE}' only for {held_by_default}")
-            released.append(n)
-            continue
-        if n == "psi":
-            absolute, rel = _parse_heading(c, value, kpk)
-            if rel is not None:
-                psi_rel = rel
-                continue
-            setpoints[n] = absolute
-            continue
-        if isinstance(value, str):
-            also = f", or '{FREE}'" if n in DEFAULT_HELD else ""
-            c.fail(kpk, f"is {_kind(value)}; allowed: a number in {_unit_word(n)}{also} "
-                   "(only psi_deg may be relative, like '+90')")
-        v = c.number(value, kpk, unit=_unit_word(n))
-        v_si = float(from_user_units(n, v))
-        lo_env, hi_env = lim.envelope.get(n, (-np.inf, np.inf))
-        lo, hi = max(lo_env, x_lo[STATE_INDEX[n]]), min(hi_env, x_hi[STATE_INDEX[n]])
-        if not lo - 1e-12 <= v_si <= hi + 1e-12:
-            lo_u, hi_u = float(to_user_units(n, lo)), float(to_user_units(n, hi))
-            c.fail(kpk, f"{_fmt(v)} is outside the envelope and bounds in force; allowed: "
-                   f"{_fmt(lo_u)} to {_fmt(hi_u)} {_unit_word(n)} (the {lim.aircraft}'s)")
-        setpoints[n] = v_si
-    implied = tuple(n for n in DEFAULT_HELD if n not in setpoints and n not in released)
-    for n in implied:
-        setpoints[n] = DEFAULT_HELD[n]
-    held = set(setpoints) | ({"psi"} if psi_rel is not None else set())
-
-    # Q weights: for set points only; a set point without one gets the default
-    q_raw = {}
-    if "q" in raw:
-        q_raw = c.mapping(raw["q"], f"{kp}.q", (), tuple(STATE_KEY_OF[n]
-                                                         for n in STATE_NAMES if n in held))
-    q = {}
-    for key, value in q_raw.items():
-        q[STATE_KEYS[key]] = c.number(value, f"{kp}.q.{key}", lo=0.0)
-    for n in STATE_NAMES:
-        if n in held and n not in q:
-            q[n] = DEFAULT_Q[n]
-    if route is None and not any(w > 0 for w in q.values()):
-        c.fail(f"{kp}.q", "every weight is 0; allowed: at least one positive Q weight")
-
-    # R weights: one number for all inputs, or one per input (default: the controller's)
-    r = None
-    if raw.get("r") is not None:
-        r = np.array(settings.r_default, dtype=float)
-        rv = raw["r"]
-        if isinstance(rv, dict):
-            c.mapping(rv, f"{kp}.r", tuple(INPUT_KEYS), ())
-            for key, value in rv.items():
-                r[INPUT_NAMES.index(INPUT_KEYS[key])] = c.number(value, f"{kp}.r.{key}",
-                                                                 lo=0.0, lo_open=True)
-        else:
-            if isinstance(rv, bool) or not isinstance(rv, (int, float)):
-                c.fail(f"{kp}.r", f"is {_kind(rv)}; allowed: a number > 0 for all inputs, "
-                       f"or a mapping with keys {_names(INPUT_KEYS)}")
-            r[:] = c.number(rv, f"{kp}.r", lo=0.0, lo_open=True)
-
-    typical = {}
-    if raw.get("typical") is not None:
-        t_raw = c.mapping(raw["typical"], f"{kp}.typical", (), tuple(STATE_KEYS))
-        for key, value in t_raw.items():
-            n = STATE_KEYS[key]
-            typical[n] = float(from_user_units(
-                n, c.number(value, f"{kp}.typical.{key}", lo=0.0, unit=_unit_word(n),
-                            lo_open=True)))
-
-    end = (_parse_end(c, raw["end"], f"{kp}.end", held, route) if "end" in raw
-           else EndCondition())
-    return Leg(name=name, setpoints=setpoints, psi_relative_rad=psi_rel, q=q, r=r,
-               typical=typical, u_bounds=u_b, udot_bounds=udot_b, x_bounds=x_b, end=end,
-               implied=implied, released=tuple(released), route=route)
-
-
-def _parse_heading(c: _Checker, value, kp):
-    """Return (absolute_rad, None) or (None, relative_rad) for a heading set point."""
-    allowed = ("allowed: an absolute heading 0 to 360 deg, or a relative one "
-               "'+D' / '-D' with D up to 180 deg")
-    if isinstance(value, str):
-        m = _RELATIVE_HEADING.match(value)
-        if not m:
-            c.fail(kp, f"{_show(value)} is not a heading; {allowed}")
-        rel = float(m.group(2)) * (1.0 if m.group(1) == "+" else -1.0)
-    elif isinstance(value, SignedNumber):
-        rel = float(value)
-    elif isinstance(value, bool) or not isinstance(value, (int, float)):
-        c.fail(kp, f"is {_kind(value)}; {allowed}")
-    else:
-        v = float(value)
-        if not 0.0 <= v <= 360.0:
-            c.fail(kp, f"{_fmt(v)} is out of range; {allowed}")
-        return float(wrap_2pi(math.radians(v))), None
-    if not math.isfinite(rel) or abs(rel) > 180.0:
-        c.fail(kp, f"{_fmt(rel):s} deg relative is out of range; {allowed}")
-    return None, math.radians(rel)
-
-
-def _parse_end(c: _Checker, raw, kp, held, route=None) -> EndCondition:
-    if route is not None and isinstance(raw, dict) and "turns" in raw \
-            and not isinstance(route, routefile.Loiter):
-        c.fail(f"{kp}.turns", "only a loiter leg counts turns; allowed on a goto leg: "
-               "duration_s, settled, max_s")
-    c.mapping(raw, kp, (), routefile.end_keys(route))
-    if route is None and "duration_s" not in raw and "settled" not in raw:
-        c.fail(kp, "has neither duration_s nor settled; allowed: duration_s, and/or "
-               "settled with max_s")
-    end = EndCondition()
-    if route is not None:
-        end.turns = routefile.parse_turns(c, raw, kp, route)
-    if "duration_s" in raw:
-        end.duration_s = c.number(raw["duration_s"], f"{kp}.duration_s", 0.0, 3600.0, "s",
-                                  lo_open=True)
-    if "settled" in raw:
-        s = c.mapping(raw["settled"], f"{kp}.settled", ("tolerances", "for_s"), ())
-        tol_raw = c.mapping(s["tolerances"], f"{kp}.settled.tolerances", (),
-                            tuple(STATE_KEY_OF[n] for n in STATE_NAMES if n in held))
-        if not tol_raw:
-            c.fail(f"{kp}.settled.tolerances", "is empty; allowed: tolerances for states "
-                   "this leg has set points for")
-        tol = {}
-        for key, value in tol_raw.items():
-            n = STATE_KEYS[key]
-            tol[n] = float(from_user_units(n, c.number(
-                value, f"{kp}.settled.tolerances.{key}", lo=0.0, unit=_unit_word(n),
-                lo_open=True)))
-        for_s = c.number(s["for_s"], f"{kp}.settled.for_s", 0.0, 3600.0, "s")
-        end.settled = SettledCondition(tolerances=tol, for_s=for_s)
-        if end.duration_s is None:
-            if "max_s" not in raw and route is None:
-                c.fail(f"{kp}.max_s", "missing; a leg that ends when settled needs max_s, "
-                       "the longest it may last")
-        elif "max_s" in raw:
-            c.fail(f"{kp}.max_s", "with duration_s the leg lasts exactly duration_s; "
-                   "allowed: max_s only when the leg ends on settled")
-        if end.duration_s is None and "max_s" in raw:
-            end.max_s = c.number(raw["max_s"], f"{kp}.max_s", 0.0, 3600.0, "s", lo_open=True)
-            if end.max_s < for_s:
-                c.fail(f"{kp}.max_s", f"{_fmt(end.max_s)} s is shorter than settled.for_s "
-                       f"{_fmt(for_s)} s; allowed: max_s >= for_s")
-    elif "max_s" in raw and route is None:
-        c.fail(f"{kp}.max_s", "without settled it has no meaning; allowed: max_s only "
-               "together with settled")
-    elif "max_s" in raw:
-        if end.duration_s is not None:
-            c.fail(f"{kp}.max_s", "with duration_s the leg lasts at most duration_s; "
-                   "allowed: one of duration_s and max_s")
-        end.max_s = c.number(raw["max_s"], f"{kp}.max_s", 0.0, 3600.0, "s", lo_open=True)
-    return end
-
-
