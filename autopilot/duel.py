@@ -135,6 +135,53 @@ def _max(values):
     return max(vals) if vals else None
 
 
+def _leg_settling(legs: list) -> tuple[list, dict, int, int]:
+    """Per leg: name, how it ended, whether and when it settled, the overshoot of each
+    stepped state; the largest overshoot per state over the legs; how many legs
+    settled and how many have a settled condition."""
+    per_leg, overs = [], {}
+    n_settled = n_with = 0
+    for leg in legs:
+        stepped = {k: v["overshoot"] for k, v in leg.get("states", {}).items()
+                   if v.get("overshoot") is not None}
+        for k, v in stepped.items():
+            overs[k] = max(overs.get(k, 0.0), v)
+        if leg.get("settled") is not None:
+            n_with += 1
+            n_settled += bool(leg["settled"])
+        per_leg.append({"name": leg["name"], "ended_by": leg.get("ended_by"),
+                        "settled": leg.get("settled"),
+                        "settled_at_s": leg.get("settled_at_s"), "overshoot": stepped})
+    return per_leg, overs, n_settled, n_with
+
+
+def _leg_totals(legs: list) -> tuple[dict, dict]:
+    """The control effort (sum |du|) and the bound violations, per input or bound,
+    summed over the legs."""
+    effort: dict[str, float] = {}
+    viol: dict[str, int] = {}
+    for leg in legs:
+        for k, v in leg.get("control_effort", {}).items():
+            effort[k] = effort.get(k, 0.0) + v
+        for k, v in leg.get("bound_violations", {}).items():
+            viol[k] = viol.get(k, 0) + int(v)
+    return effort, viol
+
+
+def _throttle_per_leg(legs: list, data: dict) -> dict:
+    """Leg name -> the throttle at the leg's first logged row (legs never flown are left
+    out)."""
+    import numpy as np
+
+    thtl_per_leg = {}
+    if data.get("t_s") is not None and data["t_s"].size:
+        for leg in legs:
+            sel = data["leg"] == leg["index"]
+            if np.any(sel):
+                thtl_per_leg[leg["name"]] = float(data["thtl"][sel][0])
+    return thtl_per_leg
+
+
 def duel_row(summary: dict, data: dict, dt_s: float) -> dict:
     """One controller's row of the duel table.
 
@@ -164,38 +211,15 @@ def duel_row(summary: dict, data: dict, dt_s: float) -> dict:
     legs = summary.get("legs", [])
     completed = bool(summary.get("complete"))
     why = summary.get("reason", "") or ""
-    per_leg, overs = [], {}
-    n_settled = n_with = 0
-    for leg in legs:
-        stepped = {k: v["overshoot"] for k, v in leg.get("states", {}).items()
-                   if v.get("overshoot") is not None}
-        for k, v in stepped.items():
-            overs[k] = max(overs.get(k, 0.0), v)
-        if leg.get("settled") is not None:
-            n_with += 1
-            n_settled += bool(leg["settled"])
-        per_leg.append({"name": leg["name"], "ended_by": leg.get("ended_by"),
-                        "settled": leg.get("settled"),
-                        "settled_at_s": leg.get("settled_at_s"), "overshoot": stepped})
+    per_leg, overs, n_settled, n_with = _leg_settling(legs)
     if completed and n_settled < n_with:
         why = "not settled: " + ", ".join(p["name"] for p in per_leg if p["settled"] is False)
     all_settled = n_with > 0 and n_settled == n_with
     settle = (sum(p["settled_at_s"] for p in per_leg if p["settled_at_s"] is not None)
               if all_settled else None)
-    effort: dict[str, float] = {}
-    viol: dict[str, int] = {}
-    for leg in legs:
-        for k, v in leg.get("control_effort", {}).items():
-            effort[k] = effort.get(k, 0.0) + v
-        for k, v in leg.get("bound_violations", {}).items():
-            viol[k] = viol.get(k, 0) + int(v)
+    effort, viol = _leg_totals(legs)
     beta = data.get("beta_deg")
-    thtl_per_leg = {}
-    if data.get("t_s") is not None and data["t_s"].size:
-        for leg in legs:
-            sel = data["leg"] == leg["index"]
-            if np.any(sel):
-                thtl_per_leg[leg["name"]] = float(data["thtl"][sel][0])
+    thtl_per_leg = _throttle_per_leg(legs, data)
     ms = data.get("mpc_ms")
     return {
         "completed": completed,
