@@ -289,10 +289,29 @@ class MPCSettings:
         self.validate()
 
     def validate(self) -> None:
-        """Raise AutopilotError naming the first setting that is out of range."""
-        def bad(name, allowed):
-            raise AutopilotError(f"controller setting '{name}' = {getattr(self, name)!r}: "
-                                 f"allowed {allowed}")
+        """Raise AutopilotError naming the first setting that is out of range.
+
+        The settings are checked in groups, in this order (the first bad one is named):
+        the horizon and the solvers, the model and the guards, the terminal and route
+        costs, then the forms and the bounds.  Flags are made ``bool`` and counts ``int``
+        on the way.
+        """
+        self._validate_horizon_and_solvers()
+        self._validate_model_and_guards()
+        self._validate_terminal_and_route()
+        self._validate_forms_and_bounds()
+        self.hp, self.hc, self.max_iter, self.substeps = (
+            int(self.hp), int(self.hc), int(self.max_iter), int(self.substeps))
+
+    def _bad(self, name: str, allowed: str):
+        """Raise the one-line error for setting ``name``."""
+        raise AutopilotError(f"controller setting '{name}' = {getattr(self, name)!r}: "
+                             f"allowed {allowed}")
+
+    def _validate_horizon_and_solvers(self) -> None:
+        """dT, the horizons, the SQP iterations and tolerance, OSQP's settings, the
+        line search and the time budget."""
+        bad = self._bad
         if not (self.dt_s > 0):
             bad("dt_s", "a positive number of seconds")
         if int(self.hp) != self.hp or self.hp < 1:
@@ -320,6 +339,12 @@ class MPCSettings:
         self.line_search = bool(self.line_search)
         if not (self.time_budget_ms >= 0):
             bad("time_budget_ms", "a number of ms >= 0 (0: no budget)")
+
+    def _validate_model_and_guards(self) -> None:
+        """The engine lag, the speed and bank guards, the default R, the air-data
+        filter, sensor checks, offset-free tracking, the throttle floor and the state
+        screen."""
+        bad = self._bad
         if not (self.engine_lag_s >= 0):
             bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
         if not (0 <= self.speed_guard_mps <= 20):
@@ -337,6 +362,10 @@ class MPCSettings:
         self.throttle_floor = bool(self.throttle_floor)
         if not (self.state_screen_margin >= 0):
             bad("state_screen_margin", "a number >= 0")
+
+    def _validate_terminal_and_route(self) -> None:
+        """The terminal cost, the route legs' cost and approach, the wind filter."""
+        bad = self._bad
         if not (1.0 <= self.terminal_weight <= 1e4):
             bad("terminal_weight", "a factor from 1 (the paper's cost) to 1e4")
         if (int(self.terminal_stages) != self.terminal_stages
@@ -354,6 +383,11 @@ class MPCSettings:
             bad("route_approach_m", "a distance from 1 to 1e5 m")
         if not (0.5 <= self.wind_filter_s <= 3600):
             bad("wind_filter_s", "a time constant from 0.5 to 3600 s")
+
+    def _validate_forms_and_bounds(self) -> None:
+        """The RK4 substeps, the initial plan, the QP form, the input, rate and state
+        bounds and the typical deviations."""
+        bad = self._bad
         if int(self.substeps) != self.substeps or self.substeps < 1:
             bad("substeps", "an integer >= 1")
         if self.initial_plan not in ("shift", "hold"):
@@ -368,8 +402,6 @@ class MPCSettings:
             bad("x_min", "x_min <= x_max for every state")
         if np.any(~(self.x_typ > 0)):
             bad("x_typ", "positive typical deviations")
-        self.hp, self.hc, self.max_iter, self.substeps = (
-            int(self.hp), int(self.hc), int(self.max_iter), int(self.substeps))
 
     @classmethod
     def paper(cls, lim=None, **overrides) -> "MPCSettings":
