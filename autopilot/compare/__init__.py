@@ -2,8 +2,10 @@
 (issues 6 and 21).
 
 The work is in :mod:`autopilot.compare.core` (the five parts and the summary, with
-parts 1, 2 and 4 in :mod:`~autopilot.compare.derivatives`,
-:mod:`~autopilot.compare.prediction` and :mod:`~autopilot.compare.modes`), the table
+the aircraft's scenario and part 0 in :mod:`~autopilot.compare.scenario`, and parts
+1, 2, 3 and 4 in :mod:`~autopilot.compare.derivatives`,
+:mod:`~autopilot.compare.prediction`, :mod:`~autopilot.compare.responses` and
+:mod:`~autopilot.compare.modes`), the table
 in :mod:`~autopilot.compare.table`, the plots in :mod:`~autopilot.compare.plots` and
 the names they share in :mod:`~autopilot.compare.names`; imports flow core ->
 table/plots -> names.  This package module holds only the command-line hooks, so

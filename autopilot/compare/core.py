@@ -31,7 +31,6 @@ How the plant is put into a state, and what that leaves unmatched, is in
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from pathlib import Path
 
@@ -74,16 +73,14 @@ from autopilot.compare.prediction import (  # noqa: F401 - part 2, as core's nam
     state_error_user,
     x_typ_user,
 )
+from autopilot.compare.responses import response_plan, responses  # noqa: F401 - part 3
+from autopilot.compare.scenario import Scenario, trim_comparison  # noqa: F401 - part 0
 from autopilot.compare.table import format_table  # noqa: F401 - as core's
-from autopilot.errors import AutopilotError, PlantHealthError
+from autopilot.errors import AutopilotError
 from autopilot.flightlog import INPUT_COLUMNS, read_run_log, write_json_atomic
 from autopilot.model import AircraftModel, ModelOptions
 from autopilot.mpc.settings import MPCSettings
-from autopilot.states import (
-    NX,
-    STATE_NAMES,
-    from_user_units,
-)
+from autopilot.states import STATE_NAMES, from_user_units
 
 PLANT_INIT_NOTE = (
     "The plant is put into each state by JSBSimPlant.set_state: JSBSim's initial "
@@ -194,165 +191,6 @@ def fly_default_log(out_dir, mission_path=None, scenario=None) -> Path:
                                 f"<the {sc.name} standard tour>")
     fly(mission, out_dir, plots=False, progress=None)
     return Path(out_dir)
-
-
-@dataclasses.dataclass
-class Scenario:
-    """The aircraft a comparison is made on, and where: its cruise point and envelope.
-
-    Attributes
-    ----------
-    aircraft : str
-        A wheel model name or an aircraft folder.
-    configuration : dict or None
-    limits : autopilot.limits.AircraftLimits
-    name : str
-        The aircraft's name.
-    """
-
-    aircraft: str
-    configuration: dict | None
-    limits: object
-    name: str
-
-    @classmethod
-    def of(cls, aircraft="c172p", configuration: dict | None = None) -> Scenario:
-        """The scenario of an aircraft (its limits derived or read from the cache)."""
-        from autopilot.model.envelope import limits_for
-
-        lim = limits_for(aircraft, configuration)
-        return cls(str(aircraft), configuration or None, lim, lim.aircraft)
-
-    @property
-    def trim_h_m(self) -> float:
-        """The cruise altitude: every trim of parts 0, 3 and 4."""
-        return float(self.limits.cruise[0])
-
-    @property
-    def cruise_vt_mps(self) -> float:
-        """The cruise speed: parts 0 and 3."""
-        return float(self.limits.cruise[1])
-
-    @property
-    def mode_trims_mps(self) -> tuple:
-        """Part 4's speeds: MODE_TRIM_FRACTIONS of the cruise speed, rounded to
-        MODE_TRIM_ROUND_MPS, kept within the envelope's speeds (35, 45, 55 m/s on the
-        c172p)."""
-        lo, hi = self.limits.envelope["vt"]
-        out = []
-        for f in MODE_TRIM_FRACTIONS:
-            v = MODE_TRIM_ROUND_MPS * round(f * self.cruise_vt_mps / MODE_TRIM_ROUND_MPS)
-            v = float(min(max(v, MODE_TRIM_ROUND_MPS * math.ceil(lo / MODE_TRIM_ROUND_MPS)),
-                          hi))
-            if v not in out:
-                out.append(v)
-        return tuple(out)
-
-    def settings(self) -> MPCSettings:
-        """The controller's default settings for the aircraft (horizon, substeps,
-        engine lag, typical deviations)."""
-        return MPCSettings.for_aircraft(self.limits)
-
-    def model(self, **options) -> AircraftModel:
-        """The aircraft's model, with ``ModelOptions`` fields overridden."""
-        from autopilot.model import model_for
-
-        if not options:
-            return model_for(self.aircraft, self.configuration)
-        return AircraftModel(self.aircraft, configuration=self.configuration, **options)
-
-    def plant(self, run_dir):
-        """A JSBSim plant of the aircraft in its configuration."""
-        from autopilot.plant import JSBSimPlant
-
-        return JSBSimPlant(aircraft=self.aircraft, run_dir=run_dir,
-                           configuration=self.configuration)
-
-
-def trim_comparison(model, plant, h_m: float, vt_mps: float) -> dict:
-    """Part 0: the model's level trim against JSBSim's at (h, vt), with issue 21's guards.
-
-    Returns
-    -------
-    dict
-        ``model`` and ``jsbsim``: {thtl, de_deg, da_deg, dr_deg, alpha_deg}; ``diff``
-        (model minus JSBSim); ``guards``: {name: {value, limit, ok}} for
-        :data:`TRIM_LIMITS`; ``ok``; ``h_m``, ``vt_mps``.
-    """
-    x, u = model.trim(vt_mps=vt_mps, h_m=h_m)
-    xp = plant.reset(h_m=h_m, vt_mps=vt_mps)
-    up = plant.trim_controls()
-
-    def row(xx, uu):
-        return {"thtl": float(uu[0]), "de_deg": float(uu[1]), "da_deg": float(uu[2]),
-                "dr_deg": float(uu[3]), "alpha_deg": math.degrees(float(xx[1]))}
-    ours, theirs = row(x, u), row(xp, up)
-    diff = {k: ours[k] - theirs[k] for k in ours}
-    guards = {k: {"value": abs(diff[k]), "limit": lim_, "ok": bool(abs(diff[k]) <= lim_)}
-              for k, lim_ in TRIM_LIMITS.items()}
-    return {"h_m": h_m, "vt_mps": vt_mps, "model": ours, "jsbsim": theirs, "diff": diff,
-            "guards": guards, "ok": all(g["ok"] for g in guards.values())}
-
-
-# ---------------------------------------------------------------------------------
-# part 3: steps and doublets
-# ---------------------------------------------------------------------------------
-
-def response_plan(kind: str, amplitude: float, half_s: float, n: int, dt_s: float):
-    """Input deviation per interval: a step at ``RESPONSE_START_S`` or a doublet there."""
-    t = np.arange(n) * dt_s
-    on = t >= RESPONSE_START_S - 1e-9
-    if kind == "step":
-        return np.where(on, amplitude, 0.0)
-    first = on & (t < RESPONSE_START_S + half_s - 1e-9)
-    second = (t >= RESPONSE_START_S + half_s - 1e-9) & (t < RESPONSE_START_S + 2 * half_s
-                                                          - 1e-9)
-    return np.where(first, amplitude, 0.0) - np.where(second, amplitude, 0.0)
-
-
-def responses(model, plant, h_m: float = 1000.0, vt_mps: float = 45.0) -> dict:
-    """Steps and doublets of each input from each side's own trim at (h, vt) (the
-    scenario's cruise point; the c172p's by default).
-
-    Returns
-    -------
-    dict
-        {input: {"step"/"doublet": {amplitude, t_s, model, plant (state deviations from
-        trim in user units, {state key: list}), rms_diff}}}.
-    """
-    n = int(round(RESPONSE_DURATION_S / RESPONSE_DT_S))
-    xm0, um0 = model.trim(vt_mps=vt_mps, h_m=h_m)
-    out = {}
-    for name, amp, half_s in RESPONSE_INPUTS:
-        j = ("thtl", "de", "da", "dr").index(name)
-        out[name] = {}
-        for kind in ("step", "doublet"):
-            du = response_plan(kind, amp, half_s, n, RESPONSE_DT_S)
-            Um = np.tile(um0, (n, 1))
-            Um[:, j] += du
-            Xm = rollout(model, xm0, Um, RESPONSE_DT_S, 2)
-            xp0 = plant.reset(h_m=h_m, vt_mps=vt_mps)
-            up0 = plant.trim_controls()
-            Xp = np.full((n + 1, NX), np.nan)
-            Xp[0] = xp0
-            try:
-                for k in range(n):
-                    u = up0.copy()
-                    u[j] += du[k]
-                    Xp[k + 1] = plant.advance(RESPONSE_DT_S, u)
-            except PlantHealthError:
-                pass
-            dm = state_error_user(Xm, xm0[None, :])
-            dp = state_error_user(Xp, xp0[None, :])
-            diff = dm - dp
-            out[name][kind] = {
-                "amplitude": amp, "unit": "throttle" if name == "thtl" else "deg",
-                "t_s": (np.arange(n + 1) * RESPONSE_DT_S).tolist(),
-                "model": {k: dm[:, s].tolist() for s, k in enumerate(STATE_KEYS)},
-                "plant": {k: dp[:, s].tolist() for s, k in enumerate(STATE_KEYS)},
-                "rms_diff": {k: float(np.sqrt(np.nanmean(diff[:, s] ** 2)))
-                             for s, k in enumerate(STATE_KEYS)}}
-    return out
 
 
 # ---------------------------------------------------------------------------------
@@ -534,6 +372,59 @@ def _guards(der: dict, modes_out: list) -> tuple[dict, bool]:
     return guards, bool(ok and all(guards["modes"].values()))
 
 
+def _fly_log(sc: Scenario, out_dir: Path, fly_mission, timings: dict, say) -> dict:
+    """Fly the log the parts replay (the standard tour or ``fly_mission``) into
+    ``out_dir/flight`` and read it; its wall time in ``timings``."""
+    say(f"compare: flying {fly_mission or f'the {sc.name} standard tour'} for the "
+        "log ...")
+    t0 = time.perf_counter()
+    log = load_log(fly_default_log(out_dir / "flight", fly_mission, sc))
+    timings["fly_s"] = time.perf_counter() - t0
+    say(f"compare: flight: done in {timings['fly_s']:.1f} s")
+    return log
+
+
+def _trimmed_parts(b: _Bench, out_dir: Path, timings: dict) -> tuple:
+    """Parts 0, 4 and 3, which trim a plant of their own: the trim comparison, the
+    modes (and JSBSim's, for part 5) and the responses."""
+    sc = b.scenario
+    # parts 4 and 3 trim a plant of their own, one that has never been through
+    # set_state (JSBSimPlant.reset once kept the sideslip set_state wrote, and
+    # FGLinearization then did not return; reset now clears it, tests/test_plant.py)
+    trim_plant = sc.plant(out_dir / ".jsbsim-trim")
+    freeze_fuel(trim_plant)
+    trim = _timed(b, timings, "trim_s", "part 0 trim: model and JSBSim at "
+                  f"{sc.trim_h_m:g} m, {sc.cruise_vt_mps:g} m/s",
+                  lambda: trim_comparison(b.full, trim_plant, sc.trim_h_m,
+                                          sc.cruise_vt_mps))
+    modes_out, jsb = _timed(b, timings, "modes_s", "part 4/5 modes: FGLinearization at "
+                            f"{', '.join(f'{v:g}' for v in sc.mode_trims_mps)} m/s",
+                            lambda: _part_modes(b, trim_plant))
+    resp = _timed(b, timings, "responses_s", "part 3/5 responses: steps and doublets",
+                  lambda: responses(b.full, trim_plant, sc.trim_h_m, sc.cruise_vt_mps))
+    return trim, modes_out, jsb, resp
+
+
+def _summary(b: _Bench, flown: bool, timings: dict, *, trim: dict, derivatives: dict,
+             prediction: dict, responses: dict, modes: list, simplifications: dict) -> dict:
+    """summary.json's content (without the plots and the wall time): the scenario,
+    the log, every part's result and the guards."""
+    sc, log = b.scenario, b.log
+    guards, guards_ok = _guards(derivatives, modes)
+    guards["trim"] = trim["guards"]
+    guards_ok = bool(guards_ok and trim["ok"])
+    return {
+        "aircraft": sc.name, "configuration": sc.configuration or {},
+        "cruise": {"h_m": sc.trim_h_m, "vt_mps": sc.cruise_vt_mps}, "trim": trim,
+        "log": {"dir": log["dir"], "flown_by_compare": flown, "rows": int(len(log["t_s"])),
+                "dt_s": log["dt_s"]},
+        "plant_initialization": PLANT_INIT_NOTE,
+        "derivatives": derivatives, "prediction": prediction, "responses": responses,
+        "modes": modes, "simplifications": simplifications, "guards": guards,
+        "guards_ok": guards_ok, "timings_s": timings,
+    }
+
+
 def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
                 max_log_states: int | None = 400, max_starts: int | None = 300,
                 plots: bool = True, fly_mission=None, progress=None,
@@ -586,12 +477,7 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     timings = {}
     flown = log is None
     if flown:
-        say(f"compare: flying {fly_mission or f'the {sc.name} standard tour'} for the "
-            "log ...")
-        t0 = time.perf_counter()
-        log = load_log(fly_default_log(out_dir / "flight", fly_mission, sc))
-        timings["fly_s"] = time.perf_counter() - t0
-        say(f"compare: flight: done in {timings['fly_s']:.1f} s")
+        log = _fly_log(sc, out_dir, fly_mission, timings, say)
     b = _bench(sc, out_dir, log, max_starts, say)
     der, samples = _timed(b, timings, "derivatives_s", "part 1/5 derivatives: "
                           f"{n_envelope} envelope and up to {max_log_states} log states "
@@ -600,20 +486,7 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     pred, Xp = _timed(b, timings, "prediction_s", "part 2/5 prediction: "
                       f"{b.starts.size} starts over {b.n_steps} steps",
                       lambda: _part_prediction(b))
-    # parts 4 and 3 trim a plant of their own, one that has never been through
-    # set_state (JSBSimPlant.reset once kept the sideslip set_state wrote, and
-    # FGLinearization then did not return; reset now clears it, tests/test_plant.py)
-    trim_plant = sc.plant(out_dir / ".jsbsim-trim")
-    freeze_fuel(trim_plant)
-    trim = _timed(b, timings, "trim_s", "part 0 trim: model and JSBSim at "
-                  f"{sc.trim_h_m:g} m, {sc.cruise_vt_mps:g} m/s",
-                  lambda: trim_comparison(b.full, trim_plant, sc.trim_h_m,
-                                          sc.cruise_vt_mps))
-    modes_out, jsb = _timed(b, timings, "modes_s", "part 4/5 modes: FGLinearization at "
-                            f"{', '.join(f'{v:g}' for v in sc.mode_trims_mps)} m/s",
-                            lambda: _part_modes(b, trim_plant))
-    resp = _timed(b, timings, "responses_s", "part 3/5 responses: steps and doublets",
-                  lambda: responses(b.full, trim_plant, sc.trim_h_m, sc.cruise_vt_mps))
+    trim, modes_out, jsb, resp = _trimmed_parts(b, out_dir, timings)
     base = {"derivatives": derivative_guard(der["envelope"])["score"],
             "derivatives_log": derivative_guard(der["log"])["score"],
             "prediction": pred["score"],
@@ -621,19 +494,8 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     simp = _timed(b, timings, "simplifications_s", "part 5/5 simplifications: "
                   f"{len(switchable_options())} effects off, parts 1, 2 and 4 again",
                   lambda: _part_simplifications(b, base, samples, Xp, jsb))
-    guards, guards_ok = _guards(der, modes_out)
-    guards["trim"] = trim["guards"]
-    guards_ok = bool(guards_ok and trim["ok"])
-    summary = {
-        "aircraft": sc.name, "configuration": sc.configuration or {},
-        "cruise": {"h_m": sc.trim_h_m, "vt_mps": sc.cruise_vt_mps}, "trim": trim,
-        "log": {"dir": log["dir"], "flown_by_compare": flown, "rows": int(len(log["t_s"])),
-                "dt_s": log["dt_s"]},
-        "plant_initialization": PLANT_INIT_NOTE,
-        "derivatives": der, "prediction": pred, "responses": resp, "modes": modes_out,
-        "simplifications": simp, "guards": guards, "guards_ok": guards_ok,
-        "timings_s": timings,
-    }
+    summary = _summary(b, flown, timings, trim=trim, derivatives=der, prediction=pred,
+                       responses=resp, modes=modes_out, simplifications=simp)
     if plots:
         summary["plots"] = [p.name for p in plot_all(summary, out_dir / "plots")]
     summary["wall_s"] = time.perf_counter() - t_wall0
