@@ -4,7 +4,8 @@ updated in place, warm-started, polished and certified; lazy state-bound rows.
 Split from ``qp.py`` (issue 23: the file had grown past 800 lines); the arithmetic is
 unchanged.  ``_OSQPForm`` is the base of both QP forms (``qp._QPForm``) and of the
 condensed form's row sets; ``_is_kkt_point`` certifies a polished answer;
-``_ScreenedStateRows`` hands OSQP only the state-bound rows near their bound.
+``_ScreenedStateRows`` hands OSQP only the state-bound rows near their bound;
+``_Pattern`` is a matrix of fixed sparsity whose values are updated in place.
 """
 
 import signal
@@ -128,38 +129,12 @@ class _OSQPForm:
         iters = 0
         usable = ("solved", "solved inaccurate")
         try:
-            Ax = self.A.data(Avals)   # CSC order: for OSQP and for the polish's check
-            if self._A_now is None:
-                self._A_now = sp.csc_matrix((Ax, self.A.indices, self.A.indptr),
-                                            shape=self.A.shape)
-            else:
-                self._A_now.data = Ax
-            if self.solver is None:
-                solver = osqp.OSQP()
-                solver.setup(self.P.csc(Pvals), q, self.A.csc(Avals), l, u, **self.settings)
-                self.solver = solver  # only once set up: a failed setup is retried next time
-            else:
-                self.solver.update(Px=self.P.data(Pvals), Ax=Ax, q=q, l=l, u=u)
-                # Every QP starts from the configured rho: OSQP keeps the rho it
-                # adapted to in the last solve (a refinement can leave it far off),
-                # and a stale rho cost the descent at idle up to 2000 more iterations.
-                # Resetting it refactors the KKT matrix (66 us of a 0.5 ms QP), so it
-                # is done only when some solve since the last reset moved it.
-                if self._rho_moved or self._fresh:
-                    self.solver.update_settings(rho=self.settings.get("rho", OSQP_DEFAULT_RHO))
-                    self._rho_moved = False
-            if self._fresh:  # as at set-up: zero duals
-                self._fresh = False
-                self.y = np.zeros(len(l))
+            self._load(Pvals, q, Avals, l, u)
             self.solver.warm_start(x=x_warm, y=self.y)
             res = self._run()
             iters = int(res.info.iter)
             polishing = bool(self.settings.get("polishing"))
-
-            def polished(res):
-                return (int(res.info.status_polish) == 1 and res.x is not None
-                        and _is_kkt_point(self._A_now @ res.x, res.y, l, u))
-            if polishing and not polished(res):
+            if polishing and not self._polished(res, l, u):
                 exact = (self._polish_densely(Pvals, q, Avals, l, u, res)
                          if self.dense_polish and res.x is not None else None)
                 if exact is not None:
@@ -178,7 +153,7 @@ class _OSQPForm:
                         self.solver.update_settings(eps_abs=eps, eps_rel=eps)
                         res = self._run()
                         iters += int(res.info.iter)
-                        if polished(res):
+                        if self._polished(res, l, u):
                             break
                 finally:
                     self.solver.update_settings(eps_abs=self.settings["eps_abs"],
@@ -191,6 +166,43 @@ class _OSQPForm:
             self.y = None
             self._rho_moved = True
             return None, f"error: {type(exc).__name__}: {exc}", iters
+        return self._answer(res, iters, usable)
+
+    def _load(self, Pvals, q, Avals, l, u):
+        """Hand this QP's values to OSQP: set it up at the first solve, else update it
+        in place (and reset rho, and the duals after ``forget``)."""
+        Ax = self.A.data(Avals)   # CSC order: for OSQP and for the polish's check
+        if self._A_now is None:
+            self._A_now = sp.csc_matrix((Ax, self.A.indices, self.A.indptr),
+                                        shape=self.A.shape)
+        else:
+            self._A_now.data = Ax
+        if self.solver is None:
+            solver = osqp.OSQP()
+            solver.setup(self.P.csc(Pvals), q, self.A.csc(Avals), l, u, **self.settings)
+            self.solver = solver  # only once set up: a failed setup is retried next time
+        else:
+            self.solver.update(Px=self.P.data(Pvals), Ax=Ax, q=q, l=l, u=u)
+            # Every QP starts from the configured rho: OSQP keeps the rho it
+            # adapted to in the last solve (a refinement can leave it far off),
+            # and a stale rho cost the descent at idle up to 2000 more iterations.
+            # Resetting it refactors the KKT matrix (66 us of a 0.5 ms QP), so it
+            # is done only when some solve since the last reset moved it.
+            if self._rho_moved or self._fresh:
+                self.solver.update_settings(rho=self.settings.get("rho", OSQP_DEFAULT_RHO))
+                self._rho_moved = False
+        if self._fresh:  # as at set-up: zero duals
+            self._fresh = False
+            self.y = np.zeros(len(l))
+
+    def _polished(self, res, l, u) -> bool:
+        """Whether OSQP's polish succeeded and its answer is a certified optimum."""
+        return (int(res.info.status_polish) == 1 and res.x is not None
+                and _is_kkt_point(self._A_now @ res.x, res.y, l, u))
+
+    def _answer(self, res, iters, usable):
+        """(z, status, iters) of a finished solve; z None unless OSQP's status is usable
+        and its answer finite (the duals are kept for the next warm start)."""
         status = str(res.info.status)
         # "solved inaccurate": the iteration limit came first but the residuals meet
         # ten times the tolerance (1e-4 at the finest); a usable plan, reported as such.
@@ -199,6 +211,50 @@ class _OSQPForm:
             return None, status, iters
         self.y = res.y.copy()
         return res.x.copy(), status, iters
+
+
+class _Pattern:
+    """A sparse matrix with a fixed pattern given as blocks of (row, col) triplets.
+
+    Values are supplied per update as one concatenated vector in the order the
+    blocks were added; they are permuted into CSC order once per update.
+    """
+
+    def __init__(self, shape):
+        self.shape = shape
+        self._rows, self._cols = [], []
+
+    def add(self, rows, cols):
+        self._rows.append(np.asarray(rows, dtype=np.int64).ravel())
+        self._cols.append(np.asarray(cols, dtype=np.int64).ravel())
+
+    def add_dense(self, r0, c0, nr, nc):
+        """A dense nr x nc block at (r0, c0); its values come row-major."""
+        rr, cc = np.meshgrid(np.arange(nr), np.arange(nc), indexing="ij")
+        self.add(r0 + rr, c0 + cc)
+
+    def freeze(self):
+        rows = np.concatenate(self._rows) if self._rows else np.zeros(0, np.int64)
+        cols = np.concatenate(self._cols) if self._cols else np.zeros(0, np.int64)
+        self.rows, self.cols = rows, cols   # in the order the values come
+        self.order = np.lexsort((rows, cols))
+        self.indices = rows[self.order]
+        self.indptr = np.concatenate(([0], np.cumsum(np.bincount(cols, minlength=self.shape[1]))))
+        self.nnz = len(rows)
+        if len(np.unique(cols * self.shape[0] + rows)) != self.nnz:
+            raise ValueError("QP pattern has duplicate entries")
+
+    def data(self, values):
+        return np.asarray(values, dtype=float)[self.order]
+
+    def csc(self, values):
+        return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
+
+    def dense(self, values):
+        """The matrix as a dense array (values in the order added)."""
+        M = np.zeros(self.shape)
+        M[self.rows, self.cols] = values
+        return M
 
 
 def _is_kkt_point(Az, y, l, u, tol=1e-6):

@@ -29,176 +29,36 @@ with 40x margin and the duals within four decades.
   Banded, cost growing linearly in hp.
 
 Each form keeps the sparsity pattern of P and A fixed for its shape, so one OSQP
-instance is set up once and then updated in place (values only).
+instance is set up once and then updated in place (values only).  What a form is
+given and returns (``StageData``, ``QPResult``) and the pieces both build alike are
+in :mod:`autopilot.mpc.qp_data`; OSQP's life cycle and the fixed pattern are in
+:mod:`autopilot.mpc.osqp_form`.  Their names are importable from here as before.
 """
 
 import time
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from autopilot.mpc import kernels
 from autopilot.mpc.osqp_form import (  # noqa: F401 - OSQP_DEFAULT_RHO, _is_kkt_point and
     OSQP_DEFAULT_RHO,  # _solve_once are read from here by tests and users
     _is_kkt_point,
     _OSQPForm,
+    _Pattern,
     _ScreenedStateRows,
     _solve_once,
 )
-
-
-def control_horizon_map(hp, hc):
-    """T of eq. 37-40 as an index map: plan stage k uses free block min(k, hc-1)."""
-    return np.minimum(np.arange(hp), hc - 1)
-
-
-def rate_matrix(hc, m):
-    """E of SPEC sec. 3 over the control horizon: (hc*m, hc*m), I on, -I below the diagonal."""
-    nc = hc * m
-    return np.eye(nc) - np.eye(nc, k=-m)
-
-
-@dataclass
-class StageData:
-    """Everything a QP form needs from one linearization (SI / radians).
-
-    ``At, Bt``: (hp, n, n), (hp, n, m) discrete stage matrices.  ``X_ref``: (hp, n),
-    x^1..x^hp, the linear prediction under ``U_ref`` (hp, m).  ``qt``: (n,) eq. 41
-    weights (0 for unweighted states); ``rt``: (m,) eq. 32 weights.  ``ib``: indices
-    of bounded states.  ``w_stage``: (hp,) factors on ``qt`` per stage (a terminal
-    cost; ``MPCSettings.terminal_weight``), or None for the paper's equal stages.
-    ``C_out, e_out, w_out``: a route leg's path outputs (``autopilot.mpc.pathcost``):
-    (hp, no, n) Jacobians of the outputs of x^1..x^hp, (hp, no) their linearized
-    values at X_ref and (hp, no) their weights; the cost adds
-    sum_k sum_o w_out (e_out + C_out (x^k - X_ref^k))^2.  None: no outputs.
-    """
-
-    At: np.ndarray
-    Bt: np.ndarray
-    X_ref: np.ndarray
-    U_ref: np.ndarray
-    u0: np.ndarray
-    x_sp: np.ndarray
-    qt: np.ndarray
-    rt: np.ndarray
-    x_typ: np.ndarray
-    u_min: np.ndarray
-    u_max: np.ndarray
-    udot_min: np.ndarray
-    udot_max: np.ndarray
-    x_min: np.ndarray
-    x_max: np.ndarray
-    ib: np.ndarray
-    dt: float
-    w_stage: np.ndarray | None = None   # (hp,) factors on qt per stage; None: all 1
-    C_out: np.ndarray | None = None     # (hp, no, n) output Jacobians (a route leg's path)
-    e_out: np.ndarray | None = None     # (hp, no) outputs at X_ref
-    w_out: np.ndarray | None = None     # (hp, no) their weights
-
-
-@dataclass
-class QPResult:
-    """A solved QP: the new plan, its linear prediction, and bookkeeping."""
-
-    U: np.ndarray | None          # (hp, m) new plan, None when not solved
-    X_lin: np.ndarray | None      # (hp, n) linear prediction x^1..x^hp under U
-    cost: float
-    slack_max: float
-    status: str
-    iters: int
-    t_build_ms: float
-    t_solve_ms: float
-
-    @classmethod
-    def failed(cls, status, iters, t0, t1, t2):
-        """No usable solution: the status and the timings (perf_counter stamps)."""
-        return cls(None, None, float("nan"), 0.0, status, iters,
-                   (t1 - t0) * 1e3, (t2 - t1) * 1e3)
-
-
-class _Pattern:
-    """A sparse matrix with a fixed pattern given as blocks of (row, col) triplets.
-
-    Values are supplied per update as one concatenated vector in the order the
-    blocks were added; they are permuted into CSC order once per update.
-    """
-
-    def __init__(self, shape):
-        self.shape = shape
-        self._rows, self._cols = [], []
-
-    def add(self, rows, cols):
-        self._rows.append(np.asarray(rows, dtype=np.int64).ravel())
-        self._cols.append(np.asarray(cols, dtype=np.int64).ravel())
-
-    def add_dense(self, r0, c0, nr, nc):
-        """A dense nr x nc block at (r0, c0); its values come row-major."""
-        rr, cc = np.meshgrid(np.arange(nr), np.arange(nc), indexing="ij")
-        self.add(r0 + rr, c0 + cc)
-
-    def freeze(self):
-        rows = np.concatenate(self._rows) if self._rows else np.zeros(0, np.int64)
-        cols = np.concatenate(self._cols) if self._cols else np.zeros(0, np.int64)
-        self.rows, self.cols = rows, cols   # in the order the values come
-        self.order = np.lexsort((rows, cols))
-        self.indices = rows[self.order]
-        self.indptr = np.concatenate(([0], np.cumsum(np.bincount(cols, minlength=self.shape[1]))))
-        self.nnz = len(rows)
-        if len(np.unique(cols * self.shape[0] + rows)) != self.nnz:
-            raise ValueError("QP pattern has duplicate entries")
-
-    def data(self, values):
-        return np.asarray(values, dtype=float)[self.order]
-
-    def csc(self, values):
-        return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
-
-    def dense(self, values):
-        """The matrix as a dense array (values in the order added)."""
-        M = np.zeros(self.shape)
-        M[self.rows, self.cols] = values
-        return M
-
-
-
-def _tile(v, reps):
-    """np.tile for a 1-D v, without its Python-level overhead (4 us a call, here 1)."""
-    return (np.ones((reps, 1)) * v).ravel()
-
-
-def _stage_weights(d: StageData, w, hp):
-    """Per-state weights w stacked over the hp stages, times the stage factors."""
-    factors = np.ones(hp) if d.w_stage is None else np.asarray(d.w_stage, dtype=float)
-    return (factors[:, None] * w).ravel()
-
-
-def input_scale(u_min, u_max):
-    """Each input's bound range, the unit of its decision variable; 1 for a fixed input.
-
-    A leg may fix an input (u_min = u_max, e.g. throttle at idle for a glide): its
-    range is 0, and scaling by it would make 0/0 box rows and an all-zero column.
-    """
-    rng = np.asarray(u_max, dtype=float) - np.asarray(u_min, dtype=float)
-    return np.where(rng > 1e-9, rng, 1.0)
-
-
-def _input_rows(d: StageData, hc, S):
-    """Bounds of the box and rate rows (in delta), shared by both forms.
-
-    Rows the others imply are left out (their bound set to +-inf), which does not
-    change the feasible set: a box bound that the rate bounds cannot reach from u^0
-    by stage k (u^0 + (k+1) udot_max dT <= u_max, ties included), and the rate rows
-    of an input whose box is narrower than one rate step.  Keeping them made the QP
-    degenerate exactly where it is common: a throttle ramping from idle at its rate
-    limit reaches full throttle exactly at a stage (1.0 = 10 x 0.2 x 0.5), two active
-    rows then fix one input, and OSQP's polishing fails on the singular KKT system
-    (a descent at idle took up to 8000 OSQP iterations per QP; issue 16).
-    """
-    f64 = np.ascontiguousarray
-    return kernels.input_rows(f64(d.U_ref[:hc].reshape(-1)), f64(d.u0, dtype=float),
-                              f64(d.u_min, dtype=float), f64(d.u_max, dtype=float),
-                              f64(d.udot_min * d.dt), f64(d.udot_max * d.dt), f64(S))
+from autopilot.mpc.qp_data import (  # noqa: F401 - the data and shared pieces, as qp's
+    QPResult,
+    StageData,
+    _input_rows,
+    _stage_weights,
+    _tile,
+    control_horizon_map,
+    input_scale,
+    rate_matrix,
+)
 
 
 class _QPForm(_OSQPForm):
@@ -298,6 +158,34 @@ class _RowSet(_OSQPForm):
         self.last_step = -2
 
 
+@dataclass
+class _Condensed:
+    """One linearization condensed into delta (``CondensedQP._condense``)."""
+
+    S: np.ndarray           # (hc*m,) each variable's input scale
+    G: np.ndarray           # (hp, n, hc*m) the states' response to delta
+    Gq: np.ndarray          # its weighted states' rows, stacked over the stages
+    Gy: np.ndarray | None   # the path outputs' rows, or None
+    e0: np.ndarray          # the weighted states' errors at delta = 0
+    qt_stack: np.ndarray    # their weights
+    rt_stack: np.ndarray    # the rate weights over the control horizon
+    du0: np.ndarray         # the rate terms at delta = 0
+    Esc: np.ndarray         # E S: the rate terms per unit delta
+    Pvals: np.ndarray       # OSQP's P (values in the pattern's order)
+    q: np.ndarray           # OSQP's q
+    input_rows: tuple       # box_l, box_u, rate_l, rate_u
+
+    def cost(self, delta, d: StageData) -> float:
+        """The QP's cost at delta (without the slacks)."""
+        e = self.e0 + self.Gq @ delta
+        du = self.du0 + self.Esc @ delta
+        cost = float(e @ (self.qt_stack * e) + du @ (self.rt_stack * du))
+        if d.C_out is not None:
+            ey = d.e_out.reshape(-1) + self.Gy @ delta
+            cost += float(ey @ (d.w_out.reshape(-1) * ey))
+        return cost
+
+
 class CondensedQP(_QPForm):
     """The paper's condensed QP (eq. 34-40): variables [delta (hc*m), s (nb)].
 
@@ -391,7 +279,25 @@ class CondensedQP(_QPForm):
     def solve(self, d: StageData) -> QPResult:
         """The condensed form of ``_QPForm.solve``: states eliminated, dense in delta."""
         t0 = time.perf_counter()
-        hp, hc, m, nb, nc = self.hp, self.hc, self.m, self.nb, self.nc
+        c = self._condense(d)
+        rows = self._state_bound_rows(d, c.G)
+        t1 = time.perf_counter()
+        z, status, iters = self._solve_row_sets(c, *rows)
+        t2 = time.perf_counter()
+        if z is None:
+            return QPResult.failed(status, iters, t0, t1, t2)
+        delta = z[:self.nc]
+        cost = c.cost(delta, d)
+        dU = (c.S * delta).reshape(self.hc, self.m)[self._tmap]
+        X_lin = d.X_ref + (c.G.reshape(self.hp * self.n, self.nc) @ delta).reshape(
+            self.hp, self.n)
+        return QPResult(d.U_ref + dU, X_lin, cost, float(np.max(z[self.nc:], initial=0.0)),
+                        status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+
+    def _condense(self, d: StageData) -> _Condensed:
+        """The cost in delta: the stage responses G, OSQP's P (upper triangle, with the
+        slacks) and q, and the input rows."""
+        hp, hc, nc = self.hp, self.hc, self.nc
         S_m = input_scale(d.u_min, d.u_max)
         S = _tile(S_m, hc)
         # G[k]: x^(k+1) per unit delta (eq. A.2 with T of eq. 37-40 folded in, scaled)
@@ -409,6 +315,7 @@ class CondensedQP(_QPForm):
         H2 += EtRE2                                   # OSQP's P = 2 H (eq. 34-36)
         q = np.empty(self.nz)
         q[:nc] = GtQ2 @ e0 + EtR @ (2.0 * du0)
+        Gy = None
         if d.C_out is not None:                       # the path outputs: Gy' W Gy
             Gy = np.einsum("kon,knc->koc", d.C_out, G).reshape(-1, nc)
             GyW2 = Gy.T * (2.0 * d.w_out.reshape(-1))
@@ -416,19 +323,34 @@ class CondensedQP(_QPForm):
             q[:nc] += GyW2 @ d.e_out.reshape(-1)
         q[nc:] = self.w_l
         Pvals = np.concatenate([H2.ravel().take(self._triu_flat), self._slack_P])
-        pairs = []
-        if nb:
-            typ_b = d.x_typ[d.ib]
-            # Gb[j]: the hp rows of bounded state j (stage k: x^(k+1)_b / typ_b vs delta)
-            Gb = np.ascontiguousarray((G[:, d.ib, :] / typ_b[:, None]).transpose(1, 0, 2))
-            xb = d.X_ref[:, d.ib].T / typ_b[:, None]              # (nb, hp)
-            lo_b = (d.x_min[d.ib] / typ_b)[:, None] - xb           # rows lo: Gb z + s >= lo
-            hi_b = (d.x_max[d.ib] / typ_b)[:, None] - xb           # rows hi: Gb z - s <= hi
-            margin = self.screen.margin
-            pairs = [(int(j), 0) for j in np.flatnonzero(np.any(lo_b > -margin, axis=1))]
-            pairs += [(int(j), 1) for j in np.flatnonzero(np.any(hi_b < margin, axis=1))]
-            pairs += [pr for pr in self._hot if pr not in pairs]
-        t1 = time.perf_counter()
+        return _Condensed(S=S, G=G, Gq=Gq, Gy=Gy, e0=e0, qt_stack=qt_stack,
+                          rt_stack=rt_stack, du0=du0, Esc=Esc, Pvals=Pvals, q=q,
+                          input_rows=(box_l, box_u, rate_l, rate_u))
+
+    def _state_bound_rows(self, d: StageData, G) -> tuple:
+        """The state-bound rows, per bounded state: Gb (its hp rows in delta), their
+        lower and upper bounds (lo_b, hi_b), and the (state, side) pairs near their
+        bound at the reference or at the last solution (None, None, None, [] when no
+        state is bounded)."""
+        if not self.nb:
+            return None, None, None, []
+        typ_b = d.x_typ[d.ib]
+        # Gb[j]: the hp rows of bounded state j (stage k: x^(k+1)_b / typ_b vs delta)
+        Gb = np.ascontiguousarray((G[:, d.ib, :] / typ_b[:, None]).transpose(1, 0, 2))
+        xb = d.X_ref[:, d.ib].T / typ_b[:, None]              # (nb, hp)
+        lo_b = (d.x_min[d.ib] / typ_b)[:, None] - xb           # rows lo: Gb z + s >= lo
+        hi_b = (d.x_max[d.ib] / typ_b)[:, None] - xb           # rows hi: Gb z - s <= hi
+        margin = self.screen.margin
+        pairs = [(int(j), 0) for j in np.flatnonzero(np.any(lo_b > -margin, axis=1))]
+        pairs += [(int(j), 1) for j in np.flatnonzero(np.any(hi_b < margin, axis=1))]
+        pairs += [pr for pr in self._hot if pr not in pairs]
+        return Gb, lo_b, hi_b, pairs
+
+    def _solve_row_sets(self, c: _Condensed, Gb, lo_b, hi_b, pairs) -> tuple:
+        """Solve with the rows of ``pairs``; while a left-out row is violated at the
+        solution, add its pair and solve again.  (z, status, iters)."""
+        nb, nc = self.nb, self.nc
+        box_l, box_u, rate_l, rate_u = c.input_rows
         z, status, iters = None, "", 0
         for _ in range(2 * nb + 1):
             inst = self._instance(pairs)
@@ -441,7 +363,7 @@ class CondensedQP(_QPForm):
             Avals.append(self._ones_ns)
             lo_rows.append(self._zeros_ns)
             hi_rows.append(self._inf_ns)
-            z, status, it = inst._solve(Pvals, q, np.concatenate(Avals),
+            z, status, it = inst._solve(c.Pvals, c.q, np.concatenate(Avals),
                                         np.concatenate(lo_rows), np.concatenate(hi_rows),
                                         np.zeros(self.nz))
             iters += it
@@ -461,20 +383,7 @@ class CondensedQP(_QPForm):
                 self._hot = {(int(j), 0) for j in near_lo} | {(int(j), 1) for j in near_hi}
                 break
             pairs = list(inst.pairs) + bad
-        t2 = time.perf_counter()
-        if z is None:
-            return QPResult.failed(status, iters, t0, t1, t2)
-        delta = z[:nc]
-        e = e0 + Gq @ delta
-        du = du0 + Esc @ delta
-        cost = float(e @ (qt_stack * e) + du @ (rt_stack * du))
-        if d.C_out is not None:
-            ey = d.e_out.reshape(-1) + Gy @ delta
-            cost += float(ey @ (d.w_out.reshape(-1) * ey))
-        dU = (S * delta).reshape(hc, m)[self._tmap]
-        X_lin = d.X_ref + (G.reshape(hp * self.n, nc) @ delta).reshape(hp, self.n)
-        return QPResult(d.U_ref + dU, X_lin, cost, float(np.max(z[nc:], initial=0.0)),
-                        status, iters, (t1 - t0) * 1e3, (t2 - t1) * 1e3)
+        return z, status, iters
 
 
 class SparseQP(_QPForm):
