@@ -203,45 +203,14 @@ def path_outputs(X, wind, prims, jac, fade_radius):
     idx = np.zeros(k, dtype=np.int64)
     J = np.empty((2, 6))
     cur = 0
-    npr = prims.shape[0]
     for s in range(k):
         pn, pe = X[s, 9], X[s, 10]
-        while cur < npr - 1 and prims[cur, 7] > 0.5 and (
-                (pn - prims[cur, 5]) * prims[cur, 8] + (pe - prims[cur, 6]) * prims[cur, 9]
-                > 0.0):
-            cur += 1
+        cur = _current_primitive(prims, cur, pn, pe)
         idx[s] = cur
-        vt, al, be = X[s, 0], X[s, 1], X[s, 2]
-        ph, th, ps = X[s, 3], X[s, 4], X[s, 5]
-        ca, sa, cb, sb = np.cos(al), np.sin(al), np.cos(be), np.sin(be)
-        cph, sph, cth, sth = np.cos(ph), np.sin(ph), np.cos(th), np.sin(th)
-        cps, sps = np.cos(ps), np.sin(ps)
-        u, v, w = vt * ca * cb, vt * sb, vt * sa * cb
-        fwd = u * cth + v * sph * sth + w * cph * sth
-        right = v * cph - w * sph
-        vn = fwd * cps - right * sps
-        ve = fwd * sps + right * cps
+        vn, ve, uvw, trig = _air_velocity_ne(X, s)
         gn, ge = vn + wind[0], ve + wind[1]
-        row = prims[cur]
-        dxn, dxe, dcn, dce = 0.0, 0.0, 0.0, 0.0
-        if row[0] < 0.5:                                   # a line
-            tn, te = row[3], row[4]
-            E[s, 0] = -(pn - row[1]) * te + (pe - row[2]) * tn
-            dxn, dxe = -te, tn
-        else:                                              # an arc
-            dn, de = pn - row[1], pe - row[2]
-            r = np.sqrt(dn * dn + de * de)
-            safe = max(r, 1e-6)
-            rn, re = dn / safe, de / safe
-            if r < 1e-6:
-                rn, re = 1.0, 0.0
-            radius, turn = row[3], row[4]
-            E[s, 0] = turn * (radius - r)
-            dxn, dxe = -turn * rn, -turn * re
-            tn, te = -turn * re, turn * rn
-            dcn, dce = re / safe, -rn / safe               # - d(bearing)/dp
-            f = min(1.0, r / (fade_radius * radius))
-            fade[s] = f * f
+        E[s, 0], dxn, dxe, tn, te, dcn, dce, fade[s] = _primitive_error(
+            prims[cur], pn, pe, fade_radius)
         E[s, 1] = np.arctan2(tn * ge - te * gn, tn * gn + te * ge)
         if not jac:
             continue
@@ -249,20 +218,85 @@ def path_outputs(X, wind, prims, jac, fade_radius):
         C[s, 1, 9], C[s, 1, 10] = dcn, dce
         sp2 = max(gn * gn + ge * ge, 1e-9)
         dvn, dve = -ge / sp2, gn / sp2
-        # d(vn, ve) / d(vt, alpha, beta, phi, theta, psi): heading frame, then rotated
-        du = (ca * cb, -vt * sa * cb, -vt * ca * sb)
-        dv = (sb, 0.0, vt * cb)
-        dw = (sa * cb, vt * ca * cb, -vt * sa * sb)
-        for i in range(3):
-            f_i = du[i] * cth + dv[i] * sph * sth + dw[i] * cph * sth
-            r_i = dv[i] * cph - dw[i] * sph
-            J[0, i] = f_i * cps - r_i * sps
-            J[1, i] = f_i * sps + r_i * cps
-        f_ph, r_ph = v * cph * sth - w * sph * sth, -v * sph - w * cph
-        f_th = -u * sth + v * sph * cth + w * cph * cth
-        J[0, 3], J[1, 3] = f_ph * cps - r_ph * sps, f_ph * sps + r_ph * cps
-        J[0, 4], J[1, 4] = f_th * cps, f_th * sps
-        J[0, 5], J[1, 5] = -ve, vn
+        _velocity_jacobian(X[s, 0], uvw, trig, vn, ve, J)
         for i in range(6):
             C[s, 1, i] = dvn * J[0, i] + dve * J[1, i]
     return E, C, fade, idx
+
+
+@jit
+def _current_primitive(prims, cur, pn, pe):
+    """The primitive of ``prims`` at ground position (pn, pe): ``cur``, or a later one
+    once the position has passed the end gate of each before it (never an earlier)."""
+    npr = prims.shape[0]
+    while cur < npr - 1 and prims[cur, 7] > 0.5 and (
+            (pn - prims[cur, 5]) * prims[cur, 8] + (pe - prims[cur, 6]) * prims[cur, 9]
+            > 0.0):
+        cur += 1
+    return cur
+
+
+@jit
+def _air_velocity_ne(X, s):
+    """The air-relative velocity of state ``X[s]`` (S-L eq. 1.4-10) north and east; also
+    its body components (u, v, w) and the cosines and sines of alpha, beta, phi,
+    theta and psi, for :func:`_velocity_jacobian`."""
+    vt, al, be = X[s, 0], X[s, 1], X[s, 2]
+    ph, th, ps = X[s, 3], X[s, 4], X[s, 5]
+    ca, sa, cb, sb = np.cos(al), np.sin(al), np.cos(be), np.sin(be)
+    cph, sph, cth, sth = np.cos(ph), np.sin(ph), np.cos(th), np.sin(th)
+    cps, sps = np.cos(ps), np.sin(ps)
+    u, v, w = vt * ca * cb, vt * sb, vt * sa * cb
+    fwd = u * cth + v * sph * sth + w * cph * sth
+    right = v * cph - w * sph
+    vn = fwd * cps - right * sps
+    ve = fwd * sps + right * cps
+    return vn, ve, (u, v, w), (ca, sa, cb, sb, cph, sph, cth, sth, cps, sps)
+
+
+@jit
+def _primitive_error(row, pn, pe, fade_radius):
+    """Against one primitive (a row of ``Path.table``) at ground position (pn, pe): the
+    cross-track error and its gradient (north, east), the path's tangent, the gradient
+    of minus the tangent's bearing, and the course weight's fade (1 on a line)."""
+    dcn, dce, fade = 0.0, 0.0, 1.0
+    if row[0] < 0.5:                                   # a line
+        tn, te = row[3], row[4]
+        e_x = -(pn - row[1]) * te + (pe - row[2]) * tn
+        dxn, dxe = -te, tn
+    else:                                              # an arc
+        dn, de = pn - row[1], pe - row[2]
+        r = np.sqrt(dn * dn + de * de)
+        safe = max(r, 1e-6)
+        rn, re = dn / safe, de / safe
+        if r < 1e-6:
+            rn, re = 1.0, 0.0
+        radius, turn = row[3], row[4]
+        e_x = turn * (radius - r)
+        dxn, dxe = -turn * rn, -turn * re
+        tn, te = -turn * re, turn * rn
+        dcn, dce = re / safe, -rn / safe               # - d(bearing)/dp
+        f = min(1.0, r / (fade_radius * radius))
+        fade = f * f
+    return e_x, dxn, dxe, tn, te, dcn, dce, fade
+
+
+@jit
+def _velocity_jacobian(vt, uvw, trig, vn, ve, J):
+    """d(vn, ve) / d(vt, alpha, beta, phi, theta, psi) into J (2, 6): in the heading
+    frame, then rotated (the inputs as :func:`_air_velocity_ne` returns them)."""
+    u, v, w = uvw
+    ca, sa, cb, sb, cph, sph, cth, sth, cps, sps = trig
+    du = (ca * cb, -vt * sa * cb, -vt * ca * sb)
+    dv = (sb, 0.0, vt * cb)
+    dw = (sa * cb, vt * ca * cb, -vt * sa * sb)
+    for i in range(3):
+        f_i = du[i] * cth + dv[i] * sph * sth + dw[i] * cph * sth
+        r_i = dv[i] * cph - dw[i] * sph
+        J[0, i] = f_i * cps - r_i * sps
+        J[1, i] = f_i * sps + r_i * cps
+    f_ph, r_ph = v * cph * sth - w * sph * sth, -v * sph - w * cph
+    f_th = -u * sth + v * sph * cth + w * cph * cth
+    J[0, 3], J[1, 3] = f_ph * cps - r_ph * sps, f_ph * sps + r_ph * cps
+    J[0, 4], J[1, 4] = f_th * cps, f_th * sps
+    J[0, 5], J[1, 5] = -ve, vn
