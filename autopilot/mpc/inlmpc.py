@@ -8,6 +8,9 @@ Each control step:
 4. condense into a QP over the control horizon and solve it with OSQP;
 5. repeat from 2 with the new plan until the plan moves less than ``tol`` or
    ``max_iter`` iterations are used; apply the plan's first control.
+
+What a step's iterations share (bounds, set point, weights) and the nonlinear cost
+the line search compares plans by are in :mod:`autopilot.mpc.problem`.
 """
 
 import dataclasses
@@ -25,6 +28,7 @@ from autopilot.mpc.disturbance import (
 from autopilot.mpc.estimator import StateEstimator
 from autopilot.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
 from autopilot.mpc.pathcost import RouteCost, route_weights
+from autopilot.mpc.problem import _Problem, eq41_weights, terminal_factors, widen_guards
 from autopilot.mpc.qp import FORMS, StageData, input_scale
 from autopilot.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.mpc.target import Target
@@ -53,45 +57,6 @@ PATH_STATES = (VT, ALPHA, BETA, PHI, THETA, PSI, XN, YE)
 
 def _ms(t0, t1):
     return (t1 - t0) * 1e3
-
-
-#: an overshoot guard's bound is widened by this many times its state's gusts
-#: (``StateEstimator.gusts``) above GUST_FLOOR: in turbulence a 0.2 m/s band cannot be
-#: held (measured: with it unwidened, missions/envelope/gusty-changes.yaml's speed-up
-#: settled 53.5 s late; its gusts there 0.68 m/s median)
-GUARD_GUSTS = 3.0
-#: the gusts below which the innovations are the model's own mismatch, not the air's
-#: (airspeed: measured at most 0.028 m/s in calm air, missions/first-mission.yaml)
-GUST_FLOOR = np.zeros(NX)
-GUST_FLOOR[VT] = 0.05
-
-
-@dataclasses.dataclass
-class _Problem:
-    """What one control step's iterations share (SI, radians; padded to the model's
-    states): the bounds in force, the set point, eq. 41's weights, the QP instance."""
-
-    x0: np.ndarray
-    u0: np.ndarray
-    u_min: np.ndarray
-    u_max: np.ndarray
-    ud_min: np.ndarray
-    ud_max: np.ndarray
-    x_min: np.ndarray
-    x_max: np.ndarray
-    x_sp: np.ndarray
-    x_typ: np.ndarray
-    iq: np.ndarray          # the weighted states
-    qt: np.ndarray          # their eq. 41 weights
-    qt_full: np.ndarray     # the same over every state (0 elsewhere)
-    rt: np.ndarray          # eq. 32's R / dT
-    ib: np.ndarray          # the bounded states
-    w_stage: np.ndarray | None
-    w_nl: np.ndarray
-    u_range: np.ndarray     # the convergence norm's unit per input
-    qp: object
-    dt: float
-    route: RouteCost | None = None   # a route leg's path cost and the wind it predicts in
 
 
 class INLMPC:
@@ -414,29 +379,17 @@ class INLMPC:
             x0, self._obs = self._observe(x0, u0, s.dt_s, self._obs)
         self.estimator.accept(x0)
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
-        for i in target.guard:   # an overshoot guard: widened by the gusts measured
-            widen = GUARD_GUSTS * max(0.0, float(self.estimator.gusts[i]) - GUST_FLOOR[i])
-            far = "max" if x_max[i] - target.x_sp[i] < target.x_sp[i] - x_min[i] else "min"
-            if far == "max":
-                x_max[i] += widen
-            else:
-                x_min[i] -= widen
+        widen_guards(x_min, x_max, target, self.estimator.gusts)   # by the gusts measured
         # Heading: move the set point to the branch nearest the current heading
         # (SPEC sec. 4), so the linear-in-psi error term turns the short way.
         x_sp = self._pad(target.x_sp, 0.0).copy()
         x_sp[PSI] = x0[PSI] + wrap_pi(x_sp[PSI] - x0[PSI])
         # Eq. 41 weights, fixed for the whole step from the current state x^0.
         x_typ = self._pad(s.x_typ if target.x_typ is None else target.x_typ, 1.0)
-        q_w = self._pad(target.q, 0.0)
-        iq = np.flatnonzero(q_w > 0)
-        qt = q_w[iq] * s.dt_s / np.maximum(np.abs(x0[iq] - x_sp[iq]), x_typ[iq]) ** 2
-        qt_full = np.zeros(self.nx)
-        qt_full[iq] = qt
+        iq, qt, qt_full = eq41_weights(self._pad(target.q, 0.0), x0, x_sp, x_typ, s.dt_s,
+                                       self.nx)
         ib = np.flatnonzero(np.isfinite(x_min) | np.isfinite(x_max))
-        w_stage = None
-        if s.terminal_weight != 1.0:      # a terminal cost on the last stages
-            w_stage = np.ones(s.hp)
-            w_stage[s.hp - min(s.terminal_stages, s.hp):] = s.terminal_weight
+        w_stage = terminal_factors(s)     # a terminal cost on the last stages, or None
         route = None
         if target.path is not None:       # a route leg: its path, in the estimated wind
             q_out, typ_out, approach_m = route_weights(s)
@@ -469,18 +422,7 @@ class INLMPC:
 
     def _nl_cost(self, pb: _Problem, X, U_plan) -> float:
         """The QP's cost evaluated on a nonlinear rollout (for the line search)."""
-        s = self.s
-        e = X[1:, pb.iq] - pb.x_sp[pb.iq]
-        du = np.diff(np.vstack([pb.u0, U_plan]), axis=0)
-        J = float(np.sum(e * e * pb.qt * pb.w_nl) + np.sum(du * du * pb.rt))
-        if len(pb.ib):
-            ib = pb.ib
-            viol = np.maximum(X[1:, ib] - pb.x_max[ib], pb.x_min[ib] - X[1:, ib]) / pb.x_typ[ib]
-            sb = np.maximum(viol.max(axis=0), 0.0)
-            J += float(np.sum(s.slack_weight * sb * sb + s.slack_linear_weight * sb))
-        if pb.route is not None:
-            J += pb.route.cost(X[1:])
-        return J
+        return pb.nl_cost(X, U_plan, self.s.slack_weight, self.s.slack_linear_weight)
 
     def _predict(self, pb: _Problem, U):
         """The nonlinear rollout (X, F) of plan U; over the ground on a route leg."""
