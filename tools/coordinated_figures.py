@@ -93,12 +93,12 @@ def main(argv=None) -> int:
     report = {"first_mission": {}, "missions": {}}
     with tempfile.TemporaryDirectory(prefix="coordinated-") as tmp:
         work = Path(tmp)
-        first = read_yaml(MISSIONS / "first-mission.yaml")
+        first = read_yaml(MISSIONS / "first-mission.yaml", "first-mission.yaml")
         report["first_mission"]["as_written"] = fly_doc(first, "first-mission", work)
         report["first_mission"]["beta_deg_0"] = fly_doc(with_beta_zero(first),
                                                         "first-mission", work)
         for p in paths:
-            doc = read_yaml(p)
+            doc = read_yaml(p, str(p))
             if not calm_and_fault_free(doc) or p.name == "soak.yaml":
                 continue
             name = str(p.relative_to(MISSIONS))
