@@ -7,7 +7,7 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 import pytest
-from stand_cache import cache_root, propulsion_of, recipe
+from stand_cache import propulsion_of, recipe
 
 from autopilot import jsbsim_props as jp
 from autopilot.aircraft import propulsion_tables as cache
@@ -153,13 +153,16 @@ def test_mixture_law():
     assert MIXTURE_P_REF_PSF == 2117.0
 
 
-def test_cache_is_used_and_measuring_again_replaces_it():
-    first = load_propulsion("t6texan2", cache_root=cache_root())
-    again = load_propulsion("t6texan2", cache_root=cache_root())
+def test_cache_is_used_and_measuring_again_replaces_it(tmp_path):
+    # a cache of its own: the session's may hold this aircraft under other recipes
+    # (whichever tests ran before in this process)
+    root = str(tmp_path / "stand-cache")
+    first = load_propulsion("t6texan2", cache_root=root)
+    again = load_propulsion("t6texan2", cache_root=root)
     assert again.tables.meta == first.tables.meta            # read back, not measured
-    files = list(cache.cache_dir(cache_root()).glob("t6texan2-*.npz"))
+    files = list(cache.cache_dir(root).glob("t6texan2-*.npz"))
     assert len(files) == 1
-    fresh = load_propulsion("t6texan2", use_cache=False, cache_root=cache_root())
+    fresh = load_propulsion("t6texan2", use_cache=False, cache_root=root)
     assert fresh.tables.meta["seconds"] != first.tables.meta["seconds"]
     assert np.array_equal(fresh.tables.engines[0].thrust_n, first.tables.engines[0].thrust_n)
     files[0].write_bytes(b"not an npz")
