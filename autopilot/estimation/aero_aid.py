@@ -2,11 +2,12 @@
 
 An accelerometer at the CG measures the aerodynamic (and propulsive) force over the
 mass.  Its lateral part is the side force and its normal part the lift, both known to
-the controller's own model of the aircraft (``AircraftModel.body_forces``: the
-aircraft's aero function trees and engines, :mod:`autopilot.model.drivers`).  At the
-start of every control period the model's force is tabulated around the estimate
-(:func:`force_table`: the value and its central-difference gradient in the body air
-velocity, the rates and the controls, one batch of 21 points), and every
+the controller's own model of the aircraft (``AircraftModel.body_forces_around``:
+the aircraft's aero function trees and engines, compiled in its module,
+:mod:`autopilot.model.drivers`).  At the start of every control period the model's
+force is tabulated around the estimate (:func:`force_table`: the value and its
+central-difference gradient in the body air velocity, the rates and the controls,
+21 points, 0.025 ms), and every
 ``P_AID_INTERVAL_S`` within the period the means of the lateral and normal specific
 force are fused against that table's::
 
@@ -104,7 +105,8 @@ def force_table(model, va_body, rates, h_m: float, u) -> np.ndarray:
     Parameters
     ----------
     model : object
-        With ``body_forces(X, U) -> (N, 3)`` (:class:`autopilot.model.AircraftModel`).
+        With ``body_forces_around(z0, steps, h_m) -> (21, 3)``
+        (:class:`autopilot.model.AircraftModel`, compiled).
     va_body : (3,) array
         Air velocity in body axes, m/s.
     rates : (3,) array
@@ -121,19 +123,7 @@ def force_table(model, va_body, rates, h_m: float, u) -> np.ndarray:
     z0 = np.concatenate([np.asarray(va_body, float), np.asarray(rates, float),
                          np.asarray(u, float)])
     steps = np.asarray(TABLE_STEPS)
-    Z = np.repeat(z0[None, :], 2 * N_TABLE_IN + 1, axis=0)
-    idx = np.arange(N_TABLE_IN)
-    Z[1 + idx, idx] += steps
-    Z[1 + N_TABLE_IN + idx, idx] -= steps
-    ub, vb, wb = Z[:, 0], Z[:, 1], Z[:, 2]
-    vt = np.sqrt(ub * ub + vb * vb + wb * wb)
-    X = np.zeros((len(Z), 12))
-    X[:, 0] = vt
-    X[:, 1] = np.arctan2(wb, ub)
-    X[:, 2] = np.arcsin(np.clip(vb / vt, -1.0, 1.0))
-    X[:, 6:9] = Z[:, 3:6]
-    X[:, 11] = h_m
-    F = model.body_forces(X, Z[:, 6:10])[:, 1:3]
+    F = model.body_forces_around(z0, steps, h_m)[:, 1:3]
     grad = (F[1:1 + N_TABLE_IN] - F[1 + N_TABLE_IN:]) / (2.0 * steps[:, None])
     return np.concatenate([z0, F[0], grad[:, 0], grad[:, 1]])
 

@@ -311,7 +311,7 @@ def estimator_for(config, model) -> Estimator:
     Estimator
     """
     base = getattr(model, "base", model)
-    if hasattr(base, "body_forces"):
+    if hasattr(base, "body_forces_around"):
         return Estimator(config, model=base)
     return Estimator(config, model=base, tuning=EKFTuning(aid="zero-beta"))
 

@@ -330,6 +330,13 @@ class AircraftModel(CompiledModel):
         x, u = self._pair(np.asarray(x, dtype=float)[..., :12], u)
         return self.kernels.body_forces_batch(x, u, self.K)
 
+    def body_forces_around(self, z0, steps, h_m: float):
+        """The body force at z0 and at z0 -+ each step (compiled; see
+        ``drivers.body_forces_around``): (21, 3) for the 10 inputs (body air velocity,
+        rates, controls)."""
+        return self.kernels.body_forces_around(_as_f64(z0), _as_f64(steps), float(h_m),
+                                               self.K)
+
     def jacobians(self, X, U):
         """Jacobians A = df/dx and B = df/du on a batch, by central differences (compiled).
 

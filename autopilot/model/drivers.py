@@ -132,6 +132,42 @@ def body_forces_batch(X, U, K):
 
 
 @jit
+def body_forces_around(z0, steps, h_m, K):
+    """The body force (N) at z0 and at z0 -+ each step, one axis at a time.
+
+    ``z0`` = (u, v, w body air velocity m/s, p, q, r rad/s, thtl, de, da, dr deg):
+    row 0 at z0, row 1 + j at z0 + steps[j] e_j, row 1 + n + j at z0 - steps[j] e_j
+    (n = 10); the altitude ``h_m`` throughout.  The central differences of an
+    estimator's force table (``autopilot.estimation.aero_aid.force_table``).
+    """
+    n = z0.shape[0]
+    ue, out, prop, _ = _scratch()
+    x = np.zeros(12)
+    x[11] = h_m
+    z = np.empty(n)
+    F = np.empty((2 * n + 1, 3))
+    atm = atmosphere(h_m)
+    for row in range(2 * n + 1):
+        for j in range(n):
+            z[j] = z0[j]
+        if row >= 1 and row <= n:
+            z[row - 1] += steps[row - 1]
+        elif row > n:
+            z[row - n - 1] -= steps[row - n - 1]
+        vt = np.sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2])
+        x[0] = vt
+        x[1] = np.arctan2(z[2], z[0])
+        x[2] = np.arcsin(min(1.0, max(-1.0, z[1] / vt)))
+        x[6], x[7], x[8] = z[3], z[4], z[5]
+        fp = propulsion(K, P_BASE, x, z[6], atm[0], atm[3], out)
+        aero_inputs(K, out, prop)
+        ue[0], ue[1], ue[2], ue[3] = z[6], z[7], z[8], z[9]
+        fa = forces_moments(K, x, ue, atm, prop)
+        F[row, 0], F[row, 1], F[row, 2] = fa[0] + fp[0], fa[1] + fp[1], fa[2] + fp[2]
+    return F
+
+
+@jit
 def propulsion_batch(X, U, K):
     """Per row: the propulsion's 9 totals (force, moment, angular momentum) and the
     engines' outputs (N, N_ENGINES, N_OUT) (``propulsion_layout.OUTPUTS``)."""
