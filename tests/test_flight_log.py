@@ -244,7 +244,9 @@ def test_signal_mid_flight_leaves_valid_csv(tmp_path, sig, code, status, pace):
     proc = _start_cli(["fly", str(path), "--out", str(run), "--quiet", *pace], tmp_path)
     _wait_rows(run / "flight.csv", 10, proc)
     proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
+    # a hang guard, not a speed check: on 2 busy cores the interrupted flight's summary
+    # and plots have taken over 60 s
+    _, err = proc.communicate(timeout=300)
     assert proc.returncode == code
     assert "Traceback" not in err
     log = read_log(run / "flight.csv")
