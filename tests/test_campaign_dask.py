@@ -285,7 +285,10 @@ def test_ctrl_c_keeps_the_finished_runs_and_resume_flies_the_rest(cluster, local
     proc = subprocess.Popen([str(BIN / "autopilot"), "campaign", str(SHORT), "--out",
                              str(out), "--workers", "2", "--no-plots", "--quiet"], env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)  # its own process group, like a terminal's
+                            start_new_session=True,  # its own process group, like a terminal's
+                            # Ctrl-C as a terminal gives it (a pytest-xdist worker ignores
+                            # SIGINT, and an ignored signal stays ignored across exec)
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if (out / "results.csv").is_file() and len(

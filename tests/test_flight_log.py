@@ -216,11 +216,19 @@ def test_keyboard_interrupt_leaves_readable_log_and_incomplete_summary(tmp_path)
     assert s["legs"][0]["ended_by"] == "interrupted" and s["legs"][0]["steps"] == 7
 
 
+def _sigint_default():
+    """In the child, before exec: Ctrl-C as a terminal gives it.  A pytest-xdist
+    worker ignores SIGINT, an ignored signal stays ignored across exec, and Python
+    installs no KeyboardInterrupt handler for a signal it starts with ignored (the
+    flight then ran to its end, exit 0, when this test interrupted it)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start_cli(args, cwd):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     return subprocess.Popen([sys.executable, "-m", "autopilot.cli", *args], cwd=cwd,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env)
+                            env=env, preexec_fn=_sigint_default)
 
 
 def _wait_rows(csv_path, n, proc, timeout_s=90):
