@@ -93,7 +93,8 @@ class CompiledAero:
     n_prop: int
 
 
-def _safe(name: str) -> str:
+def safe_name(name: str) -> str:
+    """``name`` with every character but letters and digits made ``_`` (file names)."""
     return "".join(ch if ch.isalnum() else "_" for ch in name)
 
 
@@ -103,6 +104,26 @@ def write_atomic(path: Path, text: str) -> None:
     with os.fdopen(fd, "w") as fh:
         fh.write(text)
     os.replace(tmp, path)
+
+
+def import_generated(path: Path, source: str, modname: str):
+    """Write ``source`` to ``path`` (unless it holds it already) and import it once per
+    process as module ``modname``: a generated module's numba cache is keyed on that
+    file (``autopilot.model.jit``).
+
+    Returns
+    -------
+    module
+    """
+    if not path.is_file() or path.read_text(encoding="utf-8") != source:
+        write_atomic(path, source)
+    mod = sys.modules.get(modname)
+    if mod is None:
+        spec = importlib.util.spec_from_file_location(modname, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[modname] = mod
+        spec.loader.exec_module(mod)
+    return mod
 
 
 def compiled_aero(aircraft) -> CompiledAero:
@@ -117,19 +138,11 @@ def compiled_aero(aircraft) -> CompiledAero:
     CompiledAero
     """
     key = cache_key(aircraft)
-    stem = f"{_safe(aircraft.name)}_{key}"
+    stem = f"{safe_name(aircraft.name)}_{key}"
     path = cache_dir() / f"{stem}.py"
     title = f"Aircraft {aircraft.name}; cache key {key}."
     source, K = generate(aircraft.aero, title)
-    if not path.is_file() or path.read_text() != source:
-        write_atomic(path, source)
-    modname = f"autopilot_aero_{stem}"
-    mod = sys.modules.get(modname)
-    if mod is None:
-        spec = importlib.util.spec_from_file_location(modname, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[modname] = mod
-        spec.loader.exec_module(mod)
+    mod = import_generated(path, source, f"autopilot_aero_{stem}")
     if mod.K_SIZE != len(K):
         raise RuntimeError(f"{path}: its constant array has {mod.K_SIZE} entries, the "
                            f"translator built {len(K)}")

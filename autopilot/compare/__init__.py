@@ -81,15 +81,12 @@ def run_cli(args) -> int:
     from autopilot.compare.core import format_table, run_compare
     from autopilot.console import aircraft_arg, compile_notice, mark_cache_warm
 
-    if args.log is not None:   # a bad --log is a user error before any notice
-        from autopilot.flightlog import read_run_log
-
-        read_run_log(args.log, label="--log ")
-    cold = compile_notice()
+    cold = []   # the notice once the inputs are checked: a bad one stays one line
     summary = run_compare(out, args.log, n_envelope=args.samples, seed=args.seed,
                           max_starts=args.starts, progress=_progress_line,
-                          aircraft=aircraft_arg(args.aircraft))
-    if cold:
+                          aircraft=aircraft_arg(args.aircraft),
+                          checked=lambda: cold.append(compile_notice()))
+    if any(cold):
         mark_cache_warm()
     print(format_table(summary))
     print(f"\nwrote {out / 'summary.json'} and {len(summary.get('plots', []))} plots in "

@@ -429,7 +429,8 @@ def _summary(b: _Bench, flown: bool, timings: dict, *, trim: dict, derivatives: 
 def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
                 max_log_states: int | None = 400, max_starts: int | None = 300,
                 plots: bool = True, fly_mission=None, progress=None,
-                aircraft="c172p", configuration: dict | None = None) -> dict:
+                aircraft="c172p", configuration: dict | None = None,
+                checked=None) -> dict:
     """Run all five parts and write ``summary.json`` and plots into ``out_dir``.
 
     Parameters
@@ -458,6 +459,10 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
         The aircraft compared (``--aircraft``): a wheel model or a folder.
     configuration : dict, optional
         Its frozen configuration.
+    checked : callable, optional
+        Called with no argument once the output directory and a given log are
+        checked, before any heavy work (``autopilot compare`` says "compiling" there
+        on a cold cache, so a bad input stays a one-line error).
 
     Returns
     -------
@@ -473,6 +478,8 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     say = progress or (lambda text: None)
     out_dir = Path(out_dir)
     log = _check_out(out_dir, log_dir)  # a given log is validated before anything heavy
+    if checked is not None:
+        checked()
     sc = Scenario.of(aircraft, configuration)   # an unknown aircraft: before any write
     out_dir.mkdir(parents=True, exist_ok=True)
     timings = {}

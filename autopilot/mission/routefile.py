@@ -53,8 +53,6 @@ TIME_CAP_MARGIN_S = 300.0
 #: the tailwind a set-point leg before a route leg may have flown in, m/s: with the
 #: envelope's top speed, how far from the last route point it may have gone
 _TAILWIND_MPS = 30.0
-#: that fastest ground speed without an aircraft's limits (the c172p's 65 m/s + 30)
-_FASTEST_MPS = 95.0
 
 
 def parse_route(c: Checker, raw: dict, kp: str):
@@ -152,7 +150,7 @@ def time_cap_s(distance_m: float, vt_mps: float) -> float:
     return TIME_CAP_FACTOR * float(distance_m) / max(float(vt_mps), 1.0) + TIME_CAP_MARGIN_S
 
 
-def check_routes(c: Checker, legs: list, initial, settings, lim=None) -> None:
+def check_routes(c: Checker, legs: list, initial, settings, lim) -> None:
     """The mission-wide route checks, and each route leg's implied time cap.
 
     Every loiter radius against the turn radius at the leg's speed (its ``vt_mps``
@@ -169,12 +167,11 @@ def check_routes(c: Checker, legs: list, initial, settings, lim=None) -> None:
         Modified in place (the implied caps).
     initial : InitialCondition
     settings : MPCSettings
-    lim : autopilot.limits.AircraftLimits, optional
+    lim : autopilot.limits.AircraftLimits
         The aircraft's limits: a set-point leg may have flown at up to its envelope's
-        top speed in a :data:`_TAILWIND_MPS` tailwind (default :data:`_FASTEST_MPS`).
+        top speed in a :data:`_TAILWIND_MPS` tailwind.
     """
-    fastest = (_FASTEST_MPS if lim is None
-               else float(lim.envelope["vt"][1]) + _TAILWIND_MPS)
+    fastest = float(lim.envelope["vt"][1]) + _TAILWIND_MPS
     speed = initial.vt_mps
     known, spread = np.zeros(2), 0.0    # the last route point and how far from it
     prev_goto = np.zeros(2)             # the track's start for a first goto leg

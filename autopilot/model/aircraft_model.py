@@ -25,7 +25,7 @@ loading; an ISA atmosphere and a flat, non-rotating earth with constant gravity.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from types import SimpleNamespace
 
 import numpy as np
@@ -242,10 +242,9 @@ class AircraftModel(CompiledModel):
             ac.name if ac.files.in_wheel else ac.files.directory,
             mixture_gain=ac.mixture_gain)
         source, k_aero = generate(ac.aero, f"Aircraft {ac.name}")
+        # the propulsion's switches are ModelOptions' of the same names
         p_block = prop.pack(ac.mass.cg_m, PropulsionOptions(
-            prop_torque=opts.prop_torque, gyroscopic=opts.gyroscopic,
-            p_factor=opts.p_factor, thrust_offset=opts.thrust_offset,
-            rotation_inflow=opts.rotation_inflow, tip_mach=opts.tip_mach))
+            **{f.name: getattr(opts, f.name) for f in fields(PropulsionOptions)}))
         self.p_base, self.b_base = len(k_aero), len(k_aero) + len(p_block)
         J = ac.mass.inertia_kgm2()
         c = InertiaCoefficients.from_inertia(J["Jx"], J["Jy"], J["Jz"], J["Jxz"])

@@ -113,6 +113,17 @@ def accelerations_batch(X, U, K):
 
 
 @jit
+def _body_force(x, thtl, de, da, dr, K, atm, ue, out, prop):
+    """The aero and propulsion force in body axes at one point, N (the alpha-dot term
+    left out); ``ue``, ``out``, ``prop`` are scratch (``_scratch``)."""
+    fp = propulsion(K, P_BASE, x, thtl, atm[0], atm[3], out)
+    aero_inputs(K, out, prop)
+    ue[0], ue[1], ue[2], ue[3] = thtl, de, da, dr
+    fa = forces_moments(K, x, ue, atm, prop)
+    return fa[0] + fp[0], fa[1] + fp[1], fa[2] + fp[2]
+
+
+@jit
 def body_forces_batch(X, U, K):
     """Per row: the aero and propulsion force in body axes (N), the alpha-dot term left
     out (what an accelerometer at the CG measures, times the mass, in steady flight);
@@ -122,12 +133,8 @@ def body_forces_batch(X, U, K):
     F = np.empty((n, 3))
     for k in range(n):
         x = X[k]
-        atm = atmosphere(x[11])
-        fp = propulsion(K, P_BASE, x, U[k, 0], atm[0], atm[3], out)
-        aero_inputs(K, out, prop)
-        ue[0], ue[1], ue[2], ue[3] = U[k, 0], U[k, 1], U[k, 2], U[k, 3]
-        fa = forces_moments(K, x, ue, atm, prop)
-        F[k, 0], F[k, 1], F[k, 2] = fa[0] + fp[0], fa[1] + fp[1], fa[2] + fp[2]
+        F[k, 0], F[k, 1], F[k, 2] = _body_force(x, U[k, 0], U[k, 1], U[k, 2], U[k, 3], K,
+                                                atmosphere(x[11]), ue, out, prop)
     return F
 
 
@@ -159,11 +166,8 @@ def body_forces_around(z0, steps, h_m, K):
         x[1] = np.arctan2(z[2], z[0])
         x[2] = np.arcsin(min(1.0, max(-1.0, z[1] / vt)))
         x[6], x[7], x[8] = z[3], z[4], z[5]
-        fp = propulsion(K, P_BASE, x, z[6], atm[0], atm[3], out)
-        aero_inputs(K, out, prop)
-        ue[0], ue[1], ue[2], ue[3] = z[6], z[7], z[8], z[9]
-        fa = forces_moments(K, x, ue, atm, prop)
-        F[row, 0], F[row, 1], F[row, 2] = fa[0] + fp[0], fa[1] + fp[1], fa[2] + fp[2]
+        F[row, 0], F[row, 1], F[row, 2] = _body_force(x, z[6], z[7], z[8], z[9], K, atm,
+                                                      ue, out, prop)
     return F
 
 

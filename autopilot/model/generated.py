@@ -14,12 +14,10 @@ translator or driver: a change anywhere is another file, compiled afresh.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import re
-import sys
 from pathlib import Path
 
-from autopilot.aircraft.cache import cache_dir, write_atomic
+from autopilot.aircraft.cache import cache_dir, import_generated, safe_name
 from autopilot.errors import AutopilotError
 
 from . import drivers
@@ -102,15 +100,5 @@ def model_module(name: str, text: str):
     module
     """
     key = hashlib.sha256((text + sources_digest()).encode()).hexdigest()[:24]
-    stem = "".join(ch if ch.isalnum() else "_" for ch in name) + f"_model_{key}"
-    path = cache_dir() / f"{stem}.py"
-    if not path.is_file() or path.read_text(encoding="utf-8") != text:
-        write_atomic(path, text)
-    modname = f"autopilot_model_{stem}"
-    mod = sys.modules.get(modname)
-    if mod is None:
-        spec = importlib.util.spec_from_file_location(modname, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[modname] = mod
-        spec.loader.exec_module(mod)
-    return mod
+    stem = f"{safe_name(name)}_model_{key}"
+    return import_generated(cache_dir() / f"{stem}.py", text, f"autopilot_model_{stem}")
