@@ -13,10 +13,10 @@ import math
 
 import numpy as np
 
+from autopilot.control.mpc import INLMPC, MPCSettings, Target
+from autopilot.control.mpc.linearize import rk4_rollout
+from autopilot.core.states import BETA, PHI, PSI, VT, H
 from autopilot.model import model_for
-from autopilot.mpc import INLMPC, MPCSettings, Target
-from autopilot.mpc.linearize import rk4_rollout
-from autopilot.states import BETA, PHI, PSI, VT, H
 
 model = model_for("c172p")
 settings = MPCSettings(engine_lag_s=0.0)  # the paper's 12-state model: plant == model

@@ -18,9 +18,8 @@ import jsbsim
 import numpy as np
 import pytest
 
-from autopilot.aircraft import vocabulary as voc
-from autopilot.aircraft.units import PSF_PER_PA, SLUGFT3_PER_KGM3
-from autopilot.jsbsim_props import (
+from autopilot.aircraft.aero import vocabulary as voc
+from autopilot.core.props import (
     ALPHA_RAD,
     ALPHADOT_RAD_SEC,
     BETA_RAD,
@@ -46,6 +45,7 @@ from autopilot.jsbsim_props import (
     THETA_RAD,
     VT_FPS,
 )
+from autopilot.core.units import PSF_PER_PA, SLUGFT3_PER_KGM3
 
 FT = 0.3048
 GEAR = (voc.GEAR_CMD, voc.GEAR_POS)
@@ -146,7 +146,7 @@ def close(value, ref, rel=1e-9, abs_floor=1e-12) -> bool:
 @pytest.fixture(scope="session")
 def aero_cache(tmp_path_factory):
     """The generated aero modules of this test session go to a temporary folder."""
-    from autopilot.aircraft.cache import CACHE_ENV
+    from autopilot.aircraft.codegen.cache import CACHE_ENV
 
     old = os.environ.get(CACHE_ENV)
     path = tmp_path_factory.mktemp("aero-cache")

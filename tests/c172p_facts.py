@@ -9,7 +9,7 @@ tests compare.
 
 import numpy as np
 
-from autopilot.limits import PAPER_U_MAX, PAPER_U_MIN
+from autopilot.core.bounds import PAPER_U_MAX, PAPER_U_MIN
 
 ELEVATOR_DEG_PER_CMD_POS = 22.9957
 ELEVATOR_DEG_PER_CMD_NEG = 27.9947

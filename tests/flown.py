@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
+from autopilot.record.log import read_log
 
 
 class Flown:
@@ -38,7 +38,7 @@ class Flown:
 
 
 #: what a command says while it works, before any error: the first use of an aircraft,
-#: a compile, the plain progress lines off a terminal (autopilot/console.py)
+#: a compile, the plain progress lines off a terminal (autopilot/apps/console.py)
 PROGRESS = ("autopilot: first use of", "autopilot: compiling", "autopilot: [")
 
 

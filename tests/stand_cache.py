@@ -9,9 +9,9 @@ import dataclasses
 import shutil
 import tempfile
 
-from autopilot.aircraft.propulsion import load_propulsion, locate
-from autopilot.aircraft.propulsion_stand import default_recipe
-from autopilot.aircraft.propulsion_xml import read_propulsion
+from autopilot.aircraft.propulsion.entry import load_propulsion, locate
+from autopilot.aircraft.propulsion.stand import default_recipe
+from autopilot.aircraft.propulsion.xml import read_propulsion
 
 _ROOT = []
 _LOADED = {}

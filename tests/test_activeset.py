@@ -1,4 +1,4 @@
-"""The dense active-set correction of a failed polish (autopilot.mpc.activeset).
+"""The dense active-set correction of a failed polish (autopilot.control.mpc.activeset).
 
 Random strictly convex QPs with box and general rows, solved tightly by OSQP as the
 reference; the correction starts from a wrong guess and must land on the optimum, or
@@ -10,8 +10,8 @@ import osqp
 import pytest
 import scipy.sparse as sp
 
-from autopilot.mpc import activeset
-from autopilot.mpc.qp import _is_kkt_point
+from autopilot.control.mpc import activeset
+from autopilot.control.mpc.qp import _is_kkt_point
 
 
 def random_qp(seed, n=8, m_general=6):

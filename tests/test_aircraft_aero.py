@@ -32,9 +32,9 @@ from aircraft_live import (
 )
 
 from autopilot.aircraft import load
-from autopilot.aircraft.evaluate import forces_from, forces_moments, state_inputs, values_from
-from autopilot.aircraft.resolve import DEF, PROP, dependencies
-from autopilot.aircraft.units import N_PER_LBF, NM_PER_LBFFT
+from autopilot.aircraft.aero.evaluate import forces_from, forces_moments, state_inputs, values_from
+from autopilot.aircraft.aero.resolve import DEF, PROP, dependencies
+from autopilot.core.units import N_PER_LBF, NM_PER_LBFFT
 
 SHIPPED = [("c172p", 1000, 45), ("c182", 1000, 50), ("pa28", 1000, 50),
            ("J3Cub", 500, 30), ("t6texan2", 2000, 100), ("737", 3000, 130)]

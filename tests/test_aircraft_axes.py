@@ -21,7 +21,7 @@ from aircraft_live import (
 )
 
 from autopilot.aircraft import load
-from autopilot.aircraft.evaluate import forces_from
+from autopilot.aircraft.aero.evaluate import forces_from
 from autopilot.aircraft.locate import wheel_root
 
 C172 = (wheel_root() / "aircraft" / "c172p" / "c172p.xml").read_text()

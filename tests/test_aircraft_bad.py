@@ -12,7 +12,7 @@ import pytest
 
 from autopilot.aircraft import load
 from autopilot.aircraft.locate import wheel_root
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 
 C172 = (wheel_root() / "aircraft" / "c172p" / "c172p.xml").read_text()
 

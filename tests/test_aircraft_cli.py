@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 import test_aircraft_bad as bad
 
-from autopilot import cli
 from autopilot.aircraft.locate import wheel_root
+from autopilot.apps import cli
 
 WHEEL = wheel_root() / "aircraft"
 ENGINES = wheel_root() / "engine"

@@ -16,16 +16,17 @@ from aircraft_live import (
     state_vector,
 )
 
-from autopilot.aircraft import cache, load
-from autopilot.aircraft.codegen import generate
-from autopilot.aircraft.evaluate import definitions, forces_moments, state_inputs
+from autopilot.aircraft import load
+from autopilot.aircraft.aero.evaluate import definitions, forces_moments, state_inputs
+from autopilot.aircraft.codegen import cache
+from autopilot.aircraft.codegen.source import generate
 from autopilot.aircraft.locate import wheel_root
-from autopilot.aircraft.units import N_PER_LBF, NM_PER_LBFFT
-from autopilot.jsbsim_props import (
+from autopilot.core.props import (
     FCS_AILERON_CMD_NORM,
     FCS_ELEVATOR_CMD_NORM,
     FCS_RUDDER_CMD_NORM,
 )
+from autopilot.core.units import N_PER_LBF, NM_PER_LBFFT
 from autopilot.model.atmosphere import atmosphere
 
 SHIPPED = ["c172p", "c182", "pa28", "J3Cub", "t6texan2", "737"]

@@ -1,6 +1,6 @@
 """The command maps u <-> normalized commands, the physical ranges and the FCS kinds.
 
-The c172p's derived maps must reproduce ``autopilot.limits`` (measured on JSBSim,
+The c172p's derived maps must reproduce ``autopilot.core.bounds`` (measured on JSBSim,
 docs/jsbsim-c172p.md "Commanding the surfaces"); every map is checked against
 JSBSim's surface positions; FCS variants (a switch, a deadband, gains, a function,
 an actuator with a rate limit) are translated and compared with JSBSim flying them.
@@ -17,11 +17,11 @@ from aircraft_live import (
 )
 
 from autopilot.aircraft import load
-from autopilot.aircraft import vocabulary as voc
-from autopilot.aircraft.evaluate import values_from
+from autopilot.aircraft.aero import vocabulary as voc
+from autopilot.aircraft.aero.evaluate import values_from
 from autopilot.aircraft.locate import wheel_root
-from autopilot.errors import AutopilotError
-from autopilot.jsbsim_props import (
+from autopilot.core.errors import AutopilotError
+from autopilot.core.props import (
     FCS_AILERON_CMD_NORM,
     FCS_ELEVATOR_CMD_NORM,
     FCS_ELEVATOR_POS_DEG,

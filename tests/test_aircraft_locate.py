@@ -8,7 +8,7 @@ from aircraft_live import new_fdm
 from autopilot.aircraft import load, locate, wheel_aircraft
 from autopilot.aircraft.definition import read_definition
 from autopilot.aircraft.locate import closest, wheel_root
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 
 
 def test_wheel_names():

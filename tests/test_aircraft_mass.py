@@ -11,20 +11,20 @@ import numpy as np
 import pytest
 from aircraft_live import new_fdm
 
-from autopilot.aircraft import vocabulary as voc
+from autopilot.aircraft.aero import vocabulary as voc
 from autopilot.aircraft.aircraft import aircraft_constants
 from autopilot.aircraft.definition import read_definition
 from autopilot.aircraft.locate import locate
 from autopilot.aircraft.mass import read_mass
 from autopilot.aircraft.metrics import read_metrics
-from autopilot.aircraft.units import KGM2_PER_SLUGFT2
-from autopilot.jsbsim_props import (
+from autopilot.core.props import (
     INERTIA_CG_X_IN,
     INERTIA_CG_Y_IN,
     INERTIA_CG_Z_IN,
     INERTIA_IYY_SLUGS_FT2,
     INERTIA_WEIGHT_LBS,
 )
+from autopilot.core.units import KGM2_PER_SLUGFT2
 
 #: every wheel model JSBSim 1.3.3 loads and that is not lighter than air
 AIRCRAFT = ["c172p", "c182", "pa28", "J3Cub", "t6texan2", "737", "A320", "f16", "c310",

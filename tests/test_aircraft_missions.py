@@ -1,7 +1,7 @@
 """Every shipped aircraft flies its own missions (issue 21): real JSBSim, real files.
 
 missions/aircraft/<name>/{climb,heading,turn}.yaml (set points only, at each
-aircraft's cruise point) are flown headless and judged by ``autopilot.envelope``'s
+aircraft's cruise point) are flown headless and judged by ``autopilot.analysis.criteria``'s
 floors, scaled to the aircraft where speed matters (|vt - vt_sp| <= max(2 m/s, 4 %),
 the heading rate min(4 deg/s, 0.8 g tan 25 / V)), with issue 21's additions: a climb
 ends within 2 m, a bank is held within 1.5 deg from 15 s on, the first row trimmed.
@@ -13,10 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from autopilot.envelope import judge
+from autopilot.analysis.criteria import judge
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import load_mission
+from autopilot.record.log import read_log
 
 ROOT = Path(__file__).resolve().parents[1] / "missions" / "aircraft"
 AIRCRAFT = ("c172p", "c182", "pa28", "J3Cub", "t6texan2", "737")

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from flown import without_progress
 
-from autopilot import cli
+from autopilot.apps import cli
 
 MISSIONS = Path(__file__).resolve().parent.parent / "missions"
 CLIMB = (MISSIONS / "climb.yaml").read_text()

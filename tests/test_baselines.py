@@ -11,13 +11,13 @@ import c172p_facts as facts
 import numpy as np
 import pytest
 
-from autopilot import limits
-from autopilot.baselines.pid import PIDAutopilot, PIDGains, climb_rate_mps
-from autopilot.duel import CONTROLLERS, parse_controllers, run_duel
-from autopilot.errors import AutopilotError
+from autopilot.apps.duel import CONTROLLERS, parse_controllers, run_duel
+from autopilot.control.baselines.pid import PIDAutopilot, PIDGains, climb_rate_mps
+from autopilot.control.mpc import MPCSettings, Target
+from autopilot.core import bounds as limits
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import DA, DE, DR, NX, STATE_INDEX, THETA, THTL, VT, H
 from autopilot.mission import load_mission
-from autopilot.mpc import MPCSettings, Target
-from autopilot.states import DA, DE, DR, NX, STATE_INDEX, THETA, THTL, VT, H
 
 # c172p trim at 45 m/s, 1000 m (docs/jsbsim-c172p.md, Initial condition, engine, trim;
 # theta = alpha = 2.085 deg)
@@ -229,7 +229,7 @@ def test_every_controller_completes_and_every_figure_is_finite(duel):
 @pytest.mark.slow
 def test_bank_legs_hold_the_bank(duel):
     """pid's bank hold and c172ap's advanced heading set point both hold 15 deg."""
-    from autopilot.flightlog import read_log
+    from autopilot.record.log import read_log
 
     _, out = duel
     for name in ("pid", "jsbsim-ap"):
@@ -256,7 +256,7 @@ def test_pid_does_not_chatter_on_a_short_flight(tmp_path):
     of the paper missions, and the surfaces moved 470-1150 deg per mission.
     """
     from autopilot.flight import fly
-    from autopilot.flightlog import read_log
+    from autopilot.record.log import read_log
 
     path = tmp_path / "short.yaml"
     path.write_text(SHORT_MISSION)

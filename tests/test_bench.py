@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 from flown import without_progress
 
-from autopilot import bench, cli
+from autopilot.apps import bench, cli
+from autopilot.control.mpc import INLMPC, MPCSettings, Target
+from autopilot.core.states import BETA, NU, NX, PHI, PSI, VT, H
 from autopilot.model import model_for
-from autopilot.mpc import INLMPC, MPCSettings, Target
-from autopilot.states import BETA, NU, NX, PHI, PSI, VT, H
 
 
 def _positive(v):

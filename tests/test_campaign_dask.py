@@ -18,11 +18,11 @@ import numpy as np
 import pytest
 from scipy.stats import binomtest
 
-from autopilot.campaign.draws import plan_runs
-from autopilot.campaign.report import make_row
-from autopilot.campaign.spec import load_campaign
-from autopilot.campaign.worker import evaluate_run_dir
-from autopilot.cli import main
+from autopilot.apps.campaign.draws import plan_runs
+from autopilot.apps.campaign.report import make_row
+from autopilot.apps.campaign.spec import load_campaign
+from autopilot.apps.campaign.worker import evaluate_run_dir
+from autopilot.apps.cli import main
 
 pytestmark = pytest.mark.slow
 
@@ -130,7 +130,7 @@ def test_pass_rate_and_interval_are_the_rows(local2):
 def test_worst_runs_are_only_runs_with_a_non_zero_figure(local2):
     """A criterion that is 0 in every run (no fallback anywhere) has no worst runs; the
     table listed ``0 (0), 1 (0)`` before issue 19."""
-    from autopilot.campaign.report import results_table
+    from autopilot.apps.campaign.report import results_table
 
     rows = _rows(local2)
     s = json.loads((local2 / "summary.json").read_text())
@@ -150,8 +150,8 @@ def test_a_turn_campaigns_envelopes_have_no_empty_heading_panel(tmp_path):
     """A run of a turn (bank held, no heading) has no heading error: no psi panel."""
     import matplotlib.pyplot as plt
 
-    from autopilot.campaign.plots import envelope_figure
-    from autopilot.campaign.worker import error_series
+    from autopilot.apps.campaign.plots import envelope_figure
+    from autopilot.apps.campaign.worker import error_series
     from autopilot.flight import fly
     from autopilot.mission import parse_mission
 

@@ -12,10 +12,10 @@ import pytest
 import yaml
 from flown import assert_refused, without_progress
 
-from autopilot.campaign.draws import plan_runs
-from autopilot.campaign.paths import parse_path, path_text
-from autopilot.campaign.spec import load_campaign
-from autopilot.cli import main
+from autopilot.apps.campaign.draws import plan_runs
+from autopilot.apps.campaign.paths import parse_path, path_text
+from autopilot.apps.campaign.spec import load_campaign
+from autopilot.apps.cli import main
 from autopilot.mission import load_mission
 
 HERE = Path(__file__).parent
@@ -160,9 +160,10 @@ def test_criteria_are_checked_against_the_mission(tmp_path):
 
 
 def test_only_the_engine_imports_dask():
-    code = ("import sys; import autopilot.cli, autopilot.campaign.spec, "
-            "autopilot.campaign.worker, autopilot.campaign.report, autopilot.campaign.plots, "
-            "autopilot.campaign.command; "
+    code = ("import sys; import autopilot.apps.cli, autopilot.apps.campaign.spec, "
+            "autopilot.apps.campaign.worker, autopilot.apps.campaign.report, "
+            "autopilot.apps.campaign.plots, "
+            "autopilot.apps.campaign.command; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, timeout=60).stdout.strip()
@@ -173,7 +174,7 @@ def test_only_the_engine_imports_dask():
                                                       "import distributed",
                                                       "from distributed"))
                               for ln in p.read_text().splitlines()))
-    assert importers == ["campaign/engine.py"]
+    assert importers == ["apps/campaign/engine.py"]
 
 
 def test_same_as_plus_offsets_down_a_chain(tmp_path):
@@ -191,8 +192,8 @@ def test_same_as_plus_offsets_down_a_chain(tmp_path):
 
 def test_a_run_that_cannot_trim_is_an_error_row_not_a_crash():
     """fly_run in this process: a loaded aircraft JSBSim cannot trim is status error."""
-    from autopilot.campaign.report import make_row
-    from autopilot.campaign.worker import fly_run
+    from autopilot.apps.campaign.report import make_row
+    from autopilot.apps.campaign.worker import fly_run
 
     text = (DATA / "short-mission.yaml").read_text()
     text = text.replace("initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}",

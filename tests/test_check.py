@@ -7,8 +7,8 @@ import c172p_facts as facts
 import pytest
 from flown import without_progress
 
-from autopilot.check import describe_mission
-from autopilot.cli import main
+from autopilot.apps.check import describe_mission
+from autopilot.apps.cli import main
 from autopilot.mission import load_mission
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -159,7 +159,7 @@ def test_every_shipped_campaign_is_valid_and_reported(capsys):
     assert len(CAMPAIGNS) >= 2
     assert main(["check", *map(str, CAMPAIGNS)]) == 0
     out = capsys.readouterr().out
-    from autopilot.campaign.spec import load_campaign
+    from autopilot.apps.campaign.spec import load_campaign
 
     for path in CAMPAIGNS:
         c = load_campaign(path)

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 from flown import without_progress
 
-from autopilot import cli, flight
-from autopilot.flightlog import read_log
-from autopilot.mpc.settings import StepDiagnostics
-from autopilot.plots import PLOT_FILES
+from autopilot import flight
+from autopilot.apps import cli
+from autopilot.control.mpc.settings import StepDiagnostics
+from autopilot.plots.run import PLOT_FILES
+from autopilot.record.log import read_log
 
 TINY = """
 mission: tiny

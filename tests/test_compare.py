@@ -16,13 +16,13 @@ import numpy as np
 import pytest
 from flown import without_progress
 
-from autopilot import cli
-from autopilot.compare import core
-from autopilot.compare.guards import guard, guard_lines, guards_pass, same_sign, within
-from autopilot.compare.modes import modal, mode_comparison
-from autopilot.compare.names import PARTS
-from autopilot.compare.scenario import parse_trim
-from autopilot.errors import AutopilotError
+from autopilot.apps import cli
+from autopilot.apps.compare import core
+from autopilot.apps.compare.guards import guard, guard_lines, guards_pass, same_sign, within
+from autopilot.apps.compare.modes import modal, mode_comparison
+from autopilot.apps.compare.names import PARTS
+from autopilot.apps.compare.scenario import parse_trim
+from autopilot.core.errors import AutopilotError
 from autopilot.flight import fly
 from autopilot.mission import load_mission
 
@@ -226,7 +226,7 @@ def test_every_part_reports_its_progress_in_order(result):
 
 
 def test_help_and_docs_count_the_parts():
-    from autopilot.compare import HELP
+    from autopilot.apps.compare import HELP
 
     assert f"parts 0-{len(PARTS) - 1}: {', '.join(PARTS)}" in HELP
     assert cli.COMMANDS["compare"].help == HELP
@@ -235,12 +235,12 @@ def test_help_and_docs_count_the_parts():
 
 
 def test_compare_imports_flow_one_way():
-    """No module of autopilot.compare is in an import circle, function-level imports
+    """No module of autopilot.apps.compare is in an import circle, function-level imports
     included (core imported plots and plots imported core before issue 19)."""
     import ast
 
     pkg = Path(core.__file__).resolve().parent
-    mods = {f"autopilot.compare.{p.stem}": p for p in pkg.glob("*.py")
+    mods = {f"autopilot.apps.compare.{p.stem}": p for p in pkg.glob("*.py")
             if p.stem != "__init__"}
     graph = {}
     for name, path in mods.items():
@@ -250,8 +250,8 @@ def test_compare_imports_flow_one_way():
     def reaches(a, b, seen=()):
         return any(n == b or (n not in seen and reaches(n, b, seen + (n,)))
                    for n in graph[a])
-    assert graph["autopilot.compare.core"] >= {"autopilot.compare.plots",
-                                               "autopilot.compare.table"}
+    assert graph["autopilot.apps.compare.core"] >= {"autopilot.apps.compare.plots",
+                                               "autopilot.apps.compare.table"}
     circles = [m for m in mods if reaches(m, m)]
     assert circles == [], circles
 

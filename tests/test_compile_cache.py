@@ -17,8 +17,8 @@ from pathlib import Path
 import pytest
 
 from autopilot.aircraft import load
-from autopilot.aircraft.propulsion import load_propulsion
-from autopilot.model.jit import package_of, sources_digest
+from autopilot.aircraft.propulsion.entry import load_propulsion
+from autopilot.core.jit import package_of, sources_digest
 
 PKG = Path(__file__).resolve().parent.parent / "autopilot"
 
@@ -70,9 +70,10 @@ def test_the_digest_covers_every_compiled_source_and_only_those(tmp_path):
     copy = tmp_path / "autopilot"
     shutil.copytree(PKG, copy, ignore=shutil.ignore_patterns("__pycache__"))
     d0 = sources_digest(copy)
-    (copy / "mpc" / "inlmpc.py").write_text("# not compiled code\n")
+    (copy / "control" / "mpc" / "inlmpc.py").write_text("# not compiled code\n")
     assert sources_digest.__wrapped__(copy) == d0
-    (copy / "mpc" / "kernels.py").write_text((copy / "mpc" / "kernels.py").read_text() + "#\n")
+    kernels = copy / "control" / "mpc" / "kernels.py"
+    kernels.write_text(kernels.read_text() + "#\n")
     assert sources_digest.__wrapped__(copy) != d0
     assert package_of(copy / "model" / "drivers.py") == copy.resolve()
     assert package_of(tmp_path / "elsewhere.py") is None

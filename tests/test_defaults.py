@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 import yaml
 
+from autopilot.control.mpc.settings import DEFAULT_Q, MPCSettings
+from autopilot.core.states import PHI, STATE_INDEX
 from autopilot.mission import parse_mission
 from autopilot.mission.targets import bank_limit, make_target
 from autopilot.model import model_for
-from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
-from autopilot.states import PHI, STATE_INDEX
 
 DOC = """
 mission: m
@@ -102,8 +102,8 @@ def test_the_paper_settings_differ_from_the_defaults_only_where_documented():
 def test_a_leg_that_changes_speed_gets_a_soft_bound_past_its_set_point():
     """speed_guard_mps: the plan may not overshoot the new speed (issue 19's descent
     that speeds up overshot by 0.73 m/s without it)."""
+    from autopilot.control.mpc.settings import MPCSettings
     from autopilot.mission import Sequencer
-    from autopilot.mpc.settings import MPCSettings
 
     doc = {"mission": "g", "initial": {"h_m": 1000, "vt_mps": 45, "psi_deg": 0},
            "legs": [{"name": "hold", "setpoints": {"vt_mps": 45.5}, "end": {"duration_s": 1}},

@@ -1,4 +1,4 @@
-"""Direct to a point (autopilot/mpc/direct.py): the turn toward it, then the line.
+"""Direct to a point (autopilot/guidance/direct.py): the turn toward it, then the line.
 
 Every path from random starts must be flyable: it begins at the aircraft on its
 course, each piece joins the next in position and direction, no arc sweeps more than
@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.mpc.direct import direct_to
-from autopilot.mpc.primitives import Arc, Line, direction
+from autopilot.guidance.direct import direct_to
+from autopilot.guidance.primitives import Arc, Line, direction
 
 
 def _ends(prim):

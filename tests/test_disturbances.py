@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import load_mission
+from autopilot.record.log import read_log
 
 MISSION = Path(__file__).resolve().parent.parent / "missions" / "tour-gusty.yaml"
 

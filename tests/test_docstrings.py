@@ -29,8 +29,8 @@ def test_every_public_object_is_documented():
 
 def test_the_public_api_documents_its_parameters():
     """The entry points users call take numpydoc Parameters/Returns sections."""
+    from autopilot.control.mpc import INLMPC
     from autopilot.model import AircraftModel
-    from autopilot.mpc import INLMPC
     from autopilot.plant import JSBSimPlant
 
     for fn in (INLMPC.step, AircraftModel.f, AircraftModel.jacobians, JSBSimPlant.reset,

@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from flown import without_progress
 
-from autopilot import cli
-from autopilot.errors import AutopilotError
-from autopilot.flightlog import read_log
+from autopilot.apps import cli
+from autopilot.control.mpc import INLMPC, MPCSettings
+from autopilot.core.errors import AutopilotError
 from autopilot.model import model_for
 from autopilot.model.engine_lag import THTL_EFF, EngineLagModel
-from autopilot.mpc import INLMPC, MPCSettings
+from autopilot.record.log import read_log
 
 BASE = model_for("c172p")
 LAG = EngineLagModel(BASE, 1.3)

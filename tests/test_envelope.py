@@ -5,18 +5,18 @@ up to 180 deg and across north, climbing turns, 20-30 deg turns, 100-3500 m,
 35-60 m/s, steady winds to 10 m/s from any direction, severity-3 turbulence) gives
 set points only: Q, R, typical deviations, bounds and bank limit are the
 controller's defaults.  Each is flown once, on JSBSim with INL-MPC, and judged by
-autopilot.envelope (the issue's floors; wider bands in turbulence).
+autopilot.analysis.criteria (the issue's floors; wider bands in turbulence).
 """
 
 from pathlib import Path
 
 import pytest
 
-from autopilot.envelope import judge
+from autopilot.analysis.criteria import judge
+from autopilot.core.yamldoc import read_yaml
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import load_mission
-from autopilot.yamldoc import read_yaml
+from autopilot.record.log import read_log
 
 pytestmark = pytest.mark.slow
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from autopilot.core.states import STATE_NAMES
 from autopilot.estimation import EKFTuning, Estimator
 from autopilot.estimation.aero_aid import aero_force, chain, force_table
 from autopilot.estimation.ins import air_body, dcm, inject, set_euler
@@ -24,7 +25,6 @@ from autopilot.flight import fly, make_plant
 from autopilot.mission import PlantLoading, load_mission
 from autopilot.model import model_for
 from autopilot.sensors import SensorFault, SensorSuite
-from autopilot.states import STATE_NAMES
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 #: shown in degrees (and deg/s)

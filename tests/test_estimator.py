@@ -1,4 +1,4 @@
-"""The state estimator in front of INL-MPC (autopilot.mpc.estimator), on the C172 model.
+"""The state estimator in front of INL-MPC (autopilot.control.mpc.estimator), on the C172 model.
 
 The "sensors" here are the model itself: a measurement is the model's own one-period
 prediction, so every innovation is exactly what the test puts in.
@@ -9,15 +9,15 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.model import model_for
-from autopilot.mpc.estimator import (
+from autopilot.control.mpc.estimator import (
     CALM_GUSTS_MPS,
     GUSTY_MPS,
     JUMP_LIMIT,
     MAX_SUSPECT,
     StateEstimator,
 )
-from autopilot.states import BETA, PHI, PSI, STATE_NAMES, VT, H
+from autopilot.core.states import BETA, PHI, PSI, STATE_NAMES, VT, H
+from autopilot.model import model_for
 
 MODEL = model_for("c172p")
 DT = 0.5

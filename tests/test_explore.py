@@ -18,15 +18,15 @@ from flown import without_progress
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from autopilot.cli import main
-from autopilot.explore.generate import (
+from autopilot.apps.cli import main
+from autopilot.apps.explore.generate import (
     KINDS,
     Envelope,
     capture_bound_s,
     generate,
     loiter_radius_min_m,
 )
-from autopilot.explore.judge import Verdict, _verdict, failures, judge_run
+from autopilot.apps.explore.judge import Verdict, _verdict, failures, judge_run
 from autopilot.flight import fly
 from autopilot.mission import parse_mission
 from autopilot.model.envelope import limits_for

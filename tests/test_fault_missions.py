@@ -16,10 +16,10 @@ import pytest
 import yaml
 from flown import Flown
 
-from autopilot.flightlog import settled_from
+from autopilot.analysis.settling import settled_from
+from autopilot.core.states import wrap_180
 from autopilot.mission import load_mission
 from autopilot.mission.targets import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS, JAM_BANK_LIMIT_DEG
-from autopilot.states import wrap_180
 
 pytestmark = pytest.mark.slow
 
@@ -125,9 +125,9 @@ def test_engine_out_log_table_and_plots_score_the_glide(engine):
     against 1500 m before issue 19 (``h_m 589.09/-549.58``)."""
     import matplotlib.pyplot as plt
 
-    from autopilot.cli import results_table
-    from autopilot.envelope import judge
-    from autopilot.plots import load_run, run_figures
+    from autopilot.analysis.criteria import judge
+    from autopilot.apps.cli import results_table
+    from autopilot.plots.run import load_run, run_figures
 
     told = engine.t >= 11.0
     assert np.all(engine["h_sp_m"][~told] == 1500.0) and np.all(np.isnan(engine["h_sp_m"][told]))

@@ -11,9 +11,11 @@ import pytest
 import yaml
 from flown import without_progress
 
-from autopilot.cli import main
-from autopilot.duel import make_named_controller
-from autopilot.events import Events
+from autopilot.apps.cli import main
+from autopilot.apps.duel import make_named_controller
+from autopilot.control.mpc.settings import DEFAULT_Q, StepDiagnostics
+from autopilot.core.events import Events
+from autopilot.core.states import BETA, DA, DE, DR, PHI, PSI, STATE_INDEX, THTL, VT, H
 from autopilot.flight import Flight, controller_for, fly
 from autopilot.flight.faults import FlagEpisodes
 from autopilot.mission import load_mission, parse_mission
@@ -25,10 +27,8 @@ from autopilot.mission.targets import (
     glide_target,
     jam_target,
 )
-from autopilot.mpc.settings import DEFAULT_Q, StepDiagnostics
 from autopilot.plant import JSBSimPlant
 from autopilot.sensors.ideal import IdealSensors
-from autopilot.states import BETA, DA, DE, DR, PHI, PSI, STATE_INDEX, THTL, VT, H
 
 BASE = """
 mission: m

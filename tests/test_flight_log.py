@@ -12,11 +12,12 @@ import time
 import numpy as np
 import pytest
 
+from autopilot.analysis.settling import overshoot
 from autopilot.flight import fly
-from autopilot.flightlog import BASE_COLUMNS, overshoot, read_log
-from autopilot.flightlog_estimate import ESTIMATE_COLUMNS
 from autopilot.mission import load_mission
-from autopilot.plots import PLOT_FILES
+from autopilot.plots.run import PLOT_FILES
+from autopilot.record.columns import BASE_COLUMNS, ESTIMATE_COLUMNS
+from autopilot.record.log import read_log
 
 SHORT_CLIMB = """
 mission: short-climb
@@ -140,7 +141,7 @@ def test_plots_written_non_empty_and_redrawn(short_run, capsys):
         data = (run / "plots" / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
     (run / "plots" / "mpc.png").unlink()
-    from autopilot.cli import main
+    from autopilot.apps.cli import main
 
     assert main(["plot", str(run)]) == 0
     assert (run / "plots" / "mpc.png").stat().st_size > 10_000
@@ -151,7 +152,7 @@ def test_leg_table_gives_a_climbs_overshoot_not_its_step(short_run):
     """The climb leg (1000 -> 1100 m in 12 s) printed ``h_m 100.00/-73.22`` before issue
     19: max|dev| is the step and the "steady error" the climb.  Now its overshoot (it
     never crossed 1100 m) and that it did not settle; a held state its deviation."""
-    from autopilot.cli import results_table
+    from autopilot.apps.cli import results_table
 
     _, _, run = short_run
     s = json.loads((run / "summary.json").read_text())
@@ -164,7 +165,7 @@ def test_leg_table_gives_a_climbs_overshoot_not_its_step(short_run):
 
 def test_settling_definition():
     """Inside the band to the end for the dwell, or from the first row; else None."""
-    from autopilot.settling import settled_at, target_start
+    from autopilot.analysis.settling import settled_at, target_start
 
     t = np.arange(0.0, 30.0, 0.5)
     err = np.where(t < 12.0, 5.0 - t, 0.2)       # in the band of 1 from t = 12 on
@@ -226,7 +227,7 @@ def _sigint_default():
 
 def _start_cli(args, cwd):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    return subprocess.Popen([sys.executable, "-m", "autopilot.cli", *args], cwd=cwd,
+    return subprocess.Popen([sys.executable, "-m", "autopilot.apps.cli", *args], cwd=cwd,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, preexec_fn=_sigint_default)
 
@@ -280,7 +281,7 @@ def test_heading_overshoot_of_a_180_degree_change():
     """0 -> 180 deg turning right: the wrapped error starts at +180 and the next sample
     wraps to about -179; the metric must follow the continuous error (found by
     review: it reported 179.9 deg for a real overshoot of 1.5 deg)."""
-    from autopilot.settling import state_error
+    from autopilot.analysis.settling import state_error
 
     psi = np.array([0.0, 10.0, 60.0, 120.0, 170.0, 181.5, 180.5, 180.0])
     err = state_error("psi", psi, np.full(psi.size, 180.0))

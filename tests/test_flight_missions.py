@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 from flown import Flown
 
+from autopilot.analysis.settling import settled_from
+from autopilot.core.states import wrap_180
 from autopilot.flight import controller_for
-from autopilot.flightlog import settled_from
 from autopilot.mission import load_mission
-from autopilot.states import wrap_180
 
 pytestmark = pytest.mark.slow
 

@@ -10,18 +10,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from autopilot.control.mpc.disturbance import DISTURBANCE_COLUMNS
+from autopilot.core.states import wrap_180
+from autopilot.core.yamldoc import read_yaml
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
-from autopilot.flightlog_estimate import (
+from autopilot.mission import parse_mission
+from autopilot.record.columns import (
     EST_STATE_COLUMNS,
     ESTIMATE_COLUMNS,
     STATE_COLUMNS,
     WIND_COLUMNS,
 )
-from autopilot.mission import parse_mission
-from autopilot.mpc.disturbance import DISTURBANCE_COLUMNS
-from autopilot.states import wrap_180
-from autopilot.yamldoc import read_yaml
+from autopilot.record.log import read_log
 
 HEADING = Path(__file__).resolve().parent.parent / "missions" / "heading.yaml"
 

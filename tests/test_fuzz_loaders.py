@@ -36,9 +36,9 @@ import yaml
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from autopilot import cli
-from autopilot.campaign.spec import load_campaign
-from autopilot.errors import AutopilotError
+from autopilot.apps import cli
+from autopilot.apps.campaign.spec import load_campaign
+from autopilot.core.errors import AutopilotError
 from autopilot.mission import load_mission
 from autopilot.model import envelope
 

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from autopilot.core.states import wrap_180
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import load_mission
-from autopilot.states import wrap_180
+from autopilot.record.log import read_log
 
 pytestmark = pytest.mark.slow
 

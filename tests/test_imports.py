@@ -12,15 +12,20 @@ PKG = Path(__file__).resolve().parent.parent / "autopilot"
 #: the layers, bottom up: a module may import its own layer and those below.  The
 #: first matching prefix decides (a module's dotted name under ``autopilot``).
 LAYERS = [
-    ("shared", ("errors", "interrupts", "notices", "states", "yamldoc", "jsbsim_props",
-                "limits", "events", "pacing", "settling", "verdict")),
-    ("model", ("model", "aircraft")),
-    ("controller and plant", ("mpc", "plant", "sensors", "estimation")),
+    ("core", ("core",)),
+    ("aircraft", ("aircraft",)),
+    ("model", ("model",)),
+    ("plant", ("plant",)),
+    ("sensors", ("sensors",)),
+    ("estimation", ("estimation",)),
+    ("guidance", ("guidance",)),
+    ("control", ("control",)),
     ("mission", ("mission",)),
-    ("flight", ("routelog", "flightlog", "flightlog_estimate", "flight", "envelope",
-                "routejudge", "baselines", "routeplots", "plotmarks", "plots", "overlay")),
-    ("commands", ("console", "compare", "bench", "campaign", "explore", "duel", "check",
-                  "cli")),
+    ("record", ("record",)),
+    ("analysis", ("analysis",)),
+    ("plots", ("plots",)),
+    ("flight", ("flight",)),
+    ("apps", ("apps",)),
 ]
 
 

@@ -16,15 +16,15 @@ import pytest
 import yaml
 from flown import Flown
 
-from autopilot.campaign.draws import _draw_one
-from autopilot.campaign.report import make_row, summarize
-from autopilot.campaign.spec import Dispersion, load_campaign
-from autopilot.cli import main
-from autopilot.envelope import CALM, ROUGH_AIR, judge
+from autopilot.analysis.criteria import CALM, ROUGH_AIR, judge
+from autopilot.apps.campaign.draws import _draw_one
+from autopilot.apps.campaign.report import make_row, summarize
+from autopilot.apps.campaign.spec import Dispersion, load_campaign
+from autopilot.apps.cli import main
+from autopilot.core.states import BETA, DA, NX, PSI, VT, H
 from autopilot.flight import controller_for
 from autopilot.mission import Sequencer, load_mission, parse_mission
 from autopilot.mission.targets import JAM_SURFACE_RATE_DPS
-from autopilot.states import BETA, DA, NX, PSI, VT, H
 
 ROOT = Path(__file__).resolve().parent.parent
 HEADING = """
@@ -168,7 +168,7 @@ def test_a_bank_off_its_set_point_fails_only_after_15_s(climb_turn):
 def test_a_fast_aircraft_is_given_the_heading_rate_it_can_turn_at():
     """min(4 deg/s, 0.8 g tan(25 deg) / V): the c172p's 45 m/s gets 4 deg/s, a 737's
     160 m/s 1.31 deg/s (a 90 deg change: 84 s, not 37.5 s)."""
-    from autopilot.settling import heading_rate_dps
+    from autopilot.guidance.turns import heading_rate_dps
 
     assert heading_rate_dps(45.0, 4.0) == 4.0
     rate = heading_rate_dps(160.0, 4.0)
@@ -179,7 +179,7 @@ def test_a_fast_aircraft_is_given_the_heading_rate_it_can_turn_at():
 
 def test_an_error_row_is_not_a_passed_run():
     campaign = load_campaign(ROOT / "tests" / "campaign_data" / "short.yaml")
-    from autopilot.campaign.draws import plan_runs
+    from autopilot.apps.campaign.draws import plan_runs
 
     plans = plan_runs(campaign, [0, 1, 2])
     rows = [make_row(campaign, plans[0], {"status": "ok"}),
@@ -264,7 +264,7 @@ def test_a_glide_settles_on_what_it_flies_not_on_the_legs_altitude():
 @pytest.mark.slow
 def test_failed_polishes_are_corrected_by_the_dense_active_set_step(tmp_path):
     """heading-bank30 holds its bank on a soft bound: OSQP's polish guesses the active
-    set wrong on some steps, and the dense step (autopilot/mpc/activeset.py) fixes them
+    set wrong on some steps, and the dense step (autopilot/control/mpc/activeset.py) fixes them
     (without it: refinements to eps 1e-5, p99 iterations 204-277: docs/performance.md)."""
     mission = load_mission(ROOT / "missions" / "heading-bank30.yaml")
     ctl = controller_for(mission)

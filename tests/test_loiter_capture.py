@@ -1,6 +1,6 @@
 """Joining a loiter circle from anywhere, on any course, both ways, in wind.
 
-The entry's geometry (:mod:`autopilot.mpc.entry`: every primitive joins the next with
+The entry's geometry (:mod:`autopilot.guidance.entry`: every primitive joins the next with
 continuous position and direction, the last meets the circle in its direction, on
 both branches: nested and outside) and its checker fed entries built wrongly; the
 route leg's use of it (the controller's first-unpassed-primitive rule and the
@@ -17,17 +17,17 @@ import numpy as np
 import pytest
 import yaml
 
-from autopilot.mission import load_mission
-from autopilot.mission.routing import CAPTURE_M, RouteLeg
-from autopilot.mpc.entry import (
+from autopilot.core.states import PSI, VT, XN, YE
+from autopilot.guidance.entry import (
     MAX_PIECE_DEG,
     arc_pieces,
     entry_candidates,
     entry_defects,
     loiter_entry,
 )
-from autopilot.mpc.primitives import Arc, Line, direction
-from autopilot.states import PSI, VT, XN, YE
+from autopilot.guidance.primitives import Arc, Line, direction
+from autopilot.mission import load_mission
+from autopilot.mission.routing import CAPTURE_M, RouteLeg
 
 TOOL = Path(__file__).resolve().parent.parent / "tools" / "loiter_capture.py"
 

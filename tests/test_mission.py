@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import yaml
 
-from autopilot.errors import AutopilotError
+from autopilot.control.mpc.settings import MPCSettings
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import NX, PHI, PSI, STATE_INDEX, VT, H
 from autopilot.mission import Sequencer, load_mission, parse_mission
-from autopilot.mpc.settings import MPCSettings
-from autopilot.states import NX, PHI, PSI, STATE_INDEX, VT, H
 
 MISSIONS = Path(__file__).resolve().parent.parent / "missions"
 
@@ -263,7 +263,7 @@ def test_target_carries_weights_and_leg_bounds():
 def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
     """YAML 1.1 (PyYAML) reads 1e-4 as a string; a mission file reads it as the number
     the user wrote, in the file and in --set alike."""
-    from autopilot.cli import parse_settings
+    from autopilot.apps.cli import parse_settings
 
     text = (MISSIONS / "climb.yaml").read_text().replace(
         "controller: {dt_s: 0.5,",
@@ -282,7 +282,7 @@ def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
 # -- coordinated flight by default (issue 19) -------------------------------------------
 
 def test_a_leg_without_beta_holds_it_at_zero_with_the_default_weight():
-    from autopilot.mpc.settings import DEFAULT_Q
+    from autopilot.control.mpc.settings import DEFAULT_Q
 
     leg = _mission([{"name": "a", "setpoints": {"vt_mps": 45, "h_m": 1200},
                      "end": {"duration_s": 10}}]).legs[0]

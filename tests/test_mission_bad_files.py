@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from flown import assert_refused, without_progress
 
-from autopilot.cli import main
+from autopilot.apps.cli import main
 
 BAD_DIR = Path(__file__).parent / "bad_missions"
 BAD_FILES = sorted(BAD_DIR.glob("*.yaml"))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from c172p_facts import U_MAX, U_MIN
 
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 from autopilot.model import AircraftModel, model_for
 
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from aircraft_live import new_fdm
 
-from autopilot.aircraft.units import KG_PER_LB, KGM2_PER_SLUGFT2, M_PER_FT
-from autopilot.jsbsim_props import INERTIA_WEIGHT_LBS
+from autopilot.core.props import INERTIA_WEIGHT_LBS
+from autopilot.core.units import KG_PER_LB, KGM2_PER_SLUGFT2, M_PER_FT
 from autopilot.model import ModelOptions, model_for
 from autopilot.model.dynamics import BODY_FIELDS
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.compare import core as cmp
+from autopilot.apps.compare import core as cmp
 from autopilot.model import AircraftModel, model_for
 from autopilot.plant import JSBSimPlant
 

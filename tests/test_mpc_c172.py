@@ -10,11 +10,11 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.errors import AutopilotError
+from autopilot.control.mpc import INLMPC, MPCSettings, Target
+from autopilot.control.mpc.settings import paper_target
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import BETA, DA, DE, NX, PHI, PSI, STATE_NAMES, THTL, VT, H
 from autopilot.model import model_for
-from autopilot.mpc import INLMPC, MPCSettings, Target
-from autopilot.mpc.target import paper_target
-from autopilot.states import BETA, DA, DE, NX, PHI, PSI, STATE_NAMES, THTL, VT, H
 
 MODEL = model_for("c172p")
 X_TRIM, U_TRIM = MODEL.trim(vt_mps=45.0, h_m=1000.0)

@@ -5,15 +5,15 @@ import pytest
 from scipy.linalg import expm
 from scipy.optimize import nnls
 
-from autopilot.mpc import INLMPC, LinearMPC, MPCSettings, Target
-from autopilot.mpc.linearize import (
+from autopilot.control.mpc import INLMPC, LinearMPC, MPCSettings, Target
+from autopilot.control.mpc.linearize import (
     discretize,
     free_response,
     input_response,
     prediction_matrices,
     rk4_rollout,
 )
-from autopilot.states import NU, NX
+from autopilot.core.states import NU, NX
 
 
 class LinearModel:
@@ -203,7 +203,7 @@ def test_a_terminal_weight_is_the_closed_form_with_the_last_stages_weighted(form
 
 
 def test_terminal_settings_out_of_range_are_refused():
-    from autopilot.errors import AutopilotError
+    from autopilot.core.errors import AutopilotError
 
     with pytest.raises(AutopilotError, match="terminal_stages"):
         MPCSettings(terminal_stages=21)             # hp is 20
@@ -292,7 +292,7 @@ def test_linear_mpc_equals_inl_mpc_on_an_affine_plant():
 
 def test_batched_zoh_equals_expm_of_the_augmented_matrix():
     """The scaled-and-squared batch equals scipy's expm of [[A, I], [0, 0]] dt to 1e-13."""
-    from autopilot.mpc.linearize import discretize_reference
+    from autopilot.control.mpc.linearize import discretize_reference
 
     rng = np.random.default_rng(8)
     # Stiff and fast stages too: norms up to ~60 1/s, like the c172's alpha/q rows.
@@ -308,8 +308,8 @@ def test_batched_zoh_equals_expm_of_the_augmented_matrix():
 def test_zoh_of_a_badly_scaled_stage_is_exact():
     """Rows of position-like states (x' = 45 theta, zero columns) are balanced away:
     still expm to 1e-13, with D a diagonal of exact powers of 2."""
-    from autopilot.mpc import kernels
-    from autopilot.mpc.linearize import discretize_reference
+    from autopilot.control.mpc import kernels
+    from autopilot.control.mpc.linearize import discretize_reference
 
     rng = np.random.default_rng(9)
     A = 2.0 * rng.normal(size=(NX, NX)) - 3.0 * np.eye(NX)
@@ -328,7 +328,7 @@ def test_zoh_of_a_badly_scaled_stage_is_exact():
 def test_condensed_stage_response_is_the_input_response_with_T_folded_in():
     """G[k] column block j = Hu[k, j] for j < hc - 1, and the sum of Hu[k, j >= hc - 1]
     for the last block (eq. A.2 with T of eq. 37-40), to 1e-13."""
-    from autopilot.mpc import kernels
+    from autopilot.control.mpc import kernels
 
     A, B, rng = random_system(10)
     hp, hc = 12, 5
@@ -350,7 +350,7 @@ def test_a_ctrl_c_that_osqp_caught_is_raised_again():
 
     import osqp
 
-    from autopilot.mpc.qp import _solve_once
+    from autopilot.control.mpc.qp import _solve_once
 
     info = types.SimpleNamespace(status_val=int(osqp.SolverStatus.OSQP_SIGINT))
     solver = types.SimpleNamespace(solve=lambda raise_error: types.SimpleNamespace(info=info))

@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 from flown import Flown
 
-from autopilot.campaign.report import make_row, summarize
-from autopilot.campaign.worker import fly_run
-from autopilot.cli import main
-from autopilot.flightlog import read_log
+from autopilot.analysis.verdict import NOT_FLOWN
+from autopilot.apps.campaign.report import make_row, summarize
+from autopilot.apps.campaign.worker import fly_run
+from autopilot.apps.cli import main
 from autopilot.mission import load_mission
-from autopilot.verdict import NOT_FLOWN
+from autopilot.record.log import read_log
 
 pytestmark = pytest.mark.slow
 
@@ -138,7 +138,7 @@ def test_the_safe_attitude_hold_levels_the_wings_and_keeps_flying(storm):
 
 
 def test_a_campaign_run_not_flown_as_asked_counts_failed(tmp_path):
-    from autopilot.campaign.spec import load_campaign
+    from autopilot.apps.campaign.spec import load_campaign
 
     root = Path(__file__).resolve().parent.parent
     campaign = load_campaign(root / "campaigns" / "climb-dispersed.yaml")
@@ -156,7 +156,7 @@ def test_a_campaign_run_not_flown_as_asked_counts_failed(tmp_path):
 
 
 def _plan(campaign):
-    from autopilot.campaign.draws import RunPlan
+    from autopilot.apps.campaign.draws import RunPlan
 
     return RunPlan(run=0, values={k: None for k in campaign.dispersion_columns},
                    mission_text=CLIMB)

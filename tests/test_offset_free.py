@@ -7,13 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.flight.loop import Flight, make_controller, make_plant
-from autopilot.flightlog import FlightLog
-from autopilot.mission import parse_mission
-from autopilot.model import model_for
-from autopilot.model.engine_lag import EngineLagModel
-from autopilot.model.envelope import limits_for
-from autopilot.mpc.disturbance import (
+from autopilot.control.mpc.disturbance import (
     DISTURBED,
     ND,
     DisturbanceObserver,
@@ -22,9 +16,15 @@ from autopilot.mpc.disturbance import (
     gamma_of,
     xdot_bias,
 )
-from autopilot.mpc.estimator import StateEstimator
-from autopilot.mpc.linearize import discretize
-from autopilot.states import NX, VT, XN, YE, H
+from autopilot.control.mpc.estimator import StateEstimator
+from autopilot.control.mpc.linearize import discretize
+from autopilot.core.states import NX, VT, XN, YE, H
+from autopilot.flight.loop import Flight, make_controller, make_plant
+from autopilot.mission import parse_mission
+from autopilot.model import model_for
+from autopilot.model.engine_lag import EngineLagModel
+from autopilot.model.envelope import limits_for
+from autopilot.record.log import FlightLog
 
 DT = 0.5
 

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from flown import without_progress
 
-from autopilot.cli import main
-from autopilot.flightlog import _json_safe
+from autopilot.apps.cli import main
 from autopilot.mission import load_mission
-from autopilot.overlay import OVERLAY_FILES, load_runs, overlay_figures, run_labels
+from autopilot.plots.overlay import OVERLAY_FILES, load_runs, overlay_figures, run_labels
+from autopilot.record.log import _json_safe
 
 SHORT = """
 mission: short
@@ -106,7 +106,7 @@ def test_labels_name_differing_bounds_controllers_and_seeds(tmp_path):
 
 
 def test_single_run_with_out_writes_the_usual_plots_there(two_runs, capsys):
-    from autopilot.plots import PLOT_FILES
+    from autopilot.plots.run import PLOT_FILES
 
     base, lag, _ = two_runs
     out = base / "single"

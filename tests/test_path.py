@@ -1,7 +1,7 @@
 """Path geometry and the path errors' linearization (issue 23), without flying.
 
-The cross-track and course errors of ``autopilot.mpc.pathcost`` (compiled) against
-their definition (``autopilot.mpc.path``, numpy) and their Jacobian against finite
+The cross-track and course errors of ``autopilot.control.mpc.pathcost`` (compiled) against
+their definition (``autopilot.guidance.path``, numpy) and their Jacobian against finite
 differences; the ground velocity against the model's own position rates; the fly-by,
 the turn onto a track and the loiter entry geometry; the QP's output cost giving one
 plan in both QP forms."""
@@ -11,11 +11,11 @@ import math
 import numpy as np
 import pytest
 
+from autopilot.control.mpc.pathcost import RouteCost
+from autopilot.core.states import NX, PSI, XN, YE
+from autopilot.estimation.wind import air_velocity_jacobian, air_velocity_ne
+from autopilot.guidance.path import Arc, Line, Path, fly_by, ground_speed_mps, turn_onto
 from autopilot.model import model_for
-from autopilot.mpc.path import Arc, Line, Path, fly_by, ground_speed_mps, turn_onto
-from autopilot.mpc.pathcost import RouteCost
-from autopilot.mpc.wind import air_velocity_jacobian, air_velocity_ne
-from autopilot.states import NX, PSI, XN, YE
 
 WIND = np.array([3.0, -6.0])
 
@@ -132,7 +132,7 @@ def test_ground_speed_in_a_crosswind():
 def test_both_qp_forms_plan_the_same_with_a_path():
     """The output cost enters the condensed (Gy' W Gy) and the sparse form (the state
     blocks) as the same QP: one step from the same state gives the same plan."""
-    from autopilot.mpc import INLMPC, MPCSettings, Target
+    from autopilot.control.mpc import INLMPC, MPCSettings, Target
 
     model = model_for("c172p")
     x0, u0 = model.trim(vt_mps=45.0, h_m=1000.0, psi_rad=0.0)
@@ -157,7 +157,7 @@ def test_both_qp_forms_plan_the_same_with_a_path():
 
 
 def test_the_wind_estimator_from_position_change_against_air_data():
-    from autopilot.mpc.wind import WindEstimator
+    from autopilot.estimation.wind import WindEstimator
 
     dt, wind = 0.5, np.array([2.0, -7.0])
     est = WindEstimator(dt, filter_s=10.0)

@@ -11,11 +11,10 @@ import c172p_facts as facts
 import numpy as np
 import pytest
 
-from autopilot import jsbsim_props as jp
-from autopilot.compare.probe import accelerations, state_derivative
-from autopilot.errors import AutopilotError, PlantHealthError
-from autopilot.plant import JSBSimPlant
-from autopilot.states import (
+from autopilot.apps.compare.probe import accelerations, state_derivative
+from autopilot.core import props as jp
+from autopilot.core.errors import AutopilotError, PlantHealthError
+from autopilot.core.states import (
     ALPHA,
     BETA,
     DA,
@@ -33,6 +32,7 @@ from autopilot.states import (
     R,
     wrap_pi,
 )
+from autopilot.plant import JSBSimPlant
 
 
 @pytest.fixture(scope="module")

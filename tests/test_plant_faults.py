@@ -11,11 +11,11 @@ import c172p_facts as facts
 import numpy as np
 import pytest
 
-from autopilot import jsbsim_props as jp
+from autopilot.core import props as jp
+from autopilot.core.states import DA, DR, NX, PSI, VT, XN, H
 from autopilot.flight.stages import Actuators
 from autopilot.plant import JSBSimPlant
 from autopilot.sensors.ideal import IdealSensors
-from autopilot.states import DA, DR, NX, PSI, VT, XN, H
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +69,7 @@ def test_a_jammed_surface_stays_where_it_is_stuck_until_unjammed(plant):
 
 
 def test_a_jam_outside_the_physical_range_is_refused(plant):
-    from autopilot.errors import AutopilotError
+    from autopilot.core.errors import AutopilotError
 
     act = Actuators(plant, facts.PHYSICAL_U_MIN, facts.PHYSICAL_U_MAX)
     with pytest.raises(AutopilotError, match=r"jam da at 25: allowed -14\.997.* to 19\.996"):

@@ -10,10 +10,10 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import DE, VT, H
 from autopilot.mission import parse_mission
 from autopilot.plant import JSBSimPlant
-from autopilot.states import DE, VT, H
 
 IN_PER_M = 1.0 / 0.0254
 

@@ -6,7 +6,7 @@ Two real flights (JSBSim, INL-MPC, OSQP): on ideal sensors a 30 deg bank turn fr
 300 deg through north, then a "+180" reversal, with two faults a second apart (the
 solver fails for 1 s at 30 s and again at 31 s: events at 30, 31, 31 and 32 s); and
 20 s on the realistic sensors.  Each test reads the figures that
-:func:`autopilot.plots.run_figures` and :func:`autopilot.overlay.overlay_figures`
+:func:`autopilot.plots.run.run_figures` and :func:`autopilot.plots.overlay.overlay_figures`
 build from the logs on disk, laid out as they are saved.
 """
 
@@ -18,9 +18,9 @@ import pytest
 
 from autopilot.flight import fly
 from autopilot.mission import load_mission
-from autopilot.overlay import load_runs, overlay_figures
-from autopilot.plotmarks import EVENT_GID, compass_series, compass_ticks
-from autopilot.plots import layout_figure, load_run, plot_run, run_figures
+from autopilot.plots.marks import EVENT_GID, compass_series, compass_ticks
+from autopilot.plots.overlay import load_runs, overlay_figures
+from autopilot.plots.run import layout_figure, load_run, plot_run, run_figures
 
 TURN = """
 mission: reading-turn

@@ -3,7 +3,7 @@
 One flight (JSBSim, INL-MPC, OSQP, ~24 s of mission time) turns left across north,
 then holds its heading while the engine fails at 18 s: the controller is told at 19 s
 and glides (vt 42 m/s, wings level, heading held, altitude free).  Every test reads
-the figures :func:`autopilot.plots.run_figures` builds from the log on disk, or the
+the figures :func:`autopilot.plots.run.run_figures` builds from the log on disk, or the
 summary and table written from it; each asserts what was wrong before issue 19.
 """
 
@@ -14,15 +14,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from autopilot.cli import results_table
+from autopilot.analysis.settling import SETTLE_BAND, SETTLE_FOR_S, settled_from
+from autopilot.apps.cli import results_table
+from autopilot.core.states import wrap_180
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import load_mission
 from autopilot.mission.targets import BEST_GLIDE_VT_MPS
-from autopilot.overlay import load_runs, overlay_figures
-from autopilot.plots import CAPTION_GID, EVENT_GID, PLOT_FILES, load_run, run_figures
-from autopilot.settling import SETTLE_BAND, SETTLE_FOR_S, settled_from
-from autopilot.states import wrap_180
+from autopilot.plots.overlay import load_runs, overlay_figures
+from autopilot.plots.run import CAPTION_GID, EVENT_GID, PLOT_FILES, load_run, run_figures
+from autopilot.record.log import read_log
 
 ACROSS_NORTH = """
 mission: plots-north

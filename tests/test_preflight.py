@@ -16,13 +16,13 @@ import pytest
 import yaml
 from flown import without_progress
 
-from autopilot import cli
 from autopilot.aircraft.locate import wheel_aircraft
+from autopilot.apps import cli
+from autopilot.core.states import STATE_INDEX
 from autopilot.mission import load_mission, make_target
 from autopilot.model.airspeed import cas_of, mach, tas_of_cas, top_speed
 from autopilot.model.envelope import limits_for
 from autopilot.model.speedlimits import table
-from autopilot.states import STATE_INDEX
 
 
 def _mission(tmp_path, aircraft, h, vt, sp_vt=None, sp_h=None, extra="", name="m"):
@@ -191,7 +191,7 @@ def test_substeps_the_rollout_diverges_at_are_refused(tmp_path, capsys):
 @pytest.mark.slow
 def test_the_c310_turns_at_60_mps_without_a_fallback(tmp_path):
     from autopilot.flight import fly
-    from autopilot.flightlog import read_log
+    from autopilot.record.log import read_log
 
     path = tmp_path / "c310.yaml"
     path.write_text(yaml.safe_dump({

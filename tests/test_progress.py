@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from autopilot.campaign.command import CampaignProgress, eta_s
-from autopilot.cli import results_table
-from autopilot.console import FlightState, Heartbeat
+from autopilot.apps.campaign.command import CampaignProgress, eta_s
+from autopilot.apps.cli import results_table
+from autopilot.apps.console import FlightState, Heartbeat
 
 ROOT = Path(__file__).resolve().parent.parent
 SHORT = """
@@ -61,7 +61,7 @@ def _notice_bound_s() -> float:
     on a loaded one the process's own start (Python and the CLI's imports, timed here
     the same way) plus 1 s: the notice precedes all of the aircraft's work."""
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-c", "import autopilot.cli"], cwd=ROOT, check=True,
+    subprocess.run([sys.executable, "-c", "import autopilot.apps.cli"], cwd=ROOT, check=True,
                    env={**os.environ, "PYTHONPATH": str(ROOT)})
     return max(2.0, time.perf_counter() - t0 + 1.0)
 
@@ -74,7 +74,7 @@ def test_a_piped_fly_on_a_cold_cache_is_never_silent(tmp_path):
     mission = tmp_path / "short.yaml"
     mission.write_text(SHORT)
     lines, rc, wall = _timed_lines(
-        [sys.executable, "-m", "autopilot.cli", "fly", str(mission), "--no-plots",
+        [sys.executable, "-m", "autopilot.apps.cli", "fly", str(mission), "--no-plots",
          "--realtime", "2", "--out", str(tmp_path / "run")], _env(tmp_path / "cache"))
     assert rc == 0, lines
     text = [t for _, t in lines]
@@ -91,7 +91,7 @@ def test_a_piped_fly_on_a_cold_cache_is_never_silent(tmp_path):
 
 def test_check_aircraft_says_first_use_within_2_s(tmp_path):
     lines, _, _ = _timed_lines(
-        [sys.executable, "-m", "autopilot.cli", "check", "--aircraft", "c182"],
+        [sys.executable, "-m", "autopilot.apps.cli", "check", "--aircraft", "c182"],
         _env(tmp_path / "cache"), stop_after="first use")
     first_t, first = lines[0]
     assert first_t <= _notice_bound_s(), lines

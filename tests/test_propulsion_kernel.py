@@ -18,15 +18,15 @@ import pytest
 from scipy.interpolate import RegularGridInterpolator
 
 from autopilot.aircraft import load
-from autopilot.aircraft.propulsion import locate
-from autopilot.aircraft.propulsion_kernel import (
+from autopilot.aircraft.propulsion.entry import locate
+from autopilot.aircraft.propulsion.kernel import (
     propulsion,
     propulsion_batch,
     table1,
     table1s,
     table2,
 )
-from autopilot.aircraft.propulsion_layout import (
+from autopilot.aircraft.propulsion.layout import (
     N_OUT,
     OUT_CT,
     OUT_J,
@@ -40,8 +40,8 @@ from autopilot.aircraft.propulsion_layout import (
     pack,
     set_running,
 )
-from autopilot.aircraft.propulsion_tables import EngineTable
-from autopilot.aircraft.propulsion_xml import read_propulsion
+from autopilot.aircraft.propulsion.tables import EngineTable
+from autopilot.aircraft.propulsion.xml import read_propulsion
 from autopilot.model.atmosphere import atmosphere
 
 REF = np.load(Path(__file__).parent / "data" / "model_reference.npz")
@@ -253,7 +253,8 @@ def test_each_switch_changes_the_result(switch):
 
 def test_the_kernel_source_reads_the_current_layout():
     """A layout change must touch the kernel's file, or numba's cache keeps old code."""
-    from autopilot.aircraft import propulsion_kernel, propulsion_layout
+    from autopilot.aircraft.propulsion import kernel as propulsion_kernel
+    from autopilot.aircraft.propulsion import layout as propulsion_layout
 
     assert propulsion_kernel.LAYOUT_READ == propulsion_layout.LAYOUT_VERSION
     P = pack(C172.engines, [_linear_table()], CG)

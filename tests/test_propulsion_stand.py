@@ -9,18 +9,18 @@ import numpy as np
 import pytest
 from stand_cache import propulsion_of, recipe
 
-from autopilot import jsbsim_props as jp
-from autopilot.aircraft import propulsion_tables as cache
-from autopilot.aircraft.propulsion import cache_files, load_propulsion, locate
-from autopilot.aircraft.propulsion_props import PROP_PROPELLER_RPM
-from autopilot.aircraft.propulsion_stand import (
+from autopilot.aircraft.propulsion import tables as cache
+from autopilot.aircraft.propulsion.entry import cache_files, load_propulsion, locate
+from autopilot.aircraft.propulsion.props import PROP_PROPELLER_RPM
+from autopilot.aircraft.propulsion.stand import (
     MIXTURE_P_REF_PSF,
     fill_dead,
     fit_first_order,
     mixture,
 )
-from autopilot.aircraft.propulsion_xml import read_propulsion
-from autopilot.errors import AutopilotError
+from autopilot.aircraft.propulsion.xml import read_propulsion
+from autopilot.core import props as jp
+from autopilot.core.errors import AutopilotError
 
 ROOT = Path(jsbsim.get_default_root_dir())
 FT = 0.3048

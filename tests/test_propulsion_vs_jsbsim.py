@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from stand_cache import propulsion_of
 
-from autopilot.aircraft.propulsion_check import (
+from autopilot.apps.compare.propulsion import (
     CHECK_POINTS,
     compare_live,
     lag_stand_and_live,

@@ -12,15 +12,15 @@ import jsbsim
 import numpy as np
 import pytest
 
-from autopilot.aircraft.propulsion import locate
-from autopilot.aircraft.propulsion_xml import (
+from autopilot.aircraft.propulsion.entry import locate
+from autopilot.aircraft.propulsion.xml import (
     SLUGFT2_KGM2,
     read_propulsion,
     read_table,
     read_xml,
     resolve_engine_file,
 )
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 
 ROOT = Path(jsbsim.get_default_root_dir())
 ENGINE_DIR = ROOT / "engine"

@@ -12,9 +12,9 @@ import pytest
 import scipy.sparse as sp
 from test_mpc_linear import LinearModel, _reference_qp, random_system
 
-from autopilot.mpc import INLMPC, MPCSettings, Target
-from autopilot.mpc.qp import _input_rows, _is_kkt_point, input_scale
-from autopilot.states import NU, NX
+from autopilot.control.mpc import INLMPC, MPCSettings, Target
+from autopilot.control.mpc.qp import _input_rows, _is_kkt_point, input_scale
+from autopilot.core.states import NU, NX
 
 
 def _settings(**kw):

@@ -17,8 +17,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from autopilot.cli import COMMANDS, build_parser, main
-from autopilot.errors import AutopilotError
+from autopilot.apps.cli import COMMANDS, build_parser, main
+from autopilot.core.errors import AutopilotError
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from flown import without_progress
 
-from autopilot import cli
-from autopilot.pacing import Pacer, chunk_steps, parse_factor
+from autopilot.apps import cli
+from autopilot.flight.pacing import Pacer, chunk_steps, parse_factor
 
 TEN_S = """
 mission: ten

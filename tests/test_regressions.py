@@ -2,14 +2,14 @@
 
 Each file in ``tests/regressions/`` is a generated mission as the generator wrote it
 (its header says what it broke when it was found); after the fix it must keep every
-invariant of :mod:`autopilot.explore.judge`.
+invariant of :mod:`autopilot.apps.explore.judge`.
 """
 
 from pathlib import Path
 
 import pytest
 
-from autopilot.explore.judge import failures, judge_run
+from autopilot.apps.explore.judge import failures, judge_run
 from autopilot.flight import fly
 from autopilot.mission import load_mission
 

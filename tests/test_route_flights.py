@@ -13,14 +13,14 @@ import pytest
 import yaml
 from flown import Flown
 
-from autopilot import jsbsim_props as jp
+from autopilot.analysis.routejudge import judge
+from autopilot.analysis.routes import cross_track, leg_rows
+from autopilot.core import props as jp
+from autopilot.core.states import PSI, XN, YE
 from autopilot.flight import make_controller, make_plant
+from autopilot.guidance.path import Line
 from autopilot.mission import load_mission
-from autopilot.mpc.path import Line
 from autopilot.plant.session import M_TO_FT
-from autopilot.routejudge import judge
-from autopilot.routelog import cross_track, leg_rows
-from autopilot.states import PSI, XN, YE
 
 #: the controller's own path following is measured on the truth (``sensors: ideal``);
 #: the realistic sensors' share is the test of its own below
@@ -65,7 +65,7 @@ def _fly(doc, tmp_path_factory, controller="inl-mpc"):
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     mission = load_mission(path)
     if controller == "pid":
-        from autopilot.baselines.pid import PIDAutopilot
+        from autopilot.control.baselines.pid import PIDAutopilot
 
         ctl = PIDAutopilot(mission.settings)
     else:
@@ -192,8 +192,8 @@ def test_the_l1_baseline_flies_the_crosswind_segment_less_closely(crosswind, tmp
 
 
 def test_what_a_user_sees_of_a_route(turn, capsys):
-    from autopilot.check import check_file
-    from autopilot.cli import results_table
+    from autopilot.apps.check import check_file
+    from autopilot.apps.cli import results_table
 
     leg = turn.summary["legs"][1]
     assert set(leg["cross_track"]) >= {"rms_m", "max_abs_m", "captured_at_s"}
@@ -261,7 +261,7 @@ def test_a_campaign_judges_a_route_run_by_the_route_floors(turn, tmp_path):
     same run with a corrupted log fails, naming the check."""
     import shutil
 
-    from autopilot.campaign.worker import criteria_columns, evaluate_run_dir
+    from autopilot.apps.campaign.worker import criteria_columns, evaluate_run_dir
 
     crit = {"route": True, "fallbacks": 0}
     assert "crit.route_floors_failed" in criteria_columns(crit)
@@ -283,7 +283,7 @@ def test_a_campaign_judges_a_route_run_by_the_route_floors(turn, tmp_path):
 
 
 def test_the_bench_splits_step_time_by_leg_kind():
-    from autopilot.bench.measure import leg_kind_figures
+    from autopilot.apps.bench.measure import leg_kind_figures
 
     run = {"mpc_ms": np.array([50.0, 2.0, 2.0, 3.0, 3.0, 3.0]),
            "leg": np.array([0, 0, 0, 1, 1, 1]), "route_legs": (1,)}

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 from autopilot.sensors.config import (
     FIGURES,
     IDEAL,

@@ -5,14 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import PSI, VT, H, R
+from autopilot.core.yamldoc import Checker
 from autopilot.mission.faultfile import Fault
 from autopilot.plant import JSBSimPlant
 from autopilot.sensors import SensorFault, SensorSuite, advance_traced
 from autopilot.sensors.faults import from_state_fault, parse_sensor_fault, state_index
 from autopilot.sensors.suite import interpolate
-from autopilot.states import PSI, VT, H, R
-from autopilot.yamldoc import Checker
 
 
 @pytest.fixture(scope="module")

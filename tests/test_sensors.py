@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
+from autopilot.core.states import PSI, VT, XN, H, wrap_pi
 from autopilot.plant import JSBSimPlant
 from autopilot.sensors import SensorSuite, advance_traced, read_truth, steady_history
 from autopilot.sensors.config import REALISTIC
 from autopilot.sensors.suite import interpolate
-from autopilot.states import PSI, VT, XN, H, wrap_pi
 
 
 @pytest.fixture(scope="module")

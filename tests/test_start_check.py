@@ -12,7 +12,7 @@ import pytest
 import yaml
 from flown import without_progress
 
-from autopilot.cli import main
+from autopilot.apps.cli import main
 from autopilot.flight.loop import START_FAILURES
 
 pytestmark = pytest.mark.slow

@@ -1,4 +1,4 @@
-"""The flown-as-asked judge (autopilot/verdict.py) on summaries that must pass and fail.
+"""The flown-as-asked judge (autopilot/analysis/verdict.py) on summaries that must pass and fail.
 
 Each criterion is fed the record that meets it and the one that misses it, at its
 boundary where it has one (5 % of the steps, 6 fallbacks in a row), and the judge is
@@ -12,9 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from autopilot.cli import results_table
-from autopilot.flight.loop import EXIT_NOT_FLOWN, FlightResult
-from autopilot.verdict import (
+from autopilot.analysis.verdict import (
     MAX_FALLBACK_RUN,
     MAX_FALLBACK_SHARE,
     NOT_FLOWN,
@@ -22,6 +20,8 @@ from autopilot.verdict import (
     longest_run,
     mark_summary,
 )
+from autopilot.apps.cli import results_table
+from autopilot.flight.loop import EXIT_NOT_FLOWN, FlightResult
 
 SETTLE = {"tolerances": {"h_m": 5.0}, "for_s": 10.0}
 

@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="missions/aircraft", help="root folder")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
     a = p.parse_args(argv)
-    from autopilot.errors import AutopilotError
+    from autopilot.core.errors import AutopilotError
     from autopilot.mission import parse_mission
     from autopilot.mission.standard import standard_missions
 

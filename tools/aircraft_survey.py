@@ -24,11 +24,11 @@ import sys
 from pathlib import Path
 
 from autopilot.aircraft import load, wheel_aircraft
+from autopilot.aircraft.aero.ops import OPS
 from autopilot.aircraft.definition import read_definition
-from autopilot.aircraft.fcs import DYNAMIC, STATIC
+from autopilot.aircraft.fcs.system import DYNAMIC, STATIC
 from autopilot.aircraft.locate import locate
-from autopilot.aircraft.ops import OPS
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 
 _DATA = {"property", "p", "value", "v", "description", "independentVar", "tableData"}
 

@@ -1,4 +1,4 @@
-"""Benchmarks of issue 7; the same as ``autopilot bench`` (see :mod:`autopilot.bench`).
+"""Benchmarks of issue 7; the same as ``autopilot bench`` (see :mod:`autopilot.apps.bench`).
 
 Usage, from the repository root with the package installed (``pip install -e .``)::
 
@@ -8,7 +8,7 @@ Usage, from the repository root with the package installed (``pip install -e .``
 
 import sys
 
-from autopilot.cli import main
+from autopilot.apps.cli import main
 
 if __name__ == "__main__":
     sys.exit(main(["bench"] + sys.argv[1:]))

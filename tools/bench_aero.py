@@ -13,7 +13,7 @@ aircraft (its model module, ``autopilot.model.generated``):
 * ``generated``: the aircraft's generated ``forces_moments`` (aero only; the
   propulsion outputs it reads are given);
 * ``generated_plus_propulsion``: the propulsion kernel
-  (``autopilot.aircraft.propulsion_kernel.propulsion``), the outputs the aero reads
+  (``autopilot.aircraft.propulsion.kernel.propulsion``), the outputs the aero reads
   (``aero_inputs``), then the aero: every force and moment of the aircraft;
 * ``derivative``: the model's whole x_dot at a point (``drivers.derivative``: the
   above, the atmosphere and the rigid body).
@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from autopilot.aircraft.propulsion_kernel import propulsion
+from autopilot.aircraft.propulsion.kernel import propulsion
 from autopilot.model import AircraftModel
 from autopilot.model.atmosphere import atmosphere
 

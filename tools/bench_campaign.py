@@ -39,9 +39,9 @@ def _load() -> list[float]:
 
 def throughput(workers: int, n_runs: int) -> dict:
     """Fly the first ``n_runs`` runs on an embedded cluster of ``workers`` processes."""
-    from autopilot.campaign.draws import plan_runs
-    from autopilot.campaign.engine import Engine
-    from autopilot.campaign.spec import load_campaign
+    from autopilot.apps.campaign.draws import plan_runs
+    from autopilot.apps.campaign.engine import Engine
+    from autopilot.apps.campaign.spec import load_campaign
 
     campaign = load_campaign(CAMPAIGN)
     crit = campaign.criteria.as_dict()

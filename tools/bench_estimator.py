@@ -26,7 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from autopilot.bench.measure import code_version, loadavg, machine_info, stats
+from autopilot.apps.bench.measure import code_version, loadavg, machine_info, stats
 from autopilot.estimation import Estimator
 from autopilot.estimation.shadow import ShadowPlant
 from autopilot.flight import fly, make_plant

@@ -2,7 +2,7 @@
 
 Times, inside a compiled loop over the 200 seeded states of
 tests/data/model_reference.npz, one call of
-``autopilot.aircraft.propulsion_kernel.propulsion`` (force, moment and angular
+``autopilot.aircraft.propulsion.kernel.propulsion`` (force, moment and angular
 momentum of every engine, and the per-engine outputs) on each aircraft's packed
 block: its engines and the tables measured on the engine stand (from the cache, or
 measured), every effect on.  The c172p is always timed; ``--aircraft`` adds others.
@@ -31,9 +31,9 @@ REF = Path(__file__).resolve().parent.parent / "tests" / "data" / "model_referen
 
 
 def _kernel_loop():
-    from autopilot.aircraft.propulsion_kernel import propulsion
+    from autopilot.aircraft.propulsion.kernel import propulsion
 
-    @numba.njit(error_model="numpy")   # as autopilot.model.jit compiles the model
+    @numba.njit(error_model="numpy")   # as autopilot.core.jit compiles the model
     def loop(P, X, thtl, rho, a, calls, out):
         acc = 0.0
         n = X.shape[0]
@@ -73,8 +73,8 @@ def _states():
 
 def bench(aircraft, calls: int, repeats: int, cache_root=None) -> dict:
     """ns per call of the kernel on the c172p and ``aircraft`` (see the module docstring)."""
-    from autopilot.aircraft.propulsion import load_propulsion
-    from autopilot.aircraft.propulsion_layout import N_OUT
+    from autopilot.aircraft.propulsion.entry import load_propulsion
+    from autopilot.aircraft.propulsion.layout import N_OUT
 
     X, thtl, rho, a = _states()
     loop = _kernel_loop()

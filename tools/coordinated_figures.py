@@ -3,7 +3,7 @@
 Two measurements, both from the true state in ``flight.csv``:
 
 * ``missions/first-mission.yaml`` (set points only, no ``beta_deg``) flown as it is and
-  with ``beta_deg: 0`` added to every leg: :func:`autopilot.envelope.judge`'s verdict on
+  with ``beta_deg: 0`` added to every leg: :func:`autopilot.analysis.criteria.judge`'s verdict on
   both, the largest |beta|, and the median controller step of each (issue 19: within
   1.2x of the ``beta_deg: 0`` flight);
 * every calm-air, fault-free shipped mission (``missions/*.yaml`` and
@@ -28,11 +28,11 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.envelope import judge
+from autopilot.analysis.criteria import judge
+from autopilot.core.yamldoc import read_yaml
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import parse_mission
-from autopilot.yamldoc import read_yaml
+from autopilot.record.log import read_log
 
 REPO = Path(__file__).resolve().parents[1]
 MISSIONS = REPO / "missions"

@@ -5,7 +5,7 @@
 
 For each missions/envelope/*.yaml, ``autopilot duel``'s runner flies inl-mpc, lmpc and
 pid (the same mission, bounds, rates and, for the PID, the same bank limit); every
-flight is judged by autopilot.envelope.  Written: DIR/envelope_duel.json (per mission
+flight is judged by autopilot.analysis.criteria.  Written: DIR/envelope_duel.json (per mission
 and controller: the worst level-leg altitude error, the settle times of the heading
 and speed changes, the floors failed) and a markdown table on stdout, the table of
 docs/results.md, "Flying the whole envelope".  About 35 s on this project's machine.
@@ -40,17 +40,17 @@ def figures(verdict) -> dict:
 
 def run(out: Path, names=None, controllers=CONTROLLERS, aircraft=None) -> dict:
     """Fly every envelope mission with each controller; the report."""
-    from autopilot.duel import run_duel
-    from autopilot.envelope import judge
-    from autopilot.errors import AutopilotError
-    from autopilot.flightlog import read_log
+    from autopilot.analysis.criteria import judge
+    from autopilot.apps.duel import run_duel
+    from autopilot.core.errors import AutopilotError
     from autopilot.mission import load_mission
+    from autopilot.record.log import read_log
 
     paths = sorted((REPO / "missions" / "envelope").glob("*.yaml"))
     if names:
         paths = [p for p in paths if p.stem in names]
     report = {"what": f"missions/envelope/* flown by {', '.join(controllers)}; figures "
-                      "from autopilot.envelope.judge on each flight.csv",
+                      "from autopilot.analysis.criteria.judge on each flight.csv",
               "aircraft": aircraft or "c172p", "controllers": list(controllers),
               "missions": {}, "not_flown": {}}
     for path in paths:

@@ -40,12 +40,12 @@ from pathlib import Path
 
 import numpy as np
 
+from autopilot.core.states import STATE_NAMES
 from autopilot.estimation import Estimator
 from autopilot.estimation.shadow import ShadowPlant
 from autopilot.flight import fly, make_plant
 from autopilot.mission import PlantLoading, load_mission
 from autopilot.sensors import SensorFault, SensorSuite
-from autopilot.states import STATE_NAMES
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 #: the states with a floor, and the floor (m/s, deg, m): issue 22

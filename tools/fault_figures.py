@@ -34,11 +34,12 @@ from pathlib import Path
 
 import numpy as np
 
+from autopilot.analysis.settling import settled_from
+from autopilot.core.states import wrap_180
 from autopilot.flight import fly
-from autopilot.flightlog import read_log, settled_from
 from autopilot.mission import load_mission
 from autopilot.mission.targets import BEST_GLIDE_RATIO, BEST_GLIDE_VT_MPS
-from autopilot.states import wrap_180
+from autopilot.record.log import read_log
 
 FAULTS = Path(__file__).resolve().parents[1] / "missions" / "faults"
 

@@ -32,9 +32,9 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot import limits
+from autopilot.core import bounds as limits
+from autopilot.core.states import ALPHA, BETA, DA, DE, DR, PHI, THETA, THTL, VT, XN, YE, H, P, Q
 from autopilot.plant import JSBSimPlant
-from autopilot.states import ALPHA, BETA, DA, DE, DR, PHI, THETA, THTL, VT, XN, YE, H, P, Q
 
 #: the elevator's airspeed hold, a pitch-attitude loop inside an airspeed loop: the
 #: pitch command drops by KV deg per m/s too slow (plus KI deg per m/s s), and the

@@ -3,7 +3,7 @@
 For each aircraft: its engines and thrusters as read from the XML, the stand's
 identification (wall-clock seconds, points, simulated steps, restarts, points where
 an engine cannot run, the lag fits), and with ``--check`` the model against JSBSim at
-live steady states (``autopilot.aircraft.propulsion_check``: trims, throttle +-0.2,
+live steady states (``autopilot.apps.compare.propulsion``: trims, throttle +-0.2,
 body rates) and the stand's lag against a free-flight throttle step.  docs/propulsion.md
 quotes these figures.
 
@@ -29,15 +29,15 @@ from pathlib import Path
 
 def figures(name: str, fresh: bool, check: bool, cache_root=None) -> dict:
     """The report of one aircraft (see the module docstring)."""
-    from autopilot.aircraft.propulsion import load_propulsion, locate
-    from autopilot.aircraft.propulsion_check import (
+    from autopilot.aircraft.propulsion.entry import load_propulsion, locate
+    from autopilot.aircraft.propulsion.stand import default_recipe
+    from autopilot.aircraft.propulsion.xml import read_propulsion
+    from autopilot.apps.compare.propulsion import (
         CHECK_POINTS,
         compare_live,
         lag_stand_and_live,
         summarize,
     )
-    from autopilot.aircraft.propulsion_stand import default_recipe
-    from autopilot.aircraft.propulsion_xml import read_propulsion
 
     gain, points = CHECK_POINTS.get(name, (1.0, ()))
     recipe = dataclasses.replace(default_recipe(read_propulsion(*locate(name))),
@@ -74,8 +74,8 @@ def main(argv=None) -> int:
     ap.add_argument("--cache-root", type=Path, default=None)
     ap.add_argument("--out", type=Path, default=None, help="write the JSON here too")
     args = ap.parse_args(argv)
-    from autopilot.aircraft.propulsion_check import CHECK_POINTS
-    from autopilot.errors import AutopilotError
+    from autopilot.apps.compare.propulsion import CHECK_POINTS
+    from autopilot.core.errors import AutopilotError
 
     names = args.aircraft or list(CHECK_POINTS)
     try:

@@ -35,10 +35,10 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import least_squares
 
+from autopilot.core.states import ALPHA, BETA, INPUT_NAMES, PHI, THETA, VT, H, P, Q, R
 from autopilot.flight.stages import Actuators
 from autopilot.model import model_for
 from autopilot.plant import JSBSimPlant
-from autopilot.states import ALPHA, BETA, INPUT_NAMES, PHI, THETA, VT, H, P, Q, R
 
 INPUT_KEYS = {"de_deg": 1, "da_deg": 2, "dr_deg": 3}
 

@@ -139,8 +139,8 @@ def judge_case(case: dict, log: dict, center) -> dict:
 def fly_case(case: dict, out: str) -> dict:
     """Write, load and fly one case; its figures."""
     from autopilot.flight import fly
-    from autopilot.flightlog import read_log
     from autopilot.mission import load_mission
+    from autopilot.record.log import read_log
 
     run = Path(out) / case["name"]
     run.mkdir(parents=True, exist_ok=True)

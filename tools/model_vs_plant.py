@@ -1,6 +1,6 @@
 """Compare the model's accelerations with JSBSim's at states sampled over the envelope.
 
-A thin wrapper around ``autopilot.compare.core`` (part 1 of ``autopilot compare``):
+A thin wrapper around ``autopilot.apps.compare.core`` (part 1 of ``autopilot compare``):
 the seeded envelope states (``sample_states``), the plant put at each with its engine
 settled (``plant_derivatives``) and the median / p95 / max of |model - JSBSim| per
 acceleration (``derivative_stats``), printed and written as JSON.  ``autopilot
@@ -19,8 +19,8 @@ import argparse
 import json
 import sys
 
-from autopilot.compare import core
-from autopilot.compare.names import RESPONSE_VT_MPS, TRIM_H_M
+from autopilot.apps.compare import core
+from autopilot.apps.compare.names import RESPONSE_VT_MPS, TRIM_H_M
 from autopilot.model import AircraftModel
 
 

@@ -22,10 +22,10 @@ import math
 
 import numpy as np
 
+from autopilot.control.mpc import INLMPC, MPCSettings
+from autopilot.control.mpc.settings import paper_target
+from autopilot.core.states import ANGLE_STATES, BETA, DA, DE, PHI, PSI, STATE_NAMES, VT, H
 from autopilot.model import model_for
-from autopilot.mpc import INLMPC, MPCSettings
-from autopilot.mpc.target import paper_target
-from autopilot.states import ANGLE_STATES, BETA, DA, DE, PHI, PSI, STATE_NAMES, VT, H
 
 MODEL = model_for("c172p")
 X0, U0 = MODEL.trim(vt_mps=45.0, h_m=1000.0)

@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import parse_mission
+from autopilot.record.log import read_log
 
 LEG_S = 120.0
 JUDGED_FROM_S = 60.0

@@ -7,7 +7,7 @@ For each missions/routes/*.yaml, the flight runner flies the controllers as
 ``autopilot duel`` builds them (default inl-mpc and pid, the PID baseline flying
 ArduPlane's L1 law on route legs; ``--l1-period`` flies it with another L1 period)
 into DIR/<mission>/<controller>/ with their plots, and every flight is judged by
-:mod:`autopilot.routejudge` (issue 23's floors).
+:mod:`autopilot.analysis.routejudge` (issue 23's floors).
 Written: DIR/route_figures.json (per mission and controller: every check with its
 floor, the cross-track figures) and, on stdout, the markdown tables of
 docs/routes.md ("Results"): the floors' figures of INL-MPC, and INL-MPC against L1
@@ -40,15 +40,14 @@ def cross_track_figures(mission, log) -> dict:
     """
     import numpy as np
 
-    from autopilot.mpc.path import Line
-    from autopilot.routejudge import (
+    from autopilot.analysis.routejudge import (
         SHARP_TURN_DEG,
         STRAIGHT_FROM_M,
         STRAIGHT_FROM_SHARP_M,
         STRAIGHT_TO_END_M,
         turn_at_start,
     )
-    from autopilot.routelog import (
+    from autopilot.analysis.routes import (
         course_error,
         cross_track,
         cross_track_metrics,
@@ -56,6 +55,7 @@ def cross_track_figures(mission, log) -> dict:
         leg_tracks,
         positions,
     )
+    from autopilot.guidance.path import Line
 
     tracks = leg_tracks(mission, log)
     after, straight = [], []
@@ -85,13 +85,13 @@ def cross_track_figures(mission, log) -> dict:
 
 def _controller(name: str, mission, run_dir: Path, l1_period_s):
     """A controller by its duel name; the PID with another L1 period when asked."""
-    from autopilot.duel import make_named_controller
+    from autopilot.apps.duel import make_named_controller
 
     if name == "pid" and l1_period_s is not None:
         import copy
         import dataclasses
 
-        from autopilot.baselines.pid import PIDAutopilot, PIDGains
+        from autopilot.control.baselines.pid import PIDAutopilot, PIDGains
 
         gains = dataclasses.replace(PIDGains.load(), l1_period_s=float(l1_period_s))
         return PIDAutopilot(copy.deepcopy(mission.settings), gains), None
@@ -100,17 +100,17 @@ def _controller(name: str, mission, run_dir: Path, l1_period_s):
 
 def run(out: Path, names=None, controllers=CONTROLLERS, l1_period_s=None) -> dict:
     """Fly and judge every route mission; the report."""
-    from autopilot.errors import AutopilotError
+    from autopilot.analysis.routejudge import judge
+    from autopilot.core.errors import AutopilotError
     from autopilot.flight import fly
-    from autopilot.flightlog import read_log
     from autopilot.mission import load_mission
-    from autopilot.routejudge import judge
+    from autopilot.record.log import read_log
 
     paths = sorted((REPO / "missions" / "routes").glob("*.yaml"))
     if names:
         paths = [p for p in paths if p.stem in names]
     report = {"what": "missions/routes/* flown by " + ", ".join(controllers) + "; "
-                      "checks from autopilot.routejudge.judge on each flight.csv",
+                      "checks from autopilot.analysis.routejudge.judge on each flight.csv",
               "missions": {}}
     for path in paths:
         mission = load_mission(path)

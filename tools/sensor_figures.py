@@ -29,12 +29,12 @@ from pathlib import Path
 
 import numpy as np
 
+from autopilot.analysis.settling import settled_from
+from autopilot.core.states import STATE_NAMES, wrap_180
+from autopilot.core.yamldoc import read_yaml
 from autopilot.flight import fly
-from autopilot.flightlog import read_log
 from autopilot.mission import parse_mission
-from autopilot.settling import settled_from
-from autopilot.states import STATE_NAMES, wrap_180
-from autopilot.yamldoc import read_yaml
+from autopilot.record.log import read_log
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 #: the controller checks' flag names (a state: ``vt:jump``), not the EKF's (a sensor)

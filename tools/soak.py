@@ -38,8 +38,8 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.bench.measure import code_version, loadavg, machine_info, stats
-from autopilot.errors import AutopilotError
+from autopilot.apps.bench.measure import code_version, loadavg, machine_info, stats
+from autopilot.core.errors import AutopilotError
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MISSION = REPO_ROOT / "missions" / "soak.yaml"
@@ -128,8 +128,8 @@ def log_rows_mb(rows) -> float:
 def soak(mission_path: Path, out: Path, window_min: float) -> dict:
     """Fly the mission once and return the soak figures (see the module docstring)."""
     from autopilot.flight import fly
-    from autopilot.flightlog import check_out_dir
     from autopilot.mission import load_mission
+    from autopilot.record.log import check_out_dir
 
     mission = load_mission(mission_path)
     check_out_dir(out / "flight")

@@ -15,7 +15,7 @@ Method (deterministic; about 70 s and 93 flights on one core):
 1. **Analytic gate** (no flight): every candidate's closed loop is first checked on the
    controller's own linear model, :func:`closed_loop_poles`: the c172p model's Jacobians
    at its straight-and-level trim at 42, 45 and 50 m/s (the tuning mission's speeds),
-   exact ZOH at dT = 0.5 s (``autopilot.mpc.linearize.discretize``), and the PID's own
+   exact ZOH at dT = 0.5 s (``autopilot.control.mpc.linearize.discretize``), and the PID's own
    ``step`` linearized by central differences as the map (x_k, c_k) -> (u_k, c_k+1),
    both lateral modes (heading hold, bank hold).  A candidate is rejected (cost
    ``UNSTABLE_COST``, not flown) if any pole has |z| >= ``MAX_RADIUS`` or if an
@@ -33,7 +33,7 @@ Method (deterministic; about 70 s and 93 flights on one core):
    hold, so rate damping cannot add damping there, only phase: a first-order filter
    on p, q, r (``rate_filter_tau_s``) roughly doubles the damping gain it tolerates.  The
    search box ``BOUNDS`` is set from these limits.
-2. **Global start**: the hand-set defaults of :class:`autopilot.baselines.PIDGains`
+2. **Global start**: the hand-set defaults of :class:`autopilot.control.baselines.PIDGains`
    plus ``N_LHS`` Latin-hypercube samples in log-space over ``BOUNDS``
    (``numpy.random.default_rng(SEED)``); the stable ones are flown, the best kept.
 3. **Coordinate refinement** in log-space from it: each sweep tries every gain
@@ -128,7 +128,7 @@ def flight_cost(mission, data: dict, complete: bool,
     ----------
     mission : autopilot.mission.Mission
     data : dict
-        Log columns (:func:`autopilot.flightlog.read_log`).
+        Log columns (:func:`autopilot.record.log.read_log`).
     complete : bool
     phi_max_deg : float
         The PID's bank limit (the bank-excess term starts 5 deg beyond it).
@@ -141,8 +141,8 @@ def flight_cost(mission, data: dict, complete: bool,
         Its terms: one per (state column) and ``bank_excess``, ``effort``, ``chatter``,
         ``incomplete``.
     """
+    from autopilot.core.states import INPUT_NAMES, wrap_180
     from autopilot.mission import STATE_KEY_OF, setpoint_column
-    from autopilot.states import INPUT_NAMES, wrap_180
 
     dt = mission.settings.dt_s
     terms: dict[str, float] = {}
@@ -175,7 +175,7 @@ def _kept_states(lateral: str) -> list[int]:
 
     Nothing feeds back on them; each would only add a pole at z = 1.
     """
-    from autopilot.states import NX, PSI, XN, YE
+    from autopilot.core.states import NX, PSI, XN, YE
 
     drop = (XN, YE) if lateral == "heading" else (XN, YE, PSI)
     return [i for i in range(NX) if i not in drop]
@@ -193,8 +193,8 @@ def linear_plant(vt_mps: float, h_m: float, dt_s: float):
     Ad : (12, 12) array
     Bd : (12, 4) array
     """
+    from autopilot.control.mpc.linearize import discretize
     from autopilot.model import model_for
-    from autopilot.mpc.linearize import discretize
 
     model = model_for("c172p")
     x0, u0 = model.trim(vt_mps=vt_mps, h_m=h_m)
@@ -210,9 +210,9 @@ def closed_loop_poles(gains, vt_mps: float = 45.0, h_m: float = 1000.0,
 
     The plant is the c172p's :class:`autopilot.model.AircraftModel` linearized at its
     straight-and-level trim (``jacobians``) and discretized with the exact zero-order
-    hold at ``dt_s`` (:func:`autopilot.mpc.linearize.discretize`), the hold the flight
+    hold at ``dt_s`` (:func:`autopilot.control.mpc.linearize.discretize`), the hold the flight
     runner applies.
-    The controller is :class:`autopilot.baselines.pid.PIDAutopilot` itself: one
+    The controller is :class:`autopilot.control.baselines.pid.PIDAutopilot` itself: one
     ``step`` is the map (x_k, c_k) -> (u_k, c_k+1) with c its integrators and rate
     filters (``controller_state``), linearized by central differences at the trim
     (inside the bounds and rate bounds, so the limits are inactive).  The closed loop
@@ -236,9 +236,9 @@ def closed_loop_poles(gains, vt_mps: float = 45.0, h_m: float = 1000.0,
         The closed-loop eigenvalues (10 aircraft states, 9 in bank hold, + 7
         controller states).
     """
-    from autopilot.baselines.pid import PIDAutopilot
-    from autopilot.mpc import MPCSettings, Target
-    from autopilot.states import BETA, NX, PHI, PSI, VT, H
+    from autopilot.control.baselines.pid import PIDAutopilot
+    from autopilot.control.mpc import MPCSettings, Target
+    from autopilot.core.states import BETA, NX, PHI, PSI, VT, H
 
     x0, u0, Ad, Bd = linear_plant(float(vt_mps), float(h_m), float(dt_s))
     q = np.zeros(NX)
@@ -306,9 +306,9 @@ def gate(gains) -> dict:
 
 def evaluate(mission, gains, work_dir: Path) -> tuple[float, dict]:
     """Fly the tuning mission with ``gains`` and score it (see :func:`flight_cost`)."""
-    from autopilot.baselines.pid import PIDAutopilot
+    from autopilot.control.baselines.pid import PIDAutopilot
     from autopilot.flight import fly
-    from autopilot.flightlog import read_log
+    from autopilot.record.log import read_log
 
     ctl = PIDAutopilot(mission.settings, gains)
     res = fly(mission, work_dir, controller=ctl, plots=False)
@@ -354,7 +354,7 @@ def tune(mission, start, sweeps: int = 3, n_lhs: int = N_LHS, log=print):
     Parameters
     ----------
     mission : autopilot.mission.Mission
-    start : autopilot.baselines.PIDGains
+    start : autopilot.control.baselines.PIDGains
         The hand-set gains, scored beside the Latin-hypercube samples.
     sweeps : int
         Coordinate sweeps; the factor starts at sqrt 2 and is square-rooted each sweep.
@@ -371,7 +371,7 @@ def tune(mission, start, sweeps: int = 3, n_lhs: int = N_LHS, log=print):
     counts : dict
         ``flown`` (flights) and ``rejected`` (candidates the analytic gate refused).
     """
-    from autopilot.baselines.pid import PIDGains
+    from autopilot.control.baselines.pid import PIDGains
 
     names = [n for n in PIDGains.names() if n not in FIXED]
     base = start.to_dict()
@@ -422,7 +422,7 @@ def write_gains(path: Path, gains, cost: float, terms: dict, counts: dict, sweep
                 n_lhs: int, wall_s: float) -> None:
     """Write ``pid_gains.yaml``: the gains, how they were obtained, their pole margins."""
     header = (
-        "# Gains of the `pid` baseline (autopilot/baselines/pid.py), user units in the\n"
+        "# Gains of the `pid` baseline (autopilot/control/baselines/pid.py), user units in the\n"
         "# names. WRITTEN BY tools/tune_pid.py -- do not edit by hand; reproduce with\n"
         "#   python tools/tune_pid.py   (from the repository root, package installed)\n"
         "# (deterministic: analytic pole gate, seeded Latin-hypercube start, coordinate\n"
@@ -451,7 +451,7 @@ def write_gains(path: Path, gains, cost: float, terms: dict, counts: dict, sweep
 
 def main(argv=None) -> int:
     """Command line; returns the exit code."""
-    from autopilot.baselines.pid import DEFAULT_GAINS_FILE, PIDGains
+    from autopilot.control.baselines.pid import DEFAULT_GAINS_FILE, PIDGains
     from autopilot.mission import load_mission
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])

@@ -4,11 +4,11 @@
 inertia, the control maps between the autopilot's surface positions and the plant's
 normalized commands, a numpy evaluator of the aerodynamics and, by ``compile()``,
 the generated numba function of the aero forces and moments (docs/aircraft.md).
-Its engines and thrusters: ``autopilot.aircraft.propulsion.load_propulsion``
+Its engines and thrusters: ``autopilot.aircraft.propulsion.entry.load_propulsion``
 (docs/propulsion.md).
 """
 
-from .aircraft import Aircraft, load
-from .locate import locate, wheel_aircraft
+from autopilot.aircraft.aircraft import Aircraft, load
+from autopilot.aircraft.locate import locate, wheel_aircraft
 
 __all__ = ["Aircraft", "load", "locate", "wheel_aircraft"]

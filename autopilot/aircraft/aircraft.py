@@ -13,27 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import AutopilotError
-from ..jsbsim_props import (
-    INERTIA_CG_X_IN,
-    INERTIA_CG_Y_IN,
-    INERTIA_CG_Z_IN,
-    INERTIA_IYY_SLUGS_FT2,
-    INERTIA_WEIGHT_LBS,
-)
-from .aero import read_aerodynamics
-from .cache import compiled_aero
-from .definition import Definition, read_definition
-from .fcs import read_systems
-from .functions import normalize
-from .locate import AircraftFiles, locate
-from .mass import MassProperties, read_mass
-from .metrics import Metrics, read_metrics, structural_to_body_ft
-from .model import AeroModel, build_aero
-from .propulsion_stand import BEST_POWER_MIXTURE_GAIN
-from .resolve import Resolver
-from .units import LBTOSLUG, PSF_PER_PA, SLUGFT3_PER_KGM3
-from .vocabulary import (
+from autopilot.aircraft.aero.functions import normalize
+from autopilot.aircraft.aero.model import AeroModel, build_aero
+from autopilot.aircraft.aero.resolve import Resolver
+from autopilot.aircraft.aero.sections import read_aerodynamics
+from autopilot.aircraft.aero.vocabulary import (
     FLAP_CMD,
     FLAP_POS_DEG,
     GEAR_CMD,
@@ -50,7 +34,23 @@ from .vocabulary import (
     THROTTLE_CMD,
     fcs_defaults,
 )
-from .xmltree import include, refusal
+from autopilot.aircraft.codegen.cache import compiled_aero
+from autopilot.aircraft.definition import Definition, read_definition
+from autopilot.aircraft.fcs.system import read_systems
+from autopilot.aircraft.locate import AircraftFiles, locate
+from autopilot.aircraft.mass import MassProperties, read_mass
+from autopilot.aircraft.metrics import Metrics, read_metrics, structural_to_body_ft
+from autopilot.aircraft.propulsion.stand import BEST_POWER_MIXTURE_GAIN
+from autopilot.aircraft.xml.tree import include, refusal
+from autopilot.core.errors import AutopilotError
+from autopilot.core.props import (
+    INERTIA_CG_X_IN,
+    INERTIA_CG_Y_IN,
+    INERTIA_CG_Z_IN,
+    INERTIA_IYY_SLUGS_FT2,
+    INERTIA_WEIGHT_LBS,
+)
+from autopilot.core.units import LBTOSLUG, PSF_PER_PA, SLUGFT3_PER_KGM3
 
 
 def _retractable(d: Definition) -> bool:

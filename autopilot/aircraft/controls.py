@@ -19,11 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .pwl import CommandMap, extrapolate, simplify_knots
-from .resolve import CMD, DEF, dependencies
-from .units import RADTODEG
-from .vocabulary import COMMANDS, SURFACE_SIGN, SURFACES
-from .xmltree import refusal
+from autopilot.aircraft.aero.resolve import CMD, DEF, dependencies
+from autopilot.aircraft.aero.vocabulary import COMMANDS, SURFACE_SIGN, SURFACES
+from autopilot.aircraft.fcs.pwl import CommandMap, extrapolate, simplify_knots
+from autopilot.aircraft.xml.tree import refusal
+from autopilot.core.units import RADTODEG
 
 CHANNELS = {1: "elevator", 2: "aileron", 3: "rudder"}
 

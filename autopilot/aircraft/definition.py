@@ -15,8 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .locate import AircraftFiles
-from .xmltree import Node, include, read, refusal
+from autopilot.aircraft.locate import AircraftFiles
+from autopilot.aircraft.xml.tree import Node, include, read, refusal
 
 #: sections whose ``file=`` is looked for in the aircraft's folder
 _MODEL_SECTIONS = ("metrics", "mass_balance", "propulsion", "aerodynamics", "autopilot",

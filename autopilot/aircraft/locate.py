@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from ..errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 
 
 @lru_cache(maxsize=1)

@@ -26,9 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .metrics import structural_to_body_ft
-from .units import KG_PER_LB, KGM2_PER_SLUGFT2, LBTOSLUG, M_PER_FT, SLUGTOLB
-from .xmltree import Node, child_value, refusal, triplet
+from autopilot.aircraft.metrics import structural_to_body_ft
+from autopilot.aircraft.xml.tree import Node, child_value, refusal, triplet
+from autopilot.core.units import KG_PER_LB, KGM2_PER_SLUGFT2, LBTOSLUG, M_PER_FT, SLUGTOLB
 
 
 @dataclass(frozen=True)

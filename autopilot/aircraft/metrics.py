@@ -12,8 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .units import FTTOM, INCHTOFT, RADTODEG
-from .xmltree import Node, child_value, refusal, triplet
+from autopilot.aircraft.xml.tree import Node, child_value, refusal, triplet
+from autopilot.core.units import FTTOM, INCHTOFT, RADTODEG
 
 
 @dataclass(frozen=True)

@@ -46,6 +46,7 @@ import math
 
 import numpy as np
 
+from autopilot.core.jit import jit
 from autopilot.estimation.fusion import fuse, health, nis_only
 from autopilot.estimation.ins import air_body, dcm, inject
 from autopilot.estimation.layout import (
@@ -83,7 +84,6 @@ from autopilot.estimation.layout import (
     XS_BG,
     XS_LIFT,
 )
-from autopilot.model.jit import jit
 
 #: central-difference step of the forces' Jacobian in the air velocity, m/s
 STEP_MPS = 0.01

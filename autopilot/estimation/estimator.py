@@ -29,13 +29,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from autopilot.core.states import NX
 from autopilot.estimation import layout as L
 from autopilot.estimation.aero_aid import N_TABLE, force_table
 from autopilot.estimation.ins import air_body, dcm, new_scratch, set_euler
 from autopilot.estimation.loop import output, run_period
 from autopilot.estimation.tuning import EKFTuning, initial_covariance, parameters
 from autopilot.sensors.config import SensorConfig, sensor_config
-from autopilot.states import NX
 
 
 @dataclass(frozen=True)
@@ -47,7 +47,7 @@ class Estimate:
     t_s : float
         The time it describes (the newest IMU sample; the period's end).
     x : numpy.ndarray, shape (12,)
-        [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] (``autopilot.states``;
+        [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] (``autopilot.core.states``;
         psi in [0, 2 pi)); NaN before the alignment.
     wind_ned_mps : numpy.ndarray, shape (3,)
         The wind estimate, north, east, down (down: the vertical gust estimate).

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 
+from autopilot.core.jit import jit
 from autopilot.estimation.ins import air_body, dcm, inject
 from autopilot.estimation.layout import (
     E_ATT,
@@ -65,7 +66,6 @@ from autopilot.estimation.layout import (
     XS_POS,
     XS_VEL,
 )
-from autopilot.model.jit import jit
 
 #: times are compared to this, s
 T_EPS = 1e-7

@@ -27,6 +27,7 @@ import math
 
 import numpy as np
 
+from autopilot.core.jit import jit
 from autopilot.estimation.layout import (
     E_ATT,
     E_BA,
@@ -54,7 +55,6 @@ from autopilot.estimation.layout import (
     XS_VEL,
     XS_WIND,
 )
-from autopilot.model.jit import jit
 
 
 @jit

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+from autopilot.core.jit import jit
 from autopilot.estimation.aero_aid import fuse_aero
 from autopilot.estimation.fusion import flag, fuse_event
 from autopilot.estimation.ins import (
@@ -44,7 +45,6 @@ from autopilot.estimation.layout import (
     XS_BG,
     XS_POS,
 )
-from autopilot.model.jit import jit
 
 #: times are compared to this, s
 T_EPS = 1e-7

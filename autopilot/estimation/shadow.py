@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from autopilot.core.states import PSI, wrap_pi
 from autopilot.sensors.truth import advance_traced, read_truth, steady_history
-from autopilot.states import PSI, wrap_pi
 
 
 class ShadowPlant:

@@ -18,24 +18,24 @@ the controller is told (``announce``: its model or its plan changes) and so is t
 sequencer, whose target is the reaction (a glide, a jam-adapted target:
 :mod:`autopilot.mission.targets`).  Sensor faults are never announced: the estimator
 has to notice them (with real sensors the EKF, :mod:`autopilot.estimation`; with ideal
-ones the controller's checks, :mod:`autopilot.mpc.estimator`); :class:`FlagEpisodes`
+ones the controller's checks, :mod:`autopilot.control.mpc.estimator`); :class:`FlagEpisodes`
 records the first and last step of each episode either flags.  Every start, end,
-announcement and reaction is an event (:class:`autopilot.events.Events`).
+announcement and reaction is an event (:class:`autopilot.core.events.Events`).
 """
 
 from __future__ import annotations
 
 import math
 
-from autopilot.events import Events
+from autopilot.core.events import Events
+from autopilot.core.states import INPUT_NAMES
+from autopilot.core.yamldoc import fmt
 from autopilot.mission.faultfile import Fault
 from autopilot.mission.targets import (
     JAM_BANK_LIMIT_DEG,
     JAM_SURFACE_RATE_DPS,
     jam_sideslip_limit_deg,
 )
-from autopilot.states import INPUT_NAMES
-from autopilot.yamldoc import fmt
 
 
 class FaultSchedule:

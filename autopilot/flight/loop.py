@@ -30,21 +30,23 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.errors import AutopilotError, PlantHealthError
-from autopilot.events import Events
+from autopilot.analysis.metrics import build_summary
+from autopilot.analysis.verdict import NOT_FLOWN
+from autopilot.control.mpc.settings import MPCSettings
+from autopilot.core.errors import AutopilotError, PlantHealthError
+from autopilot.core.events import Events
+from autopilot.core.states import PSI
 from autopilot.flight.faults import FaultSchedule, FlagEpisodes
+from autopilot.flight.pacing import Pacer
 from autopilot.flight.sensing import make_sensing
 from autopilot.flight.stages import Actuators, GuardedController
-from autopilot.flightlog import FlightLog, setpoint_row, write_json_atomic
 from autopilot.mission import Mission, Sequencer
-from autopilot.mpc.settings import MPCSettings
-from autopilot.pacing import Pacer
-from autopilot.states import PSI
-from autopilot.verdict import NOT_FLOWN
+from autopilot.record.columns import setpoint_row
+from autopilot.record.log import FlightLog, write_json_atomic
 
 #: exit codes of ``autopilot fly`` (docs/missions.md, "Exit codes")
 EXIT_OK, EXIT_USER_ERROR, EXIT_PLANT_HEALTH, EXIT_INTERRUPTED = 0, 2, 3, 130
-#: the mission ran to its end but was not flown as asked (:mod:`autopilot.verdict`)
+#: the mission ran to its end but was not flown as asked (:mod:`autopilot.analysis.verdict`)
 EXIT_NOT_FLOWN = 4
 
 
@@ -60,10 +62,10 @@ def make_controller(settings: MPCSettings, aircraft="c172p", configuration=None)
 
     Returns
     -------
-    autopilot.mpc.INLMPC
+    autopilot.control.mpc.INLMPC
     """
+    from autopilot.control.mpc import INLMPC
     from autopilot.model import model_for
-    from autopilot.mpc import INLMPC
 
     return INLMPC(model_for(aircraft, configuration), settings)
 
@@ -95,7 +97,7 @@ class FlightResult:
     ----------
     status : str
         ``"complete"``, ``"not_flown_as_asked"`` (it ran to its end, but a leg or the
-        controller did not do what the mission asked: :mod:`autopilot.verdict`),
+        controller did not do what the mission asked: :mod:`autopilot.analysis.verdict`),
         ``"plant_health"`` (the log is kept) or ``"interrupted"``.
     reason : str
         Why it ended early or was not flown as asked (one line); empty when complete.
@@ -193,7 +195,7 @@ class Flight:
         """The controller's wind estimate (north, east), m/s, or None if it has none.
 
         The sequencer plans a route's turns in it; it is the controller's own estimate
-        from what it measures (``autopilot.mpc.wind``), never the plant's wind.
+        from what it measures (``autopilot.estimation.wind``), never the plant's wind.
         """
         return getattr(self.controller.controller, "wind_ne_mps", None)
 
@@ -293,9 +295,17 @@ class Flight:
                 "sensors": sensors}
 
     def write_summary(self, status: str, reason: str = "", extra: dict | None = None) -> dict:
-        """Rewrite ``summary.json`` (:meth:`FlightLog.write_summary`) with the stages' part."""
-        return self.log.write_summary(self.sequencer.records, status=status, reason=reason,
-                                      extra={**self.summary_extra(), **(extra or {})})
+        """Rewrite ``summary.json`` with the metrics of the rows so far and the stages' part.
+
+        A ``"complete"`` flight is judged (:func:`autopilot.analysis.verdict.mark_summary`):
+        one not flown as asked is written with the status ``"not_flown_as_asked"`` and
+        the verdict's reason.
+        """
+        self.log.status = status
+        self.log.extra.update({**self.summary_extra(), **(extra or {})})
+        summary = build_summary(self.mission, self.sequencer.records, self.log.data(), status,
+                                reason, self.log.extra)
+        return self.log.write_summary(summary)
 
 
 def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool = True,
@@ -328,7 +338,7 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
         End the flight (as interrupted) after this much mission time; for tests and
         quick looks.
     realtime : float, optional
-        Pace the loop to this many times real time (:class:`autopilot.pacing.Pacer`;
+        Pace the loop to this many times real time (:class:`autopilot.flight.pacing.Pacer`;
         the flight is the same, only slower); None runs as fast as it can.
 
     Returns
@@ -356,13 +366,14 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
     info = {"trim_controls": flight.u.tolist(), **(extra or {}),
             **flight.faults.report(), **flight.summary_extra()}
     flight.log = FlightLog(out_dir, mission, extra=info)
+    flight.write_summary("running")
     status, reason, wall_s = _run(flight, pacer, progress, stop_after_s)
     flight.flags.finish()
     summary = flight.write_summary(status, reason, extra={
         "wall_s": wall_s, "real_time_factor": (plant.t_s / wall_s if wall_s > 0 else None),
         "realtime": pacer.report()})
     if plots and flight.log.rows:
-        from autopilot.plots import plot_run
+        from autopilot.plots.run import plot_run
 
         summary["plots"] = [p.name for p in plot_run(out_dir)]
         flight.write_summary(status, reason, extra={"plots": summary["plots"]})

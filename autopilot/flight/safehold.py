@@ -7,7 +7,7 @@ shifted plan ends in its last control held, and nothing answers a gust or a wron
 prediction.  So after :data:`HOLD_AFTER` failed steps in a row the controller stage
 (:class:`autopilot.flight.stages.GuardedController`) stops replaying the plan and
 holds a safe attitude with the cascaded PID's inner loops
-(:class:`autopilot.baselines.PIDAutopilot`, engaged bumplessly at the control
+(:class:`autopilot.control.baselines.PIDAutopilot`, engaged bumplessly at the control
 applied then): wings level, the rudder to zero sideslip, the climb rate to zero about
 the pitch attitude at engagement (within the PID's 12 deg), and the throttle to the
 airspeed the leg holds (else the airspeed at engagement), every input rate-limited
@@ -21,8 +21,8 @@ better flown on the plan, which knows the manoeuvre, than on a wings-level hold;
 oscillation (period 1.3 s) and its Dutch roll's half period (1.5 s; eigenvalues
 -3.61 +- 4.68j and -0.41 +- 2.04j: docs/jsbsim-c172p.md, Modes at 45 m/s, 1000 m),
 and the hold is engaged well before the verdict's limit of 6 failed steps in a row
-(:data:`autopilot.verdict.MAX_FALLBACK_RUN`).
-The PID's gains are the c172p's (``autopilot/baselines/pid_gains.yaml``); on another
+(:data:`autopilot.analysis.verdict.MAX_FALLBACK_RUN`).
+The PID's gains are the c172p's (``autopilot/control/baselines/pid_gains.yaml``); on another
 aircraft they are a rough hold, as in ``autopilot duel``.
 """
 
@@ -32,8 +32,8 @@ import dataclasses
 
 import numpy as np
 
-from autopilot.baselines.pid import PIDAutopilot
-from autopilot.states import PHI, VT
+from autopilot.control.baselines.pid import PIDAutopilot
+from autopilot.core.states import PHI, VT
 
 #: failed steps in a row flown on the previous plan; the next ones are held
 HOLD_AFTER = 3
@@ -46,7 +46,7 @@ class SafeHold:
 
     Parameters
     ----------
-    settings : autopilot.mpc.settings.MPCSettings
+    settings : autopilot.control.mpc.settings.MPCSettings
         The controller's settings (the control period and the default input bounds).
     after : int
         Failed steps in a row flown as the controller gave them.
@@ -85,7 +85,7 @@ class SafeHold:
             The state estimate the step was given.
         u_prev : (4,) array
             The control applied now.
-        target : autopilot.mpc.Target
+        target : autopilot.control.mpc.Target
         u : (4,) array
             The controller's control.
         diag : StepDiagnostics

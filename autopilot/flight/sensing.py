@@ -28,6 +28,7 @@ import time
 
 import numpy as np
 
+from autopilot.core.states import STATE_INDEX, XN, YE, from_user_units
 from autopilot.estimation import Estimate, estimator_for
 from autopilot.estimation.layout import N_ERR
 from autopilot.mission.faultfile import sensor_faults
@@ -35,7 +36,6 @@ from autopilot.plant.truth import WIND_PROPS, TruthRecorder
 from autopilot.sensors import SensorSuite, steady_history
 from autopilot.sensors.faults import state_index
 from autopilot.sensors.ideal import IdealSensors
-from autopilot.states import STATE_INDEX, XN, YE, from_user_units
 
 #: seconds of steady flight the EKF sees before the clock starts
 PREROLL_S = 10.0

@@ -18,9 +18,9 @@ import time
 
 import numpy as np
 
-from autopilot.errors import AutopilotError
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import INPUT_NAMES
 from autopilot.flight.safehold import SafeHold
-from autopilot.states import INPUT_NAMES
 
 
 class Actuators:
@@ -133,7 +133,7 @@ class GuardedController:
             The state estimate.
         u_prev : (4,) array
             The control applied now.
-        target : autopilot.mpc.Target
+        target : autopilot.control.mpc.Target
 
         Returns
         -------

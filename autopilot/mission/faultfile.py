@@ -4,7 +4,7 @@ Format in ``docs/missions.md`` ("Faults"); what the faults do in flight in
 :mod:`autopilot.flight.faults` (each acts in the stage where it lives) and how the
 targets react in :mod:`autopilot.mission.targets`.  Every mistake is one line naming
 ``faults[i].<key>``, what is wrong and what is allowed
-(:class:`autopilot.yamldoc.Checker`), before anything flies.
+(:class:`autopilot.core.yamldoc.Checker`), before anything flies.
 """
 
 from __future__ import annotations
@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from autopilot.core.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_USER_UNIT
+from autopilot.core.yamldoc import fmt, kind, names, show
 from autopilot.mission.keys import (
     INPUT_KEYS,
     STATE_KEYS,
@@ -33,8 +35,6 @@ from autopilot.sensors.faults import (
     from_state_fault,
     parse_sensor_fault,
 )
-from autopilot.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_USER_UNIT
-from autopilot.yamldoc import fmt, kind, names, show
 
 FAULT_KINDS = ("engine", "jam", "sensor", "solver")
 SENSOR_MODES = ("nan", "freeze", "bias")
@@ -59,12 +59,12 @@ class Fault:
     announce_s : float or None
         Engine and jam: how long after ``at_s`` the controller is told.
     input : str or None
-        Jam: the input name (``autopilot.states.INPUT_NAMES``, e.g. ``"da"``).
+        Jam: the input name (``autopilot.core.states.INPUT_NAMES``, e.g. ``"da"``).
     value : float or None
         Jam: where the input is stuck (throttle 0..1, Stevens-Lewis degrees).  Sensor
         bias: the offset added, in the state key's unit (m/s, deg, deg/s, m).
     state : str or None
-        Sensor: the state name (``autopilot.states.STATE_NAMES``, e.g. ``"vt"``).
+        Sensor: the state name (``autopilot.core.states.STATE_NAMES``, e.g. ``"vt"``).
     mode : str or None
         Sensor: ``"nan"``, ``"freeze"`` (the value at ``at_s``) or ``"bias"``; with
         ``sensor:`` also ``"lost"``.
@@ -187,13 +187,13 @@ def parse_faults(c, raw, longest_s: float, lim) -> tuple[Fault, ...]:
 
     Parameters
     ----------
-    c : autopilot.yamldoc.Checker
+    c : autopilot.core.yamldoc.Checker
         The mission's checker (names the file in every error).
     raw : object
         The parsed ``faults:`` value.
     longest_s : float
         The longest the mission can last: no fault may start at or after it.
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
         The aircraft's: where a jam may stick an input.
 
     Returns
@@ -202,7 +202,7 @@ def parse_faults(c, raw, longest_s: float, lim) -> tuple[Fault, ...]:
 
     Raises
     ------
-    autopilot.errors.AutopilotError
+    autopilot.core.errors.AutopilotError
         One line naming ``faults[i].<key>`` and what is allowed.
     """
     if raw is None:
@@ -359,14 +359,14 @@ def check_sensor_faults(c, faults, sensors) -> None:
 
     Parameters
     ----------
-    c : autopilot.yamldoc.Checker
+    c : autopilot.core.yamldoc.Checker
     faults : tuple of Fault
     sensors : autopilot.sensors.SensorConfig
         With ``ideal`` every state has its sensor and anything goes.
 
     Raises
     ------
-    autopilot.errors.AutopilotError
+    autopilot.core.errors.AutopilotError
         One line naming ``faults[i].state`` and the states that have a sensor
         (:func:`autopilot.sensors.faults.from_state_fault`).
     """

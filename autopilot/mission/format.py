@@ -7,7 +7,7 @@ user writes is in user units with the unit in the key (``h_m``, ``vt_mps``,
 vector's units (SI, radians). Each leg (and a ``bounds:`` section) is read by
 :mod:`autopilot.mission.legfile`.
 
-Every mistake a user can make in a file raises :class:`autopilot.errors.AutopilotError`
+Every mistake a user can make in a file raises :class:`autopilot.core.errors.AutopilotError`
 with one line ``<file>: <key path>: <what is wrong>; allowed <what is allowed>``,
 before anything flies.
 """
@@ -19,7 +19,16 @@ import re
 from pathlib import Path
 
 from autopilot.aircraft.locate import is_dir
-from autopilot.errors import AutopilotError
+from autopilot.control.mpc.settings import MPCSettings, stable_substeps
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import INPUT_NAMES, STATE_NAMES
+from autopilot.core.yamldoc import Checker as _Checker
+from autopilot.core.yamldoc import fmt as _fmt
+from autopilot.core.yamldoc import join as _join
+from autopilot.core.yamldoc import kind as _kind
+from autopilot.core.yamldoc import names as _names
+from autopilot.core.yamldoc import read_yaml as _read_yaml
+from autopilot.core.yamldoc import show as _show
 from autopilot.mission import routefile
 from autopilot.mission.faultfile import check_sensor_faults, parse_faults
 from autopilot.mission.legfile import CEILING_TEXT, parse_bounds, parse_leg
@@ -27,16 +36,7 @@ from autopilot.mission.legs import CARRIED, InitialCondition, Mission, PlantLoad
 from autopilot.mission.speedfile import check_speeds, parse_limits
 from autopilot.mission.targets import apply_bounds
 from autopilot.model.envelope import RK4_STABLE, limits_for
-from autopilot.mpc.settings import MPCSettings, stable_substeps
 from autopilot.sensors.config import sensor_setting
-from autopilot.states import INPUT_NAMES, STATE_NAMES
-from autopilot.yamldoc import Checker as _Checker
-from autopilot.yamldoc import fmt as _fmt
-from autopilot.yamldoc import join as _join
-from autopilot.yamldoc import kind as _kind
-from autopilot.yamldoc import names as _names
-from autopilot.yamldoc import read_yaml as _read_yaml
-from autopilot.yamldoc import show as _show
 
 #: MPCSettings fields a mission may not set under ``controller:`` (they are arrays
 #: in SI units; missions give them in user units under ``bounds:`` / ``typical:``)

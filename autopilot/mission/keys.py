@@ -3,12 +3,12 @@
 One place for the names a user types and the log's columns are made of:
 ``"h_m"`` is state ``"h"`` in metres, ``"de_deg"`` input ``"de"`` in degrees,
 ``"de_dps"`` its rate.  Everything else in :mod:`autopilot.mission` stores SI and
-radians (:mod:`autopilot.states`).
+radians (:mod:`autopilot.core.states`).
 """
 
 from __future__ import annotations
 
-from autopilot.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_NAMES, STATE_USER_UNIT
+from autopilot.core.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_NAMES, STATE_USER_UNIT
 
 
 def state_key(n: str) -> str:

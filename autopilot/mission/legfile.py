@@ -5,7 +5,7 @@
 in SI units and checked against the aircraft's envelope and the bounds in force, the
 states held by default or released with ``free``, the weights, and how the leg ends.
 A route leg's own keys (``goto``, ``loiter``) are :mod:`autopilot.mission.routefile`'s.
-Every mistake is one line through the mission's :class:`autopilot.yamldoc.Checker`,
+Every mistake is one line through the mission's :class:`autopilot.core.yamldoc.Checker`,
 like the rest of the file (:mod:`autopilot.mission.format`).
 """
 
@@ -16,6 +16,23 @@ import re
 
 import numpy as np
 
+from autopilot.control.mpc.settings import DEFAULT_Q, MPCSettings
+from autopilot.core.states import (
+    INPUT_NAMES,
+    INPUT_USER_UNIT,
+    STATE_INDEX,
+    STATE_NAMES,
+    from_user_units,
+    to_user_units,
+    wrap_2pi,
+)
+from autopilot.core.yamldoc import Checker as _Checker
+from autopilot.core.yamldoc import SignedNumber
+from autopilot.core.yamldoc import fmt as _fmt
+from autopilot.core.yamldoc import join as _join
+from autopilot.core.yamldoc import kind as _kind
+from autopilot.core.yamldoc import names as _names
+from autopilot.core.yamldoc import show as _show
 from autopilot.mission import routefile
 from autopilot.mission.keys import INPUT_KEYS, RATE_KEYS, STATE_KEY_OF, STATE_KEYS
 from autopilot.mission.keys import unit_word as _unit_word
@@ -29,23 +46,6 @@ from autopilot.mission.legs import (
     SettledCondition,
 )
 from autopilot.mission.targets import apply_bounds
-from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
-from autopilot.states import (
-    INPUT_NAMES,
-    INPUT_USER_UNIT,
-    STATE_INDEX,
-    STATE_NAMES,
-    from_user_units,
-    to_user_units,
-    wrap_2pi,
-)
-from autopilot.yamldoc import Checker as _Checker
-from autopilot.yamldoc import SignedNumber
-from autopilot.yamldoc import fmt as _fmt
-from autopilot.yamldoc import join as _join
-from autopilot.yamldoc import kind as _kind
-from autopilot.yamldoc import names as _names
-from autopilot.yamldoc import show as _show
 
 #: what an aircraft's ceiling is (``autopilot.model.envelope.ceiling``), for messages
 CEILING_TEXT = "where its model's best climb at full throttle falls to 0.1 m/s"
@@ -62,13 +62,13 @@ def parse_bounds(c: _Checker, raw, keypath: str, lim):
 
     Parameters
     ----------
-    c : autopilot.yamldoc.Checker
+    c : autopilot.core.yamldoc.Checker
         The mission file's checker.
     raw : object
         The ``bounds:`` section as parsed from YAML.
     keypath : str
         Its key path (``bounds`` or ``legs[i].bounds``).
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
         The aircraft's limits: input bounds are intersected with its physical range.
 
     Returns
@@ -87,7 +87,7 @@ def parse_bounds(c: _Checker, raw, keypath: str, lim):
             i = INPUT_NAMES.index(n)
             unit = "deg" if INPUT_USER_UNIT[n] else ""
             lo, hi = c.pair(v, _join(kp, key), unit)
-            # intersected with the aircraft's physical range, as autopilot.limits does
+            # intersected with the aircraft's physical range, as autopilot.core.bounds does
             # for the paper's bounds (da -20..20 deg becomes -15..20 on the c172p)
             plo, phi_ = lim.physical_u_min[i], lim.physical_u_max[i]
             if hi < plo or lo > phi_:
@@ -126,7 +126,7 @@ def parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings, lim,
 
     Parameters
     ----------
-    c : autopilot.yamldoc.Checker
+    c : autopilot.core.yamldoc.Checker
         The mission file's checker (its mistakes are one line naming the file).
     raw : object
         The leg as parsed from YAML (a mapping, else a one-line error).
@@ -134,7 +134,7 @@ def parse_leg(c: _Checker, raw, kp: str, settings: MPCSettings, lim,
         Its key path, ``legs[i]``.
     settings : MPCSettings
         The mission's controller settings (the state bounds and default R in force).
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
         The aircraft's limits: the set points are checked against its envelope.
     carried : dict, optional
         State name -> SI value the leg holds when it gives no set point of its own for

@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from autopilot.mpc.settings import MPCSettings
+from autopilot.control.mpc.settings import MPCSettings
+from autopilot.core.states import STATE_NAMES
 from autopilot.sensors.config import REALISTIC, SensorConfig
-from autopilot.states import STATE_NAMES
 
 #: states every leg holds unless it says otherwise, at these set points (SI): beta 0,
 #: coordinated flight.  A leg releases one with ``<key>: free`` (a forward
@@ -271,7 +271,7 @@ class Mission:
         The aircraft flown (``aircraft:``: a ``jsbsim`` wheel model, or a folder).
     configuration : dict
         Its frozen configuration (``configuration:``: ``flaps_deg`` ...).
-    limits : autopilot.limits.AircraftLimits
+    limits : autopilot.core.bounds.AircraftLimits
         Its limits, derived from its model (``autopilot.model.envelope``).
     sensors : autopilot.sensors.SensorConfig
         The sensors the flight has (``sensors:``; default: the realistic preset).

@@ -6,7 +6,7 @@ A leg with ``goto: {north_m, east_m}`` flies the track from the previous goto po
 "Routes").  Positions are metres north and east of where the mission starts (the
 log's ``xN_m``, ``yE_m``).  Parsed into :class:`autopilot.mission.legs.Goto` and
 :class:`~autopilot.mission.legs.Loiter`; every mistake is one line through the
-mission's :class:`autopilot.yamldoc.Checker`, like the rest of the file.
+mission's :class:`autopilot.core.yamldoc.Checker`, like the rest of the file.
 
 Checks made here, besides keys and types: a route leg holds no heading, bank or
 position set point (the path decides them); a loiter's radius is at least the
@@ -21,13 +21,13 @@ import math
 
 import numpy as np
 
+from autopilot.core.yamldoc import Checker
+from autopilot.core.yamldoc import fmt as _fmt
+from autopilot.core.yamldoc import kind as _kind
+from autopilot.core.yamldoc import names as _names
+from autopilot.guidance.path import turn_radius_m
 from autopilot.mission.legs import Goto, Loiter
 from autopilot.mission.targets import route_bank_limit
-from autopilot.mpc.path import turn_radius_m
-from autopilot.yamldoc import Checker
-from autopilot.yamldoc import fmt as _fmt
-from autopilot.yamldoc import kind as _kind
-from autopilot.yamldoc import names as _names
 
 #: the keys that make a leg a route leg
 ROUTE_KEYS = ("goto", "loiter")
@@ -167,7 +167,7 @@ def check_routes(c: Checker, legs: list, initial, settings, lim) -> None:
         Modified in place (the implied caps).
     initial : InitialCondition
     settings : MPCSettings
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
         The aircraft's limits: a set-point leg may have flown at up to its envelope's
         top speed in a :data:`_TAILWIND_MPS` tailwind.
     """

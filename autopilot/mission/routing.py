@@ -2,13 +2,13 @@
 
 The sequencer (:mod:`autopilot.mission.sequencer`) starts a :class:`RouteLeg` for
 every ``goto`` or ``loiter`` leg.  It holds the leg's path (an
-:class:`autopilot.mpc.path.Path`, handed to the controller in the leg's target) and
+:class:`autopilot.guidance.path.Path`, handed to the controller in the leg's target) and
 says when the route ends the leg:
 
 * a **goto** leg's track runs from the previous goto point when the leg before is a
   goto, else from where the aircraft is when the leg starts, to the leg's point.
   When the next leg is a goto too, the turn onto its track is flown by
-  (:func:`autopilot.mpc.path.fly_by`): the arc tangent to both tracks at the radius
+  (:func:`autopilot.guidance.path.fly_by`): the arc tangent to both tracks at the radius
   the turn can be flown at, ``R = Vg_max^2 / (g tan(phi_max))``, with Vg_max the
   largest ground speed over the turn's courses at the leg's airspeed in the wind
   the controller estimates.  The leg ends where that arc begins,
@@ -17,7 +17,7 @@ says when the route ends the leg:
   :data:`MAX_FLY_BY_DEG` (a reversal) and a last goto end when the along-track
   distance reaches the point (``ended_by: waypoint``).
 * a **loiter** leg joins its circle in its direction from wherever the aircraft is
-  (:mod:`autopilot.mpc.entry`) and circles its point; it ends on its ``end:``
+  (:mod:`autopilot.guidance.entry`) and circles its point; it ends on its ``end:``
   (``duration_s``, or ``turns`` counted around the centre from the capture, the
   first time the aircraft is within :data:`CAPTURE_M` of the circle circling its
   way: ``ended_by: turns``).
@@ -32,11 +32,11 @@ import math
 
 import numpy as np
 
-from autopilot.mission.legs import Goto, Loiter, Mission
-from autopilot.mission.targets import ROUTE_BANK_MARGIN_DEG, route_bank_limit
-from autopilot.mpc.direct import direct_to
-from autopilot.mpc.entry import first_turn, loiter_entry
-from autopilot.mpc.path import (
+from autopilot.core.states import VT, XN, YE
+from autopilot.estimation.wind import air_velocity_ne
+from autopilot.guidance.direct import direct_to
+from autopilot.guidance.entry import first_turn, loiter_entry
+from autopilot.guidance.path import (
     G0_MPS2,
     INTERCEPT_RAD,
     Arc,
@@ -50,8 +50,8 @@ from autopilot.mpc.path import (
     turn_onto,
     turn_radius_m,
 )
-from autopilot.mpc.wind import air_velocity_ne
-from autopilot.states import VT, XN, YE
+from autopilot.mission.legs import Goto, Loiter, Mission
+from autopilot.mission.targets import ROUTE_BANK_MARGIN_DEG, route_bank_limit
 
 #: the sharpest turn at a waypoint that is flown by, deg (docs/routes.md calls sharper
 #: turns reversals: one cannot join the next track without overshooting it)
@@ -66,13 +66,13 @@ REPLAN_WIND_MPS = 0.5
 FREEZE_M = 1000.0
 #: a loiter is "reached" (captured) once the aircraft is within this of its circle, m,
 #: circling its way: its last step's direction within :data:`CAPTURE_COURSE_DEG` of
-#: the circle's (the log's route capture, ``autopilot.routelog``, asks the same 30 deg;
+#: the circle's (the log's route capture, ``autopilot.analysis.routes``, asks the same 30 deg;
 #: an entry turn that crosses the circle on its way round is no capture)
 CAPTURE_M = 10.0
 CAPTURE_COURSE_DEG = 30.0
 #: a goto leg whose track starts where the aircraft is, and whose direction is more
 #: than this from the aircraft's ground track, begins with the turns onto it (an
-#: S-turn at the turn radius, :func:`autopilot.mpc.path.s_turn_onto`), deg.  A track
+#: S-turn at the turn radius, :func:`autopilot.guidance.path.s_turn_onto`), deg.  A track
 #: 120 deg to the right was otherwise met by turning the long way (240 deg); one 33
 #: deg off was 16 m off at 1000 m along (the S-turn joins it at 590 m)
 START_TURN_DEG = 10.0
@@ -106,7 +106,7 @@ EXIT_LOOKAHEAD_DEG = 170.0
 #: the aircraft moves on to the next primitive of its path once it is this much nearer
 #: to it than to the current one, m (:meth:`RouteLeg.update`)
 SKIP_M = 10.0
-#: a loiter is joined by the path of :mod:`autopilot.mpc.entry` (turns and a line
+#: a loiter is joined by the path of :mod:`autopilot.guidance.entry` (turns and a line
 #: onto the circle in its direction) from anywhere, but where the aircraft is within
 #: a turn radius of the circle flying within this of its direction: there the
 #: circle's own errors turn it the short way, deg (an entry turns at the bank limit:
@@ -308,7 +308,7 @@ class RouteLeg:
     def _loiter_entry(self, x, wind_ne, prefer=None) -> tuple:
         """How the aircraft joins its loiter circle in its direction, from where it is.
 
-        :func:`autopilot.mpc.entry.loiter_entry` at the radius the leg turns at its bank
+        :func:`autopilot.guidance.entry.loiter_entry` at the radius the leg turns at its bank
         limit at the largest ground speed of a whole turn in the wind (``Va + |w|``,
         at most the circle's radius), from the ground course now.  Within a turn radius
         of the circle and flying within 90 deg of its direction, nothing: the circle's
@@ -369,7 +369,7 @@ class RouteLeg:
     def _start_turn(self, x, wind_ne, track: Line) -> tuple:
         """The turns onto a track the aircraft does not fly along
         (:data:`START_TURN_DEG`): the S-turn, else the turn past and the intercept
-        (:func:`autopilot.mpc.path.turn_onto`); or nothing."""
+        (:func:`autopilot.guidance.path.turn_onto`); or nothing."""
         v = air_velocity_ne(np.asarray(x, dtype=float)) + np.asarray(wind_ne, float)[:2]
         course = math.atan2(v[1], v[0])
         turn = math.remainder(track.course - course, 2.0 * math.pi)
@@ -384,7 +384,7 @@ class RouteLeg:
 
     @staticmethod
     def _joins_past(entry: tuple, track: Line) -> bool:
-        """Whether a fly-over's turn back (:class:`autopilot.mpc.path.Corner`'s
+        """Whether a fly-over's turn back (:class:`autopilot.guidance.path.Corner`'s
         ``turnaround``) meets the track only past its last quarter: a short track after a
         reversal, which the teardrop overshoots (a 685 m track back in a 13 m/s wind
         was joined 1176 m along, past its point, and the aircraft flew away)."""
@@ -409,7 +409,7 @@ class RouteLeg:
         the track from here (:meth:`_start_turn`); farther round (a point abeam or
         behind), or where no S-turn joins it, direct to the point: the turn toward
         it at the turn radius, then the track from where that turn ends
-        (:func:`autopilot.mpc.direct.direct_to`).  The track from the aircraft to a
+        (:func:`autopilot.guidance.direct.direct_to`).  The track from the aircraft to a
         point behind it cannot be joined without a loop; flown as such, the aircraft
         circled off past the point and flew away.
         """

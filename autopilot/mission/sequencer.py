@@ -17,6 +17,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from autopilot.core.contracts import Target
+from autopilot.core.states import (
+    PSI,
+    STATE_INDEX,
+    VT,
+    to_user_units,
+    wrap_2pi,
+    wrap_pi,
+)
 from autopilot.mission.keys import setpoint_column
 from autopilot.mission.legs import Leg, Mission
 from autopilot.mission.routing import RouteLeg
@@ -28,15 +37,6 @@ from autopilot.mission.targets import (
     make_target,
     speed_guard,
     with_bank_bound,
-)
-from autopilot.mpc.target import Target
-from autopilot.states import (
-    PSI,
-    STATE_INDEX,
-    VT,
-    to_user_units,
-    wrap_2pi,
-    wrap_pi,
 )
 
 

@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import math
 
-from autopilot.limits import SpeedLimit
+from autopilot.core.bounds import SpeedLimit
+from autopilot.core.yamldoc import Checker
+from autopilot.core.yamldoc import fmt as _fmt
 from autopilot.model.airspeed import KT_MPS, cas_of, mach, top_speed
 from autopilot.model.speedlimits import with_speed_limit
-from autopilot.yamldoc import Checker
-from autopilot.yamldoc import fmt as _fmt
 
 #: the keys of ``limits:``
 LIMIT_KEYS = ("vmo_kcas", "mmo")
@@ -37,12 +37,12 @@ def parse_limits(c: Checker, raw, lim):
     c : Checker
     raw : object
         The ``limits:`` section as parsed.
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
         The aircraft's (with its own speed limit).
 
     Returns
     -------
-    autopilot.limits.AircraftLimits
+    autopilot.core.bounds.AircraftLimits
     """
     c.mapping(raw, "limits", (), LIMIT_KEYS)
     if not raw:
@@ -105,7 +105,7 @@ def speed_message(lim, vt: float, h_lo: float, h_hi: float) -> str | None:
 
     Parameters
     ----------
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
     vt : float
         True airspeed, m/s.
     h_lo, h_hi : float
@@ -142,7 +142,7 @@ def check_speeds(c: Checker, legs: list, initial, lim) -> None:
     legs : list of autopilot.mission.legs.Leg
         Modified in place (``speed_cap_mps``).
     initial : autopilot.mission.legs.InitialCondition
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
     """
     why = speed_message(lim, initial.vt_mps, initial.h_m, initial.h_m)
     if why:

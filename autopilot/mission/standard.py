@@ -15,7 +15,7 @@ The sizes, each a fact of the aircraft rather than a choice per aircraft:
   pa28 climbs at 0.5 m/s at full throttle at 500 m) or is near its ceiling (half the
   way to it), given :data:`CLIMB_S` of flight;
 * the heading change: 90 deg, given the time the envelope's heading-rate floor
-  allows (``autopilot.settling.heading_rate_dps``) and :data:`SETTLE_S` more;
+  allows (``autopilot.guidance.turns.heading_rate_dps``) and :data:`SETTLE_S` more;
 * the turn: :data:`TURN_BANK_DEG` of bank for :data:`TURN_S`, then wings level.
 """
 
@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 
-from autopilot.settling import heading_rate_dps
+from autopilot.guidance.turns import heading_rate_dps
 
 #: climb height, m, and the flight it is given, s
 CLIMB_M = 300.0
@@ -48,7 +48,7 @@ def standard_legs(lim) -> dict:
 
     Parameters
     ----------
-    lim : autopilot.limits.AircraftLimits
+    lim : autopilot.core.bounds.AircraftLimits
 
     Returns
     -------

@@ -1,4 +1,4 @@
-"""What a leg asks of the controller: its :class:`autopilot.mpc.Target`.
+"""What a leg asks of the controller: its :class:`autopilot.control.mpc.Target`.
 
 :func:`make_target` builds a leg's target from its set points, weights and bounds
 (the leg's bounds over the mission's, a default bank limit where none is given).
@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
+from autopilot.control.mpc.settings import DEFAULT_Q, MPCSettings
+from autopilot.core.contracts import Target
+from autopilot.core.states import INPUT_NAMES, NX, STATE_INDEX, STATE_NAMES, wrap_2pi
 from autopilot.mission.legs import Leg
-from autopilot.mpc.settings import DEFAULT_Q, MPCSettings
-from autopilot.mpc.target import Target
-from autopilot.states import INPUT_NAMES, NX, STATE_INDEX, STATE_NAMES, wrap_2pi
 
 #: the c172p's best-glide true airspeed with the engine stopped, m/s, gliding from 1500
 #: m down to ~850 m in the default loading (docs/jsbsim-c172p.md, "Loading, engine
@@ -110,7 +110,7 @@ def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings, path=None,
     without a bank bound gets the default bank limit (:func:`bank_limit`), a route
     leg that limit plus :data:`ROUTE_BANK_MARGIN_DEG` (:func:`route_bank_limit`), or
     ``bank_bound_rad`` when given (a loiter in wind: ``routing.route_bank_bound``).
-    ``path`` (an :class:`autopilot.mpc.path.Path`) is a route leg's path.
+    ``path`` (an :class:`autopilot.guidance.path.Path`) is a route leg's path.
     """
     q = np.zeros(NX)
     for n, w in leg.q.items():
@@ -201,14 +201,14 @@ def glide_target(leg, settings, psi_rad: float, vt_mps: float = BEST_GLIDE_VT_MP
 
     Airspeed at the aircraft's best glide (``vt_mps``), wings level, the heading held, no sideslip;
     the altitude free (no weight).  Weights and typical deviations are the
-    controller's defaults (``autopilot.mpc.settings.DEFAULT_Q``); the leg's own
+    controller's defaults (``autopilot.control.mpc.settings.DEFAULT_Q``); the leg's own
     bounds and R stay in force, and so does the default bank limit.
 
     Parameters
     ----------
     leg : autopilot.mission.Leg
         The leg in force.
-    settings : autopilot.mpc.MPCSettings
+    settings : autopilot.control.mpc.MPCSettings
     psi_rad : float
         The heading to hold (the heading when the failure was announced).
     vt_mps : float
@@ -216,7 +216,7 @@ def glide_target(leg, settings, psi_rad: float, vt_mps: float = BEST_GLIDE_VT_MP
 
     Returns
     -------
-    autopilot.mpc.Target
+    autopilot.control.mpc.Target
     """
     sp = {"vt": float(vt_mps), "beta": 0.0, "phi": 0.0, "psi": float(wrap_2pi(psi_rad))}
     glide = dataclasses.replace(leg, name=f"{leg.name} (glide)", setpoints=sp,
@@ -244,17 +244,17 @@ def glide_leg_target(leg, x_sp, settings, vt_mps: float, path=None,
     x_sp : (12,) array
         Its set points as the sequencer resolved them (a relative heading at the
         leg's start).
-    settings : autopilot.mpc.MPCSettings
+    settings : autopilot.control.mpc.MPCSettings
     vt_mps : float
         The glide's airspeed.
-    path : autopilot.mpc.path.Path, optional
+    path : autopilot.guidance.path.Path, optional
         A route leg's path now.
     bank_bound_rad : float, optional
         A route leg's bank bound.
 
     Returns
     -------
-    autopilot.mpc.Target
+    autopilot.control.mpc.Target
     """
     sp = {n: float(v) for n, v in leg.setpoints.items() if n != "h"}
     sp["vt"] = float(vt_mps)
@@ -318,17 +318,17 @@ def jam_target(target, jammed, settings):
 
     Parameters
     ----------
-    target : autopilot.mpc.Target
+    target : autopilot.control.mpc.Target
         The leg's (or the glide's) target.
     jammed : dict of str to float
-        The jammed inputs as announced: name (``autopilot.states.INPUT_NAMES``) to the
+        The jammed inputs as announced: name (``autopilot.core.states.INPUT_NAMES``) to the
         value it is stuck at.
-    settings : autopilot.mpc.MPCSettings
+    settings : autopilot.control.mpc.MPCSettings
         The bounds of a target without its own.
 
     Returns
     -------
-    autopilot.mpc.Target
+    autopilot.control.mpc.Target
     """
     surfaces = {"de", "da", "dr"}
     if not set(jammed) & surfaces:

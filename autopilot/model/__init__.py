@@ -6,7 +6,7 @@
 generated from the aircraft's own JSBSim files (:mod:`autopilot.model.aircraft_model`).
 
 The names are imported on first use: the compiled code of ``autopilot.aircraft``
-(``propulsion_kernel``) imports ``autopilot.model.jit``, and the model imports that
+(``propulsion_kernel``) imports ``autopilot.core.jit``, and the model imports that
 kernel, so importing the kernel first must not load the model.
 """
 
@@ -15,7 +15,7 @@ _MODEL_NAMES = ("AircraftModel", "CompiledModel", "ModelOptions", "model_for")
 
 def __getattr__(name):
     if name in _MODEL_NAMES:
-        from . import aircraft_model
+        from autopilot.model import aircraft_model
 
         return getattr(aircraft_model, name)
     raise AttributeError(f"module 'autopilot.model' has no attribute {name!r}")

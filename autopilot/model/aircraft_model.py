@@ -4,7 +4,7 @@
 translates the aircraft's files (:func:`autopilot.aircraft.load`: metrics, mass and
 inertia, the flight-control system, every aerodynamic function), reads its engines and
 thrusters with the tables measured once on a JSBSim test stand
-(:func:`autopilot.aircraft.propulsion.load_propulsion`), and compiles one module for it
+(:func:`autopilot.aircraft.propulsion.entry.load_propulsion`), and compiles one module for it
 (:mod:`autopilot.model.generated`): the Stevens-Lewis rigid body
 (:mod:`autopilot.model.dynamics`) driven by that aircraft's forces and moments, as a
 point, a batch, the controller's RK4 rollout and its finite-difference Jacobians.  No
@@ -31,9 +31,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from autopilot.aircraft import load
-from autopilot.aircraft.codegen import generate
-from autopilot.aircraft.propulsion import load_propulsion
-from autopilot.aircraft.propulsion_layout import (
+from autopilot.aircraft.codegen.source import generate
+from autopilot.aircraft.propulsion.entry import load_propulsion
+from autopilot.aircraft.propulsion.layout import (
     OUT_POWER_W,
     OUT_PROP_RPM,
     OUT_THRUST_N,
@@ -41,10 +41,9 @@ from autopilot.aircraft.propulsion_layout import (
     PropulsionOptions,
     set_running,
 )
-
-from .dynamics import BODY_FIELDS, N_BODY
-from .generated import model_module, module_text
-from .inertia import InertiaCoefficients
+from autopilot.model.dynamics import BODY_FIELDS, N_BODY
+from autopilot.model.generated import model_module, module_text
+from autopilot.model.inertia import InertiaCoefficients
 
 
 @dataclass(frozen=True)
@@ -59,7 +58,7 @@ class ModelOptions:
         The propulsion's induced velocity the aerodynamics reads (propwash on the
         tail); off: none.
     prop_torque, gyroscopic, p_factor, thrust_offset, rotation_inflow, tip_mach : bool
-        The propulsion's effects (:class:`autopilot.aircraft.propulsion_layout
+        The propulsion's effects (:class:`autopilot.aircraft.propulsion.layout
         .PropulsionOptions`).
     g_mps2 : float
         Gravitational acceleration.  Default: the plant's effective gravity where it
@@ -161,7 +160,7 @@ class CompiledModel:
             RK4 steps per interval.
         xdot_bias : (nx,) array, optional
             A constant added to the state derivative everywhere, x' = f(x, u) + bias
-            (the disturbances of the offset-free controller, ``autopilot.mpc.
+            (the disturbances of the offset-free controller, ``autopilot.control.mpc.
             disturbance``); None: f itself, exactly.
 
         Returns
@@ -223,7 +222,7 @@ class AircraftModel(CompiledModel):
     Notes
     -----
     x = [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] (SI, rad),
-    u = [thtl, de_deg, da_deg, dr_deg] in Stevens-Lewis signs (``autopilot.states``):
+    u = [thtl, de_deg, da_deg, dr_deg] in Stevens-Lewis signs (``autopilot.core.states``):
     the surface positions the aircraft's command paths give (``Aircraft.controls``).
     """
 
@@ -363,19 +362,19 @@ class AircraftModel(CompiledModel):
     # -- trim and modes --------------------------------------------------------------
     def trim(self, vt_mps=45.0, h_m=1000.0, psi_rad=0.0):
         """Straight, level, zero-sideslip trim; see ``autopilot.model.trim.trim``."""
-        from .trim import trim
+        from autopilot.model.trim import trim
 
         return trim(self, vt_mps=vt_mps, h_m=h_m, psi_rad=psi_rad)
 
     def trim_turn(self, vt_mps=45.0, h_m=1000.0, phi_rad=None, bank_deg=None):
         """Steady level coordinated turn; see ``autopilot.model.trim.trim_turn``."""
-        from .trim import trim_turn
+        from autopilot.model.trim import trim_turn
 
         return trim_turn(self, vt_mps=vt_mps, h_m=h_m, phi_rad=phi_rad, bank_deg=bank_deg)
 
     def modes(self, x, u):
         """Named linear modes at (x, u); see ``autopilot.model.modes.modes``."""
-        from .modes import modes
+        from autopilot.model.modes import modes
 
         return modes(self, x, u)
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from .atmosphere import GAMMA_AIR, atmosphere
+from autopilot.model.atmosphere import GAMMA_AIR, atmosphere
 
 #: one knot, m/s (1852 m per hour)
 KT_MPS = 1852.0 / 3600.0

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from .jit import jit
+from autopilot.core.jit import jit
 
 # 1976 US Standard Atmosphere constants (NOAA-S/T 76-1562), as used by JSBSim's
 # FGStdAtmosphere1976 (JSBSim's gas constant Reng = 1716.56 ft lbf/(slug R)).

@@ -2,7 +2,7 @@
 
 This file is a module of its own and the template of every aircraft's model module
 (:mod:`autopilot.model.generated`): an aircraft's module is this text followed by the
-aircraft's aero function (:mod:`autopilot.aircraft.codegen`), its ``aero_inputs``
+aircraft's aero function (:mod:`autopilot.aircraft.codegen.source`), its ``aero_inputs``
 and its constants, which take the place of the stand-ins below.  numba compiles a
 function when it is first called, with the globals of the module it lives in, so in
 an aircraft's module every entry point calls that aircraft's aerodynamics; one
@@ -14,17 +14,17 @@ The state has 12 entries, or 13 with the engine-lag state (``tau_s > 0``,
 :mod:`autopilot.model.engine_lag`): then x[12] is the effective throttle that drives
 the engines and x[12]' = (u[0] - x[12]) / tau_s.  ``K`` is the model's constant array:
 the aero's constants from 0, the propulsion block at ``P_BASE``
-(:mod:`autopilot.aircraft.propulsion_layout`), the body constants at ``B_BASE``
+(:mod:`autopilot.aircraft.propulsion.layout`), the body constants at ``B_BASE``
 (:data:`autopilot.model.dynamics.BODY_FIELDS`).
 """
 
 import numpy as np
 
-from autopilot.aircraft.propulsion_kernel import propulsion
-from autopilot.aircraft.propulsion_layout import N_OUT
+from autopilot.aircraft.propulsion.kernel import propulsion
+from autopilot.aircraft.propulsion.layout import N_OUT
+from autopilot.core.jit import jit
 from autopilot.model.atmosphere import atmosphere
 from autopilot.model.dynamics import BODY_K_ADOT, eom
-from autopilot.model.jit import jit
 
 #: index of the effective throttle in the 13-state model
 THTL_EFF = 12

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-from .jit import jit
+from autopilot.core.jit import jit
 
 #: the body constants, in their order at ``K[b:]``: mass (kg), gravity (m/s^2),
 #: Stevens & Lewis's c1..c9, and the alpha-dot and propwash switches (1 on, 0 off)

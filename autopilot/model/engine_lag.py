@@ -29,8 +29,8 @@ import math
 
 import numpy as np
 
-from .aircraft_model import CompiledModel
-from .drivers import THTL_EFF
+from autopilot.model.aircraft_model import CompiledModel
+from autopilot.model.drivers import THTL_EFF
 
 NX_BASE = 12
 

@@ -1,6 +1,6 @@
 """An aircraft's limits, derived from its own model: what the defaults and checks use.
 
-``limits_for("737")`` gives the :class:`autopilot.limits.AircraftLimits` of an aircraft:
+``limits_for("737")`` gives the :class:`autopilot.core.bounds.AircraftLimits` of an aircraft:
 
 * the controls' physical ranges from its flight-control system, intersected with the
   paper's input bounds; the rate bounds from the FCS where it has them, else the
@@ -38,15 +38,14 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot import limits as lim
-from autopilot.aircraft.cache import cache_dir, cache_key, write_atomic
-from autopilot.aircraft.propulsion_stand import default_recipe
-from autopilot.aircraft.propulsion_xml import read_propulsion
-from autopilot.errors import AutopilotError
-
-from .atmosphere import atmosphere
-from .jit import sources_digest
-from .speedlimits import speed_limit_for, with_speed_limit
+from autopilot.aircraft.codegen.cache import cache_dir, cache_key, write_atomic
+from autopilot.aircraft.propulsion.stand import default_recipe
+from autopilot.aircraft.propulsion.xml import read_propulsion
+from autopilot.core import bounds as lim
+from autopilot.core.errors import AutopilotError
+from autopilot.core.jit import sources_digest
+from autopilot.model.atmosphere import atmosphere
+from autopilot.model.speedlimits import speed_limit_for, with_speed_limit
 
 #: the cruise speed in stall speeds at its altitude: the c172p's 25.1 m/s gives the
 #: paper's 45 m/s; JSBSim's c182 trims at 50 m/s and J3Cub at 30 (docs/aircraft.md)
@@ -241,7 +240,7 @@ def derive(model, cruise_h_m: float) -> lim.AircraftLimits:
 
     Returns
     -------
-    autopilot.limits.AircraftLimits
+    autopilot.core.bounds.AircraftLimits
     """
     alpha_stall, cl_max = stall(model, 50.0, cruise_h_m)
     w = model.data.mass * model.data.g
@@ -331,7 +330,7 @@ def limits_for(aircraft="c172p", configuration: dict | None = None) -> lim.Aircr
 
     Returns
     -------
-    autopilot.limits.AircraftLimits
+    autopilot.core.bounds.AircraftLimits
 
     Raises
     ------
@@ -409,9 +408,8 @@ def _limits_for(aircraft, configuration):
     definition = load(aircraft, configuration)
     derived = _read(definition)
     if derived is None:
-        from autopilot.notices import announce
-
-        from .aircraft_model import AircraftModel
+        from autopilot.core.notices import announce
+        from autopilot.model.aircraft_model import AircraftModel
 
         announce(first_use_text(definition.name))
         derived = _derived(AircraftModel(aircraft, configuration=configuration))
@@ -444,7 +442,7 @@ def limits_of(model, cruise_h_m: float | None = None) -> lim.AircraftLimits:
 
     Returns
     -------
-    autopilot.limits.AircraftLimits
+    autopilot.core.bounds.AircraftLimits
         With its speed limit in force (:mod:`autopilot.model.speedlimits`).
     """
     derived = _derived(model, cruise_h_m)

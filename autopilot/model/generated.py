@@ -3,10 +3,10 @@
 ``model_module(aircraft, aero_source, ...)`` writes (once) and imports the module that
 holds the compiled entry points (``f_point``, ``f_batch``, ``rollout``,
 ``jacobians``, ...) for one aircraft: the text of :mod:`autopilot.model.drivers`,
-then the aircraft's generated aero function (:mod:`autopilot.aircraft.codegen`),
+then the aircraft's generated aero function (:mod:`autopilot.aircraft.codegen.source`),
 then its ``aero_inputs`` and its constants.  The file goes to the aircraft cache
-(``autopilot.aircraft.cache.cache_dir``), named by a hash of its whole text and of
-every compiled source of this package (:func:`autopilot.model.jit.sources_digest`), so
+(``autopilot.aircraft.codegen.cache.cache_dir``), named by a hash of its whole text and of
+every compiled source of this package (:func:`autopilot.core.jit.sources_digest`), so
 numba's cache, keyed on the file, never runs machine code of an older definition,
 translator or driver: a change anywhere is another file, compiled afresh.
 """
@@ -17,15 +17,14 @@ import hashlib
 import re
 from pathlib import Path
 
-from autopilot.aircraft.cache import cache_dir, import_generated, safe_name
-from autopilot.errors import AutopilotError
-
-from . import drivers
-from .jit import sources_digest
+from autopilot.aircraft.codegen.cache import cache_dir, import_generated, safe_name
+from autopilot.core.errors import AutopilotError
+from autopilot.core.jit import sources_digest
+from autopilot.model import drivers
 
 #: propulsion outputs an aerodynamics may read: JSBSim's property (per engine) -> the
 #: kernel's output and the factor to the property's unit
-#: (``autopilot.aircraft.propulsion_layout.OUTPUTS``)
+#: (``autopilot.aircraft.propulsion.layout.OUTPUTS``)
 PROP_OUTPUTS = {"prop-induced-velocity_fps": ("OUT_V_IND_MPS", "/ 0.3048", True),
                 "thrust-coefficient": ("OUT_CT", "", False)}
 _ENGINE = re.compile(r"^propulsion/engine(?:\[(\d+)\])?/(.+)$")
@@ -78,7 +77,7 @@ def module_text(aero_source: str, prop_names, n_engines: int, p_base: int,
     parts = [Path(drivers.__file__).read_text(encoding="utf-8"),
              "", "", f"# {'=' * 80}", f"# {title}: the aircraft's own", f"# {'=' * 80}",
              aero_source, "",
-             "from autopilot.aircraft.propulsion_layout import OUT_CT, OUT_V_IND_MPS  "
+             "from autopilot.aircraft.propulsion.layout import OUT_CT, OUT_V_IND_MPS  "
              "# noqa: E402", "from autopilot.model.dynamics import BODY_K_WASH  # noqa: E402",
              "", f"P_BASE = {int(p_base)}", f"B_BASE = {int(b_base)}",
              f"N_ENGINES = {max(1, int(n_engines))}", f"N_PROP = {max(1, len(prop_names))}",

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..states import ALPHA, BETA, PHI, THETA, VT, P, Q, R
+from autopilot.core.states import ALPHA, BETA, PHI, THETA, VT, P, Q, R
 
 MODE_STATES = (VT, ALPHA, THETA, Q, BETA, PHI, P, R)
 _LON = slice(0, 4)

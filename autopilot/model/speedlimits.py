@@ -2,7 +2,7 @@
 
 The derived envelope (:mod:`autopilot.model.envelope`) knows how fast the model can
 fly level, not how fast the aircraft may fly.  This module gives every aircraft a
-:class:`autopilot.limits.SpeedLimit`:
+:class:`autopilot.core.bounds.SpeedLimit`:
 
 * from the shipped table (``speed_limits.yaml`` beside this module: type certificate
   data sheets and flight manuals, each figure with its source), for a model of the
@@ -25,9 +25,8 @@ from pathlib import Path
 
 import yaml
 
-from autopilot.limits import AircraftLimits, SpeedLimit
-
-from .airspeed import KT_MPS, cas_of, top_speed
+from autopilot.core.bounds import AircraftLimits, SpeedLimit
+from autopilot.model.airspeed import KT_MPS, cas_of, top_speed
 
 #: the Mach limit of the derived default for a jet (docs/aircraft.md, "Speed limits")
 DEFAULT_MMO_JET = 0.8
@@ -46,7 +45,7 @@ def table() -> dict:
 
 
 def _is_jet(definition) -> bool:
-    from autopilot.aircraft.propulsion_xml import read_propulsion
+    from autopilot.aircraft.propulsion.xml import read_propulsion
 
     spec = read_propulsion(definition.files.main, definition.files.engine_dir)
     return not any(e.thruster.kind == "propeller" for e in spec.engines)

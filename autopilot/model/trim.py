@@ -10,7 +10,7 @@ r = w cos(phi) cos(theta).
 
 Solved with ``scipy.optimize.least_squares`` on the derivative residuals; a result
 whose residual is not ~0, or whose controls sit at their limits, raises
-``autopilot.errors.AutopilotError``.
+``autopilot.core.errors.AutopilotError``.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import math
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..errors import AutopilotError
+from autopilot.core.errors import AutopilotError
 
 # residual scales: vt' (m/s^2), alpha', beta' (rad/s), p', q', r' (rad/s^2), h' (m/s)
 _RES_SCALE = np.array([1.0, 0.1, 0.1, 1.0, 1.0, 1.0, 10.0])

@@ -13,9 +13,9 @@ import math
 
 import numpy as np
 
-from autopilot import jsbsim_props as jp
+from autopilot.core import props as jp
+from autopilot.core.states import ALPHA, BETA, PHI, PSI, THETA, VT, P, Q, R
 from autopilot.plant.session import M_TO_FT, Session
-from autopilot.states import ALPHA, BETA, PHI, PSI, THETA, VT, P, Q, R
 
 
 def write_ic_motion(session: Session, x, wind_ned_mps) -> np.ndarray:

@@ -3,7 +3,7 @@
 Every engine of the aircraft (docs/jsbsim-c172p.md, "Initial condition, engine, trim"
 and "Propulsion"): the magnetos on (pistons) and ``propulsion/set-running = -1`` start
 them all; a piston's mixture follows the law the engine tables were measured with
-(:func:`autopilot.aircraft.propulsion_stand.mixture`: min(1, gain P/P_SL), best
+(:func:`autopilot.aircraft.propulsion.stand.mixture`: min(1, gain P/P_SL), best
 power; gain 1 is c172x's automatic mixture control, JSBSim aircraft/c172x/c172x.xml),
 set before every JSBSim step; an engine failure stops every engine: the magnetos off
 (a propeller stops with its piston) and the turbines' fuel cut off.
@@ -11,12 +11,12 @@ set before every JSBSim step; an engine failure stops every engine: the magnetos
 
 from __future__ import annotations
 
-from autopilot import jsbsim_props as jp
-from autopilot.aircraft.propulsion_stand import (
+from autopilot.aircraft.propulsion.stand import (
     BEST_POWER_MIXTURE_GAIN,
     MIXTURE_P_REF_PSF,
     mixture,
 )
+from autopilot.core import props as jp
 from autopilot.plant.session import Session
 
 __all__ = ["MIXTURE_P_REF_PSF", "Engine"]

@@ -11,14 +11,14 @@ the CG shift): the same mass and CG, an inertia a little off from a seat moved. 
 aircraft without point masses cannot be loaded.
 
 The ranges a mission may ask for are the c172p's (-80..235 kg, -0.13..0.18 m) scaled
-by the aircraft's mass and mean chord (:func:`autopilot.limits.loading_ranges`).
+by the aircraft's mass and mean chord (:func:`autopilot.core.bounds.loading_ranges`).
 """
 
 from __future__ import annotations
 
-from autopilot import jsbsim_props as jp
-from autopilot.errors import AutopilotError
-from autopilot.limits import C172P_CG_X_M, C172P_PAYLOAD_KG
+from autopilot.core import props as jp
+from autopilot.core.bounds import C172P_CG_X_M, C172P_PAYLOAD_KG
+from autopilot.core.errors import AutopilotError
 from autopilot.plant.session import FT_TO_M, IN_TO_M, KG_TO_LB, Session
 
 #: the dipole's weights, lb: the pair sits +-a from the CG with a = shift * W / (2 * 100)
@@ -35,7 +35,7 @@ class Loading:
     ----------
     session : Session
     ranges : dict, optional
-        ``payload_kg`` and ``cg_x_m`` (lo, hi) (:func:`autopilot.limits.loading_ranges`;
+        ``payload_kg`` and ``cg_x_m`` (lo, hi) (:func:`autopilot.core.bounds.loading_ranges`;
         default the c172p's).
     """
 

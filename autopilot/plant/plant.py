@@ -1,6 +1,6 @@
 """The plant: a JSBSim aircraft flown by the closed loop (the stock c172p by default).
 
-:class:`JSBSimPlant` speaks the paper's units at its boundary (``autopilot.states``):
+:class:`JSBSimPlant` speaks the paper's units at its boundary (``autopilot.core.states``):
 x = [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] in SI and radians and
 u = [thtl, de_deg, da_deg, dr_deg] with Stevens-Lewis signs: the surface positions the
 aircraft's command paths give (:attr:`autopilot.aircraft.Aircraft.controls`, read from
@@ -24,17 +24,17 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 
-from autopilot import jsbsim_props as jp
 from autopilot.aircraft import load as load_aircraft
-from autopilot.aircraft.propulsion_xml import read_propulsion
-from autopilot.aircraft.vocabulary import SURFACE_SIGN
-from autopilot.errors import AutopilotError, PlantHealthError
-from autopilot.limits import loading_ranges
+from autopilot.aircraft.aero.vocabulary import SURFACE_SIGN
+from autopilot.aircraft.propulsion.xml import read_propulsion
+from autopilot.core import props as jp
+from autopilot.core.bounds import loading_ranges
+from autopilot.core.errors import AutopilotError, PlantHealthError
+from autopilot.core.states import INPUT_NAMES, NU, NX, PSI, STATE_NAMES, VT, XN, YE, H, wrap_2pi
 from autopilot.plant import disturbances, outputs
 from autopilot.plant.engine import Engine
 from autopilot.plant.loading import Loading
 from autopilot.plant.session import FT_TO_M, M_TO_FT, Session
-from autopilot.states import INPUT_NAMES, NU, NX, PSI, STATE_NAMES, VT, XN, YE, H, wrap_2pi
 
 #: below this height above ground the flight is over (ground contact < 10 m)
 MIN_H_AGL_M = 10.0
@@ -77,7 +77,7 @@ class JSBSimPlant:
     engine : Engine
     loading : Loading
     last_clipped : tuple of str
-        Names (``autopilot.states.INPUT_NAMES``) of the inputs the last ``apply`` clipped.
+        Names (``autopilot.core.states.INPUT_NAMES``) of the inputs the last ``apply`` clipped.
     dt_s : float
         JSBSim's integration step, seconds (1/120).
     step_hook : callable or None
@@ -121,11 +121,11 @@ class JSBSimPlant:
 
     # ------------------------------------------------------------------ properties
     def get(self, name: str) -> float:
-        """Read a JSBSim property (a name from ``autopilot.jsbsim_props``)."""
+        """Read a JSBSim property (a name from ``autopilot.core.props``)."""
         return self.session.get(name)
 
     def set(self, name: str, value: float) -> None:
-        """Write a JSBSim property (a name from ``autopilot.jsbsim_props``)."""
+        """Write a JSBSim property (a name from ``autopilot.core.props``)."""
         self.session.set(name, value)
 
     @property
@@ -186,7 +186,7 @@ class JSBSimPlant:
 
         Raises
         ------
-        autopilot.errors.AutopilotError
+        autopilot.core.errors.AutopilotError
             If the bounds are wrong or JSBSim cannot trim at the requested condition.
         """
         severity = int(turbulence_severity)
@@ -433,7 +433,7 @@ class JSBSimPlant:
 
         Raises
         ------
-        autopilot.errors.PlantHealthError
+        autopilot.core.errors.PlantHealthError
             On a NaN state or ground contact (h AGL < 10 m).  A stopped engine is not
             one: the aircraft glides on (:meth:`fail_engine`).
         """

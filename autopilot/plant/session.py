@@ -2,7 +2,7 @@
 
 The only place an ``FGFDMExec`` is built.  Properties are read and written through
 cached nodes (docs/jsbsim-c172p.md, "Quiet start": a cached node is much cheaper than
-``fdm[name]``); every name comes from :mod:`autopilot.jsbsim_props`.
+``fdm[name]``); every name comes from :mod:`autopilot.core.props`.
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ from xml.sax.saxutils import quoteattr
 
 import jsbsim
 
-from autopilot import jsbsim_props as jp
-from autopilot.errors import AutopilotError
+from autopilot.core import props as jp
+from autopilot.core.errors import AutopilotError
 
 FT_TO_M = 0.3048
 M_TO_FT = 1.0 / FT_TO_M
@@ -68,7 +68,7 @@ class Session:
         self._evaluated = False
 
     def node(self, name: str):
-        """The cached property node of ``name`` (a name from ``autopilot.jsbsim_props``).
+        """The cached property node of ``name`` (a name from ``autopilot.core.props``).
 
         Raises
         ------

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from autopilot import jsbsim_props as jp
+from autopilot.core import props as jp
+from autopilot.core.states import NX, PSI, VT, XN, YE, wrap_2pi
 from autopilot.plant.plant import _STATE_PROPS
 from autopilot.plant.session import FT_TO_M
-from autopilot.states import NX, PSI, VT, XN, YE, wrap_2pi
 
 #: one truth record (the fields: :mod:`autopilot.sensors.truth`)
 TRUTH_DTYPE = np.dtype([

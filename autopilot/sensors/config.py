@@ -6,7 +6,7 @@ a mapping that overrides any figure of the ``realistic`` preset, e.g. ``sensors:
 {gps_latency_s: 0.2, mag_noise_deg: 1}``, and may give the noise's ``seed``.
 :func:`sensor_setting` validates it into a :class:`SensorConfig` and the seed
 (:func:`sensor_config` the figures alone); every mistake is one line naming the key
-and what is allowed (``autopilot.errors.AutopilotError``).
+and what is allowed (``autopilot.core.errors.AutopilotError``).
 
 Where the figures come from (docs/sensors.md, "The figures"): the noise of PX4's
 sensor simulation (accelerometer 0.1 m/s^2 and gyro 0.01 rad/s per axis, PX4
@@ -24,7 +24,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from autopilot.yamldoc import Checker, kind, names, show
+from autopilot.core.yamldoc import Checker, kind, names, show
 
 #: per key: (realistic value, lowest allowed, highest allowed, unit in words, meaning)
 FIGURES = {
@@ -147,7 +147,7 @@ def sensor_config(value, shown: str = "mission", keypath: str = "sensors") -> Se
 
     Raises
     ------
-    autopilot.errors.AutopilotError
+    autopilot.core.errors.AutopilotError
         One line ``<file>: sensors.<key>: <what is wrong>; allowed: ...``.
     """
     if isinstance(value, SensorConfig):
@@ -189,7 +189,7 @@ def sensor_setting(value, shown: str = "mission",
 
     Raises
     ------
-    autopilot.errors.AutopilotError
+    autopilot.core.errors.AutopilotError
         One line naming the key, as :func:`sensor_config`.
     """
     seed = None

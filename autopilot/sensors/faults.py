@@ -28,9 +28,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from autopilot.errors import AutopilotError
-from autopilot.states import STATE_INDEX, STATE_USER_UNIT, from_user_units
-from autopilot.yamldoc import Checker, fmt, kind, names, show
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import STATE_INDEX, STATE_USER_UNIT, from_user_units
+from autopilot.core.yamldoc import Checker, fmt, kind, names, show
 
 #: the sensors a fault can name, with the unit of a bias in a file and the modes
 SENSOR_UNITS = {"gps": "m", "pitot": "m/s", "baro": "m", "mag": "deg", "gyro": "deg/s",
@@ -109,7 +109,7 @@ def from_state_fault(fault, shown: str = "mission") -> SensorFault:
 
     Raises
     ------
-    autopilot.errors.AutopilotError
+    autopilot.core.errors.AutopilotError
         One line when the state has no sensor of its own (alpha, beta, phi, theta).
     """
     if fault.state not in STATE_SENSOR:
@@ -133,7 +133,7 @@ def parse_sensor_fault(c: Checker, raw: dict, kp: str) -> SensorFault:
 
     Parameters
     ----------
-    c : autopilot.yamldoc.Checker
+    c : autopilot.core.yamldoc.Checker
         Names the file in every message.
     raw : dict
         The entry (``at_s``, ``kind``, ``sensor``, ``mode``; optional ``axis``,
@@ -147,7 +147,7 @@ def parse_sensor_fault(c: Checker, raw: dict, kp: str) -> SensorFault:
 
     Raises
     ------
-    autopilot.errors.AutopilotError
+    autopilot.core.errors.AutopilotError
         One line naming ``<kp>.<key>`` and what is allowed.
     """
     c.mapping(raw, kp, ("at_s", "kind", "sensor", "mode"), ("axis", "value", "for_s"))

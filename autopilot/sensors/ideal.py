@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from autopilot.states import NX, PSI, wrap_2pi
+from autopilot.core.states import NX, PSI, wrap_2pi
 
 SENSOR_MODES = ("nan", "freeze", "bias")
 
@@ -31,7 +31,7 @@ class IdealSensors:
         Parameters
         ----------
         i : int
-            State index (``autopilot.states``).
+            State index (``autopilot.core.states``).
         mode : str
             ``"nan"`` (no reading), ``"freeze"`` (stuck at its value now) or ``"bias"``
             (the truth plus ``value``).

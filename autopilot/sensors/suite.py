@@ -36,10 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from autopilot.core.states import PSI, VT, XN, H, wrap_2pi
 from autopilot.sensors.config import SensorConfig, sensor_config
 from autopilot.sensors.faults import SensorFault, state_index
 from autopilot.sensors.ideal import IdealSensors
-from autopilot.states import PSI, VT, XN, H, wrap_2pi
 
 IMU_DTYPE = np.dtype([("t_s", np.float64), ("gyro_rps", np.float64, (3,)),
                       ("accel_mps2", np.float64, (3,))])

@@ -8,7 +8,7 @@ a trace (one control period, JSBSim step by JSBSim step) is a 1-D array of them,
     simulation time, s;
 ``x``
     the controller's 12 states exactly as ``JSBSimPlant.state()`` gives them
-    (``autopilot.states``: vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h; SI,
+    (``autopilot.core.states``: vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h; SI,
     radians; p, q, r relative to the earth);
 ``v_ned_mps``
     the velocity over the ground, north, east, down;
@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from autopilot import jsbsim_props as jp
+from autopilot.core import props as jp
 from autopilot.plant import FT_TO_M
 from autopilot.plant.truth import (
     F_BODY_PROPS,
@@ -108,7 +108,7 @@ def advance_traced(plant, seconds: float, u=None) -> np.ndarray:
 
     Raises
     ------
-    autopilot.errors.PlantHealthError
+    autopilot.core.errors.PlantHealthError
         As ``plant.advance`` (a NaN state, ground contact).
     """
     if u is not None:

@@ -1,0 +1,4 @@
+"""An aircraft's aerodynamics translated.
+
+Functions, operators, resolution, the alpha-dot split, evaluation.
+"""

@@ -1,0 +1,268 @@
+"""Resolve what the aerodynamics reads down to the model's inputs, folding constants.
+
+Starting from the axis functions, every property read is resolved, in JSBSim's
+frame order (``writers.py``), to one of:
+
+* a number: a configuration value, an aircraft constant (``metrics/*``,
+  ``inertia/*``), a declared interface property, or anything that folds to one;
+* an input of the model, a ``Ref`` whose name carries a prefix:
+  ``in:`` a property computed from the state (``vocabulary.STATE_INPUTS``,
+  alpha-dot, ``aero/cl-squared``), ``cmd:`` a command (elevator, aileron, rudder,
+  throttle), ``prop:`` a propulsion output the aero reads;
+* ``def:<key>``: the value of a writer that varies (an FCS component, a function),
+  itself resolved the same way and kept in ``Resolver.defs`` in dependency order.
+
+Folding is exact: operators on numbers are evaluated, a switch whose test is frozen
+keeps only its branch, tables lose their constant keys (``tables.fold``).  What is
+resolved is only what the aerodynamics needs, so a component nobody reads (an
+autopilot PID, a pushback system) never matters.  Refused, naming the element: an
+unknown property, a cycle, a component with dynamics whose input varies, a
+component that could not be read.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from autopilot.aircraft.aero import ops
+from autopilot.aircraft.aero.functions import normalize
+from autopilot.aircraft.aero.ir import Const, Expr, Lookup, Op, Ref, children, const, rebuild
+from autopilot.aircraft.aero.vocabulary import (
+    ALPHA_DOT,
+    CL_SQUARED,
+    COMMANDS,
+    STATE_INPUTS,
+    THROTTLE_CMD,
+    THROTTLE_POS,
+    is_propulsion,
+    refused,
+)
+from autopilot.aircraft.fcs.writers import Writer
+from autopilot.aircraft.xml.tables import fold as fold_table
+from autopilot.aircraft.xml.tree import refusal
+
+#: a landing gear's weight-on-wheels flag (FGLGear): 0 in flight
+_WOW = re.compile(r"gear/unit(\[\d+\])?/WOW|gear/wow")
+
+IN, CMD, PROP, DEF, EXT = "in:", "cmd:", "prop:", "def:", "fcs:"
+
+
+def negate(e: Expr) -> Expr:
+    """``-e`` for a resolved expression."""
+    if isinstance(e, Const):
+        return Const(node=e.node, value=-e.value)
+    if isinstance(e, Ref):
+        return Ref(node=e.node, name=e.name, sign=-e.sign)
+    return Op(node=e.node, op="product", args=(Const(node=e.node, value=-1.0), e))
+
+
+def _throttle_index(name: str) -> int | None:
+    for base in (THROTTLE_CMD, THROTTLE_POS):
+        if name == base:
+            return 0
+        if name.startswith(base + "[") and name.endswith("]"):
+            try:
+                return int(name[len(base) + 1:-1])
+            except ValueError:
+                return None
+    return None
+
+
+def simplify(e: Op) -> Expr:
+    """Fold an operator whose arguments are resolved: numbers evaluated, unit factors
+    and zero terms dropped, constant factors of a product or sum merged."""
+    args = e.args
+    if all(isinstance(a, Const) for a in args):
+        with np.errstate(all="ignore"):
+            v = ops.OPS[e.op].numpy([np.float64(a.value) for a in args], e.params)
+        return Const(node=e.node, value=float(v))
+    if e.op in ("product", "sum"):
+        unit = 1.0 if e.op == "product" else 0.0
+        c = unit
+        rest = []
+        for a in args:
+            if isinstance(a, Const):
+                c = c * a.value if e.op == "product" else c + a.value
+            else:
+                rest.append(a)
+        if e.op == "product" and c == 0.0:   # a frozen 0 factor (flaps up ...): the
+            return Const(node=e.node, value=0.0)   # term is 0 for any finite rest
+        if c != unit:
+            rest.append(Const(node=e.node, value=c))
+        if len(rest) == 1:
+            return rest[0]
+        return Op(node=e.node, op=e.op, args=tuple(rest), params=e.params)
+    return e
+
+
+class Resolver:
+    """Resolves properties as the aerodynamics and the FCS read them.
+
+    Parameters
+    ----------
+    writers : list of Writer
+        Every writer of the frame (FCS, then aerodynamics), any order.
+    constants : dict
+        Aircraft constants (``metrics/*``, ``inertia/*``): name -> value.
+    configuration : dict
+        Frozen properties: name -> value; these override any writer.
+    defaults : dict
+        The FCS's own properties at the aircraft's start (``vocabulary.fcs_defaults``).
+    declared : dict
+        Interface properties: name -> (value, element).
+    n_engines : int
+    external : set of str, optional
+        Properties taken as given inputs (``fcs:`` names): the FCS's outputs when
+        the FCS is not translated.
+    """
+
+    def __init__(self, writers, constants, configuration, defaults, declared, n_engines,
+                 external=()):
+        self.by_name: dict[str, list[Writer]] = {}
+        for w in sorted(writers, key=lambda w: w.order):
+            for n in w.names:
+                self.by_name.setdefault(n, []).append(w)
+        self.constants = dict(constants)
+        self.configuration = {normalize(k): float(v) for k, v in configuration.items()}
+        self.defaults = dict(defaults)
+        self.declared = dict(declared)
+        self.n_engines = int(n_engines)
+        self.defs: dict[str, Expr] = {}
+        self.def_writer: dict[str, Writer] = {}
+        self.values: dict[str, Expr] = {}
+        self._memo: dict[str, Expr] = {}
+        self._stack: list[Writer] = []
+        self.used: set[str] = set()
+        self.external = set(external)
+        self.main_file = None
+
+    # -- properties --------------------------------------------------------------------
+    def read(self, name: str, order: int, node) -> Expr:
+        """The value of property ``name`` as a reader at ``order`` sees it."""
+        if name in self.configuration:
+            return const(self.configuration[name], node)
+        writers = self.by_name.get(name)
+        if writers:
+            before = [w for w in writers if w.order < order]
+            w = before[-1] if before else writers[-1]
+            return self.value(w, name)
+        return self._leaf(name, node)
+
+    def _leaf(self, name: str, node) -> Expr:
+        if name in self.external:
+            return self._input(EXT + name, node)
+        if name in COMMANDS:
+            return self._input(CMD + name, node)
+        idx = _throttle_index(name)
+        if idx is not None and idx < max(1, self.n_engines):
+            return self._input(CMD + THROTTLE_CMD, node)
+        if name in STATE_INPUTS or name in ALPHA_DOT or name == CL_SQUARED:
+            return self._input(IN + name, node)
+        if _WOW.fullmatch(name):
+            return const(0.0, node)   # weight on wheels: the model flies
+        why = refused(name)
+        if why:
+            raise refusal(node, f"property {name!r}: {why}")
+        for table in (self.constants, self.defaults):
+            if name in table:
+                return const(table[name], node)
+        if name in self.declared:
+            return const(self.declared[name][0], node)
+        if is_propulsion(name):
+            return self._input(PROP + name, node)
+        raise refusal(node, f"unknown property {name!r}: nothing in the aircraft writes it "
+                      "and the model does not compute it", "a property the aircraft "
+                      "defines, a state input (docs/aircraft.md), a configuration or "
+                      "propulsion property")
+
+    def _input(self, name: str, node) -> Ref:
+        self.used.add(name)
+        return Ref(node=node, name=name)
+
+    # -- writers -----------------------------------------------------------------------
+    def value(self, w: Writer, name: str | None = None) -> Expr:
+        """A writer's value: a number, or ``def:<key>`` (registered in ``defs``)."""
+        if w.key in self._memo:
+            return self._memo[w.key]
+        if w.error is not None:
+            raise w.error
+        if w in self._stack:
+            loop = self._stack[self._stack.index(w):]
+            chain = " -> ".join(x.names[0] for x in loop) + f" -> {w.names[0]}"
+            dyn = next((x for x in loop if x.dynamic), None)
+            if dyn is not None:
+                raise refusal(dyn.node, f"{dyn.dynamic} in a feedback loop ({chain}); the "
+                              "model has no state for it", "static components")
+            raise refusal(w.node, f"circular definition: {chain}",
+                          "definitions without cycles")
+        if w.expr is None:
+            raise refusal(w.node, f"{w.dynamic or 'no static value'}; the model has no "
+                          "state for it", "static components")
+        self._stack.append(w)
+        try:
+            e = self.fold(w.expr, w.order)
+        finally:
+            self._stack.pop()
+        if w.dynamic and not isinstance(e, Const):
+            raise refusal(w.node, f"{w.dynamic} whose input varies in flight; the model "
+                          "has no state for it", "static components, or dynamic ones fed "
+                          "by frozen (configuration) values")
+        if w.integrating and e.value != 0.0:
+            raise refusal(w.node, f"{w.dynamic} fed a constant {e.value:g}: it has no "
+                          "steady state", "an integrator or PID fed 0 (switched off)")
+        if not isinstance(e, Const):
+            self.defs[w.key] = e
+            self.def_writer[w.key] = w
+            e = Ref(node=w.node, name=DEF + w.key)
+        self._memo[w.key] = e
+        for n in w.names:
+            if self.by_name.get(n, [None])[-1] is w:
+                self.values[n] = e
+        return e
+
+    # -- expressions -------------------------------------------------------------------
+    def fold(self, e: Expr, order: int) -> Expr:
+        """Resolve every property of ``e`` (read at ``order``) and fold what is constant."""
+        if isinstance(e, Const):
+            return e
+        if isinstance(e, Ref):
+            v = self.read(e.name, order, e.node)
+            return negate(v) if e.sign < 0 else v
+        if isinstance(e, Op):
+            if e.op == "ifthen":
+                cond = self.fold(e.args[0], order)
+                if isinstance(cond, Const):
+                    pick = e.args[1] if abs(cond.value) >= ops.BINARY_EPS else e.args[2]
+                    return self.fold(pick, order)
+                return simplify(Op(node=e.node, op="ifthen", args=(
+                    cond, self.fold(e.args[1], order), self.fold(e.args[2], order))))
+            return simplify(rebuild(e, [self.fold(a, order) for a in e.args]))
+        if isinstance(e, Lookup):
+            keys = [self.fold(k, order) for k in e.keys]
+            table, kept = fold_table(e.table, [k.value if isinstance(k, Const) else None
+                                               for k in keys])
+            if not kept:
+                return Const(node=e.node, value=float(table))
+            return Lookup(node=e.node, keys=tuple(keys[i] for i in kept), table=table)
+        raise TypeError(f"not an expression: {e!r}")
+
+
+def dependencies(e: Expr, defs: dict[str, Expr], cache: dict | None = None) -> set[str]:
+    """Every input and definition ``e`` depends on, transitively (names with prefix)."""
+    cache = {} if cache is None else cache
+    out: set[str] = set()
+    stack = [e]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, Ref):
+            out.add(n.name)
+            if n.name.startswith(DEF):
+                key = n.name[len(DEF):]
+                if key not in cache:
+                    cache[key] = set()
+                    cache[key] = dependencies(defs[key], defs, cache)
+                out |= cache[key]
+        stack.extend(children(n))
+    return out

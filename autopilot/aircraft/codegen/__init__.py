@@ -1,0 +1,1 @@
+"""The generated, numba-compiled aero source and its helpers."""

@@ -1,0 +1,1 @@
+"""The flight-control system read as writers and piecewise-linear maps of the commands."""

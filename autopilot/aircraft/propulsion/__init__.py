@@ -1,0 +1,1 @@
+"""Engines and thrusters of any JSBSim aircraft for the controller's model (docs/propulsion.md)."""

@@ -1,0 +1,1 @@
+"""JSBSim's XML read with line numbers and its tables."""

@@ -1,0 +1,1 @@
+"""The commands: ``autopilot fly/check/plot/duel/bench/campaign/compare/explore``."""

@@ -1,0 +1,8 @@
+"""INL-MPC: iterative nonlinear MPC on iteratively linearized trajectories."""
+
+from autopilot.control.mpc.inlmpc import INLMPC
+from autopilot.control.mpc.lmpc import LinearMPC
+from autopilot.control.mpc.settings import MPCSettings, StepDiagnostics
+from autopilot.core.contracts import Target
+
+__all__ = ["INLMPC", "LinearMPC", "MPCSettings", "StepDiagnostics", "Target"]

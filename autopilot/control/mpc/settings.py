@@ -1,0 +1,572 @@
+"""INL-MPC settings and per-step diagnostics.
+
+The defaults are the paper's (docs/design.md, step 6: dT, hp, hc, maxIter, bounds, rates)
+except where flying missions beyond the paper's three asked for more (
+measured in docs/results.md, "Flying the whole envelope"): typical deviations of 2.5 m/s and
+15 m instead of 5 m/s and 100 m, R = 10 on the throttle (0.1 on the surfaces), a
+25 deg default bank limit, Table 1's tolerance 0.03 and the air-data filter.
+:meth:`MPCSettings.paper` gives the paper's settings; the paper's missions state them.
+"""
+
+import math
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+from autopilot.core import bounds as limits
+from autopilot.core.contracts import Target
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import BETA, NU, NX, PHI, PSI, STATE_INDEX, VT, H
+
+
+def _by_state(d: dict) -> np.ndarray:
+    out = np.empty(NX)
+    for name, v in d.items():
+        out[STATE_INDEX[name]] = v
+    return out
+
+
+def paper_x_typ() -> np.ndarray:
+    """Typical deviations of docs/design.md, step 4, in state units (radians for angles).
+
+    vt 5 m/s, alpha 1 deg, beta 1 deg, phi 5 deg, psi 5 deg, h 100 m are the
+    paper's (Sec. 5). The paper gives none for theta, p, q, r, xN, yE; this project's
+    documented defaults are theta 5 deg, p/q/r 5 deg/s, xN/yE 100 m.
+    """
+    return _by_state({"vt": 5.0, "alpha": np.radians(1.0), "beta": np.radians(1.0),
+                      "phi": np.radians(5.0), "theta": np.radians(5.0),
+                      "psi": np.radians(5.0), "p": np.radians(5.0), "q": np.radians(5.0),
+                      "r": np.radians(5.0), "xN": 100.0, "yE": 100.0, "h": 100.0})
+
+
+def _default_x_typ() -> np.ndarray:
+    """The default typical deviations: the paper's with vt 2.5 m/s and h 15 m.
+
+    With the paper's 5 m/s and 100 m a level speed change 45 -> 58 m/s lost 33 m and
+    58 -> 38 m/s climbed 51 m (eq. 41 weighs a 33 m altitude error like a 1.6 m/s
+    speed error), and a descent let the speed run 9 m/s off.  h 30 m halved the losses
+    (13 m); 15 m keeps every speed change of missions/envelope within 5 m, where the
+    PID baseline loses 8-17 m (docs/results.md, "Flying the whole envelope").
+    """
+    x = paper_x_typ()
+    x[STATE_INDEX["vt"]], x[STATE_INDEX["h"]] = 2.5, 15.0
+    return x
+
+
+#: Q weight of a set point a leg gives no weight for (the paper's climb weighs vt, h
+#: 10, its heading change and turn weigh the heading and bank 1; the heading 2 settles
+#: heading changes against the bank limit 1-1.5 s sooner than 1, as soon as the linear
+#: MPC's, with a fifth of its altitude loss; beta 30 keeps the
+#: roll-out of a 30 deg turn at 55 m/s within 1 deg of sideslip, where 1 gave 1.9 deg
+#: and 10 gave 1.3 deg: missions/envelope/turn-30.yaml)
+DEFAULT_Q = {"vt": 10.0, "alpha": 1.0, "beta": 30.0, "phi": 1.0, "theta": 1.0,
+             "psi": 2.0, "p": 1.0, "q": 1.0, "r": 1.0, "xN": 1.0, "yE": 1.0, "h": 10.0}
+#: R weights per input when a leg gives none.  The paper's R = 0.1 for all four makes
+#: a change of the whole throttle range cost what a 1 deg surface change costs; in
+#: turbulence the throttle then swung at its rate limit after every gust (summed
+#: |dthrottle| 13 over missions/tour-gusty.yaml).  10 on the throttle: 2.3-4.
+DEFAULT_R = np.array([10.0, 0.1, 0.1, 0.1])
+
+
+def _x_bounds(bounds: dict):
+    """(x_min, x_max) from state name -> (lo, hi); states not listed are unbounded."""
+    lo = np.full(NX, -np.inf)
+    hi = np.full(NX, np.inf)
+    for name, (a, b) in bounds.items():
+        lo[STATE_INDEX[name]] = a
+        hi[STATE_INDEX[name]] = b
+    return lo, hi
+
+
+def _default_x_bounds():
+    return _x_bounds(limits.PAPER_STATE_BOUNDS)
+
+
+@dataclass
+class MPCSettings:
+    """Every INL-MPC setting; the defaults are the paper's (docs/design.md, step 6).
+
+    Attributes
+    ----------
+    dt_s : float
+        Control period dT, s (paper: 0.5).
+    hp, hc : int
+        Prediction and control horizons in steps (paper: 20, 17).
+    max_iter : int
+        Iterations of Table 1 per control step (paper: 3).
+    tol : float
+        Convergence tolerance on max |du| over the plan, each input scaled by its
+        bound range (docs/design.md, step 5 suggests 0.01; default 0.03: in turbulence every
+        gust moved the plan by more than 1 % and Table 1 iterated 2-3 times a step
+        for nothing the next gust would not undo; the paper's missions state 0.01).
+    substeps : int
+        RK4 sub-steps per dT in the rollout.  3 (h = 1/6 s, lambda h = -0.96 for the
+        c172's roll mode) keeps the integration error an order of magnitude below
+        the model-plant mismatch (tests/test_mpc_c172.py measures it); 1 is unstable.
+    initial_plan : str
+        ``"shift"`` (previous plan shifted by one) or ``"hold"`` (u0 held, the paper's).
+    qp_form : str
+        ``"condensed"`` (the paper's, eq. 34-40) or ``"sparse"`` (states as variables).
+    u_min, u_max, udot_min, udot_max : (4,) arrays
+        Input and input-rate bounds (hard); the paper's here, an aircraft's own with
+        :meth:`for_aircraft`.
+    x_min, x_max : (12,) arrays
+        State bounds (soft, through slacks); +-inf where unbounded.
+    x_typ : (12,) array
+        Default typical deviations for eq. 41 (radians for angles): the paper's, with
+        vt 2.5 m/s and h 15 m (``_default_x_typ``; ``paper_x_typ``).
+    r_default : (4,) array
+        R weights of a target that gives none (``DEFAULT_R``: throttle 10, surfaces 0.1;
+        the paper's is 0.1 on every input).
+    bank_limit_deg : float
+        A soft bound of +-this on the bank angle for every leg whose mission or leg
+        bounds no bank angle itself (a leg with a bank set point gets at least
+        |set point| + 5 deg); 0: none, the paper's.  General-aviation autopilots limit
+        heading-mode bank to 22-25 deg (Garmin GFC 700: 22 or 25 deg); the paper's
+        heading change banks to 45 deg, its 180 deg reversal to 59 deg.
+    speed_guard_mps : float
+        A leg that changes the airspeed (by more than 1 m/s from the speed at its
+        start) gets a soft bound this far beyond its speed set point, on the far side:
+        the plan does not overshoot the new speed.  Eq. 41 weighs the speed error
+        lightly while it is large, so without it a descent that also speeds up 45 ->
+        50 m/s overshot by 0.73 m/s (missions/first-mission.yaml's last leg; 0.44 with
+        the guard; docs/results.md).  0: none, the paper's.
+    slack_weight : float
+        Quadratic penalty w_q on the state-bound slacks (slacks measured in typical
+        deviations): w_q s^2 + w_l s.
+    slack_linear_weight : float
+        Linear penalty w_l on the slacks: it makes the soft bound exact (no slack
+        while the bound can be held) as long as it exceeds the bound's multipliers
+        (measured <= 2.5); larger values widen the range of the QP's duals and slow
+        OSQP down (``autopilot/control/mpc/qp.py``, ``autopilot/control/mpc/osqp_form.py``).
+    osqp_eps_abs, osqp_eps_rel : float
+        OSQP's (coarse) tolerances, used together with polishing.
+    osqp_eps_refine : float
+        Tolerance OSQP continues to when polishing does not succeed.
+    osqp_max_iter : int
+        OSQP iteration limit per solve.
+    osqp_polish : bool
+        Whether OSQP polishes its solution (solves the KKT system of the active set).
+    osqp_rho : float
+        OSQP's ADMM step size at the start of every QP (OSQP's default 0.1).
+    osqp_adaptive_rho_interval : int
+        OSQP iterations between its adaptations of rho.  OSQP's own default (0)
+        adapts after a fraction of the set-up's wall time, which makes the iterates,
+        and so the last digits of a plan, depend on the machine's speed; a fixed
+        interval keeps a flight reproducible.
+    line_search : bool
+        Accept each QP's plan only if it lowers the cost evaluated on the nonlinear
+        rollout, halving the step otherwise (up to ``line_search_halvings`` times).
+        Not in the paper; without it Table 1's iteration can cycle between two
+        extreme plans (measured in a descent at idle: docs/results.md, "Beyond the
+        paper").
+    terminal_weight : float
+        A terminal cost: the state weights of the last ``terminal_stages`` stages of
+        the horizon multiplied by this factor (1, the default: the paper's cost,
+        every stage alike).  Measured on the paper's missions (docs/results.md,
+        "Flying the whole envelope"): 10 on the last 10 stages halves the climb's overshoot
+        (2.07 -> 0.91 m) and takes the heading change's from 1.20 to 0.74 deg, at
+        more sideslip (0.07 -> 0.13 deg); it is not a default.
+    terminal_stages : int
+        How many stages at the end of the horizon ``terminal_weight`` applies to.
+    line_search_halvings : int
+        How many times a step may be halved before the current plan is kept.
+    time_budget_ms : float
+        0 (default): no budget, the paper's iteration.  A positive value stops a step's
+        iterations (and line-search halvings) when the next one, estimated by the
+        last, would end past this many ms of wall time; the best plan so far is
+        applied and ``budget_stop`` is flagged.  The first iteration always runs.
+    engine_lag_s : float
+        The engine's response to throttle as a 13th model state, a first-order lag
+        with this time constant (``autopilot.model.engine_lag``; Stevens & Lewis's
+        F-16 model carries a power lag the same way).  Default 1.3 s, measured on the
+        c172p (throttle steps: t63 1.45-1.57 s, least-squares first-order fit
+        1.2-1.3 s).  0 predicts with the paper's 12-state model, whose instant thrust
+        leaves a lightly damped airspeed/throttle oscillation on JSBSim
+        (docs/results.md, "Beyond the paper").  Needs a model with a throttle-driven engine
+        (``AircraftModel``); other models take 0.
+    throttle_floor : bool
+        Raise the throttle's lower bound to the throttle of least thrust at the
+        current airspeed and altitude (``AircraftModel.least_thrust_throttle``: 0 up to
+        45 m/s, 0.16 at 55 m/s).  Below it the windmilling propeller's thrust rises as
+        the throttle closes, so a linearizing controller at idle sees "more throttle,
+        less thrust" and stays there: measured in a 3200 -> 900 m descent at 55 m/s,
+        it let the aircraft sink through the target altitude with the throttle at 0.
+        The floor is the setting of most drag, so no descent capability is lost.
+        False: the paper's 0..1.
+    air_data_gain : float
+        The state estimator's blending gain for vt, alpha and beta: the estimate is
+        prediction + gain x (measurement - prediction), the prediction being the
+        model's over one period (``autopilot.control.mpc.estimator``).  1: the measurement
+        as is (the paper's).
+    sensor_checks : bool
+        Replace a non-finite, jumping or frozen measurement by the model's prediction
+        until it agrees again (``autopilot.control.mpc.estimator``).
+    offset_free : bool
+        Predict with constant disturbances on the derivatives of vt, alpha, beta, p,
+        q, r and h, estimated online from the model's one-period prediction errors,
+        and with the estimated horizontal wind on the position (``autopilot.control.mpc.
+        disturbance``; Pannocchia & Rawlings 2003): a steady force or moment the model
+        gets wrong (a payload, a CG, a thrust error) or a steady vertical wind leaves
+        no steady error on the held outputs.  Measured: level at 1000 m with +150 kg
+        and the CG 8 cm forward, -6.5 m and +0.7 m/s without, docs/offset-free.md.
+        False: the paper's prediction model as it is.
+    disturbance_tau_s : float
+        The time constant of the disturbance estimate (``offset_free``), s.
+    state_screen_margin : float
+        State-bound rows whose reference is farther than this many typical
+        deviations inside the bound are left out of the QP until the solution
+        violates them (then they are added and the QP solved again).  The answer is
+        the full QP's for any margin; it only changes how often rows are added.
+    route_q_xtrack, route_q_course : float
+        Q weights of a route leg's predicted cross-track and course errors against
+        its path (``autopilot.control.mpc.pathcost``; docs/routes.md), normalized like eq. 41
+        by the typical errors below.
+    route_typical_xtrack_m, route_typical_course_deg : float
+        The typical cross-track (m) and course (deg) errors of eq. 41's
+        normalization on route legs.
+    route_approach_m : float
+        How far off the path the typical course error is 45 deg: it grows with the
+        cross-track error at x^0 as atan(|e_x| / route_approach_m), so an aircraft
+        far off turns back toward the path (``autopilot.control.mpc.pathcost``), m.
+    wind_filter_s : float
+        Time constant of the controller's wind estimate (``autopilot.estimation.wind``), s.
+    """
+
+    dt_s: float = 0.5
+    hp: int = 20
+    hc: int = 17
+    max_iter: int = 3
+    tol: float = 0.03
+    substeps: int = 3
+    initial_plan: str = "shift"
+    qp_form: str = "condensed"
+    u_min: np.ndarray = field(default_factory=lambda: limits.PAPER_U_MIN.copy())
+    u_max: np.ndarray = field(default_factory=lambda: limits.PAPER_U_MAX.copy())
+    udot_min: np.ndarray = field(default_factory=lambda: limits.UDOT_MIN.copy())
+    udot_max: np.ndarray = field(default_factory=lambda: limits.UDOT_MAX.copy())
+    x_min: np.ndarray = field(default_factory=lambda: _default_x_bounds()[0])
+    x_max: np.ndarray = field(default_factory=lambda: _default_x_bounds()[1])
+    x_typ: np.ndarray = field(default_factory=_default_x_typ)
+    r_default: np.ndarray = field(default_factory=lambda: DEFAULT_R.copy())
+    bank_limit_deg: float = 25.0
+    speed_guard_mps: float = 0.2
+    slack_weight: float = 1e4
+    slack_linear_weight: float = 100.0
+    # Coarse ADMM + certified polishing, refined when polishing fails (mpc/osqp_form.py _solve):
+    # measured on a bank limit, a descent at idle and a 180 deg reversal with a bank
+    # limit, the applied controls stay within 2e-6 of each input's range of an
+    # eps 1e-8 solve at the same steps (autopilot bench, part "constrained").
+    osqp_eps_abs: float = 1e-2
+    osqp_eps_rel: float = 1e-2
+    osqp_eps_refine: float = 1e-4
+    osqp_max_iter: int = 4000
+    osqp_polish: bool = True
+    osqp_rho: float = 0.1
+    osqp_adaptive_rho_interval: int = 25
+    state_screen_margin: float = 3.0
+    throttle_floor: bool = True
+    air_data_gain: float = 0.3
+    sensor_checks: bool = True
+    offset_free: bool = True
+    disturbance_tau_s: float = 5.0
+    time_budget_ms: float = 0.0
+    engine_lag_s: float = 1.3
+    line_search: bool = True
+    line_search_halvings: int = 2
+    terminal_weight: float = 1.0
+    terminal_stages: int = 1
+    # route legs (docs/routes.md, "Weights"): measured on missions/routes
+    route_q_xtrack: float = 1.0
+    route_typical_xtrack_m: float = 10.0
+    route_q_course: float = 2.0
+    route_typical_course_deg: float = 5.0
+    route_approach_m: float = 100.0
+    wind_filter_s: float = 10.0
+
+    def __post_init__(self):
+        for name in ("u_min", "u_max", "udot_min", "udot_max", "x_min", "x_max", "x_typ",
+                     "r_default"):
+            setattr(self, name, np.asarray(getattr(self, name), dtype=float).copy())
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise AutopilotError naming the first setting that is out of range.
+
+        The settings are checked in groups, in this order (the first bad one is named):
+        the horizon and the solvers, the model and the guards, the terminal and route
+        costs, then the forms and the bounds.  Flags are made ``bool`` and counts ``int``
+        on the way.
+        """
+        self._validate_horizon_and_solvers()
+        self._validate_model_and_guards()
+        self._validate_terminal_and_route()
+        self._validate_forms_and_bounds()
+        self.hp, self.hc, self.max_iter, self.substeps = (
+            int(self.hp), int(self.hc), int(self.max_iter), int(self.substeps))
+
+    def _bad(self, name: str, allowed: str):
+        """Raise the one-line error for setting ``name``."""
+        raise AutopilotError(f"controller setting '{name}' = {getattr(self, name)!r}: "
+                             f"allowed {allowed}")
+
+    def _validate_horizon_and_solvers(self) -> None:
+        """dT, the horizons, the SQP iterations and tolerance, OSQP's settings, the
+        line search and the time budget."""
+        bad = self._bad
+        if not (self.dt_s > 0):
+            bad("dt_s", "a positive number of seconds")
+        if int(self.hp) != self.hp or self.hp < 1:
+            bad("hp", "an integer >= 1")
+        if int(self.hc) != self.hc or not 1 <= self.hc <= self.hp:
+            bad("hc", f"an integer from 1 to hp = {self.hp}")
+        if int(self.max_iter) != self.max_iter or self.max_iter < 1:
+            bad("max_iter", "an integer >= 1")
+        if not (self.tol > 0):
+            bad("tol", "a positive number")
+        for name in ("osqp_eps_abs", "osqp_eps_rel", "osqp_eps_refine", "slack_weight",
+                     "slack_linear_weight"):
+            if not (getattr(self, name) > 0):
+                bad(name, "a positive number")
+        if int(self.osqp_max_iter) != self.osqp_max_iter or self.osqp_max_iter < 1:
+            bad("osqp_max_iter", "an integer >= 1")
+        if not (self.osqp_rho > 0):
+            bad("osqp_rho", "a positive number")
+        if (int(self.osqp_adaptive_rho_interval) != self.osqp_adaptive_rho_interval
+                or self.osqp_adaptive_rho_interval < 1):
+            bad("osqp_adaptive_rho_interval", "an integer >= 1")
+        if (int(self.line_search_halvings) != self.line_search_halvings
+                or self.line_search_halvings < 0):
+            bad("line_search_halvings", "an integer >= 0")
+        self.line_search = bool(self.line_search)
+        if not (self.time_budget_ms >= 0):
+            bad("time_budget_ms", "a number of ms >= 0 (0: no budget)")
+
+    def _validate_model_and_guards(self) -> None:
+        """The engine lag, the speed and bank guards, the default R, the air-data
+        filter, sensor checks, offset-free tracking, the throttle floor and the state
+        screen."""
+        bad = self._bad
+        if not (self.engine_lag_s >= 0):
+            bad("engine_lag_s", "a time constant >= 0 s (0: the paper's 12-state model)")
+        if not (0 <= self.speed_guard_mps <= 20):
+            bad("speed_guard_mps", "0 (no guard) or a margin up to 20 m/s")
+        if not (0 <= self.bank_limit_deg <= 60):
+            bad("bank_limit_deg", "0 (no default bank limit) or a bank angle up to 60 deg")
+        if self.r_default.shape != (4,) or np.any(~(self.r_default > 0)):
+            bad("r_default", "four positive R weights")
+        if not (0 < self.air_data_gain <= 1):
+            bad("air_data_gain", "a number > 0 and <= 1 (1: no filtering)")
+        self.sensor_checks = bool(self.sensor_checks)
+        self.offset_free = bool(self.offset_free)
+        if not (0.5 <= self.disturbance_tau_s <= 600):
+            bad("disturbance_tau_s", "a time constant from 0.5 to 600 s")
+        self.throttle_floor = bool(self.throttle_floor)
+        if not (self.state_screen_margin >= 0):
+            bad("state_screen_margin", "a number >= 0")
+
+    def _validate_terminal_and_route(self) -> None:
+        """The terminal cost, the route legs' cost and approach, the wind filter."""
+        bad = self._bad
+        if not (1.0 <= self.terminal_weight <= 1e4):
+            bad("terminal_weight", "a factor from 1 (the paper's cost) to 1e4")
+        if (int(self.terminal_stages) != self.terminal_stages
+                or not 1 <= self.terminal_stages <= self.hp):
+            bad("terminal_stages", "an integer from 1 to hp")
+        self.terminal_stages = int(self.terminal_stages)
+        for name in ("route_q_xtrack", "route_q_course"):
+            if not (0 <= getattr(self, name) <= 1e6):
+                bad(name, "a weight from 0 to 1e6")
+        if not (0.01 <= self.route_typical_xtrack_m <= 1e4):
+            bad("route_typical_xtrack_m", "a typical cross-track error from 0.01 to 1e4 m")
+        if not (0.01 <= self.route_typical_course_deg <= 180):
+            bad("route_typical_course_deg", "a typical course error from 0.01 to 180 deg")
+        if not (1.0 <= self.route_approach_m <= 1e5):
+            bad("route_approach_m", "a distance from 1 to 1e5 m")
+        if not (0.5 <= self.wind_filter_s <= 3600):
+            bad("wind_filter_s", "a time constant from 0.5 to 3600 s")
+
+    def _validate_forms_and_bounds(self) -> None:
+        """The RK4 substeps, the initial plan, the QP form, the input, rate and state
+        bounds and the typical deviations."""
+        bad = self._bad
+        if int(self.substeps) != self.substeps or self.substeps < 1:
+            bad("substeps", "an integer >= 1")
+        if self.initial_plan not in ("shift", "hold"):
+            bad("initial_plan", "'shift' or 'hold'")
+        if self.qp_form not in ("condensed", "sparse"):
+            bad("qp_form", "'condensed' or 'sparse'")
+        if np.any(self.u_min > self.u_max):
+            bad("u_min", "u_min <= u_max for every input")
+        if np.any(self.udot_min > 0) or np.any(self.udot_max < 0):
+            bad("udot_max", "udot_min <= 0 <= udot_max for every input")
+        if np.any(self.x_min > self.x_max):
+            bad("x_min", "x_min <= x_max for every state")
+        if np.any(~(self.x_typ > 0)):
+            bad("x_typ", "positive typical deviations")
+
+    @classmethod
+    def paper(cls, lim=None, **overrides) -> "MPCSettings":
+        """The paper's settings (docs/design.md, step 6) where the project's defaults differ.
+
+        Typical deviations and R = 0.1 on every input as the paper's, no default bank
+        limit, Table 1's tolerance 0.01, no air-data filtering, the throttle's whole
+        0..1, no speed guard, the paper's prediction model without disturbances (the
+        missions in ``missions/{climb,heading,turn}.yaml`` state the same in their
+        files).
+        """
+        base = dict(x_typ=paper_x_typ(), r_default=np.full(4, 0.1), bank_limit_deg=0.0,
+                    tol=0.01, air_data_gain=1.0, throttle_floor=False, speed_guard_mps=0.0,
+                    offset_free=False)
+        if lim is not None:   # the paper's input bounds within the aircraft's ranges
+            arr = lim.arrays()
+            base.update(u_min=arr["u_min"], u_max=arr["u_max"])
+        return cls(**{**base, **overrides})
+
+    @classmethod
+    def for_aircraft(cls, lim, **overrides) -> "MPCSettings":
+        """The defaults on an aircraft's limits (:class:`autopilot.core.bounds.AircraftLimits`).
+
+        Input bounds: the paper's intersected with the aircraft's physical ranges; rate
+        bounds: its FCS's or the paper's; soft state bounds: its envelope's
+        (``state_bounds``); the typical airspeed deviation scaled to its cruise speed;
+        the engine-lag state's time constant from its engines' tables.
+        ``overrides`` are fields as for the constructor (a mission's own).
+        """
+        arr = lim.arrays()
+        x_min, x_max = _x_bounds(lim.state_bounds)
+        x_typ = _default_x_typ()
+        x_typ[STATE_INDEX["vt"]] = lim.x_typ_vt_mps
+        base = dict(u_min=arr["u_min"], u_max=arr["u_max"], udot_min=arr["udot_min"],
+                    udot_max=arr["udot_max"], x_min=x_min, x_max=x_max, x_typ=x_typ,
+                    engine_lag_s=lim.engine_tau_s)
+        base["substeps"] = max(cls.substeps, stable_substeps(
+            lim, overrides.get("dt_s", cls.dt_s)))
+        return cls(**{**base, **overrides})
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        """Names of every setting, for validating user overrides."""
+        return tuple(f.name for f in fields(cls))
+
+
+def stable_substeps(lim, dt_s: float) -> int:
+    """The fewest RK4 substeps that keep an aircraft's rollout stable at control
+    period ``dt_s``: its derived ``substeps`` (for a 0.5 s period, from the model's
+    fastest mode; ``autopilot.model.envelope.rollout_substeps``) scaled to ``dt_s``.
+
+    Parameters
+    ----------
+    lim : autopilot.core.bounds.AircraftLimits
+    dt_s : float
+
+    Returns
+    -------
+    int
+        0 where the limits have no derived figure.
+    """
+    need = int(getattr(lim, "substeps", 0) or 0)
+    if need <= 0 or not 0.0 < float(dt_s) <= 3600.0:   # (a period that long is refused)
+        return 0
+    return int(math.ceil(need * float(dt_s) / 0.5 - 1e-9))
+
+
+@dataclass
+class StepDiagnostics:
+    """What one controller step did (all times in milliseconds of wall time).
+
+    Attributes
+    ----------
+    iterations : int
+        Iterations of Table 1 used.
+    norms : list of float
+        The convergence norm after each iteration.
+    qp_status : str
+        OSQP's status of the last QP ("solved", ...).
+    qp_iter : int
+        OSQP iterations of the last QP (sum over the step in ``qp_iter_total``, one
+        entry per QP solved in ``qp_iters``).
+    cost : float
+        The last QP's cost at its optimum (state and rate terms, without the slack
+        penalty).
+    x_pred : (hp+1, 12) array
+        The linear prediction (eq. 16) of the returned plan from x0; for a damped
+        line-search step, the same blend of the QP's prediction and the reference.
+    u_plan : (hp, 4) array
+        The plan U_p* (u^1 .. u^hp).
+    slack_max : float
+        Largest state-bound slack, in typical deviations (0 when no bound binds).
+    cost_nonlinear : float
+        The cost of the applied plan evaluated on the nonlinear rollout (with the
+        line search; NaN without).
+    step_sizes : list of float
+        The line search's step per iteration that needed it (1, 0.5, 0.25). If no
+        step lowered the nonlinear cost, the least bad of them is taken anyway
+        (holding a stale plan would not react at all).
+    fallback : bool
+        True when no QP solved and the previous plan's next control was used.
+    budget_stop : bool
+        True when ``time_budget_ms`` cut the step's iterations short.
+    sensor_flags : dict of str to str
+        States the estimator did not take as measured, and why (``nan``, ``jump``,
+        ``frozen``): they were flown on the model's prediction.
+    disturbance : (7,) array or None
+        The offset-free controller's disturbance estimate the step planned with
+        (``autopilot.control.mpc.disturbance.DISTURBED`` order, SI); None without.
+    t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
+        Wall time split; the total covers the whole step, all iterations.
+    """
+
+    iterations: int = 0
+    norms: list = field(default_factory=list)
+    qp_status: str = ""
+    qp_iter: int = 0
+    qp_iter_total: int = 0
+    qp_iters: list = field(default_factory=list)
+    cost: float = float("nan")
+    x_pred: np.ndarray | None = None
+    u_plan: np.ndarray | None = None
+    slack_max: float = 0.0
+    cost_nonlinear: float = float("nan")
+    step_sizes: list = field(default_factory=list)
+    fallback: bool = False
+    budget_stop: bool = False
+    sensor_flags: dict = field(default_factory=dict)
+    disturbance: np.ndarray | None = None
+    t_rollout_ms: float = 0.0
+    t_linearize_ms: float = 0.0
+    t_condense_ms: float = 0.0
+    t_qp_ms: float = 0.0
+    t_total_ms: float = 0.0
+
+
+def paper_target(maneuver: str) -> Target:
+    """docs/design.md, step 6's set point and Q weights for one of the paper's maneuvers.
+
+    Parameters
+    ----------
+    maneuver : str
+        ``"climb"`` (to 1500 m), ``"heading"`` (to 90 deg) or ``"turn"`` (15 deg bank),
+        all at 45 m/s from 1000 m; R = 0.1 on every input, the paper's typical
+        deviations (given here: the controller's defaults differ, see
+        ``MPCSettings.paper``).
+
+    Returns
+    -------
+    Target
+    """
+    x_sp = np.zeros(NX)
+    x_sp[VT], x_sp[H] = 45.0, 1000.0
+    q = np.zeros(NX)
+    if maneuver == "climb":
+        x_sp[H] = 1500.0
+        q[[VT, BETA, PHI, PSI, H]] = 10.0
+    elif maneuver == "heading":
+        x_sp[PSI] = math.radians(90.0)
+        q[[VT, BETA, PSI, H]] = [10.0, 1.0, 1.0, 10.0]
+    elif maneuver == "turn":
+        x_sp[PHI] = math.radians(15.0)
+        q[[VT, BETA, PHI, H]] = [10.0, 1.0, 1.0, 10.0]
+    else:
+        raise ValueError(f"maneuver {maneuver!r}: allowed 'climb', 'heading', 'turn'")
+    return Target(x_sp=x_sp, q=q, r=np.full(NU, 0.1), x_typ=paper_x_typ())
