@@ -156,7 +156,7 @@ def test_a_mode_guard_fed_a_failing_figure_fails_and_the_total_follows(result):
     table = core.format_table(s)
     row = next(ln for ln in table.splitlines() if ln.split()[:2] == ["35", "phugoid"])
     assert "+12.0 % FAIL" in row, row
-    assert table.splitlines()[-1] == ("guards (issues 6 and 21): FAIL, 1 of 54: 35 m/s "
+    assert table.splitlines()[-1] == ("guards: FAIL, 1 of 54: 35 m/s "
                                       "phugoid omega_n")
 
 
@@ -333,7 +333,7 @@ def test_table_prints_every_part(result):
                  "5. simplif"):
         assert head in table
     assert len(s["guards"]) == 3 + 24 + 27 and all(g["ok"] for g in s["guards"])
-    assert table.splitlines()[-1] == "guards (issues 6 and 21): all 54 pass"
+    assert table.splitlines()[-1] == "guards: all 54 pass"
     assert s["guards_ok"] is True
 
 
@@ -371,7 +371,7 @@ def test_cli_exit_code_says_whether_the_guards_pass(result, tmp_path, capsys, mo
     assert cli.main(["compare", "--log", str(flight), "--out", str(tmp_path / "ok"),
                      "--samples", "10", "--starts", "2"]) == 0
     cap = capsys.readouterr()
-    assert "guards (issues 6 and 21): all 54 pass" in cap.out
+    assert "guards: all 54 pass" in cap.out
     # a line per part as it starts and ends, on stderr (it printed nothing for 12 s)
     assert "compare: part 1 of 0-5, derivatives: 10 envelope" in cap.err
     assert "compare: part 5 of 0-5, simplifications: done in " in cap.err
@@ -395,7 +395,7 @@ def test_cli_exit_code_says_whether_the_guards_pass(result, tmp_path, capsys, mo
                      "--samples", "10", "--starts", "2"]) == 1
     cap = capsys.readouterr()
     assert "fails the model issue's guards" in cap.err
-    assert "guards (issues 6 and 21): FAIL, 1 of 54: trim thtl" in cap.out
+    assert "guards: FAIL, 1 of 54: trim thtl" in cap.out
 
 
 def test_trim_parses_and_bad_values_are_one_line(tmp_path, capsys):

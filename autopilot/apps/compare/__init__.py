@@ -1,5 +1,5 @@
 """Model against plant: ``autopilot compare [--aircraft NAME] [--log DIR] [--out DIR]
-[--trim vt_mps=V,h_m=H]`` (issues 6 and 21).
+[--trim vt_mps=V,h_m=H]`` (docs/compare.md).
 
 The work is in :mod:`autopilot.apps.compare.core` (parts 0 to 5 in order and the summary,
 with the aircraft's scenario and part 0 in :mod:`~autopilot.apps.compare.scenario`, and

@@ -101,9 +101,9 @@ def format_table(summary: dict) -> str:
 def guards_line(guards: list) -> str:
     """The last line: "all N pass" only when every guard line passes, else which fail."""
     if guards_pass(guards):
-        return f"guards (issues 6 and 21): all {len(guards)} pass"
+        return f"guards: all {len(guards)} pass"
     bad = failing(guards)
-    return (f"guards (issues 6 and 21): FAIL, {len(bad)} of {len(guards)}: "
+    return (f"guards: FAIL, {len(bad)} of {len(guards)}: "
             + ", ".join(bad[:8]) + (", ..." if len(bad) > 8 else ""))
 
 

@@ -97,7 +97,7 @@ class _QPForm(_OSQPForm):
         # One slack per bounded state, and one even when none is bounded: a slack's
         # row s >= 0 is always active at s = 0, so the active set is never empty; with
         # an empty one OSQP 1.x prints "Polishing not needed" to stdout whatever
-        # `verbose` says (osqp/osqp issue 785).
+        # `verbose` says (osqp/osqp#785).
         self.ns = max(self.nb, 1)
         self.w_s = slack_weight
         self.w_l = slack_linear
