@@ -25,7 +25,7 @@ LAYERS = [
     ("analysis", ("analysis",)),
     ("plots", ("plots",)),
     ("flight", ("flight",)),
-    ("apps", ("apps",)),
+    ("apps", ("apps", "__main__")),
 ]
 
 
