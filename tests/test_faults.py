@@ -103,7 +103,7 @@ def test_schedule_rounds_to_control_steps_and_orders_end_start_announce():
     for k in range(10):
         t = 0.5 * k
         flight.truth = flight.plant.state()
-        sched.update(t, flight)   # each fault to its stage
+        sched.update(t)   # each fault command to the stages subscribed to its kind
         seen[t] = (sched.label(), flight.actuators.jammed, flight.controller.failing,
                    math.isnan(flight.sensors.read(flight.truth)[VT]))
     assert seen[0.5] == ("", {}, False, False)

@@ -1,45 +1,48 @@
-"""Faults in flight: a mission's ``faults:`` list, each acting where it lives.
+"""Faults in flight: a mission's ``faults:`` list, published as typed commands.
 
-The mission file lists faults (:mod:`autopilot.mission.faultfile`); in flight
-:class:`FaultSchedule` is called once per control step and hands each to the stage it
-belongs to (docs/design.md, "The flight pipeline"):
+The mission file lists faults (:mod:`autopilot.mission.faultfile`), each with its
+command (``autopilot.core.contracts``: an ``EngineFailure``, ``InputJam``,
+``SensorFailure`` or ``SolverFailure``).  :class:`FaultSchedule` only decides when a
+command is due and publishes it, as PX4's failure injection messages are published:
+each stage subscribes to the kinds it handles (its ``fault_kinds``) and applies the
+command itself (its ``apply_fault``) (docs/faults.md, "The command path"):
 
-* an engine failure to the plant (``fail_engine``);
-* a jam to the actuator stage (:class:`autopilot.flight.stages.Actuators`);
-* a sensor fault to the sensor stage (:mod:`autopilot.flight.sensing`: with ideal
-  sensors the reading of the state it measures fails at once; real sensors apply it
-  to their samples at the samples' own times);
-* a solver fault to the guard around the controller
-  (:class:`autopilot.flight.stages.GuardedController`).
+* the plant an engine failure (:class:`autopilot.plant.JSBSimPlant`);
+* the actuator stage a jam (:class:`autopilot.flight.stages.Actuators`);
+* the sensor stage a sensor fault (:mod:`autopilot.flight.sensing`: with ideal
+  sensors the reading of the state it measures fails at once; real sensors apply
+  their faults to their samples at the samples' own times and subscribe to nothing);
+* the guard around the controller a solver fault, and the announcements of engine
+  and jam faults to a controller that takes them
+  (:class:`autopilot.flight.stages.GuardedController`);
+* the sequencer those announcements too, when the controller is told: its target
+  is the reaction (a glide, a jam-adapted target: :mod:`autopilot.mission.targets`).
 
 A fault starts at ``at_s`` and ends at ``at_s + for_s`` (both rounded to whole control
-steps).  Engine and jam faults are announced ``announce_s`` later (a detection delay):
-the controller is told (``announce``: its model or its plan changes) and so is the
-sequencer, whose target is the reaction (a glide, a jam-adapted target:
-:mod:`autopilot.mission.targets`).  Sensor faults are never announced: the estimator
-has to notice them (with real sensors the EKF, :mod:`autopilot.estimation`; with ideal
-ones the controller's checks, :mod:`autopilot.control.mpc.estimator`); :class:`FlagEpisodes`
-records the first and last step of each episode either flags.  Every start, end,
-announcement and reaction is an event (:class:`autopilot.core.events.Events`).
+steps).  Engine and jam faults are announced ``announce_s`` later (a detection delay).
+Sensor faults are never announced: the estimator has to notice them (with real
+sensors the EKF, :mod:`autopilot.estimation`; with ideal ones the controller's checks,
+:mod:`autopilot.control.mpc.estimator`); :class:`FlagEpisodes` records the first and
+last step of each episode either flags.  Every start, end, announcement and reaction
+is an event (:class:`autopilot.core.events.Events`), written from the stages'
+reactions (``autopilot.core.contracts.FaultReaction``).
 """
 
 from __future__ import annotations
 
 import math
 
+from autopilot.core.contracts import FaultKind, FaultPhase
 from autopilot.core.events import Events
-from autopilot.core.states import INPUT_NAMES
 from autopilot.core.yamldoc import fmt
 from autopilot.mission.faultfile import Fault
-from autopilot.mission.targets import (
-    JAM_BANK_LIMIT_DEG,
-    JAM_SURFACE_RATE_DPS,
-    jam_sideslip_limit_deg,
-)
+
+#: the announcement's event when no stage takes it (a controller that is not told)
+NOT_TOLD = "not told: the controller has no announce; it flies on as before"
 
 
 class FaultSchedule:
-    """Applies a mission's faults to the stages of a flight, on schedule.
+    """Publishes a mission's fault commands to the stages subscribed to their kinds.
 
     Parameters
     ----------
@@ -48,111 +51,94 @@ class FaultSchedule:
         The control period: fault times are rounded to whole steps of it.
     events : Events
         Where the starts, ends, announcements and reactions are recorded.
+    limits : autopilot.core.bounds.AircraftLimits, optional
+        The aircraft's, for the start events' text (the glide's speed).
     """
 
-    def __init__(self, faults, dt_s: float, events: Events):
+    def __init__(self, faults, dt_s: float, events: Events, limits=None):
         self.faults = tuple(faults)
         self.dt_s = float(dt_s)
         self.events = events
+        self.limits = limits
         self._active: dict[int, Fault] = {}
-        # (step, order, action, fault): ends before starts before announcements, so a
+        self._subscribers: dict[FaultKind, list] = {k: [] for k in FaultKind}
+        # (step, order, phase, fault): ends before starts before announcements, so a
         # fault that follows another of the same input at once is applied after it ends
-        actions = []
+        due = []
         for f in self.faults:
             k0 = self._step(f.at_s)  # durations in whole steps from the applied step
-            actions.append((k0, 1, "start", f))
+            due.append((k0, 1, FaultPhase.START, f))
             k1 = None
             if f.for_s is not None:
                 k1 = k0 + max(1, self._step(f.for_s))
-                actions.append((k1, 0, "end", f))
+                due.append((k1, 0, FaultPhase.END, f))
             if f.announce_s is not None:
                 delay = self._step(f.announce_s)
-                actions.append((k0 + delay, 2, "announce", f))
+                due.append((k0 + delay, 2, FaultPhase.ANNOUNCE, f))
                 if k1 is not None:  # the end is detected with the same delay
-                    actions.append((k1 + delay, 2, "unannounce", f))
-        self._actions = sorted(actions, key=lambda a: (a[0], a[1], a[3].index))
+                    due.append((k1 + delay, 2, FaultPhase.UNANNOUNCE, f))
+        self._due = sorted(due, key=lambda a: (a[0], a[1], a[3].index))
 
     def _step(self, t_s: float) -> int:
         """Whole control steps in ``t_s`` (halves up: 0.25 s is one step of 0.5 s)."""
         return int(math.floor(t_s / self.dt_s + 0.5 + 1e-9))
 
+    def subscribe(self, stage) -> None:
+        """Publish every command of the kinds ``stage.fault_kinds`` to ``stage``.
+
+        Parameters
+        ----------
+        stage : object
+            ``fault_kinds`` (a set of :class:`FaultKind`) and ``apply_fault(cmd,
+            phase, t_s) -> FaultReaction | None``.  Stages get a command in the order
+            they subscribed.
+        """
+        for kind in stage.fault_kinds:
+            self._subscribers[FaultKind(kind)].append(stage)
+
+    def subscribers(self, kind: FaultKind) -> tuple:
+        """The stages a command of ``kind`` is published to, in order."""
+        return tuple(self._subscribers[FaultKind(kind)])
+
+    def active(self, kind: FaultKind) -> bool:
+        """Whether a fault of ``kind`` acts now (started and not ended)."""
+        return any(f.kind is FaultKind(kind) for f in self._active.values())
+
     # -- each step ----------------------------------------------------------------
-    def update(self, t_s: float, flight) -> None:
-        """Apply what is due at ``t_s``: faults start or end, announcements are made.
+    def update(self, t_s: float) -> None:
+        """Publish what is due at ``t_s``: faults start or end, announcements are made.
 
         Parameters
         ----------
         t_s : float
             Mission time of this control step.
-        flight : autopilot.flight.loop.Flight
-            Its stages: ``plant``, ``sensors``, ``actuators``, ``controller`` (the
-            guard), ``sequencer``; and ``truth``, the true state now.
         """
         k = self._step(t_s)
-        while self._actions and self._actions[0][0] <= k:
-            _, _, action, f = self._actions.pop(0)
-            getattr(self, f"_{action}")(round(float(t_s), 6), f, flight)
+        while self._due and self._due[0][0] <= k:
+            _, _, phase, f = self._due.pop(0)
+            self._publish(round(float(t_s), 6), phase, f)
 
-    def _start(self, t_s, f: Fault, flight):
-        reaction = None
-        if f.kind == "engine":
-            flight.plant.fail_engine()
-        elif f.kind == "jam":
-            flight.actuators.jam(INPUT_NAMES.index(f.input), f.value)
-        elif f.kind == "sensor":
-            flight.fail_sensor(f)
+    def _publish(self, t_s: float, phase: FaultPhase, f: Fault) -> None:
+        """Hand ``f``'s command to its kind's subscribers; their reactions as events."""
+        reactions = [r for stage in self._subscribers[f.kind]
+                     if (r := stage.apply_fault(f.command, phase, t_s)) is not None]
+        text = "".join(r.text for r in reactions) or None
+        if phase is FaultPhase.START:
+            self._active[f.index] = f
+            self.events.add(t_s, "start", f.index, f.describe(self.limits), text)
+        elif phase is FaultPhase.END:
+            self._active.pop(f.index, None)
+            self.events.add(t_s, "end", f.index, f"{f.label} ends", text)
+        elif not reactions:   # an announcement no stage takes
+            if phase is FaultPhase.ANNOUNCE:
+                self.events.add(t_s, "announce", f.index, f"{f.label} detected", NOT_TOLD)
         else:
-            reaction = self._solver(flight.controller, True)
-        self._active[f.index] = f
-        self.events.add(t_s, "start", f.index, f.describe(flight.mission.limits), reaction)
-
-    def _end(self, t_s, f: Fault, flight):
-        reaction = None
-        if f.kind == "jam":
-            flight.actuators.unjam(INPUT_NAMES.index(f.input))
-        elif f.kind == "sensor":
-            flight.repair_sensor(f)
-        elif f.kind == "solver":
-            reaction = self._solver(flight.controller, False)
-        self._active.pop(f.index, None)
-        self.events.add(t_s, "end", f.index, f"{f.label} ends", reaction)
-
-    @staticmethod
-    def _solver(guard, failing: bool) -> str:
-        if not guard.can_fail:
-            return "the controller solves no QP: nothing to fail"
-        guard.failing = failing
-        return ("every step is a flagged fallback" if failing else
-                "the controller solves its QPs again")
-
-    def _announce(self, t_s, f: Fault, flight):
-        announce = getattr(flight.controller.controller, "announce", None)
-        if announce is None:
-            self.events.add(t_s, "announce", f.index, f"{f.label} detected",
-                            "not told: the controller has no announce; it flies on as "
-                            "before")
-            return
-        if f.kind == "engine":
-            reaction = announce("engine")
-        else:
-            reaction = announce("jam", INPUT_NAMES.index(f.input), f.value)
-            if f.input != "thtl":
-                flight.sequencer.jammed(f.input, f.value)
-                reaction += _jam_reaction(f)
-        self.events.add(t_s, "announce", f.index, f"{f.label} announced to the controller",
-                        reaction)
-        if f.kind == "engine":
-            what = flight.sequencer.engine_failed(t_s, flight.heading_estimate_rad)
-            self.events.add(t_s, "target", f.index, what)
-
-    def _unannounce(self, t_s, f: Fault, flight):
-        announce = getattr(flight.controller.controller, "announce", None)
-        if announce is None:
-            return
-        reaction = announce("unjam", INPUT_NAMES.index(f.input))
-        flight.sequencer.jammed(f.input, None)
-        self.events.add(t_s, "announce", f.index,
-                        f"{f.label} over, announced to the controller", reaction)
+            over = " over," if phase is FaultPhase.UNANNOUNCE else ""
+            self.events.add(t_s, "announce", f.index,
+                            f"{f.label}{over} announced to the controller", text)
+        for r in reactions:
+            if r.target is not None:
+                self.events.add(t_s, "target", f.index, r.target)
 
     def label(self) -> str:
         """The ``fault`` column now: the active faults' labels, ``;``-separated."""
@@ -161,17 +147,6 @@ class FaultSchedule:
     def report(self) -> dict:
         """The summary's ``faults`` block: the list as the file gave it."""
         return {"faults": [f.to_dict() for f in self.faults]}
-
-
-def _jam_reaction(f: Fault) -> str:
-    """What the target does about a jammed surface, for the announcement's event."""
-    text = ""
-    if f.input == "da":
-        text += f"; sideslip free, bank within {JAM_BANK_LIMIT_DEG:g} deg"
-    elif f.input == "dr":
-        text += (f"; sideslip within {jam_sideslip_limit_deg(f.value):.1f} "
-                 f"deg, bank within {JAM_BANK_LIMIT_DEG:g} deg")
-    return text + f"; the free surfaces' rate bound {JAM_SURFACE_RATE_DPS:g} deg/s"
 
 
 #: what a flag of each source means, for its event

@@ -5,7 +5,8 @@ Every control period is one straight pass::
     truth    = plant.state()                      the plant (JSBSim): the true state
                                                   (and, for real sensors, the truth
                                                   of every JSBSim step of the period)
-    faults.update(t)                              faults due now, each to its stage
+    faults.update(t)                              fault commands due now, published to
+                                                  the stages subscribed to their kinds
     estimate = sensing.sense(t, truth, u)         sensor stage (faults act here) and
                                                   estimator stage: state, wind, flags
     leg      = sequencer.update(t, estimate.x)    legs, ends, fault reactions
@@ -33,9 +34,9 @@ import numpy as np
 from autopilot.analysis.metrics import build_summary
 from autopilot.analysis.verdict import NOT_FLOWN
 from autopilot.control.mpc.settings import MPCSettings
+from autopilot.core.contracts import FaultKind
 from autopilot.core.errors import AutopilotError, PlantHealthError
 from autopilot.core.events import Events
-from autopilot.core.states import PSI
 from autopilot.flight.faults import FaultSchedule, FlagEpisodes
 from autopilot.flight.pacing import Pacer
 from autopilot.flight.sensing import make_sensing
@@ -161,7 +162,11 @@ class Flight:
         self.sequencer = Sequencer(mission)
         self.controller = GuardedController(controller)
         self.actuators = Actuators(plant, plant.u_min, plant.u_max)
-        self.faults = FaultSchedule(mission.faults, self.dt_s, self.events)
+        self.faults = FaultSchedule(mission.faults, self.dt_s, self.events, mission.limits)
+        for stage in (plant, self.sensing, self.actuators, self.controller):
+            self.faults.subscribe(stage)
+        if self.controller.told:   # the targets react to what the controller is told
+            self.faults.subscribe(self.sequencer)
         self.flags = FlagEpisodes(self.events)
         self.log = log
         self.truth = self.estimate = self.u = None
@@ -172,7 +177,7 @@ class Flight:
                 f"{mission.path}: legs[{routes[0]}]: a route leg needs a controller that "
                 f"follows paths, and {type(controller).__name__} holds headings only; "
                 "allowed: a route with inl-mpc, lmpc or pid")
-        jams = [f.index for f in mission.faults if f.kind == "jam"]
+        jams = [f.index for f in mission.faults if f.kind is FaultKind.JAM]
         if jams and not self.actuators.can_jam:
             raise AutopilotError(
                 f"{mission.path}: faults[{jams[0]}]: a jam needs a plant whose surfaces "
@@ -214,7 +219,7 @@ class Flight:
         """
         t_s = self.t_s
         self.truth = self.plant.state()
-        self.faults.update(t_s, self)
+        self.faults.update(t_s)
         self.estimate = self.sensing.sense(t_s, self.truth, self.u)
         self.sense_ms.append(self.sensing.last_ms)
         n_legs = len(self.sequencer.records)
@@ -255,7 +260,7 @@ class Flight:
         if not getattr(diag, "fallback", False):
             self._failed_from_start = -1     # a step solved: the start can be flown
             return
-        if "solver" in self.faults.label().split(";"):
+        if self.faults.active(FaultKind.SOLVER):
             return
         self._failed_from_start += 1
         if self._failed_from_start >= START_FAILURES:
@@ -266,19 +271,6 @@ class Flight:
                 f"({str(getattr(diag, 'qp_status', ''))[:80]}); allowed: a start point "
                 f"and controller settings it can fly ('autopilot check --aircraft {name}' "
                 "prints its cruise and envelope)")
-
-    def fail_sensor(self, fault) -> None:
-        """A sensor fault of the mission starts (the schedule's call): the sensor stage's."""
-        self.sensing.fail(fault, self.truth)
-
-    def repair_sensor(self, fault) -> None:
-        """A sensor fault ends."""
-        self.sensing.repair(fault)
-
-    @property
-    def heading_estimate_rad(self) -> float:
-        """The estimated heading now (where a glide after an engine failure points)."""
-        return float(self.estimate.x[PSI])
 
     def summary_extra(self) -> dict:
         """What the stages add to the summary: the events, the glide, the sensors."""

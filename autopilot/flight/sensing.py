@@ -1,18 +1,18 @@
 """The sensor and estimator stages of a flight, as the mission's ``sensors:`` asks.
 
-Two pipelines behind one interface (``start``, ``sense``, ``fail``, ``repair``), each
+Two pipelines behind one interface (``start``, ``sense``, ``apply_fault``), each
 giving the period's :class:`autopilot.estimation.Estimate` (the state, the wind and
 the estimator's flags), which is all the sequencer and the controller see:
 
 * :class:`IdealSensing` (``sensors: ideal``): the true state through the
-  :class:`autopilot.sensors.ideal.IdealSensors` (a failed sensor reads NaN, frozen or
-  biased), the measurement taken as the estimate (:class:`MeasuredState`), and the
-  true wind.  It reads nothing per JSBSim step: the flights before realistic sensors, bit for
-  bit;
+  :class:`autopilot.sensors.ideal.IdealSensors` (a sensor fault command fails the
+  reading of the states its sensor measures: NaN, frozen or biased), the measurement
+  taken as the estimate (:class:`MeasuredState`), and the true wind.  It reads nothing
+  per JSBSim step: the flights before realistic sensors, bit for bit;
 * :class:`RealSensing` (``realistic`` or a mapping): the plant stage records the truth
   at every JSBSim step (:class:`autopilot.plant.truth.TruthRecorder`), the sensor
   suite samples it (:class:`autopilot.sensors.SensorSuite`, the sensor faults acting
-  on the samples at their own times) and the EKF estimates
+  on the samples at their own times: it subscribes to no fault command) and the EKF estimates
   (:class:`autopilot.estimation.Estimator`).  The estimator starts aligned: before the
   clock starts it has seen ``PREROLL_S`` of steady flight at the trimmed state, as a
   real one has run since before take-off.
@@ -28,7 +28,8 @@ import time
 
 import numpy as np
 
-from autopilot.core.states import STATE_INDEX, XN, YE, from_user_units
+from autopilot.core.contracts import FaultKind, FaultPhase
+from autopilot.core.states import XN, YE
 from autopilot.estimation import Estimate, estimator_for
 from autopilot.estimation.layout import N_ERR
 from autopilot.mission.faultfile import sensor_faults
@@ -93,29 +94,32 @@ class IdealSensing:
         self.last_ms = (time.perf_counter() - t0) * 1e3
         return Estimate(float(t_s), x, wind.copy(), np.zeros(N_ERR))
 
-    def fail(self, fault, truth) -> None:
-        """A sensor fault starts: the states its sensor measures read wrong."""
-        sf = fault.sensor_fault
-        if sf is None:   # the form: the state itself
-            i = STATE_INDEX[fault.state]
-            bias = None if fault.value is None else float(from_user_units(fault.state,
-                                                                          fault.value))
-            self.sensors.fail(i, fault.mode, bias, truth)
-            return
-        if sf.mode == "lost":
-            return   # the truth has no samples to lose
-        for i in _ideal_states(sf):
-            self.sensors.fail(i, sf.mode, sf.value, truth)
+    #: the fault commands it applies (``autopilot.flight.faults.FaultSchedule``)
+    fault_kinds = frozenset({FaultKind.SENSOR})
 
-    def repair(self, fault) -> None:
-        """A sensor fault ends."""
-        sf = fault.sensor_fault
-        for i in ([STATE_INDEX[fault.state]] if sf is None else _ideal_states(sf)):
-            self.sensors.repair(i)
+    def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> None:
+        """A sensor fault starts or ends: the states its sensor measures read wrong, or
+        the truth again (a frozen one stays at its first reading from now on).
+
+        Parameters
+        ----------
+        cmd : autopilot.core.contracts.SensorFailure
+        phase : autopilot.core.contracts.FaultPhase
+            ``START`` or ``END`` (a sensor fault is never announced).
+        t_s : float
+            Mission time.
+        """
+        states = [cmd.state] if cmd.sensor is None else _ideal_states(cmd)
+        if phase is FaultPhase.START and cmd.mode != "lost":  # lost: the truth has no
+            for i in states:                                  # samples to lose
+                self.sensors.fail(i, cmd.mode, cmd.value)
+        elif phase is FaultPhase.END:
+            for i in states:
+                self.sensors.repair(i)
 
 
 def _ideal_states(sf) -> list[int]:
-    """The states a real sensor's fault acts on with ideal sensors (none: accel)."""
+    """The states a named sensor's fault acts on with ideal sensors (none: accel)."""
     i = state_index(sf)
     if i is not None:
         return [i]
@@ -172,11 +176,11 @@ class RealSensing:
         self.last_ms = (time.perf_counter() - t0) * 1e3
         return est
 
-    def fail(self, fault, truth) -> None:
-        """Nothing to do: the suite applies each fault at its samples' own times."""
+    #: none: the suite applies each fault at its samples' own times
+    fault_kinds = frozenset()
 
-    def repair(self, fault) -> None:
-        """Nothing to do (as :meth:`fail`)."""
+    def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> None:
+        """Never called (no :attr:`fault_kinds`): the suite has the faults already."""
 
 
 def make_sensing(mission, plant, model=None):

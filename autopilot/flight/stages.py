@@ -3,12 +3,14 @@
 Each is a small object with one job (docs/design.md, "The flight pipeline");
 :mod:`autopilot.flight.loop` composes them (the sensor and estimator stages are
 :mod:`autopilot.flight.sensing`'s), and a fault acts in the stage where it lives
-(:mod:`autopilot.flight.faults`):
+(each applies the fault commands of the kinds it subscribes to,
+:mod:`autopilot.flight.faults`):
 
 * :class:`Actuators`: what reaches the plant: the controller's command, a jammed input
   where it is stuck;
 * :class:`GuardedController`: the controller, timed, with an injected solver failure
-  around it, and the safe attitude hold in a storm of failed steps
+  around it, the announcements of engine and jam faults passed on to a controller
+  that takes them, and the safe attitude hold in a storm of failed steps
   (:mod:`autopilot.flight.safehold`).
 """
 
@@ -18,6 +20,7 @@ import time
 
 import numpy as np
 
+from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import INPUT_NAMES
 from autopilot.flight.safehold import SafeHold
@@ -40,6 +43,25 @@ class Actuators:
         self.u_min = np.asarray(u_min, dtype=float)
         self.u_max = np.asarray(u_max, dtype=float)
         self._jammed: dict[int, float] = {}
+
+    #: the fault commands it applies (``autopilot.flight.faults.FaultSchedule``)
+    fault_kinds = frozenset({FaultKind.JAM})
+
+    def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> None:
+        """A jam starts (its input sticks: :meth:`jam`) or ends (:meth:`unjam`).
+
+        Parameters
+        ----------
+        cmd : autopilot.core.contracts.InputJam
+        phase : autopilot.core.contracts.FaultPhase
+            ``START`` or ``END``; the announcements are the controller's.
+        t_s : float
+            Mission time.
+        """
+        if phase is FaultPhase.START:
+            self.jam(cmd.input_index, cmd.value)
+        elif phase is FaultPhase.END:
+            self.unjam(cmd.input_index)
 
     @property
     def can_jam(self) -> bool:
@@ -102,12 +124,15 @@ class GuardedController:
     ----------
     controller : object
         ``step(x, u_prev, target) -> (u, diag)``; ``fallback_step(u_prev, target,
-        status)`` where it solves QPs.
+        status)`` where it solves QPs; ``apply_fault(cmd, phase, t_s)`` where it takes
+        the announcements of engine and jam faults.
     """
 
     def __init__(self, controller):
         self.controller = controller
         self.failing = False
+        #: whether the controller is told of announced faults (its ``apply_fault``)
+        self.told = hasattr(controller, "apply_fault")
         self.last_ms = 0.0
         settings = getattr(controller, "s", None)
         self.hold = (SafeHold(settings) if settings is not None and self.can_fail
@@ -117,6 +142,38 @@ class GuardedController:
     def can_fail(self) -> bool:
         """Whether the controller solves QPs that an injected fault can fail."""
         return hasattr(self.controller, "fallback_step")
+
+    @property
+    def fault_kinds(self) -> frozenset:
+        """The solver fault; engine and jam faults too when the controller is told."""
+        told = {FaultKind.ENGINE, FaultKind.JAM} if self.told else set()
+        return frozenset({FaultKind.SOLVER, *told})
+
+    def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> FaultReaction | None:
+        """A solver fault starts or ends here; an announcement goes to the controller.
+
+        Parameters
+        ----------
+        cmd : autopilot.core.contracts.FaultCommand
+        phase : autopilot.core.contracts.FaultPhase
+        t_s : float
+            Mission time.
+
+        Returns
+        -------
+        autopilot.core.contracts.FaultReaction or None
+            What changed, for the flight's events.
+        """
+        if cmd.kind is FaultKind.SOLVER:
+            failing = phase is FaultPhase.START
+            if not self.can_fail:
+                return FaultReaction("the controller solves no QP: nothing to fail")
+            self.failing = failing
+            return FaultReaction("every step is a flagged fallback" if failing else
+                                 "the controller solves its QPs again")
+        if phase in (FaultPhase.ANNOUNCE, FaultPhase.UNANNOUNCE):
+            return self.controller.apply_fault(cmd, phase, t_s)
+        return None
 
     def set_wind(self, wind_ned_mps) -> None:
         """Hand the controller the estimate's wind, if it takes one (``set_wind``)."""

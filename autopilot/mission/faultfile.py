@@ -1,18 +1,33 @@
 """The ``faults:`` section of a mission file: :class:`Fault` records, validated.
 
-Format in ``docs/missions.md`` ("Faults"); what the faults do in flight in
-:mod:`autopilot.flight.faults` (each acts in the stage where it lives) and how the
-targets react in :mod:`autopilot.mission.targets`.  Every mistake is one line naming
-``faults[i].<key>``, what is wrong and what is allowed
+Each record carries the typed command its stages apply (:attr:`Fault.command`, an
+``autopilot.core.contracts.FaultCommand``); the flight's schedule publishes it
+(:mod:`autopilot.flight.faults`) and how the targets react is in
+:mod:`autopilot.mission.targets`.  Format in ``docs/missions.md`` ("Faults").  Every
+mistake is one line naming ``faults[i].<key>``, what is wrong and what is allowed
 (:class:`autopilot.core.yamldoc.Checker`), before anything flies.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from autopilot.core.states import INPUT_NAMES, INPUT_USER_UNIT, STATE_USER_UNIT
+from autopilot.core.contracts import (
+    EngineFailure,
+    FaultCommand,
+    FaultKind,
+    InputJam,
+    SensorFailure,
+    SolverFailure,
+)
+from autopilot.core.states import (
+    INPUT_NAMES,
+    INPUT_USER_UNIT,
+    STATE_INDEX,
+    STATE_USER_UNIT,
+    from_user_units,
+)
 from autopilot.core.yamldoc import fmt, kind, names, show
 from autopilot.mission.keys import (
     INPUT_KEYS,
@@ -36,7 +51,7 @@ from autopilot.sensors.faults import (
     parse_sensor_fault,
 )
 
-FAULT_KINDS = ("engine", "jam", "sensor", "solver")
+FAULT_KINDS = tuple(k.value for k in FaultKind)
 SENSOR_MODES = ("nan", "freeze", "bias")
 #: the detection delay of an engine or jam fault when the file gives none
 DEFAULT_ANNOUNCE_S = 1.0
@@ -44,14 +59,16 @@ DEFAULT_ANNOUNCE_S = 1.0
 
 @dataclass(frozen=True)
 class Fault:
-    """One entry of a mission's ``faults:`` list (user units, as in the file).
+    """One entry of a mission's ``faults:`` list (user units, as in the file), and the
+    command the flight's stages apply (:attr:`command`).
 
     Attributes
     ----------
     index : int
         Its place in the list (``faults[index]``).
-    kind : str
-        ``"engine"``, ``"jam"``, ``"sensor"`` or ``"solver"``.
+    kind : autopilot.core.contracts.FaultKind
+        ``ENGINE``, ``JAM``, ``SENSOR`` or ``SOLVER`` (given as the file's string, it
+        is taken as the kind it names).
     at_s : float
         Mission time it happens.
     for_s : float or None
@@ -71,6 +88,9 @@ class Fault:
     sensor_fault : autopilot.sensors.SensorFault or None
         A fault that names its sensor (``{kind: sensor, sensor: gps, ...}``, SI units);
         None for the issue-14 form that names a state.
+    command : autopilot.core.contracts.FaultCommand
+        The fault as the stages apply it (SI units, state and input indices): an
+        ``EngineFailure``, ``InputJam``, ``SensorFailure`` or ``SolverFailure``.
     """
 
     index: int
@@ -83,6 +103,11 @@ class Fault:
     state: str | None = None
     mode: str | None = None
     sensor_fault: SensorFault | None = None
+    command: FaultCommand = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "kind", FaultKind(self.kind))
+        object.__setattr__(self, "command", _command(self))
 
     @property
     def end_s(self) -> float:
@@ -92,12 +117,12 @@ class Fault:
     @property
     def label(self) -> str:
         """Its name in ``flight.csv``'s ``fault`` column, e.g. ``jam:da_deg=3``."""
-        if self.kind == "jam":
+        if self.kind is FaultKind.JAM:
             return f"jam:{input_key(self.input)}={fmt(self.value)}"
-        if self.kind == "sensor":
+        if self.kind is FaultKind.SENSOR:
             what = f"bias{self.value:+g}" if self.mode == "bias" else self.mode
             return f"sensor:{self.measures}={what}"
-        return self.kind
+        return self.kind.value
 
     @property
     def measures(self) -> str:
@@ -112,7 +137,7 @@ class Fault:
 
     def to_dict(self) -> dict:
         """The fault as a file would write it (user keys), for the summary."""
-        out = {"at_s": self.at_s, "kind": self.kind}
+        out = {"at_s": self.at_s, "kind": self.kind.value}
         if self.input is not None:
             out["input"] = input_key(self.input)
         if self.state is not None:
@@ -132,12 +157,12 @@ class Fault:
         until = "to the end" if self.for_s is None else f"for {fmt(self.for_s)} s"
         told = (f"; the controller is told {fmt(self.announce_s)} s later"
                 if self.announce_s is not None else "")
-        if self.kind == "engine":
+        if self.kind is FaultKind.ENGINE:
             return (f"at {fmt(self.at_s)} s the engine stops for good{told} and glides "
                     f"from then on ({fmt(_glide(lim))} m/s, the altitude free; the leg "
                     "in force on its heading then, or its route; later legs on their "
                     "own heading, bank or route)")
-        if self.kind == "jam":
+        if self.kind is FaultKind.JAM:
             unit = " deg" if INPUT_USER_UNIT[self.input] else ""
             then = f" and plans with {input_key(self.input)} fixed there"
             if self.input in ("da", "dr"):
@@ -150,7 +175,7 @@ class Fault:
                          "deg/s)")
             return (f"at {fmt(self.at_s)} s {input_key(self.input)} jams at "
                     f"{fmt(self.value)}{unit} {until}{told}{then}")
-        if self.kind == "sensor":
+        if self.kind is FaultKind.SENSOR:
             what = {"nan": "reads NaN", "freeze": "freezes at its value",
                     "lost": "gives no samples"}.get(self.mode)
             if self.mode == "bias":
@@ -160,6 +185,23 @@ class Fault:
             return (f"at {fmt(self.at_s)} s the {self.measures} sensor {what} "
                     f"{until} (not announced)")
         return f"at {fmt(self.at_s)} s every QP of the controller fails {until}"
+
+
+def _command(f: Fault) -> FaultCommand:
+    """The command the stages apply for a fault entry (SI units, indices)."""
+    when = {"index": f.index, "at_s": f.at_s, "for_s": f.for_s, "announce_s": f.announce_s}
+    if f.kind is FaultKind.ENGINE:
+        return EngineFailure(**when)
+    if f.kind is FaultKind.JAM:
+        return InputJam(**when, input_index=INPUT_NAMES.index(f.input), value=f.value)
+    if f.kind is FaultKind.SOLVER:
+        return SolverFailure(**when)
+    sf = f.sensor_fault
+    if sf is not None:
+        return SensorFailure(**when, mode=sf.mode, value=sf.value, sensor=sf.sensor,
+                             axis=sf.axis)
+    bias = None if f.value is None else float(from_user_units(f.state, f.value))
+    return SensorFailure(**when, mode=f.mode, value=bias, state=STATE_INDEX[f.state])
 
 
 #: the longest detection delay a file may ask for, s
@@ -175,10 +217,10 @@ BIAS_LIMIT = {"mps": 100.0, "deg": 180.0, "dps": 360.0, "m": 10000.0}
 _COMMON_KEYS = ("at_s", "kind")
 #: per kind: (required keys, optional keys) besides at_s and kind
 _KIND_KEYS = {
-    "engine": ((), ("announce_s",)),
-    "jam": (("input", "value"), ("for_s", "announce_s")),
-    "sensor": (("state", "mode"), ("value", "for_s")),
-    "solver": ((), ("for_s",)),
+    FaultKind.ENGINE: ((), ("announce_s",)),
+    FaultKind.JAM: (("input", "value"), ("for_s", "announce_s")),
+    FaultKind.SENSOR: (("state", "mode"), ("value", "for_s")),
+    FaultKind.SOLVER: ((), ("for_s",)),
 }
 
 
@@ -228,10 +270,11 @@ def _parse_fault(c, raw, kp: str, index: int, longest_s: float, lim) -> Fault:
     if not isinstance(k, str) or k not in FAULT_KINDS:
         c.fail(f"{kp}.kind", f"{show(k) if isinstance(k, str) else kind(k)} is not a fault "
                f"kind; allowed: {names(FAULT_KINDS)}")
+    k = FaultKind(k)
     required, optional = _KIND_KEYS[k]
-    if k == "sensor" and "sensor" in raw:
+    if k is FaultKind.SENSOR and "sensor" in raw:
         required, optional = ("sensor", "mode"), ("axis", "value", "for_s")
-    if k == "engine" and "for_s" in raw:
+    if k is FaultKind.ENGINE and "for_s" in raw:
         c.fail(f"{kp}.for_s", "an engine fault lasts to the end (the engine stays "
                f"stopped); allowed keys: {names(_COMMON_KEYS + optional)}")
     c.mapping(raw, kp, _COMMON_KEYS + required, optional)
@@ -243,25 +286,25 @@ def _parse_fault(c, raw, kp: str, index: int, longest_s: float, lim) -> Fault:
     if "for_s" in raw:
         fields["for_s"] = c.number(raw["for_s"], f"{kp}.for_s", 0.0, MAX_FOR_S, "s",
                                    lo_open=True)
-    if k in ("engine", "jam"):
+    if k in (FaultKind.ENGINE, FaultKind.JAM):
         fields["announce_s"] = DEFAULT_ANNOUNCE_S
         if "announce_s" in raw:
             fields["announce_s"] = c.number(raw["announce_s"], f"{kp}.announce_s", 0.0,
                                             MAX_ANNOUNCE_S, "s")
-    if k == "jam":
+    if k is FaultKind.JAM:
         fields["input"] = _pick(c, raw["input"], f"{kp}.input", INPUT_KEYS, "an input")
         i = INPUT_NAMES.index(fields["input"])
         lo, hi = float(lim.physical_u_min[i]), float(lim.physical_u_max[i])
         unit = f"deg (Stevens-Lewis signs, the {lim.aircraft}'s range)" if INPUT_USER_UNIT[
             fields["input"]] else "(the throttle's range)"
         fields["value"] = c.number(raw["value"], f"{kp}.value", lo, hi, unit)
-    if k == "sensor" and "sensor" in raw:   # the form that names its sensor
+    if k is FaultKind.SENSOR and "sensor" in raw:   # the form that names its sensor
         sf = parse_sensor_fault(c, raw, kp)
         fields.update(mode=sf.mode, sensor_fault=sf, for_s=sf.for_s)
         if sf.mode == "bias":
             fields["value"] = float(raw["value"])
         return Fault(**fields)
-    if k == "sensor":
+    if k is FaultKind.SENSOR:
         fields["state"] = n = _pick(c, raw["state"], f"{kp}.state", STATE_KEYS, "a state")
         mode = raw["mode"]
         if not isinstance(mode, str) or mode not in SENSOR_MODES:
@@ -296,29 +339,29 @@ def _check_together(c, faults) -> None:
         if k and f.at_s < faults[k - 1].at_s:
             c.fail(f"{kp}.at_s", f"{fmt(f.at_s)} s is before faults[{k - 1}].at_s "
                    f"{fmt(faults[k - 1].at_s)} s; allowed: faults in time order")
-        if f.kind == "engine":
+        if f.kind is FaultKind.ENGINE:
             if engine is not None:
                 c.fail(f"{kp}.kind", f"a second engine fault (faults[{engine.index}] "
                        "stops the engine for good); allowed: one engine fault")
             engine = f
         for other in faults[:k]:
-            same = (f.kind == other.kind and (
-                (f.kind == "jam" and f.input == other.input)
-                or (f.kind == "sensor" and _same_reading(f, other))
-                or f.kind == "solver"))
+            same = (f.kind is other.kind and (
+                (f.kind is FaultKind.JAM and f.input == other.input)
+                or (f.kind is FaultKind.SENSOR and _same_reading(f, other))
+                or f.kind is FaultKind.SOLVER))
             if same and other.end_s > f.at_s + 1e-9:
-                where, what = {"jam": ("input", f"{input_key(f.input or 'thtl')} is "
-                                                "jammed"),
-                               "sensor": ("sensor" if f.sensor_fault else "state",
-                                          f"the {f.measures if f.kind == 'sensor' else ''} "
-                                          "sensor has failed")
-                               }.get(f.kind, ("at_s", "the solver is failing"))
+                where, what = {
+                    FaultKind.JAM: ("input", f"{input_key(f.input or 'thtl')} is jammed"),
+                    FaultKind.SENSOR: (
+                        "sensor" if f.sensor_fault else "state",
+                        f"the {f.measures if f.kind is FaultKind.SENSOR else ''} sensor "
+                        "has failed")}.get(f.kind, ("at_s", "the solver is failing"))
                 c.fail(f"{kp}.{where}", f"{what} already, by faults[{other.index}] until "
                        f"{_until(other)}; allowed: one such fault at a time (this one "
                        "after that one ends)")
     if engine is not None:
         for f in faults:
-            if f.kind == "jam" and f.input == "thtl" and f.end_s > engine.at_s + 1e-9:
+            if f.kind is FaultKind.JAM and f.input == "thtl" and f.end_s > engine.at_s + 1e-9:
                 c.fail(f"faults[{f.index}].input", f"a throttle jam lasting until "
                        f"{_until(f)}, past the engine fault at {fmt(engine.at_s)} s; "
                        "allowed: a throttle jam that ends before the engine stops")
@@ -373,7 +416,7 @@ def check_sensor_faults(c, faults, sensors) -> None:
     if sensors.ideal:
         return
     for f in faults:
-        if f.kind == "sensor" and f.sensor_fault is None:
+        if f.kind is FaultKind.SENSOR and f.sensor_fault is None:
             from_state_fault(f, c.shown)
 
 
@@ -381,6 +424,6 @@ def sensor_faults(faults) -> tuple[SensorFault, ...]:
     """The mission's sensor faults as faults of real sensors (both forms, SI units)."""
     out = []
     for f in faults:
-        if f.kind == "sensor":
+        if f.kind is FaultKind.SENSOR:
             out.append(f.sensor_fault if f.sensor_fault is not None else from_state_fault(f))
     return tuple(out)

@@ -3,8 +3,8 @@
 Each control step :class:`Sequencer` gets the mission time and the state estimate and
 returns the leg to fly (an :class:`ActiveLeg`), recording what happened on each leg
 (:class:`LegRecord`) for the summary.  :attr:`Sequencer.target` is the target the
-controller flies now: the leg's own, or the reaction to an announced fault that the
-fault schedule reported (:meth:`Sequencer.engine_failed`, :meth:`Sequencer.jammed`):
+controller flies now: the leg's own, or the reaction to an announced fault whose
+command the fault schedule published to it (:meth:`Sequencer.apply_fault`):
 every leg glides after an engine failure, a jam adapts the target
 (:mod:`autopilot.mission.targets`).
 """
@@ -17,8 +17,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from autopilot.core.contracts import Target
+from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction, Target
 from autopilot.core.states import (
+    INPUT_NAMES,
     PSI,
     STATE_INDEX,
     VT,
@@ -33,6 +34,7 @@ from autopilot.mission.targets import (
     best_glide_vt_mps,
     glide_leg_target,
     glide_target,
+    jam_reaction,
     jam_target,
     make_target,
     speed_guard,
@@ -140,6 +142,7 @@ class Sequencer:
         self._entry = None                   # the fly-by turn the last goto leg ended on
         self._version = 0                    # bumped when the active target changes
         self._wind = np.zeros(2)             # the controller's wind estimate (north, east)
+        self._x = None                       # the last state estimate it was given
 
     # -- the target flown ------------------------------------------------------------
     @property
@@ -205,6 +208,38 @@ class Sequencer:
         return (f"glide at {vt_mps:g} m/s, altitude free: {now}; the later legs keep "
                 "their heading, bank or route")
 
+    #: the fault commands it reacts to, when the controller is told of them
+    fault_kinds = frozenset({FaultKind.ENGINE, FaultKind.JAM})
+
+    def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> FaultReaction | None:
+        """An announced engine failure or jam: the targets react (:meth:`engine_failed`,
+        on the heading of the last estimate it was given; :meth:`jammed`).
+
+        Parameters
+        ----------
+        cmd : autopilot.core.contracts.EngineFailure or autopilot.core.contracts.InputJam
+        phase : autopilot.core.contracts.FaultPhase
+            ``ANNOUNCE`` or ``UNANNOUNCE`` (a jam's end); the others are not its.
+        t_s : float
+            Mission time of the announcement.
+
+        Returns
+        -------
+        autopilot.core.contracts.FaultReaction or None
+            The glide as a new ``target``; a jam's reaction ``text``.
+        """
+        if cmd.kind is FaultKind.ENGINE and phase is FaultPhase.ANNOUNCE:
+            return FaultReaction(target=self.engine_failed(t_s, float(self._x[PSI])))
+        if cmd.kind is not FaultKind.JAM:
+            return None
+        name = INPUT_NAMES[cmd.input_index]
+        if phase is FaultPhase.UNANNOUNCE:
+            self.jammed(name, None)
+        elif phase is FaultPhase.ANNOUNCE and name != "thtl":
+            self.jammed(name, cmd.value)
+            return FaultReaction(jam_reaction(name, cmd.value))
+        return None
+
     def jammed(self, name: str, value: float | None) -> None:
         """A jam of input ``name`` at ``value`` was announced (None: it moves again)."""
         if value is None:
@@ -236,6 +271,7 @@ class Sequencer:
         ActiveLeg or None
             The leg in force from ``t_s`` on; None once the last leg has ended.
         """
+        self._x = x
         if self.done:
             return None
         self._wind = np.zeros(2) if wind_ne is None else np.asarray(wind_ne, float)[:2]

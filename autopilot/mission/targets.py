@@ -304,6 +304,18 @@ def jam_sideslip_limit_deg(rudder_deg: float) -> float:
                JAM_SIDESLIP_PER_RUDDER_DEG * abs(rudder_deg) + JAM_SIDESLIP_MARGIN_DEG)
 
 
+def jam_reaction(name: str, value: float) -> str:
+    """What the target does about input ``name`` jammed at ``value``, for the event of
+    the announcement (it continues the controller's reaction: starts with ``"; "``)."""
+    text = ""
+    if name == "da":
+        text += f"; sideslip free, bank within {JAM_BANK_LIMIT_DEG:g} deg"
+    elif name == "dr":
+        text += (f"; sideslip within {jam_sideslip_limit_deg(value):.1f} "
+                 f"deg, bank within {JAM_BANK_LIMIT_DEG:g} deg")
+    return text + f"; the free surfaces' rate bound {JAM_SURFACE_RATE_DPS:g} deg/s"
+
+
 def jam_target(target, jammed, settings):
     """A target adapted to jammed inputs (the controller fixes them in its plan).
 

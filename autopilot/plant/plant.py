@@ -29,6 +29,7 @@ from autopilot.aircraft.aero.vocabulary import SURFACE_SIGN
 from autopilot.aircraft.propulsion.xml import read_propulsion
 from autopilot.core import props as jp
 from autopilot.core.bounds import loading_ranges
+from autopilot.core.contracts import FaultKind, FaultPhase
 from autopilot.core.errors import AutopilotError, PlantHealthError
 from autopilot.core.states import INPUT_NAMES, NU, NX, PSI, STATE_NAMES, VT, XN, YE, H, wrap_2pi
 from autopilot.plant import disturbances, outputs
@@ -469,6 +470,23 @@ class JSBSimPlant:
                                    f"h AGL = {h_agl_m:.1f} m < {MIN_H_AGL_M:.0f} m")
 
     # ------------------------------------------------------------------ faults, wind
+    #: the fault commands it applies itself (``autopilot.flight.faults.FaultSchedule``)
+    fault_kinds = frozenset({FaultKind.ENGINE})
+
+    def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> None:
+        """An engine failure starts: the engine stops for good (:meth:`fail_engine`).
+
+        Parameters
+        ----------
+        cmd : autopilot.core.contracts.EngineFailure
+        phase : autopilot.core.contracts.FaultPhase
+            Only its ``START`` acts (the announcement is the controller's).
+        t_s : float
+            Mission time.
+        """
+        if phase is FaultPhase.START:
+            self.fail_engine()
+
     def fail_engine(self) -> None:
         """Stop the engine for good (:meth:`autopilot.plant.engine.Engine.fail`); the
         flight goes on (a glide); :meth:`engine_running` tells."""

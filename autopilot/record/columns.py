@@ -32,6 +32,7 @@ import numpy as np
 
 from autopilot.control.mpc.disturbance import DISTURBANCE_COLUMNS
 from autopilot.control.mpc.disturbance import user_units as disturbance_user_units
+from autopilot.core.contracts import FaultKind
 from autopilot.core.states import STATE_INDEX, STATE_NAMES, to_user_units
 from autopilot.mission import STATE_KEY_OF, Mission, setpoint_column
 from autopilot.mission.targets import glide_target
@@ -58,7 +59,7 @@ def setpoint_states(mission: Mission) -> tuple[str, ...]:
     held = set()
     for leg in mission.legs:
         held.update(leg.held_states)
-    if any(f.kind == "engine" for f in mission.faults):
+    if any(f.kind is FaultKind.ENGINE for f in mission.faults):
         for leg in mission.legs:
             q = glide_target(leg, mission.settings, 0.0).q
             held.update(n for n in STATE_NAMES if q[STATE_INDEX[n]] > 0)

@@ -38,12 +38,14 @@ class IdealSensors:
         value : float, optional
             The bias in state units (SI, radians).
         x_now : (12,) array, optional
-            The true state now: where a frozen sensor stays.
+            The true state now: where a frozen sensor stays.  Without it the sensor
+            freezes at its next reading (the truth it reads first from now on).
         """
         if mode == "nan":
             self._faults[int(i)] = ("nan", math.nan)
         elif mode == "freeze":
-            self._faults[int(i)] = ("freeze", float(np.asarray(x_now, dtype=float)[i]))
+            at = None if x_now is None else float(np.asarray(x_now, dtype=float)[i])
+            self._faults[int(i)] = ("freeze", at)
         elif mode == "bias":
             self._faults[int(i)] = ("bias", float(value))
         else:
@@ -64,6 +66,8 @@ class IdealSensors:
         """The reading of the true state ``x`` (a copy; x is not changed)."""
         out = np.array(x, dtype=float).reshape(NX)
         for i, (mode, value) in self._faults.items():
+            if mode == "freeze" and value is None:   # frozen at this first reading
+                self._faults[i] = (mode, value := float(out[i]))
             if mode == "bias":
                 out[i] += value
                 if i == PSI:

@@ -30,7 +30,7 @@ from autopilot.control.mpc.pathcost import RouteCost, route_weights
 from autopilot.control.mpc.problem import _Problem, eq41_weights, terminal_factors, widen_guards
 from autopilot.control.mpc.qp import FORMS, StageData, input_scale
 from autopilot.control.mpc.settings import MPCSettings, StepDiagnostics
-from autopilot.core.contracts import Target
+from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction, Target
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import (
     ALPHA,
@@ -192,45 +192,46 @@ class INLMPC:
                 pick(target.x_min, s.x_min), pick(target.x_max, s.x_max))
 
     # ------------------------------------------------------------------ faults
-    def announce(self, kind: str, input_index: int | None = None,
-                 value: float | None = None) -> str:
-        """Tell the controller of a failure it must fly with (a detected fault).
+    def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> FaultReaction | None:
+        """Fly with an announced failure (a detected fault): the model or the plan changes.
 
         Parameters
         ----------
-        kind : str
-            ``"engine"``: the engine has stopped; the controller's model loses its
-            propeller (``with_engine(False)``: no thrust, torque or angular momentum)
-            and the throttle is fixed at 0.  ``"jam"``: input ``input_index`` is
-            stuck at ``value`` (S-L units); the controller plans with it fixed there
-            and flies with the others.  ``"unjam"``: that input moves again.
-        input_index : int, optional
-            For ``jam`` and ``unjam``: the input (``autopilot.core.states`` THTL, DE, DA,
-            DR).
-        value : float, optional
-            For ``jam``: where the input is stuck.
+        cmd : autopilot.core.contracts.FaultCommand
+            An ``EngineFailure``: the engine has stopped; the model loses its propeller
+            (``with_engine(False)``: no thrust, torque or angular momentum) and the
+            throttle is fixed at 0.  An ``InputJam``: its input is stuck at its value
+            (S-L units); the plan keeps it fixed there and flies with the others.
+        phase : autopilot.core.contracts.FaultPhase
+            ``ANNOUNCE``; ``UNANNOUNCE`` (a jam's end): that input moves again.
+        t_s : float
+            Mission time of the announcement.
 
         Returns
         -------
-        str
-            What the controller changed, for the flight's events.
+        autopilot.core.contracts.FaultReaction or None
+            What the controller changed, for the flight's events; None for a phase it
+            does not act on.
         """
-        if kind == "engine":
+        if cmd.kind is FaultKind.ENGINE and phase is FaultPhase.ANNOUNCE:
             with_engine = getattr(self.model, "with_engine", None)
             if with_engine is not None:
                 self.model = with_engine(False)
                 self.estimator.model = self.model
             self._fixed[THTL] = 0.0
-            return "model without engine thrust; throttle fixed at 0" + self._relearn()
-        if kind == "jam":
-            self._fixed[int(input_index)] = float(value)
-            return (f"{INPUT_NAMES[int(input_index)]} fixed at {float(value):g} in the plan"
-                    + self._relearn())
-        if kind == "unjam":
-            self._fixed.pop(int(input_index), None)
-            return f"{INPUT_NAMES[int(input_index)]} free again" + self._relearn()
-        raise ValueError(f"announce: unknown fault kind {kind!r}; allowed engine, jam, "
-                         "unjam")
+            return FaultReaction("model without engine thrust; throttle fixed at 0"
+                                 + self._relearn())
+        if cmd.kind is not FaultKind.JAM:
+            return None
+        name = INPUT_NAMES[cmd.input_index]
+        if phase is FaultPhase.ANNOUNCE:
+            self._fixed[cmd.input_index] = float(cmd.value)
+            return FaultReaction(f"{name} fixed at {float(cmd.value):g} in the plan"
+                                 + self._relearn())
+        if phase is FaultPhase.UNANNOUNCE:
+            self._fixed.pop(cmd.input_index, None)
+            return FaultReaction(f"{name} free again" + self._relearn())
+        return None
 
     def _relearn(self) -> str:
         """Forget the disturbances (an announced fault changed the model or an input).
