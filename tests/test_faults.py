@@ -14,10 +14,11 @@ from flown import without_progress
 from autopilot.apps.cli import main
 from autopilot.apps.duel import make_named_controller
 from autopilot.control.mpc.settings import DEFAULT_Q, StepDiagnostics
+from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction
 from autopilot.core.events import Events
 from autopilot.core.states import BETA, DA, DE, DR, PHI, PSI, STATE_INDEX, THTL, VT, H
 from autopilot.flight import Flight, controller_for, fly
-from autopilot.flight.faults import FlagEpisodes
+from autopilot.flight.faults import FaultSchedule, FlagEpisodes
 from autopilot.mission import load_mission, parse_mission
 from autopilot.mission.targets import (
     BEST_GLIDE_VT_MPS,
@@ -28,6 +29,7 @@ from autopilot.mission.targets import (
     jam_target,
 )
 from autopilot.plant import JSBSimPlant
+from autopilot.record.log import FlightLog
 from autopilot.sensors.ideal import IdealSensors
 
 BASE = """
@@ -121,6 +123,116 @@ def test_schedule_rounds_to_control_steps_and_orders_end_start_announce():
     assert reactions[0].startswith("da fixed at 3 in the plan; disturbances learnt again; "
                                    "sideslip free")
     assert reactions[1] == "da free again; disturbances learnt again"
+
+
+# -- the command path: each command to the stages subscribed to its kind -------------------
+
+class _Recorder:
+    """A stage that subscribes to ``kinds`` and keeps what it is handed."""
+
+    def __init__(self, *kinds):
+        self.fault_kinds = frozenset(kinds)
+        self.got = []
+
+    def apply_fault(self, cmd, phase, t_s):
+        self.got.append((t_s, cmd.kind, cmd.index, phase))
+        return FaultReaction(f"{phase}:{cmd.index};")
+
+
+ALL_KINDS = [{"at_s": 1, "kind": "engine", "announce_s": 0.5},
+             {"at_s": 1.5, "kind": "jam", "input": "dr_deg", "value": 5, "for_s": 1,
+              "announce_s": 0.5},
+             {"at_s": 2, "kind": "sensor", "state": "vt_mps", "mode": "nan", "for_s": 1},
+             {"at_s": 2.5, "kind": "solver", "for_s": 0.5}]
+
+
+def test_a_command_reaches_exactly_the_stages_subscribed_to_its_kind():
+    m = _mission(ALL_KINDS)
+    sched = FaultSchedule(m.faults, 0.5, Events(), m.limits)
+    jam, sensing_and_guard, nobody = (_Recorder(FaultKind.JAM),
+                                      _Recorder(FaultKind.SENSOR, FaultKind.SOLVER),
+                                      _Recorder())
+    for stage in (jam, sensing_and_guard, nobody):
+        sched.subscribe(stage)
+    for k in range(10):
+        sched.update(0.5 * k)
+    S, E, A, U = FaultPhase.START, FaultPhase.END, FaultPhase.ANNOUNCE, FaultPhase.UNANNOUNCE
+    assert jam.got == [(1.5, FaultKind.JAM, 1, S), (2.0, FaultKind.JAM, 1, A),
+                       (2.5, FaultKind.JAM, 1, E), (3.0, FaultKind.JAM, 1, U)]
+    assert sensing_and_guard.got == [(2.0, FaultKind.SENSOR, 2, S),
+                                     (2.5, FaultKind.SOLVER, 3, S),
+                                     (3.0, FaultKind.SENSOR, 2, E),
+                                     (3.0, FaultKind.SOLVER, 3, E)]
+    assert nobody.got == []
+    ev = {(e["t_s"], e["kind"], e["fault"]): e for e in sched.events.items}
+    # the engine has no subscriber: its start has no reaction, its announcement is
+    # made to nobody; the others' events carry their stages' reactions
+    assert "reaction" not in ev[(1.0, "start", 0)]
+    assert ev[(1.5, "announce", 0)]["what"] == "engine detected"
+    assert ev[(2.0, "announce", 1)] == {"t_s": 2.0, "kind": "announce", "fault": 1,
+                                        "what": "jam:dr_deg=5 announced to the controller",
+                                        "reaction": "announce:1;"}
+    assert ev[(3.0, "announce", 1)]["what"] == "jam:dr_deg=5 over, announced to the controller"
+    assert ev[(2.5, "start", 3)]["reaction"] == "start:3;"
+
+
+def test_the_flights_stages_subscribe_to_the_kinds_they_apply_and_only_those_act():
+    m = _mission(ALL_KINDS)
+    flight = Flight(m, JSBSimPlant(), controller_for(m), log=None)
+    guard, seq, ctl = flight.controller, flight.sequencer, flight.controller.controller
+    subs = {k: flight.faults.subscribers(k) for k in FaultKind}
+    assert subs == {FaultKind.ENGINE: (flight.plant, guard, seq),
+                    FaultKind.JAM: (flight.actuators, guard, seq),
+                    FaultKind.SENSOR: (flight.sensing,),
+                    FaultKind.SOLVER: (guard,)}
+    flight.start()
+
+    def at(t):
+        flight.truth = flight.plant.state()
+        flight.faults.update(t)
+        flight.plant.advance(flight.plant.dt_s)   # one JSBSim step: a stopped engine stops
+        return (flight.plant.engine_running(), dict(ctl._fixed), seq.glide is not None,
+                flight.actuators.jammed, dict(seq._jams),
+                math.isnan(flight.sensors.read(flight.truth)[VT]), guard.failing)
+    quiet = (True, {}, False, {}, {}, False, False)
+    assert at(0.5) == quiet
+    assert at(1.0) == (False, *quiet[1:])     # the engine stops: the plant alone acts
+    told = {THTL: 0.0}
+    assert at(1.5) == (False, told, True, {DR: 5.0}, {}, False, False)  # the engine told;
+    assert at(2.0) == (False, {**told, DR: 5.0}, True, {DR: 5.0}, {"dr": 5.0}, True, False)
+    assert at(2.5) == (False, {**told, DR: 5.0}, True, {}, {"dr": 5.0}, True, True)
+    assert at(3.0) == (False, told, True, {}, {}, False, False)
+
+    pid_m = _mission(ALL_KINDS)
+    pid = Flight(pid_m, JSBSimPlant(), make_named_controller("pid", pid_m)[0], log=None)
+    # not told (no apply_fault): neither the guard nor the targets take announcements
+    assert {k: pid.faults.subscribers(k) for k in FaultKind} == {
+        FaultKind.ENGINE: (pid.plant,), FaultKind.JAM: (pid.actuators,),
+        FaultKind.SENSOR: (pid.sensing,), FaultKind.SOLVER: (pid.controller,)}
+
+
+def test_an_announced_fault_really_resets_the_disturbance_estimate(tmp_path):
+    """Between a jam and its announcement the disturbances absorb the stuck rudder's
+    yaw; told, the controller plans with the jam and starts them again from zero (and
+    so when the jam's end is announced), not only says so in the event."""
+    m = _mission([{"at_s": 2, "kind": "jam", "input": "dr_deg", "value": 5, "for_s": 3,
+                   "announce_s": 2}], BASE.replace("duration_s: 20", "duration_s: 8"))
+    flight = Flight(m, JSBSimPlant(), controller_for(m), None)
+    flight.start()
+    flight.log = FlightLog(tmp_path, m)
+    d = flight.controller.controller.disturbance
+    seen = {}
+    while (active := flight.sense()) is not None:
+        seen[flight.t_s] = np.abs(d.d).max()   # after the announcements due now
+        flight.act(active)
+        flight.plant.advance(flight.dt_s)
+    flight.log.close()
+    assert seen[3.5] > 0.02 and seen[6.5] > 0.01    # the jam's yaw and its end's, learnt
+    assert seen[4.0] == 0.0 and seen[7.0] == 0.0    # announced at 4 s, its end at 7 s
+    assert seen[4.5] > 0.0                           # and learnt again from there
+    told = [e["reaction"] for e in flight.events.items if e["kind"] == "announce"]
+    assert all(r.endswith("disturbances learnt again") or
+               "disturbances learnt again;" in r for r in told) and len(told) == 2
 
 
 def test_a_controller_without_announce_is_not_told(tmp_path):
