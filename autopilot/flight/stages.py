@@ -124,15 +124,15 @@ class GuardedController:
     ----------
     controller : object
         ``step(x, u_prev, target) -> (u, diag)``; ``fallback_step(u_prev, target,
-        status)`` where it solves QPs; ``apply_fault(cmd, phase, t_s)`` where it takes
-        the announcements of engine and jam faults.
+        status)`` where it solves QPs; ``fault_kinds`` and ``apply_fault(cmd, phase,
+        t_s)`` where it is told of faults (the announcements of engine and jams).
     """
 
     def __init__(self, controller):
         self.controller = controller
         self.failing = False
-        #: whether the controller is told of announced faults (its ``apply_fault``)
-        self.told = hasattr(controller, "apply_fault")
+        # the kinds of fault the controller is told of (none: a baseline)
+        self._told = frozenset(getattr(controller, "fault_kinds", ()))
         self.last_ms = 0.0
         settings = getattr(controller, "s", None)
         self.hold = (SafeHold(settings) if settings is not None and self.can_fail
@@ -144,10 +144,14 @@ class GuardedController:
         return hasattr(self.controller, "fallback_step")
 
     @property
+    def told(self) -> bool:
+        """Whether the controller is told of announced faults."""
+        return bool(self._told)
+
+    @property
     def fault_kinds(self) -> frozenset:
-        """The solver fault; engine and jam faults too when the controller is told."""
-        told = {FaultKind.ENGINE, FaultKind.JAM} if self.told else set()
-        return frozenset({FaultKind.SOLVER, *told})
+        """The solver fault, and the kinds of fault the controller is told of."""
+        return frozenset({FaultKind.SOLVER, *self._told})
 
     def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> FaultReaction | None:
         """A solver fault starts or ends here; an announcement goes to the controller.

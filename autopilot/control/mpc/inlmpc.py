@@ -192,6 +192,9 @@ class INLMPC:
                 pick(target.x_min, s.x_min), pick(target.x_max, s.x_max))
 
     # ------------------------------------------------------------------ faults
+    #: the faults it is told of when they are announced (``GuardedController``)
+    fault_kinds = frozenset({FaultKind.ENGINE, FaultKind.JAM})
+
     def apply_fault(self, cmd, phase: FaultPhase, t_s: float) -> FaultReaction | None:
         """Fly with an announced failure (a detected fault): the model or the plan changes.
 
