@@ -14,21 +14,13 @@ flown as asked (``autopilot.analysis.verdict``; ``fly --exploratory`` gives 0), 
 
 from __future__ import annotations
 
-import os
-
-# The controller multiplies 12x12 to ~300x300 matrices: threaded BLAS only adds
-# overhead there and fights the flight loop for the cores (tools/bench.py measured
-# hp 40: 63 ms per step with 2 OpenBLAS threads, 17 ms with 1). Set before numpy loads;
-# a user's own setting wins.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
-import argparse  # noqa: E402
-import contextlib  # noqa: E402
-import re  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from dataclasses import dataclass  # noqa: E402
-from pathlib import Path  # noqa: E402
+import argparse
+import contextlib
+import re
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
 
 from autopilot.apps import bench as _bench
 from autopilot.apps import compare as _compare
