@@ -20,8 +20,6 @@ import threading
 import time
 from contextlib import contextmanager
 
-from autopilot.core.jit import cache_is_warm
-from autopilot.core.jit import mark_cache_warm as _mark_kernels_warm
 from autopilot.core.notices import listening
 
 __all__ = ["FlightState", "Heartbeat", "announce_first_use", "compile_notice",
@@ -65,6 +63,8 @@ def compile_notice(quiet: bool = False, aircraft=None, configuration=None) -> bo
         Whether anything was cold (the caller calls :func:`mark_cache_warm` when its
         work is done).
     """
+    from autopilot.core.jit import cache_is_warm  # imports numba: not for --help
+
     kernels_cold = not cache_is_warm()
     name, marker = (None, None) if aircraft is None else _flight_marker(aircraft,
                                                                         configuration)
@@ -83,7 +83,9 @@ def compile_notice(quiet: bool = False, aircraft=None, configuration=None) -> bo
 
 def mark_cache_warm() -> None:
     """Record that the kernels (and the aircraft flown) are compiled and cached."""
-    _mark_kernels_warm()
+    from autopilot.core.jit import mark_cache_warm as mark_kernels_warm
+
+    mark_kernels_warm()
     while _PENDING:
         marker = _PENDING.pop()
         try:
