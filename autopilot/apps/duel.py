@@ -335,12 +335,9 @@ def format_table(rows: dict, mission_name: str) -> str:
 
 def plot_duel(out_dir: Path, mission_name: str, names) -> Path:
     """One combined PNG: states and controls of every controller over time."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
 
+    from autopilot.plots.canvas import subplots
     from autopilot.record.log import read_log
 
     panels = [("h_m", "h [m]"), ("vt_mps", "vt [m/s]"), ("psi_deg", "psi [deg]"),
@@ -348,7 +345,7 @@ def plot_duel(out_dir: Path, mission_name: str, names) -> Path:
               ("de_deg", "de [deg]"), ("da_deg", "da [deg]"), ("dr_deg", "dr [deg]")]
     from autopilot.plots.marks import compass_axis, compass_series
 
-    fig, axes = plt.subplots(3, 3, figsize=(15, 10), sharex=True)
+    fig, axes = subplots(3, 3, figsize=(15, 10), sharex=True)
     colors = dict(zip(CONTROLLERS, ("tab:blue", "tab:orange", "tab:green", "tab:red"),
                       strict=True))
     # INL-MPC drawn last and thickest, the others dashed beneath it: where they fly the
@@ -390,7 +387,6 @@ def plot_duel(out_dir: Path, mission_name: str, names) -> Path:
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.96))
     path = out_dir / "duel.png"
     fig.savefig(path, dpi=90)
-    plt.close(fig)
     return path
 
 

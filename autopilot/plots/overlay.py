@@ -21,17 +21,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
+from matplotlib.lines import Line2D
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-
-from autopilot.core.errors import AutopilotError  # noqa: E402
-from autopilot.core.states import INPUT_NAMES, STATE_NAMES, to_user_units  # noqa: E402
-from autopilot.mission import INPUT_KEY_OF, RATE_KEY_OF, STATE_KEY_OF  # noqa: E402
-from autopilot.plots.marks import compass_axis, compass_series, legend_outside, mark_events  # noqa: E402
-from autopilot.plots.route import draw_routes  # noqa: E402
-from autopilot.plots.run import (  # noqa: E402
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import INPUT_NAMES, STATE_NAMES, to_user_units
+from autopilot.mission import INPUT_KEY_OF, RATE_KEY_OF, STATE_KEY_OF
+from autopilot.plots.canvas import subplots
+from autopilot.plots.marks import compass_axis, compass_series, legend_outside, mark_events
+from autopilot.plots.route import draw_routes
+from autopilot.plots.run import (
     add_caption,
     caption_text,
     integer_ticks,
@@ -39,7 +37,7 @@ from autopilot.plots.run import (  # noqa: E402
     save_figure,
     scale_step_time,
 )
-from autopilot.record.log import check_out_dir  # noqa: E402
+from autopilot.record.log import check_out_dir
 
 OVERLAY_FILES = ("overlay_altitude_airspeed.png", "overlay_ground_track.png",
                  "overlay_controls.png", "overlay_attitude.png", "overlay_mpc.png")
@@ -229,7 +227,7 @@ def load_runs(run_dirs) -> list[Run]:
 
 
 def _colours(n: int) -> list:
-    cycle = plt.rcParams["axes.prop_cycle"].by_key().get("color", ["C0"])
+    cycle = matplotlib.rcParams["axes.prop_cycle"].by_key().get("color", ["C0"])
     return [cycle[i % len(cycle)] for i in range(n)]
 
 
@@ -272,7 +270,7 @@ def _finish(fig, runs, what, title_of=None):
 
 
 def _fig_altitude_airspeed(runs, cols):
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    fig, axes = subplots(2, 1, figsize=(9, 6.5), sharex=True)
     _overlay_axes(axes[0], runs, cols, "h_m", "altitude h [m]", "h_sp_m")
     _overlay_axes(axes[1], runs, cols, "vt_mps", "airspeed vt [m/s]", "vt_sp_mps")
     _legend(axes[0], runs, cols)
@@ -281,7 +279,7 @@ def _fig_altitude_airspeed(runs, cols):
 
 
 def _fig_ground_track(runs, cols):
-    fig, ax = plt.subplots(figsize=(8, 7))
+    fig, ax = subplots(figsize=(8, 7))
     for run, c in zip(runs, cols, strict=True):
         d = run.data
         ax.plot(d["yE_m"], d["xN_m"], color=c, linewidth=1.3, label=run.label)
@@ -306,7 +304,7 @@ def _fig_ground_track(runs, cols):
 
 
 def _fig_controls(runs, cols):
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    fig, axes = subplots(4, 1, figsize=(9, 10), sharex=True)
     for ax, (col, label) in zip(axes, (("thtl", "throttle [0..1]"),
                                        ("de_deg", "elevator de [deg]"),
                                        ("da_deg", "aileron da [deg]"),
@@ -318,7 +316,7 @@ def _fig_controls(runs, cols):
 
 
 def _fig_attitude(runs, cols):
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    fig, axes = subplots(4, 1, figsize=(9, 10), sharex=True)
     for ax, (col, label, sp) in zip(axes, (
             ("phi_deg", "bank phi [deg]", "phi_sp_deg"),
             ("theta_deg", "pitch theta [deg]", "theta_sp_deg"),
@@ -331,7 +329,7 @@ def _fig_attitude(runs, cols):
 
 
 def _fig_mpc(runs, cols):
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    fig, axes = subplots(2, 1, figsize=(9, 5.5), sharex=True)
     _overlay_axes(axes[0], runs, cols, "mpc_ms", "step time [ms]")
     scale_step_time(axes[0], [v for r in runs for v in r.data["mpc_ms"]], None)
     for run, c in zip(runs, cols, strict=True):
@@ -346,7 +344,7 @@ def _fig_mpc(runs, cols):
 
 
 def overlay_figures(runs: list[Run]) -> dict:
-    """The overlay figures of labelled runs, by file name (not saved, not closed).
+    """The overlay figures of labelled runs, by file name (not saved).
 
     Parameters
     ----------

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import math
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Circle
 
 from autopilot.analysis.routes import CAPTURE_M, positions, tracks_from_summary
 from autopilot.guidance.path import Arc
+from autopilot.plots.canvas import subplots
 
 _TRACK_STYLE = {"color": "0.35", "linestyle": "--", "linewidth": 1.0}
 _TURN_STYLE = {"color": "tab:purple", "linestyle": ":", "linewidth": 1.0}
@@ -132,7 +132,7 @@ def fig_cross_track(data: dict, summary: dict, leg_lines, finish):
         rows = np.flatnonzero(np.asarray(data["leg"]) == k)
         if rows.size:
             err[rows] = track.xtrack(positions(data, rows))
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axes = subplots(2, 1, figsize=(8, 6), sharex=True)
     axes[0].plot(t, err, color="tab:blue", linewidth=1.2, label="cross-track (+ right)")
     axes[0].axhspan(-CAPTURE_M, CAPTURE_M, color="tab:green", alpha=0.12,
                     label=f"within {CAPTURE_M:g} m")

@@ -29,7 +29,7 @@ What each figure shows:
 - a caption line naming the mission (and its file) and the aircraft
   (``summary.json``'s ``aircraft``, ``c172p`` when absent).
 
-Uses matplotlib's Agg backend (headless).
+Drawn headless, without pyplot (:mod:`autopilot.plots.canvas`).
 """
 
 from __future__ import annotations
@@ -37,16 +37,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.ticker import MaxNLocator
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
-
-from autopilot.core.errors import AutopilotError  # noqa: E402
-from autopilot.core.states import wrap_180  # noqa: E402
-from autopilot.plots.marks import (  # noqa: E402
+from autopilot.core.errors import AutopilotError
+from autopilot.core.states import wrap_180
+from autopilot.plots.canvas import subplots
+from autopilot.plots.marks import (
     EVENT_GID,
     compass_axis,
     compass_series,
@@ -56,7 +53,7 @@ from autopilot.plots.marks import (  # noqa: E402
     mark_events,
     unclash_labels,
 )
-from autopilot.plots.route import draw_routes, fig_cross_track  # noqa: E402
+from autopilot.plots.route import draw_routes, fig_cross_track
 from autopilot.record.columns import BASE_COLUMNS, STATE_COLUMNS
 from autopilot.record.log import read_run_log
 
@@ -160,10 +157,9 @@ def layout_figure(fig) -> None:
 
 
 def save_figure(fig, path: Path, dpi: int = 110) -> None:
-    """Lay out (:func:`layout_figure`), save and close a figure."""
+    """Lay out (:func:`layout_figure`) and save a figure."""
     layout_figure(fig)
     fig.savefig(path, dpi=dpi)
-    plt.close(fig)
 
 
 def scale_step_time(ax, ms, period_ms: float | None, colour="tab:red") -> None:
@@ -261,7 +257,7 @@ def _time_figure(summary, axes, what):
 
 def _fig_altitude_airspeed(data, summary):
     """Figs. 4/5/7 counterparts: altitude and airspeed."""
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axes = subplots(2, 1, figsize=(8, 6), sharex=True)
     _series(axes[0], data, "h_m", "altitude h [m]", "h_sp_m")
     _series(axes[1], data, "vt_mps", "airspeed vt [m/s]", "vt_sp_mps")
     return _time_figure(summary, axes, "altitude and airspeed")
@@ -269,7 +265,7 @@ def _fig_altitude_airspeed(data, summary):
 
 def _fig_ground_track(data, summary):
     """The ground track (Figs. 6, 8), the events marked where they happened."""
-    fig, ax = plt.subplots(figsize=(7, 6))
+    fig, ax = subplots(figsize=(7, 6))
     ax.plot(data["yE_m"], data["xN_m"], color="tab:blue", linewidth=1.4, label="track")
     routes = draw_routes(ax, summary)          # on top: the route the track was to fly
     ax.plot(data["yE_m"][0], data["xN_m"][0], "o", color="tab:green", label="start")
@@ -294,7 +290,7 @@ def _fig_ground_track(data, summary):
 
 def _fig_controls(data, summary):
     """The four control histories (Fig. 9) with the input bounds near the data."""
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    fig, axes = subplots(4, 1, figsize=(8, 9), sharex=True)
     s = summary.get("settings", {})
     for j, (col, label) in enumerate((("thtl", "throttle [0..1]"),
                                       ("de_deg", "elevator de [deg]"),
@@ -311,7 +307,7 @@ def _fig_controls(data, summary):
 
 def _fig_attitude(data, summary):
     """Bank, pitch, the continuous heading and sideslip."""
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    fig, axes = subplots(4, 1, figsize=(8, 9), sharex=True)
     _series(axes[0], data, "phi_deg", "bank phi [deg]", "phi_sp_deg")
     _series(axes[1], data, "theta_deg", "pitch theta [deg]", "theta_sp_deg")
     _series(axes[2], data, "psi_deg", "heading psi [deg]", "psi_sp_deg", compass=True)
@@ -324,7 +320,7 @@ def _fig_mpc(data, summary):
     controller estimates them (offset-free), its disturbances."""
     dist = [(ylabel, lines) for ylabel, series, kind in _EST_PANELS
             if kind == "dist" and (lines := _panel_lines(data, series, kind))]
-    fig, axes = plt.subplots(2 + len(dist), 1, figsize=(8, 5 + 2 * len(dist)), sharex=True)
+    fig, axes = subplots(2 + len(dist), 1, figsize=(8, 5 + 2 * len(dist)), sharex=True)
     _draw_panels(list(axes[2:]), data, dist)
     t = data["t_s"]
     s = summary.get("settings", {})
@@ -403,8 +399,8 @@ def _fig_estimation(data, summary):
     if not any(kind == "error" for _, _, kind in panels):
         return None
     panels = [(ylabel, lines) for ylabel, lines, _ in panels]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 1.2 + 2.0 * len(panels)),
-                             sharex=True, squeeze=False)
+    fig, axes = subplots(len(panels), 1, figsize=(8, 1.2 + 2.0 * len(panels)),
+                         sharex=True, squeeze=False)
     axes = list(axes[:, 0])
     _draw_panels(axes, data, panels)
     return _time_figure(summary, axes, "estimate against truth")
@@ -429,7 +425,7 @@ _FIGURES = dict(zip(PLOT_FILES, (_fig_altitude_airspeed, _fig_ground_track, _fig
 
 
 def run_figures(data: dict, summary: dict) -> dict:
-    """The figures of one run, by file name (not saved, not closed).
+    """The figures of one run, by file name (not saved).
 
     A run with route legs (their ``route`` in ``summary.json``) adds
     :data:`ROUTE_PLOT_FILES`: the cross-track error of every route leg's rows.

@@ -17,11 +17,9 @@ import math
 import re
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from autopilot.plots.canvas import subplots
 
 ENVELOPE_KEYS = (("h_m", "h error (m)"), ("vt_mps", "vt error (m/s)"),
                  ("phi_deg", "phi error (deg)"), ("psi_deg", "psi error (deg)"))
@@ -50,7 +48,7 @@ def histograms(out: Path, rows, limits: dict, title: str) -> list[Path]:
         v = v[np.isfinite(v)]
         if v.size == 0:
             continue
-        fig, ax = plt.subplots(figsize=(6, 3.6))
+        fig, ax = subplots(figsize=(6, 3.6))
         ax.hist(v, bins=min(40, max(5, int(math.sqrt(v.size)) * 2)), color="tab:blue",
                 alpha=0.8)
         ax.axvline(limit, color="tab:red", linestyle="--", label=f"limit {limit:g}")
@@ -61,7 +59,6 @@ def histograms(out: Path, rows, limits: dict, title: str) -> list[Path]:
         fig.tight_layout()
         path = out / f"hist_{_safe(col[len('crit.'):])}.png"
         fig.savefig(path, dpi=_DPI)
-        plt.close(fig)
         written.append(path)
     return written
 
@@ -91,8 +88,8 @@ def envelope_figure(series: list, dt_s: float, title: str):
         return None
     t_end = max(float(s["t_s"][-1]) for s in series)
     grid = np.arange(0.0, t_end + 0.5 * dt_s, dt_s)
-    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 1.2 + 2.0 * len(keys)), sharex=True,
-                             squeeze=False)
+    fig, axes = subplots(len(keys), 1, figsize=(8, 1.2 + 2.0 * len(keys)), sharex=True,
+                         squeeze=False)
     axes = axes[:, 0]
     for ax, (key, label) in zip(axes, keys, strict=True):
         stack = np.full((len(series), grid.size), np.nan)
@@ -123,7 +120,6 @@ def envelopes(out: Path, series: list, dt_s: float, title: str) -> list[Path]:
         return []
     path = out / "envelopes.png"
     fig.savefig(path, dpi=_DPI)
-    plt.close(fig)
     return [path]
 
 
@@ -155,8 +151,8 @@ def scatters(out: Path, rows, limits: dict, dispersion_columns, title: str) -> l
         n = len(cols)
         ncols = min(3, n)
         nrows = math.ceil(n / ncols)
-        fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows),
-                                 squeeze=False)
+        fig, axes = subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows),
+                             squeeze=False)
         for ax, dcol in zip(axes.flat, cols, strict=False):
             x = _values(rows, dcol)
             ax.scatter(x[passed], y[passed], s=10, color="tab:blue", label="passed")
@@ -173,7 +169,6 @@ def scatters(out: Path, rows, limits: dict, dispersion_columns, title: str) -> l
         fig.tight_layout()
         path = out / f"scatter_{_safe(col[len('crit.'):])}.png"
         fig.savefig(path, dpi=_DPI)
-        plt.close(fig)
         written.append(path)
     return written
 

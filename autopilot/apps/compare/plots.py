@@ -1,4 +1,4 @@
-"""PNG plots of a model-vs-plant comparison (``autopilot compare``), Agg backend.
+"""PNG plots of a model-vs-plant comparison (``autopilot compare``), drawn headless.
 
 One file per part: ``derivatives.png`` (part 1), ``prediction.png`` (part 2),
 ``response_<input>.png`` (part 3), ``modes.png`` (part 4), ``simplifications.png``
@@ -10,13 +10,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from autopilot.apps.compare.names import (  # noqa: E402
+from autopilot.apps.compare.names import (
     ACCEL_KEYS,
     MEDIAN_LIMIT,
     NAMED_MODES,
@@ -25,7 +21,8 @@ from autopilot.apps.compare.names import (  # noqa: E402
     RESPONSE_STATES,
     STATE_KEYS,
 )
-from autopilot.mission import STATE_KEY_OF  # noqa: E402
+from autopilot.mission import STATE_KEY_OF
+from autopilot.plots.canvas import subplots
 
 #: fixed margins (figure fractions) of each kind of plot: tight_layout measured every
 #: text of a figure by drawing it once more, a third of the plots' time
@@ -39,13 +36,12 @@ _MARGINS = {"wide": dict(left=0.07, right=0.98, bottom=0.11, top=0.88, wspace=0.
 def _save(fig, path: Path, written: list, margins: str = "wide") -> None:
     fig.subplots_adjust(**_MARGINS[margins])
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     written.append(path)
 
 
 def plot_derivatives(summary: dict, path: Path, written: list) -> None:
     """Median and p95 of the acceleration errors, envelope and log, against the guards."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    fig, axes = subplots(1, 2, figsize=(11, 4))
     groups = (("linear", ACCEL_KEYS[:3], "m/s^2"), ("angular", ACCEL_KEYS[3:], "rad/s^2"))
     for ax, (title, keys, unit) in zip(axes, groups, strict=True):
         x = np.arange(len(keys))
@@ -70,7 +66,7 @@ def plot_prediction(summary: dict, path: Path, written: list) -> None:
     """RMS and max error against look-ahead time for every state."""
     pred = summary["prediction"]
     t = pred["lookahead_s"]
-    fig, axes = plt.subplots(3, 4, figsize=(14, 9), sharex=True)
+    fig, axes = subplots(3, 4, figsize=(14, 9), sharex=True)
     for ax, k in zip(axes.flat, STATE_KEYS, strict=True):
         ax.plot(t, pred["rms"][k], color="tab:blue", label="RMS model - JSBSim")
         ax.plot(t, pred["max"][k], color="tab:blue", linestyle="--", label="max")
@@ -89,7 +85,7 @@ def plot_prediction(summary: dict, path: Path, written: list) -> None:
 def plot_response(summary: dict, name: str, states, path: Path, written: list) -> None:
     """Step and doublet of one input: model and plant side by side."""
     r = summary["responses"][name]
-    fig, axes = plt.subplots(len(states), 2, figsize=(11, 2.2 * len(states)), sharex=True)
+    fig, axes = subplots(len(states), 2, figsize=(11, 2.2 * len(states)), sharex=True)
     for col, kind in enumerate(("step", "doublet")):
         d = r[kind]
         for row, s in enumerate(states):
@@ -109,7 +105,7 @@ def plot_response(summary: dict, name: str, states, path: Path, written: list) -
 
 def plot_modes(summary: dict, path: Path, written: list) -> None:
     """Named eigenvalues in the complex plane, model vs JSBSim, at each trim."""
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    fig, axes = subplots(1, 2, figsize=(12, 5))
     markers = ("o", "s", "^", "v", "D")
     for i, m in enumerate(summary["modes"]):
         mk = markers[i % len(markers)]
@@ -140,7 +136,7 @@ def plot_simplifications(summary: dict, path: Path, written: list) -> None:
     simp = summary["simplifications"]
     names = list(simp["options"])
     parts = list(simp["base_score"])
-    fig, ax = plt.subplots(figsize=(11, 4.5))
+    fig, ax = subplots(figsize=(11, 4.5))
     x = np.arange(len(names))
     w = 0.8 / len(parts)
     for j, p in enumerate(parts):
