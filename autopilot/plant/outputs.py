@@ -1,6 +1,7 @@
 """JSBSim's own outputs of a flight: its CSV log and FlightGear's native UDP packets.
 
-The directives are filled in from the project's templates in ``jsbsim_data/``.  JSBSim
+The directives are filled in from the project's templates in ``jsbsim_data/`` (the
+checkout's, or the copy installed with the package: :mod:`autopilot.core.datafiles`).  JSBSim
 opens its outputs in ``run_ic``, so an output enabled before ``reset`` starts with the
 flight (one enabled after it, at the next ``reset``).
 """
@@ -9,10 +10,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from autopilot.core.datafiles import data_dir
 from autopilot.plant.session import Session, fill_template
 
-#: the project's own JSBSim XML (output-directive templates); next to the package
-JSBSIM_DATA_DIR = Path(__file__).resolve().parent.parent.parent / "jsbsim_data"
+#: the project's own JSBSim XML (output-directive templates)
+JSBSIM_DATA_DIR = data_dir("jsbsim_data")
 CSV_TEMPLATE = JSBSIM_DATA_DIR / "csv_output.xml.template"
 FLIGHTGEAR_TEMPLATE = JSBSIM_DATA_DIR / "flightgear_output.xml.template"
 

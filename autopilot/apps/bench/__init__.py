@@ -38,7 +38,6 @@ from autopilot.apps.bench.measure import (
     FORMS,
     MISSIONS_DIR,
     PAPER_SETTINGS,
-    REPO_ROOT,
     StepRecorder,
     fit_exponent,
     fly_in_process,
@@ -53,7 +52,7 @@ from autopilot.apps.bench.measure import (
 from autopilot.apps.bench.report import configure_cli, format_table, run_bench, run_cli
 
 __all__ = ["DEFAULT_HORIZONS", "DEFAULT_MISSIONS", "FORMS", "MISSIONS_DIR", "PAPER_SETTINGS",
-           "REPO_ROOT", "StepRecorder", "configure_cli", "fit_exponent", "fly_in_process",
+           "StepRecorder", "configure_cli", "fit_exponent", "fly_in_process",
            "fly_subprocess", "format_table", "machine_info", "parse_horizons",
            "parse_missions", "resolve_mission", "run_bench", "run_cli", "stats",
            "step_figures"]

@@ -14,10 +14,11 @@ import sys
 import time
 from pathlib import Path
 
+from autopilot.core.datafiles import checkout_root, data_dir
 from autopilot.core.errors import AutopilotError
 
-REPO_ROOT = Path(__file__).resolve().parents[3]
-MISSIONS_DIR = REPO_ROOT / "missions"
+#: the shipped missions (the checkout's missions/, or the copy installed with the package)
+MISSIONS_DIR = data_dir("missions")
 PAPER_SETTINGS = {"dt_s": 0.5, "hp": 20, "hc": 17, "max_iter": 3}
 DEFAULT_MISSIONS = ("climb", "heading", "turn")
 DEFAULT_HORIZONS = (10, 20, 40, 80)
@@ -119,10 +120,17 @@ def loadavg() -> list[float]:
 
 
 def code_version() -> dict:
-    """The commit the bench ran on and the files of the package changed since it."""
+    """The commit the bench ran on and the files of the package changed since it
+    (for a package installed from a wheel: "installed", its version, no files)."""
+    root = checkout_root()
+    if root is None:
+        from autopilot import __version__
+
+        return {"commit": "installed", "version": __version__, "changed_files": []}
+
     def git(*args):
         try:
-            return subprocess.run(["git", *args], cwd=REPO_ROOT, capture_output=True,
+            return subprocess.run(["git", *args], cwd=root, capture_output=True,
                                   text=True, timeout=10).stdout.strip()
         except (OSError, subprocess.SubprocessError):
             return ""
