@@ -169,6 +169,15 @@ def test_plant_log_writes_jsbsim_csv_at_full_rate(tiny, tmp_path):
     assert 340 <= len(lines) - 1 <= 370, len(lines)
 
 
+def test_plant_log_into_a_run_dir_named_relative_to_the_working_dir(tiny, tmp_path,
+                                                                    monkeypatch):
+    # JSBSim reads a relative directive path from its own root, not the working dir
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["fly", "tiny.yaml", "--out", "run", "--quiet", "--no-plots",
+                     "--plant-log"]) == 0
+    assert 340 <= len((tmp_path / "run" / "plant.csv").read_text().splitlines()) - 1 <= 370
+
+
 def test_flightgear_stream_reaches_loopback(tiny, tmp_path):
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sock.bind(("127.0.0.1", 0))

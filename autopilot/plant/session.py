@@ -132,8 +132,12 @@ class Session:
         self._evaluated = True
 
     def load_output(self, directive: Path) -> None:
-        """Load an output directive file (JSBSim opens its outputs at ``run_ic``)."""
-        if not self.fdm.set_output_directive(str(directive)):
+        """Load an output directive file (JSBSim opens its outputs at ``run_ic``).
+
+        A relative ``directive`` is relative to the working directory (JSBSim alone
+        would read it relative to its root, the aircraft data folder).
+        """
+        if not self.fdm.set_output_directive(str(Path(directive).resolve())):
             raise AutopilotError(f"JSBSim rejected the output directive {directive}")
         self.fdm.enable_output()
 
