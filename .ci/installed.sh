@@ -2,7 +2,8 @@
 # CI, second part: the package as a user installs it.  `pip install .` (not editable)
 # into a fresh virtual environment, then, from a folder outside the checkout: a copied
 # mission flown, the quick bench, and a paced flight with JSBSim's outputs set up
-# (FlightGear's UDP packets and JSBSim's own CSV log).  docs/development.md, "Installing".
+# (FlightGear's UDP packets and JSBSim's own CSV log): docs/development.md, "Installing,
+# and the entry points".
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 work="$(mktemp -d "${TMPDIR:-/tmp}/autopilot-installed-XXXXXX")"
@@ -17,7 +18,8 @@ python3 -m venv "$work/venv"
 "$work/venv/bin/pip" install --quiet "$work/src"
 export PATH="$work/venv/bin:$PATH"
 cd "$work"
-step() { echo "installed: $*"; }
+checks=0
+step() { echo "installed: $*"; checks=$((checks + 1)); }
 
 step "the package imported is the installed one, with its data"
 python - <<'PY'
@@ -57,4 +59,4 @@ assert summary["realtime"], summary.get("realtime")
 rows = open("paced/plant.csv").read().splitlines()
 assert len(rows) > 1000, len(rows)   # 10 s at JSBSim's 120 Hz
 PY
-step "all passed"
+echo "installed: $checks passed, 0 failed"   # set -e: a failed check stops before this
