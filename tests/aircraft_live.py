@@ -146,7 +146,7 @@ def close(value, ref, rel=1e-9, abs_floor=1e-12) -> bool:
 @pytest.fixture(scope="session")
 def aero_cache(tmp_path_factory):
     """The generated aero modules of this test session go to a temporary folder."""
-    from autopilot.aircraft.codegen.cache import CACHE_ENV
+    from autopilot.core.cache import ENV as CACHE_ENV
 
     old = os.environ.get(CACHE_ENV)
     path = tmp_path_factory.mktemp("aero-cache")

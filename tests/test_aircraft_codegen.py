@@ -1,6 +1,8 @@
 """The generated, compiled aero function: its values, its layout and its cache."""
 
 import os
+import shutil
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -21,6 +23,7 @@ from autopilot.aircraft.aero.evaluate import definitions, forces_moments, state_
 from autopilot.aircraft.codegen import cache
 from autopilot.aircraft.codegen.source import generate
 from autopilot.aircraft.locate import wheel_root
+from autopilot.core import cache as core_cache
 from autopilot.core.props import (
     FCS_AILERON_CMD_NORM,
     FCS_ELEVATOR_CMD_NORM,
@@ -137,7 +140,7 @@ def test_the_source_is_deterministic_and_cached_by_key(aero_cache):  # noqa: F81
     assert s1 == s2 and np.array_equal(k1, k2)
     c = ac.compile()
     assert c.path.parent == aero_cache / "aircraft"
-    assert c.path.name == f"c172p_{cache.cache_key(ac)}.py"
+    assert c.path.name == f"c172p_aero_{cache.cache_key(ac)}.py"
     mtime = os.stat(c.path).st_mtime_ns
     again = load("c172p").compile()
     assert again.path == c.path and os.stat(c.path).st_mtime_ns == mtime
@@ -159,21 +162,21 @@ def test_the_key_changes_with_definition_configuration_translator_and_numba(
     monkeypatch.setattr(numba, "__version__", "0.0.0")
     assert cache.cache_key(base) != key
     monkeypatch.undo()
-    extra = tmp_path / "kernels_changed.py"
-    extra.write_text("# a changed helper\n")
-    sources = cache.translator_sources()
-    monkeypatch.setattr(cache, "translator_sources", lambda: [*sources, extra])
-    assert cache.cache_key(base) != key
-    assert any(p.name == "kernels.py" for p in sources)
-    assert any(p.name == "jit.py" for p in sources)
+    copy = tmp_path / "autopilot"
+    shutil.copytree(Path(cache.__file__).parents[2], copy,
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    assert cache.cache_key(base, copy) == key                # the same sources
+    kernels = copy / "aircraft" / "codegen" / "kernels.py"   # what the module calls
+    kernels.write_text(kernels.read_text() + "#\n")
+    assert cache.cache_key(base, copy) != key
 
 
 def test_the_cache_folder_follows_the_environment(tmp_path, monkeypatch):
-    monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "elsewhere"))
-    assert cache.cache_dir() == tmp_path / "elsewhere" / "aircraft"
-    monkeypatch.delenv(cache.CACHE_ENV)
+    monkeypatch.setenv(core_cache.ENV, str(tmp_path / "elsewhere"))
+    assert core_cache.folder("aircraft") == tmp_path / "elsewhere" / "aircraft"
+    monkeypatch.delenv(core_cache.ENV)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
-    assert cache.cache_dir() == tmp_path / "xdg" / "autopilot" / "aircraft"
+    assert core_cache.folder("aircraft") == tmp_path / "xdg" / "autopilot" / "aircraft"
 
 
 def test_an_aircraft_without_its_fcs_is_not_compiled():

@@ -102,10 +102,10 @@ def _fgpropeller(engine, cg_m, x, thtl):
     n, d = rpm / 60.0, pr.diameter_m
     J = lu / (n * d)
     tip_mach = math.hypot(math.pi * n * d, lu) / a
-    ct = (np.interp(J, pr.c_thrust.rows, pr.c_thrust.data) * pr.ct_factor
-          * np.interp(tip_mach, pr.ct_mach.rows, pr.ct_mach.data))
-    cp = (np.interp(J, pr.c_power.rows, pr.c_power.data) * pr.cp_factor
-          * np.interp(tip_mach, pr.cp_mach.rows, pr.cp_mach.data))
+    ct = (np.interp(J, pr.c_thrust.x, pr.c_thrust.y) * pr.ct_factor
+          * np.interp(tip_mach, pr.ct_mach.x, pr.ct_mach.y))
+    cp = (np.interp(J, pr.c_power.x, pr.c_power.y) * pr.cp_factor
+          * np.interp(tip_mach, pr.cp_mach.x, pr.cp_mach.y))
     thrust = ct * rho * n ** 2 * d ** 4
     power = cp * rho * n ** 3 * d ** 5
     # momentum theory: T = 2 rho A v_i (u + v_i)
@@ -219,9 +219,9 @@ def test_batch_equals_points():
 def test_tables_follow_fgtable():
     prop = _spec("c182").engines[0].thruster.propeller
     ct = prop.c_thrust
-    K = np.concatenate([ct.rows, ct.cols, ct.data.ravel()])
+    K = np.concatenate([ct.rows, ct.cols, ct.v.ravel()])
     nr, nc = len(ct.rows), len(ct.cols)
-    ref = RegularGridInterpolator((ct.rows, ct.cols), ct.data)
+    ref = RegularGridInterpolator((ct.rows, ct.cols), ct.v)
     rng = np.random.default_rng(7)
     for J, pitch in zip(rng.uniform(-0.5, 3.5, 200), rng.uniform(10, 40, 200), strict=True):
         clamped = (min(max(J, ct.rows[0]), ct.rows[-1]), min(max(pitch, ct.cols[0]),
@@ -229,11 +229,11 @@ def test_tables_follow_fgtable():
         got = table2(K, 0, nr, nc, J, pitch)
         assert got == pytest.approx(float(ref(clamped)), rel=1e-12, abs=1e-15)
     one = C172.engines[0].thruster.propeller.c_thrust
-    n = len(one.rows)
-    slopes = np.diff(one.data) / np.diff(one.rows)
-    K1 = np.concatenate([one.rows, one.data, slopes])   # the packed 1-D layout
-    assert table1s(K1, 0, n, -1.0) == one.data[0]        # clamped, no extrapolation
-    assert table1s(K1, 0, n, 99.0) == one.data[-1]
+    n = len(one.x)
+    slopes = np.diff(one.y) / np.diff(one.x)
+    K1 = np.concatenate([one.x, one.y, slopes])         # the packed 1-D layout
+    assert table1s(K1, 0, n, -1.0) == one.y[0]           # clamped, no extrapolation
+    assert table1s(K1, 0, n, 99.0) == one.y[-1]
     assert table1s(K1, 0, n, 0.05) == pytest.approx(0.073)
     assert table1s(K1, 0, n, 1.15) == pytest.approx(0.5 * (0.013 - 0.006))
     for x in np.linspace(-0.5, 5.5, 301):                 # slopes = FGTable's division

@@ -19,6 +19,7 @@ from autopilot.aircraft.propulsion.stand import (
     mixture,
 )
 from autopilot.aircraft.propulsion.xml import read_propulsion
+from autopilot.core import cache as core_cache
 from autopilot.core import props as jp
 from autopilot.core.errors import AutopilotError
 
@@ -160,7 +161,7 @@ def test_cache_is_used_and_measuring_again_replaces_it(tmp_path):
     first = load_propulsion("t6texan2", cache_root=root)
     again = load_propulsion("t6texan2", cache_root=root)
     assert again.tables.meta == first.tables.meta            # read back, not measured
-    files = list(cache.cache_dir(root).glob("t6texan2-*.npz"))
+    files = list(core_cache.folder("propulsion", root).glob("t6texan2_tables_*.npz"))
     assert len(files) == 1
     fresh = load_propulsion("t6texan2", use_cache=False, cache_root=root)
     assert fresh.tables.meta["seconds"] != first.tables.meta["seconds"]
@@ -184,11 +185,12 @@ def test_cache_key_follows_the_files_the_recipe_and_the_environment(tmp_path, mo
     assert cache.cache_key(cache_files(spec2), rec, "1.3.3") != key
     assert cache.cache_key(cache_files(spec), dict(rec, tol_rpm=1.0), "1.3.3") != key
     assert cache.cache_key(cache_files(spec), rec, "1.3.4") != key
-    monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "mine"))
-    assert cache.cache_dir() == tmp_path / "mine" / "propulsion"
-    monkeypatch.delenv(cache.CACHE_ENV)
+    monkeypatch.setenv(core_cache.ENV, str(tmp_path / "mine"))
+    assert cache.cache_path("c172p", key).parent == tmp_path / "mine" / "propulsion"
+    monkeypatch.delenv(core_cache.ENV)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
-    assert cache.cache_dir() == tmp_path / "xdg" / "autopilot" / "propulsion"
+    assert cache.cache_path("c172p", key) == (tmp_path / "xdg" / "autopilot" / "propulsion"
+                                              / f"c172p_tables_{key}.npz")
 
 
 def test_an_unknown_aircraft_names_the_closest():

@@ -13,14 +13,11 @@ import numpy as np
 import pytest
 
 from autopilot.aircraft.propulsion.entry import locate
-from autopilot.aircraft.propulsion.xml import (
-    SLUGFT2_KGM2,
-    read_propulsion,
-    read_table,
-    read_xml,
-    resolve_engine_file,
-)
+from autopilot.aircraft.propulsion.xml import read_propulsion, resolve_engine_file
+from autopilot.aircraft.xml.tables import read_table_data
+from autopilot.aircraft.xml.tree import read as read_xml
 from autopilot.core.errors import AutopilotError
+from autopilot.core.units import KGM2_PER_SLUGFT2_PROPELLER
 
 ROOT = Path(jsbsim.get_default_root_dir())
 ENGINE_DIR = ROOT / "engine"
@@ -40,11 +37,11 @@ def test_c172p_piston_and_fixed_pitch_propeller():
     assert thr.transform == (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -0.0, 0.0, 1.0)
     prop = thr.propeller
     assert prop.diameter_m == pytest.approx(1.905, rel=1e-12)           # 75 in
-    assert prop.ixx_kgm2 == pytest.approx(1.67 * SLUGFT2_KGM2, rel=1e-12)
+    assert prop.ixx_kgm2 == pytest.approx(1.67 * KGM2_PER_SLUGFT2_PROPELLER, rel=1e-12)
     assert (prop.sense, prop.sense_multiplier, prop.p_factor_in) == (1.0, 1.0, 5.0)
     assert not prop.variable_pitch and prop.min_pitch_deg == 22.0
-    assert prop.c_thrust.ndim == 1 and prop.c_thrust.data[0] == 0.073     # CT(J = 0)
-    assert prop.c_thrust.data[list(prop.c_thrust.rows).index(1.2)] == -0.006
+    assert prop.c_thrust.ndim == 1 and prop.c_thrust.y[0] == 0.073        # CT(J = 0)
+    assert prop.c_thrust.y[list(prop.c_thrust.x).index(1.2)] == -0.006
     assert prop.ct_mach is not None and prop.cp_mach is not None
 
 
@@ -55,7 +52,7 @@ def test_constant_speed_propellers_of_c182_and_pa28_have_2d_tables():
         assert (prop.min_pitch_deg, prop.max_pitch_deg) == pitch
         assert (prop.min_rpm, prop.max_rpm) == rpm and prop.constant_speed
         assert prop.variable_pitch and prop.c_thrust.ndim == 2 and prop.c_power.ndim == 2
-        assert prop.c_thrust.data.shape == (len(prop.c_thrust.rows), len(prop.c_thrust.cols))
+        assert prop.c_thrust.v.shape == (len(prop.c_thrust.rows), len(prop.c_thrust.cols))
 
 
 def test_j3cub_engine_from_its_own_folder_and_version_flips_the_angular_momentum():
@@ -190,11 +187,11 @@ def test_a_2d_thrust_table_on_a_fixed_pitch_propeller(tmp_path):
 
 def test_a_ragged_row_and_keys_not_increasing(tmp_path):
     ragged = _prop_file(tmp_path, lambda t: t.replace("0.2   0.072", "0.2   0.072  9"))
-    assert ('<table name="C_THRUST">: line 44 has 3 numbers; a 1-D table needs 2 per row'
+    assert ("myprop.xml:41: <tableData>: line 44: 3 numbers, neither a 1-D table row (2)"
             in _one_line_error(ragged))
     shutil.rmtree(tmp_path / "testac")
     backwards = _prop_file(tmp_path, lambda t: t.replace("0.1   0.073", "-1   0.073"))
-    assert "row keys are not increasing" in _one_line_error(backwards)
+    assert "row breakpoints do not increase: 0 then -1" in _one_line_error(backwards)
 
 
 def test_a_missing_power_table_a_word_in_a_table_and_a_bad_unit(tmp_path):
@@ -205,11 +202,13 @@ def test_a_missing_power_table_a_word_in_a_table_and_a_bad_unit(tmp_path):
     shutil.rmtree(tmp_path / "testac")
     word = _prop_file(tmp_path, lambda t: t.replace("0.1   0.073", "0.1   abc"))
     msg = _one_line_error(word)
-    assert "myprop.xml:" in msg and "<tableData>: '0.1   abc' is not a row of numbers" in msg
+    assert ("myprop.xml:41: <tableData>: illegal character in table data line 43: "
+            "'0.1   abc'; allowed: numbers separated by blanks") in msg
     shutil.rmtree(tmp_path / "testac")
     unit = _prop_file(tmp_path, lambda t: t.replace('<diameter unit="IN">',
                                                     '<diameter unit="PARSEC">'))
-    assert '<diameter>: unit="PARSEC"; allowed: FT, IN, M, CM, KM' in _one_line_error(unit)
+    assert ("<diameter>: unit 'PARSEC' cannot be converted to FT; allowed: CM, FT, IN, KM, M"
+            in _one_line_error(unit))
 
 
 def test_missing_engine_file_broken_xml_and_negative_p_factor(tmp_path):
@@ -219,16 +218,17 @@ def test_missing_engine_file_broken_xml_and_negative_p_factor(tmp_path):
     assert "<p_factor>: -5; allowed: >= 0" in _one_line_error(bad)
     broken = tmp_path / "testac" / "testac.xml"
     broken.write_text("<fdm_config>\n <propulsion>\n <engine>\n</fdm_config>\n")
-    assert "testac.xml:4: not well-formed XML (mismatched tag)" in _one_line_error(broken)
+    assert ("testac.xml:4: XML: mismatched tag (column 3); allowed: well-formed XML"
+            in _one_line_error(broken))
 
 
 def test_read_table_matches_fgtable_dimension_rules(tmp_path):
     path = tmp_path / "t.xml"
     path.write_text("<table name='T'><tableData>\n  1 2 3\n 0 10 20 30\n 1 11 21 31\n"
                     "</tableData></table>")
-    tab = read_table(read_xml(path))
+    tab = read_table_data(read_xml(path))
     assert tab.ndim == 2 and list(tab.cols) == [1, 2, 3] and list(tab.rows) == [0, 1]
-    assert tab.data[1, 2] == 31.0
+    assert tab.v[1, 2] == 31.0
     path.write_text("<table name='T'><tableData>\n 0 1\n 1 3\n</tableData></table>")
-    tab = read_table(read_xml(path))
-    assert tab.ndim == 1 and list(tab.data) == [1.0, 3.0]
+    tab = read_table_data(read_xml(path))
+    assert tab.ndim == 1 and list(tab.y) == [1.0, 3.0]

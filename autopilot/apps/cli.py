@@ -31,6 +31,7 @@ from dataclasses import dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 from autopilot.apps import bench as _bench
+from autopilot.apps import cachecmd as _cache
 from autopilot.apps import compare as _compare
 from autopilot.apps import duel as _duel
 from autopilot.apps.campaign import command as _campaign
@@ -554,6 +555,7 @@ register("bench", "time the controller: step time, real-time factor, growth with
 register("duel", _duel.HELP, _duel.configure, _duel.run)
 register("campaign", _campaign.HELP, _campaign.configure_cli, _campaign.run_cli)
 register("explore", _explore.HELP, _explore.configure_cli, _explore.run_cli)
+register("cache", _cache.HELP, _cache.configure, _cache.run)
 
 
 if __name__ == "__main__":

@@ -39,11 +39,11 @@ _SHOWN: set = set()   # the notices printed in this process
 
 
 def _flight_marker(aircraft, configuration):
-    from autopilot.aircraft.codegen.cache import cache_dir
+    from autopilot.core import cache
     from autopilot.model.envelope import cache_key_of
 
     name, key = cache_key_of(aircraft, configuration)
-    return name, cache_dir() / f"{name}_flown_{key}"
+    return name, cache.folder("aircraft") / f"{cache.safe_name(name)}_flown_{key}"
 
 
 def compile_notice(quiet: bool = False, aircraft=None, configuration=None) -> bool:
@@ -71,6 +71,10 @@ def compile_notice(quiet: bool = False, aircraft=None, configuration=None) -> bo
     first_flight = marker is not None and not marker.exists()
     if first_flight:
         _PENDING.append(marker)
+    elif marker is not None:
+        from autopilot.core.cache import mark_used
+
+        mark_used(marker)
     if quiet or not (kernels_cold or first_flight):
         return kernels_cold or first_flight
     if kernels_cold:

@@ -18,6 +18,18 @@ compiled sources (:data:`COMPILED_SOURCES`): any edit to any of them is a cache 
 and a fresh compile.  An aircraft's model module, written outside the package, has
 that digest in its file name (``autopilot.model.generated``).
 
+Why numba's locator list is extended: numba offers no public way to stamp a cached
+function with anything but its own file (its documentation says a change to another
+file is not seen, and to delete the cache).  Its cache locators are classes of
+``numba.core.caching`` picked from ``CacheImpl._locator_classes`` (``_CacheImpl`` and
+``_...CacheLocator`` in older numba; the package supports numba >= 0.59).  The
+setting ``NUMBA_CACHE_LOCATOR_CLASSES`` of recent numba only chooses among such
+classes, holds for the whole process and would replace a user's own, and
+``NUMBA_CACHE_DIR`` moves every library's cache without keying it.  So
+three subclasses of numba's own locators, which claim only this package's files and
+add the digest to numba's stamp, are put first in that list at import; every other
+function is cached by numba as before (docs/development.md, "The cache").
+
 Start-up: the first compiled call makes numba load its typing registries, and one of
 them (numba.np.arraymath) probes for a BLAS by importing scipy.linalg, 60-150 ms of
 a 1 s flight (measured on this project's 2-core machine).  The kernels use no BLAS
@@ -141,6 +153,9 @@ def mark_cache_warm() -> None:
         marker = _marker()
         marker.parent.mkdir(parents=True, exist_ok=True)
         marker.touch()
+        for old in marker.parent.glob("compiled-*"):
+            if old != marker:
+                old.unlink()    # the marker of older sources
     except OSError:
         pass   # no cache to speak of: the message comes again next time
 

@@ -38,6 +38,17 @@ NM_PER_LBFFT = N_PER_LBF * M_PER_FT
 KG_PER_SLUG = N_PER_LBF / M_PER_FT
 #: kg m^2 per slug ft^2
 KGM2_PER_SLUGFT2 = KG_PER_SLUG * M_PER_FT * M_PER_FT
+#: m per inch (exact)
+M_PER_IN = 0.0254
+#: ft per m, lbm per kg: the plant's conversions of JSBSim's properties
+FT_PER_M = 1.0 / M_PER_FT
+LB_PER_KG = 1.0 / KG_PER_LB
+#: kg per slug rounded to 9 decimals, 1.4e-11 below :data:`KG_PER_SLUG`: the factor the
+#: propeller reader has always converted a propeller's inertia with (its identified
+#: engine tables and every flight were made with it, so it stays, bit for bit)
+KG_PER_SLUG_ROUNDED = 14.593902937
+#: kg m^2 per slug ft^2 of a propeller's inertia (from :data:`KG_PER_SLUG_ROUNDED`)
+KGM2_PER_SLUGFT2_PROPELLER = KG_PER_SLUG_ROUNDED * M_PER_FT * M_PER_FT
 #: slug/ft^3 per kg/m^3
 SLUGFT3_PER_KGM3 = M_PER_FT ** 3 / KG_PER_SLUG
 #: psf (lbf/ft^2) per Pa

@@ -21,8 +21,9 @@
   :mod:`autopilot.model.speedlimits`), which caps the envelope's top airspeed.
 
 The derivation trims the model a few dozen times (seconds); the result is cached as
-JSON next to the aircraft's generated modules, keyed by the model's constants and
-this package's compiled sources, so a mission check after the first is instant.
+JSON next to the aircraft's generated modules (:mod:`autopilot.core.cache`), keyed by
+the aircraft's and engines' files, its configuration and the source of this module and
+of every module it imports, so a mission check after the first is instant.
 docs/aircraft.md lists what was derived for each shipped aircraft; ``autopilot check``
 prints it.
 """
@@ -30,7 +31,6 @@ prints it.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 from dataclasses import asdict
@@ -38,12 +38,11 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.aircraft.codegen.cache import cache_dir, cache_key, write_atomic
 from autopilot.aircraft.propulsion.stand import default_recipe
 from autopilot.aircraft.propulsion.xml import read_propulsion
 from autopilot.core import bounds as lim
+from autopilot.core import cache
 from autopilot.core.errors import AutopilotError
-from autopilot.core.jit import sources_digest
 from autopilot.model.atmosphere import atmosphere
 from autopilot.model.speedlimits import speed_limit_for, with_speed_limit
 
@@ -68,8 +67,6 @@ VT_BOUND_LEVEL = 1.2
 CEILING_MARGIN_M = 500.0
 #: the lowest set point, m (10 m is the plant's ground contact; 100 m above the ground)
 H_MIN_M = 100.0
-#: the version of the derivation (a change re-derives every cached aircraft)
-VERSION = 7
 #: RK4's stability limit the rollout's steps are held within: |lambda h| for the
 #: model's fastest mode (the region reaches 2.785 on the real axis and 2.83 on the
 #: imaginary one; Hairer & Wanner, Solving ODEs II, sec. IV.2), with a margin
@@ -309,14 +306,14 @@ def assemble(*, aircraft, physical_u, fcs_rates, alpha_stall_rad, cl_max, vs_mps
 
 
 def _key(definition) -> str:
-    """The definition's files and configuration, this package's compiled sources, the
-    derivation's version: what the limits depend on (the engines' files included)."""
-    h = hashlib.sha256(cache_key(definition).encode())
+    """The definition's and engines' files, its configuration and mixture law, the
+    source of this module and of what it imports: what the limits depend on."""
     spec = read_propulsion(definition.files.main, definition.files.engine_dir)
-    for path in spec.files:
-        h.update(Path(path).read_bytes())
-    h.update(f"{VERSION} {sources_digest()} mixture {definition.mixture_gain!r}".encode())
-    return h.hexdigest()[:24]
+    return cache.key(parts=(json.dumps(sorted(definition.configuration.items())),
+                            f"mixture {definition.mixture_gain!r}",
+                            cache.versions("numba", "numpy", "scipy", "jsbsim")),
+                     files=(*definition.definition.read_files, *spec.files),
+                     code=("autopilot.model.envelope",))
 
 
 def limits_for(aircraft="c172p", configuration: dict | None = None) -> lim.AircraftLimits:
@@ -417,16 +414,19 @@ def _limits_for(aircraft, configuration):
 
 
 def _path(definition) -> Path:
-    return cache_dir() / f"{definition.name}_limits_{_key(definition)}.json"
+    key = _key(definition)
+    return cache.folder("aircraft") / f"{cache.safe_name(definition.name)}_limits_{key}.json"
 
 
 def _read(definition):
     path = _path(definition)
     if path.is_file():
         try:
-            return lim.AircraftLimits.from_dict(json.loads(path.read_text()))
+            limits = lim.AircraftLimits.from_dict(json.loads(path.read_text()))
         except (ValueError, KeyError, TypeError):
-            return None   # a stale or broken file: derive again
+            return None   # a broken file: derive again
+        cache.mark_used(path)
+        return limits
     return None
 
 
@@ -465,5 +465,5 @@ def _derived(model, cruise_h_m=None):
             why = exc
     if out is None:
         raise why
-    write_atomic(_path(model.definition), json.dumps(asdict(out), indent=1))
+    cache.write_atomic(_path(model.definition), json.dumps(asdict(out), indent=1))
     return out

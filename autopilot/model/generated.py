@@ -4,22 +4,21 @@
 holds the compiled entry points (``f_point``, ``f_batch``, ``rollout``,
 ``jacobians``, ...) for one aircraft: the text of :mod:`autopilot.model.drivers`,
 then the aircraft's generated aero function (:mod:`autopilot.aircraft.codegen.source`),
-then its ``aero_inputs`` and its constants.  The file goes to the aircraft cache
-(``autopilot.aircraft.codegen.cache.cache_dir``), named by a hash of its whole text and of
-every compiled source of this package (:func:`autopilot.core.jit.sources_digest`), so
-numba's cache, keyed on the file, never runs machine code of an older definition,
-translator or driver: a change anywhere is another file, compiled afresh.
+then its ``aero_inputs`` and its constants.  The file goes to the cache's
+``aircraft/`` folder (:mod:`autopilot.core.cache`), named by a key of its whole text
+and of the source of this module and of every module the text imports (with theirs),
+so numba's cache, keyed on the file, never runs machine code of an older definition,
+translator, driver or callee: a change to any is another file, compiled afresh.
 """
 
 from __future__ import annotations
 
-import hashlib
 import re
 from pathlib import Path
 
-from autopilot.aircraft.codegen.cache import cache_dir, import_generated, safe_name
+from autopilot.aircraft.codegen.cache import import_generated
+from autopilot.core import cache
 from autopilot.core.errors import AutopilotError
-from autopilot.core.jit import sources_digest
 from autopilot.model import drivers
 
 #: propulsion outputs an aerodynamics may read: JSBSim's property (per engine) -> the
@@ -98,6 +97,8 @@ def model_module(name: str, text: str):
     -------
     module
     """
-    key = hashlib.sha256((text + sources_digest()).encode()).hexdigest()[:24]
-    stem = f"{safe_name(name)}_model_{key}"
-    return import_generated(cache_dir() / f"{stem}.py", text, f"autopilot_model_{stem}")
+    key = cache.key(parts=(text, cache.versions("numba", "numpy")),
+                    code=("autopilot.model.generated", *cache.imports_of(text)))
+    stem = f"{cache.safe_name(name)}_model_{key}"
+    path = cache.folder("aircraft") / f"{stem}.py"
+    return import_generated(path, text, f"autopilot_model_{stem}")

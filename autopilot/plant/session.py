@@ -15,11 +15,10 @@ import jsbsim
 
 from autopilot.core import props as jp
 from autopilot.core.errors import AutopilotError
-
-FT_TO_M = 0.3048
-M_TO_FT = 1.0 / FT_TO_M
-IN_TO_M = 0.0254
-KG_TO_LB = 1.0 / 0.45359237
+from autopilot.core.units import FT_PER_M as M_TO_FT  # noqa: F401 - the plant's name
+from autopilot.core.units import LB_PER_KG as KG_TO_LB  # noqa: F401 - the plant's name
+from autopilot.core.units import M_PER_FT as FT_TO_M  # noqa: F401 - the plant's name
+from autopilot.core.units import M_PER_IN as IN_TO_M  # noqa: F401 - the plant's name
 
 #: fixed-point passes that make JSBSim's alpha-dot / beta-dot consistent with the
 #: accelerations it computes (JSBSim's FGAuxiliary takes alpha-dot from the previous

@@ -1,14 +1,14 @@
 """The generated aero source on disk, keyed so stale machine code never runs.
 
-The generated module goes to ``$AUTOPILOT_CACHE_DIR/aircraft/`` (default: the user
-cache, ``$XDG_CACHE_HOME/autopilot`` or ``~/.cache/autopilot``), named
-``<aircraft>_<key>.py``.  The key hashes everything the source and numba's machine
-code depend on: the bytes of every definition file read, the configuration, the
-translator's own sources (``autopilot/aircraft/*.py`` and the compiler setting
-``autopilot/core/jit.py``), and the numba, numpy and Python versions.  numba's own
-cache (``cache=True``) keys on the generated file alone and would not see a changed
-helper it calls, hence the key in the name: a different definition, configuration
-or translator gives a different file, compiled afresh.
+The generated module is an entry of the package's cache (:mod:`autopilot.core.cache`),
+in its ``aircraft/`` folder, named ``<aircraft>_aero_<key>.py``.  The key
+(:func:`cache_key`) hashes everything the source and numba's machine code depend on:
+the bytes of every definition file read, the configuration, the source of the code
+that reads the definition and writes the module and of what the module imports
+(:data:`PRODUCERS`, with every module they import), and the numba, numpy and Python
+versions.  numba's own cache (``cache=True``) keys on the generated file alone and
+would not see a changed helper it calls, hence the key in the name: a different
+definition, configuration or translator gives a different file, compiled afresh.
 
 The file is written atomically (a temporary file renamed), so processes that
 translate the same aircraft at once (a campaign's workers) do not see half a file.
@@ -16,56 +16,42 @@ translate the same aircraft at once (a campaign's workers) do not see half a fil
 
 from __future__ import annotations
 
-import hashlib
 import importlib.util
 import json
-import os
 import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-import numba
 import numpy as np
 
 from autopilot.aircraft.codegen.source import generate
+from autopilot.core import cache
 
-#: the environment variable that moves the cache (tests point it at a temp folder)
-CACHE_ENV = "AUTOPILOT_CACHE_DIR"
-_PACKAGE = Path(__file__).resolve().parents[2]   # autopilot/
-
-
-def cache_dir() -> Path:
-    """The folder for generated aero modules (created on demand)."""
-    base = os.environ.get(CACHE_ENV)
-    if base:
-        root = Path(base)
-    else:
-        xdg = os.environ.get("XDG_CACHE_HOME")
-        root = (Path(xdg) if xdg else Path.home() / ".cache") / "autopilot"
-    d = root / "aircraft"
-    d.mkdir(parents=True, exist_ok=True)
-    return d
+#: the modules that read a definition and write its aero module, and what the module
+#: imports (each with every module of the package it imports)
+PRODUCERS = ("autopilot.aircraft.aircraft", "autopilot.aircraft.codegen.source",
+             "autopilot.aircraft.codegen.kernels", "autopilot.core.jit")
 
 
-def translator_sources() -> list[Path]:
-    """The files whose change must regenerate the code."""
-    return sorted((_PACKAGE / "aircraft").rglob("*.py")) + [_PACKAGE / "core" / "jit.py"]
+def cache_key(aircraft, package_dir=cache.PACKAGE_DIR) -> str:
+    """The key of an aircraft's aero module.
 
+    Parameters
+    ----------
+    aircraft : Aircraft
+    package_dir : path
+        The package whose sources are hashed (a test passes a copy).
 
-def cache_key(aircraft) -> str:
-    """The hash of the definition, configuration, translator and compiler versions."""
-    h = hashlib.sha256()
-    for path in aircraft.definition.read_files:
-        h.update(str(Path(path).name).encode())
-        h.update(Path(path).read_bytes())
-    h.update(json.dumps(sorted(aircraft.configuration.items())).encode())
-    for path in translator_sources():
-        h.update(path.name.encode())
-        h.update(path.read_bytes())
-    h.update(f"numba {numba.__version__} numpy {np.__version__} "
-             f"python {sys.version}".encode())
-    return h.hexdigest()[:24]
+    Returns
+    -------
+    str
+        :func:`autopilot.core.cache.key` of the definition's files, the
+        configuration, :data:`PRODUCERS` and the numba and numpy versions.
+    """
+    return cache.key(parts=(json.dumps(sorted(aircraft.configuration.items())),
+                            cache.versions("numba", "numpy")),
+                     files=aircraft.definition.read_files, code=PRODUCERS,
+                     package_dir=package_dir)
 
 
 @dataclass(frozen=True)
@@ -93,19 +79,6 @@ class CompiledAero:
     n_prop: int
 
 
-def safe_name(name: str) -> str:
-    """``name`` with every character but letters and digits made ``_`` (file names)."""
-    return "".join(ch if ch.isalnum() else "_" for ch in name)
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
-
-
 def import_generated(path: Path, source: str, modname: str):
     """Write ``source`` to ``path`` (unless it holds it already) and import it once per
     process as module ``modname``: a generated module's numba cache is keyed on that
@@ -116,7 +89,9 @@ def import_generated(path: Path, source: str, modname: str):
     module
     """
     if not path.is_file() or path.read_text(encoding="utf-8") != source:
-        write_atomic(path, source)
+        cache.write_atomic(path, source)
+    else:
+        cache.mark_used(path)
     mod = sys.modules.get(modname)
     if mod is None:
         spec = importlib.util.spec_from_file_location(modname, path)
@@ -138,8 +113,8 @@ def compiled_aero(aircraft) -> CompiledAero:
     CompiledAero
     """
     key = cache_key(aircraft)
-    stem = f"{safe_name(aircraft.name)}_{key}"
-    path = cache_dir() / f"{stem}.py"
+    stem = f"{cache.safe_name(aircraft.name)}_aero_{key}"
+    path = cache.folder("aircraft") / f"{stem}.py"
     title = f"Aircraft {aircraft.name}; cache key {key}."
     source, K = generate(aircraft.aero, title)
     mod = import_generated(path, source, f"autopilot_aero_{stem}")

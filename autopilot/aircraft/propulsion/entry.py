@@ -12,7 +12,7 @@ compiled ``propulsion_kernel.propulsion`` reads::
     fx, fy, fz, l, m, n, hx, hy, hz = propulsion(P, 0, x, thtl, rho, a_mps, out)
 
 In flight nothing here touches JSBSim: the tables were measured offline, once per
-aircraft, engine files and stand version.
+aircraft, engine files and version of the stand's code (``tables.cache_key``).
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ def load_propulsion(aircraft="c172p", recipe=None, use_cache: bool = True,
     use_cache : bool
         False: measure again and overwrite the cached tables.
     cache_root : path, optional
-        The cache's root folder (default: ``propulsion_tables.cache_dir``'s).
+        The cache's root folder (default: :func:`autopilot.core.cache.root`).
     mixture_gain : float, optional
         The pistons' mixture law the tables are measured with (``Aircraft
         .mixture_gain``); default the recipe's.

@@ -35,6 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from autopilot.core.units import M_PER_IN
+
 #: bump when the meaning of any position changes, and ``propulsion_kernel.LAYOUT_READ``
 #: with it (numba's cache would otherwise keep code compiled with the old indices)
 LAYOUT_VERSION = 1
@@ -141,23 +143,24 @@ class _Packer:
 
 def _slopes(tab) -> np.ndarray:
     """Segment slopes of a 1-D table (the kernel's lookup multiplies instead of dividing)."""
-    return np.array([(tab.data[i + 1] - tab.data[i]) / (tab.rows[i + 1] - tab.rows[i])
-                     for i in range(len(tab.rows) - 1)])
+    return np.array([(tab.y[i + 1] - tab.y[i]) / (tab.x[i + 1] - tab.x[i])
+                     for i in range(len(tab.x) - 1)])
 
 
 def _put_table(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
-    """C_THRUST / C_POWER, contiguous: rows, then values and slopes (1-D) or cols and
-    row-major values (2-D)."""
+    """C_THRUST / C_POWER, contiguous: keys, then values and slopes (a 1-D ``Table1``)
+    or row keys, column keys and row-major values (a 2-D ``Table2``)."""
     r, nr, nc = (globals()[f"E_{prefix}_{k}"] for k in ("R", "NR", "NC"))
-    f[r], f[nr] = pk.put(tab.rows), len(tab.rows)
-    if tab.cols is None:
+    if tab.ndim == 1:
+        f[r], f[nr] = pk.put(tab.x), len(tab.x)
         f[nc] = 0.0
-        pk.put(tab.data)
+        pk.put(tab.y)
         pk.put(_slopes(tab))
     else:
+        f[r], f[nr] = pk.put(tab.rows), len(tab.rows)
         f[nc] = len(tab.cols)
         pk.put(tab.cols)
-        pk.put(tab.data)
+        pk.put(tab.v)
 
 
 def _put_mach(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
@@ -165,8 +168,8 @@ def _put_mach(pk: _Packer, f: np.ndarray, tab, prefix: str) -> None:
     if tab is None:
         f[r], f[n] = 0.0, 0.0
         return
-    f[r], f[n] = pk.put(tab.rows), len(tab.rows)
-    pk.put(tab.data)
+    f[r], f[n] = pk.put(tab.x), len(tab.x)
+    pk.put(tab.y)
     pk.put(_slopes(tab))
 
 
@@ -176,7 +179,7 @@ def _put_propeller(pk: _Packer, f: np.ndarray, prop, opts: PropulsionOptions) ->
     f[E_SENSE_H] = prop.sense * prop.sense_multiplier
     # FGPropeller shifts the acting point by sense * p_factor * angle inches (angle:
     # the inflow angle; the shift's direction that of the tangential velocity)
-    f[E_KPF] = prop.sense * prop.p_factor_in * 0.0254 if opts.p_factor else 0.0
+    f[E_KPF] = prop.sense * prop.p_factor_in * M_PER_IN if opts.p_factor else 0.0
     f[E_D], f[E_D4], f[E_D5] = d, d ** 4, d ** 5
     f[E_AREA] = 0.25 * math.pi * d * d
     f[E_IXX], f[E_GEAR] = prop.ixx_kgm2, prop.gear_ratio

@@ -64,9 +64,8 @@ from autopilot.aircraft.propulsion.props import (
 from autopilot.aircraft.propulsion.tables import EngineTable
 from autopilot.core import props as jp
 from autopilot.core.errors import AutopilotError
+from autopilot.core.units import M_PER_FT, N_PER_LBF
 
-FT_M = 0.3048
-LBF_N = 0.45359237 * 9.80665           # N per lbf (exact)
 #: atmosphere/P-psf at which c172x's automatic mixture control reaches 1
 MIXTURE_P_REF_PSF = 2117.0
 #: the pistons' best-power mixture law's gain: mixture = min(1, gain P/P_SL).  Measured
@@ -150,7 +149,7 @@ def default_recipe(spec) -> Recipe:
     if any(e.thruster.kind == "propeller" for e in spec.engines):
         return Recipe(h_m=tuple(float(h) for h in range(0, 6001, 1000)),
                       speed=tuple(float(v) for v in range(0, 101, 5)))
-    return Recipe(h_m=tuple(round(5000.0 * k * FT_M, 6) for k in range(10)),
+    return Recipe(h_m=tuple(round(5000.0 * k * M_PER_FT, 6) for k in range(10)),
                   speed=tuple(round(0.05 * k, 2) for k in range(21)), speed_kind="mach",
                   lag_h_m=3000.0, lag_speed_mps=130.0)
 
@@ -280,14 +279,14 @@ class EngineStand:
     def at(self, h_m: float, speed: float, kind: str = "mps") -> None:
         """Put the (frozen) airframe at altitude and airspeed (m/s or Mach), alpha = beta = 0."""
         fdm = self.fdm
-        fdm[jp.IC_H_SL_FT] = h_m / FT_M
+        fdm[jp.IC_H_SL_FT] = h_m / M_PER_FT
         fdm[jp.IC_V_FPS] = 0.0
         fdm[jp.IC_W_FPS] = 0.0
         if kind == "mach":
             fdm[jp.IC_U_FPS] = 1.0           # the direction; the Mach sets the speed
             fdm[IC_MACH] = speed
         else:
-            fdm[jp.IC_U_FPS] = speed / FT_M
+            fdm[jp.IC_U_FPS] = speed / M_PER_FT
         jp.run_ic(fdm)
 
     def controls(self, thtl: float) -> None:
@@ -335,7 +334,7 @@ class EngineStand:
         for i in self._props:
             rpm[i] = self._rpm[i].get_double_value()
             pitch[i] = self._pitch[i].get_double_value()
-        thrust = np.array([n.get_double_value() for n in self._thrust]) * LBF_N
+        thrust = np.array([n.get_double_value() for n in self._thrust]) * N_PER_LBF
         return rpm, pitch, thrust
 
     def _signature(self):

@@ -6,30 +6,31 @@ pitch of a variable-pitch propeller), or the steady thrust of a direct thruster,
 the engine's first-order throttle lag.  ``PropulsionTables`` holds one per engine
 and the facts of how they were made.
 
-The cache: one ``.npz`` file per aircraft and key, under ``cache_dir()``
-(``$AUTOPILOT_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/autopilot``, else
-``~/.cache/autopilot``), in ``propulsion/``.  The key is a SHA-256 of the stand's
-code version, the jsbsim version, the stand's recipe (grid, mixture law, lag
-steps) and the bytes of every file that defines the aircraft's propulsion (the
-aircraft folder's XML files, the engine and thruster files), so editing any of them
-or the stand makes a new table.  A file that does not load is measured again.
+The cache: one ``<aircraft>_tables_<key>.npz`` per aircraft and key in the
+``propulsion/`` folder of the package's cache (:mod:`autopilot.core.cache`).  The key
+(:func:`cache_key`) hashes the jsbsim, numpy and scipy versions, the stand's recipe
+(grid, mixture law, lag steps), the bytes of every file that defines the aircraft's
+propulsion (the aircraft folder's XML files, the engine and thruster files) and the
+source of the code that reads them and measures (:data:`PRODUCERS`, with every module
+of the package they import), so editing any of them makes a new table.  A file that
+does not load is measured again.
 """
 
 from __future__ import annotations
 
-import hashlib
+import io
 import json
-import os
-import tempfile
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-#: environment variable naming the cache folder (tests point it at a temporary one)
-CACHE_ENV = "AUTOPILOT_CACHE_DIR"
-#: bump when the stand measures anything differently: old tables are then not used
-STAND_VERSION = "1"
+from autopilot.core import cache
+
+#: the modules that read an aircraft's propulsion and measure its tables (each with
+#: every module of the package it imports)
+PRODUCERS = ("autopilot.aircraft.propulsion.xml", "autopilot.aircraft.propulsion.stand")
 #: what an EngineTable's speed axis can be
 SPEED_AXES = ("axial_mps", "vt_mps", "mach")
 
@@ -104,48 +105,45 @@ class PropulsionTables:
     meta: dict = field(default_factory=dict)
 
 
-def cache_dir(root=None) -> Path:
-    """The folder holding cached propulsion tables (created on first write).
-
-    Parameters
-    ----------
-    root : path, optional
-        A cache root to use instead of the environment's (its ``propulsion/``).
-    """
-    if root is not None:
-        return Path(root) / "propulsion"
-    env = os.environ.get(CACHE_ENV)
-    if env:
-        return Path(env) / "propulsion"
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg) if xdg else Path.home() / ".cache"
-    return base / "autopilot" / "propulsion"
-
-
-def cache_key(files, recipe: dict, jsbsim_version: str) -> str:
-    """SHA-256 (hex) of the stand's version, the recipe and the files' bytes.
+def cache_key(files, recipe: dict, jsbsim_version: str,
+              package_dir=cache.PACKAGE_DIR) -> str:
+    """The key of an aircraft's tables (:func:`autopilot.core.cache.key`).
 
     Parameters
     ----------
     files : iterable of Path
-        Every file the tables depend on (sorted here, so the order does not matter).
+        Every file the tables depend on (sorted there, so the order does not matter).
     recipe : dict
         JSON-able description of the grid and the stand's settings.
     jsbsim_version : str
+    package_dir : path
+        The package whose sources are hashed (a test passes a copy).
+
+    Returns
+    -------
+    str
     """
-    digest = hashlib.sha256()
-    digest.update(f"stand {STAND_VERSION} jsbsim {jsbsim_version}\n".encode())
-    digest.update(json.dumps(recipe, sort_keys=True).encode())
-    for path in sorted({Path(p).resolve() for p in files}):
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+    return cache.key(parts=(f"jsbsim {jsbsim_version}", cache.versions("numpy", "scipy"),
+                            json.dumps(recipe, sort_keys=True)),
+                     files=files, code=PRODUCERS, package_dir=package_dir)
 
 
 def cache_path(aircraft: str, key: str, root=None) -> Path:
-    """Where the tables of ``aircraft`` with ``key`` are stored (``cache_dir(root)``)."""
-    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in aircraft)
-    return cache_dir(root) / f"{safe}-{key[:20]}.npz"
+    """Where the tables of ``aircraft`` with ``key`` are stored.
+
+    Parameters
+    ----------
+    aircraft : str
+    key : str
+    root : path, optional
+        A cache root to use instead of the environment's (its ``propulsion/``).
+
+    Returns
+    -------
+    Path
+    """
+    return cache.folder("propulsion", root, create=False) / (
+        f"{cache.safe_name(aircraft)}_tables_{key}.npz")
 
 
 def save(tables: PropulsionTables, path: Path) -> Path:
@@ -158,17 +156,9 @@ def save(tables: PropulsionTables, path: Path) -> Path:
             value = getattr(eng, name)
             if value is not None:
                 arrays[f"e{e}_{name}"] = np.asarray(value, dtype=np.float64)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".npz.tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    return cache.write_atomic(path, buf.getvalue())
 
 
 def load(path: Path) -> PropulsionTables | None:
@@ -185,6 +175,8 @@ def load(path: Path) -> PropulsionTables | None:
                     speed_axis=str(z[f"e{e}_speed_axis"]), h_m=z[f"e{e}_h_m"],
                     speed=z[f"e{e}_speed"], thtl=z[f"e{e}_thtl"],
                     tau_up_s=up, tau_down_s=down, **opt))
-    except (OSError, ValueError, KeyError, json.JSONDecodeError):
-        return None
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile,
+            json.JSONDecodeError):
+        return None     # missing, half-written by a crash or broken: measure again
+    cache.mark_used(path)
     return PropulsionTables(tuple(engines), meta)

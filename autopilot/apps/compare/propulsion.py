@@ -32,14 +32,14 @@ from autopilot.aircraft.propulsion.props import (
     indexed,
 )
 from autopilot.aircraft.propulsion.stand import (
-    FT_M,
-    LBF_N,
     MIXTURE_P_REF_PSF,
     fit_first_order,
     mixture,
 )
 from autopilot.core import props as jp
 from autopilot.core.errors import AutopilotError
+from autopilot.core.units import M_PER_FT as FT_M
+from autopilot.core.units import N_PER_LBF as LBF_N
 from autopilot.model.atmosphere import atmosphere
 
 #: aircraft checked against JSBSim: (pistons' mixture gain, trim points (h m, vt m/s));
