@@ -29,6 +29,7 @@ import time
 import numpy as np
 
 from autopilot.core.states import STATE_INDEX, XN, YE, from_user_units
+from autopilot.core.units import M_PER_FT
 from autopilot.estimation import Estimate, estimator_for
 from autopilot.estimation.layout import N_ERR
 from autopilot.mission.faultfile import sensor_faults
@@ -39,7 +40,6 @@ from autopilot.sensors.ideal import IdealSensors
 
 #: seconds of steady flight the EKF sees before the clock starts
 PREROLL_S = 10.0
-_FT_TO_M = 0.3048
 
 
 class MeasuredState:
@@ -87,7 +87,7 @@ class IdealSensing:
         t0 = time.perf_counter()
         x = self.estimator.update(self.sensors.read(truth))
         get = getattr(self.plant, "get", None)
-        wind = (np.array([get(n) * _FT_TO_M for n in WIND_PROPS]) if get is not None
+        wind = (np.array([get(n) * M_PER_FT for n in WIND_PROPS]) if get is not None
                 else np.zeros(3))
         self.true_wind = wind
         self.last_ms = (time.perf_counter() - t0) * 1e3

@@ -19,7 +19,8 @@ from __future__ import annotations
 from autopilot.core import props as jp
 from autopilot.core.bounds import C172P_CG_X_M, C172P_PAYLOAD_KG
 from autopilot.core.errors import AutopilotError
-from autopilot.plant.session import FT_TO_M, IN_TO_M, KG_TO_LB, Session
+from autopilot.core.units import KGM2_PER_SLUGFT2
+from autopilot.plant.session import IN_TO_M, KG_TO_LB, Session
 
 #: the dipole's weights, lb: the pair sits +-a from the CG with a = shift * W / (2 * 100)
 #: (about 67 in for the largest shift, 0.18 m forward on the c172p)
@@ -149,8 +150,7 @@ class Loading:
             aft, z up); ``iyy_kg_m2``.
         """
         s = self.session
-        slug_ft2_to_kg_m2 = 14.59390294 * FT_TO_M ** 2  # 1 slug = 14.5939 kg
         return {"mass_kg": s.get(jp.INERTIA_WEIGHT_LBS) / KG_TO_LB,
                 "cg_in": tuple(s.get(n) for n in (jp.INERTIA_CG_X_IN, jp.INERTIA_CG_Y_IN,
                                                   jp.INERTIA_CG_Z_IN)),
-                "iyy_kg_m2": s.get(jp.INERTIA_IYY_SLUGS_FT2) * slug_ft2_to_kg_m2}
+                "iyy_kg_m2": s.get(jp.INERTIA_IYY_SLUGS_FT2) * KGM2_PER_SLUGFT2}

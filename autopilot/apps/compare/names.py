@@ -9,6 +9,7 @@ core -> plots/table -> names, never back.
 from __future__ import annotations
 
 from autopilot.core.states import STATE_NAMES
+from autopilot.core.units import M_PER_FT as FT_TO_M  # noqa: F401 - compare's name
 from autopilot.mission import STATE_KEY_OF
 
 #: the body accelerations compared in part 1, with their units
@@ -51,7 +52,6 @@ TRIM_LIMITS = {"thtl": 0.03, "de_deg": 0.5, "alpha_deg": 0.3}
 #: the keys of ``--trim`` (the trim point every part uses instead of the derived cruise)
 TRIM_KEYS = ("vt_mps", "h_m")
 
-FT_TO_M = 0.3048
 
 #: engine settling time at each state, s (docs/jsbsim-c172p.md, Propulsion, thrust t95 ~ 3 s; 4 s
 #: as tools/model_vs_plant.py used for the model issue's numbers)

@@ -39,6 +39,7 @@ from autopilot.aircraft.propulsion.stand import (
 from autopilot.core import props as jp
 from autopilot.core.errors import AutopilotError
 from autopilot.core.units import M_PER_FT as FT_M
+from autopilot.core.units import M_PER_IN as IN_M
 from autopilot.core.units import N_PER_LBF as LBF_N
 from autopilot.model.atmosphere import atmosphere
 
@@ -55,7 +56,6 @@ CHECK_POINTS = {
     "737": (1.0, ((3000.0, 130.0), (6000.0, 180.0))),
     "DHC6": (1.0, ((1000.0, 70.0), (2000.0, 60.0))),
 }
-IN_M = 0.0254
 LBFFT_NM = LBF_N * FT_M
 #: the body rates and sideslip of the "rates" comparison: p, q, r rad/s, v/vt
 RATES = (0.1, 0.2, -0.1, 0.05)

@@ -48,10 +48,7 @@ from autopilot.control.mpc.settings import StepDiagnostics
 from autopilot.core import props as jp
 from autopilot.core.contracts import Target
 from autopilot.core.states import PHI, PSI, THETA, THTL, H, Q, R, wrap_2pi
-from autopilot.plant import JSBSimPlant
-
-FT_TO_M = 0.3048
-M_TO_FT = 1.0 / FT_TO_M
+from autopilot.plant import M_TO_FT, JSBSimPlant
 
 #: a leg whose altitude set point is this far above the altitude at its start is a
 #: climb leg and gets full throttle
