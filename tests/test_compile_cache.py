@@ -4,8 +4,8 @@ numba keys a cached function on its own file only.  An aircraft's model module
 (``autopilot.model.generated``, written to the aircraft cache) calls the rigid body
 ``eom`` of ``model/dynamics.py``: an edit there would leave the module's old machine
 code running, were the module's name not keyed on the source of every module it
-imports (``autopilot.core.cache.key``).  A copy of the package builds the c172p's model, ``dynamics.py`` is edited,
-and the model must see the change.
+imports (``autopilot.core.cache.key``).  A copy of the package builds the c172p's
+model, ``dynamics.py`` is edited, and the model must see the change.
 """
 
 import math
