@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from autopilot.control.mpc.disturbance import (
+    D_MAX,
     DISTURBED,
     ND,
     DisturbanceObserver,
@@ -18,13 +19,13 @@ from autopilot.control.mpc.disturbance import (
 )
 from autopilot.control.mpc.estimator import StateEstimator
 from autopilot.control.mpc.linearize import discretize
-from autopilot.core.states import NX, VT, XN, YE, H
+from autopilot.core.states import NX, VT, XN, YE, H, Q
 from autopilot.flight.loop import Flight, make_controller, make_plant
 from autopilot.mission import parse_mission
 from autopilot.model import model_for
 from autopilot.model.engine_lag import EngineLagModel
 from autopilot.model.envelope import limits_for
-from autopilot.record.log import FlightLog
+from autopilot.record.log import FlightLog, read_log
 
 DT = 0.5
 
@@ -202,8 +203,16 @@ def test_a_payload_step_with_realistic_sensors_is_removed_within_60_s(tmp_path):
 @pytest.mark.parametrize("payload, cg", [(-80.0, -0.13), (200.0, 0.18)])
 def test_an_unknown_loading_leaves_no_steady_error(tmp_path, payload, cg):
     """Loaded from the start at the ends of the loading range: from 60 s on the
-    truth is on the set point (ideal sensors: measured 0.0008 m, 0.00003 m/s)."""
+    truth is on the set point (ideal sensors: measured 0.0008 m, 0.00003 m/s), held
+    by the disturbance estimate the log shows: a steady pitch acceleration against the
+    CG's moment (measured +32.0 deg/s^2 with the CG 13 cm aft, -61.6 with it 18 cm
+    forward and 200 kg more, -0.02 unloaded), inside its bound and not moving."""
     t, eh, ev = _fly_with_step(_level(payload=payload, cg=cg, seconds=90.0), tmp_path)
     late = t >= 60.0
     assert np.max(np.abs(eh[late])) <= 0.0016 and np.max(np.abs(ev[late])) <= 6e-5
-    assert len(DISTURBED) == ND == 7
+    log = read_log(tmp_path / "flight.csv")
+    q_dist = log["dist_q_dps2"][log["t_s"] >= 60.0]
+    assert q_dist.size == np.count_nonzero(late)
+    assert np.sign(np.mean(q_dist)) == -np.sign(cg)            # aft CG: nose-up
+    assert 20.0 < abs(np.mean(q_dist)) < math.degrees(D_MAX[DISTURBED.index(Q)])
+    assert np.ptp(q_dist) < 0.01 * abs(np.mean(q_dist))
