@@ -153,7 +153,8 @@ def evaluate_run_dir(run_dir, criteria: dict, mission: Mission | None = None) ->
     hold the state; heading wrapped to +-180 deg). ``crit.max_abs.<col>``: the largest
     |value| of the column over all rows. ``crit.fallbacks``: the sum of the fallback
     column. ``crit.route_floors_failed``: the route judge's failed checks
-    (:func:`autopilot.analysis.routejudge.judge`; each named in the failures). A flight that
+    (:func:`autopilot.analysis.routejudge.judge`; each named in the failures). A figure
+    the run cannot give (None) or that is not a number fails its criterion. A flight that
     did not complete fails whatever its figures, and so does one not flown as asked
     (:func:`autopilot.analysis.verdict.judge` on the summary's legs and the log, the verdict of
     ``autopilot fly``: ``flight_status`` ``not_flown_as_asked``, the cause
@@ -193,7 +194,7 @@ def evaluate_run_dir(run_dir, criteria: dict, mission: Mission | None = None) ->
         figures["crit.route_floors_failed"] = len(route_failed)
     for col, limit in limits.items():
         v = figures.get(col)
-        if v is None or v > limit:
+        if v is None or not v <= limit:      # a NaN figure is within no limit
             shown = "none" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v))
             failures.append(f"{col[len('crit.'):]} {shown} > {limit:g}")
     failures += [f"route: {c.leg}: {c.what} {c.measured:.2f} > {c.floor:g}"
