@@ -101,3 +101,11 @@ def test_a_figure_that_is_not_a_number_never_passes():
     assert Check("leg", "figure", 1.0, 1.0).ok and not Check("leg", "figure", 1.01, 1.0).ok
     v = Verdict([Check("leg", "a", 0.0, 1.0), Check("leg", "b", math.nan, 1.0)])
     assert not v.ok and [c.what for c in v.failures()] == ["b"]
+
+
+def test_a_leg_the_log_never_reached_fails(flown):
+    """The log cut before the speed change: the second leg has no figure to pass."""
+    first = int(np.flatnonzero(flown.log["leg"] == 1)[0])
+    cut = {k: v[:first] for k, v in flown.log.items()}
+    assert [(c.leg, c.what) for c in judge(flown.mission, cut).failures()] == [
+        ("faster", "flown (0 = yes)")]

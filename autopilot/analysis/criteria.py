@@ -13,7 +13,8 @@ classified by what its set points ask, against the state at the leg's start:
 * **climb or descent** (holds ``h``, change > 15 m): altitude overshoot <= 3 m and
   |vt - vt_sp| <= 2 m/s (from 30 s on when the leg changes its speed as well, which
   is then judged as a speed change too);
-* every leg: |beta| <= 1 deg, no fallback, at most ``max_iter`` iterations a step.
+* every leg: |beta| <= 1 deg, no fallback, at most ``max_iter`` iterations a step; a
+  leg with no rows in the log fails (``flown``).
 
 The floors scale to the aircraft where speed matters and adds three: the
 airspeed band of a climb is max(2 m/s, 4 % of vt_sp); the heading rate is
@@ -180,7 +181,7 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
 
     Each leg's set-point checks are against the target it flew last, read from the
     log's set-point columns (:func:`flown_target`); the bank, sideslip, fallback and
-    iteration checks cover all its rows.
+    iteration checks cover all its rows; a leg with no rows fails ``flown (0 = yes)``.
 
     Parameters
     ----------
@@ -203,7 +204,8 @@ def judge(mission: Mission, log: dict, rough_air: bool | None = None) -> Verdict
                               float(abs(log["beta_deg"][0])), f["first_beta_deg"], "deg"))
     for index, leg in enumerate(mission.legs):
         sel = np.flatnonzero(log["leg"] == index)
-        if sel.size == 0:
+        if sel.size == 0:      # a leg the log never reached has no figure to pass
+            v.checks.append(Check(leg.name, "flown (0 = yes)", 1.0, 0.0))
             continue
 
         def add(what, measured, floor, unit="", name=leg.name):
