@@ -9,7 +9,8 @@ log (:func:`autopilot.analysis.routes.leg_tracks`), never taken from the control
   from ``1000 m`` along the track after its start (the capture and the turn onto
   it; ``2000 m`` after a turn sharper than 120 deg, a reversal, which forces an
   overshoot) to ``300 m`` before its point: |cross-track| <= 5 m calm, <= 10 m in
-  wind; RMS <= 2 m / 4 m;
+  wind; RMS <= 2 m / 4 m (a row whose position is not a number counts in it, and
+  fails it);
 * **turns** at waypoints of up to 120 deg: the overshoot past the next track (the
   largest distance beyond it, on the side away from the turn, while the next leg
   flies its first 1000 m) <= 30 m calm, <= 50 m in wind;
@@ -115,7 +116,10 @@ def _straight_checks(add, mission, tracks, log, i, rows, f) -> None:
     sharp = turn_in is not None and abs(turn_in) > math.radians(SHARP_TURN_DEG) + TURN_SLACK_RAD
     start = STRAIGHT_FROM_SHARP_M if sharp else STRAIGHT_FROM_M
     along = track.along(positions(log, rows))
-    win = rows[(along >= start) & (along <= track.length - STRAIGHT_TO_END_M)]
+    # a row whose position is not a number is nowhere along the track: judged with the
+    # straight part, whose figures it then makes NaN (failed), not left out
+    win = rows[((along >= start) & (along <= track.length - STRAIGHT_TO_END_M))
+               | ~np.isfinite(along)]
     if win.size:
         e = cross_track(track, log, win)
         add(f"straight |xtrack| max ({start:g} m to {STRAIGHT_TO_END_M:g} m before)",
