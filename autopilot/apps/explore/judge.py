@@ -332,7 +332,8 @@ def judge_run(mission: Mission, run_dir, lim=None) -> list[Verdict]:
     -------
     list of Verdict
         One per invariant and leg it applies to; a leg the flight never reached is
-        judged as not flown (``goto_reached`` / ``loiter_captured`` not ok).
+        judged as not flown (``goto_reached`` / ``loiter_captured`` /
+        ``setpoints_reached`` not ok).
     """
     run = _Run(mission, run_dir)
     lim = lim if lim is not None else mission.limits
@@ -341,9 +342,9 @@ def judge_run(mission: Mission, run_dir, lim=None) -> list[Verdict]:
     for i, leg in enumerate(mission.legs):
         idx = run.rows(i)
         if len(idx) == 0 or i >= len(run.legs):
-            kind = "loiter_captured" if isinstance(leg.route, Loiter) else "goto_reached"
-            if leg.route is not None:
-                out.append(Verdict(kind, i, False, math.inf, 0.0, "leg never flown"))
+            kind = ("loiter_captured" if isinstance(leg.route, Loiter) else
+                    "goto_reached" if leg.route is not None else "setpoints_reached")
+            out.append(Verdict(kind, i, False, math.inf, 0.0, "leg never flown"))
             continue
         if isinstance(leg.route, Goto):
             out += _goto(run, i, idx)
