@@ -114,3 +114,22 @@ def test_one_altitude_sample_past_its_limit_fails_the_run(runs, tmp_path, delta,
     ev = evaluate_run_dir(run, CRITERIA, mission)
     assert ev["figures"]["crit.max_abs_dev.h_m"] == pytest.approx(delta)
     assert ev["failures"] == (["max_abs_dev.h_m 15.05 > 15"] if fails else [])
+
+
+def test_each_criterion_fails_on_one_edit_past_its_limit(runs, tmp_path):
+    """settled: the leg's summary says it did not settle; max_abs: one sideslip cell
+    5.05 deg (limit 5); fallbacks: one step fell back (limit 0)."""
+    mission, whole, _ = runs
+    unsettled = _copy(whole, tmp_path / "a")
+    summary = json.loads((unsettled / "summary.json").read_text())
+    summary["legs"][0]["settled"] = False
+    (unsettled / "summary.json").write_text(json.dumps(summary))
+    slipped = _copy(whole, tmp_path / "b")
+    _edit_cell(slipped, "beta_deg", 12, "-5.05")
+    fell_back = _copy(whole, tmp_path / "c")
+    _edit_cell(fell_back, "fallback", 12, "1")
+    for run, failure in ((unsettled, "unsettled_legs 1 > 0"),
+                         (slipped, "max_abs.beta_deg 5.05 > 5"),
+                         (fell_back, "fallbacks 1 > 0")):
+        ev = evaluate_run_dir(run, CRITERIA, mission)
+        assert ev["failures"] == [failure], (failure, ev["failures"])
