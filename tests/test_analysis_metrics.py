@@ -4,8 +4,8 @@ A real two-leg flight (level at 45 m/s, then a speed-up to 50 m/s): each leg's
 ``control_effort`` is sum |du| over its rows with the first du taken from the row
 before the leg (the last row of the leg before; the trim's controls for the first
 leg), and ``max_abs_rate`` is max |du| / dT over the same steps, both by hand from
-``flight.csv`` (to its cells' 9 digits).  The speed-up's first step moves the throttle, so a leg whose first
-step were dropped would be seen.
+``flight.csv`` (to its cells' 9 digits).  The speed-up's first step moves the
+throttle, so a leg whose first step were dropped would be seen.
 """
 
 import copy
