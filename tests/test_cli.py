@@ -10,7 +10,7 @@ from flown import without_progress
 
 from autopilot import flight
 from autopilot.apps import cli
-from autopilot.control.mpc.settings import StepDiagnostics
+from autopilot.core.contracts import Controller, StepDiagnostics
 from autopilot.plots.run import PLOT_FILES
 from autopilot.record.log import read_log
 
@@ -134,7 +134,7 @@ def test_progress_bar_follows_the_legs():
                                                     "3/3: level               ")
 
 
-class _Dive:
+class _Dive(Controller):
     """Test-only controller: throttle idle, elevator full nose-down (to hit the ground)."""
 
     def step(self, x, u_prev, target):

@@ -2,7 +2,7 @@
 
 Each flight is a separate ``autopilot fly`` process (the installed console script), so
 nothing is shared but the files: JSBSim, its turbulence generator, the model and OSQP
-all start from scratch. ``flight.csv`` must be identical apart from ``mpc_ms``, the
+all start from scratch. ``flight.csv`` must be identical apart from ``ctrl_ms`` and ``est_ms``, the
 controller's wall time. A third flight with another seed must differ, so the
 turbulence is really on and the comparison can fail; a fourth with the same
 turbulence but another sensor seed (``sensors: {seed: N}``) too: the flight flies on
@@ -38,7 +38,7 @@ legs:
       duration_s: 18
       settled: {tolerances: {psi_deg: 3}, for_s: 5}
 """
-WALL_TIME_COLUMNS = ("mpc_ms",)
+WALL_TIME_COLUMNS = ("ctrl_ms", "est_ms")
 
 
 def _fly(mission: Path, out: Path, *seed_args) -> subprocess.Popen:

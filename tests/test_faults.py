@@ -13,7 +13,8 @@ from flown import without_progress
 
 from autopilot.apps.cli import main
 from autopilot.apps.duel import make_named_controller
-from autopilot.control.mpc.settings import DEFAULT_Q, StepDiagnostics
+from autopilot.control.mpc.settings import DEFAULT_Q
+from autopilot.core.contracts import StepDiagnostics
 from autopilot.core.events import Events
 from autopilot.core.states import BETA, DA, DE, DR, PHI, PSI, STATE_INDEX, THTL, VT, H
 from autopilot.flight import Flight, controller_for, fly
@@ -105,7 +106,7 @@ def test_schedule_rounds_to_control_steps_and_orders_end_start_announce():
         flight.truth = flight.plant.state()
         sched.update(t, flight)   # each fault to its stage
         seen[t] = (sched.label(), flight.actuators.jammed, flight.controller.failing,
-                   math.isnan(flight.sensors.read(flight.truth)[VT]))
+                   math.isnan(flight.sensors.observe(flight.truth)[VT]))
     assert seen[0.5] == ("", {}, False, False)
     assert seen[1.0] == ("jam:da_deg=3", {DA: 3.0}, False, False)  # 1.2 s -> 1.0 s
     assert seen[1.5][:2] == ("", {})  # 0.1 s lasts one control step
@@ -169,7 +170,7 @@ def test_sensor_faults_corrupt_a_copy_of_the_state():
     sf.fail(H, "bias", 2.5)
     sf.fail(PHI, "freeze", x_now=x)
     x2 = x + 1.0
-    got = sf.read(x2)
+    got = sf.observe(x2)
     assert math.isnan(got[VT]) and got[H] == x2[H] + 2.5 and got[PHI] == x[PHI]
     assert x2[VT] == 1.0  # the truth is not touched
     with pytest.raises(ValueError, match="sensor mode 'stuck'"):

@@ -70,6 +70,25 @@ def test_csv_has_the_issue_columns_and_one_row_per_step(short_run):
     assert list(log["leg"][:24]) == [0] * 24 and list(log["leg"][24:]) == [1] * 16
 
 
+def test_a_log_written_before_ctrl_ms_still_reads_and_plots(short_run, tmp_path):
+    """An old run's ``mpc_ms`` (no ``est_ms``) is read as ``ctrl_ms``; its plots draw."""
+    from autopilot.plots.run import plot_run
+
+    _, _, run = short_run
+    with open(run / "flight.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    j = rows[0].index("est_ms")
+    old = [[c for k, c in enumerate(r) if k != j] for r in rows]
+    old[0] = ["mpc_ms" if c == "ctrl_ms" else c for c in old[0]]
+    (tmp_path / "summary.json").write_text((run / "summary.json").read_text())
+    with open(tmp_path / "flight.csv", "w", newline="") as f:
+        csv.writer(f).writerows(old)
+    log, new = read_log(tmp_path / "flight.csv"), read_log(run / "flight.csv")
+    assert "mpc_ms" not in log and "est_ms" not in log
+    np.testing.assert_array_equal(log["ctrl_ms"], new["ctrl_ms"])
+    assert "mpc.png" in [p.name for p in plot_run(tmp_path)]
+
+
 def test_row_values_are_in_user_units(short_run):
     _, _, run = short_run
     log = read_log(run / "flight.csv")
@@ -78,7 +97,9 @@ def test_row_values_are_in_user_units(short_run):
     assert log["vt_mps"][0] == pytest.approx(45.0, abs=0.05)
     assert 1.5 < log["alpha_deg"][0] < 2.6  # trim alpha 2.08 deg (docs/jsbsim-c172p.md, trim)
     assert np.all((log["thtl"] >= 0) & (log["thtl"] <= 1))
-    assert np.all(log["mpc_ms"] > 0) and np.all(log["mpc_iters"] >= 1)
+    assert np.all(log["ctrl_ms"] > 0) and np.all(log["mpc_iters"] >= 1)
+    # the EKF's period (a fraction of a ms) is timed apart from the controller's step
+    assert np.all(log["est_ms"] > 0) and np.median(log["est_ms"]) < np.median(log["ctrl_ms"])
     assert set(np.unique(log["fallback"])) <= {0.0, 1.0}
     # set points: leg 0 holds psi 0, leg 1 heading +30 from the heading then; phi only
     # on leg 0 (empty cells on leg 1)
@@ -123,10 +144,10 @@ def test_summary_metrics_per_leg(short_run):
     du = np.diff(np.vstack([s["trim_controls"], u[:24]]), axis=0)
     assert a["control_effort"]["de_deg"] == pytest.approx(np.sum(np.abs(du[:, 1])))
     assert a["fallbacks"] == 0 and a["bound_violations_total"] == 0
-    ms = log["mpc_ms"][:24]
-    assert a["mpc_ms"]["median"] == pytest.approx(np.median(ms))
-    assert a["mpc_ms"]["max"] == pytest.approx(np.max(ms))
-    assert a["mpc_ms"]["p95"] <= a["mpc_ms"]["max"]
+    ms = log["ctrl_ms"][:24]
+    assert a["ctrl_ms"]["median"] == pytest.approx(np.median(ms))
+    assert a["ctrl_ms"]["max"] == pytest.approx(np.max(ms))
+    assert a["ctrl_ms"]["p95"] <= a["ctrl_ms"]["max"]
     for leg, rows in ((a, slice(0, 24)), (b, slice(24, 40))):
         for col in ("beta_deg", "phi_deg", "alpha_deg"):   # held or not (issue 19)
             assert leg["peaks"][col] == pytest.approx(np.max(np.abs(log[col][rows])))
@@ -193,6 +214,9 @@ class _InterruptAfter:
 
     def __init__(self, inner, n):
         self.inner, self.n, self.k = inner, n, 0
+
+    def __getattr__(self, name):   # the rest of the Controller contract: the inner's
+        return getattr(self.inner, name)
 
     def step(self, x, u_prev, target):
         self.k += 1

@@ -30,8 +30,8 @@ class PlanRecorder:
         self.inner = inner
         self.steps = []   # (u_prev, plan (hp, 4)) per step
 
-    def prepare(self, x, u_prev, target):
-        return self.inner.prepare(x, u_prev, target)
+    def __getattr__(self, name):   # the rest of the Controller contract: the inner's
+        return getattr(self.inner, name)
 
     def step(self, x, u_prev, target):
         u, diag = self.inner.step(x, u_prev, target)

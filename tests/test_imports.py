@@ -139,3 +139,92 @@ def test_the_cycle_finder_sees_hidden_imports(tmp_path, monkeypatch, code, cycle
         (pkg / f"{name}.py").write_text(text)
     monkeypatch.setattr(__import__(__name__), "PKG", pkg)
     assert (find_cycle(import_graph()) is not None) == cycle
+
+
+# -- the stages talk through autopilot.core.contracts -----------------------------------
+
+#: the stage packages: each imports core (its contracts), the layers below and, where
+#: listed in CROSS_STAGE, another stage's module
+STAGES = ("plant", "sensors", "estimation", "control", "mission")
+#: (a stage, a module of another stage it imports): configuration and helpers, never a
+#: message (those are in autopilot.core.contracts)
+CROSS_STAGE = {
+    ("sensors", "autopilot.plant"), ("sensors", "autopilot.plant.truth"),
+    ("estimation", "autopilot.sensors.config"), ("estimation", "autopilot.sensors.truth"),
+    ("control", "autopilot.plant"), ("control", "autopilot.estimation.wind"),
+    ("mission", "autopilot.control.mpc.settings"), ("mission", "autopilot.sensors.config"),
+    ("mission", "autopilot.sensors.faults"), ("mission", "autopilot.estimation.wind"),
+}
+#: the messages between the stages, defined once in autopilot.core.contracts
+MESSAGES = ("Target", "Estimate", "StepDiagnostics")
+
+
+def _package(module: str) -> str:
+    return module.split(".")[1] if "." in module else ""
+
+
+def cross_stage_imports(graph):
+    """The imports of a stage package from another stage package not in CROSS_STAGE."""
+    return sorted(f"{m} imports {t}" for m, ts in graph.items() if _package(m) in STAGES
+                  for t in ts if _package(t) in STAGES and _package(t) != _package(m)
+                  and (_package(m), t) not in CROSS_STAGE)
+
+
+def message_imports_elsewhere(pkg: Path):
+    """``from X import <message>`` anywhere in the package with X not the contracts."""
+    bad = []
+    for p in sorted(pkg.rglob("*.py")):
+        for node in ast.walk(ast.parse(p.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module != "autopilot.core.contracts":
+                bad += [f"{p.relative_to(pkg.parent)}: {a.name} from {node.module}"
+                        for a in node.names if a.name in MESSAGES]
+    return bad
+
+
+def test_the_stage_packages_import_only_core_and_the_layers_below():
+    assert cross_stage_imports(import_graph()) == []
+
+
+def test_the_messages_are_imported_from_the_contracts_only():
+    assert message_imports_elsewhere(PKG) == []
+
+
+def test_the_stage_and_message_checks_see_a_stage_reaching_into_another(tmp_path,
+                                                                       monkeypatch):
+    pkg = tmp_path / "autopilot"
+    for d in ("core", "control", "mission"):
+        (pkg / d).mkdir(parents=True)
+        (pkg / d / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "core" / "contracts.py").write_text("class Target: ...\n")
+    (pkg / "control" / "mpc.py").write_text("from autopilot.core.contracts import Target\n")
+    (pkg / "mission" / "legs.py").write_text("from autopilot.control.mpc import Target\n")
+    monkeypatch.setattr(__import__(__name__), "PKG", pkg)
+    assert cross_stage_imports(import_graph()) == [
+        "autopilot.mission.legs imports autopilot.control.mpc"]
+    assert message_imports_elsewhere(pkg) == ["autopilot/mission/legs.py: Target from "
+                                              "autopilot.control.mpc"]
+
+
+# -- the flight asks no stage what it has ------------------------------------------------
+
+def probes(source: str, name: str = "<snippet>"):
+    """The ``getattr``/``hasattr`` calls in Python source: ``name:line: call``."""
+    return [f"{name}:{node.lineno}: {node.func.id}" for node in ast.walk(ast.parse(source))
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+            and node.func.id in ("getattr", "hasattr")]
+
+
+def test_the_flight_calls_only_what_the_contracts_name():
+    found = [hit for p in sorted((PKG / "flight").glob("*.py"))
+             for hit in probes(p.read_text(encoding="utf-8"), p.name)]
+    assert found == []
+
+
+def test_the_probe_check_sees_a_probe():
+    snippet = ("def start(self, ctl):\n"
+               "    if hasattr(ctl, 'prepare'):\n"
+               "        ctl.prepare()\n"
+               "    return getattr(ctl, 'wind_ne_mps', None)\n")
+    assert probes(snippet) == ["<snippet>:2: hasattr", "<snippet>:4: getattr"]
+    assert probes("def start(self, ctl):\n    ctl.prepare()\n") == []

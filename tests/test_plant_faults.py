@@ -83,25 +83,25 @@ def test_the_sensor_stage_reports_faults_while_the_plant_stays_the_truth(plant):
     u[DA] -= 2.0  # roll right: the heading moves
     plant.apply(u)
     x0 = plant.state()
-    np.testing.assert_array_equal(sensors.read(x0), x0)  # no fault: the truth
+    np.testing.assert_array_equal(sensors.observe(x0), x0)  # no fault: the truth
     sensors.fail(VT, "nan")
     sensors.fail(PSI, "freeze", x_now=x0)
     sensors.fail(H, "bias", 5.0)
     x1 = plant.advance(5.0)
-    m = sensors.read(x1)
+    m = sensors.observe(x1)
     assert math.isnan(m[VT]) and math.isfinite(plant.state()[VT])
     assert m[PSI] == x0[PSI] and x1[PSI] != x0[PSI]  # stuck at the value at the start
     assert m[H] == pytest.approx(x1[H] + 5.0, abs=1e-9)
     others = [i for i in range(NX) if i not in (VT, PSI, H)]
     np.testing.assert_array_equal(m[others], x1[others])
     sensors.repair(VT)
-    assert sensors.read(x1)[VT] == x1[VT]
+    assert sensors.observe(x1)[VT] == x1[VT]
     sensors.repair()
-    np.testing.assert_array_equal(sensors.read(x1), x1)
+    np.testing.assert_array_equal(sensors.observe(x1), x1)
 
 
 def test_a_heading_bias_wraps_to_0_360(plant):
     x = plant.reset(psi_deg=359.0)
     sensors = IdealSensors()
     sensors.fail(PSI, "bias", math.radians(3.0))
-    assert math.degrees(sensors.read(x)[PSI]) == pytest.approx(2.0, abs=1e-6)
+    assert math.degrees(sensors.observe(x)[PSI]) == pytest.approx(2.0, abs=1e-6)

@@ -122,7 +122,7 @@ def test_step_time_axis_is_scaled_to_the_step_times(figures):
     data, _, figs = figures
     ax = figs["mpc.png"].axes[0]
     top = ax.get_ylim()[1]
-    ms = np.max(data["mpc_ms"])
+    ms = np.max(data["ctrl_ms"])
     assert ms <= top <= 2.0 * ms  # not the 500 ms control period
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "control period 500 ms (off the scale)" in texts
@@ -170,7 +170,7 @@ def test_overlay_reads_right_too(run, tmp_path):
                 assert FAULT_S in xs, (name, a.get_ylabel())
         ms = figs["overlay_mpc.png"].axes[0]
         data, _ = load_run(run)
-        assert ms.get_ylim()[1] <= 2.0 * np.max(data["mpc_ms"])
+        assert ms.get_ylim()[1] <= 2.0 * np.max(data["ctrl_ms"])
         it = figs["overlay_mpc.png"].axes[1]
         assert all(float(v).is_integer() for v in it.get_yticks())
         (caption,) = [t.get_text() for t in figs["overlay_mpc.png"].texts

@@ -160,6 +160,6 @@ def test_campaign_progress_line_names_runs_and_eta():
 
 def test_the_leg_table_gives_step_times_to_a_tenth_of_a_ms():
     table = results_table({"legs": [{"name": "climb", "ended_by": "duration",
-                                     "duration_s": 10.0, "mpc_ms": {"median": 2.61,
+                                     "duration_s": 10.0, "ctrl_ms": {"median": 2.61,
                                                                     "max": 13.84}}]})
     assert " 2.6/13.8 " in table

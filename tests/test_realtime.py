@@ -80,8 +80,8 @@ class _Receiver(threading.Thread):
 def _rows_without_wall_columns(path):
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
-    j = rows[0].index("mpc_ms")  # the only wall-time column
-    return [r[:j] + r[j + 1:] for r in rows]
+    wall = [rows[0].index(c) for c in ("ctrl_ms", "est_ms")]  # the wall-time columns
+    return [[v for j, v in enumerate(r) if j not in wall] for r in rows]
 
 
 def _earliest_send_s(n_packets, chunk_steps_max, factor):

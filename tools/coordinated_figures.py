@@ -73,7 +73,7 @@ def fly_doc(doc: dict, shown: str, work: Path) -> dict:
     result = fly(mission, out, plots=False)
     log = read_log(out / "flight.csv")
     verdict = judge(mission, log)
-    step = np.asarray(log["mpc_ms"], dtype=float)[1:]
+    step = np.asarray(log["ctrl_ms"], dtype=float)[1:]
     return {"status": result.status, "max_abs_beta_deg": float(np.nanmax(np.abs(
         log["beta_deg"]))), "median_step_ms": float(np.nanmedian(step)),
         "envelope_ok": bool(verdict.ok),

@@ -128,7 +128,7 @@ def run(out: Path, names=None, controllers=CONTROLLERS, l1_period_s=None) -> dic
             log = read_log(run_dir / "flight.csv")
             summary = json.loads((run_dir / "summary.json").read_text())
             verdict = judge(mission, log, summary.get("complete"))
-            mpc_ms = [leg["mpc_ms"]["median"] for leg in summary["legs"] if "mpc_ms" in leg]
+            mpc_ms = [leg["ctrl_ms"]["median"] for leg in summary["legs"] if "ctrl_ms" in leg]
             rows[name] = {"ok": verdict.ok,
                           "checks": [{"leg": c.leg, "what": c.what, "measured": c.measured,
                                       "floor": c.floor, "unit": c.unit, "ok": c.ok}

@@ -12,7 +12,7 @@ Flies the mission in-process through the project's flight runner
   flight; the growth from the end of the first minute (imports, JSBSim, OSQP set-up
   and the first QP shapes all done) to the end of the flight, the growth from the
   first step, and the least-squares slope in MB per hour. Criterion: growth <= 20 MB.
-- **step time**: the controller's step (``mpc_ms`` of ``flight.csv``, all iterations)
+- **step time**: the controller's step (``ctrl_ms`` of ``flight.csv``, all iterations)
   and the whole loop step (wall time between two control steps: plant, sequencer,
   controller, log), median over the first and the last ``--window-min`` minutes of
   flight. Criterion: last / first <= 1.2 for the controller step. The loop step's CPU
@@ -147,7 +147,7 @@ def soak(mission_path: Path, out: Path, window_min: float) -> dict:
     with open(out / "flight" / "flight.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     t_csv = [float(r["t_s"]) for r in rows]
-    mpc_ms = [float(r["mpc_ms"]) for r in rows]
+    mpc_ms = [float(r["ctrl_ms"]) for r in rows]
     loop_ms = np.diff(sampler.wall) * 1e3  # step k: from its callback to the next one
     mpc = window_medians(t_csv, mpc_ms, window_s)
     loop = window_medians(sampler.t_s[:-1], loop_ms, window_s)

@@ -96,10 +96,12 @@ def leg_metrics(mission: Mission, rec: LegRecord, data: dict, u_start=None) -> d
     out["peaks"] = {col: float(np.max(np.abs(data[col][idx]))) for col in PEAK_COLUMNS}
     out.update(_control_metrics(mission, leg, data, idx, u_start,
                                 (rec.route or {}).get("bank_bound_deg")))
-    ms = data["mpc_ms"][idx]
     it = data["mpc_iters"][idx]
-    out["mpc_ms"] = {"median": float(np.median(ms)), "p95": float(np.percentile(ms, 95)),
-                     "max": float(np.max(ms))}
+    for col in ("ctrl_ms", "est_ms"):   # (a log written before est_ms has none)
+        if col in data:
+            ms = data[col][idx]
+            out[col] = {"median": float(np.median(ms)), "p95": float(np.percentile(ms, 95)),
+                        "max": float(np.max(ms))}
     out["mpc_iters"] = {"mean": float(np.mean(it)), "max": int(np.max(it))}
     status = data["qp_status"][idx]
     out["qp_not_solved"] = int(sum(1 for s in status if s != "solved"))
@@ -223,7 +225,7 @@ def build_summary(mission: Mission, records, data: dict, status: str, reason: st
     """The whole ``summary.json`` content."""
     settings = {k: getattr(mission.settings, k) for k in mission.settings.field_names()}
     t = data.get("t_s", np.zeros(0))
-    ms = data.get("mpc_ms", np.zeros(0))
+    ms = data.get("ctrl_ms", np.zeros(0))
     summary = {
         "mission": mission.name,
         "aircraft": mission.limits.aircraft if mission.limits is not None else mission.aircraft,
@@ -240,7 +242,7 @@ def build_summary(mission: Mission, records, data: dict, status: str, reason: st
         "settings": settings,
         "steps": int(t.size),
         "t_end_s": float(t[-1] + mission.settings.dt_s) if t.size else 0.0,
-        "mpc_ms_total": float(np.sum(ms)) if ms.size else 0.0,
+        "ctrl_ms_total": float(np.sum(ms)) if ms.size else 0.0,
         "legs": [leg_metrics(mission, r, data, (extra or {}).get("trim_controls"))
                  for r in records],
     }

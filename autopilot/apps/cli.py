@@ -349,7 +349,7 @@ def results_table(summary: dict) -> str:
     """
     lines = []
     head = (f"  {'leg':<18} {'ended by':<12} {'dur s':>6} {'settled':>8} {'fb':>3} "
-            f"{'mpc ms med/max':>15} {'peak |beta| |phi| |alpha|':>26}  "
+            f"{'ctrl ms med/max':>15} {'peak |beta| |phi| |alpha|':>26}  "
             "held states: os overshoot | dev max|dev|, ss steady err after settling")
     lines.append(head)
     lines.append("-" * len(head))
@@ -357,7 +357,7 @@ def results_table(summary: dict) -> str:
         settled = leg.get("settled")
         s_txt = "-" if settled is None else (f"{leg['settled_at_s']:.1f}s" if settled
                                               else "no")
-        ms = leg.get("mpc_ms", {})
+        ms = leg.get("ctrl_ms", {})
         ms_txt = f"{ms.get('median', float('nan')):.1f}/{ms.get('max', float('nan')):.1f}"
         dur = leg.get("duration_s")
         pk = leg.get("peaks", {})

@@ -220,7 +220,7 @@ def duel_row(summary: dict, data: dict, dt_s: float) -> dict:
     effort, viol = _leg_totals(legs)
     beta = data.get("beta_deg")
     thtl_per_leg = _throttle_per_leg(legs, data)
-    ms = data.get("mpc_ms")
+    ms = data.get("ctrl_ms")
     return {
         "completed": completed,
         "why": why,

@@ -6,9 +6,9 @@ updates, sensor health and the period loop; ``layout``: where everything sits;
 ``tuning``: how much it trusts what).  docs/sensors.md describes it.
 """
 
-from autopilot.estimation.estimator import Estimate, Estimator, estimator_for
+from autopilot.estimation.estimator import Estimator, estimator_for
 from autopilot.estimation.layout import ERROR_STATE_NAMES, SENSOR_NAMES
 from autopilot.estimation.tuning import EKFTuning
 
-__all__ = ["ERROR_STATE_NAMES", "EKFTuning", "Estimate", "Estimator", "SENSOR_NAMES",
+__all__ = ["ERROR_STATE_NAMES", "EKFTuning", "Estimator", "SENSOR_NAMES",
            "estimator_for"]

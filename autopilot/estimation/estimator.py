@@ -1,6 +1,7 @@
 """The estimator: the sensors' measurements -> the controller's state and the wind.
 
-``Estimator(config).update(measurements, u_applied) -> Estimate`` once per control
+``Estimator(config).update(measurements, u_applied) -> Estimate``
+(:class:`autopilot.core.contracts.Estimate`) once per control
 period.  With ``ideal`` sensors it returns the truth the measurements carry.  With
 real ones it runs an error-state EKF (compiled, ``autopilot.estimation.ins`` and
 ``fusion``) on an INS driven by the IMU at its rate, and fuses GPS, barometer,
@@ -25,10 +26,10 @@ with beta = 0); until a period brings all of them the estimate is NaN.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from autopilot.core.contracts import Estimate
 from autopilot.core.states import NX
 from autopilot.estimation import layout as L
 from autopilot.estimation.aero_aid import N_TABLE, force_table
@@ -36,51 +37,6 @@ from autopilot.estimation.ins import air_body, dcm, new_scratch, set_euler
 from autopilot.estimation.loop import output, run_period
 from autopilot.estimation.tuning import EKFTuning, initial_covariance, parameters
 from autopilot.sensors.config import SensorConfig, sensor_config
-
-
-@dataclass(frozen=True)
-class Estimate:
-    """What the estimator gives the controller for one control period.
-
-    Attributes
-    ----------
-    t_s : float
-        The time it describes (the newest IMU sample; the period's end).
-    x : numpy.ndarray, shape (12,)
-        [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h] (``autopilot.core.states``;
-        psi in [0, 2 pi)); NaN before the alignment.
-    wind_ned_mps : numpy.ndarray, shape (3,)
-        The wind estimate, north, east, down (down: the vertical gust estimate).
-    p_diag : numpy.ndarray, shape (20,)
-        The error covariance's diagonal, ``layout.ERROR_STATE_NAMES`` order (SI,
-        rad); zeros for ideal sensors.
-    gyro_bias_rps, accel_bias_mps2 : numpy.ndarray, shape (3,)
-        The bias estimates.
-    baro_bias_m : float
-        The barometric altitude's estimated offset.
-    lift_bias_mps2 : float
-        The normal specific force the model misses (a payload it does not know).
-    gust_mps : float
-        The turbulence level the filter has adapted to (1-sigma of the vertical
-        gust, m/s: ~0.05 in calm air, ~1.5 in severity-3 turbulence).
-    flags : dict
-        Sensor name (``layout.SENSOR_NAMES``) -> its status when not ``ok``:
-        ``nan``, ``frozen``, ``inconsistent`` (not fused) or ``lost`` (no samples).
-    flagged_since_s : dict
-        Sensor name -> the time its current flag was raised.
-    """
-
-    t_s: float
-    x: np.ndarray
-    wind_ned_mps: np.ndarray
-    p_diag: np.ndarray
-    gyro_bias_rps: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    accel_bias_mps2: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    baro_bias_m: float = 0.0
-    lift_bias_mps2: float = 0.0
-    gust_mps: float = 0.0
-    flags: dict = field(default_factory=dict)
-    flagged_since_s: dict = field(default_factory=dict)
 
 
 class Estimator:
@@ -143,6 +99,11 @@ class Estimator:
         self._ev = np.zeros((0, L.N_EV_COLS))
         self._xo = np.zeros(L.N_XS)
         self.aligned = False
+
+    @property
+    def aid(self) -> str:
+        """Its aerodynamic aid (``EKFTuning.aid``: ``model``, ``zero-beta``, ``none``)."""
+        return self.tuning.aid
 
     # ------------------------------------------------------------------ one period
     def update(self, m, u_applied) -> Estimate:
@@ -316,4 +277,4 @@ def estimator_for(config, model) -> Estimator:
     return Estimator(config, model=base, tuning=EKFTuning(aid="zero-beta"))
 
 
-__all__ = ["Estimate", "Estimator", "estimator_for"]
+__all__ = ["Estimator", "estimator_for"]

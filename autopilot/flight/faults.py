@@ -89,9 +89,11 @@ class FaultSchedule:
             guard), ``sequencer``; and ``truth``, the true state now.
         """
         k = self._step(t_s)
+        apply = {"start": self._start, "end": self._end, "announce": self._announce,
+                 "unannounce": self._unannounce}
         while self._actions and self._actions[0][0] <= k:
             _, _, action, f = self._actions.pop(0)
-            getattr(self, f"_{action}")(round(float(t_s), 6), f, flight)
+            apply[action](round(float(t_s), 6), f, flight)
 
     def _start(self, t_s, f: Fault, flight):
         reaction = None
@@ -126,19 +128,19 @@ class FaultSchedule:
                 "the controller solves its QPs again")
 
     def _announce(self, t_s, f: Fault, flight):
-        announce = getattr(flight.controller.controller, "announce", None)
-        if announce is None:
+        controller = flight.controller.controller
+        if f.kind == "engine":
+            reaction = controller.announce("engine")
+        else:
+            reaction = controller.announce("jam", INPUT_NAMES.index(f.input), f.value)
+        if reaction is None:    # a controller that is not told of faults
             self.events.add(t_s, "announce", f.index, f"{f.label} detected",
                             "not told: the controller has no announce; it flies on as "
                             "before")
             return
-        if f.kind == "engine":
-            reaction = announce("engine")
-        else:
-            reaction = announce("jam", INPUT_NAMES.index(f.input), f.value)
-            if f.input != "thtl":
-                flight.sequencer.jammed(f.input, f.value)
-                reaction += _jam_reaction(f)
+        if f.kind != "engine" and f.input != "thtl":
+            flight.sequencer.jammed(f.input, f.value)
+            reaction += _jam_reaction(f)
         self.events.add(t_s, "announce", f.index, f"{f.label} announced to the controller",
                         reaction)
         if f.kind == "engine":
@@ -146,10 +148,9 @@ class FaultSchedule:
             self.events.add(t_s, "target", f.index, what)
 
     def _unannounce(self, t_s, f: Fault, flight):
-        announce = getattr(flight.controller.controller, "announce", None)
-        if announce is None:
+        reaction = flight.controller.controller.announce("unjam", INPUT_NAMES.index(f.input))
+        if reaction is None:
             return
-        reaction = announce("unjam", INPUT_NAMES.index(f.input))
         flight.sequencer.jammed(f.input, None)
         self.events.add(t_s, "announce", f.index,
                         f"{f.label} over, announced to the controller", reaction)
@@ -216,7 +217,7 @@ class FlagEpisodes:
         t_s = round(float(t_s), 6)
         source = {name: "ekf" for name in (sensors or {})}
         flags = dict(sensors or {})
-        for name, why in (getattr(diag, "sensor_flags", None) or {}).items():
+        for name, why in (diag.sensor_flags or {}).items():
             flags[name], source[name] = why, "controller"
         for name, why in flags.items():
             ep = self._episodes.get(name)

@@ -18,8 +18,11 @@ Every control period is one straight pass::
 :class:`Flight` holds the stages and does a period in two halves, :meth:`Flight.sense`
 (plant to sequencer) and :meth:`Flight.act` (controller to log);
 :func:`fly` runs a flight to its end and writes the log, the summary and the plots.
-The controller is injected: anything with ``step(x, u_prev, target) -> (u, diag)``
-flies.  The plant never knows what controls it; the controller never touches JSBSim.
+Each stage is what its contract in :mod:`autopilot.core.contracts` names (``Plant``,
+``Sensing``, ``Sequencer``, ``Controller``, ``Actuators``), and the flight calls
+nothing else on it: it asks no stage what it has.  The controller is injected: any
+``Controller`` flies.  The plant never knows what controls it; the controller never
+touches JSBSim.
 """
 
 from __future__ import annotations
@@ -127,10 +130,9 @@ class Flight:
     Parameters
     ----------
     mission : Mission
-    plant : object
-        A JSBSim plant (:class:`autopilot.plant.JSBSimPlant`-like).
-    controller : object
-        ``step(x, u_prev, target) -> (u, diag)``.
+    plant : autopilot.core.contracts.Plant
+        A JSBSim plant (:class:`autopilot.plant.JSBSimPlant`).
+    controller : autopilot.core.contracts.Controller
     log : FlightLog
         Where each period's row goes.
 
@@ -138,10 +140,10 @@ class Flight:
     ----------
     truth : (12,) array
         This period's true state.
-    estimate : autopilot.estimation.Estimate
+    estimate : autopilot.core.contracts.Estimate
         This period's estimate (``x``, ``wind_ned_mps``, flags): all the sequencer and
         the controller see.
-    sensing : IdealSensing or RealSensing
+    sensing : autopilot.core.contracts.Sensing
         The sensor and estimator stages (:mod:`autopilot.flight.sensing`);
         ``sensors`` and ``estimator`` are its two parts.
     u : (4,) array
@@ -155,7 +157,7 @@ class Flight:
         self.dt_s = float(mission.settings.dt_s)
         self.plant = plant
         self.events = Events()
-        self.sensing = make_sensing(mission, plant, getattr(controller, "model", None))
+        self.sensing = make_sensing(mission, plant, controller.model)
         self.sensors, self.estimator = self.sensing.sensors, self.sensing.estimator
         self.sense_ms: list[float] = []
         self.sequencer = Sequencer(mission)
@@ -167,7 +169,7 @@ class Flight:
         self.truth = self.estimate = self.u = None
         self._failed_from_start = 0          # QP fallbacks before the first solved step
         routes = [i for i, leg in enumerate(mission.legs) if leg.route is not None]
-        if routes and not getattr(controller, "follows_paths", True):
+        if routes and not controller.follows_paths:
             raise AutopilotError(
                 f"{mission.path}: legs[{routes[0]}]: a route leg needs a controller that "
                 f"follows paths, and {type(controller).__name__} holds headings only; "
@@ -185,11 +187,10 @@ class Flight:
         self.u = np.asarray(self.plant.trim_controls(), dtype=float)
         self.estimate = self.sensing.start(self.truth, self.u)
         first = self.sequencer.update(self.t_s, self.estimate.x, self.wind_estimate())
-        ctl = self.controller.controller
-        if first is not None and hasattr(ctl, "prepare"):
+        if first is not None:
             # the first step's one-time work (compiled code, OSQP set-up), off the clock
             self.controller.set_wind(self.estimate.wind_ned_mps)
-            ctl.prepare(self.estimate.x, self.u, self.sequencer.target)
+            self.controller.controller.prepare(self.estimate.x, self.u, self.sequencer.target)
 
     def wind_estimate(self):
         """The controller's wind estimate (north, east), m/s, or None if it has none.
@@ -197,7 +198,7 @@ class Flight:
         The sequencer plans a route's turns in it; it is the controller's own estimate
         from what it measures (``autopilot.estimation.wind``), never the plant's wind.
         """
-        return getattr(self.controller.controller, "wind_ne_mps", None)
+        return self.controller.controller.wind_ne_mps
 
     @property
     def t_s(self) -> float:
@@ -240,6 +241,7 @@ class Flight:
         self.u = np.asarray(u, dtype=float)
         flown = self.actuators.command(self.u)
         self.log.record(t_s, active.index, self.truth, flown, diag, self.controller.last_ms,
+                        self.sensing.est_ms,
                         setpoint_row(target, self.log.sp_states), fault=self.faults.label(),
                         sensor=self.flags.observe(t_s, diag, est.flags), estimate=est,
                         true_wind_ned_mps=self.sensing.true_wind)
@@ -252,7 +254,7 @@ class Flight:
         of 180 steps)."""
         if self._failed_from_start < 0:
             return
-        if not getattr(diag, "fallback", False):
+        if not diag.fallback:
             self._failed_from_start = -1     # a step solved: the start can be flown
             return
         if "solver" in self.faults.label().split(";"):
@@ -263,7 +265,7 @@ class Flight:
             raise AutopilotError(
                 f"{self.mission.path}: initial: the {name}'s controller fails at the start "
                 f"point: its first {START_FAILURES} steps found no plan "
-                f"({str(getattr(diag, 'qp_status', ''))[:80]}); allowed: a start point "
+                f"({str(diag.qp_status)[:80]}); allowed: a start point "
                 f"and controller settings it can fly ('autopilot check --aircraft {name}' "
                 "prints its cruise and envelope)")
 
@@ -286,7 +288,7 @@ class Flight:
         cfg = self.mission.sensors
         sensors = {"preset": cfg.name, "overrides": cfg.overrides(),
                    "seed": None if cfg.ideal else self.mission.sensor_seed,
-                   "estimator": None if cfg.ideal else self.estimator.tuning.aid}
+                   "estimator": self.estimator.aid}
         if ms.size:
             sensors["sense_ms"] = {"median": float(np.median(ms)),
                                    "p95": float(np.percentile(ms, 95)),
@@ -320,9 +322,9 @@ def fly(mission: Mission, out_dir, *, controller=None, plant=None, plots: bool =
         A validated mission (:func:`autopilot.mission.load_mission`).
     out_dir : str or Path
         Run directory; created.
-    controller : object, optional
-        ``step(x, u_prev, target) -> (u, diag)``; default :func:`make_controller`.
-    plant : object, optional
+    controller : autopilot.core.contracts.Controller, optional
+        Default :func:`make_controller`.
+    plant : autopilot.core.contracts.Plant, optional
         A JSBSim plant; default :func:`make_plant`.
     plots : bool
         Draw the plots into ``out_dir/plots`` at the end.

@@ -110,9 +110,8 @@ class Pacer:
 
         Parameters
         ----------
-        plant : object
-            A ``JSBSimPlant``-like plant: ``advance(seconds)``, and ``dt_s`` (its own
-            step; without it a period is one chunk).
+        plant : autopilot.core.contracts.Plant
+            Its ``advance(seconds)``, in chunks of whole steps of its ``dt_s``.
         dt_s : float
             The control period (simulated seconds).
 
@@ -125,7 +124,7 @@ class Pacer:
             return plant.advance(dt_s)
         if self._deadline is None:
             self.start()
-        step_s = float(getattr(plant, "dt_s", None) or dt_s)
+        step_s = float(plant.dt_s)
         chunks = self._chunks.get(dt_s)
         if chunks is None:
             chunks = chunk_steps(round(dt_s / step_s), step_s, self.factor)

@@ -100,7 +100,7 @@ class SafeHold:
         x = np.asarray(x, dtype=float)
         if np.all(np.isfinite(x)):
             self._x_last = x.copy()
-        if not getattr(diag, "fallback", False):
+        if not diag.fallback:
             self.run, self.holding = 0, False
             return u
         self.run += 1

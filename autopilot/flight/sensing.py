@@ -1,7 +1,9 @@
 """The sensor and estimator stages of a flight, as the mission's ``sensors:`` asks.
 
-Two pipelines behind one interface (``start``, ``sense``, ``fail``, ``repair``), each
-giving the period's :class:`autopilot.estimation.Estimate` (the state, the wind and
+Two pipelines behind one interface (:class:`autopilot.core.contracts.Sensing`:
+``start``, ``sense``, ``fail``, ``repair``; each a :class:`~autopilot.core.contracts.Sensors`
+stage and an :class:`~autopilot.core.contracts.Estimator` stage), each
+giving the period's :class:`autopilot.core.contracts.Estimate` (the state, the wind and
 the estimator's flags), which is all the sequencer and the controller see:
 
 * :class:`IdealSensing` (``sensors: ideal``): the true state through the
@@ -28,35 +30,56 @@ import time
 
 import numpy as np
 
+from autopilot.core.contracts import Estimate
 from autopilot.core.states import STATE_INDEX, XN, YE, from_user_units
-from autopilot.estimation import Estimate, estimator_for
+from autopilot.estimation import estimator_for
 from autopilot.estimation.layout import N_ERR
 from autopilot.mission.faultfile import sensor_faults
-from autopilot.plant.truth import WIND_PROPS, TruthRecorder
+from autopilot.plant.truth import TruthRecorder
 from autopilot.sensors import SensorSuite, steady_history
 from autopilot.sensors.faults import state_index
 from autopilot.sensors.ideal import IdealSensors
 
 #: seconds of steady flight the EKF sees before the clock starts
 PREROLL_S = 10.0
-_FT_TO_M = 0.3048
 
 
 class MeasuredState:
-    """The estimator stage of ideal sensors: the state estimate is the measurement."""
+    """The estimator stage of ideal sensors: the state estimate is the measurement,
+    the wind the plant's true wind.
 
-    def update(self, measurement) -> np.ndarray:
+    Parameters
+    ----------
+    plant : Plant
+        Where the time and the true wind are read.
+    """
+
+    #: no estimator, so no aerodynamic aid (the summary's ``sensors.estimator``)
+    aid = None
+
+    def __init__(self, plant):
+        self.plant = plant
+
+    def reset(self) -> None:
+        """Nothing to forget."""
+
+    def update(self, measurements, u_applied) -> Estimate:
         """The estimate from this period's measurement (the measurement itself).
 
         Parameters
         ----------
-        measurement : (12,) array
+        measurements : (12,) array
+            The ideal sensors' reading of the state.
+        u_applied : (4,) array
+            Not used.
 
         Returns
         -------
-        (12,) array
+        Estimate
+            At the plant's time, with its true wind.
         """
-        return measurement
+        return Estimate(float(self.plant.t_s), measurements, self.plant.wind_ned_mps(),
+                        np.zeros(N_ERR))
 
 
 class IdealSensing:
@@ -64,8 +87,8 @@ class IdealSensing:
 
     Parameters
     ----------
-    plant : object
-        ``state()``-like plant; its wind is read through ``get`` when it has one.
+    plant : Plant
+        Its true wind is the estimate's.
     """
 
     ideal = True
@@ -73,8 +96,8 @@ class IdealSensing:
     def __init__(self, plant):
         self.plant = plant
         self.sensors = IdealSensors()
-        self.estimator = MeasuredState()
-        self.last_ms = 0.0
+        self.estimator = MeasuredState(plant)
+        self.last_ms = self.est_ms = 0.0
         #: the true wind now (north, east, down, m/s)
         self.true_wind = np.zeros(3)
 
@@ -85,13 +108,13 @@ class IdealSensing:
     def sense(self, t_s: float, truth, u_applied) -> Estimate:
         """This period's estimate: the reading of the true state, the true wind."""
         t0 = time.perf_counter()
-        x = self.estimator.update(self.sensors.read(truth))
-        get = getattr(self.plant, "get", None)
-        wind = (np.array([get(n) * _FT_TO_M for n in WIND_PROPS]) if get is not None
-                else np.zeros(3))
-        self.true_wind = wind
-        self.last_ms = (time.perf_counter() - t0) * 1e3
-        return Estimate(float(t_s), x, wind.copy(), np.zeros(N_ERR))
+        m = self.sensors.observe(truth)
+        t1 = time.perf_counter()
+        est = self.estimator.update(m, u_applied)
+        self.true_wind = est.wind_ned_mps.copy()
+        t2 = time.perf_counter()
+        self.last_ms, self.est_ms = (t2 - t0) * 1e3, (t2 - t1) * 1e3
+        return est
 
     def fail(self, fault, truth) -> None:
         """A sensor fault starts: the states its sensor measures read wrong."""
@@ -142,10 +165,10 @@ class RealSensing:
         self.sensors = SensorSuite(mission.sensors, seed=mission.sensor_seed,
                                    faults=sensor_faults(mission.faults))
         self.estimator = estimator_for(mission.sensors, model)
-        self.last_ms = 0.0
+        self.last_ms = self.est_ms = 0.0
         #: the true wind now (north, east, down, m/s; the trace's last record)
         self.true_wind = np.zeros(3)
-        self._surfaces_own = not getattr(plant, "can_jam", True)
+        self._surfaces_own = not plant.can_jam
 
     def _applied(self, u):
         """The control held over the period: as sent, or as the plant's own autopilot
@@ -168,8 +191,10 @@ class RealSensing:
         trace = self.recorder.take()
         self.true_wind = np.array(trace["wind_ned_mps"][-1], dtype=float)
         m = self.sensors.observe(trace)
+        t1 = time.perf_counter()
         est = self.estimator.update(m, self._applied(u_applied))
-        self.last_ms = (time.perf_counter() - t0) * 1e3
+        t2 = time.perf_counter()
+        self.last_ms, self.est_ms = (t2 - t0) * 1e3, (t2 - t1) * 1e3
         return est
 
     def fail(self, fault, truth) -> None:

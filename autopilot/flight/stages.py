@@ -28,7 +28,7 @@ class Actuators:
 
     Parameters
     ----------
-    plant : object
+    plant : autopilot.core.contracts.Plant
         The plant it drives (``apply(u)``).  A plant with ``can_jam = False`` moves its
         surfaces itself (a baseline's own autopilot) and refuses jams.
     u_min, u_max : (4,) arrays
@@ -44,7 +44,7 @@ class Actuators:
     @property
     def can_jam(self) -> bool:
         """Whether the plant's surfaces follow these commands (so a jam can stick one)."""
-        return bool(getattr(self.plant, "can_jam", True))
+        return bool(self.plant.can_jam)
 
     def jam(self, i: int, value: float) -> None:
         """Stick input ``i`` at ``value`` (u's units) from the next command on."""
@@ -92,37 +92,31 @@ class Actuators:
 class GuardedController:
     """The controller stage: a timed step, and an injected solver failure around it.
 
-    While :attr:`failing` is set, every step is the controller's own fallback
-    (``fallback_step``: the previous plan's next control within the bounds, flagged),
-    as if each QP had failed.  A controller that solves QPs gets the safe attitude
+    While :attr:`failing` is set, a controller that solves QPs (``solves_qps``) flies
+    its own fallback every step (``fallback_step``: the previous plan's next control
+    within the bounds, flagged), as if each QP had failed.  It also gets the safe attitude
     hold (:class:`autopilot.flight.safehold.SafeHold`): past 3 failed steps in a row,
     injected or not, the hold's control is flown until a step's QP solves.
 
     Parameters
     ----------
-    controller : object
-        ``step(x, u_prev, target) -> (u, diag)``; ``fallback_step(u_prev, target,
-        status)`` where it solves QPs.
+    controller : autopilot.core.contracts.Controller
     """
 
     def __init__(self, controller):
         self.controller = controller
         self.failing = False
         self.last_ms = 0.0
-        settings = getattr(controller, "s", None)
-        self.hold = (SafeHold(settings) if settings is not None and self.can_fail
-                     else None)
+        self.hold = SafeHold(controller.s) if self.can_fail else None
 
     @property
     def can_fail(self) -> bool:
         """Whether the controller solves QPs that an injected fault can fail."""
-        return hasattr(self.controller, "fallback_step")
+        return bool(self.controller.solves_qps)
 
     def set_wind(self, wind_ned_mps) -> None:
-        """Hand the controller the estimate's wind, if it takes one (``set_wind``)."""
-        set_wind = getattr(self.controller, "set_wind", None)
-        if set_wind is not None:
-            set_wind(wind_ned_mps)
+        """Hand the controller the estimate's wind (one that has no use for it ignores it)."""
+        self.controller.set_wind(wind_ned_mps)
 
     def step(self, x, u_prev, target):
         """One controller step (or its fallback while failing); ``last_ms`` its time.
@@ -133,7 +127,7 @@ class GuardedController:
             The state estimate.
         u_prev : (4,) array
             The control applied now.
-        target : autopilot.control.mpc.Target
+        target : autopilot.core.contracts.Target
 
         Returns
         -------
@@ -149,8 +143,8 @@ class GuardedController:
         if self.hold is not None:
             u, diag = out
             out = self.hold.apply(x, u_prev, target, u, diag), diag
-            if self.hold.holding and hasattr(self.controller, "plan"):
+            if self.hold.holding:
                 # the replayed plan is stale: the next solved step starts from u held
-                self.controller.plan = None
+                self.controller.forget_plan()
         self.last_ms = (time.perf_counter() - t0) * 1e3
         return out

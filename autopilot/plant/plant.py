@@ -86,6 +86,10 @@ class JSBSimPlant:
         the default, calls nothing.
     """
 
+    #: its surfaces follow the commanded controls (a jam fault can stick one); the
+    #: plant is an :class:`autopilot.core.contracts.Plant`
+    can_jam = True
+
     def __init__(self, aircraft: str = "c172p", run_dir=None, lean_mixture: bool = True,
                  configuration: dict | None = None, controls_of: str | None = None):
         self.definition = ac = load_aircraft(controls_of or aircraft, configuration)
@@ -477,6 +481,12 @@ class JSBSimPlant:
     def engine_running(self) -> bool:
         """Whether JSBSim's engine runs."""
         return self.engine.running
+
+    def wind_ned_mps(self) -> np.ndarray:
+        """The wind the aircraft is in now (north, east, down), m/s, toward which the
+        air moves: the steady wind plus gusts and turbulence."""
+        return np.array([self.get(n) * FT_TO_M for n in (
+            jp.TOTAL_WIND_NORTH_FPS, jp.TOTAL_WIND_EAST_FPS, jp.TOTAL_WIND_DOWN_FPS)])
 
     def set_wind(self, wind_ned_mps) -> None:
         """Set the steady wind (north, east, down), m/s, toward which the air moves."""

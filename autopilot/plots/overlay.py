@@ -332,8 +332,8 @@ def _fig_attitude(runs, cols):
 
 def _fig_mpc(runs, cols):
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-    _overlay_axes(axes[0], runs, cols, "mpc_ms", "step time [ms]")
-    scale_step_time(axes[0], [v for r in runs for v in r.data["mpc_ms"]], None)
+    _overlay_axes(axes[0], runs, cols, "ctrl_ms", "step time [ms]")
+    scale_step_time(axes[0], [v for r in runs for v in r.data["ctrl_ms"]], None)
     for run, c in zip(runs, cols, strict=True):
         axes[1].step(run.data["t_s"], run.data["mpc_iters"], where="post", color=c)
         mark_events(axes[1], run.summary, colour=c)

@@ -57,7 +57,7 @@ from autopilot.plots.marks import (  # noqa: E402
     unclash_labels,
 )
 from autopilot.plots.route import draw_routes, fig_cross_track  # noqa: E402
-from autopilot.record.columns import BASE_COLUMNS, STATE_COLUMNS
+from autopilot.record.columns import BASE_COLUMNS, LATER_COLUMNS, STATE_COLUMNS
 from autopilot.record.log import read_run_log
 
 PLOT_FILES = ("altitude_airspeed.png", "ground_track.png", "controls.png",
@@ -91,7 +91,7 @@ def load_run(run_dir: Path):
         One line when the directory, its log or a column is missing.
     """
     data = read_run_log(run_dir)
-    missing = [c for c in BASE_COLUMNS if c not in data]
+    missing = [c for c in BASE_COLUMNS if c not in data and c not in LATER_COLUMNS]
     if missing:
         raise AutopilotError(f"{run_dir / 'flight.csv'}: missing columns "
                              f"{', '.join(missing)}; allowed: a flight.csv written by "
@@ -329,8 +329,8 @@ def _fig_mpc(data, summary):
     t = data["t_s"]
     s = summary.get("settings", {})
     dt_ms = 1e3 * float(s.get("dt_s") or (t[1] - t[0] if t.size > 1 else 0.5))
-    _series(axes[0], data, "mpc_ms", "step time [ms]")
-    scale_step_time(axes[0], data["mpc_ms"], dt_ms)
+    _series(axes[0], data, "ctrl_ms", "step time [ms]")
+    scale_step_time(axes[0], data["ctrl_ms"], dt_ms)
     axes[1].step(t, data["mpc_iters"], where="post", color="tab:blue")
     top = float(np.nanmax(data["mpc_iters"])) if t.size else 1.0
     if s.get("max_iter"):

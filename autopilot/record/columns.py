@@ -3,19 +3,22 @@
 Columns (units in the names; angles in degrees, psi in [0, 360))::
 
     t_s, leg, vt_mps, alpha_deg, beta_deg, phi_deg, theta_deg, psi_deg, p_dps, q_dps,
-    r_dps, xN_m, yE_m, h_m, thtl, de_deg, da_deg, dr_deg, mpc_ms, mpc_iters, qp_status,
-    fallback, fault, sensor, <state>_sp_<unit> for every state a target may hold,
-    then the estimate (:data:`ESTIMATE_COLUMNS`)
+    r_dps, xN_m, yE_m, h_m, thtl, de_deg, da_deg, dr_deg, ctrl_ms, est_ms, mpc_iters,
+    qp_status, fallback, fault, sensor, <state>_sp_<unit> for every state a target may
+    hold, then the estimate (:data:`ESTIMATE_COLUMNS`)
 
 A row holds the plant's true state at ``t_s`` and the controls applied from ``t_s``
 on (a jammed input at its jammed value); the set-point columns hold the set points
 of the target the controller was given for that step (:func:`setpoint_row`: the
 leg's, or the glide's after an engine failure), empty for a state that target
-leaves free (weight 0); ``mpc_ms`` is the wall time of that whole
-controller step (all iterations); ``fault`` names the faults active in the plant or
-the solver (``engine;jam:da_deg=3;sensor:vt_mps=nan``, empty when none) and
-``sensor`` the estimator's flags of its sensors (``pitot:frozen``) and the states
-the controller's checks did not take as measured (``vt:nan``;
+leaves free (weight 0); ``ctrl_ms`` is the wall time of that whole
+controller step (all iterations; whichever controller flies) and ``est_ms`` the
+estimator's of the period (:attr:`autopilot.core.contracts.Sensing.est_ms`); a log
+written before these names has ``mpc_ms`` for ``ctrl_ms`` and no ``est_ms``
+(:func:`autopilot.record.log.read_log` reads it as ``ctrl_ms``); ``fault`` names the
+faults active in the plant or the solver (``engine;jam:da_deg=3;sensor:vt_mps=nan``,
+empty when none) and ``sensor`` the estimator's flags of its sensors (``pitot:frozen``)
+and the states the controller's checks did not take as measured (``vt:nan``;
 :mod:`autopilot.flight.faults`).  After the set points come the estimate:
 
 * ``est_`` + every state column: the estimate the sequencer and the controller got
@@ -39,7 +42,11 @@ from autopilot.mission.targets import glide_target
 STATE_COLUMNS = tuple(STATE_KEY_OF[n] for n in STATE_NAMES)
 INPUT_COLUMNS = ("thtl", "de_deg", "da_deg", "dr_deg")
 BASE_COLUMNS = ("t_s", "leg") + STATE_COLUMNS + INPUT_COLUMNS + (
-    "mpc_ms", "mpc_iters", "qp_status", "fallback")
+    "ctrl_ms", "est_ms", "mpc_iters", "qp_status", "fallback")
+#: the controller's step time's name in a log written before ``ctrl_ms``
+OLD_CTRL_MS = "mpc_ms"
+#: base columns a log written before them lacks (its readers do without)
+LATER_COLUMNS = ("est_ms",)
 #: the fault columns, after the base columns (a log written before them has none)
 FAULT_COLUMNS = ("fault", "sensor")
 #: columns that hold text, not numbers
@@ -106,10 +113,10 @@ def estimate_cells(estimate, true_wind_ned_mps, diag) -> list:
 
     Parameters
     ----------
-    estimate : autopilot.estimation.Estimate or None
+    estimate : autopilot.core.contracts.Estimate or None
         None: the columns are left empty.
     true_wind_ned_mps : (3,) array or None
-    diag : StepDiagnostics
+    diag : autopilot.core.contracts.StepDiagnostics
         Its ``disturbance`` (None: empty cells).
 
     Returns
@@ -130,7 +137,7 @@ def estimate_cells(estimate, true_wind_ned_mps, diag) -> list:
     if true_wind_ned_mps is not None:
         k = len(STATE_NAMES)
         cells[k:k + 3] = [float(v) for v in true_wind_ned_mps]
-    d = getattr(diag, "disturbance", None)
+    d = diag.disturbance
     if d is not None:
         cells[-len(DISTURBANCE_COLUMNS):] = [float(v) for v in disturbance_user_units(d)]
     return cells

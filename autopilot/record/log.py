@@ -24,6 +24,7 @@ from autopilot.record.columns import (
     BASE_COLUMNS,
     ESTIMATE_COLUMNS,
     FAULT_COLUMNS,
+    OLD_CTRL_MS,
     TEXT_COLUMNS,
     estimate_cells,
     setpoint_column,
@@ -85,7 +86,7 @@ class FlightLog:
         self.extra = dict(extra or {})
         self.status = "running"
 
-    def record(self, t_s: float, leg_index: int, x, u, diag, mpc_ms: float,
+    def record(self, t_s: float, leg_index: int, x, u, diag, ctrl_ms: float, est_ms: float,
                x_sp_user: dict, fault: str = "", sensor: str = "", estimate=None,
                true_wind_ned_mps=None) -> None:
         """Append one control step's row and flush it to disk.
@@ -99,9 +100,11 @@ class FlightLog:
             Plant state at ``t_s`` (SI, radians).
         u : (4,) array
             Controls applied from ``t_s`` on.
-        diag : StepDiagnostics
-        mpc_ms : float
+        diag : autopilot.core.contracts.StepDiagnostics
+        ctrl_ms : float
             Wall time of the whole controller step.
+        est_ms : float
+            Wall time of the period's estimator.
         x_sp_user : dict
             Set-point column -> value in user units, for the states the step's
             target holds (:func:`setpoint_row`); a column not given is left empty.
@@ -109,7 +112,7 @@ class FlightLog:
             The active faults (``FaultSchedule.label``); empty when none.
         sensor : str
             The estimator's flags of this step (``FlagEpisodes.observe``).
-        estimate : autopilot.estimation.Estimate, optional
+        estimate : autopilot.core.contracts.Estimate, optional
             The estimate the step flew on (its columns empty without).
         true_wind_ned_mps : (3,) array, optional
             The true wind at ``t_s``.
@@ -120,8 +123,8 @@ class FlightLog:
         if round(xs[i_psi], 9) >= 360.0:  # 359.9999999999 must not print as 360.0
             xs[i_psi] = 0.0
         row = [round(float(t_s), 6), int(leg_index)] + xs + [float(v) for v in u] + [
-            float(mpc_ms), int(diag.iterations), str(diag.qp_status), int(bool(diag.fallback)),
-            str(fault), str(sensor)]
+            float(ctrl_ms), float(est_ms), int(diag.iterations), str(diag.qp_status),
+            int(bool(diag.fallback)), str(fault), str(sensor)]
         row += [x_sp_user.get(c, "") for c in self.sp_columns]
         row += estimate_cells(estimate, true_wind_ned_mps, diag)
         cells = [_cell(v) for v in row]
@@ -177,12 +180,16 @@ def columns_from_rows(columns, rows) -> dict:
 def read_log(path) -> dict:
     """Read a ``flight.csv`` back into column arrays (see :func:`columns_from_rows`).
 
-    A last line cut off mid-write (a killed process) is dropped.
+    A last line cut off mid-write (a killed process) is dropped.  A log written
+    before the step time was named ``ctrl_ms`` has its ``mpc_ms`` read as
+    ``ctrl_ms`` (and no ``est_ms``), so the plots of old runs still draw.
     """
     with open(path, newline="", encoding="utf-8") as f:
         reader = csv.reader(f)
         header = next(reader)
         rows = [r for r in reader if len(r) == len(header)]
+    if OLD_CTRL_MS in header and "ctrl_ms" not in header:
+        header = ["ctrl_ms" if c == OLD_CTRL_MS else c for c in header]
     return columns_from_rows(header, rows)
 
 

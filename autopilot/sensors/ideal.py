@@ -1,6 +1,6 @@
 """Ideal sensors: every state measured exactly, each of which may fail.
 
-The ``ideal`` sensor suite: pure arithmetic on the 12-state vector, ``read(x)`` is x
+The ``ideal`` sensor suite: pure arithmetic on the 12-state vector, ``observe(x)`` is x
 itself unless a sensor has failed (``nan``, ``freeze``, ``bias``).
 """
 
@@ -18,8 +18,9 @@ SENSOR_MODES = ("nan", "freeze", "bias")
 class IdealSensors:
     """Exact sensors of every state, which may fail (``nan``, ``freeze``, ``bias``).
 
-    Pure arithmetic on the 12-state vector: ``read(x)`` is x itself unless a sensor
-    has failed.
+    Pure arithmetic on the 12-state vector: ``observe(x)`` is x itself unless a sensor
+    has failed (the :class:`autopilot.core.contracts.Sensors` stage of ``sensors:
+    ideal``).
     """
 
     def __init__(self):
@@ -60,7 +61,11 @@ class IdealSensors:
         """State index -> (mode, value) of every failed sensor."""
         return dict(self._faults)
 
-    def read(self, x) -> np.ndarray:
+    def reset(self) -> None:
+        """Every sensor reads the truth again (a new flight)."""
+        self._faults.clear()
+
+    def observe(self, x) -> np.ndarray:
         """The reading of the true state ``x`` (a copy; x is not changed)."""
         out = np.array(x, dtype=float).reshape(NX)
         for i, (mode, value) in self._faults.items():

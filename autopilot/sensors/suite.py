@@ -248,7 +248,7 @@ class SensorSuite:
                 self._ideal_started.discard(k)
         empty = np.zeros(0, dtype=SCALAR_DTYPE)
         return Measurements(t1, np.zeros(0, dtype=IMU_DTYPE), np.zeros(0, dtype=GPS_DTYPE),
-                            empty, empty, empty, exact_x=self._ideal_faults.read(x),
+                            empty, empty, empty, exact_x=self._ideal_faults.observe(x),
                             exact_wind_ned_mps=np.array(trace["wind_ned_mps"][-1], dtype=float))
 
     # ------------------------------------------------------------------ streams

@@ -5,10 +5,10 @@ the loop through the project's own flight runner (:func:`autopilot.flight.fly`):
 
 1. **paper** -- per-step time at the paper's settings (dT 0.5 s, hp 20, hc 17,
    maxIter 3) over each mission, flown in-process with a recorder around the
-   controller: median / p95 / max of ``mpc_ms`` (the runner's wall time of a whole
-   controller step, all iterations), iterations per step, the split into rollout,
-   linearize+discretize, condense (QP build) and QP solve, and OSQP iterations per
-   step.
+   controller: median / p95 / max of ``mpc_ms`` (the log's ``ctrl_ms``: the runner's
+   wall time of a whole controller step, all iterations), iterations per step, the
+   split into rollout, linearize+discretize, condense (QP build) and QP solve, and
+   OSQP iterations per step.
 2. **realtime** -- each mission's real-time factor: simulated seconds over the wall
    seconds of the whole ``autopilot fly MISSION --no-plots --quiet`` process
    (a subprocess, start-up included), and over the runner's loop alone (the

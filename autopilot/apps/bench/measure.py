@@ -279,7 +279,7 @@ def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = No
     -------
     dict
         ``rows`` (the recorder's per-step diagnostics), ``mpc_ms`` (the runner's
-        per-step wall time from flight.csv), ``summary``, ``sim_s``, ``loop_wall_s``,
+        per-step wall time: flight.csv's ``ctrl_ms``), ``summary``, ``sim_s``, ``loop_wall_s``,
         ``loop_cpu_s``, ``controller`` (the INLMPC).
 
     Notes
@@ -300,7 +300,7 @@ def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = No
     log = read_log(out_dir / "flight.csv")
     steps = len(rec.rows)
     sim_s = steps * mission.settings.dt_s
-    return {"rows": rec.rows, "mpc_ms": np.asarray(log["mpc_ms"], dtype=float),
+    return {"rows": rec.rows, "mpc_ms": np.asarray(log["ctrl_ms"], dtype=float),
             "leg": np.asarray(log["leg"], dtype=int),
             "route_legs": tuple(i for i, leg in enumerate(mission.legs)
                                 if leg.route is not None),

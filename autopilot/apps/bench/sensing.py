@@ -5,7 +5,7 @@ mission's own): on its own sensors (the paper's missions state ``ideal``) and on
 ``realistic`` preset.  Reported per flight: the sensor and estimator stages' wall
 time per control period (``summary.json``'s ``sensors.sense_ms``: the truth trace
 taken, the suite's samples, every EKF update of the period), the controller's step
-(``mpc_ms``) and the whole loop's period (its wall time over its steps); and the ratios
+(``ctrl_ms``) and the whole loop's period (its wall time over its steps); and the ratios
 realistic / ideal of the step and of the period.  The estimator's work is asked
 at most 0.3 ms a period (median) and the step within 1.3x of ideal.
 """

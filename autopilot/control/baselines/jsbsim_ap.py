@@ -44,9 +44,8 @@ import time
 
 import numpy as np
 
-from autopilot.control.mpc.settings import StepDiagnostics
 from autopilot.core import props as jp
-from autopilot.core.contracts import Target
+from autopilot.core.contracts import Controller, StepDiagnostics, Target
 from autopilot.core.states import PHI, PSI, THETA, THTL, H, Q, R, wrap_2pi
 from autopilot.plant import JSBSimPlant
 
@@ -132,8 +131,10 @@ class C172xAutopilotPlant(JSBSimPlant):
         self.set(jp.AP_HEADING_HOLD, 1.0)
 
 
-class JSBSimAutopilot:
-    """Sets c172ap's holds from each leg's target: the ``jsbsim-ap`` "controller".
+class JSBSimAutopilot(Controller):
+    """Sets c172ap's holds from each leg's target: the ``jsbsim-ap`` "controller"
+    (a :class:`autopilot.core.contracts.Controller` with no model, no QP, no wind
+    estimate, not told of faults: the contract's defaults).
 
     This is the one controller that talks to JSBSim: the autopilot it drives lives
     inside the c172x model.  It needs the :class:`C172xAutopilotPlant` it flies.

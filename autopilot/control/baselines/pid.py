@@ -56,8 +56,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from autopilot.control.mpc.settings import MPCSettings, StepDiagnostics
-from autopilot.core.contracts import Target
+from autopilot.control.mpc.settings import MPCSettings
+from autopilot.core.contracts import Controller, StepDiagnostics, Target
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import (
     ALPHA,
@@ -233,8 +233,11 @@ def _limit(box, j, raw: float) -> tuple[float, float]:
     return val, raw - val
 
 
-class PIDAutopilot:
-    """Classical cascaded autopilot with the interface of :class:`autopilot.control.mpc.INLMPC`.
+class PIDAutopilot(Controller):
+    """Classical cascaded autopilot: a :class:`autopilot.core.contracts.Controller`.
+
+    It solves no QP, has no prediction model, and is not told of faults (the
+    contract's defaults).
 
     Parameters
     ----------

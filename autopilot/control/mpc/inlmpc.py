@@ -29,8 +29,8 @@ from autopilot.control.mpc.linearize import affine_terms, discretize, free_respo
 from autopilot.control.mpc.pathcost import RouteCost, route_weights
 from autopilot.control.mpc.problem import _Problem, eq41_weights, terminal_factors, widen_guards
 from autopilot.control.mpc.qp import FORMS, StageData, input_scale
-from autopilot.control.mpc.settings import MPCSettings, StepDiagnostics
-from autopilot.core.contracts import Target
+from autopilot.control.mpc.settings import MPCSettings
+from autopilot.core.contracts import StepDiagnostics, Target
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import (
     ALPHA,
@@ -72,6 +72,7 @@ class INLMPC:
 
     Notes
     -----
+    It is an :class:`autopilot.core.contracts.Controller` (every member its own).
     ``step`` never raises for a numerical failure: when no QP of the step returns
     "solved", it applies the previous plan's next control (clipped to the bounds and
     rate bounds) and flags ``fallback`` in the diagnostics.
@@ -83,6 +84,11 @@ class INLMPC:
     an :class:`autopilot.estimation.wind.ExternalWind` fed by an estimator with a wind
     state).
     """
+
+    #: route legs: the predicted cross-track and course errors are weighted
+    follows_paths = True
+    #: its steps solve QPs (an injected solver fault fails them: :meth:`fallback_step`)
+    solves_qps = True
 
     def __init__(self, model, settings: MPCSettings | None = None):
         self.s = settings if settings is not None else MPCSettings()
@@ -127,6 +133,11 @@ class INLMPC:
         self._wind_ne = np.zeros(2)
         self.estimator.reset()
         self.wind.reset()
+
+    def forget_plan(self) -> None:
+        """Drop the plan: the next step starts from u^0 held (the safe attitude hold
+        flew other controls than the plan's)."""
+        self.plan = None
 
     @property
     def wind_ne_mps(self):

@@ -1,4 +1,4 @@
-"""INL-MPC settings and per-step diagnostics.
+"""INL-MPC settings.
 
 The defaults are the paper's (docs/design.md, step 6: dT, hp, hc, maxIter, bounds, rates)
 except where flying missions beyond the paper's three asked for more (
@@ -469,75 +469,6 @@ def stable_substeps(lim, dt_s: float) -> int:
     if need <= 0 or not 0.0 < float(dt_s) <= 3600.0:   # (a period that long is refused)
         return 0
     return int(math.ceil(need * float(dt_s) / 0.5 - 1e-9))
-
-
-@dataclass
-class StepDiagnostics:
-    """What one controller step did (all times in milliseconds of wall time).
-
-    Attributes
-    ----------
-    iterations : int
-        Iterations of Table 1 used.
-    norms : list of float
-        The convergence norm after each iteration.
-    qp_status : str
-        OSQP's status of the last QP ("solved", ...).
-    qp_iter : int
-        OSQP iterations of the last QP (sum over the step in ``qp_iter_total``, one
-        entry per QP solved in ``qp_iters``).
-    cost : float
-        The last QP's cost at its optimum (state and rate terms, without the slack
-        penalty).
-    x_pred : (hp+1, 12) array
-        The linear prediction (eq. 16) of the returned plan from x0; for a damped
-        line-search step, the same blend of the QP's prediction and the reference.
-    u_plan : (hp, 4) array
-        The plan U_p* (u^1 .. u^hp).
-    slack_max : float
-        Largest state-bound slack, in typical deviations (0 when no bound binds).
-    cost_nonlinear : float
-        The cost of the applied plan evaluated on the nonlinear rollout (with the
-        line search; NaN without).
-    step_sizes : list of float
-        The line search's step per iteration that needed it (1, 0.5, 0.25). If no
-        step lowered the nonlinear cost, the least bad of them is taken anyway
-        (holding a stale plan would not react at all).
-    fallback : bool
-        True when no QP solved and the previous plan's next control was used.
-    budget_stop : bool
-        True when ``time_budget_ms`` cut the step's iterations short.
-    sensor_flags : dict of str to str
-        States the estimator did not take as measured, and why (``nan``, ``jump``,
-        ``frozen``): they were flown on the model's prediction.
-    disturbance : (7,) array or None
-        The offset-free controller's disturbance estimate the step planned with
-        (``autopilot.control.mpc.disturbance.DISTURBED`` order, SI); None without.
-    t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
-        Wall time split; the total covers the whole step, all iterations.
-    """
-
-    iterations: int = 0
-    norms: list = field(default_factory=list)
-    qp_status: str = ""
-    qp_iter: int = 0
-    qp_iter_total: int = 0
-    qp_iters: list = field(default_factory=list)
-    cost: float = float("nan")
-    x_pred: np.ndarray | None = None
-    u_plan: np.ndarray | None = None
-    slack_max: float = 0.0
-    cost_nonlinear: float = float("nan")
-    step_sizes: list = field(default_factory=list)
-    fallback: bool = False
-    budget_stop: bool = False
-    sensor_flags: dict = field(default_factory=dict)
-    disturbance: np.ndarray | None = None
-    t_rollout_ms: float = 0.0
-    t_linearize_ms: float = 0.0
-    t_condense_ms: float = 0.0
-    t_qp_ms: float = 0.0
-    t_total_ms: float = 0.0
 
 
 def paper_target(maneuver: str) -> Target:

@@ -1,0 +1,99 @@
+"""Every stage is what its contract in autopilot.core.contracts names: the controllers,
+the plant, the sensors, the estimators, the sensing, the sequencer and the actuators
+that fly, built as a flight builds them; and an object short of a member is not."""
+
+import numpy as np
+import pytest
+
+from autopilot.apps.duel import make_named_controller
+from autopilot.core import contracts as c
+from autopilot.estimation import Estimator
+from autopilot.flight.loop import make_plant
+from autopilot.flight.sensing import IdealSensing, MeasuredState, RealSensing
+from autopilot.flight.stages import Actuators
+from autopilot.mission import Sequencer, load_mission
+from autopilot.sensors import SensorSuite
+from autopilot.sensors.ideal import IdealSensors
+
+CLIMB = "missions/climb.yaml"
+
+
+@pytest.fixture(scope="module")
+def mission():
+    from pathlib import Path
+
+    return load_mission(Path(__file__).resolve().parent.parent / CLIMB)
+
+
+@pytest.fixture(scope="module")
+def plant(tmp_path_factory):
+    p = make_plant(tmp_path_factory.mktemp("plant"))
+    p.reset(h_m=1000.0, vt_mps=45.0)
+    return p
+
+
+@pytest.mark.parametrize("name", ["inl-mpc", "lmpc", "pid", "jsbsim-ap"])
+def test_every_controller_is_a_controller(mission, tmp_path, name):
+    ctl, own_plant = make_named_controller(name, mission, tmp_path)
+    assert isinstance(ctl, c.Controller)
+    qp = name in ("inl-mpc", "lmpc")
+    assert ctl.solves_qps is qp and (ctl.model is not None) is qp
+    assert ctl.follows_paths is (name != "jsbsim-ap")
+    if own_plant is not None:
+        assert isinstance(own_plant, c.Plant) and own_plant.can_jam is False
+
+
+def test_a_controller_that_solves_no_qp_keeps_the_contracts_defaults(mission):
+    pid, _ = make_named_controller("pid", mission)
+    assert pid.announce("engine") is None            # not told: flies on as before
+    assert pid.prepare(np.zeros(12), np.zeros(4), None) is None
+    pid.set_wind(np.array([5.0, 0.0, 0.0]))          # no use for it
+    pid.forget_plan()
+    with pytest.raises(NotImplementedError, match="PIDAutopilot solves no QP"):
+        pid.fallback_step(np.zeros(4), None, "solver fault")
+    np.testing.assert_array_equal(pid.wind_ne_mps, np.zeros(2))   # its own estimate
+
+
+def test_the_stages_of_a_flight_are_what_their_contracts_name(mission, plant):
+    assert isinstance(plant, c.Plant) and plant.can_jam is True
+    np.testing.assert_allclose(plant.wind_ned_mps(), np.zeros(3), atol=1e-9)   # calm air
+    assert isinstance(IdealSensors(), c.Sensors)
+    assert isinstance(SensorSuite("realistic"), c.Sensors)
+    assert isinstance(MeasuredState(plant), c.Estimator) and MeasuredState.aid is None
+    assert isinstance(Estimator("realistic"), c.Estimator)
+    assert Estimator("realistic").aid == "model"
+    assert isinstance(IdealSensing(plant), c.Sensing)
+    assert isinstance(RealSensing(plant, mission), c.Sensing)
+    seq = Sequencer(mission)
+    seq.update(0.0, plant.state())
+    assert isinstance(seq, c.Sequencer)
+    assert isinstance(Actuators(plant, plant.u_min, plant.u_max), c.Actuators)
+
+
+def test_the_ideal_estimate_is_the_reading_and_the_true_wind(plant):
+    sensing = IdealSensing(plant)
+    truth = plant.state()
+    est = sensing.sense(0.0, truth, np.zeros(4))
+    np.testing.assert_array_equal(est.x, truth)
+    np.testing.assert_array_equal(est.wind_ned_mps, plant.wind_ned_mps())
+    assert sensing.last_ms >= sensing.est_ms > 0.0
+
+
+class _StepOnly:
+    """A controller of the old duck-typed kind: only ``step``."""
+
+    def step(self, x, u_prev, target):
+        return np.zeros(4), c.StepDiagnostics()
+
+
+def test_an_object_short_of_a_member_is_not_the_stage(plant):
+    assert not isinstance(_StepOnly(), c.Controller)
+    assert not isinstance(object(), c.Plant)
+    assert not isinstance(IdealSensors(), c.Estimator)   # observe, not update
+
+    class NoWind:
+        def __getattr__(self, name):
+            if name == "wind_ned_mps":
+                raise AttributeError(name)
+            return getattr(plant, name)
+    assert not isinstance(NoWind(), c.Plant)
