@@ -53,8 +53,7 @@ class StepRecorder:
 
     def prepare(self, x, u_prev, target):
         """Forward the controller's pre-flight preparation (not a step: not recorded)."""
-        prepare = getattr(self.inner, "prepare", None)
-        return prepare(x, u_prev, target) if prepare is not None else None
+        return self.inner.prepare(x, u_prev, target)
 
     def __getattr__(self, name):
         """Everything else (``announce``, ``plan``, ...) is the wrapped controller's."""
@@ -68,8 +67,7 @@ class StepRecorder:
 
     @property
     def fallback_step(self):
-        """The controller's fallback step (an injected solver fault), recorded too; an
-        AttributeError, as on the controller, when it has none."""
+        """The controller's fallback step (an injected solver fault), recorded too."""
         inner = self.inner.fallback_step
         return lambda u_prev, target, status: self._recorded(inner, u_prev, target, status)
 
