@@ -97,3 +97,60 @@ def test_an_object_short_of_a_member_is_not_the_stage(plant):
                 raise AttributeError(name)
             return getattr(plant, name)
     assert not isinstance(NoWind(), c.Plant)
+
+
+def _periods(mission, tmp_path, n):
+    """A flight of the mission's stages, ``n`` periods flown; the flight and, per
+    period, (the estimate's wind, the controller's, the sequencer's)."""
+    from autopilot.flight.loop import Flight, controller_for
+    from autopilot.record.log import FlightLog
+
+    plant = make_plant(tmp_path / ".jsbsim", mission.aircraft, mission.configuration)
+    flight = Flight(mission, plant, controller_for(mission), None)
+    flight.start()
+    flight.log = FlightLog(tmp_path, mission)
+    winds = []
+    for _ in range(n):
+        active = flight.sense()
+        winds.append((flight.estimate.wind_ned_mps[:2].copy(),
+                      flight.controller.controller.wind_ne_mps,
+                      flight.sequencer._wind.copy()))
+        flight.act(active)
+        plant.advance(flight.dt_s)
+    flight.log.close()
+    return flight, winds
+
+
+def test_a_flight_on_real_sensors_has_one_wind_the_ekfs(tmp_path):
+    """The controller's route wind and the sequencer's are the estimate's, each period."""
+    from pathlib import Path
+
+    mission = load_mission(Path(__file__).resolve().parent.parent
+                           / "missions/routes/out-and-back.yaml")
+    assert not mission.sensors.ideal
+    flight, winds = _periods(mission, tmp_path, 8)
+    assert flight.sensing.estimates_wind
+    for est, ctl, seq in winds:
+        np.testing.assert_array_equal(ctl, est)
+        np.testing.assert_array_equal(seq, est)
+    # the 10 m/s wind from the east (toward the west), as the EKF knows it
+    np.testing.assert_allclose(winds[-1][0], [0.0, -10.0], atol=1.0)
+
+
+def test_on_ideal_sensors_the_controller_steers_by_its_own_wind_not_the_truth(tmp_path):
+    """The estimate's wind is the truth there; the route wind is estimated from the
+    states (the controller's and the sequencer's: one wind for steering)."""
+    import dataclasses
+    from pathlib import Path
+
+    from autopilot.sensors.config import sensor_config
+
+    mission = load_mission(Path(__file__).resolve().parent.parent
+                           / "missions/routes/out-and-back.yaml")
+    mission = dataclasses.replace(mission, sensors=sensor_config("ideal"))
+    flight, winds = _periods(mission, tmp_path, 8)
+    assert not flight.sensing.estimates_wind
+    for _, ctl, seq in winds:
+        np.testing.assert_array_equal(seq, ctl)
+    assert not np.array_equal(winds[-1][1], winds[-1][0])   # not read from the plant
+    np.testing.assert_allclose(winds[-1][1], [0.0, -10.0], atol=0.5)

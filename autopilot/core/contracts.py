@@ -340,6 +340,13 @@ class Sensing(Protocol):
         estimator alone (the log's ``est_ms``).
     true_wind : (3,) array
         The true wind now (north, east, down, m/s), for the log.
+    estimates_wind : bool
+        True: the estimate's wind is estimated from the sensors (the EKF's wind
+        state) and is the flight's one wind: the controller flies in it (route legs
+        too) and the sequencer plans route turns in it.  False (ideal sensors): the
+        estimate's wind is the truth, which no stage may steer by; the controller
+        estimates the wind of its route legs from the states it is given
+        (:class:`autopilot.estimation.wind.WindEstimator`).
     """
 
     sensors: Sensors
@@ -347,6 +354,7 @@ class Sensing(Protocol):
     last_ms: float
     est_ms: float
     true_wind: np.ndarray
+    estimates_wind: bool
 
     def start(self, truth, u) -> Estimate:
         """The first estimate, before the clock starts."""
@@ -420,7 +428,9 @@ class Actuators(Protocol):
 class Controller(Protocol):
     """The controller stage: the estimate and the target -> the next control.
 
-    The flight calls only these members.  INL-MPC and the linear MPC
+    The flight calls only these members, and hands the controller the estimate's
+    wind (:meth:`set_wind`) each period before the sequencer plans in
+    :attr:`wind_ne_mps`.  INL-MPC and the linear MPC
     (:mod:`autopilot.control.mpc`) implement every one; a controller that solves no
     QP (:mod:`autopilot.control.baselines`) subclasses this class and keeps the
     defaults below for what it does not do: no prediction model, no QP to fail, no
@@ -462,6 +472,12 @@ class Controller(Protocol):
 
     def set_wind(self, wind_ned_mps) -> None:
         """The wind the estimate comes with (north, east, down; default: not used)."""
+
+    def use_estimated_wind(self) -> None:
+        """The flight's estimate carries a wind estimated from the sensors
+        (``Sensing.estimates_wind``): fly in the wind :meth:`set_wind` hands over,
+        route legs too, and report it as :attr:`wind_ne_mps`, instead of estimating
+        one's own (default: nothing to change)."""
 
     def forget_plan(self) -> None:
         """Drop the plan the next step would start from (default: it keeps none)."""

@@ -8,9 +8,11 @@ Every control period is one straight pass::
     faults.update(t)                              faults due now, each to its stage
     estimate = sensing.sense(t, truth, u)         sensor stage (faults act here) and
                                                   estimator stage: state, wind, flags
-    leg      = sequencer.update(t, estimate.x)    legs, ends, fault reactions
-    u, diag  = controller.step(estimate.x, u, sequencer.target)   (with the estimated
-                                                  wind; a solver fault acts around it)
+    controller.set_wind(estimate.wind_ned_mps)    the estimate's wind
+    leg      = sequencer.update(t, estimate.x, wind)  legs, ends, fault reactions; route
+                                                  turns in the controller's wind
+    u, diag  = controller.step(estimate.x, u, sequencer.target)   (a solver fault acts
+                                                  around it)
     flown    = actuators.command(u)               jams act here; -> plant.apply
     log.record(t, truth, flown, diag, target, estimate, ...)
     plant.advance(dT)                             (paced to wall time with --realtime)
@@ -162,6 +164,8 @@ class Flight:
         self.sense_ms: list[float] = []
         self.sequencer = Sequencer(mission)
         self.controller = GuardedController(controller)
+        if self.sensing.estimates_wind:   # the EKF's wind: the flight's one wind
+            controller.use_estimated_wind()
         self.actuators = Actuators(plant, plant.u_min, plant.u_max)
         self.faults = FaultSchedule(mission.faults, self.dt_s, self.events)
         self.flags = FlagEpisodes(self.events)
@@ -186,17 +190,19 @@ class Flight:
         self.truth = self.plant.reset(**self.mission.plant_kwargs())
         self.u = np.asarray(self.plant.trim_controls(), dtype=float)
         self.estimate = self.sensing.start(self.truth, self.u)
+        self.controller.set_wind(self.estimate.wind_ned_mps)
         first = self.sequencer.update(self.t_s, self.estimate.x, self.wind_estimate())
         if first is not None:
             # the first step's one-time work (compiled code, OSQP set-up), off the clock
-            self.controller.set_wind(self.estimate.wind_ned_mps)
             self.controller.controller.prepare(self.estimate.x, self.u, self.sequencer.target)
 
     def wind_estimate(self):
-        """The controller's wind estimate (north, east), m/s, or None if it has none.
+        """The wind (north, east), m/s, the controller flies in, or None if it has none.
 
-        The sequencer plans a route's turns in it; it is the controller's own estimate
-        from what it measures (``autopilot.estimation.wind``), never the plant's wind.
+        The sequencer plans a route's turns in it.  With real sensors it is the
+        estimate's (the EKF's: the flight's one wind); with ideal ones the controller's
+        own estimate from the states it is given (``autopilot.estimation.wind``),
+        never the plant's wind.
         """
         return self.controller.controller.wind_ne_mps
 
@@ -218,6 +224,7 @@ class Flight:
         self.faults.update(t_s, self)
         self.estimate = self.sensing.sense(t_s, self.truth, self.u)
         self.sense_ms.append(self.sensing.last_ms)
+        self.controller.set_wind(self.estimate.wind_ned_mps)
         n_legs = len(self.sequencer.records)
         active = self.sequencer.update(t_s, self.estimate.x, self.wind_estimate())
         if len(self.sequencer.records) != n_legs and n_legs > 0:
@@ -235,7 +242,6 @@ class Flight:
         t_s = self.t_s
         target = self.sequencer.target
         est = self.estimate
-        self.controller.set_wind(est.wind_ned_mps)
         u, diag = self.controller.step(est.x, self.u, target)
         self._refuse_a_start_it_cannot_fly(diag)
         self.u = np.asarray(u, dtype=float)

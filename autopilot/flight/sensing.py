@@ -92,6 +92,8 @@ class IdealSensing:
     """
 
     ideal = True
+    #: the estimate's wind is the truth: the controller estimates the wind it steers by
+    estimates_wind = False
 
     def __init__(self, plant):
         self.plant = plant
@@ -158,6 +160,8 @@ class RealSensing:
     """
 
     ideal = False
+    #: the EKF's wind is the flight's one wind (the controller's and the sequencer's)
+    estimates_wind = True
 
     def __init__(self, plant, mission, model=None):
         self.plant = plant

@@ -78,7 +78,7 @@ from autopilot.core.states import (
     R,
     wrap_pi,
 )
-from autopilot.estimation.wind import WindEstimator, air_velocity_ne
+from autopilot.estimation.wind import ExternalWind, WindEstimator, air_velocity_ne
 from autopilot.guidance.l1 import L1Guidance, L1Settings
 
 #: the tuned gains (written by tools/tune_pid.py)
@@ -278,8 +278,19 @@ class PIDAutopilot(Controller):
 
     @property
     def wind_ne_mps(self) -> np.ndarray:
-        """The wind it estimates (north, east), m/s: the L1 law's ground velocity."""
+        """The wind (north, east), m/s, of the L1 law's ground velocity: its own
+        estimate, or after :meth:`use_estimated_wind` the estimate's."""
         return self.wind.ne_mps
+
+    def use_estimated_wind(self) -> None:
+        """Steer by the estimate's wind (:meth:`set_wind`) from now on, not its own."""
+        self.wind = ExternalWind()
+
+    def set_wind(self, wind_ned_mps) -> None:
+        """The estimate's wind (north, east, down): the L1 law's after
+        :meth:`use_estimated_wind`, else not used (it estimates its own)."""
+        if isinstance(self.wind, ExternalWind):
+            self.wind.feed(np.asarray(wind_ned_mps, dtype=float).reshape(-1)[:2])
 
     def reset(self) -> None:
         """Forget the integrators; the next step engages bumplessly at ``u_prev``."""

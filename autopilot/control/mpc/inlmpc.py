@@ -48,7 +48,7 @@ from autopilot.core.states import (
     H,
     wrap_pi,
 )
-from autopilot.estimation.wind import WindEstimator
+from autopilot.estimation.wind import ExternalWind, WindEstimator
 
 #: the states a path's outputs depend on (``autopilot.control.mpc.pathcost``): the ground
 #: velocity's and the position's
@@ -141,11 +141,17 @@ class INLMPC:
 
     @property
     def wind_ne_mps(self):
-        """The controller's own wind estimate (north, east), m/s: route legs predict
-        over the ground in it and the sequencer plans their turns in it
-        (``autopilot.estimation.wind``); :meth:`set_wind`'s, the state estimator's, is the
-        offset-free prediction's on set-point legs."""
+        """The wind (north, east), m/s, route legs predict over the ground in and the
+        sequencer plans their turns in: the controller's own estimate from the states
+        (``autopilot.estimation.wind``), or after :meth:`use_estimated_wind` the
+        estimate's (:meth:`set_wind`'s, which the offset-free prediction uses on
+        set-point legs in either case)."""
         return self.wind.ne_mps
+
+    def use_estimated_wind(self) -> None:
+        """Fly route legs in the estimate's wind (:meth:`set_wind`) from now on, not in
+        an estimate of its own: the flight's estimator has a wind state (the EKF)."""
+        self.wind = ExternalWind(self._wind_ne)
 
     def set_wind(self, wind_ned_mps) -> None:
         """The wind the state estimate comes with (north, east, down; m/s, toward).
@@ -153,11 +159,14 @@ class INLMPC:
         The offset-free controller predicts the ground track with the horizontal wind
         (the position rows of its model are air-relative); the vertical wind is a gust
         estimate of zero mean, which the h disturbance averages instead.  A non-finite
-        wind is ignored; without ``offset_free`` the wind is not used.
+        wind is ignored; without ``offset_free`` it is not used on set-point legs.
+        After :meth:`use_estimated_wind` route legs fly in it too.
         """
         w = np.asarray(wind_ned_mps, dtype=float).reshape(-1)[:2]
         if np.all(np.isfinite(w)):
             self._wind_ne = w.copy()
+            if isinstance(self.wind, ExternalWind):   # (use_estimated_wind)
+                self.wind.feed(w)
 
     def prepare(self, x0, u_prev, target: Target) -> StepDiagnostics:
         """Do the first step's one-time work before the flight's clock starts.
