@@ -10,10 +10,11 @@ here, never read from the plant:
 
 the air-relative velocity from vt, alpha, beta and the attitude at both ends of the
 period (:func:`air_velocity_ne`; the trapezoid's mean), low-pass filtered
-(:class:`WindEstimator`).  A later estimator with a wind state (an EKF) feeds the
-controller through the same small interface: anything with ``update(x)``,
-``skip()``, ``ne_mps``, ``state()``, ``restore()`` and ``reset()``
-(:class:`ExternalWind` is one, set from outside).
+(:class:`WindEstimator`): the wind of a flight on ideal sensors, whose estimate's wind
+is the truth.  With real sensors the EKF has a wind state, and it feeds the
+controller through the same small interface (``update(x)``, ``skip()``, ``ne_mps``,
+``state()``, ``restore()`` and ``reset()``): :class:`ExternalWind`, set from outside
+(``Controller.use_estimated_wind``).
 """
 
 from __future__ import annotations

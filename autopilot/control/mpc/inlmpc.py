@@ -80,9 +80,9 @@ class INLMPC:
     A target with a ``path`` (a route leg) adds the predicted cross-track and course
     errors to the cost (``autopilot.control.mpc.pathcost``) and predicts over the ground, in
     the wind :attr:`wind` estimates from the states it is given
-    (``autopilot.estimation.wind``; replace it by anything with the same interface, e.g.
-    an :class:`autopilot.estimation.wind.ExternalWind` fed by an estimator with a wind
-    state).
+    (``autopilot.estimation.wind``), or, after :meth:`use_estimated_wind`, in the
+    estimate's wind (an :class:`autopilot.estimation.wind.ExternalWind` fed by
+    :meth:`set_wind`: the flight's one wind on real sensors).
     """
 
     #: route legs: the predicted cross-track and course errors are weighted
