@@ -191,7 +191,7 @@ class FlagEpisodes:
         t_s = round(float(t_s), 6)
         source = {name: "ekf" for name in (sensors or {})}
         flags = dict(sensors or {})
-        for name, why in (getattr(diag, "sensor_flags", None) or {}).items():
+        for name, why in (diag.sensor_flags or {}).items():
             flags[name], source[name] = why, "controller"
         for name, why in flags.items():
             ep = self._episodes.get(name)

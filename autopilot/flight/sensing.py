@@ -1,7 +1,9 @@
 """The sensor and estimator stages of a flight, as the mission's ``sensors:`` asks.
 
-Two pipelines behind one interface (``start``, ``sense``, ``apply_fault``), each
-giving the period's :class:`autopilot.estimation.Estimate` (the state, the wind and
+Two pipelines behind one interface (:class:`autopilot.core.contracts.Sensing`:
+``start``, ``sense``, ``apply_fault``; each a :class:`~autopilot.core.contracts.Sensors`
+stage and an :class:`~autopilot.core.contracts.Estimator` stage), each
+giving the period's :class:`autopilot.core.contracts.Estimate` (the state, the wind and
 the estimator's flags), which is all the sequencer and the controller see:
 
 * :class:`IdealSensing` (``sensors: ideal``): the true state through the
@@ -28,13 +30,12 @@ import time
 
 import numpy as np
 
-from autopilot.core.contracts import FaultKind, FaultPhase
+from autopilot.core.contracts import Estimate, FaultKind, FaultPhase
 from autopilot.core.states import XN, YE
-from autopilot.core.units import M_PER_FT
-from autopilot.estimation import Estimate, estimator_for
+from autopilot.estimation import estimator_for
 from autopilot.estimation.layout import N_ERR
 from autopilot.mission.faultfile import sensor_faults
-from autopilot.plant.truth import WIND_PROPS, TruthRecorder
+from autopilot.plant.truth import TruthRecorder
 from autopilot.sensors import SensorSuite, steady_history
 from autopilot.sensors.faults import state_index
 from autopilot.sensors.ideal import IdealSensors
@@ -44,20 +45,41 @@ PREROLL_S = 10.0
 
 
 class MeasuredState:
-    """The estimator stage of ideal sensors: the state estimate is the measurement."""
+    """The estimator stage of ideal sensors: the state estimate is the measurement,
+    the wind the plant's true wind.
 
-    def update(self, measurement) -> np.ndarray:
+    Parameters
+    ----------
+    plant : Plant
+        Where the time and the true wind are read.
+    """
+
+    #: no estimator, so no aerodynamic aid (the summary's ``sensors.estimator``)
+    aid = None
+
+    def __init__(self, plant):
+        self.plant = plant
+
+    def reset(self) -> None:
+        """Nothing to forget."""
+
+    def update(self, measurements, u_applied) -> Estimate:
         """The estimate from this period's measurement (the measurement itself).
 
         Parameters
         ----------
-        measurement : (12,) array
+        measurements : (12,) array
+            The ideal sensors' reading of the state.
+        u_applied : (4,) array
+            Not used.
 
         Returns
         -------
-        (12,) array
+        Estimate
+            At the plant's time, with its true wind.
         """
-        return measurement
+        return Estimate(float(self.plant.t_s), measurements, self.plant.wind_ned_mps(),
+                        np.zeros(N_ERR))
 
 
 class IdealSensing:
@@ -65,17 +87,19 @@ class IdealSensing:
 
     Parameters
     ----------
-    plant : object
-        ``state()``-like plant; its wind is read through ``get`` when it has one.
+    plant : Plant
+        Its true wind is the estimate's.
     """
 
     ideal = True
+    #: the estimate's wind is the truth: the controller estimates the wind it steers by
+    estimates_wind = False
 
     def __init__(self, plant):
         self.plant = plant
         self.sensors = IdealSensors()
-        self.estimator = MeasuredState()
-        self.last_ms = 0.0
+        self.estimator = MeasuredState(plant)
+        self.last_ms = self.est_ms = 0.0
         #: the true wind now (north, east, down, m/s)
         self.true_wind = np.zeros(3)
 
@@ -86,13 +110,13 @@ class IdealSensing:
     def sense(self, t_s: float, truth, u_applied) -> Estimate:
         """This period's estimate: the reading of the true state, the true wind."""
         t0 = time.perf_counter()
-        x = self.estimator.update(self.sensors.read(truth))
-        get = getattr(self.plant, "get", None)
-        wind = (np.array([get(n) * M_PER_FT for n in WIND_PROPS]) if get is not None
-                else np.zeros(3))
-        self.true_wind = wind
-        self.last_ms = (time.perf_counter() - t0) * 1e3
-        return Estimate(float(t_s), x, wind.copy(), np.zeros(N_ERR))
+        m = self.sensors.observe(truth)
+        t1 = time.perf_counter()
+        est = self.estimator.update(m, u_applied)
+        self.true_wind = est.wind_ned_mps.copy()
+        t2 = time.perf_counter()
+        self.last_ms, self.est_ms = (t2 - t0) * 1e3, (t2 - t1) * 1e3
+        return est
 
     #: the fault commands it applies (``autopilot.flight.faults.FaultSchedule``)
     fault_kinds = frozenset({FaultKind.SENSOR})
@@ -139,6 +163,8 @@ class RealSensing:
     """
 
     ideal = False
+    #: the EKF's wind is the flight's one wind (the controller's and the sequencer's)
+    estimates_wind = True
 
     def __init__(self, plant, mission, model=None):
         self.plant = plant
@@ -146,10 +172,10 @@ class RealSensing:
         self.sensors = SensorSuite(mission.sensors, seed=mission.sensor_seed,
                                    faults=sensor_faults(mission.faults))
         self.estimator = estimator_for(mission.sensors, model)
-        self.last_ms = 0.0
+        self.last_ms = self.est_ms = 0.0
         #: the true wind now (north, east, down, m/s; the trace's last record)
         self.true_wind = np.zeros(3)
-        self._surfaces_own = not getattr(plant, "can_jam", True)
+        self._surfaces_own = not plant.can_jam
 
     def _applied(self, u):
         """The control held over the period: as sent, or as the plant's own autopilot
@@ -172,8 +198,10 @@ class RealSensing:
         trace = self.recorder.take()
         self.true_wind = np.array(trace["wind_ned_mps"][-1], dtype=float)
         m = self.sensors.observe(trace)
+        t1 = time.perf_counter()
         est = self.estimator.update(m, self._applied(u_applied))
-        self.last_ms = (time.perf_counter() - t0) * 1e3
+        t2 = time.perf_counter()
+        self.last_ms, self.est_ms = (t2 - t0) * 1e3, (t2 - t1) * 1e3
         return est
 
     #: none: the suite applies each fault at its samples' own times

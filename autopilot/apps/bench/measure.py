@@ -54,8 +54,7 @@ class StepRecorder:
 
     def prepare(self, x, u_prev, target):
         """Forward the controller's pre-flight preparation (not a step: not recorded)."""
-        prepare = getattr(self.inner, "prepare", None)
-        return prepare(x, u_prev, target) if prepare is not None else None
+        return self.inner.prepare(x, u_prev, target)
 
     def __getattr__(self, name):
         """Everything else (``announce``, ``plan``, ...) is the wrapped controller's."""
@@ -69,8 +68,7 @@ class StepRecorder:
 
     @property
     def fallback_step(self):
-        """The controller's fallback step (an injected solver fault), recorded too; an
-        AttributeError, as on the controller, when it has none."""
+        """The controller's fallback step (an injected solver fault), recorded too."""
         inner = self.inner.fallback_step
         return lambda u_prev, target, status: self._recorded(inner, u_prev, target, status)
 
@@ -287,7 +285,7 @@ def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = No
     -------
     dict
         ``rows`` (the recorder's per-step diagnostics), ``mpc_ms`` (the runner's
-        per-step wall time from flight.csv), ``summary``, ``sim_s``, ``loop_wall_s``,
+        per-step wall time: flight.csv's ``ctrl_ms``), ``summary``, ``sim_s``, ``loop_wall_s``,
         ``loop_cpu_s``, ``controller`` (the INLMPC).
 
     Notes
@@ -308,7 +306,7 @@ def fly_in_process(path: Path, out_dir: Path, *, stop_after_s: float | None = No
     log = read_log(out_dir / "flight.csv")
     steps = len(rec.rows)
     sim_s = steps * mission.settings.dt_s
-    return {"rows": rec.rows, "mpc_ms": np.asarray(log["mpc_ms"], dtype=float),
+    return {"rows": rec.rows, "mpc_ms": np.asarray(log["ctrl_ms"], dtype=float),
             "leg": np.asarray(log["leg"], dtype=int),
             "route_legs": tuple(i for i, leg in enumerate(mission.legs)
                                 if leg.route is not None),

@@ -29,8 +29,8 @@ from autopilot.control.mpc.linearize import affine_terms, discretize, free_respo
 from autopilot.control.mpc.pathcost import RouteCost, route_weights
 from autopilot.control.mpc.problem import _Problem, eq41_weights, terminal_factors, widen_guards
 from autopilot.control.mpc.qp import FORMS, StageData, input_scale
-from autopilot.control.mpc.settings import MPCSettings, StepDiagnostics
-from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction, Target
+from autopilot.control.mpc.settings import MPCSettings
+from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction, StepDiagnostics, Target
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import (
     ALPHA,
@@ -48,7 +48,7 @@ from autopilot.core.states import (
     H,
     wrap_pi,
 )
-from autopilot.estimation.wind import WindEstimator
+from autopilot.estimation.wind import ExternalWind, WindEstimator
 
 #: the states a path's outputs depend on (``autopilot.control.mpc.pathcost``): the ground
 #: velocity's and the position's
@@ -72,6 +72,7 @@ class INLMPC:
 
     Notes
     -----
+    It is an :class:`autopilot.core.contracts.Controller` (every member its own).
     ``step`` never raises for a numerical failure: when no QP of the step returns
     "solved", it applies the previous plan's next control (clipped to the bounds and
     rate bounds) and flags ``fallback`` in the diagnostics.
@@ -79,10 +80,15 @@ class INLMPC:
     A target with a ``path`` (a route leg) adds the predicted cross-track and course
     errors to the cost (``autopilot.control.mpc.pathcost``) and predicts over the ground, in
     the wind :attr:`wind` estimates from the states it is given
-    (``autopilot.estimation.wind``; replace it by anything with the same interface, e.g.
-    an :class:`autopilot.estimation.wind.ExternalWind` fed by an estimator with a wind
-    state).
+    (``autopilot.estimation.wind``), or, after :meth:`use_estimated_wind`, in the
+    estimate's wind (an :class:`autopilot.estimation.wind.ExternalWind` fed by
+    :meth:`set_wind`: the flight's one wind on real sensors).
     """
+
+    #: route legs: the predicted cross-track and course errors are weighted
+    follows_paths = True
+    #: its steps solve QPs (an injected solver fault fails them: :meth:`fallback_step`)
+    solves_qps = True
 
     def __init__(self, model, settings: MPCSettings | None = None):
         self.s = settings if settings is not None else MPCSettings()
@@ -128,13 +134,24 @@ class INLMPC:
         self.estimator.reset()
         self.wind.reset()
 
+    def forget_plan(self) -> None:
+        """Drop the plan: the next step starts from u^0 held (the safe attitude hold
+        flew other controls than the plan's)."""
+        self.plan = None
+
     @property
     def wind_ne_mps(self):
-        """The controller's own wind estimate (north, east), m/s: route legs predict
-        over the ground in it and the sequencer plans their turns in it
-        (``autopilot.estimation.wind``); :meth:`set_wind`'s, the state estimator's, is the
-        offset-free prediction's on set-point legs."""
+        """The wind (north, east), m/s, route legs predict over the ground in and the
+        sequencer plans their turns in: the controller's own estimate from the states
+        (``autopilot.estimation.wind``), or after :meth:`use_estimated_wind` the
+        estimate's (:meth:`set_wind`'s, which the offset-free prediction uses on
+        set-point legs in either case)."""
         return self.wind.ne_mps
+
+    def use_estimated_wind(self) -> None:
+        """Fly route legs in the estimate's wind (:meth:`set_wind`) from now on, not in
+        an estimate of its own: the flight's estimator has a wind state (the EKF)."""
+        self.wind = ExternalWind(self._wind_ne)
 
     def set_wind(self, wind_ned_mps) -> None:
         """The wind the state estimate comes with (north, east, down; m/s, toward).
@@ -142,11 +159,14 @@ class INLMPC:
         The offset-free controller predicts the ground track with the horizontal wind
         (the position rows of its model are air-relative); the vertical wind is a gust
         estimate of zero mean, which the h disturbance averages instead.  A non-finite
-        wind is ignored; without ``offset_free`` the wind is not used.
+        wind is ignored; without ``offset_free`` it is not used on set-point legs.
+        After :meth:`use_estimated_wind` route legs fly in it too.
         """
         w = np.asarray(wind_ned_mps, dtype=float).reshape(-1)[:2]
         if np.all(np.isfinite(w)):
             self._wind_ne = w.copy()
+            if isinstance(self.wind, ExternalWind):   # (use_estimated_wind)
+                self.wind.feed(w)
 
     def prepare(self, x0, u_prev, target: Target) -> StepDiagnostics:
         """Do the first step's one-time work before the flight's clock starts.
