@@ -1,7 +1,7 @@
 """How a state series met its set point: error, settling, overshoot, the target flown.
 
 Pure functions of arrays (user units, seconds), shared by the leg metrics of
-``summary.json`` (:func:`autopilot.record.log.leg_metrics`) and the envelope judge
+``summary.json`` (:func:`autopilot.analysis.metrics.leg_metrics`) and the envelope judge
 (:mod:`autopilot.analysis.criteria`).
 
 Settling: a held state has **settled** when its error stays inside a band

@@ -4,7 +4,7 @@ A flight can run to the end of its last leg and still not do what the mission as
 a leg ends on its time cap before it settles, a goto never gets to its point, a
 loiter never gets onto its circle, or the controller flies on fallbacks instead of
 solved QPs.  :func:`judge` says so from the summary's leg records
-(:func:`autopilot.record.log.leg_metrics`) and the per-step diagnostics of the log (the
+(:func:`autopilot.analysis.metrics.leg_metrics`) and the per-step diagnostics of the log (the
 ``t_s``, ``leg`` and ``fallback`` columns); it reads nothing else, so a campaign, a
 tool or a test that holds a ``summary.json`` and its ``flight.csv`` gets the same
 verdict as ``autopilot fly``.  The criteria (docs/missions.md, "Flown as asked"):

@@ -188,7 +188,7 @@ def duel_row(summary: dict, data: dict, dt_s: float) -> dict:
     Parameters
     ----------
     summary : dict
-        Its ``summary.json`` (:func:`autopilot.record.log.build_summary`).
+        Its ``summary.json`` (:func:`autopilot.analysis.metrics.build_summary`).
     data : dict
         Its ``flight.csv`` columns (:func:`autopilot.record.log.read_log`).
     dt_s : float
