@@ -3,7 +3,8 @@
 - every ``autopilot/...`` path and every ``autopilot.x.y`` dotted name in README.md,
   ``docs/*.md`` and the code's docstrings and comments (``autopilot/``, ``tools/``,
   ``examples/``) exists: a file or folder of the repository, a module or package, or a
-  name a module defines (a class's attribute one level down);
+  name a module defines (a class's attribute one level down); so does every file the
+  docs name by its bare ``name.py``;
 - the layout of docs/development.md lists every package under ``autopilot/``, each
   with its layer, and nothing that does not exist.
 """
