@@ -11,7 +11,7 @@ import pytest
 import scipy.sparse as sp
 
 from autopilot.control.mpc import activeset
-from autopilot.control.mpc.qp import _is_kkt_point
+from autopilot.control.mpc.osqp_form import is_kkt_point
 
 
 def random_qp(seed, n=8, m_general=6):
@@ -48,12 +48,12 @@ def test_a_wrong_guess_is_corrected_to_the_optimum(seed):
     y0[np.flatnonzero(active)[0]] = 0.0
     inactive = np.flatnonzero(~active & np.isfinite(u))
     y0[inactive[0]] = 1.0
-    out = activeset.polish(P, q, A, l, u, z0, y0, _is_kkt_point)
+    out = activeset.polish(P, q, A, l, u, z0, y0, is_kkt_point)
     assert out is not None
     z, y = out
     assert np.max(np.abs(z - z_ref)) < 1e-7
     assert np.max(np.abs(y - y_ref)) < 1e-6 * max(1.0, np.max(np.abs(y_ref)))
-    assert _is_kkt_point(A @ z, y, l, u)
+    assert is_kkt_point(A @ z, y, l, u)
 
 
 def test_a_degenerate_active_set_gives_up_or_certifies():
@@ -65,10 +65,10 @@ def test_a_degenerate_active_set_gives_up_or_certifies():
     z_ref, y_ref = reference(P, q, A, l, u)
     y0 = y_ref.copy()
     y0[0] = y0[-1] = -1.0 if z_ref[0] < 0 else 1.0   # both copies guessed active
-    out = activeset.polish(P, q, A, l, u, z_ref, y0, _is_kkt_point)
+    out = activeset.polish(P, q, A, l, u, z_ref, y0, is_kkt_point)
     if out is not None:
         z, y = out
-        assert _is_kkt_point(A @ z, y, l, u)
+        assert is_kkt_point(A @ z, y, l, u)
         assert np.max(np.abs(z - z_ref)) < 1e-6
 
 

@@ -18,10 +18,12 @@ from flown import without_progress
 
 from autopilot.apps import cli
 from autopilot.apps.compare import core
+from autopilot.apps.compare.derivatives import derivative_guard, sample_ranges, sample_states
 from autopilot.apps.compare.guards import guard, guard_lines, guards_pass, same_sign, within
 from autopilot.apps.compare.modes import modal, mode_comparison
-from autopilot.apps.compare.names import PARTS
-from autopilot.apps.compare.scenario import parse_trim
+from autopilot.apps.compare.names import ACCEL_KEYS, NAMED_MODES, PARTS, STATE_KEYS
+from autopilot.apps.compare.scenario import Scenario, parse_trim, trim_comparison
+from autopilot.apps.compare.table import format_table
 from autopilot.core.errors import AutopilotError
 from autopilot.flight import fly
 from autopilot.mission import load_mission
@@ -98,7 +100,7 @@ def test_modes_are_compared_by_natural_frequency_and_damping_ratio(result):
     roll = s["modes"][1]["roll"]
     assert roll["figures"]["model"]["tau_s"] == pytest.approx(-1.0 / roll["model"][0])
     assert 0.15 < roll["figures"]["jsbsim"]["tau_s"] < 0.2   # -1 / -5.73
-    table = core.format_table(s)
+    table = format_table(s)
     row = next(ln for ln in table.splitlines() if ln.split()[:2] == ["35", "phugoid"])
     assert f"zeta {fm['zeta']:.3f} / {fj['zeta']:.3f}" in row
     assert "FAIL" not in row and "outside" not in table
@@ -131,7 +133,7 @@ def _modes(**pairs):
 def test_a_mode_guard_fed_a_failing_figure_fails_and_the_total_follows(result):
     jsb = _modes()
     same = mode_comparison(_modes(), jsb)
-    assert all(same[n]["ok"] for n in core.NAMED_MODES) and same["score"] == 0.0
+    assert all(same[n]["ok"] for n in NAMED_MODES) and same["score"] == 0.0
     # the phugoid's omega_n 12 % high: its omega_n guard fails, on its own line
     wn = abs(jsb["phugoid"]) * 1.12
     fast = mode_comparison(_modes(phugoid=(-0.025, math.sqrt(wn ** 2 - 0.025 ** 2))), jsb)
@@ -144,16 +146,16 @@ def test_a_mode_guard_fed_a_failing_figure_fails_and_the_total_follows(result):
     # NaN and missing fail, and their score is infinite
     for bad in (_modes(roll=(math.nan, 0.0)), _modes(spiral=None), _modes(phugoid=None)):
         cmp_ = mode_comparison(bad, jsb)
-        assert not all(cmp_[n]["ok"] for n in core.NAMED_MODES) and cmp_["score"] == math.inf
+        assert not all(cmp_[n]["ok"] for n in NAMED_MODES) and cmp_["score"] == math.inf
     # in a whole summary: the table's line says FAIL beside the figure, the last line
     # and the exit code's verdict follow
     _, s = result
     s = copy.deepcopy(s)
     s["modes"][0] = {**s["modes"][0], "phugoid": fast["phugoid"]}
-    s["guards"] = guard_lines(s["trim"], {w: core.derivative_guard(s["derivatives"][w])
+    s["guards"] = guard_lines(s["trim"], {w: derivative_guard(s["derivatives"][w])
                                           for w in ("envelope", "log")}, s["modes"])
     assert not guards_pass(s["guards"])
-    table = core.format_table(s)
+    table = format_table(s)
     row = next(ln for ln in table.splitlines() if ln.split()[:2] == ["35", "phugoid"])
     assert "+12.0 % FAIL" in row, row
     assert table.splitlines()[-1] == ("guards: FAIL, 1 of 54: 35 m/s "
@@ -167,11 +169,11 @@ def test_a_mode_trim_that_failed_fails_its_guards_in_the_table(result):
     s = copy.deepcopy(s)
     s["modes"][2] = {"vt_mps": 55.0, "h_m": 1000.0, "error": "cannot trim c172p at vt = "
                      "55.0 m/s, h = 1000 m", **mode_comparison({}, {})}
-    s["guards"] = guard_lines(s["trim"], {w: core.derivative_guard(s["derivatives"][w])
+    s["guards"] = guard_lines(s["trim"], {w: derivative_guard(s["derivatives"][w])
                                           for w in ("envelope", "log")}, s["modes"])
     bad = [g["name"] for g in s["guards"] if not g["ok"]]
     assert len(bad) == 9 and all(n.startswith("55 m/s ") for n in bad), bad
-    table = core.format_table(s)
+    table = format_table(s)
     assert "  55 no trim: cannot trim c172p at vt = 55.0 m/s" in table
     row = next(ln for ln in table.splitlines() if ln.split()[:2] == ["55", "phugoid"])
     assert row.count("FAIL") == 2 and "wn - / - rad/s" in row, row
@@ -185,11 +187,11 @@ def test_guard_verdicts_fail_over_the_limit_nan_and_missing():
         assert guard(bad, 0.03)["ok"] is False
     assert same_sign(-0.02, -0.03) and not same_sign(-0.02, 0.03)
     assert not same_sign(math.nan, -0.03) and not same_sign(None, -0.03)
-    stats = {"accelerations": {k: {"median": 0.001, "p95": 0.002} for k in core.ACCEL_KEYS}}
-    assert all(v["ok"] for k, v in core.derivative_guard(stats).items() if k != "score")
+    stats = {"accelerations": {k: {"median": 0.001, "p95": 0.002} for k in ACCEL_KEYS}}
+    assert all(v["ok"] for k, v in derivative_guard(stats).items() if k != "score")
     stats["accelerations"]["qdot_radps2"]["median"] = math.nan
     del stats["accelerations"]["udot_mps2"]
-    g = core.derivative_guard(stats)
+    g = derivative_guard(stats)
     assert g["qdot_radps2_median"]["ok"] is False and g["udot_mps2_p95"]["ok"] is False
     assert g["score"] == math.inf
     trim = {"guards": {"thtl": guard(0.031, 0.03, True), "de_deg": guard(0.1, 0.5, True),
@@ -220,7 +222,7 @@ def test_every_part_reports_its_progress_in_order(result):
     assert [keys.index(p) for p in PARTS] == sorted(keys.index(p) for p in PARTS)
     timed = [k[:-2] for k in s["timings_s"] if k.endswith("_s") and not k.endswith("cpu_s")]
     assert timed == ["setup", *PARTS, "plots"], timed
-    table = core.format_table(s)
+    table = format_table(s)
     at = [table.index(f"\n{i}. ") for i in range(len(PARTS))]
     assert at == sorted(at)
 
@@ -275,7 +277,7 @@ def test_prediction_starts_exact_and_stays_within_a_typical_deviation(result):
     assert p["n_starts"] == 10
     assert p["lookahead_s"][0] == 0.0 and abs(p["lookahead_s"][-1] - 10.0) < 1e-9
     assert len(p["lookahead_s"]) == 21
-    for k in core.STATE_KEYS:
+    for k in STATE_KEYS:
         assert p["rms"][k][0] < 1e-6, k          # both start at the logged state
         assert p["plant_vs_log"]["rms"][k][0] < 1e-6, k
     assert p["rms"]["h_m"][-1] > p["rms"]["h_m"][2] > 0.0   # errors grow with look-ahead
@@ -328,7 +330,7 @@ def test_every_simplification_is_measured_and_the_guards_can_fail(result):
 
 def test_table_prints_every_part(result):
     _, s = result
-    table = core.format_table(s)
+    table = format_table(s)
     for head in ("0. trim", "1. derivative", "2. prediction", "3. step", "4. modes",
                  "5. simplif"):
         assert head in table
@@ -350,7 +352,7 @@ def test_log_without_flight_csv_is_a_one_line_error(tmp_path, capsys):
 def test_short_log_and_existing_summary_are_refused(tmp_path, capsys):
     run = tmp_path / "short"
     run.mkdir()
-    cols = ("t_s",) + core.STATE_KEYS + ("thtl", "de_deg", "da_deg", "dr_deg")
+    cols = ("t_s",) + STATE_KEYS + ("thtl", "de_deg", "da_deg", "dr_deg")
     row = [0.0, 45.0] + [0.0] * 10 + [1000.0, 0.6, 0.0, 0.0, 0.0]
     lines = [",".join(cols)] + [",".join(str(v) for v in [0.5 * i] + row[1:])
                                 for i in range(5)]
@@ -430,10 +432,10 @@ def test_a_derived_cruise_that_does_not_trim_says_so_in_one_line(tmp_path, capsy
     assert "c310's derived cruise point (1000 m, 75 m/s) does not trim" in err
     assert "--trim vt_mps=V,h_m=H" in err
     assert not (tmp_path / "o" / "flight").exists()
-    sc = core.Scenario.of("c310", trim=parse_trim("vt_mps=70,h_m=1500"))
+    sc = Scenario.of("c310", trim=parse_trim("vt_mps=70,h_m=1500"))
     assert (sc.trim_h_m, sc.cruise_vt_mps, sc.given) == (1500.0, 70.0, True)
     assert sc.derived_cruise == (1000.0, 75.0)
-    trim = core.trim_comparison(sc.model(), sc.plant(tmp_path / "p"), sc.trim_h_m,
+    trim = trim_comparison(sc.model(), sc.plant(tmp_path / "p"), sc.trim_h_m,
                                 sc.cruise_vt_mps)
     assert trim["jsbsim"]["thtl"] > 0.3 and trim["vt_mps"] == 70.0
     tour = sc.tour()
@@ -457,7 +459,7 @@ def test_trim_is_used_by_every_part_and_recorded(result, tmp_path):
     # and the throttle step climbs
     thtl = s["responses"]["thtl"]["step"]
     assert thtl["model"]["h_m"][0] == 0.0 and thtl["plant"]["h_m"][-1] > 10.0
-    assert "aircraft c172p, trim point 1200 m, 50 m/s (--trim)" in core.format_table(s)
+    assert "aircraft c172p, trim point 1200 m, 50 m/s (--trim)" in format_table(s)
 
 
 def test_the_trim_guards_pass_on_the_aircraft_and_fail_on_another(tmp_path):
@@ -465,24 +467,24 @@ def test_the_trim_guards_pass_on_the_aircraft_and_fail_on_another(tmp_path):
     same model against the c182 (another aircraft's plant) fails them."""
     from autopilot.plant import JSBSimPlant
 
-    model = core.Scenario.of("c172p").model()
-    same = core.trim_comparison(model, JSBSimPlant("c172p", run_dir=tmp_path / "a"),
+    model = Scenario.of("c172p").model()
+    same = trim_comparison(model, JSBSimPlant("c172p", run_dir=tmp_path / "a"),
                                 1000.0, 45.0)
     assert same["ok"], same["diff"]
     assert abs(same["diff"]["thtl"]) < 0.005 and abs(same["diff"]["de_deg"]) < 0.05
-    other = core.trim_comparison(model, JSBSimPlant("c182", run_dir=tmp_path / "b"),
+    other = trim_comparison(model, JSBSimPlant("c182", run_dir=tmp_path / "b"),
                                  1000.0, 45.0)
     assert not other["ok"] and not other["guards"]["thtl"]["ok"], other["diff"]  # +0.043
 
 
 def test_the_scenario_follows_the_aircraft():
     """Trims and samples at each aircraft's own cruise point and envelope."""
-    c172 = core.Scenario.of("c172p")
+    c172 = Scenario.of("c172p")
     assert (c172.trim_h_m, c172.cruise_vt_mps, c172.mode_trims_mps) == (1000.0, 45.0,
                                                                         (35.0, 45.0, 55.0))
-    jet = core.Scenario.of("737")
+    jet = Scenario.of("737")
     assert jet.trim_h_m == 3000.0 and jet.mode_trims_mps == (130.0, 160.0, 195.0)
-    r = core.sample_ranges(jet.limits)
+    r = sample_ranges(jet.limits)
     assert r["vt_mps"][0] > 100.0 and r["h_m"] == (2200.0, 5000.0)
-    X, _ = core.sample_states(50, 1, jet.limits)
+    X, _ = sample_states(50, 1, jet.limits)
     assert X[:, 0].min() >= r["vt_mps"][0] and X[:, 11].max() <= 5000.0

@@ -11,7 +11,8 @@ from autopilot.apps import cli
 from autopilot.control.mpc import INLMPC, MPCSettings
 from autopilot.core.errors import AutopilotError
 from autopilot.model import model_for
-from autopilot.model.engine_lag import THTL_EFF, EngineLagModel
+from autopilot.model.drivers import THTL_EFF
+from autopilot.model.engine_lag import EngineLagModel
 from autopilot.record.log import read_log
 
 BASE = model_for("c172p")

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.apps.compare import core as cmp
+from autopilot.apps.compare.derivatives import derivative_stats, plant_derivatives, sample_states
+from autopilot.apps.compare.modes import jsbsim_modes
 from autopilot.model import AircraftModel, model_for
 from autopilot.plant import JSBSimPlant
 
@@ -34,7 +35,7 @@ def test_trim_matches_jsbsim(model, plant_trim):
 
 def _jsbsim_modes(plant):
     # the compare module's FGLinearization at a fresh 45 m/s trim, 8-state submatrix
-    return cmp.jsbsim_modes(plant, 45.0)["eigenvalues"]
+    return jsbsim_modes(plant, 45.0)["eigenvalues"]
 
 
 def test_modes_match_jsbsim_linearization(model, plant_trim):
@@ -55,16 +56,16 @@ def test_modes_match_jsbsim_linearization(model, plant_trim):
 
 
 def test_accelerations_match_jsbsim_over_envelope(model):
-    X, U = cmp.sample_states(200, seed=3)
+    X, U = sample_states(200, seed=3)
     plant = JSBSimPlant()
     plant.reset(h_m=1000.0, vt_mps=45.0)
-    A_plant, _ = cmp.plant_derivatives(plant, X, U)
-    stats = cmp.derivative_stats(model, X, U, A_plant)["accelerations"]
+    A_plant, _ = plant_derivatives(plant, X, U)
+    stats = derivative_stats(model, X, U, A_plant)["accelerations"]
     for c in ("udot_mps2", "vdot_mps2", "wdot_mps2"):
         assert stats[c]["median"] < 0.1 and stats[c]["p95"] < 0.5, (c, stats[c])
     for c in ("pdot_radps2", "qdot_radps2", "rdot_radps2"):
         assert stats[c]["median"] < 0.02 and stats[c]["p95"] < 0.1, (c, stats[c])
     # the guards are not vacuous: dropping the alpha-dot terms breaks the pitch guard
-    no_adot = cmp.derivative_stats(AircraftModel("c172p", alpha_dot=False), X, U,
+    no_adot = derivative_stats(AircraftModel("c172p", alpha_dot=False), X, U,
                                    A_plant)["accelerations"]
     assert no_adot["qdot_radps2"]["median"] > 0.02

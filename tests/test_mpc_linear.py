@@ -350,9 +350,9 @@ def test_a_ctrl_c_that_osqp_caught_is_raised_again():
 
     import osqp
 
-    from autopilot.control.mpc.qp import _solve_once
+    from autopilot.control.mpc.osqp_form import solve_once
 
     info = types.SimpleNamespace(status_val=int(osqp.SolverStatus.OSQP_SIGINT))
     solver = types.SimpleNamespace(solve=lambda raise_error: types.SimpleNamespace(info=info))
     with pytest.raises(KeyboardInterrupt):
-        _solve_once(solver)
+        solve_once(solver)

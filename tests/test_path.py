@@ -14,7 +14,9 @@ import pytest
 from autopilot.control.mpc.pathcost import RouteCost
 from autopilot.core.states import NX, PSI, XN, YE
 from autopilot.estimation.wind import air_velocity_jacobian, air_velocity_ne
-from autopilot.guidance.path import Arc, Line, Path, fly_by, ground_speed_mps, turn_onto
+from autopilot.guidance.path import Path
+from autopilot.guidance.primitives import Arc, Line
+from autopilot.guidance.turns import fly_by, ground_speed_mps, turn_onto
 from autopilot.model import model_for
 
 WIND = np.array([3.0, -6.0])

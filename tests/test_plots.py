@@ -20,8 +20,9 @@ from autopilot.core.states import wrap_180
 from autopilot.flight import fly
 from autopilot.mission import load_mission
 from autopilot.mission.targets import BEST_GLIDE_VT_MPS
+from autopilot.plots.marks import EVENT_GID
 from autopilot.plots.overlay import load_runs, overlay_figures
-from autopilot.plots.run import CAPTION_GID, EVENT_GID, PLOT_FILES, load_run, run_figures
+from autopilot.plots.run import CAPTION_GID, PLOT_FILES, load_run, run_figures
 from autopilot.record.log import read_log
 
 ACROSS_NORTH = """

@@ -13,7 +13,8 @@ import scipy.sparse as sp
 from test_mpc_linear import LinearModel, _reference_qp, random_system
 
 from autopilot.control.mpc import INLMPC, MPCSettings, Target
-from autopilot.control.mpc.qp import _input_rows, _is_kkt_point, input_scale
+from autopilot.control.mpc.osqp_form import is_kkt_point
+from autopilot.control.mpc.qp_data import input_row_bounds, input_scale
 from autopilot.core.states import NU, NX
 
 
@@ -79,7 +80,7 @@ def test_rows_the_rate_bounds_imply_are_left_out():
     d.u0, d.U_ref, d.dt = u0, U, s.dt_s
     d.u_min, d.u_max, d.udot_min, d.udot_max = s.u_min, s.u_max, s.udot_min, s.udot_max
     S = np.tile(input_scale(s.u_min, s.u_max), hc)
-    _, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
+    _, box_l, box_u, rate_l, rate_u = input_row_bounds(d, hc, S)
     box_u, box_l = box_u.reshape(hc, m), box_l.reshape(hc, m)
     # input 0 from 0: the box top (1 = 10 steps of 0.1) is implied up to stage 10, ties in
     assert np.all(np.isinf(box_u[:10, 0])) and np.all(np.isfinite(box_u[10:, 0]))
@@ -102,7 +103,7 @@ def test_a_fixed_input_keeps_its_box_rows_and_drops_its_rate_rows():
     d.U_ref, d.dt = np.tile(d.u0, (hc, 1)), s.dt_s
     d.u_min, d.u_max, d.udot_min, d.udot_max = s.u_min, s.u_max, s.udot_min, s.udot_max
     S = np.tile(input_scale(s.u_min, s.u_max), hc)
-    _, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
+    _, box_l, box_u, rate_l, rate_u = input_row_bounds(d, hc, S)
     rate_u, rate_l = rate_u.reshape(hc, NU), rate_l.reshape(hc, NU)
     assert np.all(np.isfinite(box_l.reshape(hc, NU)[:, 1]))
     assert np.all(np.isinf(rate_u[1:, 1])) and np.all(np.isinf(rate_l[1:, 1]))
@@ -148,8 +149,8 @@ def test_state_bound_rows_enter_per_state_and_side(margin):
 def test_a_polished_point_is_accepted_only_with_the_signs_of_an_optimum():
     # min (z - 2)^2 s.t. z <= 1: the optimum z = 1 holds the upper bound, y = 2 > 0
     lo, hi = np.array([-np.inf]), np.array([1.0])                      # A = [1]: Az = z
-    assert _is_kkt_point(np.array([1.0]), np.array([2.0]), lo, hi)
-    assert not _is_kkt_point(np.array([1.0]), np.array([-2.0]), lo, hi)  # wrong sign
-    assert not _is_kkt_point(np.array([1.5]), np.array([0.0]), lo, hi)   # infeasible
-    assert not _is_kkt_point(np.array([0.5]), np.array([1.0]), lo, hi)   # y off-bound
-    assert not _is_kkt_point(None, None, lo, hi)
+    assert is_kkt_point(np.array([1.0]), np.array([2.0]), lo, hi)
+    assert not is_kkt_point(np.array([1.0]), np.array([-2.0]), lo, hi)  # wrong sign
+    assert not is_kkt_point(np.array([1.5]), np.array([0.0]), lo, hi)   # infeasible
+    assert not is_kkt_point(np.array([0.5]), np.array([1.0]), lo, hi)   # y off-bound
+    assert not is_kkt_point(None, None, lo, hi)

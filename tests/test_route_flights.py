@@ -18,7 +18,7 @@ from autopilot.analysis.routes import cross_track, leg_rows
 from autopilot.core import props as jp
 from autopilot.core.states import PSI, XN, YE
 from autopilot.flight import make_controller, make_plant
-from autopilot.guidance.path import Line
+from autopilot.guidance.primitives import Line
 from autopilot.mission import load_mission
 from autopilot.plant.session import M_TO_FT
 

@@ -8,7 +8,8 @@ import pytest
 from autopilot.core.states import ALPHA, BETA, PHI, PSI, THETA, VT, XN, YE, H, P, R
 from autopilot.model import ModelOptions
 from autopilot.plant import JSBSimPlant
-from autopilot.sensors.truth import TRUTH_DTYPE, advance_traced, read_truth, steady_history
+from autopilot.plant.truth import TRUTH_DTYPE
+from autopilot.sensors.truth import advance_traced, read_truth, steady_history
 
 #: the plant's effective gravity (JSBSim's WGS84 gravity at latitude 0 less the
 #: earth's centrifugal term; autopilot.model.ModelOptions.g_mps2)

@@ -19,7 +19,7 @@ import tempfile
 
 def row(aircraft) -> dict:
     """The derived limits and the trim comparison of one aircraft."""
-    from autopilot.apps.compare.core import Scenario, trim_comparison
+    from autopilot.apps.compare.scenario import Scenario, trim_comparison
 
     sc = Scenario.of(aircraft)
     lim = sc.limits

@@ -13,8 +13,9 @@ Usage::
     python tools/identify_propulsion.py --fresh --check --out runs/propulsion.json
     python tools/identify_propulsion.py --cache-root /tmp/stand   # another cache folder
 
-Without names: the aircraft of ``propulsion_check.CHECK_POINTS`` (c172p, c182, pa28,
-J3Cub, t6texan2, 737, DHC6), each measured with the mixture law it is checked with.
+Without names: the aircraft of ``autopilot.apps.compare.propulsion.CHECK_POINTS``
+(c172p, c182, pa28, J3Cub, t6texan2, 737, DHC6), each measured with the mixture law it
+is checked with.
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ import json
 import sys
 
 from autopilot.apps.compare import core
+from autopilot.apps.compare.derivatives import derivative_stats, plant_derivatives, sample_states
 from autopilot.apps.compare.names import RESPONSE_VT_MPS, TRIM_H_M
 from autopilot.model import AircraftModel
 
@@ -37,12 +38,12 @@ def main(argv=None) -> int:
 
     plant = JSBSimPlant()
     plant.reset(h_m=TRIM_H_M, vt_mps=RESPONSE_VT_MPS)
-    X, U = core.sample_states(args.n, args.seed)
-    acc, _ = core.plant_derivatives(plant, X, U)
+    X, U = sample_states(args.n, args.seed)
+    acc, _ = plant_derivatives(plant, X, U)
     result = {"n": args.n, "seed": args.seed}
-    result["full"] = core.derivative_stats(AircraftModel("c172p"), X, U, acc)["accelerations"]
+    result["full"] = derivative_stats(AircraftModel("c172p"), X, U, acc)["accelerations"]
     for name in filter(None, args.off.split(",")):
-        result["without_" + name] = core.derivative_stats(
+        result["without_" + name] = derivative_stats(
             AircraftModel("c172p", **{name: False}), X, U, acc)["accelerations"]
     for key, stats in result.items():
         if isinstance(stats, dict):

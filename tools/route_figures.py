@@ -32,8 +32,8 @@ def cross_track_figures(mission, log) -> dict:
     """Max and RMS |cross-track| of a flight's route legs.
 
     ``after_capture``: every route leg's rows from its capture (the first row within
-    ``routelog.CAPTURE_M`` of its track, its ground track within
-    ``routelog.CAPTURE_COURSE_DEG`` of the track's direction) to its end, pooled;
+    ``autopilot.analysis.routes.CAPTURE_M`` of its track, its ground track within
+    ``autopilot.analysis.routes.CAPTURE_COURSE_DEG`` of the track's direction) to its end, pooled;
     ``straight``: the rows
     the judge's straight windows hold (from 1000 m after a segment's start, 2000 m
     after a reversal, to 300 m before its end), pooled.
@@ -55,7 +55,7 @@ def cross_track_figures(mission, log) -> dict:
         leg_tracks,
         positions,
     )
-    from autopilot.guidance.path import Line
+    from autopilot.guidance.primitives import Line
 
     tracks = leg_tracks(mission, log)
     after, straight = [], []

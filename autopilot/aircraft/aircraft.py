@@ -115,8 +115,8 @@ class Aircraft:
     mixture_gain : float
         The pistons' mixture law, mixture = min(1, gain P/P_SL) (configuration key
         ``mixture_gain``; default best power,
-        ``propulsion_stand.BEST_POWER_MIXTURE_GAIN``): the plant leans its engines by
-        it and the model's engine tables are measured with it.
+        ``autopilot.aircraft.propulsion.stand.BEST_POWER_MIXTURE_GAIN``): the plant leans
+        its engines by it and the model's engine tables are measured with it.
     """
 
     def __init__(self, definition: Definition, metrics: Metrics, mass: MassProperties,

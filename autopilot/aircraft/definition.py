@@ -5,9 +5,9 @@ JSBSim's ``FGFDMExec::LoadModel`` does (``src/FGFDMExec.cpp``): the sections
 ``metrics`` and ``mass_balance`` (required), ``propulsion``, every ``system``, then
 ``autopilot`` and ``flight_control`` (the flight-control system runs its channels in
 that order: systems, autopilot, flight control), and ``aerodynamics``.  A section with
-``file=`` is completed from that file (``xmltree.include``; systems are looked for as
-``FGFCS`` does, the rest in the aircraft's folder).  Every file read is recorded, so
-the generated code's cache key covers all of them.
+``file=`` is completed from that file (``autopilot.aircraft.xml.tree.include``;
+systems are looked for as ``FGFCS`` does, the rest in the aircraft's folder).  Every
+file read is recorded, so the generated code's cache key covers all of them.
 """
 
 from __future__ import annotations

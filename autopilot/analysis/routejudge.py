@@ -34,7 +34,8 @@ import numpy as np
 
 from autopilot.analysis.criteria import Check, Verdict
 from autopilot.analysis.routes import cross_track, leg_rows, leg_tracks, positions
-from autopilot.guidance.path import TURN_SLACK_RAD, Line
+from autopilot.guidance.primitives import Line
+from autopilot.guidance.turns import TURN_SLACK_RAD
 from autopilot.mission import Mission
 from autopilot.mission.legs import Goto, Loiter
 from autopilot.mission.targets import route_bank_limit

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from autopilot.guidance.path import Arc, Line
+from autopilot.guidance.primitives import Arc, Line
 from autopilot.mission import Mission
 from autopilot.mission.legs import Goto, Loiter
 

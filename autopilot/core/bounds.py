@@ -35,7 +35,7 @@ PAPER_STATE_BOUNDS = {
 BETA_BOUND_RAD = math.radians(15.0)
 PHI_ENVELOPE_RAD = math.radians(45.0)
 BETA_ENVELOPE_RAD = math.radians(10.0)
-#: the typical airspeed deviation at the c172p's 45 m/s cruise (mpc.settings), and the
+#: the typical airspeed deviation at the c172p's 45 m/s cruise (control.mpc.settings), and the
 #: step it is rounded to when scaled to another aircraft's cruise speed
 VT_TYPICAL_MPS, VT_TYPICAL_CRUISE_MPS, VT_TYPICAL_STEP_MPS = 2.5, 45.0, 0.5
 

@@ -23,8 +23,7 @@ Each comes with its gradient (:meth:`Path.errors` returns both), which
 :mod:`autopilot.control.mpc.pathcost` turns into the rows of the QP's output cost.
 ``Line`` and ``Arc`` live in :mod:`autopilot.guidance.primitives`, the turns between
 them (the fly-by geometry of a corner, :func:`fly_by`; the turn radius over the
-ground at a bank angle, :func:`turn_radius_m`) in :mod:`autopilot.guidance.turns`; their
-names are importable from here as before.
+ground at a bank angle, :func:`turn_radius_m`) in :mod:`autopilot.guidance.turns`.
 """
 
 from __future__ import annotations
@@ -34,30 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from autopilot.guidance.primitives import (  # noqa: F401 - the primitives, as path's
-    Arc,
-    Line,
-    _rows,
-    bearing,
-    direction,
-    unit,
-    wrap_angle,
-)
-from autopilot.guidance.turns import (  # noqa: F401 - the turns, as path's
-    FLY_OVER_ROLL_SHARE,
-    G0_MPS2,
-    INTERCEPT_RAD,
-    TURN_SLACK_RAD,
-    Corner,
-    fly_by,
-    ground_speed_mps,
-    max_ground_speed_mps,
-    rotate,
-    s_turn_onto,
-    turn_around,
-    turn_onto,
-    turn_radius_m,
-)
+from autopilot.guidance.primitives import Arc, Line, as_rows
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,7 +80,7 @@ class Path:
 
     def assign(self, P) -> np.ndarray:
         """Index of the primitive each point of a sequence (k, 2) is measured against."""
-        P = _rows(P)
+        P = as_rows(P)
         n = len(self.primitives)
         if n == 1:
             return np.zeros(len(P), dtype=int)
@@ -138,7 +114,7 @@ class Path:
             a line): how well defined the course reference is
             (:mod:`autopilot.control.mpc.pathcost` fades the course weight near a centre).
         """
-        P, V = _rows(P), _rows(V)
+        P, V = as_rows(P), as_rows(V)
         idx = self.assign(P) if index is None else np.asarray(index)
         k = len(P)
         E = np.empty((k, 2))

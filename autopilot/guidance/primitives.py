@@ -21,7 +21,8 @@ import numpy as np
 _MIN_RADIUS_M = 1e-6
 
 
-def _rows(P) -> np.ndarray:
+def as_rows(P) -> np.ndarray:
+    """Points as rows of floats: one point (north, east) or many, always 2-D."""
     return np.atleast_2d(np.asarray(P, dtype=float))
 
 
@@ -88,31 +89,31 @@ class Line:
 
     def along(self, P) -> np.ndarray:
         """Along-track distance of points (k, 2) from ``a``, m."""
-        return (_rows(P) - self.a) @ self.t
+        return (as_rows(P) - self.a) @ self.t
 
     def xtrack(self, P) -> np.ndarray:
         """Signed cross-track distance of points (k, 2), positive right, m."""
-        return (_rows(P) - self.a) @ self.n
+        return (as_rows(P) - self.a) @ self.n
 
     def xtrack_grad(self, P) -> np.ndarray:
         """d xtrack / d (north, east) at points (k, 2): the right normal, (k, 2)."""
-        return np.broadcast_to(self.n, _rows(P).shape)
+        return np.broadcast_to(self.n, as_rows(P).shape)
 
     def tangent(self, P) -> np.ndarray:
         """The path's unit tangent at the points' nearest path points, (k, 2)."""
-        return np.broadcast_to(self.t, _rows(P).shape)
+        return np.broadcast_to(self.t, as_rows(P).shape)
 
     def tangent_angle_grad(self, P) -> np.ndarray:
         """d (the tangent's direction) / d (north, east): zero on a line, (k, 2)."""
-        return np.zeros(_rows(P).shape)
+        return np.zeros(as_rows(P).shape)
 
     def passed(self, P) -> np.ndarray:
         """Whether points (k, 2) are past the end's perpendicular (k,)."""
-        return (_rows(P) - self.b) @ self.t > 0.0
+        return (as_rows(P) - self.b) @ self.t > 0.0
 
     def gap(self, P) -> np.ndarray:
         """Distance of points (k, 2) from the segment (not the line), m."""
-        P = _rows(P)
+        P = as_rows(P)
         s = np.clip((P - self.a) @ self.t, 0.0, self.length)
         q = self.a + s[:, None] * self.t
         return np.hypot(*(P - q).T)
@@ -157,7 +158,7 @@ class Arc:
                 object.__setattr__(self, name, np.asarray(v, dtype=float).reshape(2))
 
     def _radial(self, P):
-        d = _rows(P) - self.center
+        d = as_rows(P) - self.center
         r = np.hypot(d[:, 0], d[:, 1])
         safe = np.maximum(r, _MIN_RADIUS_M)
         rhat = d / safe[:, None]
@@ -193,7 +194,7 @@ class Arc:
 
     def passed(self, P) -> np.ndarray:
         """Whether points are past the end's radial line (k,); a whole circle: never."""
-        P = _rows(P)
+        P = as_rows(P)
         if self.end is None:
             return np.zeros(len(P), dtype=bool)
         t_end = self.tangent(self.end[None, :])[0]
@@ -201,7 +202,7 @@ class Arc:
 
     def gap(self, P) -> np.ndarray:
         """Distance of points (k, 2) from the arc (its circle within its sweep), m."""
-        P = _rows(P)
+        P = as_rows(P)
         r, _, rhat = self._radial(P)
         if self.end is None:
             return np.abs(r - self.radius)
@@ -213,7 +214,7 @@ class Arc:
 
     def swept(self, P) -> np.ndarray:
         """Angle swept in the turn direction from the first point, rad, unwrapped (k,)."""
-        d = _rows(P) - self.center
+        d = as_rows(P) - self.center
         theta = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
         return self.turn * (theta - theta[0])
 

@@ -43,6 +43,7 @@ from autopilot.mission.legs import (
     WINGS_LEVEL,
     EndCondition,
     Leg,
+    Loiter,
     SettledCondition,
 )
 from autopilot.mission.targets import apply_bounds
@@ -178,7 +179,7 @@ def _parse_leg_kind(c: _Checker, raw, kp: str):
         for key in _LEG_REQUIRED[1:]:
             if key not in raw:
                 c.fail(f"{kp}.{key}", "missing; this key is required")
-    elif isinstance(route, routefile.Loiter) and "end" not in raw:
+    elif isinstance(route, Loiter) and "end" not in raw:
         c.fail(f"{kp}.end", "missing; a loiter leg needs end: with duration_s or turns "
                "(it circles until then)")
     return route
@@ -323,7 +324,7 @@ def _parse_heading(c: _Checker, value, kp):
 
 def _parse_end(c: _Checker, raw, kp, held, route=None) -> EndCondition:
     if route is not None and isinstance(raw, dict) and "turns" in raw \
-            and not isinstance(route, routefile.Loiter):
+            and not isinstance(route, Loiter):
         c.fail(f"{kp}.turns", "only a loiter leg counts turns; allowed on a goto leg: "
                "duration_s, settled, max_s")
     c.mapping(raw, kp, (), routefile.end_keys(route))

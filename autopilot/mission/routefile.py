@@ -25,7 +25,7 @@ from autopilot.core.yamldoc import Checker
 from autopilot.core.yamldoc import fmt as _fmt
 from autopilot.core.yamldoc import kind as _kind
 from autopilot.core.yamldoc import names as _names
-from autopilot.guidance.path import turn_radius_m
+from autopilot.guidance.turns import turn_radius_m
 from autopilot.mission.legs import Goto, Loiter
 from autopilot.mission.targets import route_bank_limit
 

@@ -8,7 +8,7 @@ says when the route ends the leg:
 * a **goto** leg's track runs from the previous goto point when the leg before is a
   goto, else from where the aircraft is when the leg starts, to the leg's point.
   When the next leg is a goto too, the turn onto its track is flown by
-  (:func:`autopilot.guidance.path.fly_by`): the arc tangent to both tracks at the radius
+  (:func:`autopilot.guidance.turns.fly_by`): the arc tangent to both tracks at the radius
   the turn can be flown at, ``R = Vg_max^2 / (g tan(phi_max))``, with Vg_max the
   largest ground speed over the turn's courses at the leg's airspeed in the wind
   the controller estimates.  The leg ends where that arc begins,
@@ -36,14 +36,11 @@ from autopilot.core.states import VT, XN, YE
 from autopilot.estimation.wind import air_velocity_ne
 from autopilot.guidance.direct import direct_to
 from autopilot.guidance.entry import first_turn, loiter_entry
-from autopilot.guidance.path import (
+from autopilot.guidance.path import Path
+from autopilot.guidance.primitives import Arc, Line, bearing, direction
+from autopilot.guidance.turns import (
     G0_MPS2,
     INTERCEPT_RAD,
-    Arc,
-    Line,
-    Path,
-    bearing,
-    direction,
     fly_by,
     max_ground_speed_mps,
     s_turn_onto,
@@ -72,7 +69,7 @@ CAPTURE_M = 10.0
 CAPTURE_COURSE_DEG = 30.0
 #: a goto leg whose track starts where the aircraft is, and whose direction is more
 #: than this from the aircraft's ground track, begins with the turns onto it (an
-#: S-turn at the turn radius, :func:`autopilot.guidance.path.s_turn_onto`), deg.  A track
+#: S-turn at the turn radius, :func:`autopilot.guidance.turns.s_turn_onto`), deg.  A track
 #: 120 deg to the right was otherwise met by turning the long way (240 deg); one 33
 #: deg off was 16 m off at 1000 m along (the S-turn joins it at 590 m)
 START_TURN_DEG = 10.0
@@ -369,7 +366,7 @@ class RouteLeg:
     def _start_turn(self, x, wind_ne, track: Line) -> tuple:
         """The turns onto a track the aircraft does not fly along
         (:data:`START_TURN_DEG`): the S-turn, else the turn past and the intercept
-        (:func:`autopilot.guidance.path.turn_onto`); or nothing."""
+        (:func:`autopilot.guidance.turns.turn_onto`); or nothing."""
         v = air_velocity_ne(np.asarray(x, dtype=float)) + np.asarray(wind_ne, float)[:2]
         course = math.atan2(v[1], v[0])
         turn = math.remainder(track.course - course, 2.0 * math.pi)
@@ -384,7 +381,7 @@ class RouteLeg:
 
     @staticmethod
     def _joins_past(entry: tuple, track: Line) -> bool:
-        """Whether a fly-over's turn back (:class:`autopilot.guidance.path.Corner`'s
+        """Whether a fly-over's turn back (:class:`autopilot.guidance.turns.Corner`'s
         ``turnaround``) meets the track only past its last quarter: a short track after a
         reversal, which the teardrop overshoots (a 685 m track back in a 13 m/s wind
         was joined 1176 m along, past its point, and the aircraft flew away)."""

@@ -6,8 +6,8 @@
 generated from the aircraft's own JSBSim files (:mod:`autopilot.model.aircraft_model`).
 
 The names are imported on first use: the compiled code of ``autopilot.aircraft``
-(``propulsion_kernel``) imports ``autopilot.core.jit``, and the model imports that
-kernel, so importing the kernel first must not load the model.
+(``autopilot.aircraft.propulsion.kernel``) imports ``autopilot.core.jit``, and the model
+imports that kernel, so importing the kernel first must not load the model.
 """
 
 _MODEL_NAMES = ("AircraftModel", "CompiledModel", "ModelOptions", "model_for")

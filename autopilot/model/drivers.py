@@ -174,7 +174,7 @@ def body_forces_around(z0, steps, h_m, K):
 @jit
 def propulsion_batch(X, U, K):
     """Per row: the propulsion's 9 totals (force, moment, angular momentum) and the
-    engines' outputs (N, N_ENGINES, N_OUT) (``propulsion_layout.OUTPUTS``)."""
+    engines' outputs (N, N_ENGINES, N_OUT) (``autopilot.aircraft.propulsion.layout.OUTPUTS``)."""
     n = X.shape[0]
     totals = np.empty((n, 9))
     per_engine = np.zeros((n, N_ENGINES, N_OUT))

@@ -30,11 +30,10 @@ import math
 import numpy as np
 
 from autopilot.model.aircraft_model import CompiledModel
-from autopilot.model.drivers import THTL_EFF
 
 NX_BASE = 12
 
-__all__ = ["NX_BASE", "THTL_EFF", "EngineLagModel"]
+__all__ = ["NX_BASE", "EngineLagModel"]
 
 
 class EngineLagModel(CompiledModel):

@@ -438,7 +438,7 @@ def limits_of(model, cruise_h_m: float | None = None) -> lim.AircraftLimits:
     model : AircraftModel
     cruise_h_m : float, optional
         Default: where its engine tables' lag was measured (1000 m for propellers,
-        3000 m for jets: ``propulsion_stand.default_recipe``).
+        3000 m for jets: ``autopilot.aircraft.propulsion.stand.default_recipe``).
 
     Returns
     -------

@@ -19,7 +19,7 @@ from autopilot.aircraft.propulsion.stand import (
 from autopilot.core import props as jp
 from autopilot.plant.session import Session
 
-__all__ = ["MIXTURE_P_REF_PSF", "Engine"]
+__all__ = ["Engine"]
 
 
 class Engine:
@@ -36,7 +36,7 @@ class Engine:
         (over-rich with height; docs/jsbsim-c172p.md's trim table was measured so).
     mixture_gain : float or tuple of float
         The law's gain, one or one per engine: the engine tables' recipe's
-        (``propulsion_stand.BEST_POWER_MIXTURE_GAIN``; 1 is c172x's leaner law).
+        (``autopilot.aircraft.propulsion.stand.BEST_POWER_MIXTURE_GAIN``; 1 is c172x's leaner law).
     """
 
     def __init__(self, session: Session, pistons=(0,), n_engines: int = 1,

@@ -39,7 +39,7 @@ from autopilot.plant.session import FT_TO_M, M_TO_FT, Session
 #: below this height above ground the flight is over (ground contact < 10 m)
 MIN_H_AGL_M = 10.0
 
-_STATE_PROPS = (jp.VT_FPS, jp.ALPHA_RAD, jp.BETA_RAD, jp.PHI_RAD, jp.THETA_RAD, jp.PSI_RAD,
+STATE_PROPS = (jp.VT_FPS, jp.ALPHA_RAD, jp.BETA_RAD, jp.PHI_RAD, jp.THETA_RAD, jp.PSI_RAD,
                 jp.P_RAD_SEC, jp.Q_RAD_SEC, jp.R_RAD_SEC, jp.NORTH_FROM_START_FT,
                 jp.EAST_FROM_START_FT, jp.H_SL_M)
 _TRIM_PROPS = (jp.FCS_PITCH_TRIM_CMD_NORM, jp.FCS_ROLL_TRIM_CMD_NORM,
@@ -109,7 +109,7 @@ class JSBSimPlant:
         self._u = np.zeros(NU)
         self._u_trim = np.zeros(NU)
         self._pos_offset_m = np.zeros(2)
-        self._state_nodes = s.nodes(_STATE_PROPS)
+        self._state_nodes = s.nodes(STATE_PROPS)
         self._throttle_nodes = [s.node(jp.indexed(jp.FCS_THROTTLE_CMD_NORM, i))
                                 for i in range(max(1, self.n_engines))]
         self._surface_nodes = [s.node(m.command) for m in self._maps]

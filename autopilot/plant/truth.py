@@ -16,7 +16,7 @@ import numpy as np
 
 from autopilot.core import props as jp
 from autopilot.core.states import NX, PSI, VT, XN, YE, wrap_2pi
-from autopilot.plant.plant import _STATE_PROPS
+from autopilot.plant.plant import STATE_PROPS
 from autopilot.plant.session import FT_TO_M
 
 #: one truth record (the fields: :mod:`autopilot.sensors.truth`)
@@ -34,7 +34,7 @@ F_BODY_PROPS = (jp.FBX_TOTAL_LBS, jp.FBY_TOTAL_LBS, jp.FBZ_TOTAL_LBS)
 OMEGA_PROPS = (jp.PI_RAD_SEC, jp.QI_RAD_SEC, jp.RI_RAD_SEC)
 WIND_PROPS = (jp.TOTAL_WIND_NORTH_FPS, jp.TOTAL_WIND_EAST_FPS, jp.TOTAL_WIND_DOWN_FPS)
 #: the raw row: the 12 state properties, then these, then the time
-_RAW_PROPS = _STATE_PROPS + V_NED_PROPS + F_BODY_PROPS + (jp.INERTIA_MASS_SLUGS,) \
+_RAW_PROPS = STATE_PROPS + V_NED_PROPS + F_BODY_PROPS + (jp.INERTIA_MASS_SLUGS,) \
     + OMEGA_PROPS + WIND_PROPS
 _N_RAW = len(_RAW_PROPS) + 1
 

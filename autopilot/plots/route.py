@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.patches import Circle
 
 from autopilot.analysis.routes import CAPTURE_M, positions, tracks_from_summary
-from autopilot.guidance.path import Arc
+from autopilot.guidance.primitives import Arc
 
 _TRACK_STYLE = {"color": "0.35", "linestyle": "--", "linewidth": 1.0}
 _TURN_STYLE = {"color": "tab:purple", "linestyle": ":", "linewidth": 1.0}

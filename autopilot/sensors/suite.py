@@ -201,7 +201,7 @@ class SensorSuite:
         Parameters
         ----------
         trace : numpy.ndarray
-            Truth records (:data:`autopilot.sensors.truth.TRUTH_DTYPE`) in time order,
+            Truth records (:data:`autopilot.plant.truth.TRUTH_DTYPE`) in time order,
             at least two; samples fall in (first t_s, last t_s].
 
         Returns

@@ -156,4 +156,4 @@ def steady_history(rec, seconds: float, dt_s: float = 1.0 / 120.0) -> np.ndarray
     return trace
 
 
-__all__ = ["TRUTH_DTYPE", "advance_traced", "read_truth", "steady_history"]
+__all__ = ["advance_traced", "read_truth", "steady_history"]

@@ -1,14 +1,14 @@
 """Propulsion of any JSBSim aircraft for the controller's model: the entry point.
 
 ``load_propulsion("c182")`` reads the aircraft's engines and thrusters
-(``propulsion_xml``), takes the engine tables from the cache or measures them on the
-engine test stand (``propulsion_stand``, a few seconds; ``propulsion_tables`` for the
+(``xml``), takes the engine tables from the cache or measures them on the
+engine test stand (``stand``, a few seconds; ``tables`` for the
 cache), and returns a ``Propulsion``.  Its ``pack(cg_m)`` gives the float block the
-compiled ``propulsion_kernel.propulsion`` reads::
+compiled ``kernel.propulsion`` reads::
 
     prop = load_propulsion("737")
     P = prop.pack(cg_m)                      # or append it to the model's K at base
-    out = np.zeros((prop.n_engines, N_OUT))
+    out = np.zeros((prop.n_engines, layout.N_OUT))
     fx, fy, fz, l, m, n, hx, hy, hz = propulsion(P, 0, x, thtl, rho, a_mps, out)
 
 In flight nothing here touches JSBSim: the tables were measured offline, once per
@@ -25,12 +25,11 @@ from pathlib import Path
 import numpy as np
 
 from autopilot.aircraft.propulsion import tables as cache
-from autopilot.aircraft.propulsion.layout import N_OUT, PropulsionOptions, pack
+from autopilot.aircraft.propulsion.layout import PropulsionOptions, pack
 from autopilot.aircraft.propulsion.xml import PropulsionSpec, read_propulsion
 from autopilot.core.errors import AutopilotError
 
-__all__ = ["N_OUT", "Propulsion", "PropulsionOptions", "cache_files", "load_propulsion",
-           "locate"]
+__all__ = ["Propulsion", "cache_files", "load_propulsion", "locate"]
 
 
 def _root() -> Path:
@@ -82,8 +81,8 @@ class Propulsion:
 
     Attributes
     ----------
-    spec : propulsion_xml.PropulsionSpec
-    tables : propulsion_tables.PropulsionTables
+    spec : xml.PropulsionSpec
+    tables : tables.PropulsionTables
     """
 
     spec: PropulsionSpec
@@ -101,7 +100,7 @@ class Propulsion:
         return float(np.nanmean(taus)) if taus else float("nan")
 
     def pack(self, cg_m, options: PropulsionOptions | None = None) -> np.ndarray:
-        """The float block of ``propulsion_layout`` for moments about ``cg_m``.
+        """The float block of ``layout`` for moments about ``cg_m``.
 
         Parameters
         ----------
@@ -141,8 +140,8 @@ def load_propulsion(aircraft="c172p", recipe=None, use_cache: bool = True,
     ----------
     aircraft : str or Path
         A ``jsbsim`` wheel model name or an aircraft folder (``locate``).
-    recipe : propulsion_stand.Recipe, optional
-        How the stand measures (default: ``propulsion_stand.default_recipe``).
+    recipe : stand.Recipe, optional
+        How the stand measures (default: ``stand.default_recipe``).
     use_cache : bool
         False: measure again and overwrite the cached tables.
     cache_root : path, optional

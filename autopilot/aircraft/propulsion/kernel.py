@@ -1,11 +1,11 @@
 """The propulsive force, moment and angular momentum of every engine, compiled.
 
 ``propulsion(K, base, x, thtl, rho, a_mps, out)`` reads the block that
-``propulsion_layout.pack`` laid out at ``K[base:]`` and returns the total body force
+``layout.pack`` laid out at ``K[base:]`` and returns the total body force
 (N) and moment about the CG (N m) of all thrusters and the engines' total angular
 momentum (kg m^2/s, body axes, Stevens-Lewis sign: the moment equations carry
 ``-omega x h``), writing per engine the quantities the aerodynamics reads
-(``propulsion_layout.OUT_*``) into ``out[e]``.
+(``layout.OUT_*``) into ``out[e]``.
 
 Per engine, as JSBSim computes it (src/models/propulsion/FGPropeller.cpp,
 FGThruster.cpp, FGForce.cpp; read, not copied):
@@ -24,7 +24,7 @@ FGThruster.cpp, FGForce.cpp; read, not copied):
   throttle) along the thruster's x, no torque, no angular momentum;
 * moment about the CG: (acting point - CG) x force, plus the torque.
 
-A stopped engine (``E_RUNNING = 0``, ``propulsion_layout.set_running``) gives no
+A stopped engine (``E_RUNNING = 0``, ``layout.set_running``) gives no
 thrust, power, torque or angular momentum.  Tables follow FGTable (clamped, linear);
 the identified grid is trilinear, clamped on altitude and speed and extrapolated
 along the throttle (the controller sits on the throttle bounds, where a clamped table
@@ -102,7 +102,7 @@ from autopilot.aircraft.propulsion.layout import (
 )
 from autopilot.core.jit import jit
 
-#: the ``propulsion_layout.LAYOUT_VERSION`` this source reads.  numba's on-disk cache
+#: the ``layout.LAYOUT_VERSION`` this source reads.  numba's on-disk cache
 #: is keyed on this file alone, so compiled code keeps the layout's indices it was
 #: built with: a layout change must change this file too (bump both; a test checks)
 LAYOUT_READ = 1
@@ -320,7 +320,7 @@ def propulsion(K, base, x, thtl, rho, a_mps, out):
     Parameters
     ----------
     K : float array
-        Holds the block of ``propulsion_layout.pack`` at ``K[base:]``.
+        Holds the block of ``layout.pack`` at ``K[base:]``.
     base : int
         Where the block starts.
     x : float array, at least 12
@@ -332,7 +332,7 @@ def propulsion(K, base, x, thtl, rho, a_mps, out):
     a_mps : float
         Speed of sound, m/s (the propellers' tip-Mach tables).
     out : float array (n_engines, N_OUT)
-        Receives the per-engine quantities ``propulsion_layout.OUT_*``.
+        Receives the per-engine quantities ``layout.OUT_*``.
 
     Returns
     -------

@@ -3,7 +3,7 @@
 ``pack(engines, tables, cg_m, options)`` lays every engine's constants and tables
 into one float64 array ``P`` that can stand alone or be appended to the model's
 ``K`` (``autopilot.model.aircraft_model``): every position inside it is stored
-relative to its first element, ``base``, so ``propulsion_kernel.propulsion(K, base,
+relative to its first element, ``base``, so ``kernel.propulsion(K, base,
 ...)`` reads the block wherever it sits.  Integers (counts, positions) are stored as exact floats.
 
 Layout, relative to ``base``::
@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: bump when the meaning of any position changes, and ``propulsion_kernel.LAYOUT_READ``
+#: bump when the meaning of any position changes, and ``kernel.LAYOUT_READ``
 #: with it (numba's cache would otherwise keep code compiled with the old indices)
 LAYOUT_VERSION = 1
 
@@ -205,8 +205,8 @@ def pack(engines, tables, cg_m, options: PropulsionOptions | None = None) -> np.
 
     Parameters
     ----------
-    engines : sequence of propulsion_xml.Engine
-    tables : sequence of propulsion_tables.EngineTable
+    engines : sequence of xml.Engine
+    tables : sequence of tables.EngineTable
         One per engine, same order.
     cg_m : sequence of 3 float
         The CG in JSBSim's structural frame (x aft, y right, z up), m: the model's

@@ -136,7 +136,7 @@ def default_recipe(spec) -> Recipe:
 
     Parameters
     ----------
-    spec : propulsion_xml.PropulsionSpec
+    spec : xml.PropulsionSpec
 
     Returns
     -------
@@ -231,7 +231,7 @@ class EngineStand:
 
     Parameters
     ----------
-    spec : propulsion_xml.PropulsionSpec
+    spec : xml.PropulsionSpec
         The aircraft (its folder and the root's engine folder locate the files).
     recipe : Recipe
     root_dir : path, optional
@@ -503,7 +503,7 @@ def identify(spec, recipe: Recipe | None = None, root_dir=None):
 
     Parameters
     ----------
-    spec : propulsion_xml.PropulsionSpec
+    spec : xml.PropulsionSpec
     recipe : Recipe, optional
         Default: ``default_recipe(spec)``.
     root_dir : path, optional
@@ -511,7 +511,7 @@ def identify(spec, recipe: Recipe | None = None, root_dir=None):
 
     Returns
     -------
-    propulsion_tables.PropulsionTables
+    tables.PropulsionTables
         One ``EngineTable`` per engine; ``meta`` records the recipe, the counts
         (points, simulated steps, restarts, points where an engine cannot run) and
         the wall-clock time.

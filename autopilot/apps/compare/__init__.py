@@ -109,7 +109,8 @@ def run_cli(args) -> int:
     from autopilot.apps.compare.table import format_times
 
     trim = None if args.trim is None else parse_trim(args.trim)
-    from autopilot.apps.compare.core import format_table, run_compare
+    from autopilot.apps.compare.core import run_compare
+    from autopilot.apps.compare.table import format_table
     from autopilot.apps.console import aircraft_arg, compile_notice, mark_cache_warm
 
     cold = []   # the notice once the inputs are checked: a bad one stays one line

@@ -43,7 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.apps.compare.derivatives import (  # noqa: F401 - part 1, as core's names
+from autopilot.apps.compare.derivatives import (
     derivative_guard,
     derivative_stats,
     freeze_fuel,
@@ -53,38 +53,18 @@ from autopilot.apps.compare.derivatives import (  # noqa: F401 - part 1, as core
 )
 from autopilot.apps.compare.guards import guard_lines, guards_pass
 from autopilot.apps.compare.modes import jsbsim_modes, mode_comparison, model_modes_at
-from autopilot.apps.compare.names import (  # noqa: F401 - the shared names, as core's
-    ACCEL_KEYS,
-    MEDIAN_LIMIT,
-    MODE_TRIM_FRACTIONS,
-    MODE_TRIM_ROUND_MPS,
-    NAMED_MODES,
-    P95_LIMIT,
-    PARTS,
-    RESPONSE_DT_S,
-    RESPONSE_DURATION_S,
-    RESPONSE_INPUTS,
-    RESPONSE_START_S,
-    RESPONSE_STATES,
-    SETTLE_S,
-    STATE_KEYS,
-    TRIM_LIMITS,
-    XDOT_KEYS,
-)
+from autopilot.apps.compare.names import PARTS, SETTLE_S, STATE_KEYS
 from autopilot.apps.compare.plots import plot_all
-from autopilot.apps.compare.prediction import (  # noqa: F401 - part 2, as core's names
+from autopilot.apps.compare.prediction import (
     model_predictions,
     plant_predictions,
     prediction_score,
     prediction_stats,
-    rollout,
     start_indices,
-    state_error_user,
     x_typ_user,
 )
-from autopilot.apps.compare.responses import response_plan, responses  # noqa: F401 - part 3
-from autopilot.apps.compare.scenario import Scenario, trim_comparison  # noqa: F401 - part 0
-from autopilot.apps.compare.table import format_table  # noqa: F401 - as core's
+from autopilot.apps.compare.responses import responses
+from autopilot.apps.compare.scenario import Scenario, trim_comparison
 from autopilot.control.mpc.settings import MPCSettings
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import STATE_NAMES, from_user_units
@@ -572,7 +552,4 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     return summary
 
 
-__all__ = ["ACCEL_KEYS", "PLANT_INIT_NOTE", "XDOT_KEYS", "derivative_guard",
-           "derivative_stats", "format_table", "jsbsim_modes", "load_log",
-           "mode_comparison", "part_label", "plant_derivatives", "run_compare",
-           "sample_states", "switchable_options"]
+__all__ = ["PLANT_INIT_NOTE", "load_log", "part_label", "run_compare", "switchable_options"]

@@ -184,10 +184,11 @@ def compare_live(prop, points, mixture_gain=1.0, throttle_steps=(-0.2, 0.2),
     points : sequence of (h_m, vt_mps)
         Trim points.
     mixture_gain : float or None
-        The pistons' mixture law (``propulsion_stand.mixture``), as the plant flies.
+        The pistons' mixture law (``autopilot.aircraft.propulsion.stand.mixture``), as
+        the plant flies.
     throttle_steps : sequence of float
         Throttle offsets from the trim also compared (clipped to 0..1).
-    options : propulsion_layout.PropulsionOptions, optional
+    options : autopilot.aircraft.propulsion.layout.PropulsionOptions, optional
 
     Returns
     -------

@@ -9,7 +9,7 @@ condensed QP (73 variables) a few corrections of the guess are cheaper: solve th
 system of the guessed active set densely, then release the row whose multiplier has
 the most wrong sign or add the row the solution violates most, one a round, until
 the point is certified (feasible, every multiplier of its bound's sign:
-``qp._is_kkt_point``).  That is an active-set method (Nocedal and Wright, Numerical
+``osqp_form.is_kkt_point``).  That is an active-set method (Nocedal and Wright, Numerical
 Optimization, ch. 16) started from ADMM's guess instead of a feasible point; each
 round is one dense solve of (n + active rows)^2, ~30-60 us here.
 
@@ -66,7 +66,7 @@ def polish(P, q, A, l, u, z0, y0, certified, tol=1e-6):
     z0, y0 : arrays
         The iterate the active set is guessed from.
     certified : callable
-        ``certified(Az, y, l, u)``: whether (z, y) is an optimum (``qp._is_kkt_point``).
+        ``certified(Az, y, l, u)``: whether (z, y) is an optimum (``osqp_form.is_kkt_point``).
 
     Returns
     -------

@@ -27,8 +27,9 @@ from autopilot.control.mpc.disturbance import (
 from autopilot.control.mpc.estimator import StateEstimator
 from autopilot.control.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
 from autopilot.control.mpc.pathcost import RouteCost, route_weights
-from autopilot.control.mpc.problem import _Problem, eq41_weights, terminal_factors, widen_guards
-from autopilot.control.mpc.qp import FORMS, StageData, input_scale
+from autopilot.control.mpc.problem import Problem, eq41_weights, terminal_factors, widen_guards
+from autopilot.control.mpc.qp import FORMS
+from autopilot.control.mpc.qp_data import StageData, input_scale
 from autopilot.control.mpc.settings import MPCSettings, StepDiagnostics
 from autopilot.core.contracts import Target
 from autopilot.core.errors import AutopilotError
@@ -368,7 +369,7 @@ class INLMPC:
         diag.t_total_ms = _ms(t_start, time.perf_counter())
         return u, diag
 
-    def _problem(self, x0, u_prev, target: Target) -> _Problem:
+    def _problem(self, x0, u_prev, target: Target) -> Problem:
         """What stays fixed over one step's iterations: bounds, weights, the QP instance."""
         s = self.s
         x0 = np.asarray(x0, dtype=float).copy()
@@ -398,7 +399,7 @@ class INLMPC:
             q_out, typ_out, approach_m = route_weights(s)
             route = RouteCost(target.path, self.wind.ne_mps, x0, q_out, typ_out, s.dt_s,
                               w_stage, approach_m)
-        return _Problem(
+        return Problem(
             x0=x0, u0=u0, u_min=u_min, u_max=u_max, ud_min=ud_min, ud_max=ud_max,
             x_min=x_min, x_max=x_max, x_sp=x_sp, x_typ=x_typ, iq=iq, qt=qt, qt_full=qt_full,
             rt=(s.r_default if target.r is None else target.r) * s.dt_s**-1,  # eq. 32
@@ -423,16 +424,16 @@ class INLMPC:
                 out_states=PATH_STATES if outputs else None)
         return self._qp[key]
 
-    def _nl_cost(self, pb: _Problem, X, U_plan) -> float:
+    def _nl_cost(self, pb: Problem, X, U_plan) -> float:
         """The QP's cost evaluated on a nonlinear rollout (for the line search)."""
         return pb.nl_cost(X, U_plan, self.s.slack_weight, self.s.slack_linear_weight)
 
-    def _predict(self, pb: _Problem, U):
+    def _predict(self, pb: Problem, U):
         """The nonlinear rollout (X, F) of plan U; over the ground on a route leg."""
         X, F = self._rollout(pb.x0, U, pb.dt, self.s.substeps)
         return (X, F) if pb.route is None else pb.route.ground(X, F)
 
-    def _iterate(self, pb: _Problem, U, diag, t_start):
+    def _iterate(self, pb: Problem, U, diag, t_start):
         """Table 1's iterations from plan U: (the best QP result, its nonlinear cost)."""
         s = self.s
         t0 = time.perf_counter()
@@ -488,7 +489,7 @@ class INLMPC:
                 break   # (a damped step is no convergence)
         return best, J_U
 
-    def _line_search(self, pb: _Problem, U, res, X_ref, J_U, diag, t_start, budget_s):
+    def _line_search(self, pb: Problem, U, res, X_ref, J_U, diag, t_start, budget_s):
         """Take the QP's step if it lowers the cost on the nonlinear model, else halve it.
 
         A blend of two feasible plans is feasible.  Without it the paper's iteration can

@@ -87,7 +87,7 @@ def stage_response(At, Bt, hc):
 
 @jit
 def input_rows(Uc_ref, u0, u_min, u_max, rate_min, rate_max, S):
-    """du0 and the box and rate row bounds in delta (see ``qp._input_rows``).
+    """du0 and the box and rate row bounds in delta (see ``qp_data.input_row_bounds``).
 
     ``Uc_ref`` (hc*m,) the reference plan over the control horizon; ``rate_min``,
     ``rate_max`` (m,) the rate bounds times dT; ``S`` (hc*m,) the input scale.

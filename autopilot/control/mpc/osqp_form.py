@@ -2,10 +2,10 @@
 updated in place, warm-started, polished and certified; lazy state-bound rows.
 
 Split from ``qp.py`` (the file had grown past 800 lines); the arithmetic is
-unchanged.  ``_OSQPForm`` is the base of both QP forms (``qp._QPForm``) and of the
-condensed form's row sets; ``_is_kkt_point`` certifies a polished answer;
-``_ScreenedStateRows`` hands OSQP only the state-bound rows near their bound;
-``_Pattern`` is a matrix of fixed sparsity whose values are updated in place.
+unchanged.  ``OSQPForm`` is the base of both QP forms (``qp._QPForm``) and of the
+condensed form's row sets; ``is_kkt_point`` certifies a polished answer;
+``ScreenedStateRows`` hands OSQP only the state-bound rows near their bound;
+``Pattern`` is a matrix of fixed sparsity whose values are updated in place.
 """
 
 import signal
@@ -23,7 +23,7 @@ OSQP_DEFAULT_RHO = 0.1
 _BLOCK_SIGINT = hasattr(signal, "pthread_sigmask")
 
 
-def _solve_once(solver):
+def solve_once(solver):
     """One OSQP solve that cannot swallow a Ctrl-C.
 
     OSQP installs its own SIGINT handler while it iterates: a Ctrl-C then either
@@ -44,7 +44,7 @@ def _solve_once(solver):
     return res
 
 
-class _OSQPForm:
+class OSQPForm:
     """Shared OSQP life cycle: set up once, update values in place, warm start."""
 
     #: whether a failed polish is first corrected densely (``autopilot.control.mpc.activeset``):
@@ -93,11 +93,11 @@ class _OSQPForm:
         """OSQP's polish failed: correct its active-set guess densely (or None)."""
         P = self.P.dense(Pvals)
         P += np.triu(P, 1).T                      # the pattern holds the upper triangle
-        return activeset.polish(P, q, self.A.dense(Avals), l, u, res.x, res.y, _is_kkt_point)
+        return activeset.polish(P, q, self.A.dense(Avals), l, u, res.x, res.y, is_kkt_point)
 
     def _run(self):
         """One OSQP solve, noting whether it adapted rho."""
-        res = _solve_once(self.solver)
+        res = solve_once(self.solver)
         if int(res.info.rho_updates) > 0:
             self._rho_moved = True
         return res
@@ -111,7 +111,7 @@ class _OSQPForm:
         before it converges.  So the solve runs to ``eps_abs/eps_rel`` (coarse) with
         OSQP's polishing, which solves the KKT system of the guessed active set
         exactly; the polished answer is accepted only if it is a certified optimum
-        (``_is_kkt_point``: feasible, and every multiplier of the sign of the bound
+        (``is_kkt_point``: feasible, and every multiplier of the sign of the bound
         it holds), since at a coarse tolerance a wrongly guessed active set can pass
         OSQP's own residual test.  Otherwise the same solver continues from its
         iterate with a tolerance ten times finer, polishing again, down to
@@ -198,7 +198,7 @@ class _OSQPForm:
     def _polished(self, res, l, u) -> bool:
         """Whether OSQP's polish succeeded and its answer is a certified optimum."""
         return (int(res.info.status_polish) == 1 and res.x is not None
-                and _is_kkt_point(self._A_now @ res.x, res.y, l, u))
+                and is_kkt_point(self._A_now @ res.x, res.y, l, u))
 
     def _answer(self, res, iters, usable):
         """(z, status, iters) of a finished solve; z None unless OSQP's status is usable
@@ -213,7 +213,7 @@ class _OSQPForm:
         return res.x.copy(), status, iters
 
 
-class _Pattern:
+class Pattern:
     """A sparse matrix with a fixed pattern given as blocks of (row, col) triplets.
 
     Values are supplied per update as one concatenated vector in the order the
@@ -225,6 +225,7 @@ class _Pattern:
         self._rows, self._cols = [], []
 
     def add(self, rows, cols):
+        """A block of entries at the given rows and columns (any shape, raveled)."""
         self._rows.append(np.asarray(rows, dtype=np.int64).ravel())
         self._cols.append(np.asarray(cols, dtype=np.int64).ravel())
 
@@ -234,6 +235,7 @@ class _Pattern:
         self.add(r0 + rr, c0 + cc)
 
     def freeze(self):
+        """Fix the pattern: the CSC order of the entries; duplicates are refused."""
         rows = np.concatenate(self._rows) if self._rows else np.zeros(0, np.int64)
         cols = np.concatenate(self._cols) if self._cols else np.zeros(0, np.int64)
         self.rows, self.cols = rows, cols   # in the order the values come
@@ -245,9 +247,11 @@ class _Pattern:
             raise ValueError("QP pattern has duplicate entries")
 
     def data(self, values):
+        """The values (in the order the blocks were added) in CSC order."""
         return np.asarray(values, dtype=float)[self.order]
 
     def csc(self, values):
+        """The matrix with these values (in the order added), as scipy CSC."""
         return sp.csc_matrix((self.data(values), self.indices, self.indptr), shape=self.shape)
 
     def dense(self, values):
@@ -257,7 +261,7 @@ class _Pattern:
         return M
 
 
-def _is_kkt_point(Az, y, l, u, tol=1e-6):
+def is_kkt_point(Az, y, l, u, tol=1e-6):
     """Whether OSQP's (z, y) is a certified optimum of its QP (given P z + q + A'y = 0).
 
     Polishing solves the stationarity equations of the active set it guessed
@@ -275,7 +279,7 @@ def _is_kkt_point(Az, y, l, u, tol=1e-6):
                 or np.any((y < -y_tol) & (Az > l + slack)))
 
 
-class _ScreenedStateRows:
+class ScreenedStateRows:
     """Lazy soft state-bound rows: only rows near their bound are handed to OSQP.
 
     The dense state-bound rows almost never bind (vt 10..76 m/s, h 0..4000 m), yet

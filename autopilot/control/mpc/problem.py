@@ -1,12 +1,12 @@
 """What one INL-MPC control step's iterations share, and the cost a plan is judged by.
 
-:meth:`autopilot.control.mpc.inlmpc.INLMPC._problem` builds a :class:`_Problem` once per
+:meth:`autopilot.control.mpc.inlmpc.INLMPC._problem` builds a :class:`Problem` once per
 control step from the target and the current state: the bounds in force (an
 overshoot guard widened by the gusts measured, :func:`widen_guards`), the set point,
 eq. 41's weights from the current state (:func:`eq41_weights`), the stage factors
 of a terminal cost (:func:`terminal_factors`) and the QP instance.  Table 1's
 iterations and the line search then read it; the line search compares plans by
-:meth:`_Problem.nl_cost`, the QP's cost on the nonlinear rollout.
+:meth:`Problem.nl_cost`, the QP's cost on the nonlinear rollout.
 """
 
 import dataclasses
@@ -28,7 +28,7 @@ GUST_FLOOR[VT] = 0.05
 
 
 @dataclasses.dataclass
-class _Problem:
+class Problem:
     """What one control step's iterations share (SI, radians; padded to the model's
     states): the bounds in force, the set point, eq. 41's weights, the QP instance."""
 

@@ -32,7 +32,7 @@ Each form keeps the sparsity pattern of P and A fixed for its shape, so one OSQP
 instance is set up once and then updated in place (values only).  What a form is
 given and returns (``StageData``, ``QPResult``) and the pieces both build alike are
 in :mod:`autopilot.control.mpc.qp_data`; OSQP's life cycle and the fixed pattern are in
-:mod:`autopilot.control.mpc.osqp_form`.  Their names are importable from here as before.
+:mod:`autopilot.control.mpc.osqp_form`.
 """
 
 import time
@@ -41,27 +41,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from autopilot.control.mpc import kernels
-from autopilot.control.mpc.osqp_form import (  # noqa: F401 - OSQP_DEFAULT_RHO, _is_kkt_point and
-    OSQP_DEFAULT_RHO,  # _solve_once are read from here by tests and users
-    _is_kkt_point,
-    _OSQPForm,
-    _Pattern,
-    _ScreenedStateRows,
-    _solve_once,
-)
-from autopilot.control.mpc.qp_data import (  # noqa: F401 - the data and shared pieces, as qp's
+from autopilot.control.mpc.osqp_form import OSQPForm, Pattern, ScreenedStateRows
+from autopilot.control.mpc.qp_data import (
     QPResult,
     StageData,
-    _input_rows,
-    _stage_weights,
-    _tile,
     control_horizon_map,
+    input_row_bounds,
     input_scale,
     rate_matrix,
+    stage_weights,
+    tile_1d,
 )
 
 
-class _QPForm(_OSQPForm):
+class _QPForm(OSQPForm):
     """What both QP forms share: shape, bounded states, slack weight, row screening.
 
     Parameters
@@ -77,9 +70,9 @@ class _QPForm(_OSQPForm):
     slack_linear : float
         w_l of the slack penalty (see the module docstring).
     eps_refine : float
-        The finest tolerance of the refinement (see ``_OSQPForm._solve``).
+        The finest tolerance of the refinement (see ``OSQPForm._solve``).
     screen_margin : float
-        See ``_ScreenedStateRows``.
+        See ``ScreenedStateRows``.
     out_states : sequence of int, optional
         The states a route leg's path outputs depend on (``StageData.C_out``'s nonzero
         columns): the sparse form keeps their per-stage blocks in P's pattern.  None:
@@ -91,7 +84,7 @@ class _QPForm(_OSQPForm):
         ib = np.asarray(ib, dtype=np.int64)
         self.out_states = None if out_states is None else np.asarray(out_states, np.int64)
         super().__init__(dict(osqp_settings), eps_refine)
-        self.screen = _ScreenedStateRows(screen_margin)
+        self.screen = ScreenedStateRows(screen_margin)
         self.ib = ib
         self.hp, self.hc, self.n, self.m, self.nb = hp, hc, n, m, len(ib)
         # One slack per bounded state, and one even when none is bounded: a slack's
@@ -123,7 +116,7 @@ class _QPForm(_OSQPForm):
         raise NotImplementedError
 
 
-class _RowSet(_OSQPForm):
+class _RowSet(OSQPForm):
     """One OSQP instance of the condensed QP holding some of its state-bound rows.
 
     ``pairs`` are (j, side) with j the index of a bounded state (in ``ib``) and side
@@ -138,7 +131,7 @@ class _RowSet(_OSQPForm):
         hp, hc, m, nc, ns = form.hp, form.hc, form.m, form.nc, form.ns
         self.pairs = tuple(pairs)
         self.P = form.P
-        self.A = _Pattern((2 * nc + hp * len(self.pairs) + ns, form.nz))
+        self.A = Pattern((2 * nc + hp * len(self.pairs) + ns, form.nz))
         self.A.add(np.arange(nc), np.arange(nc))
         self.A.add(nc + form._er, form._ec)
         r = 2 * nc
@@ -209,7 +202,7 @@ class CondensedQP(_QPForm):
         hp, nb, ns, nc = self.hp, self.nb, self.ns, self.nc
         self.nz = nc + ns
         self.n_rows = 2 * nc + 2 * hp * nb + ns      # the whole QP's rows
-        self.P = _Pattern((self.nz, self.nz))
+        self.P = Pattern((self.nz, self.nz))
         iu, ju = np.triu_indices(nc)
         self.P.add(iu, ju)
         self.P.add(nc + np.arange(ns), nc + np.arange(ns))
@@ -231,7 +224,7 @@ class CondensedQP(_QPForm):
         #: pairs whose rows came within the margin at the last solution: carried over
         #: as part of the next QP's guess (the active-set guess of the last QP)
         self._hot: set = set()
-        self.A = _Pattern((self.n_rows, self.nz))   # for reporting the full size only
+        self.A = Pattern((self.n_rows, self.nz))   # for reporting the full size only
         self.A.nnz = 2 * nc + len(er) + 2 * hp * nb * (nc + 1) + ns
 
     @property
@@ -271,7 +264,7 @@ class CondensedQP(_QPForm):
                 inst.shift()
 
     def forget(self):
-        """Reset every instance's iterate (see ``_OSQPForm.forget``)."""
+        """Reset every instance's iterate (see ``OSQPForm.forget``)."""
         self._hot = set()
         for inst in self._sets.values():
             inst.forget()
@@ -299,16 +292,16 @@ class CondensedQP(_QPForm):
         slacks) and q, and the input rows."""
         hp, hc, nc = self.hp, self.hc, self.nc
         S_m = input_scale(d.u_min, d.u_max)
-        S = _tile(S_m, hc)
+        S = tile_1d(S_m, hc)
         # G[k]: x^(k+1) per unit delta (eq. A.2 with T of eq. 37-40 folded in, scaled)
         G = kernels.stage_response(np.ascontiguousarray(d.At, dtype=float),
                                    np.ascontiguousarray(d.Bt * S_m, dtype=float), hc)
         iq = np.flatnonzero(d.qt > 0)
         Gq = G[:, iq, :].reshape(hp * len(iq), nc)
         e0 = (d.X_ref[:, iq] - d.x_sp[iq]).reshape(-1)
-        qt_stack = _stage_weights(d, d.qt[iq], hp)
-        rt_stack = _tile(d.rt, hc)
-        du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
+        qt_stack = stage_weights(d, d.qt[iq], hp)
+        rt_stack = tile_1d(d.rt, hc)
+        du0, box_l, box_u, rate_l, rate_u = input_row_bounds(d, hc, S)
         Esc, EtR, EtRE2 = self._rate_terms(rt_stack, S)
         GtQ2 = Gq.T * (2.0 * qt_stack)
         H2 = GtQ2 @ Gq
@@ -398,7 +391,7 @@ class SparseQP(_QPForm):
         self._tmap = tmap = control_horizon_map(hp, hc)
         E = self._E
         # P: diagonal on xi (zeros kept for unweighted states), E'RE band, slack diag.
-        self.P = _Pattern((self.nz, self.nz))
+        self.P = Pattern((self.nz, self.nz))
         self.P.add(np.arange(nxi), np.arange(nxi))
         band = np.triu((np.abs(E.T) @ np.abs(E)) > 0)
         bi, bj = np.nonzero(band)
@@ -416,7 +409,7 @@ class SparseQP(_QPForm):
         # A rows: dynamics (nxi), box (nc), rate (nc), state lo/hi (2 hp nb), slack (ns).
         n_rows = nxi + 2 * nc + 2 * hp * nb + ns
         self.n_rows = n_rows
-        self.A = _Pattern((n_rows, self.nz))
+        self.A = Pattern((n_rows, self.nz))
         self.A.add(np.arange(nxi), np.arange(nxi))                    # -xi^(k+1)
         for k in range(1, hp):                                         # At~ xi^k
             self.A.add_dense(k * n, (k - 1) * n, n, n)
@@ -451,15 +444,15 @@ class SparseQP(_QPForm):
         typ = d.x_typ
         At_s = d.At[1:] * typ[None, None, :] / typ[None, :, None]
         Bt_s = d.Bt * S_m[None, None, :] / typ[None, :, None]
-        du0, box_l, box_u, rate_l, rate_u = _input_rows(d, hc, S)
+        du0, box_l, box_u, rate_l, rate_u = input_row_bounds(d, hc, S)
         Esc = self._E * S
         rt_stack = np.tile(d.rt, hc)
         EtRE2 = 2.0 * (Esc.T * rt_stack) @ Esc
-        qt_t = _stage_weights(d, d.qt * typ**2, hp)
+        qt_t = stage_weights(d, d.qt * typ**2, hp)
         e0 = (d.X_ref - d.x_sp).reshape(-1)
         Pvals = [2.0 * qt_t, EtRE2[self._bi, self._bj], np.full(ns, 2.0 * self.w_s)]
         q = np.empty(self.nz)
-        q[:nxi] = 2.0 * _stage_weights(d, d.qt * typ, hp) * e0
+        q[:nxi] = 2.0 * stage_weights(d, d.qt * typ, hp) * e0
         if self.out_states is not None:
             self._output_terms(d, typ, Pvals, q)
         Pvals = np.concatenate(Pvals)
@@ -498,7 +491,7 @@ class SparseQP(_QPForm):
         dX = xi.reshape(hp, n) * typ
         e = e0 + dX.reshape(-1)
         du = du0 + Esc @ delta
-        cost = float(e @ (_stage_weights(d, d.qt, hp) * e) + du @ (rt_stack * du))
+        cost = float(e @ (stage_weights(d, d.qt, hp) * e) + du @ (rt_stack * du))
         if d.C_out is not None:
             ey = d.e_out + np.einsum("kon,kn->ko", d.C_out, dX)
             cost += float(np.sum(d.w_out * ey * ey))

@@ -85,12 +85,12 @@ class QPResult:
                    (t1 - t0) * 1e3, (t2 - t1) * 1e3)
 
 
-def _tile(v, reps):
+def tile_1d(v, reps):
     """np.tile for a 1-D v, without its Python-level overhead (4 us a call, here 1)."""
     return (np.ones((reps, 1)) * v).ravel()
 
 
-def _stage_weights(d: StageData, w, hp):
+def stage_weights(d: StageData, w, hp):
     """Per-state weights w stacked over the hp stages, times the stage factors."""
     factors = np.ones(hp) if d.w_stage is None else np.asarray(d.w_stage, dtype=float)
     return (factors[:, None] * w).ravel()
@@ -106,7 +106,7 @@ def input_scale(u_min, u_max):
     return np.where(rng > 1e-9, rng, 1.0)
 
 
-def _input_rows(d: StageData, hc, S):
+def input_row_bounds(d: StageData, hc, S):
     """Bounds of the box and rate rows (in delta), shared by both forms.
 
     Rows the others imply are left out (their bound set to +-inf), which does not

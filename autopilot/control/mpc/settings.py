@@ -253,7 +253,7 @@ class MPCSettings:
     speed_guard_mps: float = 0.2
     slack_weight: float = 1e4
     slack_linear_weight: float = 100.0
-    # Coarse ADMM + certified polishing, refined when polishing fails (mpc/osqp_form.py _solve):
+    # Coarse ADMM + certified polishing, refined when polishing fails (control/mpc/osqp_form.py):
     # measured on a bank limit, a descent at idle and a 180 deg reversal with a bank
     # limit, the applied controls stay within 2e-6 of each input's range of an
     # eps 1e-8 solve at the same steps (autopilot bench, part "constrained").
