@@ -19,14 +19,13 @@ import numpy as np
 from autopilot.core.errors import AutopilotError
 from autopilot.core.interrupts import sigint_deferred
 from autopilot.core.states import STATE_NAMES, to_user_units
-from autopilot.mission import Mission
+from autopilot.mission import Mission, setpoint_column
 from autopilot.record.columns import (
     BASE_COLUMNS,
     ESTIMATE_COLUMNS,
     FAULT_COLUMNS,
     TEXT_COLUMNS,
     estimate_cells,
-    setpoint_column,
     setpoint_states,
 )
 
