@@ -28,7 +28,7 @@ import numpy as np
 
 from autopilot.aircraft.metrics import structural_to_body_ft
 from autopilot.aircraft.xml.tree import Node, child_value, refusal, triplet
-from autopilot.core.units import KG_PER_LB, KGM2_PER_SLUGFT2, LBTOSLUG, M_PER_FT, SLUGTOLB
+from autopilot.core.units import KG_PER_LB, KGM2_PER_SLUGFT2, LBTOSLUG, SLUGTOLB
 
 
 @dataclass(frozen=True)
@@ -89,10 +89,6 @@ class MassProperties:
         J = self.J_slugft2 * KGM2_PER_SLUGFT2
         return {"Jx": float(J[0, 0]), "Jy": float(J[1, 1]), "Jz": float(J[2, 2]),
                 "Jxy": float(-J[0, 1]), "Jxz": float(-J[0, 2]), "Jyz": float(-J[1, 2])}
-
-    def body_from_cg_m(self, r_in) -> tuple:
-        """A structural point (in) as a body-axis vector from the CG, m."""
-        return tuple(v * M_PER_FT for v in structural_to_body_ft(r_in, self.cg_in))
 
 
 def _inertia_matrix(el: Node) -> np.ndarray:

@@ -151,17 +151,3 @@ def cross_track_metrics(err, t, t_start_s: float, course_err=None) -> dict:
         out.update(captured_at_s=float(t[k] - t_start_s),
                    rms_m=float(np.sqrt(np.mean(e * e))), max_abs_m=float(np.max(np.abs(e))))
     return out
-
-
-def row_cross_track(mission: Mission, log: dict) -> np.ndarray:
-    """The cross-track error of every row against its leg's track (NaN off route)."""
-    out = np.full(len(log["t_s"]), np.nan)
-    for i, track in leg_tracks(mission, log).items():
-        rows = leg_rows(log, i)
-        out[rows] = cross_track(track, log, rows)
-    return out
-
-
-def has_routes(mission: Mission) -> bool:
-    """Whether a mission has a route leg."""
-    return any(leg.route is not None for leg in mission.legs)

@@ -3,7 +3,7 @@
 Everything is in the units of the state/input vectors (``autopilot.core.states``):
 throttle 0..1, surfaces in Stevens-Lewis degrees, states in SI/radians.  The paper's
 bounds are constants here; an aircraft's are an :class:`AircraftLimits`, derived
-from its definition and its model (:func:`autopilot.model.envelope.limits_of`).
+from its definition and its model (:func:`autopilot.model.envelope.limits_for`).
 """
 
 from __future__ import annotations

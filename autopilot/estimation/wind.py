@@ -12,13 +12,10 @@ the air-relative velocity from vt, alpha, beta and the attitude at both ends of 
 period (:func:`air_velocity_ne`; the trapezoid's mean), low-pass filtered
 (:class:`WindEstimator`).  A later estimator with a wind state (an EKF) feeds the
 controller through the same small interface: anything with ``update(x)``,
-``skip()``, ``ne_mps``, ``state()``, ``restore()`` and ``reset()``
-(:class:`ExternalWind` is one, set from outside).
+``skip()``, ``ne_mps``, ``state()``, ``restore()`` and ``reset()``.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -171,51 +168,3 @@ class WindEstimator:
     def restore(self, saved) -> None:
         """Go back to a :meth:`state`."""
         self._last, self._n, self._w = saved[0], saved[1], saved[2].copy()
-
-
-class ExternalWind:
-    """A wind estimate set from outside (an estimator stage with a wind state).
-
-    The controller's wind interface without an estimate of its own: :meth:`feed`
-    sets it; :meth:`update` only returns it.
-    """
-
-    def __init__(self, wind_ne_mps=(0.0, 0.0)):
-        self._w = np.asarray(wind_ne_mps, dtype=float).reshape(2).copy()
-
-    @property
-    def ne_mps(self) -> np.ndarray:
-        """The wind (north, east), m/s."""
-        return self._w.copy()
-
-    def feed(self, wind_ne_mps) -> None:
-        """Set the wind estimate (north, east), m/s."""
-        w = np.asarray(wind_ne_mps, dtype=float).reshape(2)
-        if np.all(np.isfinite(w)):
-            self._w = w.copy()
-
-    def update(self, x) -> np.ndarray:
-        """The estimate as fed (the state is not used)."""
-        return self.ne_mps
-
-    def skip(self) -> None:
-        """Nothing to forget."""
-
-    def reset(self) -> None:
-        """Keep the fed estimate (the feeder resets it)."""
-
-    def state(self):
-        """The estimate, for :meth:`restore`."""
-        return self._w.copy()
-
-    def restore(self, saved) -> None:
-        """Go back to a :meth:`state`."""
-        self._w = np.asarray(saved, dtype=float).copy()
-
-
-def wind_text(wind_ne_mps) -> str:
-    """A wind (north, east) as speed and the direction it blows FROM, for messages."""
-    wn, we = float(wind_ne_mps[0]), float(wind_ne_mps[1])
-    speed = math.hypot(wn, we)
-    frm = (math.degrees(math.atan2(we, wn)) + 180.0) % 360.0
-    return f"{speed:.1f} m/s from {frm:.0f} deg"

@@ -430,25 +430,6 @@ def _read(definition):
     return None
 
 
-def limits_of(model, cruise_h_m: float | None = None) -> lim.AircraftLimits:
-    """The cached :func:`derive` of a model (derived and written on the first call).
-
-    Parameters
-    ----------
-    model : AircraftModel
-    cruise_h_m : float, optional
-        Default: where its engine tables' lag was measured (1000 m for propellers,
-        3000 m for jets: ``autopilot.aircraft.propulsion.stand.default_recipe``).
-
-    Returns
-    -------
-    autopilot.core.bounds.AircraftLimits
-        With its speed limit in force (:mod:`autopilot.model.speedlimits`).
-    """
-    derived = _derived(model, cruise_h_m)
-    return with_speed_limit(derived, speed_limit_for(derived, model.definition))
-
-
 def _derived(model, cruise_h_m=None):
     """The cached :func:`derive` of a model, without a speed limit."""
     cached = _read(model.definition)

@@ -65,11 +65,6 @@ def setpoint_states(mission: Mission) -> tuple[str, ...]:
     return tuple(n for n in STATE_NAMES if n in held)
 
 
-def setpoint_columns(mission: Mission) -> tuple[str, ...]:
-    """The set-point columns of a mission's log, in state order."""
-    return tuple(setpoint_column(n) for n in setpoint_states(mission))
-
-
 def setpoint_row(target, states) -> dict:
     """The set-point cells of one log row: the target the controller was given.
 

@@ -99,22 +99,12 @@ def walk(e: Expr):
         stack.extend(reversed(children(n)))
 
 
-def refs(e: Expr) -> list[Ref]:
-    """Every property reference in the tree, in reading order."""
-    return [n for n in walk(e) if isinstance(n, Ref)]
-
-
 def transform(e: Expr, fn) -> Expr:
     """Rebuild bottom-up: ``fn(node_with_new_children)`` at every node."""
     kids = children(e)
     if kids:
         e = rebuild(e, (transform(k, fn) for k in kids))
     return fn(e)
-
-
-def is_const(e: Expr, value: float | None = None) -> bool:
-    """True for a constant (equal to ``value`` when one is given)."""
-    return isinstance(e, Const) and (value is None or e.value == value)
 
 
 def describe(e: Expr) -> str:

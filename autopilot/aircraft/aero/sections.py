@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from autopilot.aircraft.aero.functions import function_name, parse_function
+from autopilot.aircraft.aero.functions import parse_function
 from autopilot.aircraft.aero.ir import Expr
 from autopilot.aircraft.fcs.system import declared_properties, function_writers
 from autopilot.aircraft.fcs.writers import Writer
@@ -152,15 +152,3 @@ def read_aerodynamics(el: Node, start: int) -> Aerodynamics:
     for i, terms in axes.items():
         aero.axes[i] = terms
     return aero
-
-
-def axis_names(force_frame: str) -> tuple[str, str, str, str, str, str]:
-    """The six axis names of a force frame (for messages and docs)."""
-    forces = {"WIND": ("DRAG", "SIDE", "LIFT"), "AXIAL_NORMAL": ("AXIAL", "SIDE", "NORMAL"),
-              "BODY": ("X", "Y", "Z"), "STABILITY": ("X", "Y", "Z")}[force_frame]
-    return (*forces, "ROLL", "PITCH", "YAW")
-
-
-def term_name(term: AeroTerm) -> str:
-    """The property of an axis function (``aero/unnamed-N`` for unnamed ones)."""
-    return term.writer.names[0] if term.writer.names else function_name(term.writer.node)

@@ -81,8 +81,7 @@ class INLMPC:
     errors to the cost (``autopilot.control.mpc.pathcost``) and predicts over the ground, in
     the wind :attr:`wind` estimates from the states it is given
     (``autopilot.estimation.wind``; replace it by anything with the same interface, e.g.
-    an :class:`autopilot.estimation.wind.ExternalWind` fed by an estimator with a wind
-    state).
+    one fed by an estimator with a wind state).
     """
 
     def __init__(self, model, settings: MPCSettings | None = None):
