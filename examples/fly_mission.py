@@ -19,7 +19,7 @@ from autopilot.flight import fly
 from autopilot.mission import parse_mission
 
 # A heading change of 45 deg to the right at 1000 m and 45 m/s, with the paper's
-# heading-change weights (SPEC section 6); it ends once settled, after 60 s at most.
+# heading-change weights (docs/design.md); it ends once settled, after 60 s at most.
 MISSION = {
     "mission": "example-heading",
     "initial": {"h_m": 1000, "vt_mps": 45, "psi_deg": 0},

@@ -24,7 +24,7 @@ ctrl = INLMPC(model, settings)
 
 x, u = model.trim(vt_mps=45.0, h_m=1000.0, psi_rad=0.0)  # straight and level
 
-# The paper's heading-change weights (SPEC section 6), to 30 deg at 1000 m, 45 m/s.
+# The paper's heading-change weights (docs/design.md), to 30 deg at 1000 m, 45 m/s.
 x_sp = np.zeros(12)
 x_sp[VT], x_sp[PSI], x_sp[H] = 45.0, math.radians(30.0), 1000.0
 q = np.zeros(12)

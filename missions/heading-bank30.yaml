@@ -10,11 +10,11 @@ configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine eve
                                      # figure since issue 6 was flown with
                                      # (default: best power; docs/propulsion.md)
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
-controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # the paper's (docs/design.md)
              tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's
              throttle_floor: false, offset_free: false}       # (MPCSettings.paper)
 sensors: ideal        # the truth, as the paper's controller had it (issue 22)
-bounds:                                                 # SPEC section 6
+bounds:                                                 # the paper's (docs/design.md)
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
   states: {vt_mps: [10, 76], alpha_deg: [-16, 16], beta_deg: [-15, 15], h_m: [0, 4000],
@@ -24,7 +24,7 @@ legs:
     setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: 90, h_m: 1000}
     q: {vt_mps: 10, beta_deg: 1, psi_deg: 1, h_m: 10}
     r: 0.1
-    typical: {vt_mps: 5, h_m: 100}   # the paper's (SPEC section 4)
+    typical: {vt_mps: 5, h_m: 100}   # the paper's (docs/design.md)
     end:
       duration_s: 120
       settled: {tolerances: {psi_deg: 1}, for_s: 10}   # measured and reported only

@@ -18,9 +18,9 @@ initial:
   psi_deg: 0
   wind_ned_mps: [-5, 3, 0]
   turbulence: {severity: 3, seed: 7}
-controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # SPEC section 6
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # the paper's (docs/design.md)
              bank_limit_deg: 0}
-bounds:                                                 # SPEC section 6
+bounds:                                                 # the paper's (docs/design.md)
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
   states: {vt_mps: [10, 76], alpha_deg: [-16, 16], beta_deg: [-15, 15], h_m: [0, 4000]}

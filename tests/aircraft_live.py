@@ -1,7 +1,7 @@
 """Live JSBSim states of any wheel aircraft, for the translator's tests (not a test).
 
 ``live_state(name, h_m, vt_mps)`` loads the aircraft in JSBSim, trims it straight
-and level (REFERENCE points: the engines started, ``do_trim(1)``), folds the trims
+and level (the engines started, ``do_trim(1)``: docs/propulsion.md), folds the trims
 into the commands, kicks the controls (elevator +0.05, aileron +0.1, rudder +0.08 of
 command) and flies 1 s so that alpha, beta, the rates and the surfaces are all
 non-zero (the fuel frozen: the model's loading is the default one), then freezes

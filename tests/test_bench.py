@@ -139,7 +139,7 @@ def test_out_that_is_a_file_is_refused(tmp_path, capsys):
 # ---------------------------------------------------------------------------------
 
 def _paper_climb_target():
-    """SPEC section 6's climb: 1000 -> 1500 m at 45 m/s, wings level, heading 0."""
+    """The paper's climb: 1000 -> 1500 m at 45 m/s, wings level, heading 0."""
     x_sp = np.zeros(NX)
     x_sp[VT], x_sp[H] = 45.0, 1500.0
     q = np.zeros(NX)

@@ -5,6 +5,9 @@
   ``examples/``) exists: a file or folder of the repository, a module or package, or a
   name a module defines (a class's attribute one level down); so does every file the
   docs name by its bare ``name.py``;
+- nothing (docs, code, tests, tools, examples, missions, campaigns) cites the design
+  notes outside the repository by name (SPEC, DESIGN, REFERENCE): their facts are
+  restated in docs/;
 - the layout of docs/development.md lists every package under ``autopilot/``, each
   with its layer, and nothing that does not exist.
 """
@@ -169,6 +172,53 @@ def test_the_checker_finds_names_that_do_not_exist():
         "made-up.md: autopilot.routelog",
         "made-up.md: autopilot.control.mpc.INLMPC.no_such_method",
         "made-up.md: xmltree.py"]
+
+
+# --- no citations of files outside the repository ----------------------------------
+
+#: the design notes the project started from live outside the repository: their
+#: facts are restated in docs/ and cited there, never the notes by name
+OUTSIDE = re.compile(r"\bSPEC\b(?! ?=)|\bSPEC-|\bDESIGN\b|DESIGN\.md|\bREFERENCE\b(?!_)|REFERENCE-")
+
+
+def outside_citations(path: Path, text: str | None = None) -> list[str]:
+    """The lines of a file that cite a design note outside the repository.
+
+    Parameters
+    ----------
+    path : Path
+        The file (named in the messages).
+    text : str, optional
+        Its text; default: read from ``path``.
+
+    Returns
+    -------
+    list of str
+        ``"file:line: text"`` for each such line.
+    """
+    text = path.read_text(encoding="utf-8") if text is None else text
+    return [f"{path.name}:{i}: {line.strip()}" for i, line in enumerate(text.splitlines(), 1)
+            if OUTSIDE.search(line)]
+
+
+def test_nothing_cites_a_file_outside_the_repository():
+    files = [*DOCS, *sorted(PKG.rglob("*.py")), *sorted((ROOT / "tools").glob("*.py")),
+             *sorted((ROOT / "examples").glob("*.py")),
+             *[p for p in sorted((ROOT / "tests").rglob("*.py")) if p.name != "test_docs_paths.py"],
+             *sorted((ROOT / "missions").rglob("*.yaml")),
+             *sorted((ROOT / "campaigns").rglob("*.yaml"))]
+    bad = [b for f in files for b in outside_citations(f)]
+    assert not bad, bad
+
+
+def test_the_citation_check_finds_the_notes_by_name():
+    text = ("The paper's settings (SPEC section 6).\nAs DESIGN conventions say.\n"
+            "Trimmed as REFERENCE-beyond-c172 trims.\nTURB_TYPE_MILSPEC_DRYDEN = 3\n"
+            "WALK_REFERENCE_S = 600.0\nSPECIAL_CONFIGURATION = ()\n")
+    assert outside_citations(Path("made-up.py"), text) == [
+        "made-up.py:1: The paper's settings (SPEC section 6).",
+        "made-up.py:2: As DESIGN conventions say.",
+        "made-up.py:3: Trimmed as REFERENCE-beyond-c172 trims."]
 
 
 # --- docs/development.md's layout --------------------------------------------------

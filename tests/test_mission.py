@@ -31,9 +31,9 @@ def _leg(name="a", setpoints=None, q=None, end=None, **kw):
     return leg
 
 
-# -- the shipped missions: exactly the paper's (SPEC section 6) -----------------------
+# -- the shipped missions: exactly the paper's (docs/design.md) ------------------------
 
-PAPER = {  # set points (user units) and Q weights of SPEC section 6
+PAPER = {  # set points (user units) and the paper's Q weights
     "climb": ({"vt": 45, "beta": 0, "phi": 0, "psi": 0, "h": 1500},
               {"vt": 10, "beta": 10, "phi": 10, "psi": 10, "h": 10}, 300),
     "heading": ({"vt": 45, "beta": 0, "psi": 90, "h": 1000},

@@ -1,4 +1,5 @@
-"""INL-MPC's linear algebra against its definitions (SPEC sections 2-4), on LTI systems."""
+"""INL-MPC's linear algebra against its definitions (the paper's Sec. 3, eqs. 17-25 and
+31-41; docs/design.md, steps 4-6), on LTI systems."""
 
 import numpy as np
 import pytest
@@ -227,7 +228,7 @@ def test_plan_with_active_bounds_satisfies_kkt():
     nc, dt = len(Uc), s.dt_s
     u0vec = np.zeros(nc)
     u0vec[:NU] = -u0
-    # G Uc <= h: box and rate constraints of SPEC sec. 3.
+    # G Uc <= h: box and rate constraints (the paper's eqs. 17-25).
     G = np.vstack([np.eye(nc), -np.eye(nc), Ec / dt, -Ec / dt])
     h = np.concatenate([np.tile(s.u_max, s.hc), -np.tile(s.u_min, s.hc),
                         np.tile(s.udot_max, s.hc) - u0vec / dt,

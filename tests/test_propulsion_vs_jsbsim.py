@@ -1,6 +1,6 @@
 """The propulsion model against JSBSim at live steady states, per aircraft (real JSBSim).
 
-Each aircraft is trimmed as REFERENCE-beyond-c172 trims it, its engines settled there,
+Each aircraft is trimmed as JSBSim trims it (docs/propulsion.md), its engines settled there,
 and the model (tables measured on the engine stand) compared with JSBSim: at the trim,
 at the trim throttle +- 0.2, and with body rates (p, q, r = 0.1, 0.2, -0.1 rad/s) and
 5 % sideslip.  The floors are about twice the largest error measured here (MEASURED;

@@ -23,7 +23,7 @@ a bank set point is held within 1.5 deg from 15 s on; and the log's first row is
 trimmed (|beta| <= 0.5 deg).
 
 In rough air (turbulence in the mission) the bands widen to :data:`ROUGH_AIR`: the
-issue sets floors for calm air only, and severity-3 gusts alone exceed those bands
+floors are set for calm air only, and severity-3 gusts alone exceed those bands
 (measured in missions/envelope/gusty-changes.yaml: heading excursions of 5 deg after
 the heading has settled, h 10 m, beta 3 deg); a steady wind changes nothing, since
 the controller flies relative to the air.  :func:`judge` returns every measured figure with its

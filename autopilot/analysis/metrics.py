@@ -199,9 +199,9 @@ def _control_metrics(mission: Mission, leg, data: dict, idx, u_start,
                                | (ub[:, j] > u_max[j] + BOUND_SLACK)))
         viol[col + "_rate"] = int(np.sum((rate[:, j] < ud_min[j] - BOUND_SLACK)
                                          | (rate[:, j] > ud_max[j] + BOUND_SLACK)))
-    # state bounds are soft (docs/design.md, step 3, with slacks): a row counts past its bound by
-    # more than a tenth of the state's typical deviation (e.g. 0.5 deg of bank), not
-    # the slack's few hundredths that hold a bank limit at 25.0x deg
+    # state bounds are soft (with slacks: docs/design.md, Table 1 step 5): a row counts
+    # past its bound by more than a tenth of the state's typical deviation (e.g. 0.5 deg
+    # of bank), not the slack's few hundredths that hold a bank limit at 25.0x deg
     x_typ = pick("x_typ")
     for i, n in enumerate(STATE_NAMES):
         if math.isfinite(x_min[i]) or math.isfinite(x_max[i]):

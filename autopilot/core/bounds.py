@@ -13,17 +13,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-# The paper's input bounds (docs/design.md, step 6): thtl 0..1, de +-20, da +-20, dr +-15 deg,
-# intersected with an aircraft's physical ranges.
+# The paper's input bounds (docs/design.md, "The paper's settings"): thtl 0..1, de +-20,
+# da +-20, dr +-15 deg, intersected with an aircraft's physical ranges.
 PAPER_U_MIN = np.array([0.0, -20.0, -20.0, -15.0])
 PAPER_U_MAX = np.array([1.0, 20.0, 20.0, 15.0])
 
-# The paper's input rate bounds (docs/design.md, step 6): thtl +-0.2 1/s, surfaces +-2 deg/s.
+# The paper's input rate bounds (docs/design.md, "The paper's settings"): thtl +-0.2 1/s,
+# surfaces +-2 deg/s.
 UDOT_MAX = np.array([0.2, 2.0, 2.0, 2.0])
 UDOT_MIN = -UDOT_MAX
 
-# The paper's state bounds (docs/design.md, step 6): vt 10..76 m/s, alpha, beta, h; for the
-# c172p, as its missions state them.  An aircraft's own: ``AircraftLimits``.
+# The paper's state bounds (docs/design.md, "The paper's settings"): vt 10..76 m/s, alpha,
+# beta, h; for the c172p, as its missions state them.  An aircraft's own: ``AircraftLimits``.
 PAPER_STATE_BOUNDS = {
     "vt": (10.0, 76.0),
     "alpha": (-math.radians(16.0), math.radians(16.0)),

@@ -1,4 +1,4 @@
-"""State and input vectors of the paper (docs/design.md, step 1): names, indices, units.
+"""State and input vectors of the paper (its eq. 4; docs/design.md): names, indices, units.
 
 x = [vt, alpha, beta, phi, theta, psi, p, q, r, xN, yE, h]  (SI, radians)
 u = [thtl, de, da, dr]  (throttle 0..1, surfaces in degrees, Stevens-Lewis signs:
@@ -48,7 +48,7 @@ def from_user_units(name: str, value):
 def wrap_pi(angle):
     """Wrap an angle (radians, scalar or array) to (-pi, pi].
 
-    The one helper for heading errors, used everywhere (DESIGN conventions).
+    The one helper for heading errors, used everywhere (docs/development.md, Conventions).
     """
     if np.ndim(angle) == 0:
         a = math.remainder(float(angle), 2.0 * math.pi)  # in [-pi, pi]

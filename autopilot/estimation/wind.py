@@ -1,7 +1,7 @@
 """The wind the controller predicts with, estimated from what it measures.
 
 The prediction model's xN, yE are air-relative kinematics: the model knows no wind
-(docs/design.md, step 1; ``[xN', yE', -h'] = B^T [u, v, w]``).  Over the ground the aircraft
+(the paper's eq. 4; ``[xN', yE', -h'] = B^T [u, v, w]``).  Over the ground the aircraft
 also drifts with the air, so a route leg's prediction adds a steady wind to the
 horizontal position rates (:mod:`autopilot.control.mpc.inlmpc`).  That wind is estimated
 here, never read from the plant:

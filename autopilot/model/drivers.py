@@ -191,7 +191,7 @@ def rollout(x0, U, dt, substeps, tau_s, K, bias):
     """RK4 under a piecewise-constant plan: X (hp+1, nx) and F = f(x^k, u^(k+1)) (hp, nx).
 
     ``substeps`` RK4 steps of dt / substeps per interval; F holds the first RK4 stage
-    of each interval, which the linearization's affine term needs (docs/design.md, step 2).
+    of each interval, which the linearization's affine term needs (docs/design.md, Table 1 step 4).
     ``bias``: a constant added to every derivative (length nx: the offset-free
     controller's disturbances), or an empty array for none (f exactly).
     """

@@ -4,7 +4,7 @@
 
 * the controls' physical ranges from its flight-control system, intersected with the
   paper's input bounds; the rate bounds from the FCS where it has them, else the
-  paper's (docs/design.md, step 6);
+  paper's (docs/design.md, "The paper's settings");
 * from the model (:class:`autopilot.model.aircraft_model.AircraftModel`): the stall
   angle (the peak of its lift over alpha, surfaces neutral), the stall speed at 1 g
   in straight flight, the largest level-flight speed at full throttle (trims of the

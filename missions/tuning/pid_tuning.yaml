@@ -2,15 +2,15 @@
 # one of the compared missions. Different set points from the paper's: start at
 # 50 m/s (not 45), climb 300 m (not 500), a 60 deg heading change (not 90), a 20 deg
 # bank (not 15), then a descent with a speed change and a -45 deg heading change at
-# 42 m/s (the roll loop must not limit-cycle at low speed either). Paper bounds and rates (SPEC
-# section 6), so the gains are tuned against the same limits the MPC flies with.
+# 42 m/s (the roll loop must not limit-cycle at low speed either). Paper bounds and rates
+# (docs/design.md), so the gains are tuned against the same limits the MPC flies with.
 # Fixed leg durations, so every candidate gain set is scored over the same windows.
 mission: pid-tuning
 description: "PID tuning: climb 1000->1300 m at 50 m/s, +60 deg heading, 20 deg bank, descent to 1150 m at 42 m/s, -45 deg heading"
 sensors: ideal   # the gains were tuned on the truth (issue 8)
 initial: {h_m: 1000, vt_mps: 50, psi_deg: 0}
 controller: {dt_s: 0.5}
-bounds:                                                 # SPEC section 6
+bounds:                                                 # the paper's (docs/design.md)
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}
   states: {vt_mps: [10, 76], alpha_deg: [-16, 16], beta_deg: [-15, 15], h_m: [0, 4000]}

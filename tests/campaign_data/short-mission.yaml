@@ -1,7 +1,7 @@
 # A 40 s heading change for the campaign tests (short flights: the tests fly it often).
 mission: short-heading
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
-controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3}   # SPEC section 6
+controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3}   # the paper's
 legs:
   - name: turn
     setpoints: {vt_mps: 45, beta_deg: 0, psi_deg: "+30", h_m: 1000}

@@ -1,4 +1,4 @@
-"""INL-MPC: the iteration of the paper's Table 1 (docs/design.md, step 5).
+"""INL-MPC: the iteration of the paper's Table 1 (docs/design.md, "How INL-MPC is built").
 
 Each control step:
 
@@ -384,7 +384,7 @@ class INLMPC:
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
         widen_guards(x_min, x_max, target, self.estimator.gusts)   # by the gusts measured
         # Heading: move the set point to the branch nearest the current heading
-        # (docs/design.md, step 4), so the linear-in-psi error term turns the short way.
+        # (docs/design.md, Table 1 step 5), so the linear-in-psi error term turns the short way.
         x_sp = self._pad(target.x_sp, 0.0).copy()
         x_sp[PSI] = x0[PSI] + wrap_pi(x_sp[PSI] - x0[PSI])
         # Eq. 41 weights, fixed for the whole step from the current state x^0.

@@ -18,7 +18,8 @@ from autopilot.core.jit import jit
 
 @jit
 def affine_terms(F, A, B, X, U):
-    """d^k = f^k - A^k x^k - B^k u^(k+1) for every stage (docs/design.md, step 2), (hp, n)."""
+    """d^k = f^k - A^k x^k - B^k u^(k+1) for every stage, (hp, n) (docs/design.md, Table 1
+    step 4)."""
     hp, n, m = B.shape
     D = np.empty((hp, n))
     for k in range(hp):

@@ -1,6 +1,6 @@
 """Rollout, linearization along a trajectory, exact ZOH discretization, stacking.
 
-docs/design.md, step 2 (paper Sec. 3, eqs. 14-16 and A.1-A.3).  Shapes: hp stages,
+docs/design.md, Table 1 step 4 (paper Sec. 3, eqs. 14-16 and A.1-A.3).  Shapes: hp stages,
 n states, m inputs.  ``X`` holds x^0 .. x^hp (hp+1 rows); ``U`` holds
 u^1 .. u^hp, where u^(k+1) acts on interval k (from x^k to x^(k+1)).
 """
@@ -35,7 +35,7 @@ def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
         RK4 steps per interval (h = dt / substeps).
     F_out : (hp, n) array, optional
         Filled with f(x^k, u^(k+1)), the first RK4 stage of each interval: the
-        linearization's affine term needs exactly these (docs/design.md, step 2).
+        linearization's affine term needs exactly these (docs/design.md, Table 1 step 4).
 
     Returns
     -------
@@ -62,7 +62,7 @@ def rk4_rollout(f, x0, U, dt, substeps, F_out=None):
 
 
 def affine_terms(f_batch, A, B, X, U, F=None):
-    """d^k = f(x^k, u^(k+1)) - A^k x^k - B^k u^(k+1) for all stages (docs/design.md, step 2).
+    """d^k = f(x^k, u^(k+1)) - A^k x^k - B^k u^(k+1) for all stages (docs/design.md, step 4).
 
     ``F``, when given, holds f(x^k, u^(k+1)) already (from the rollout).
     """
@@ -86,8 +86,8 @@ def discretize(A, B, dt):
     """Exact zero-order-hold discretization of every stage at once (eqs. 14-15).
 
     At = expm(A dt) and Gt = integral_0^dt expm(A s) ds are the top blocks of
-    expm([[A, I], [0, 0]] dt) (docs/design.md, step 2); Bt = Gt B.  They are computed for all
-    stages together by scaling and squaring on the n x n blocks:
+    expm([[A, I], [0, 0]] dt) (docs/design.md, Table 1 step 4); Bt = Gt B.  They are
+    computed for all stages together by scaling and squaring on the n x n blocks:
 
     * balancing: A~ = D^-1 A D with D a diagonal of powers of 2 (exact in floating
       point) that evens out row and column norms of the stack's |A| (Osborne's

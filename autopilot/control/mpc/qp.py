@@ -1,4 +1,4 @@
-"""The QP of docs/design.md, steps 3-4, in OSQP's form: condensed (the paper's) or sparse.
+"""The QP of the paper's eqs. 17-41 in OSQP's form: condensed (the paper's) or sparse.
 
 Both forms solve the same problem.  Decision variables are corrections to the
 reference plan ``U_ref`` (the plan the trajectory was linearized along), scaled by

@@ -21,7 +21,7 @@ def control_horizon_map(hp, hc):
 
 
 def rate_matrix(hc, m):
-    """E (docs/design.md, step 3) over the control horizon: (hc*m, hc*m), I on, -I below
+    """E (the paper's eqs. 17-25) over the control horizon: (hc*m, hc*m), I on, -I below
     the diagonal."""
     nc = hc * m
     return np.eye(nc) - np.eye(nc, k=-m)

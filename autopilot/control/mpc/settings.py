@@ -1,11 +1,10 @@
 """INL-MPC settings and per-step diagnostics.
 
-The defaults are the paper's (docs/design.md, step 6: dT, hp, hc, maxIter, bounds, rates)
-except where flying missions beyond the paper's three asked for more (
-measured in docs/results.md, "Flying the whole envelope"): typical deviations of 2.5 m/s and
-15 m instead of 5 m/s and 100 m, R = 10 on the throttle (0.1 on the surfaces), a
-25 deg default bank limit, Table 1's tolerance 0.03 and the air-data filter.
-:meth:`MPCSettings.paper` gives the paper's settings; the paper's missions state them.
+The defaults keep the paper's dT, horizons, iterations, bounds and rates; where the
+paper gives no value, or where flying missions beyond its three asked for more, they
+are the project's (each field of :class:`MPCSettings` says whose its default is;
+docs/design.md, "The paper's settings and the defaults").  :meth:`MPCSettings.paper`
+gives the paper's settings; the paper's missions state them.
 """
 
 import math
@@ -27,7 +26,7 @@ def _by_state(d: dict) -> np.ndarray:
 
 
 def paper_x_typ() -> np.ndarray:
-    """Typical deviations of docs/design.md, step 4, in state units (radians for angles).
+    """The paper's typical deviations of eq. 41 in state units (radians for angles).
 
     vt 5 m/s, alpha 1 deg, beta 1 deg, phi 5 deg, psi 5 deg, h 100 m are the
     paper's (Sec. 5). The paper gives none for theta, p, q, r, xN, yE; this project's
@@ -42,29 +41,23 @@ def paper_x_typ() -> np.ndarray:
 def _default_x_typ() -> np.ndarray:
     """The default typical deviations: the paper's with vt 2.5 m/s and h 15 m.
 
-    With the paper's 5 m/s and 100 m a level speed change 45 -> 58 m/s lost 33 m and
-    58 -> 38 m/s climbed 51 m (eq. 41 weighs a 33 m altitude error like a 1.6 m/s
-    speed error), and a descent let the speed run 9 m/s off.  h 30 m halved the losses
-    (13 m); 15 m keeps every speed change of missions/envelope within 5 m, where the
-    PID baseline loses 8-17 m (docs/results.md, "Flying the whole envelope").
+    With the paper's 5 m/s and 100 m a level speed change lost tens of metres of
+    altitude; why 15 m, and the figures: docs/decisions.md, "Each default's figure".
     """
     x = paper_x_typ()
     x[STATE_INDEX["vt"]], x[STATE_INDEX["h"]] = 2.5, 15.0
     return x
 
 
-#: Q weight of a set point a leg gives no weight for (the paper's climb weighs vt, h
-#: 10, its heading change and turn weigh the heading and bank 1; the heading 2 settles
-#: heading changes against the bank limit 1-1.5 s sooner than 1, as soon as the linear
-#: MPC's, with a fifth of its altitude loss; beta 30 keeps the
-#: roll-out of a 30 deg turn at 55 m/s within 1 deg of sideslip, where 1 gave 1.9 deg
-#: and 10 gave 1.3 deg: missions/envelope/turn-30.yaml)
+#: Q weight of a set point a leg gives no weight for (the project's; the paper's climb
+#: weighs vt, h 10, its heading change and turn weigh the heading and bank 1; why psi 2
+#: and beta 30: docs/decisions.md, "Each default's figure")
 DEFAULT_Q = {"vt": 10.0, "alpha": 1.0, "beta": 30.0, "phi": 1.0, "theta": 1.0,
              "psi": 2.0, "p": 1.0, "q": 1.0, "r": 1.0, "xN": 1.0, "yE": 1.0, "h": 10.0}
-#: R weights per input when a leg gives none.  The paper's R = 0.1 for all four makes
-#: a change of the whole throttle range cost what a 1 deg surface change costs; in
-#: turbulence the throttle then swung at its rate limit after every gust (summed
-#: |dthrottle| 13 over missions/tour-gusty.yaml).  10 on the throttle: 2.3-4.
+#: R weights per input when a leg gives none (the project's).  The paper's R = 0.1 for
+#: all four makes a change of the whole throttle range cost what a 1 deg surface change
+#: costs, and in turbulence the throttle swung at its rate limit after every gust
+#: (docs/decisions.md, "Each default's figure").
 DEFAULT_R = np.array([10.0, 0.1, 0.1, 0.1])
 
 
@@ -84,153 +77,157 @@ def _default_x_bounds():
 
 @dataclass
 class MPCSettings:
-    """Every INL-MPC setting; the defaults are the paper's (docs/design.md, step 6).
+    """Every INL-MPC setting: the paper's value where the paper gives one, else the project's.
+
+    Each field says whose its default is: "paper" (the paper's value), "project" (the
+    paper gives none) or "project, paper: ..." (the project changed or added it; the
+    paper's value, or what it did without).  docs/design.md, "The paper's settings and
+    the defaults", tabulates them; the figures behind each choice are in
+    docs/decisions.md, "Each default's figure".  :meth:`paper` gives the paper's.
 
     Attributes
     ----------
     dt_s : float
-        Control period dT, s (paper: 0.5).
+        Control period dT, s.  Paper: 0.5.
     hp, hc : int
-        Prediction and control horizons in steps (paper: 20, 17).
+        Prediction and control horizons in steps.  Paper: 20, 17.
     max_iter : int
-        Iterations of Table 1 per control step (paper: 3).
+        Iterations of Table 1 per control step.  Paper: 3.
     tol : float
-        Convergence tolerance on max |du| over the plan, each input scaled by its
-        bound range (docs/design.md, step 5 suggests 0.01; default 0.03: in turbulence every
-        gust moved the plan by more than 1 % and Table 1 iterated 2-3 times a step
-        for nothing the next gust would not undo; the paper's missions state 0.01).
+        Table 1's convergence tolerance on max |du| over the plan, each input scaled by
+        its bound range.  Project: 0.03; paper: none given (:meth:`paper` and the
+        paper's missions use 0.01).
     substeps : int
-        RK4 sub-steps per dT in the rollout.  3 (h = 1/6 s, lambda h = -0.96 for the
-        c172's roll mode) keeps the integration error an order of magnitude below
-        the model-plant mismatch (tests/test_mpc_c172.py measures it); 1 is unstable.
+        RK4 sub-steps per dT in the rollout.  Project: 3 (h = 1/6 s, lambda h = -0.96
+        for the c172's roll mode; 1 is unstable); an aircraft's own with
+        :meth:`for_aircraft` (:func:`stable_substeps`).
     initial_plan : str
-        ``"shift"`` (previous plan shifted by one) or ``"hold"`` (u0 held, the paper's).
+        ``"shift"`` (the previous plan shifted by one) or ``"hold"`` (u0 held).
+        Project: shift; paper: hold.
     qp_form : str
-        ``"condensed"`` (the paper's, eq. 34-40) or ``"sparse"`` (states as variables).
+        ``"condensed"`` (eq. 34-40) or ``"sparse"`` (states as variables).  Paper:
+        condensed.
     u_min, u_max, udot_min, udot_max : (4,) arrays
-        Input and input-rate bounds (hard); the paper's here, an aircraft's own with
-        :meth:`for_aircraft`.
+        Input and input-rate bounds (hard); an aircraft's own with
+        :meth:`for_aircraft`.  Paper: its values.
     x_min, x_max : (12,) arrays
-        State bounds (soft, through slacks); +-inf where unbounded.
+        State bounds, +-inf where unbounded; soft, through slacks (the paper's are
+        hard).  Paper: its values.
     x_typ : (12,) array
-        Default typical deviations for eq. 41 (radians for angles): the paper's, with
-        vt 2.5 m/s and h 15 m (``_default_x_typ``; ``paper_x_typ``).
+        Typical deviations of eq. 41 (radians for angles).  Project, paper: vt 5 m/s
+        and h 100 m where the default is 2.5 m/s and 15 m; the paper's alpha, beta,
+        phi, psi; theta, p, q, r, xN, yE the project's (the paper gives none; see
+        :func:`paper_x_typ`).
     r_default : (4,) array
-        R weights of a target that gives none (``DEFAULT_R``: throttle 10, surfaces 0.1;
-        the paper's is 0.1 on every input).
+        R weights of a target that gives none (``DEFAULT_R``).  Project: throttle 10,
+        surfaces 0.1; paper: 0.1 on every input.
     bank_limit_deg : float
         A soft bound of +-this on the bank angle for every leg whose mission or leg
         bounds no bank angle itself (a leg with a bank set point gets at least
-        |set point| + 5 deg); 0: none, the paper's.  General-aviation autopilots limit
-        heading-mode bank to 22-25 deg (Garmin GFC 700: 22 or 25 deg); the paper's
-        heading change banks to 45 deg, its 180 deg reversal to 59 deg.
+        |set point| + 5 deg); 0: none.  Project: 25 (general-aviation autopilots
+        limit heading-mode bank to 22-25 deg); paper: none.
     speed_guard_mps : float
         A leg that changes the airspeed (by more than 1 m/s from the speed at its
-        start) gets a soft bound this far beyond its speed set point, on the far side:
-        the plan does not overshoot the new speed.  Eq. 41 weighs the speed error
-        lightly while it is large, so without it a descent that also speeds up 45 ->
-        50 m/s overshot by 0.73 m/s (missions/first-mission.yaml's last leg; 0.44 with
-        the guard; docs/results.md).  0: none, the paper's.
+        start) gets a soft bound this far beyond its speed set point, on the far side,
+        so the plan does not overshoot the new speed; 0: none.  Project: 0.2; paper:
+        none.
     slack_weight : float
         Quadratic penalty w_q on the state-bound slacks (slacks measured in typical
-        deviations): w_q s^2 + w_l s.
+        deviations): w_q s^2 + w_l s.  Project.
     slack_linear_weight : float
         Linear penalty w_l on the slacks: it makes the soft bound exact (no slack
-        while the bound can be held) as long as it exceeds the bound's multipliers
-        (measured <= 2.5); larger values widen the range of the QP's duals and slow
-        OSQP down (``autopilot/control/mpc/qp.py``, ``autopilot/control/mpc/osqp_form.py``).
+        while the bound can be held) as long as it exceeds the bound's multipliers;
+        larger values widen the range of the QP's duals and slow OSQP down.  Project.
     osqp_eps_abs, osqp_eps_rel : float
-        OSQP's (coarse) tolerances, used together with polishing.
+        OSQP's (coarse) tolerances, used together with polishing.  Project (the paper
+        solves by interior point).
     osqp_eps_refine : float
-        Tolerance OSQP continues to when polishing does not succeed.
+        Tolerance OSQP continues to when polishing does not succeed.  Project.
     osqp_max_iter : int
-        OSQP iteration limit per solve.
+        OSQP iteration limit per solve.  Project.
     osqp_polish : bool
         Whether OSQP polishes its solution (solves the KKT system of the active set).
+        Project.
     osqp_rho : float
-        OSQP's ADMM step size at the start of every QP (OSQP's default 0.1).
+        OSQP's ADMM step size at the start of every QP (OSQP's default 0.1).  Project.
     osqp_adaptive_rho_interval : int
         OSQP iterations between its adaptations of rho.  OSQP's own default (0)
         adapts after a fraction of the set-up's wall time, which makes the iterates,
         and so the last digits of a plan, depend on the machine's speed; a fixed
-        interval keeps a flight reproducible.
+        interval keeps a flight reproducible.  Project.
     line_search : bool
         Accept each QP's plan only if it lowers the cost evaluated on the nonlinear
-        rollout, halving the step otherwise (up to ``line_search_halvings`` times).
-        Not in the paper; without it Table 1's iteration can cycle between two
-        extreme plans (measured in a descent at idle: docs/results.md, "Beyond the
-        paper").
+        rollout, halving the step otherwise (up to ``line_search_halvings`` times);
+        without it Table 1's iteration can cycle between two extreme plans.  Project:
+        on; paper: none.
     terminal_weight : float
         A terminal cost: the state weights of the last ``terminal_stages`` stages of
-        the horizon multiplied by this factor (1, the default: the paper's cost,
-        every stage alike).  Measured on the paper's missions (docs/results.md,
-        "Flying the whole envelope"): 10 on the last 10 stages halves the climb's overshoot
-        (2.07 -> 0.91 m) and takes the heading change's from 1.20 to 0.74 deg, at
-        more sideslip (0.07 -> 0.13 deg); it is not a default.
+        the horizon multiplied by this factor.  Paper: 1 (every stage alike).
     terminal_stages : int
         How many stages at the end of the horizon ``terminal_weight`` applies to.
+        Project.
     line_search_halvings : int
-        How many times a step may be halved before the current plan is kept.
+        How many times a step may be halved before the current plan is kept.  Project.
     time_budget_ms : float
-        0 (default): no budget, the paper's iteration.  A positive value stops a step's
+        0: no budget, the paper's iteration.  A positive value stops a step's
         iterations (and line-search halvings) when the next one, estimated by the
         last, would end past this many ms of wall time; the best plan so far is
         applied and ``budget_stop`` is flagged.  The first iteration always runs.
+        Paper: 0.
     engine_lag_s : float
         The engine's response to throttle as a 13th model state, a first-order lag
         with this time constant (``autopilot.model.engine_lag``; Stevens & Lewis's
-        F-16 model carries a power lag the same way).  Default 1.3 s, measured on the
-        c172p (throttle steps: t63 1.45-1.57 s, least-squares first-order fit
-        1.2-1.3 s).  0 predicts with the paper's 12-state model, whose instant thrust
-        leaves a lightly damped airspeed/throttle oscillation on JSBSim
-        (docs/results.md, "Beyond the paper").  Needs a model with a throttle-driven engine
-        (``AircraftModel``); other models take 0.
+        F-16 model carries a power lag the same way); 0 predicts with the 12-state
+        model.  Needs a model with a throttle-driven engine (``AircraftModel``); other
+        models take 0.  Project: 1.3 s (the c172p's; an aircraft's own with
+        :meth:`for_aircraft`); paper: 0.
     throttle_floor : bool
         Raise the throttle's lower bound to the throttle of least thrust at the
-        current airspeed and altitude (``AircraftModel.least_thrust_throttle``: 0 up to
-        45 m/s, 0.16 at 55 m/s).  Below it the windmilling propeller's thrust rises as
-        the throttle closes, so a linearizing controller at idle sees "more throttle,
-        less thrust" and stays there: measured in a 3200 -> 900 m descent at 55 m/s,
-        it let the aircraft sink through the target altitude with the throttle at 0.
-        The floor is the setting of most drag, so no descent capability is lost.
-        False: the paper's 0..1.
+        current airspeed and altitude (``AircraftModel.least_thrust_throttle``).  Below
+        it the windmilling propeller's thrust rises as the throttle closes, so a
+        linearizing controller at idle sees "more throttle, less thrust" and stays
+        there.  The floor is the setting of most drag, so no descent capability is
+        lost.  Project: on; paper: the whole 0..1.
     air_data_gain : float
         The state estimator's blending gain for vt, alpha and beta: the estimate is
         prediction + gain x (measurement - prediction), the prediction being the
-        model's over one period (``autopilot.control.mpc.estimator``).  1: the measurement
-        as is (the paper's).
+        model's over one period (``autopilot.control.mpc.estimator``); 1: the
+        measurement as is.  Project: 0.3; paper: 1.
     sensor_checks : bool
         Replace a non-finite, jumping or frozen measurement by the model's prediction
-        until it agrees again (``autopilot.control.mpc.estimator``).
+        until it agrees again (``autopilot.control.mpc.estimator``).  Project: on;
+        paper: none.
     offset_free : bool
         Predict with constant disturbances on the derivatives of vt, alpha, beta, p,
         q, r and h, estimated online from the model's one-period prediction errors,
-        and with the estimated horizontal wind on the position (``autopilot.control.mpc.
-        disturbance``; Pannocchia & Rawlings 2003): a steady force or moment the model
-        gets wrong (a payload, a CG, a thrust error) or a steady vertical wind leaves
-        no steady error on the held outputs.  Measured: level at 1000 m with +150 kg
-        and the CG 8 cm forward, -6.5 m and +0.7 m/s without, docs/offset-free.md.
-        False: the paper's prediction model as it is.
+        and with the estimated horizontal wind on the position
+        (``autopilot.control.mpc.disturbance``; Pannocchia & Rawlings 2003): a steady
+        force or moment the model gets wrong (a payload, a CG, a thrust error) or a
+        steady vertical wind leaves no steady error on the held outputs
+        (docs/offset-free.md).  Project: on; paper: the model as it is.
     disturbance_tau_s : float
-        The time constant of the disturbance estimate (``offset_free``), s.
+        The time constant of the disturbance estimate (``offset_free``), s.  Project.
     state_screen_margin : float
         State-bound rows whose reference is farther than this many typical
         deviations inside the bound are left out of the QP until the solution
         violates them (then they are added and the QP solved again).  The answer is
         the full QP's for any margin; it only changes how often rows are added.
+        Project.
     route_q_xtrack, route_q_course : float
         Q weights of a route leg's predicted cross-track and course errors against
-        its path (``autopilot.control.mpc.pathcost``; docs/routes.md), normalized like eq. 41
-        by the typical errors below.
+        its path (``autopilot.control.mpc.pathcost``; docs/routes.md), normalized like
+        eq. 41 by the typical errors below.  Project (the paper flies no routes).
     route_typical_xtrack_m, route_typical_course_deg : float
         The typical cross-track (m) and course (deg) errors of eq. 41's
-        normalization on route legs.
+        normalization on route legs.  Project.
     route_approach_m : float
         How far off the path the typical course error is 45 deg: it grows with the
         cross-track error at x^0 as atan(|e_x| / route_approach_m), so an aircraft
         far off turns back toward the path (``autopilot.control.mpc.pathcost``), m.
+        Project.
     wind_filter_s : float
-        Time constant of the controller's wind estimate (``autopilot.estimation.wind``), s.
+        Time constant of the controller's wind estimate (``autopilot.estimation.wind``),
+        s.  Project.
     """
 
     dt_s: float = 0.5
@@ -253,10 +250,8 @@ class MPCSettings:
     speed_guard_mps: float = 0.2
     slack_weight: float = 1e4
     slack_linear_weight: float = 100.0
-    # Coarse ADMM + certified polishing, refined when polishing fails (control/mpc/osqp_form.py):
-    # measured on a bank limit, a descent at idle and a 180 deg reversal with a bank
-    # limit, the applied controls stay within 2e-6 of each input's range of an
-    # eps 1e-8 solve at the same steps (autopilot bench, part "constrained").
+    # Coarse ADMM + certified polishing, refined when polishing fails (osqp_form.py); how
+    # close to a tight solve: docs/decisions.md, "Each default's figure".
     osqp_eps_abs: float = 1e-2
     osqp_eps_rel: float = 1e-2
     osqp_eps_refine: float = 1e-4
@@ -407,13 +402,15 @@ class MPCSettings:
 
     @classmethod
     def paper(cls, lim=None, **overrides) -> "MPCSettings":
-        """The paper's settings (docs/design.md, step 6) where the project's defaults differ.
+        """The paper's settings where the project's defaults change them.
 
         Typical deviations and R = 0.1 on every input as the paper's, no default bank
         limit, Table 1's tolerance 0.01, no air-data filtering, the throttle's whole
-        0..1, no speed guard, the paper's prediction model without disturbances (the
-        missions in ``missions/{climb,heading,turn}.yaml`` state the same in their
-        files).
+        0..1, no speed guard, the prediction model without disturbances (the missions
+        in ``missions/{climb,heading,turn}.yaml`` state the same in their files).  It
+        keeps the project's shifted first plan, line search, sensor checks and
+        engine-lag state, as the paper's missions fly (docs/design.md, "The paper's
+        settings and the defaults").
         """
         base = dict(x_typ=paper_x_typ(), r_default=np.full(4, 0.1), bank_limit_deg=0.0,
                     tol=0.01, air_data_gain=1.0, throttle_floor=False, speed_guard_mps=0.0,
@@ -541,7 +538,7 @@ class StepDiagnostics:
 
 
 def paper_target(maneuver: str) -> Target:
-    """docs/design.md, step 6's set point and Q weights for one of the paper's maneuvers.
+    """The set point and Q weights of one of the paper's three maneuvers (docs/design.md).
 
     Parameters
     ----------
