@@ -253,7 +253,8 @@ def test_compare_imports_flow_one_way():
         return any(n == b or (n not in seen and reaches(n, b, seen + (n,)))
                    for n in graph[a])
     assert graph["autopilot.apps.compare.core"] >= {"autopilot.apps.compare.plots",
-                                               "autopilot.apps.compare.table"}
+                                               "autopilot.apps.compare.guards"}
+    assert graph["autopilot.apps.compare.table"] >= {"autopilot.apps.compare.guards"}
     circles = [m for m in mods if reaches(m, m)]
     assert circles == [], circles
 
