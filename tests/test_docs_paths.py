@@ -43,8 +43,15 @@ def doc_bare_files(text: str) -> list[str]:
 
 
 def bare_file_exists(name: str) -> bool:
-    """Whether some file of the code (package, tests, tools, examples) has that name."""
-    return any(any((ROOT / d).rglob(name)) for d in ("autopilot", "tests", "tools", "examples"))
+    """Whether some file of the code (package, tests, tools, examples, the top) has that
+    name."""
+    return (ROOT / name).is_file() or any(
+        any((ROOT / d).rglob(name)) for d in ("autopilot", "tests", "tools", "examples"))
+
+
+#: paths that exist only in a built wheel (the data folders' copies,
+#: ``autopilot/core/datafiles.py``), not in a checkout
+BUILT_ONLY = ("autopilot/_data/",)
 
 
 def doc_dotted(text: str) -> list[str]:
@@ -54,6 +61,8 @@ def doc_dotted(text: str) -> list[str]:
 
 def path_exists(path: str) -> bool:
     """Whether a path of the docs names a file or folder (a glob: one that matches)."""
+    if path.startswith(BUILT_ONLY):
+        return True
     if "*" in path:
         return any(ROOT.glob(path))
     return (ROOT / path.rstrip("/")).exists()
@@ -96,9 +105,12 @@ def dotted_exists(dotted: str) -> bool:
     """Whether a dotted name names a module, a package, or a name one defines.
 
     The longest prefix that is a module decides; what follows must be bound at its
-    top level, and a second part an attribute of the class bound there.
+    top level, and a second part an attribute of the class bound there.  A name with a
+    one-letter part (``autopilot.x.y``) is a placeholder, not a name.
     """
     parts = dotted.split(".")
+    if any(len(p) == 1 for p in parts[1:]):
+        return True
     for k in range(len(parts), 0, -1):
         f = _module_file(".".join(parts[:k]))
         if f is None:
@@ -164,7 +176,8 @@ def test_the_checker_finds_names_that_do_not_exist():
             "`xmltree.py` reads. "
             "Fine: `autopilot/control/mpc/qp.py`, `autopilot.control.mpc.INLMPC.step`, "
             "`autopilot.core.states.wrap_pi`, `autopilot/aircraft/`, "
-            "`~/.cache/autopilot/propulsion/`, `tree.py`.")
+            "`~/.cache/autopilot/propulsion/`, `tree.py`, `autopilot.x.y` (a placeholder), "
+            "`autopilot/_data/missions/` (built into a wheel).")
     assert stale_names(Path("made-up.md"), text) == [
         "made-up.md: autopilot/flightlog.py", "made-up.md: autopilot/mpc/qp.py",
         "made-up.md: autopilot/core/*.txt",

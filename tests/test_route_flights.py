@@ -17,10 +17,10 @@ from autopilot.analysis.routejudge import judge
 from autopilot.analysis.routes import cross_track, leg_rows
 from autopilot.core import props as jp
 from autopilot.core.states import PSI, XN, YE
+from autopilot.core.units import FT_PER_M as M_TO_FT
 from autopilot.flight import make_controller, make_plant
 from autopilot.guidance.primitives import Line
 from autopilot.mission import load_mission
-from autopilot.plant.session import M_TO_FT
 
 #: the controller's own path following is measured on the truth (``sensors: ideal``);
 #: the realistic sensors' share is the test of its own below

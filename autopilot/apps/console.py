@@ -20,8 +20,6 @@ import threading
 import time
 from contextlib import contextmanager
 
-from autopilot.core.jit import cache_is_warm
-from autopilot.core.jit import mark_cache_warm as _mark_kernels_warm
 from autopilot.core.notices import listening
 
 __all__ = ["FlightState", "Heartbeat", "announce_first_use", "compile_notice",
@@ -39,11 +37,11 @@ _SHOWN: set = set()   # the notices printed in this process
 
 
 def _flight_marker(aircraft, configuration):
-    from autopilot.aircraft.codegen.cache import cache_dir
+    from autopilot.core import cache
     from autopilot.model.envelope import cache_key_of
 
     name, key = cache_key_of(aircraft, configuration)
-    return name, cache_dir() / f"{name}_flown_{key}"
+    return name, cache.folder("aircraft") / f"{cache.safe_name(name)}_flown_{key}"
 
 
 def compile_notice(quiet: bool = False, aircraft=None, configuration=None) -> bool:
@@ -65,12 +63,18 @@ def compile_notice(quiet: bool = False, aircraft=None, configuration=None) -> bo
         Whether anything was cold (the caller calls :func:`mark_cache_warm` when its
         work is done).
     """
+    from autopilot.core.jit import cache_is_warm  # imports numba: not for --help
+
     kernels_cold = not cache_is_warm()
     name, marker = (None, None) if aircraft is None else _flight_marker(aircraft,
                                                                         configuration)
     first_flight = marker is not None and not marker.exists()
     if first_flight:
         _PENDING.append(marker)
+    elif marker is not None:
+        from autopilot.core.cache import mark_used
+
+        mark_used(marker)
     if quiet or not (kernels_cold or first_flight):
         return kernels_cold or first_flight
     if kernels_cold:
@@ -83,7 +87,9 @@ def compile_notice(quiet: bool = False, aircraft=None, configuration=None) -> bo
 
 def mark_cache_warm() -> None:
     """Record that the kernels (and the aircraft flown) are compiled and cached."""
-    _mark_kernels_warm()
+    from autopilot.core.jit import mark_cache_warm as mark_kernels_warm
+
+    mark_kernels_warm()
     while _PENDING:
         marker = _PENDING.pop()
         try:

@@ -12,7 +12,10 @@
 * :mod:`~autopilot.plant.outputs`: JSBSim's CSV and FlightGear outputs.
 """
 
+from autopilot.core.units import FT_PER_M as M_TO_FT
+from autopilot.core.units import LB_PER_KG as KG_TO_LB
+from autopilot.core.units import M_PER_FT as FT_TO_M
+from autopilot.core.units import M_PER_IN as IN_TO_M
 from autopilot.plant.plant import MIN_H_AGL_M, JSBSimPlant
-from autopilot.plant.session import FT_TO_M, IN_TO_M, KG_TO_LB, M_TO_FT
 
 __all__ = ["FT_TO_M", "IN_TO_M", "KG_TO_LB", "MIN_H_AGL_M", "M_TO_FT", "JSBSimPlant"]

@@ -16,11 +16,6 @@ import jsbsim
 from autopilot.core import props as jp
 from autopilot.core.errors import AutopilotError
 
-FT_TO_M = 0.3048
-M_TO_FT = 1.0 / FT_TO_M
-IN_TO_M = 0.0254
-KG_TO_LB = 1.0 / 0.45359237
-
 #: fixed-point passes that make JSBSim's alpha-dot / beta-dot consistent with the
 #: accelerations it computes (JSBSim's FGAuxiliary takes alpha-dot from the previous
 #: pass's udot/wdot; docs/jsbsim-c172p.md, Aerodynamics, "alpha-dot").  Five passes
@@ -132,8 +127,12 @@ class Session:
         self._evaluated = True
 
     def load_output(self, directive: Path) -> None:
-        """Load an output directive file (JSBSim opens its outputs at ``run_ic``)."""
-        if not self.fdm.set_output_directive(str(directive)):
+        """Load an output directive file (JSBSim opens its outputs at ``run_ic``).
+
+        A relative ``directive`` is relative to the working directory (JSBSim alone
+        would read it relative to its root, the aircraft data folder).
+        """
+        if not self.fdm.set_output_directive(str(Path(directive).resolve())):
             raise AutopilotError(f"JSBSim rejected the output directive {directive}")
         self.fdm.enable_output()
 

@@ -16,8 +16,8 @@ import numpy as np
 
 from autopilot.core import props as jp
 from autopilot.core.states import NX, PSI, VT, XN, YE, wrap_2pi
+from autopilot.core.units import M_PER_FT as FT_TO_M
 from autopilot.plant.plant import STATE_PROPS
-from autopilot.plant.session import FT_TO_M
 
 #: one truth record (the fields: :mod:`autopilot.sensors.truth`)
 TRUTH_DTYPE = np.dtype([

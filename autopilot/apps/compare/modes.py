@@ -17,7 +17,6 @@ import numpy as np
 
 from autopilot.apps.compare.guards import guard, same_sign, score_of
 from autopilot.apps.compare.names import (
-    FT_TO_M,
     MODE_REL_LIMIT,
     NAMED_MODES,
     OSCILLATORY_MODES,
@@ -26,6 +25,7 @@ from autopilot.apps.compare.names import (
 )
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import NX
+from autopilot.core.units import M_PER_FT as FT_TO_M
 
 #: the FGLinearization states the modes are taken on, in autopilot.model.modes'
 #: MODE_STATES order
