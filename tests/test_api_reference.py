@@ -33,7 +33,7 @@ def test_the_page_lists_every_package_and_module_with_its_public_names():
     assert "### `autopilot.control.mpc.settings`" in page
     assert "- class `INLMPC`: " in page
     assert "- `wrap_pi()`: " in page
-    assert "_solve_once" not in page                  # private names are not listed
+    assert "_json_safe" not in page and "_QPForm" not in page   # private: not listed
     assert page.index("## `autopilot.core`") < page.index("## `autopilot.model`") \
         < page.index("## `autopilot.apps`")          # the layers, bottom up
     assert len(page.encode()) < 120_000               # summaries only
