@@ -11,7 +11,8 @@ import pytest
 
 from autopilot.control.mpc.pathcost import COURSE_FADE_RADIUS, RouteCost
 from autopilot.core.states import PSI, VT, XN, YE
-from autopilot.guidance.path import Arc, Line, Path
+from autopilot.guidance.path import Path
+from autopilot.guidance.primitives import Arc, Line
 
 R = 600.0
 #: distances from the centre, as fractions of R, and the fade each must get

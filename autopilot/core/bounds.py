@@ -3,7 +3,7 @@
 Everything is in the units of the state/input vectors (``autopilot.core.states``):
 throttle 0..1, surfaces in Stevens-Lewis degrees, states in SI/radians.  The paper's
 bounds are constants here; an aircraft's are an :class:`AircraftLimits`, derived
-from its definition and its model (:func:`autopilot.model.envelope.limits_of`).
+from its definition and its model (:func:`autopilot.model.envelope.limits_for`).
 """
 
 from __future__ import annotations
@@ -13,17 +13,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-# The paper's input bounds (docs/design.md, step 6): thtl 0..1, de +-20, da +-20, dr +-15 deg,
-# intersected with an aircraft's physical ranges.
+# The paper's input bounds (docs/design.md, "The paper's settings"): thtl 0..1, de +-20,
+# da +-20, dr +-15 deg, intersected with an aircraft's physical ranges.
 PAPER_U_MIN = np.array([0.0, -20.0, -20.0, -15.0])
 PAPER_U_MAX = np.array([1.0, 20.0, 20.0, 15.0])
 
-# The paper's input rate bounds (docs/design.md, step 6): thtl +-0.2 1/s, surfaces +-2 deg/s.
+# The paper's input rate bounds (docs/design.md, "The paper's settings"): thtl +-0.2 1/s,
+# surfaces +-2 deg/s.
 UDOT_MAX = np.array([0.2, 2.0, 2.0, 2.0])
 UDOT_MIN = -UDOT_MAX
 
-# The paper's state bounds (docs/design.md, step 6): vt 10..76 m/s, alpha, beta, h; for the
-# c172p, as its missions state them.  An aircraft's own: ``AircraftLimits``.
+# The paper's state bounds (docs/design.md, "The paper's settings"): vt 10..76 m/s, alpha,
+# beta, h; for the c172p, as its missions state them.  An aircraft's own: ``AircraftLimits``.
 PAPER_STATE_BOUNDS = {
     "vt": (10.0, 76.0),
     "alpha": (-math.radians(16.0), math.radians(16.0)),
@@ -35,7 +36,7 @@ PAPER_STATE_BOUNDS = {
 BETA_BOUND_RAD = math.radians(15.0)
 PHI_ENVELOPE_RAD = math.radians(45.0)
 BETA_ENVELOPE_RAD = math.radians(10.0)
-#: the typical airspeed deviation at the c172p's 45 m/s cruise (mpc.settings), and the
+#: the typical airspeed deviation at the c172p's 45 m/s cruise (control.mpc.settings), and the
 #: step it is rounded to when scaled to another aircraft's cruise speed
 VT_TYPICAL_MPS, VT_TYPICAL_CRUISE_MPS, VT_TYPICAL_STEP_MPS = 2.5, 45.0, 0.5
 

@@ -1,7 +1,7 @@
 """The wind the controller predicts with, estimated from what it measures.
 
 The prediction model's xN, yE are air-relative kinematics: the model knows no wind
-(docs/design.md, step 1; ``[xN', yE', -h'] = B^T [u, v, w]``).  Over the ground the aircraft
+(the paper's eq. 4; ``[xN', yE', -h'] = B^T [u, v, w]``).  Over the ground the aircraft
 also drifts with the air, so a route leg's prediction adds a steady wind to the
 horizontal position rates (:mod:`autopilot.control.mpc.inlmpc`).  That wind is estimated
 here, never read from the plant:
@@ -18,8 +18,6 @@ controller through the same small interface (``update(x)``, ``skip()``, ``ne_mps
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -212,11 +210,3 @@ class ExternalWind:
     def restore(self, saved) -> None:
         """Go back to a :meth:`state`."""
         self._w = np.asarray(saved, dtype=float).copy()
-
-
-def wind_text(wind_ne_mps) -> str:
-    """A wind (north, east) as speed and the direction it blows FROM, for messages."""
-    wn, we = float(wind_ne_mps[0]), float(wind_ne_mps[1])
-    speed = math.hypot(wn, we)
-    frm = (math.degrees(math.atan2(we, wn)) + 180.0) % 360.0
-    return f"{speed:.1f} m/s from {frm:.0f} deg"

@@ -174,7 +174,7 @@ def body_forces_around(z0, steps, h_m, K):
 @jit
 def propulsion_batch(X, U, K):
     """Per row: the propulsion's 9 totals (force, moment, angular momentum) and the
-    engines' outputs (N, N_ENGINES, N_OUT) (``propulsion_layout.OUTPUTS``)."""
+    engines' outputs (N, N_ENGINES, N_OUT) (``autopilot.aircraft.propulsion.layout.OUTPUTS``)."""
     n = X.shape[0]
     totals = np.empty((n, 9))
     per_engine = np.zeros((n, N_ENGINES, N_OUT))
@@ -191,7 +191,7 @@ def rollout(x0, U, dt, substeps, tau_s, K, bias):
     """RK4 under a piecewise-constant plan: X (hp+1, nx) and F = f(x^k, u^(k+1)) (hp, nx).
 
     ``substeps`` RK4 steps of dt / substeps per interval; F holds the first RK4 stage
-    of each interval, which the linearization's affine term needs (docs/design.md, step 2).
+    of each interval, which the linearization's affine term needs (docs/design.md, Table 1 step 4).
     ``bias``: a constant added to every derivative (length nx: the offset-free
     controller's disturbances), or an empty array for none (f exactly).
     """

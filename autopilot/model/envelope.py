@@ -4,7 +4,7 @@
 
 * the controls' physical ranges from its flight-control system, intersected with the
   paper's input bounds; the rate bounds from the FCS where it has them, else the
-  paper's (docs/design.md, step 6);
+  paper's (docs/design.md, "The paper's settings");
 * from the model (:class:`autopilot.model.aircraft_model.AircraftModel`): the stall
   angle (the peak of its lift over alpha, surfaces neutral), the stall speed at 1 g
   in straight flight, the largest level-flight speed at full throttle (trims of the
@@ -428,25 +428,6 @@ def _read(definition):
         cache.mark_used(path)
         return limits
     return None
-
-
-def limits_of(model, cruise_h_m: float | None = None) -> lim.AircraftLimits:
-    """The cached :func:`derive` of a model (derived and written on the first call).
-
-    Parameters
-    ----------
-    model : AircraftModel
-    cruise_h_m : float, optional
-        Default: where its engine tables' lag was measured (1000 m for propellers,
-        3000 m for jets: ``propulsion_stand.default_recipe``).
-
-    Returns
-    -------
-    autopilot.core.bounds.AircraftLimits
-        With its speed limit in force (:mod:`autopilot.model.speedlimits`).
-    """
-    derived = _derived(model, cruise_h_m)
-    return with_speed_limit(derived, speed_limit_for(derived, model.definition))
 
 
 def _derived(model, cruise_h_m=None):

@@ -15,7 +15,8 @@ import numpy as np
 
 from autopilot.core import props as jp
 from autopilot.core.states import ALPHA, BETA, PHI, PSI, THETA, VT, P, Q, R
-from autopilot.plant.session import M_TO_FT, Session
+from autopilot.core.units import FT_PER_M as M_TO_FT
+from autopilot.plant.session import Session
 
 
 def write_ic_motion(session: Session, x, wind_ned_mps) -> np.ndarray:

@@ -20,7 +20,9 @@ from autopilot.core import props as jp
 from autopilot.core.bounds import C172P_CG_X_M, C172P_PAYLOAD_KG
 from autopilot.core.errors import AutopilotError
 from autopilot.core.units import KGM2_PER_SLUGFT2
-from autopilot.plant.session import IN_TO_M, KG_TO_LB, Session
+from autopilot.core.units import LB_PER_KG as KG_TO_LB
+from autopilot.core.units import M_PER_IN as IN_TO_M
+from autopilot.plant.session import Session
 
 #: the dipole's weights, lb: the pair sits +-a from the CG with a = shift * W / (2 * 100)
 #: (about 67 in for the largest shift, 0.18 m forward on the c172p)

@@ -14,7 +14,7 @@ import numpy as np
 from matplotlib.patches import Circle
 
 from autopilot.analysis.routes import CAPTURE_M, positions, tracks_from_summary
-from autopilot.guidance.path import Arc
+from autopilot.guidance.primitives import Arc
 from autopilot.plots.canvas import subplots
 
 _TRACK_STYLE = {"color": "0.35", "linestyle": "--", "linewidth": 1.0}

@@ -19,7 +19,7 @@ import numpy as np
 from autopilot.core.errors import AutopilotError
 from autopilot.core.interrupts import sigint_deferred
 from autopilot.core.states import STATE_NAMES, to_user_units
-from autopilot.mission import Mission
+from autopilot.mission import Mission, setpoint_column
 from autopilot.record.columns import (
     BASE_COLUMNS,
     ESTIMATE_COLUMNS,
@@ -27,7 +27,6 @@ from autopilot.record.columns import (
     OLD_CTRL_MS,
     TEXT_COLUMNS,
     estimate_cells,
-    setpoint_column,
     setpoint_states,
 )
 

@@ -9,7 +9,6 @@ core -> plots/table -> names, never back.
 from __future__ import annotations
 
 from autopilot.core.states import STATE_NAMES
-from autopilot.core.units import M_PER_FT as FT_TO_M  # noqa: F401 - compare's name
 from autopilot.mission import STATE_KEY_OF
 
 #: the body accelerations compared in part 1, with their units

@@ -1,4 +1,4 @@
-"""INL-MPC: the iteration of the paper's Table 1 (docs/design.md, step 5).
+"""INL-MPC: the iteration of the paper's Table 1 (docs/design.md, "How INL-MPC is built").
 
 Each control step:
 
@@ -27,8 +27,9 @@ from autopilot.control.mpc.disturbance import (
 from autopilot.control.mpc.estimator import StateEstimator
 from autopilot.control.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
 from autopilot.control.mpc.pathcost import RouteCost, route_weights
-from autopilot.control.mpc.problem import _Problem, eq41_weights, terminal_factors, widen_guards
-from autopilot.control.mpc.qp import FORMS, StageData, input_scale
+from autopilot.control.mpc.problem import Problem, eq41_weights, terminal_factors, widen_guards
+from autopilot.control.mpc.qp import FORMS
+from autopilot.control.mpc.qp_data import StageData, input_scale
 from autopilot.control.mpc.settings import MPCSettings
 from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction, StepDiagnostics, Target
 from autopilot.core.errors import AutopilotError
@@ -392,7 +393,7 @@ class INLMPC:
         diag.t_total_ms = _ms(t_start, time.perf_counter())
         return u, diag
 
-    def _problem(self, x0, u_prev, target: Target) -> _Problem:
+    def _problem(self, x0, u_prev, target: Target) -> Problem:
         """What stays fixed over one step's iterations: bounds, weights, the QP instance."""
         s = self.s
         x0 = np.asarray(x0, dtype=float).copy()
@@ -408,7 +409,7 @@ class INLMPC:
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
         widen_guards(x_min, x_max, target, self.estimator.gusts)   # by the gusts measured
         # Heading: move the set point to the branch nearest the current heading
-        # (docs/design.md, step 4), so the linear-in-psi error term turns the short way.
+        # (docs/design.md, Table 1 step 5), so the linear-in-psi error term turns the short way.
         x_sp = self._pad(target.x_sp, 0.0).copy()
         x_sp[PSI] = x0[PSI] + wrap_pi(x_sp[PSI] - x0[PSI])
         # Eq. 41 weights, fixed for the whole step from the current state x^0.
@@ -422,7 +423,7 @@ class INLMPC:
             q_out, typ_out, approach_m = route_weights(s)
             route = RouteCost(target.path, self.wind.ne_mps, x0, q_out, typ_out, s.dt_s,
                               w_stage, approach_m)
-        return _Problem(
+        return Problem(
             x0=x0, u0=u0, u_min=u_min, u_max=u_max, ud_min=ud_min, ud_max=ud_max,
             x_min=x_min, x_max=x_max, x_sp=x_sp, x_typ=x_typ, iq=iq, qt=qt, qt_full=qt_full,
             rt=(s.r_default if target.r is None else target.r) * s.dt_s**-1,  # eq. 32
@@ -447,16 +448,16 @@ class INLMPC:
                 out_states=PATH_STATES if outputs else None)
         return self._qp[key]
 
-    def _nl_cost(self, pb: _Problem, X, U_plan) -> float:
+    def _nl_cost(self, pb: Problem, X, U_plan) -> float:
         """The QP's cost evaluated on a nonlinear rollout (for the line search)."""
         return pb.nl_cost(X, U_plan, self.s.slack_weight, self.s.slack_linear_weight)
 
-    def _predict(self, pb: _Problem, U):
+    def _predict(self, pb: Problem, U):
         """The nonlinear rollout (X, F) of plan U; over the ground on a route leg."""
         X, F = self._rollout(pb.x0, U, pb.dt, self.s.substeps)
         return (X, F) if pb.route is None else pb.route.ground(X, F)
 
-    def _iterate(self, pb: _Problem, U, diag, t_start):
+    def _iterate(self, pb: Problem, U, diag, t_start):
         """Table 1's iterations from plan U: (the best QP result, its nonlinear cost)."""
         s = self.s
         t0 = time.perf_counter()
@@ -512,7 +513,7 @@ class INLMPC:
                 break   # (a damped step is no convergence)
         return best, J_U
 
-    def _line_search(self, pb: _Problem, U, res, X_ref, J_U, diag, t_start, budget_s):
+    def _line_search(self, pb: Problem, U, res, X_ref, J_U, diag, t_start, budget_s):
         """Take the QP's step if it lowers the cost on the nonlinear model, else halve it.
 
         A blend of two feasible plans is feasible.  Without it the paper's iteration can

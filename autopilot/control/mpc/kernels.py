@@ -18,7 +18,8 @@ from autopilot.core.jit import jit
 
 @jit
 def affine_terms(F, A, B, X, U):
-    """d^k = f^k - A^k x^k - B^k u^(k+1) for every stage (docs/design.md, step 2), (hp, n)."""
+    """d^k = f^k - A^k x^k - B^k u^(k+1) for every stage, (hp, n) (docs/design.md, Table 1
+    step 4)."""
     hp, n, m = B.shape
     D = np.empty((hp, n))
     for k in range(hp):
@@ -87,7 +88,7 @@ def stage_response(At, Bt, hc):
 
 @jit
 def input_rows(Uc_ref, u0, u_min, u_max, rate_min, rate_max, S):
-    """du0 and the box and rate row bounds in delta (see ``qp._input_rows``).
+    """du0 and the box and rate row bounds in delta (see ``qp_data.input_row_bounds``).
 
     ``Uc_ref`` (hc*m,) the reference plan over the control horizon; ``rate_min``,
     ``rate_max`` (m,) the rate bounds times dT; ``S`` (hc*m,) the input scale.
