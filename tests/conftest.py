@@ -2,7 +2,7 @@
 envelope trims: seconds, announced on stderr) is behind every test then, so a test
 that holds a command's stderr to one line sees that line whatever ran before it in
 its process, on a fresh machine too.  Tests of the first use itself point
-``AUTOPILOT_CACHE_DIR`` at a fresh folder (tests/test_progress.py)."""
+``AUTOPILOT_CACHE_DIR`` at a fresh folder (tests/apps/test_progress.py)."""
 
 import pytest
 

@@ -1,7 +1,7 @@
 """Short flights on the truth (``sensors: ideal``) whose logs are held to stored copies.
 
 Each one is a real mission file of ``missions/`` flown for its first seconds: the
-paper's climb, a route and a fault.  ``tests/test_reference_flights.py`` flies them
+paper's climb, a route and a fault.  ``tests/flight/test_reference_flights.py`` flies them
 and compares ``flight.csv`` column by column with ``tests/data/reference/<name>.csv``
 (the timing columns aside).  A change that moves a flight on purpose re-baselines
 them, with the reason in its commit message::

@@ -8,7 +8,7 @@ module with its summary and its public classes and functions, each with its
 docstring's summary (the first paragraph).  Only what a module defines is listed
 (``__all__``'s order where it has one), not what it imports; methods are left to the
 docstrings.  The code is read, not imported: the page is the same on any machine.
-``tests/test_api_reference.py`` holds docs/api.md to the code.
+``tests/house/test_api_reference.py`` holds docs/api.md to the code.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 PKG = ROOT / "autopilot"
 PAGE = ROOT / "docs" / "api.md"
 
-#: the packages' order: the layers, bottom up (``LAYERS`` in tests/test_imports.py)
+#: the packages' order: the layers, bottom up (``LAYERS`` in tests/house/test_imports.py)
 LAYER_ORDER = ("core", "aircraft", "model", "plant", "sensors", "estimation", "guidance",
                "control", "mission", "record", "analysis", "plots", "flight", "apps")
 
@@ -33,7 +33,7 @@ HEADER = """\
 Every package, module, public class and public function of `autopilot`, each with
 the summary its docstring opens with; the parameters, returns and the rest are in
 the docstrings themselves. Written by `python tools/api_reference.py` from the code
-(never by hand: `tests/test_api_reference.py` fails when this page and the code
+(never by hand: `tests/house/test_api_reference.py` fails when this page and the code
 differ). Packages go bottom up, in the layers of
 [development.md](development.md#layout).
 """

@@ -10,9 +10,9 @@ Flies every mission of ``missions/faults/`` once with ``autopilot.flight.fly`` (
 c172p, INL-MPC, no plots) and the sensor and solver missions' flight without its
 fault (``vt-nan.yaml`` with its ``faults:`` emptied; the three differ only in their
 fault), then measures from each ``flight.csv`` the figures
-``tests/test_fault_missions.py`` asserts; the faults of real sensors
+``tests/flight/test_fault_missions.py`` asserts; the faults of real sensors
 (``gps-lost``, ``pitot-freeze``, ``mag-bias``: issue 22) give the figures of
-``tests/test_sensor_faults_flown.py``.  Each run directory is
+``tests/sensors/test_sensor_faults_flown.py``.  Each run directory is
 ``--out/<mission>``; ``autopilot fly missions/faults/<mission>.yaml`` flies the same
 flight.  Writes ``fault_figures.json`` and prints one line per figure.
 

@@ -14,7 +14,7 @@ settings and engine_lag_s = 0, since the plant here is the 12-state model itself
 4. the QP's accuracy: the applied controls of a 60 s closed-loop climb against the
    same loop solved with OSQP to eps 1e-8 without polishing or screening.
 
-tests/test_mpc_c172.py asserts bounds on each of these.
+tests/control/test_mpc_c172.py asserts bounds on each of these.
 """
 
 import argparse

@@ -6,7 +6,7 @@ the package directory is read-only).  ``error_model="numpy"``: a division by zer
 gives inf/NaN as numpy would, and the controller's finiteness checks take it from
 there, instead of raising inside a rollout.  No ``fastmath``: the compiled physics
 rounds in source order, like the numpy evaluator and definitions the tests hold it to
-(tests/test_aircraft_codegen.py, tests/test_model_compiled.py).
+(tests/aircraft/test_aircraft_codegen.py, tests/model/test_model_compiled.py).
 
 The cache is keyed on every source the kernels compile.  numba keys a cached
 function on its own file only, so an edit to a function it calls from another module

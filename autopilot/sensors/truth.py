@@ -33,7 +33,7 @@ Why f = F/m (docs/sensors.md, "The truth"): JSBSim's FGAccelerations computes th
 body acceleration as Force / Mass and adds gravity on its own
 (src/models/FGAccelerations.cpp), so ``forces/fb[xyz]-total-lbs`` over
 ``inertia/mass-slugs`` is the non-gravitational acceleration, in ft/s^2.  The test
-``tests/test_truth.py`` checks it against the ground velocity's rate of change.
+``tests/plant/test_truth.py`` checks it against the ground velocity's rate of change.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def read_truth(plant) -> np.ndarray:
     (the model order of src/FGFDMExec.h, ``eModels``: FGPropagate first,
     FGAccelerations last), so state and forces of a record are of one instant: the
     specific force matches the central difference of the ground velocity around it
-    to 0.004 m/s^2 RMS (tests/test_truth.py).
+    to 0.004 m/s^2 RMS (tests/plant/test_truth.py).
     """
     rec = np.zeros((), dtype=TRUTH_DTYPE)
     rec["t_s"] = plant.t_s

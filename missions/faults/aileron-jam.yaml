@@ -3,7 +3,7 @@
 # it plans with the aileron fixed, the sideslip free and the bank within 15 deg, and
 # rolls with the rudder's sideslip (the dihedral effect: straight flight needs about
 # -9 deg of rudder and -9.4 deg of sideslip, python tools/jam_trim.py).
-# tests/test_fault_missions.py flies it.
+# tests/flight/test_fault_missions.py flies it.
 mission: aileron-jam
 description: "Aileron jammed at +3 deg (S-L) 5 s before a 90 deg heading change"
 sensors: ideal   # issue 14's floors measure the fault's reaction on the truth

@@ -3,7 +3,7 @@
 # GPS lost after 1 s, holds its wind estimate and dead-reckons (ground velocity = air
 # velocity + the wind), then takes the fixes again when they come back; the altitude
 # (barometer) and airspeed (pitot) are measured throughout.
-# tests/test_sensor_faults_flown.py flies it.
+# tests/sensors/test_sensor_faults_flown.py flies it.
 mission: gps-lost
 description: "GPS lost for 60 s through a 90 deg heading change in a 5 m/s wind"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0, wind_ned_mps: [3, -4, 0]}

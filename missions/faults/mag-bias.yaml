@@ -2,7 +2,7 @@
 # the middle of a 90 deg heading change, on the realistic sensors.  Not announced: its
 # innovations leave the estimator's gate, it is flagged inconsistent after 1 s and no
 # longer fused; the heading comes from the gyros and the GPS track (the turn, the
-# sideslip aid).  tests/test_sensor_faults_flown.py flies it.
+# sideslip aid).  tests/sensors/test_sensor_faults_flown.py flies it.
 mission: mag-bias
 description: "Magnetometer 10 deg off from 20 s, in a 90 deg heading change"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}

@@ -531,7 +531,7 @@ def run_compare(out_dir, log_dir=None, *, n_envelope: int = 200, seed: int = 3,
     out_dir.mkdir(parents=True, exist_ok=True)
     # parts 0, 3 and 4 trim a plant of their own, one that has never been through
     # set_state (JSBSimPlant.reset once kept the sideslip set_state wrote, and
-    # FGLinearization then did not return; reset now clears it, tests/test_plant.py)
+    # FGLinearization then did not return; reset now clears it, tests/plant/test_plant.py)
     trim_plant = sc.plant(out_dir / ".jsbsim-trim")
     freeze_fuel(trim_plant)
     b = _Bench(sc, sc.model(), trim_plant, progress or (lambda text: None), {})
