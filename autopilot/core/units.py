@@ -26,11 +26,13 @@ FTTOM = 0.3048
 INCHTOFT = 1.0 / 12.0
 
 # -- exact SI factors for the project's outputs ---------------------------------------
+#: standard gravity, m/s^2 (exact, by definition)
+G0_MPS2 = 9.80665
 #: m per ft (exact, international foot)
 M_PER_FT = 0.3048
 #: kg per lbm (exact)
 KG_PER_LB = 0.45359237
-#: N per lbf (exact: lbm x standard gravity 9.80665 m/s^2)
+#: N per lbf (exact: lbm x standard gravity)
 N_PER_LBF = 4.4482216152605
 #: N m per lbf ft
 NM_PER_LBFFT = N_PER_LBF * M_PER_FT

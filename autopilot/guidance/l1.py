@@ -33,9 +33,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from autopilot.core.units import G0_MPS2
 from autopilot.guidance.path import Path
 from autopilot.guidance.primitives import Arc, Line
-from autopilot.guidance.turns import G0_MPS2
 
 #: ArduPilot's L1 figures (AP_L1_Control.cpp: PERIOD 20, DAMPING 0.75, XTRACK_I
 #: 0.02; the capture's sin(eta1) limit 0.7071, the integrator's 5 deg window and its

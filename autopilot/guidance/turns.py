@@ -18,10 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from autopilot.core.units import G0_MPS2
 from autopilot.guidance.primitives import Arc, Line, direction, wrap_angle
 
-#: standard gravity, m/s^2
-G0_MPS2 = 9.80665
 #: a heading change is given the rate of a turn at 80 % of a 25 deg bank, at most the floor
 HEADING_BANK_DEG = 25.0
 HEADING_RATE_MARGIN = 0.8

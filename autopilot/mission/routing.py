@@ -33,13 +33,13 @@ import math
 import numpy as np
 
 from autopilot.core.states import VT, XN, YE
+from autopilot.core.units import G0_MPS2
 from autopilot.estimation.wind import air_velocity_ne
 from autopilot.guidance.direct import direct_to
 from autopilot.guidance.entry import first_turn, loiter_entry
 from autopilot.guidance.path import Path
 from autopilot.guidance.primitives import Arc, Line, bearing, direction
 from autopilot.guidance.turns import (
-    G0_MPS2,
     INTERCEPT_RAD,
     fly_by,
     max_ground_speed_mps,

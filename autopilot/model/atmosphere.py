@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 from autopilot.core.jit import jit
+from autopilot.core.units import G0_MPS2
 
 # 1976 US Standard Atmosphere constants (NOAA-S/T 76-1562), as used by JSBSim's
 # FGStdAtmosphere1976 (JSBSim's gas constant Reng = 1716.56 ft lbf/(slug R)).
@@ -18,7 +19,6 @@ T0_K = 288.15
 P0_PA = 101325.0
 LAPSE_K_PER_M = -0.0065
 H_TROPOPAUSE_M = 11000.0
-G0_MPS2 = 9.80665
 R_AIR = 1716.56 * 0.3048 * 0.3048 * 1.8  # J/(kg K): JSBSim Reng, ft^2/(s^2 R) in SI
 GAMMA_AIR = 1.4
 R_EARTH_GP_M = 6356766.0

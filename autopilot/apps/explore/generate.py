@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from autopilot.core.units import G0_MPS2
 from autopilot.guidance.turns import turn_radius_m
 
 #: the kinds of mission the generator writes
@@ -183,7 +184,7 @@ def setpoint_time_s(env: Envelope, dh_m: float, dvt_mps: float, dpsi_deg: float,
     descents at 4 m/s, 0.5 m/s^2 of speed change, turns at the bank limit's rate, and 60
     s to settle."""
     climb = dh_m / (0.4 * env.climb_mps) if dh_m > 0 else -dh_m / 4.0
-    rate = 9.80665 * math.tan(math.radians(DEFAULT_BANK_LIMIT_DEG)) / vt_mps
+    rate = G0_MPS2 * math.tan(math.radians(DEFAULT_BANK_LIMIT_DEG)) / vt_mps
     return climb + abs(dvt_mps) / 0.5 + math.radians(abs(dpsi_deg)) / rate + 60.0
 
 

@@ -78,14 +78,13 @@ from autopilot.core.states import (
     R,
     wrap_pi,
 )
+from autopilot.core.units import G0_MPS2
 from autopilot.estimation.wind import ExternalWind, WindEstimator, air_velocity_ne
 from autopilot.guidance.l1 import L1Guidance, L1Settings
 
 #: the tuned gains (written by tools/tune_pid.py)
 DEFAULT_GAINS_FILE = Path(__file__).resolve().with_name("pid_gains.yaml")
 
-#: standard gravity, m/s^2 (for the coordinated-turn yaw rate)
-G0_MPS2 = 9.80665
 
 
 @dataclass
