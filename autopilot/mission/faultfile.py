@@ -87,7 +87,7 @@ class Fault:
         ``sensor:`` also ``"lost"``.
     sensor_fault : autopilot.sensors.SensorFault or None
         A fault that names its sensor (``{kind: sensor, sensor: gps, ...}``, SI units);
-        None for the issue-14 form that names a state.
+        None for the form that names a state (``state:``).
     command : autopilot.core.contracts.FaultCommand
         The fault as the stages apply it (SI units, state and input indices): an
         ``EngineFailure``, ``InputJam``, ``SensorFailure`` or ``SolverFailure``.
@@ -398,7 +398,7 @@ def _same_reading(f: Fault, other: Fault) -> bool:
 
 
 def check_sensor_faults(c, faults, sensors) -> None:
-    """Refuse, with real sensors, an issue-14 sensor fault on a state no sensor measures.
+    """Refuse, with real sensors, a sensor fault that names a state no sensor measures.
 
     Parameters
     ----------

@@ -94,7 +94,7 @@ class SensorFault:
 
 
 def from_state_fault(fault, shown: str = "mission") -> SensorFault:
-    """The real-sensor form of an issue-14 sensor fault.
+    """The real-sensor form of a sensor fault that names a state.
 
     Parameters
     ----------

@@ -12,7 +12,7 @@ MAX_TOP_MODULES = 6
 MAX_MODULES_PER_PACKAGE = 15
 MAX_FILE_LINES = 600
 MAX_FUNCTION_LINES = 80
-ISSUE = re.compile(r"\bissues? #?\d+", re.IGNORECASE)
+ISSUE = re.compile(r"\bissues?[ -]#?\d+", re.IGNORECASE)
 
 
 def top_modules(pkg: Path) -> list[str]:
