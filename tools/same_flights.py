@@ -39,7 +39,7 @@ def csv_difference(a: Path, b: Path) -> str | None:
     ra, rb = _rows(a), _rows(b)
     if ra[0] != rb[0]:
         return "different columns"
-    for k, (x, y) in enumerate(zip(ra, rb)):
+    for k, (x, y) in enumerate(zip(ra, rb, strict=False)):   # unequal lengths: below
         for col, p, q in zip(ra[0], x, y, strict=True):
             if p != q:
                 return f"row {k} ({col}): {p} != {q}"
