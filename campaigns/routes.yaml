@@ -2,7 +2,7 @@
 # the first corner moved +-400 m (the start position relative to the route), any
 # heading within 30 deg of the first track, 500-2500 m, 40-50 m/s, a steady wind to
 # 10 m/s from any direction and turbulence up to severity 2 with a seed per run.
-# Judged by the route judge (issue 23's floors; in wind or turbulence the wind ones).
+# Judged by the route judge (the route floors; in wind or turbulence the wind ones).
 campaign: routes
 description: "The 4 km square from dispersed starts, winds to 10 m/s, turbulence to severity 2"
 mission: ../missions/routes/square.yaml

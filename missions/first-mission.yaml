@@ -1,4 +1,4 @@
-# A mission as a newcomer writes it (issue 19): set points only, no beta_deg; every
+# A mission as a newcomer writes it: set points only, no beta_deg; every
 # leg flies coordinated (beta held at 0) by default.
 mission: first-mission
 description: "Climb to 1800 m, turn to heading 270, descend to 1200 m at 50 m/s"

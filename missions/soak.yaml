@@ -1,4 +1,4 @@
-# The soak test's mission (issue 14; flown by tools/soak.py): one hour of flight in a
+# The soak test's mission (flown by tools/soak.py): one hour of flight in a
 # 5 m/s wind and seeded severity-3 Dryden turbulence (sigma ~1.5 m/s at 1 km,
 # docs/jsbsim-c172p.md "Wind and turbulence"). The same 10-minute block six times, so
 # the first and the last 10 minutes fly the same maneuvers and their step times can

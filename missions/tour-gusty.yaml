@@ -9,8 +9,8 @@
 # severity-3 turbulence.
 mission: tour-gusty
 description: "The tour in a 5.8 m/s wind and severity-3 turbulence (seed 7)"
-configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine every
-                                     # figure since issue 6 was flown with
+configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine the
+                                     # published figures were flown with
                                      # (default: best power; docs/propulsion.md)
 initial:
   h_m: 1000

@@ -4,13 +4,13 @@
 mission: turn
 description: "Paper experiment 3: coordinated 15 deg bank turn at constant altitude and speed"
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
-configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine every
-                                     # figure since issue 6 was flown with
+configuration: {mixture_gain: 1.0}   # c172x's automatic mixture, the engine the
+                                     # published figures were flown with
                                      # (default: best power; docs/propulsion.md)
 controller: {dt_s: 0.5, hp: 20, hc: 17, max_iter: 3,     # the paper's (docs/design.md)
              tol: 0.01, bank_limit_deg: 0, air_data_gain: 1,  # the paper's
              throttle_floor: false, offset_free: false}       # (MPCSettings.paper)
-sensors: ideal        # the truth, as the paper's controller had it (issue 22)
+sensors: ideal        # the truth, as the paper's controller had it
 bounds:                                                 # the paper's (docs/design.md)
   inputs: {thtl: [0, 1], de_deg: [-20, 20], da_deg: [-20, 20], dr_deg: [-15, 15]}
   rates: {thtl_per_s: [-0.2, 0.2], de_dps: [-2, 2], da_dps: [-2, 2], dr_dps: [-2, 2]}

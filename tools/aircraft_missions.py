@@ -1,4 +1,4 @@
-"""Write an aircraft's standard missions into missions/aircraft/<name>/ (issue 21).
+"""Write an aircraft's standard missions into missions/aircraft/<name>/.
 
     python tools/aircraft_missions.py c172p c182 pa28 J3Cub t6texan2 737
     python tools/aircraft_missions.py path/to/my-aircraft --out missions/aircraft

@@ -5,7 +5,7 @@
 Prints two markdown tables: the derived limits (``autopilot.model.envelope``: cruise,
 stall, largest level speed, climb, ceiling, glide, envelope, typical deviation, engine
 lag), and the model's straight-and-level trim at the cruise point against JSBSim's own
-(``autopilot compare``'s part 0) with issue 21's guards (throttle 0.03, elevator
+(``autopilot compare``'s part 0) with the trim guards (throttle 0.03, elevator
 0.5 deg, alpha 0.3 deg).  ``--json`` prints one JSON line per aircraft instead.
 """
 

@@ -1,4 +1,4 @@
-"""Benchmarks of issue 7; the same as ``autopilot bench`` (see :mod:`autopilot.apps.bench`).
+"""Benchmarks of the controller; the same as ``autopilot bench`` (see :mod:`autopilot.apps.bench`).
 
 Usage, from the repository root with the package installed (``pip install -e .``)::
 

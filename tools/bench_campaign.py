@@ -1,4 +1,4 @@
-"""Benchmark of ``autopilot campaign`` (issue 11's floors), JSON output.
+"""Benchmark of ``autopilot campaign`` (the campaign engine's floors), JSON output.
 
 Measures, on campaigns/heading-dispersed.yaml (the dispersed paper heading change):
 

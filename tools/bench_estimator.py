@@ -1,4 +1,4 @@
-"""The estimator's cost per control period (issue 22's floor: 0.3 ms median).
+"""The estimator's cost per control period (floor: 0.3 ms median).
 
 Usage, from the repository root with the package installed (``pip install -e .``)::
 

@@ -1,14 +1,14 @@
-"""Issue 19's figures: coordinated flight by default, measured on the shipped missions.
+"""The figures of coordinated flight by default, measured on the shipped missions.
 
 Two measurements, both from the true state in ``flight.csv``:
 
 * ``missions/first-mission.yaml`` (set points only, no ``beta_deg``) flown as it is and
   with ``beta_deg: 0`` added to every leg: :func:`autopilot.analysis.criteria.judge`'s verdict on
-  both, the largest |beta|, and the median controller step of each (issue 19: within
+  both, the largest |beta|, and the median controller step of each (floor: within
   1.2x of the ``beta_deg: 0`` flight);
 * every calm-air, fault-free shipped mission (``missions/*.yaml`` and
   ``missions/envelope/*.yaml``: no turbulence, no faults) flown with its ``beta_deg``
-  set points removed: the largest |beta| (issue 19: at most 1 deg).
+  set points removed: the largest |beta| (floor: at most 1 deg).
 
     python tools/coordinated_figures.py --out runs/coordinated.json [--missions a,b]
 
@@ -60,8 +60,8 @@ def with_beta_zero(doc: dict) -> dict:
 
 
 def calm_and_fault_free(doc: dict) -> bool:
-    """No turbulence anywhere and no faults: the missions issue 19's second floor
-    names."""
+    """No turbulence anywhere and no faults: the missions the |beta| floor
+    is measured on."""
     turb = (doc.get("initial") or {}).get("turbulence")
     return not doc.get("faults") and not turb
 

@@ -1,4 +1,4 @@
-"""Duel INL-MPC against the linear MPC and the PID on every envelope mission (issue 12).
+"""Duel INL-MPC against the linear MPC and the PID on every envelope mission.
 
     python tools/envelope_duel.py [--out DIR] [--missions a,b,...]
                                   [--controllers inl-mpc,lmpc,pid] [--aircraft NAME]

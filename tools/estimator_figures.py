@@ -1,4 +1,4 @@
-"""Issue 22's estimation floors, measured open loop on real flights.
+"""The estimation floors, measured open loop on real flights.
 
 Usage, from the repository root with the package installed (``pip install -e .``)::
 
@@ -21,7 +21,7 @@ estimate with the truth every control period:
   the estimator flags it (floor 5 s) and the airspeed error afterwards;
 * ``loaded-150`` (missions/heading.yaml with 150 kg of payload and the CG 8 cm
   forward, which the model does not know), ``gusty`` (missions/envelope/
-  gusty-changes.yaml, severity-3 turbulence): no floor of issue 22's, reported.
+  gusty-changes.yaml, severity-3 turbulence): no floor, reported.
 
 Writes ``estimator_figures.json`` (``--out``, default the current directory) and
 prints one line per case.
@@ -48,7 +48,7 @@ from autopilot.mission import PlantLoading, load_mission
 from autopilot.sensors import SensorFault, SensorSuite
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions"
-#: the states with a floor, and the floor (m/s, deg, m): issue 22
+#: the states with a floor, and the floor (m/s, deg, m): docs/sensors.md
 FLOORS = {"vt": 0.2, "alpha": 0.3, "beta": 0.3, "phi": 0.3, "theta": 0.3, "psi": 1.0,
           "h": 0.5}
 WIND_8 = (-8.0 / math.sqrt(2.0), -8.0 / math.sqrt(2.0), 0.0)   # 8 m/s from 045

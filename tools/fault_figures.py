@@ -1,4 +1,4 @@
-"""The figures of the shipped fault missions (issue 14's floors), flown and measured.
+"""The figures of the shipped fault missions (docs/faults.md), flown and measured.
 
 Usage, from the repository root with the package installed (``pip install -e .``)::
 
@@ -11,7 +11,7 @@ c172p, INL-MPC, no plots) and the sensor and solver missions' flight without its
 fault (``vt-nan.yaml`` with its ``faults:`` emptied; the three differ only in their
 fault), then measures from each ``flight.csv`` the figures
 ``tests/flight/test_fault_missions.py`` asserts; the faults of real sensors
-(``gps-lost``, ``pitot-freeze``, ``mag-bias``: issue 22) give the figures of
+(``gps-lost``, ``pitot-freeze``, ``mag-bias``) give the figures of
 ``tests/sensors/test_sensor_faults_flown.py``.  Each run directory is
 ``--out/<mission>``; ``autopilot fly missions/faults/<mission>.yaml`` flies the same
 flight.  Writes ``fault_figures.json`` and prints one line per figure.
@@ -101,7 +101,7 @@ def _flagged_s(log, what):
 
 
 def real_sensor_figures(name, log, summary, fault) -> dict:
-    """Issue 22's figures of a fault on the realistic sensors: when the estimator
+    """The figures of a fault on the realistic sensors: when the estimator
     flagged it, the estimate's errors, and the held outputs' largest errors."""
     t = log["t_s"]
     late = t >= 10.0
@@ -169,7 +169,7 @@ def main(argv=None) -> int:
                 "max_abs_dh_m": float(np.max(np.abs(log["h_m"][later] - ref["h_m"][later]))),
                 "max_abs_dpsi_deg": float(np.max(np.abs(wrap_180(
                     log["psi_deg"][later] - ref["psi_deg"][later]))))}
-    for name in ("gps-lost", "pitot-freeze", "mag-bias"):   # issue 22: real sensors
+    for name in ("gps-lost", "pitot-freeze", "mag-bias"):   # on real sensors
         m, log, s = _run(out, name)
         figures[name] = real_sensor_figures(name, log, s, m.faults[0])
     _report(figures, out)

@@ -1,4 +1,4 @@
-"""Print the INL-MPC figures of issue 4 that no command of the CLI prints.
+"""Print the INL-MPC figures on the controller's own model that no command of the CLI prints.
 
     python tools/mpc_figures.py        (about 11 s)
 
@@ -44,8 +44,8 @@ def fly(tgt, seconds, **settings):
 
 
 def main(argv=None):
-    argparse.ArgumentParser(description="Print the INL-MPC figures of issue 4 that no "
-                            "command of the CLI prints (about 11 s).").parse_args(argv)
+    argparse.ArgumentParser(description="Print the INL-MPC figures on the controller's own model "
+                            "that no command of the CLI prints (about 11 s).").parse_args(argv)
     # 1. the first climb step
     _, d = INLMPC(MODEL, MPCSettings(engine_lag_s=0.0)).step(X0, U0, paper_target("climb"))
     diff = MODEL.rollout(X0, d.u_plan, 0.5, 64)[0][-1] - d.x_pred[-1]

@@ -1,4 +1,4 @@
-"""Issue 22's offset-free floors, flown: unknown loadings on every leg kind.
+"""The offset-free floors, flown: unknown loadings on every leg kind.
 
 One mission of six legs (a hold, a 100 m climb, a 90 deg heading change, a speed
 change 45 -> 52 m/s, a 100 m descent, a speed change 52 -> 42 m/s, 120 s each) is
@@ -6,7 +6,7 @@ flown with every loading of a grid (payload -80..+200 kg, the CG at both ends of
 range and in the middle; the plant's only: the controller's model keeps its nominal
 mass), in calm air and in a steady 10 m/s wind, on ideal and on realistic sensors.
 Each leg is judged from the true state in flight.csv from 60 s after its start:
-the largest |h - h_sp| and |vt - vt_sp| (issue 22: 0.3 m / 0.1 m/s ideal, 1.0 m /
+the largest |h - h_sp| and |vt - vt_sp| (floors: 0.3 m / 0.1 m/s ideal, 1.0 m /
 0.3 m/s realistic).  Writes a JSON of every flight's figures and prints the worst.
 
     python tools/offset_free_figures.py --out runs/offset-free.json [--quick]

@@ -1,4 +1,4 @@
-"""Fly every route mission with INL-MPC and the L1 baseline; judge and compare (issue 23).
+"""Fly every route mission with INL-MPC and the L1 baseline; judge and compare.
 
     python tools/route_figures.py [--out DIR] [--missions square,racetrack,...]
                                   [--controllers inl-mpc,pid]
@@ -7,7 +7,7 @@ For each missions/routes/*.yaml, the flight runner flies the controllers as
 ``autopilot duel`` builds them (default inl-mpc and pid, the PID baseline flying
 ArduPlane's L1 law on route legs; ``--l1-period`` flies it with another L1 period)
 into DIR/<mission>/<controller>/ with their plots, and every flight is judged by
-:mod:`autopilot.analysis.routejudge` (issue 23's floors).
+:mod:`autopilot.analysis.routejudge` (the route floors).
 Written: DIR/route_figures.json (per mission and controller: every check with its
 floor, the cross-track figures) and, on stdout, the markdown tables of
 docs/routes.md ("Results"): the floors' figures of INL-MPC, and INL-MPC against L1

@@ -1,4 +1,4 @@
-"""Issue 22's figures of flying on sensors: the paper's maneuvers, the estimate in the loop.
+"""The figures of flying on sensors: the paper's maneuvers, the estimate in the loop.
 
 Flies the paper's climb, heading change and turn (``missions/{climb,heading,turn}.yaml``,
 their own controller) on ideal sensors and on the realistic preset with sensor seeds
@@ -6,14 +6,14 @@ their own controller) on ideal sensors and on the realistic preset with sensor s
 
 * the settling time as ``docs/results.md`` gives it (climb: 1500 m first reached;
   heading: within 1 deg of 90 from; turn: bank within 1 deg of 15 from) and its
-  difference to the ideal flight's (issue 22: within 2 s);
+  difference to the ideal flight's (floor: within 2 s);
 * the largest |beta|, the level legs' largest |h - h_sp| (heading, turn) and the
-  largest |vt - 45| (issue 22: 1 deg, 3 m, 0.5 m/s);
-* the estimation error RMS per state (``summary.json``'s ``estimation``; issue 22, calm
+  largest |vt - 45| (floors: 1 deg, 3 m, 0.5 m/s);
+* the estimation error RMS per state (``summary.json``'s ``estimation``; floors, calm
   air: phi/theta/alpha/beta 0.3 deg, psi 1 deg, vt 0.2 m/s, h 0.5 m) and the controller
   checks' flags behind the EKF (the ``sensor`` column's state flags);
 * the heading change again in an 8 m/s wind from 045: the wind estimate's largest
-  error from 60 s on (issue 22: 0.5 m/s).
+  error from 60 s on (floor 0.5 m/s).
 
     python tools/sensor_figures.py --out runs/sensor-figures.json [--seeds 5] [--defaults]
 """

@@ -1,4 +1,4 @@
-"""Soak benchmark (issue 14): one hour of flight in one process, memory and step time.
+"""Soak benchmark: one hour of flight in one process, memory and step time.
 
 Usage, from the repository root with the package installed (``pip install -e .``)::
 
@@ -43,7 +43,7 @@ from autopilot.core.errors import AutopilotError
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MISSION = REPO_ROOT / "missions" / "soak.yaml"
-#: the issue's criteria
+#: the soak's criteria
 MAX_RSS_GROWTH_MB = 20.0
 MAX_STEP_RATIO = 1.2
 #: RSS is sampled every this many seconds of flight

@@ -1,4 +1,4 @@
-"""Tune the gains of the ``pid`` baseline on its own tuning mission (issue 8).
+"""Tune the gains of the ``pid`` baseline on its own tuning mission.
 
 Reproducible: deterministic (no turbulence; the one random generator is seeded), real
 JSBSim c172p in the loop through the project's flight runner (:func:`autopilot.flight.fly`), on

@@ -1,4 +1,4 @@
-# A second aircraft's Monte Carlo (issue 21): the c182's heading change over its own
+# A second aircraft's Monte Carlo: the c182's heading change over its own
 # envelope (derived: docs/aircraft.md): 300-3000 m, 40-65 m/s, from any heading, a change
 # of -150..+150 deg, wind to 10 m/s, turbulence 0-3, payload and CG.
 campaign: c182-heading

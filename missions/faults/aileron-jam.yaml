@@ -1,4 +1,4 @@
-# Issue 14: the aileron jams at +3 deg (Stevens-Lewis: left roll; the trim is -0.65)
+# The aileron jams at +3 deg (Stevens-Lewis: left roll; the trim is -0.65)
 # 5 s before a 90 deg heading change to the right.  The controller is told 1 s later:
 # it plans with the aileron fixed, the sideslip free and the bank within 15 deg, and
 # rolls with the rudder's sideslip (the dihedral effect: straight flight needs about
@@ -6,7 +6,7 @@
 # tests/flight/test_fault_missions.py flies it.
 mission: aileron-jam
 description: "Aileron jammed at +3 deg (S-L) 5 s before a 90 deg heading change"
-sensors: ideal   # issue 14's floors measure the fault's reaction on the truth
+sensors: ideal   # the floors measure the fault's reaction on the truth
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
   - name: straight

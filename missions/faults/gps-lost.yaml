@@ -1,4 +1,4 @@
-# Issue 22: the GPS gives no fix for 60 s (20 to 80 s) through a 90 deg heading change
+# The GPS gives no fix for 60 s (20 to 80 s) through a 90 deg heading change
 # in a 5 m/s wind, on the realistic sensors.  Not announced: the estimator flags the
 # GPS lost after 1 s, holds its wind estimate and dead-reckons (ground velocity = air
 # velocity + the wind), then takes the fixes again when they come back; the altitude

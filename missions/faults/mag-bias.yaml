@@ -1,4 +1,4 @@
-# Issue 22: the magnetometer reads 10 deg off from 20 s on (a new load near it), in
+# The magnetometer reads 10 deg off from 20 s on (a new load near it), in
 # the middle of a 90 deg heading change, on the realistic sensors.  Not announced: its
 # innovations leave the estimator's gate, it is flagged inconsistent after 1 s and no
 # longer fused; the heading comes from the gyros and the GPS track (the turn, the

@@ -1,4 +1,4 @@
-# Issue 22: the pitot tube freezes (ice) at 10 s, as a level speed change 45 -> 52 m/s
+# The pitot tube freezes (ice) at 10 s, as a level speed change 45 -> 52 m/s
 # begins, and stays frozen.  Not announced: the estimator flags it frozen when its
 # reading stops changing (0.2 s at 20 Hz), stops fusing it and holds its wind
 # estimate; the airspeed then comes from the GPS ground velocity less the wind.

@@ -1,11 +1,11 @@
-# Issue 14: the rudder jams at +5 deg (Stevens-Lewis: nose left) 5 s before a 90 deg
+# The rudder jams at +5 deg (Stevens-Lewis: nose left) 5 s before a 90 deg
 # heading change to the right, against the jam.  The controller is told 1 s later and
 # flies on with the ailerons and the elevator, the sideslip free (the jam sets it:
 # 5.2 deg in straight flight, python tools/jam_trim.py) and the bank within 15 deg.
 # tests/flight/test_fault_missions.py flies it.
 mission: rudder-jam
 description: "Rudder jammed at +5 deg (S-L) 5 s before a 90 deg heading change"
-sensors: ideal   # issue 14's floors measure the fault's reaction on the truth
+sensors: ideal   # the floors measure the fault's reaction on the truth
 initial: {h_m: 1000, vt_mps: 45, psi_deg: 0}
 legs:
   - name: straight

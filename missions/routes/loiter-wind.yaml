@@ -1,4 +1,4 @@
-# A loiter in an 8 m/s wind (issue 23): 3 km north to the circle, then three turns
+# A loiter in an 8 m/s wind: 3 km north to the circle, then three turns
 # counter-clockwise around a point 600 m west of the track's end, radius 600 m.  The
 # ground speed runs 37..53 m/s around the circle: the bank the circle needs runs from
 # 13 to 25.5 deg, the turn radius the 25 deg limit allows at 53 m/s being 610 m.

@@ -1,4 +1,4 @@
-# Out and back in a 10 m/s crosswind (issue 23): 8 km north and 8 km back south, the
+# Out and back in a 10 m/s crosswind: 8 km north and 8 km back south, the
 # wind from the east (the air moves west) crabbing the aircraft 12.8 deg into it; the
 # turn at the far end is a reversal (180 deg), flown over: the floors hold on the way
 # back from 2000 m after the turn on.

@@ -1,4 +1,4 @@
-# A square of 4 km sides in calm air (issue 23): east, north, west, south at 1000 m and
+# A square of 4 km sides in calm air: east, north, west, south at 1000 m and
 # 45 m/s, every corner a 90 deg turn flown by (the turn begins R tan(45 deg) = R before
 # the corner, R = V^2 / (g tan 25 deg) = 443 m), back to where it started.
 mission: square

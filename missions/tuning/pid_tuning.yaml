@@ -1,4 +1,4 @@
-# Tuning mission of the `pid` baseline (issue 8): flown ONLY by tools/tune_pid.py, never
+# Tuning mission of the `pid` baseline: flown ONLY by tools/tune_pid.py, never
 # one of the compared missions. Different set points from the paper's: start at
 # 50 m/s (not 45), climb 300 m (not 500), a 60 deg heading change (not 90), a 20 deg
 # bank (not 15), then a descent with a speed change and a -45 deg heading change at
@@ -7,7 +7,7 @@
 # Fixed leg durations, so every candidate gain set is scored over the same windows.
 mission: pid-tuning
 description: "PID tuning: climb 1000->1300 m at 50 m/s, +60 deg heading, 20 deg bank, descent to 1150 m at 42 m/s, -45 deg heading"
-sensors: ideal   # the gains were tuned on the truth (issue 8)
+sensors: ideal   # the gains were tuned on the truth
 initial: {h_m: 1000, vt_mps: 50, psi_deg: 0}
 controller: {dt_s: 0.5}
 bounds:                                                 # the paper's (docs/design.md)

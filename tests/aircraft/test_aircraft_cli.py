@@ -1,4 +1,4 @@
-"""A user's own aircraft through the commands (issue 21): ``aircraft:`` and --aircraft.
+"""A user's own aircraft through the commands: ``aircraft:`` and --aircraft.
 
 Broken aircraft folders next to a mission file, an aircraft that does not exist, set
 points outside an aircraft's envelope and a trim it cannot reach: each is one line on

@@ -1,9 +1,9 @@
-"""Every shipped aircraft flies its own missions (issue 21): real JSBSim, real files.
+"""Every shipped aircraft flies its own missions: real JSBSim, real files.
 
 missions/aircraft/<name>/{climb,heading,turn}.yaml (set points only, at each
 aircraft's cruise point) are flown headless and judged by ``autopilot.analysis.criteria``'s
 floors, scaled to the aircraft where speed matters (|vt - vt_sp| <= max(2 m/s, 4 %),
-the heading rate min(4 deg/s, 0.8 g tan 25 / V)), with issue 21's additions: a climb
+the heading rate min(4 deg/s, 0.8 g tan 25 / V)), with checks of their own: a climb
 ends within 2 m, a bank is held within 1.5 deg from 15 s on, the first row trimmed.
 The worst measured figure of each check over the 18 flights is in docs/aircraft.md.
 """

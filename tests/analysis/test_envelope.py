@@ -1,11 +1,11 @@
-"""Issue 12: missions written with set points only fly like an autopilot, over the envelope.
+"""Missions written with set points only fly like an autopilot, over the envelope.
 
 Every file in missions/envelope/ (speed changes, climbs and descents, heading changes
 up to 180 deg and across north, climbing turns, 20-30 deg turns, 100-3500 m,
 35-60 m/s, steady winds to 10 m/s from any direction, severity-3 turbulence) gives
 set points only: Q, R, typical deviations, bounds and bank limit are the
 controller's defaults.  Each is flown once, on JSBSim with INL-MPC, and judged by
-autopilot.analysis.criteria (the issue's floors; wider bands in turbulence).
+autopilot.analysis.criteria (the envelope floors; wider bands in turbulence).
 """
 
 from pathlib import Path
@@ -21,7 +21,7 @@ from autopilot.record.log import read_log
 pytestmark = pytest.mark.slow
 
 MISSIONS = Path(__file__).resolve().parents[2] / "missions"
-#: the envelope family, and the mission a newcomer writes (issue 19: no beta_deg, every
+#: the envelope family, and the mission a newcomer writes (no beta_deg, every
 #: leg coordinated by default; a descent that speeds up 45 -> 50 m/s)
 ENVELOPE = sorted((MISSIONS / "envelope").glob("*.yaml")) + [MISSIONS / "first-mission.yaml"]
 

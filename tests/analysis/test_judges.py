@@ -1,4 +1,4 @@
-"""The checkers are shown what must fail (issue 20's mutation audit).
+"""The checkers are shown what must fail (a mutation audit).
 
 Each judge, summary or validator gets the input it must reject as well as the one it
 must pass: the envelope judge a real flight corrupted in one way at a time, the

@@ -1,4 +1,4 @@
-"""The benchmark tool (issue 7) and the equality of the two QP forms on the real C172.
+"""The benchmark tool (``autopilot bench``) and the equality of the two QP forms on the real C172.
 
 No test here asserts a time: timings depend on the machine and its load.  The bench
 test checks that a ``--quick`` run produces complete, valid JSON whose figures are
@@ -89,7 +89,7 @@ def test_quick_bench_writes_complete_finite_json(quick_report):
 
 
 def test_quick_bench_checks_the_plans_with_a_bank_limit_binding(quick_report):
-    """Part 5 (issue 16): the first 30 s of heading-bank30, where the 30 deg bank limit
+    """Part 5 (bounds that bind): the first 30 s of heading-bank30, where the 30 deg bank limit
     binds; every applied control against a twin's eps 1e-8 solve of the same step."""
     (name, c), = quick_report["constrained"]["missions"].items()
     assert name == "heading-bank30" and c["steps"] == 60 and c["fallbacks"] == 0

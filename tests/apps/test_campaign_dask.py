@@ -129,7 +129,7 @@ def test_pass_rate_and_interval_are_the_rows(local2):
 
 def test_worst_runs_are_only_runs_with_a_non_zero_figure(local2):
     """A criterion that is 0 in every run (no fallback anywhere) has no worst runs; the
-    table listed ``0 (0), 1 (0)`` before issue 19."""
+    table listed ``0 (0), 1 (0)`` once."""
     from autopilot.apps.campaign.report import results_table
 
     rows = _rows(local2)

@@ -142,7 +142,7 @@ def test_a_file_with_every_kind_of_override(tmp_path, capsys):
     assert "    ends        after 10.2 s (flown: 10.5 s, whole control periods)" in out
     assert any(ln.startswith("    rates       ") and "de_dps -1..3 (this leg)" in ln
                for ln in out)
-    # the c172p's range, -27.9947..22.9957 deg, printed rounded (issue 19); the dict
+    # the c172p's range, -27.9947..22.9957 deg, printed rounded; the dict
     # above keeps the exact values
     assert any("de_deg -27.99..23 (the aircraft's range)" in ln for ln in out)
     assert not any("27.9947" in ln or "22.9957" in ln for ln in out)

@@ -1,4 +1,4 @@
-"""``autopilot compare`` on a short log: parts 0 to 5, the model issue's guards, errors.
+"""``autopilot compare`` on a short log: parts 0 to 5, the model's acceptance guards, errors.
 
 One short comparison (a 30 s piece of the tour flown by the real INL-MPC and JSBSim,
 100 envelope states, 10 start states) feeds most tests; it runs in ~20 s on 2 cores.
@@ -238,7 +238,7 @@ def test_help_and_docs_count_the_parts():
 
 def test_compare_imports_flow_one_way():
     """No module of autopilot.apps.compare is in an import circle, function-level imports
-    included (core imported plots and plots imported core before issue 19)."""
+    included (core imported plots and plots imported core once)."""
     import ast
 
     pkg = Path(core.__file__).resolve().parent
@@ -464,7 +464,7 @@ def test_trim_is_used_by_every_part_and_recorded(result, tmp_path):
 
 
 def test_the_trim_guards_pass_on_the_aircraft_and_fail_on_another(tmp_path):
-    """Part 0: the c172p's model trims as JSBSim's c172p does (issue 21's guards), and the
+    """Part 0: the c172p's model trims as JSBSim's c172p does (the trim guards), and the
     same model against the c182 (another aircraft's plant) fails them."""
     from autopilot.plant import JSBSimPlant
 

@@ -1,4 +1,4 @@
-"""The baselines of issue 8: the PID autopilot, JSBSim's c172ap runner and the duel.
+"""The baselines: the PID autopilot, JSBSim's c172ap runner and the duel.
 
 Unit tests of the PID's signs, bounds, rate bounds and anti-windup (no JSBSim), then one
 short two-leg mission flown for real (JSBSim, OSQP) by every duel controller.

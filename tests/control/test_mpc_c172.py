@@ -1,4 +1,4 @@
-"""INL-MPC on the controller's own C172 model (issue 4's acceptance, no JSBSim).
+"""INL-MPC on the controller's own C172 model (its acceptance, no JSBSim).
 
 Flying the model with itself as the plant separates controller faults from
 model-plant mismatch. The plant here is the 12-state model, so the controller
@@ -55,7 +55,8 @@ def test_rollout_substeps_are_accurate_enough():
     default (3 sub-steps of 1/6 s: lambda h = -0.96 for the roll mode) stays within
     0.005 m/s, 0.05 deg, 0.25 deg/s and 0.05 m of the reference (measured: 0.0019,
     0.035, 0.18, 0.017), an order of magnitude below the model-plant mismatch
-    (issue 3: p95 qdot 0.06 rad/s^2, i.e. ~1.7 deg/s over one dT); one sub-step
+    (the model against JSBSim when this was measured: p95 qdot 0.06 rad/s^2, i.e.
+    ~1.7 deg/s over one dT); one sub-step
     of 0.5 s (lambda h = -2.9, past RK4's stability limit) is off by degrees.
     """
     x0 = X_TRIM.copy()

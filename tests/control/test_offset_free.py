@@ -1,4 +1,4 @@
-"""Offset-free tracking (issue 22): the disturbance model's detectability at every
+"""Offset-free tracking: the disturbance model's detectability at every
 shipped aircraft's trim, the observer on the controller's own model, and the real
 closed loop on JSBSim with a loading the model does not know (docs/offset-free.md)."""
 

@@ -1,4 +1,4 @@
-"""The QP when its bounds bind (issue 16): the same optimum, posed so OSQP finds it fast.
+"""The QP when its bounds bind: the same optimum, posed so OSQP finds it fast.
 
 On LTI systems (tests/control/test_mpc_linear.py's): rows implied by others are left out,
 state-bound rows are handed to OSQP per (state, side) and added when violated, and a

@@ -4,7 +4,7 @@ Each flight is a shipped mission flown with ``autopilot.flight.fly`` and today's
 controller on the true state; the sensors and the estimator run alongside on the
 truth (``ShadowPlant``).  Floors sit near twice what was measured (the figures of
 ``python tools/estimator_figures.py``, docs/sensors.md), and each is tighter than
-issue 22's.
+the estimation floor (docs/sensors.md).
 """
 
 import dataclasses
@@ -77,7 +77,7 @@ def test_ideal_sensors_give_the_truth_exactly():
 def test_realistic_sensors_calm_air_meet_the_floors(heading_flight):
     e = rms_errors(heading_flight)
     # measured (seed 0): vt 0.042 m/s, alpha 0.105, beta 0.085, phi 0.088, theta
-    # 0.121, psi 0.084 deg, h 0.07 m; issue 22: 0.2 m/s, 0.3 deg (1 for psi), 0.5 m
+    # 0.121, psi 0.084 deg, h 0.07 m; floors 0.2 m/s, 0.3 deg (1 for psi), 0.5 m
     floors = {"vt": 0.09, "alpha": 0.21, "beta": 0.17, "phi": 0.18, "theta": 0.25,
               "psi": 0.17, "h": 0.15}
     for name, floor in floors.items():
@@ -106,7 +106,7 @@ def test_an_8_mps_wind_is_known_within_half_a_metre_per_second_after_60_s():
     assert np.allclose(true_wind, wind, atol=1e-9)      # the plant's own wind
     late = err["t_s"] >= 60.0
     worst = float(np.max(np.hypot(err["wind"][late, 0], err["wind"][late, 1])))
-    assert worst <= 0.4                                 # measured 0.20 m/s; issue: 0.5
+    assert worst <= 0.4                                 # measured 0.20 m/s; floor 0.5
 
 
 def test_gps_lost_for_60_s_dead_reckons_on_the_wind_estimate():
@@ -115,7 +115,7 @@ def test_gps_lost_for_60_s_dead_reckons_on_the_wind_estimate():
     err = shadow.errors()
     t = err["t_s"]
     k = int(np.argmin(np.abs(t - 79.5)))                # the last period without GPS
-    assert np.hypot(*err["x"][k, 9:11]) <= 9.0          # measured 4.4 m; issue: 30 m
+    assert np.hypot(*err["x"][k, 9:11]) <= 9.0          # measured 4.4 m; floor 30 m
     lost = [r["t_s"] for r in shadow.rows if r["flags"].get("gps") == "lost"]
     assert min(lost) <= 22.0 and max(lost) <= 80.5     # flagged, and over once it is back
     e = rms_errors(shadow)
@@ -126,7 +126,7 @@ def test_a_frozen_pitot_is_found_and_the_airspeed_comes_from_gps_and_wind():
     shadow = shadowed("envelope/speed-up.yaml", 30.0,
                       faults=(SensorFault("pitot", "freeze", 10.0),))
     since = [r["since"]["pitot"] for r in shadow.rows if r["flags"].get("pitot") == "frozen"]
-    assert since and min(since) - 10.0 <= 0.4           # measured 0.2 s; issue: 5 s
+    assert since and min(since) - 10.0 <= 0.4           # measured 0.2 s; floor 5 s
     err = shadow.errors()
     after = err["t_s"] >= 10.0
     vt_err = err["x"][after, 0]

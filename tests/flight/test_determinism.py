@@ -6,7 +6,7 @@ all start from scratch. ``flight.csv`` must be identical apart from ``ctrl_ms`` 
 controller's wall time. A third flight with another seed must differ, so the
 turbulence is really on and the comparison can fail; a fourth with the same
 turbulence but another sensor seed (``sensors: {seed: N}``) too: the flight flies on
-its realistic sensors (issue 22), and their noise comes from the seed alone.
+its realistic sensors (the default), and their noise comes from the seed alone.
 """
 
 import csv

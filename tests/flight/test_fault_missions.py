@@ -1,10 +1,10 @@
 """The shipped fault missions (missions/faults/), flown with real JSBSim, INL-MPC, OSQP.
 
-Each mission flies ONCE per test session (module fixtures); the tests assert issue
-14's floors from the flight log and the summary it leaves.  The sensor and solver
-faults are compared with the same flight without the fault (the mission with its
-``faults:`` list emptied, flown once).  Where the c172p cannot meet a floor the best
-achieved replaces it, and the comment says why (docs/faults.md).
+Each mission flies ONCE per test session (module fixtures); the tests assert the
+fault floors (docs/faults.md) from the flight log and the summary it leaves.  The
+sensor and solver faults are compared with the same flight without the fault (the
+mission with its ``faults:`` list emptied, flown once).  Where the c172p cannot meet
+a floor the best achieved replaces it, and the comment says why (docs/faults.md).
 """
 
 import dataclasses
@@ -101,7 +101,7 @@ def test_engine_out_glides_wings_level_on_the_heading(engine):
     after = engine.t >= engine.mission.faults[0].at_s
     psi_told = engine.summary["glide"]["psi_deg"]
     # floors about 2x the measured figures (python tools/fault_figures.py: 0.80 deg,
-    # 0.31 deg, 0.004 m/s); issue 14's floors were 5 deg, 3 deg and 3 m/s
+    # 0.31 deg, 0.004 m/s); the mission's floors are 5 deg, 3 deg and 3 m/s
     assert np.max(np.abs(engine["phi_deg"][after])) <= 1.7
     assert np.max(np.abs(wrap_180(engine["psi_deg"][after] - psi_told))) <= 0.6
     late = engine.t >= engine.mission.faults[0].at_s + 20.0
@@ -114,7 +114,7 @@ def test_engine_out_glide_ratio_within_1_percent_of_the_c172ps(engine):
     glide = engine.t >= engine.mission.faults[0].at_s + 30.0  # after the transition
     xn, ye, h = (engine[c][glide] for c in ("xN_m", "yE_m", "h_m"))
     ratio = np.sum(np.hypot(np.diff(xn), np.diff(ye))) / (h[0] - h[-1])
-    # measured -0.08 % (tools/fault_figures.py); issue 14's floor was 10 %
+    # measured -0.08 % (tools/fault_figures.py); the mission's floor is 10 %
     assert abs(ratio - BEST_GLIDE_RATIO) <= 0.01 * BEST_GLIDE_RATIO, ratio
     assert h[0] - h[-1] > 400.0  # it glided, it did not hold altitude
 
@@ -122,7 +122,7 @@ def test_engine_out_glide_ratio_within_1_percent_of_the_c172ps(engine):
 def test_engine_out_log_table_and_plots_score_the_glide(engine):
     """After the announcement (11 s) the log's set points are the glide's: vt 42 m/s,
     the heading held, the altitude free (blank).  The leg table scored the glide
-    against 1500 m before issue 19 (``h_m 589.09/-549.58``)."""
+    against 1500 m once (``h_m 589.09/-549.58``)."""
     import matplotlib.pyplot as plt
 
     from autopilot.analysis.criteria import judge
@@ -171,7 +171,7 @@ def test_aileron_jam_heading_change_within_2_deg_by_60_s(aileron):
     leg = aileron.summary["legs"][1]
     sel = aileron.t >= leg["t_start_s"]
     err = wrap_180(aileron["psi_deg"][sel] - 90.0)
-    # measured 33 s, 17.2 deg, 7.1 m (tools/fault_figures.py); issue 14: 90 s, 35, 30
+    # measured 33 s, 17.2 deg, 7.1 m (tools/fault_figures.py); floors: 90 s, 35, 30
     assert settled_from(aileron.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
     assert np.max(np.abs(aileron["phi_deg"])) <= 30.0
     assert np.max(np.abs(aileron["h_m"] - 1000.0)) <= 30.0
@@ -192,14 +192,14 @@ def test_rudder_jam_heading_change_within_2_deg_by_60_s(rudder):
     leg = rudder.summary["legs"][1]
     sel = rudder.t >= leg["t_start_s"]
     err = wrap_180(rudder["psi_deg"][sel] - 90.0)
-    # measured 46.5 s (tools/fault_figures.py); issue 14: 60 s
+    # measured 46.5 s (tools/fault_figures.py); floor: 60 s
     assert settled_from(rudder.t[sel], err, 2.0) - leg["t_start_s"] <= 60.0
     assert np.all(rudder["dr_deg"][rudder.t >= 5.0] == 5.0)
     assert rudder.summary["fallbacks"]["total"] == 0
 
 
 def test_rudder_jam_sideslip(rudder):
-    """Issue 14's floor, |beta| <= 6 deg: measured 5.74.
+    """The mission's floor, |beta| <= 6 deg: measured 5.74.
 
     The jam alone leaves 5.2 deg of sideslip in straight flight and 5.7 deg in a
     steady right turn at the jam's 15 deg bank limit (model trims, python
@@ -231,7 +231,7 @@ def test_the_sensor_and_solver_missions_differ_only_in_their_fault():
 
 def test_vt_nan_flies_on_the_prediction_as_without_the_fault(vt_nan, fault_free):
     dh, dpsi = _compare(vt_nan, fault_free)
-    # measured 0.021 m and 0.0088 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
+    # measured 0.021 m and 0.0088 deg (tools/fault_figures.py); floors: 10 m, 3 deg
     assert dh <= 0.045 and dpsi <= 0.018
     flagged = vt_nan.t[vt_nan["sensor"] == "vt:nan"]
     np.testing.assert_allclose(flagged, np.arange(14.0, 19.0, 0.5))  # exactly the fault
@@ -244,7 +244,7 @@ def test_vt_nan_flies_on_the_prediction_as_without_the_fault(vt_nan, fault_free)
 
 def test_psi_freeze_flies_on_the_prediction_as_without_the_fault(psi_freeze, fault_free):
     dh, dpsi = _compare(psi_freeze, fault_free)
-    # measured 0.0026 m and 0.024 deg (tools/fault_figures.py); issue 14: 10 m, 3 deg
+    # measured 0.0026 m and 0.024 deg (tools/fault_figures.py); floors: 10 m, 3 deg
     assert dh <= 0.0055 and dpsi <= 0.05
     during = (psi_freeze.t >= 14.0) & (psi_freeze.t < 19.0)
     assert np.ptp(psi_freeze["psi_deg"][during]) > 20.0  # rolling out meanwhile
@@ -286,7 +286,7 @@ def test_solver_fault_back_to_normal_tracking_within_10_s(solver, fault_free):
     later = solver.t >= 17.0 + 10.0
     # measured 0.020 m and 0.073 deg (tools/fault_figures.py; the fault's last 3 steps
     # held wings level: 0.012 m and 0.0045 deg when the plan was replayed through all
-    # 6); issue 14: 1 m, 0.5 deg
+    # 6); floors: 1 m, 0.5 deg
     assert np.max(np.abs(solver["h_m"][later] - fault_free["h_m"][later])) <= 0.025
     assert np.max(np.abs(wrap_180(solver["psi_deg"][later]
                                    - fault_free["psi_deg"][later]))) <= 0.09

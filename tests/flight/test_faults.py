@@ -44,7 +44,7 @@ legs:
 
 
 def _mission(faults, base=BASE, sensors="ideal"):
-    """The base mission with these faults, on issue 14's ideal sensors (the state
+    """The base mission with these faults, on ideal sensors (the state
     form of a sensor fault acts on the state itself)."""
     doc = yaml.safe_load(base)
     doc["faults"] = faults

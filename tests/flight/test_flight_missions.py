@@ -1,7 +1,7 @@
 """Headless mission runs: real JSBSim c172p, real INL-MPC, real OSQP.
 
 Each mission flies ONCE per test session (module-scoped fixtures); the tests assert the
-missions issue's criteria from the flight log it leaves. The criteria are floors a
+missions' criteria from the flight log it leaves. The criteria are floors a
 straightforward implementation beat, not goals.
 """
 
@@ -20,7 +20,7 @@ from autopilot.mission import load_mission
 pytestmark = pytest.mark.slow
 
 MISSIONS = Path(__file__).resolve().parents[2] / "missions"
-G_MPS2 = 9.80665  # standard gravity (missions issue, turn criterion)
+G_MPS2 = 9.80665  # standard gravity (the turn criterion)
 
 
 class PlanRecorder:
@@ -76,7 +76,7 @@ def test_climb_runs_the_whole_300_s(climb):
     assert climb.summary["complete"] is True
 
 
-# Floors about 2x the measured figures (issue 12; measured: docs/results.md's table), so that a
+# Floors about 2x the measured figures (measured: docs/results.md's table), so that a
 # real regression in controller quality fails here.
 
 def test_climb_reaches_1500_m_within_90_s_and_holds_15_cm(climb):

@@ -1,4 +1,4 @@
-"""The flight on its sensors (issue 22): the estimate in the loop against the truth,
+"""The flight on its sensors: the estimate in the loop against the truth,
 ideal against realistic, the wind, the log's columns and the summary's figures.
 
 Short real flights of the paper's heading change (missions/heading.yaml, its
@@ -63,8 +63,8 @@ REALISTIC_RMS = [("vt_mps", 0.042, 0.085), ("alpha_deg", 0.105, 0.21),
 
 
 def test_realistic_sensors_estimate_within_the_floors(flown):
-    """In the loop, calm air: each state's error RMS below its floor (issue 22's
-    floors are looser: phi/theta/alpha/beta 0.3 deg, psi 1 deg, vt 0.2 m/s, h 0.5 m),
+    """In the loop, calm air: each state's error RMS below its floor (the
+    sensors' floors are looser: phi/theta/alpha/beta 0.3 deg, psi 1 deg, vt 0.2 m/s, h 0.5 m),
     and the errors are there (the checker is not fed the truth)."""
     res, data = flown["realistic"]
     rms = res.summary["estimation"]["rms"]
@@ -97,7 +97,7 @@ def test_the_log_has_the_estimate_the_winds_and_the_disturbances(flown, tmp_path
 
 def test_an_8_mps_wind_is_known_within_half_a_metre_per_second_after_60_s(tmp_path):
     """The heading change in an 8 m/s wind from 045, closed loop: the horizontal wind
-    estimate's error after 60 s (measured 0.197 m/s with seed 0; issue 22: 0.5)."""
+    estimate's error after 60 s (measured 0.197 m/s with seed 0; floor 0.5)."""
     res = fly(_heading("realistic", wind=[-5.657, -5.657, 0.0]), tmp_path, plots=False)
     data = read_log(tmp_path / "flight.csv")
     late = data["t_s"] >= 60.0

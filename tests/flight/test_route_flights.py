@@ -1,4 +1,4 @@
-"""Route legs flown on JSBSim (issue 23): short real flights, nothing mocked.
+"""Route legs flown on JSBSim: short real flights, nothing mocked.
 
 A segment in a 10 m/s crosswind, a 90 deg waypoint turn, a loiter in wind; the
 controller's wind estimate against the plant's own wind; the QP's plan (the crab
@@ -122,7 +122,7 @@ def test_a_segment_in_a_crosswind_is_held_with_the_crab_angle_planned(crosswind)
 
 
 def test_a_segment_in_a_crosswind_on_realistic_sensors_meets_the_floors(crosswind_sensed):
-    """The same segment on the default sensors (GPS 0.8 m, Gauss-Markov): issue 23's
+    """The same segment on the default sensors (GPS 0.8 m, Gauss-Markov): the route
     floors hold; what is left is the navigation error, not the controller's."""
     f = crosswind_sensed
     assert f.mission.sensors.name == "realistic" and f.mission.settings.offset_free

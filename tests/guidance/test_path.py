@@ -1,4 +1,4 @@
-"""Path geometry and the path errors' linearization (issue 23), without flying.
+"""Path geometry and the path errors' linearization, without flying.
 
 The cross-track and course errors of ``autopilot.control.mpc.pathcost`` (compiled) against
 their definition (``autopilot.guidance.path``, numpy) and their Jacobian against finite

@@ -38,7 +38,7 @@ def test_fly_mission_without_out_dir_leaves_nothing_behind(tmp_path):
     env = dict(os.environ, TMPDIR=str(tmp))
     out = _run("fly_mission.py", cwd=tmp_path, env=env)
     assert "example-heading: complete" in out and "removed" in out
-    assert list(tmp.iterdir()) == []   # it left a fly-* directory before issue 19
+    assert list(tmp.iterdir()) == []   # it once left a fly-* directory
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tmp"]
 
 

@@ -1,4 +1,4 @@
-"""Imports flow one way (issue 20): no cycle in the graph of ALL import statements of
+"""Imports flow one way: no cycle in the graph of ALL import statements of
 ``autopilot/`` (module level, inside functions, under TYPE_CHECKING), and no module
 imports one from a layer above its own."""
 

@@ -1,4 +1,4 @@
-"""The defaults a mission written with set points only flies with (issue 12).
+"""The defaults a mission written with set points only flies with.
 
 The default bank limit (``sequencer.bank_limit``), the default weights of set points
 without one (``DEFAULT_Q``), the throttle's least-thrust floor, and the paper's
@@ -64,7 +64,7 @@ def test_the_bank_limit_yields_to_a_missions_own_bound_and_switches_off():
 
 def test_set_points_without_a_weight_get_the_default_ones():
     m = _mission()
-    # beta is held by default (coordinated flight, issue 19), with its default weight
+    # beta is held by default (coordinated flight), with its default weight
     assert m.legs[0].q == {n: DEFAULT_Q[n] for n in ("vt", "beta", "psi", "h")}
     # a partial q: the given weight kept, the others defaulted
     assert m.legs[1].q == {"vt": DEFAULT_Q["vt"], "beta": DEFAULT_Q["beta"], "phi": 5.0,
@@ -94,14 +94,14 @@ def test_the_paper_settings_differ_from_the_defaults_only_where_documented():
     assert differ == {"tol", "x_typ", "r_default", "bank_limit_deg", "throttle_floor",
                       "air_data_gain", "speed_guard_mps", "offset_free"}
     assert paper.tol == 0.01 and paper.bank_limit_deg == 0 and paper.air_data_gain == 1
-    assert default.offset_free and not paper.offset_free   # issue 22
+    assert default.offset_free and not paper.offset_free   # offset-free by default
     assert paper.x_typ[STATE_INDEX["h"]] == 100.0 and paper.x_typ[STATE_INDEX["vt"]] == 5.0
     assert np.all(paper.r_default == 0.1)
 
 
 def test_a_leg_that_changes_speed_gets_a_soft_bound_past_its_set_point():
-    """speed_guard_mps: the plan may not overshoot the new speed (issue 19's descent
-    that speeds up overshot by 0.73 m/s without it)."""
+    """speed_guard_mps: the plan may not overshoot the new speed (first-mission.yaml's
+    descent that speeds up overshot by 0.73 m/s without it)."""
     from autopilot.control.mpc.settings import MPCSettings
     from autopilot.mission import Sequencer
 

@@ -250,7 +250,7 @@ def test_target_carries_weights_and_leg_bounds():
                                       "states": {"h_m": [500, 2000]}})])
     tgt = Sequencer(m).update(0.0, _x()).target
     q = np.zeros(NX)
-    q[H], q[VT], q[STATE_INDEX["beta"]] = 10, 3, 30   # beta: held by default (issue 19)
+    q[H], q[VT], q[STATE_INDEX["beta"]] = 10, 3, 30   # beta: held by default (coordinated)
     q[STATE_INDEX["phi"]] = 1                         # no heading: wings level
     np.testing.assert_array_equal(tgt.q, q)
     assert tgt.x_sp[H] == 1200 and tgt.x_sp[VT] == 50
@@ -279,7 +279,7 @@ def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
     assert m.settings.osqp_eps_abs == 1e-4
 
 
-# -- coordinated flight by default (issue 19) -------------------------------------------
+# -- coordinated flight by default ------------------------------------------------------
 
 def test_a_leg_without_beta_holds_it_at_zero_with_the_default_weight():
     from autopilot.control.mpc.settings import DEFAULT_Q
@@ -326,7 +326,7 @@ SHIPPED = sorted(p for p in MISSIONS.rglob("*.yaml") if p.parent.name != "tuning
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
 def test_shipped_missions_fly_the_same_with_beta_removed(path):
     """Every shipped leg writes beta_deg: 0; without it the leg is the same: the same
-    set points, weights and targets, so the same flight (issue 19's floor)."""
+    set points, weights and targets, so the same flight (coordinated by default)."""
     from autopilot.mission import make_target
 
     data = yaml.safe_load(path.read_text())

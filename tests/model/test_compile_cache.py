@@ -1,4 +1,4 @@
-"""numba's cache is keyed on every source the kernels compile (issue 20).
+"""numba's cache is keyed on every source the kernels compile.
 
 numba keys a cached function on its own file only.  An aircraft's model module
 (``autopilot.model.generated``, written to the aircraft cache) calls the rigid body

@@ -1,4 +1,4 @@
-"""The compiled model's entry points against their definitions (issues 13 and 21).
+"""The compiled model's entry points against their definitions.
 
 One compiled module per aircraft (``autopilot.model.generated``) serves f at a point
 and in a batch, the accelerations, the RK4 rollout and the Jacobians; the tests hold

@@ -93,7 +93,7 @@ legs:
 
 @pytest.mark.parametrize("wind", ["head", "tail", "cross"])
 def test_a_wind_start_logs_the_air_relative_trim_first(tmp_path, wind):
-    """Issue 12: the first row in a steady 8 m/s wind is the trim relative to the air
+    """The first row in a steady 8 m/s wind is the trim relative to the air
     (measured before the fix: beta -10.1 deg and vt 45.7 m/s in a crosswind, vt 37.0 /
     53.0 m/s in a head / tail wind; after it 0.000 deg and 45.000 m/s)."""
     import math

@@ -1,10 +1,10 @@
-"""Plots and the leg table that read right (issue 19), on a real short flight.
+"""Plots and the leg table that read right, on a real short flight.
 
 One flight (JSBSim, INL-MPC, OSQP, ~24 s of mission time) turns left across north,
 then holds its heading while the engine fails at 18 s: the controller is told at 19 s
 and glides (vt 42 m/s, wings level, heading held, altitude free).  Every test reads
 the figures :func:`autopilot.plots.run.run_figures` builds from the log on disk, or the
-summary and table written from it; each asserts what was wrong before issue 19.
+summary and table written from it; each asserts something they once got wrong.
 """
 
 import json
@@ -205,7 +205,7 @@ def test_the_leg_after_the_fault_is_scored_against_the_glide(run):
 def test_a_turn_that_settles_late_in_its_leg_is_not_settled(run):
     """The turn leg (16 s) turns for its first 8 s and is inside the 1 deg band for
     the last 8 s only, less than the 10 s dwell: "not settled", where the mean of the
-    leg's last 20 s (the table before issue 19) was the turn itself."""
+    leg's last 20 s (what the table once gave) was the turn itself."""
     s = json.loads((run / "summary.json").read_text())
     log = read_log(run / "flight.csv")
     turn = s["legs"][0]

@@ -127,7 +127,7 @@ def test_summary_metrics_per_leg(short_run):
     h0 = log["h_m"][:24]
     assert a["states"]["h_m"]["max_abs_dev"] == pytest.approx(np.max(np.abs(h0 - 1100)))
     # 100 m in 12 s: still climbing at the end, so no steady error (it was the mean of
-    # the leg's last 20 s, -73 m, before issue 19) and no overshoot (never crossed)
+    # the leg's last 20 s, -73 m, once) and no overshoot (never crossed)
     h = a["states"]["h_m"]
     assert h["steady_state_error"] is None and h["settled_at_s"] is None
     assert h["stepped"] is True and h["overshoot"] == 0.0
@@ -149,7 +149,7 @@ def test_summary_metrics_per_leg(short_run):
     assert a["ctrl_ms"]["max"] == pytest.approx(np.max(ms))
     assert a["ctrl_ms"]["p95"] <= a["ctrl_ms"]["max"]
     for leg, rows in ((a, slice(0, 24)), (b, slice(24, 40))):
-        for col in ("beta_deg", "phi_deg", "alpha_deg"):   # held or not (issue 19)
+        for col in ("beta_deg", "phi_deg", "alpha_deg"):   # held or not
             assert leg["peaks"][col] == pytest.approx(np.max(np.abs(log[col][rows])))
     assert b["peaks"]["phi_deg"] > 5.0   # the turn banks; the climb did not
 
@@ -170,8 +170,8 @@ def test_plots_written_non_empty_and_redrawn(short_run, capsys):
 
 
 def test_leg_table_gives_a_climbs_overshoot_not_its_step(short_run):
-    """The climb leg (1000 -> 1100 m in 12 s) printed ``h_m 100.00/-73.22`` before issue
-    19: max|dev| is the step and the "steady error" the climb.  Now its overshoot (it
+    """The climb leg (1000 -> 1100 m in 12 s) once printed ``h_m 100.00/-73.22``:
+    max|dev| is the step and the "steady error" the climb.  Now its overshoot (it
     never crossed 1100 m) and that it did not settle; a held state its deviation."""
     from autopilot.apps.cli import results_table
 

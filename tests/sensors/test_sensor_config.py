@@ -18,9 +18,9 @@ from autopilot.sensors.config import (
 
 def test_presets_and_overrides():
     assert sensor_config("ideal") is IDEAL and IDEAL.ideal and IDEAL.name == "ideal"
-    assert sensor_config(None) is REALISTIC   # a mission without sensors: (issue 22)
+    assert sensor_config(None) is REALISTIC   # a mission without sensors: realistic
     assert sensor_config("realistic") is REALISTIC and REALISTIC.name == "realistic"
-    # issue 22's figures
+    # the realistic preset's figures (docs/sensors.md)
     assert (REALISTIC.imu_rate_hz, REALISTIC.gyro_noise_rps, REALISTIC.accel_noise_mps2) == (
         100.0, 0.01, 0.1)
     assert (REALISTIC.gps_rate_hz, REALISTIC.gps_latency_s, REALISTIC.gps_pos_noise_m,

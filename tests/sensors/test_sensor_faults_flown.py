@@ -1,9 +1,10 @@
-"""Sensor faults on the real sensors, flown (issue 22): the estimator rides through a
+"""Sensor faults on the real sensors, flown: the estimator rides through a
 lost GPS, a frozen pitot and a magnetometer bias, the controller flies on, unaware.
 
 The shipped missions ``missions/faults/{gps-lost,pitot-freeze,mag-bias}.yaml``
 (realistic sensors, seed 0); floors about twice the figures measured
-(docs/faults.md, "Sensor faults on real sensors"), each tighter than issue 22's."""
+(docs/faults.md, "Sensor faults on real sensors"), each tighter than the floor
+given there."""
 
 from pathlib import Path
 
@@ -31,7 +32,7 @@ def _flagged(data, what):
 
 def test_gps_lost_for_60_s_in_a_5_mps_wind(tmp_path):
     """Dead reckoning on the wind estimate through the turn: the position error when
-    the fixes come back 6.1 m (issue 22: 30 m); altitude and airspeed held as with
+    the fixes come back 6.1 m (floor 30 m); altitude and airspeed held as with
     GPS (largest |h - h_sp| 0.49 m, |vt - vt_sp| 0.11 m/s after the first 10 s)."""
     res, data = _fly("gps-lost", tmp_path)
     t = data["t_s"]
@@ -50,9 +51,9 @@ def test_gps_lost_for_60_s_in_a_5_mps_wind(tmp_path):
 
 def test_a_frozen_pitot_is_found_and_the_speed_change_flown_on(tmp_path):
     """Frozen at 10 s as the speed change 45 -> 52 m/s begins: flagged 0.5 s later
-    (the next period: a noisy sensor repeating itself for 0.2 s; issue 22: 5 s); the
+    (the next period: a noisy sensor repeating itself for 0.2 s; floor 5 s); the
     airspeed from the GPS and the held wind: the speed change settles, and from 40 s
-    on |vt - vt_sp| stays within 0.105 m/s (issue 22: 2 m/s); the airspeed estimate
+    on |vt - vt_sp| stays within 0.105 m/s (floor 2 m/s); the airspeed estimate
     within 0.17 m/s of the truth from the freeze on."""
     res, data = _fly("pitot-freeze", tmp_path)
     frozen = _flagged(data, "pitot:frozen")

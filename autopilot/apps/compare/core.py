@@ -1,7 +1,7 @@
 """Model against plant: where the controller's model of an aircraft and JSBSim disagree.
 
-``autopilot compare [--aircraft NAME] [--log DIR] [--out DIR] [--trim ...]`` (issues
-6 and 21) runs six parts, 0 to 5 in this order, on one aircraft (default the c172p;
+``autopilot compare [--aircraft NAME] [--log DIR] [--out DIR] [--trim ...]`` runs six
+parts, 0 to 5 in this order, on one aircraft (default the c172p;
 every figure at that aircraft's own trim point, its derived cruise or ``--trim``'s, and
 envelope, :class:`Scenario`) and writes ``summary.json``, ``plots/*.png`` and a
 printed table:
