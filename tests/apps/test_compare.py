@@ -397,7 +397,7 @@ def test_cli_exit_code_says_whether_the_guards_pass(result, tmp_path, capsys, mo
     assert cli.main(["compare", "--log", str(flight), "--out", str(tmp_path / "bad"),
                      "--samples", "10", "--starts", "2"]) == 1
     cap = capsys.readouterr()
-    assert "fails the model issue's guards" in cap.err
+    assert "fails the model's acceptance guards" in cap.err
     assert "guards: FAIL, 1 of 54: trim thtl" in cap.out
 
 

@@ -125,7 +125,7 @@ def run_cli(args) -> int:
           f"{out / 'plots'}/")
     print(format_times(summary, startup))
     if not guards_pass(summary["guards"]):
-        print("autopilot compare: the model fails the model issue's guards (see the table)",
+        print("autopilot compare: the model fails the model's acceptance guards (see the table)",
               file=sys.stderr)
         return 1
     return 0

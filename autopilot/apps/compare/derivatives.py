@@ -177,7 +177,7 @@ def derivative_stats(model, X, U, acc_plant, xdot_plant=None) -> dict:
 
 
 def derivative_guard(stats: dict) -> dict:
-    """The model issue's derivative guards on one :func:`derivative_stats` result.
+    """The model's acceptance derivative guards on one :func:`derivative_stats` result.
 
     Parameters
     ----------

@@ -3,7 +3,7 @@
 Each named mode is compared as a flight dynamicist reads it: an oscillatory mode
 (lambda = sigma +- j omega_d) by its natural frequency omega_n = |lambda| and its
 damping ratio zeta = -sigma / omega_n, a real mode by its time constant tau =
--1 / sigma (:func:`modal`).  The model issue's guards are on omega_n (the magnitude),
+-1 / sigma (:func:`modal`).  The model's acceptance guards are on omega_n (the magnitude),
 the stability and the spiral's real part; a mode whose frequency matches while it is
 damped differently shows in its zeta error (the phugoid at 35 m/s: zeta 0.067
 against JSBSim's 0.109), reported beside the guards and not one of them.
@@ -162,7 +162,7 @@ def _mode_row(name: str, ours, theirs) -> dict:
 
 def mode_comparison(model_modes: dict, jsb_modes: dict) -> dict:
     """Named-mode agreement of one trim, in natural frequency, damping ratio and time
-    constant, and the model issue's guards.
+    constant, and the model's acceptance guards.
 
     An oscillatory mode (short period, phugoid, Dutch roll) is guarded on its natural
     frequency omega_n = |lambda| (within 10 % of JSBSim's) and its stability (a damping

@@ -1,6 +1,6 @@
 """The names and limits every part of ``autopilot compare`` shares.
 
-Keys of the compared quantities, the model issue's guards, the trims and the response
+Keys of the compared quantities, the model's acceptance guards, the trims and the response
 plan.  Kept apart from the computations (:mod:`autopilot.apps.compare.core`) so the plots
 and the table import them without importing the computations: imports flow
 core -> plots/table -> names, never back.
@@ -21,12 +21,12 @@ XDOT_KEYS = ("vt_dot_mps2", "alpha_dot_radps", "beta_dot_radps", "phi_dot_radps"
 #: the log's state columns (user units: deg, deg/s), in state order
 STATE_KEYS = tuple(STATE_KEY_OF[n] for n in STATE_NAMES)
 
-#: the derivative guards (the floors, the model issue's tightened): median and
+#: the derivative guards (the floors, tightened for the model's acceptance): median and
 #: p95 of |model - JSBSim|, 0.05 / 0.5 m/s^2 for udot..wdot and 0.02 / 0.1 rad/s^2
 #: for pdot..rdot
 MEDIAN_LIMIT = {k: (0.05 if k.endswith("mps2") else 0.02) for k in ACCEL_KEYS}
 P95_LIMIT = {k: (0.5 if k.endswith("mps2") else 0.1) for k in ACCEL_KEYS}
-#: the model issue's mode guards: oscillatory modes and roll within 10 % in magnitude
+#: the model's acceptance mode guards: oscillatory modes and roll within 10 % in magnitude
 #: with the same stability; the spiral within 0.01 1/s absolute
 MODE_REL_LIMIT = 0.10
 SPIRAL_ABS_LIMIT_PER_S = 0.01
@@ -53,7 +53,7 @@ TRIM_KEYS = ("vt_mps", "h_m")
 
 
 #: engine settling time at each state, s (docs/jsbsim-c172p.md, Propulsion, thrust t95 ~ 3 s; 4 s
-#: as tools/model_vs_plant.py used for the model issue's numbers)
+#: as tools/model_vs_plant.py used for the acceptance figures)
 SETTLE_S = 4.0
 
 #: part 3: input, amplitude (S-L units: throttle fraction, surface degrees), doublet
