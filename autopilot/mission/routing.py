@@ -105,6 +105,10 @@ EXIT_LOOKAHEAD_DEG = 170.0
 SKIP_M = 10.0
 #: a loiter is joined by the path of :mod:`autopilot.guidance.entry` (turns and a line
 #: onto the circle in its direction) from anywhere, but where the aircraft is within
+#: a goto's entry left by more than this fraction of its turn radius is planned again
+#: from where the aircraft is (direct to the point): the controller cut inside a
+#: teardrop's arc and, near its centre, flew away from the track
+LOST_ENTRY_RADII = 0.5
 #: a turn radius of the circle flying within this of its direction: there the
 #: circle's own errors turn it the short way, deg (an entry turns at the bank limit:
 #: on the circle 9 deg outward of it, in missions/routes/mixed.yaml, it planned a
@@ -463,6 +467,11 @@ class RouteLeg:
         changed = self._prune(p)
         if isinstance(self.route, Loiter):
             return self._replan_entry(x, wind_ne) or self._join_exit(p) or changed
+        if self.entry and self._lost_entry(x, wind_ne, p):
+            self.entry, self._a = self._direct(x, wind_ne, p, self.route.point)
+            self._entry_desc = [e.describe() for e in self.entry] or None
+            self._plan(x, wind_ne)
+            return True
         if self.corner is None:
             return changed
         wind_ne = np.asarray(wind_ne, dtype=float)
@@ -474,15 +483,26 @@ class RouteLeg:
         self._prune(p)
         return True
 
+    def _lost_entry(self, x, wind_ne, p) -> bool:
+        """Whether the aircraft left the entry it flies by :data:`LOST_ENTRY_RADII`."""
+        v = air_velocity_ne(np.asarray(x, dtype=float)) + np.asarray(wind_ne, float)[:2]
+        r = self._turn_radius(x, wind_ne, math.atan2(v[1], v[0]))
+        return float(self.path.primitives[0].gap(p[None, :])[0]) > LOST_ENTRY_RADII * r
+
     def _replan_entry(self, x, wind_ne) -> bool:
         """The loiter's entry planned again from where the aircraft is, in a wind
         estimate that moved by more than :data:`REPLAN_WIND_MPS` since its plan (the
         first leg is planned in calm air at t = 0), keeping the first turn's sense;
         until the capture, while an entry is still ahead of the circle."""
         wind_ne = np.asarray(wind_ne, dtype=float)[:2]
-        if (self.reached_at_s is not None or len(self.path.primitives) < 2
-                or np.hypot(*(wind_ne - self.wind_planned)) <= REPLAN_WIND_MPS):
+        if self.reached_at_s is not None:
             return False
+        lost = self._lost_entry(x, wind_ne, np.asarray(x, dtype=float)[[XN, YE]])
+        if not lost and (len(self.path.primitives) < 2 or np.hypot(
+                *(wind_ne - self.wind_planned)) <= REPLAN_WIND_MPS):
+            return False
+        if lost and len(self.path.primitives) < 2 and not self._loiter_entry(x, wind_ne):
+            return False   # near enough for the circle's own errors to turn it on
         self.wind_planned = wind_ne.copy()
         self.entry = self._loiter_entry(x, wind_ne, first_turn(self.entry, self.track))
         self.path = Path(self.entry + (self.track,), self.track)
