@@ -108,7 +108,7 @@ def _route_description(mission: Mission, k: int) -> dict | None:
     """A route leg's route as ``autopilot check`` shows it (None for a set-point leg)."""
     from autopilot.mission.legs import Goto
     from autopilot.mission.routefile import describe
-    from autopilot.mission.routing import MAX_FLY_BY_DEG
+    from autopilot.mission.chain import MAX_FLY_BY_DEG
     from autopilot.mission.targets import route_bank_limit
 
     leg = mission.legs[k]

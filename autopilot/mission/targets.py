@@ -109,7 +109,7 @@ def make_target(leg: Leg, x_sp: np.ndarray, settings: MPCSettings, path=None,
     The leg's own bounds override the mission's; a leg the mission and the leg leave
     without a bank bound gets the default bank limit (:func:`bank_limit`), a route
     leg that limit plus :data:`ROUTE_BANK_MARGIN_DEG` (:func:`route_bank_limit`), or
-    ``bank_bound_rad`` when given (a loiter in wind: ``routing.route_bank_bound``).
+    ``bank_bound_rad`` when given (a loiter in wind: ``chain.route_bank_bound``).
     ``path`` (an :class:`autopilot.guidance.path.Path`) is a route leg's path.
     """
     q = np.zeros(NX)
