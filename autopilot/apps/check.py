@@ -106,9 +106,9 @@ def _end_description(mission: Mission, leg) -> dict:
 
 def _route_description(mission: Mission, k: int) -> dict | None:
     """A route leg's route as ``autopilot check`` shows it (None for a set-point leg)."""
+    from autopilot.mission.chain import MAX_FLY_BY_DEG
     from autopilot.mission.legs import Goto
     from autopilot.mission.routefile import describe
-    from autopilot.mission.chain import MAX_FLY_BY_DEG
     from autopilot.mission.targets import route_bank_limit
 
     leg = mission.legs[k]
