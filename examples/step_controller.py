@@ -14,9 +14,9 @@ import math
 import numpy as np
 
 from autopilot.control.mpc import INLMPC, MPCSettings, Target
-from autopilot.control.mpc.linearize import rk4_rollout
 from autopilot.core.states import BETA, PHI, PSI, VT, H
 from autopilot.model import model_for
+from autopilot.model.rollout import rk4_rollout
 
 model = model_for("c172p")
 settings = MPCSettings(engine_lag_s=0.0)  # the paper's 12-state model: plant == model

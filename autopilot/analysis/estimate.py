@@ -8,7 +8,7 @@ adds, after the set points (:data:`autopilot.record.columns.ESTIMATE_COLUMNS`):
 * ``wind_n_mps``, ``wind_e_mps``, ``wind_d_mps``: the true wind (steady plus
   turbulence, toward which the air moves) and ``est_wind_*``: the estimate's;
 * ``dist_*``: the offset-free controller's disturbances the step planned with
-  (:data:`autopilot.control.mpc.disturbance.DISTURBANCE_COLUMNS`; empty without).
+  (:data:`autopilot.estimation.disturbance.DISTURBANCE_COLUMNS`; empty without).
 
 ``summary.json`` gets ``estimation`` (:func:`estimation_summary`: RMS and largest
 estimate-minus-truth per state and for the wind) and, per leg and held state,

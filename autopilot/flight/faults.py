@@ -22,7 +22,7 @@ A fault starts at ``at_s`` and ends at ``at_s + for_s`` (both rounded to whole c
 steps).  Engine and jam faults are announced ``announce_s`` later (a detection delay).
 Sensor faults are never announced: the estimator has to notice them (with real
 sensors the EKF, :mod:`autopilot.estimation`; with ideal ones the controller's checks,
-:mod:`autopilot.control.mpc.estimator`); :class:`FlagEpisodes` records the first and
+:mod:`autopilot.estimation.checks`); :class:`FlagEpisodes` records the first and
 last step of each episode either flags.  Every start, end, announcement and reaction
 is an event (:class:`autopilot.core.events.Events`), written from the stages'
 reactions (``autopilot.core.contracts.FaultReaction``).

@@ -8,7 +8,9 @@ Each is a small object with one job (docs/design.md, "The flight pipeline");
 
 * :class:`Actuators`: what reaches the plant: the controller's command, a jammed input
   where it is stuck;
-* :class:`GuardedController`: the controller, timed, with an injected solver failure
+* :class:`GuardedController`: the controller, timed, behind its estimate guard (the
+  checks on the estimate and the offset-free disturbances,
+  :class:`autopilot.estimation.guard.EstimateGuard`), with an injected solver failure
   around it, the announcements of engine and jam faults passed on to a controller
   that takes them, and the safe attitude hold in a storm of failed steps
   (:mod:`autopilot.flight.safehold`).
@@ -112,7 +114,15 @@ class Actuators:
 
 
 class GuardedController:
-    """The controller stage: a timed step, and an injected solver failure around it.
+    """The controller stage: a timed step behind the estimate guard, and an injected
+    solver failure around it.
+
+    A controller with a :attr:`guard` (``Controller.guard``: INL-MPC's) is handed the
+    guard's :class:`autopilot.core.contracts.CheckedEstimate` of the estimate, not the
+    estimate, and the guard the step's diagnostics afterwards (``Guard.planned``:
+    the state the controller planned from, its bias, its linearization's gamma; a
+    fallback's none).  While a solver fault lasts the guard checks nothing (no
+    step plans from an estimate) and forgets its prediction.
 
     While :attr:`failing` is set, a controller that solves QPs (``solves_qps``) flies
     its own fallback every step (``fallback_step``: the previous plan's next control
@@ -134,6 +144,8 @@ class GuardedController:
         self._told = frozenset(controller.fault_kinds)
         self.last_ms = 0.0
         self.hold = SafeHold(controller.s) if self.can_fail else None
+        #: the estimate guard run in front of the controller (None: it has none)
+        self.guard = controller.guard
 
     @property
     def can_fail(self) -> bool:
@@ -200,8 +212,12 @@ class GuardedController:
         if self.failing and self.can_fail:
             out = self.controller.fallback_step(u_prev, target,
                                                 "solver fault (injected): no QP solved")
+        elif self.guard is not None:
+            out = self.controller.step(self.guard.check(x, u_prev), u_prev, target)
         else:
             out = self.controller.step(x, u_prev, target)
+        if self.guard is not None:
+            self.guard.planned(out[1])
         if self.hold is not None:
             u, diag = out
             out = self.hold.apply(x, u_prev, target, u, diag), diag

@@ -26,17 +26,17 @@ and the states the controller's checks did not take as measured (``vt:nan``;
 * ``wind_n_mps``, ``wind_e_mps``, ``wind_d_mps``: the true wind (steady plus
   turbulence, toward which the air moves) and ``est_wind_*``: the estimate's;
 * ``dist_*``: the offset-free controller's disturbances the step planned with
-  (:data:`autopilot.control.mpc.disturbance.DISTURBANCE_COLUMNS`; empty without).
+  (:data:`autopilot.estimation.disturbance.DISTURBANCE_COLUMNS`; empty without).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from autopilot.control.mpc.disturbance import DISTURBANCE_COLUMNS
-from autopilot.control.mpc.disturbance import user_units as disturbance_user_units
 from autopilot.core.contracts import FaultKind
 from autopilot.core.states import STATE_INDEX, STATE_NAMES, to_user_units
+from autopilot.estimation.disturbance import DISTURBANCE_COLUMNS
+from autopilot.estimation.disturbance import user_units as disturbance_user_units
 from autopilot.mission import STATE_KEY_OF, Mission, setpoint_column
 from autopilot.mission.targets import glide_target
 

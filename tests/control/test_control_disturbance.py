@@ -11,14 +11,14 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.control.mpc.disturbance import (
+from autopilot.core.states import NX, Q
+from autopilot.estimation.disturbance import (
     D_MAX,
     DISTURBED,
     ND,
     DisturbanceObserver,
     disturbance_matrix,
 )
-from autopilot.core.states import NX, Q
 
 DT = 0.5
 

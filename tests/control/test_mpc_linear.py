@@ -12,9 +12,9 @@ from autopilot.control.mpc.linearize import (
     free_response,
     input_response,
     prediction_matrices,
-    rk4_rollout,
 )
 from autopilot.core.states import NU, NX
+from autopilot.model.rollout import rk4_rollout
 
 
 class LinearModel:

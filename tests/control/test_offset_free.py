@@ -7,7 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.control.mpc.disturbance import (
+from autopilot.control.mpc.linearize import discretize
+from autopilot.core.states import NX, VT, XN, YE, H, Q
+from autopilot.estimation.checks import StateEstimator
+from autopilot.estimation.disturbance import (
     D_MAX,
     DISTURBED,
     ND,
@@ -17,9 +20,6 @@ from autopilot.control.mpc.disturbance import (
     gamma_of,
     xdot_bias,
 )
-from autopilot.control.mpc.estimator import StateEstimator
-from autopilot.control.mpc.linearize import discretize
-from autopilot.core.states import NX, VT, XN, YE, H, Q
 from autopilot.flight.loop import Flight, make_controller, make_plant
 from autopilot.mission import parse_mission
 from autopilot.model import model_for

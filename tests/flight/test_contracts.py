@@ -154,3 +154,81 @@ def test_on_ideal_sensors_the_controller_steers_by_its_own_wind_not_the_truth(tm
         np.testing.assert_array_equal(seq, ctl)
     assert not np.array_equal(winds[-1][1], winds[-1][0])   # not read from the plant
     np.testing.assert_allclose(winds[-1][1], [0.0, -10.0], atol=0.5)
+
+
+# -- the estimate guard: the stage between the estimator and the controller ----------
+
+def _guarded_pair():
+    """Two INL-MPCs of the C172 with the project's settings: one runs its guard
+    itself, the other is run behind it as a flight runs it."""
+    from autopilot.control.mpc import INLMPC, MPCSettings, Target
+    from autopilot.model import model_for
+
+    model = model_for("c172p")
+    x, u = model.trim(vt_mps=45.0, h_m=1000.0)
+    x, u = np.array(x, dtype=float), np.array(u, dtype=float)
+    s = MPCSettings(hp=10, hc=8, max_iter=2)
+    assert s.offset_free and s.sensor_checks
+    target = Target(x_sp=np.array(x), q=np.zeros(12))
+    target.x_sp[11] += 20.0                     # climb 20 m
+    target.q[[0, 11]] = 10.0
+    return INLMPC(model, s), INLMPC(model, s), model, x, u, target
+
+
+def test_the_guard_is_a_stage_and_a_controller_without_one_takes_the_estimate(mission):
+    from autopilot.estimation.guard import EstimateGuard
+
+    solo, _, model, *_ = _guarded_pair()
+    assert isinstance(solo.guard, EstimateGuard) and isinstance(solo.guard, c.Guard)
+    assert solo.guard.offset_free and solo.guard.checks.model is solo.model
+    pid, _ = make_named_controller("pid", mission)
+    assert pid.guard is None
+    assert not isinstance(object(), c.Guard)
+
+
+def test_behind_the_flights_guard_inlmpc_flies_as_with_its_own(tmp_path):
+    """The same steps, bit for bit, whether the controller runs its guard on a state
+    array (used on its own) or is handed the guard's CheckedEstimate and reports back
+    (in a flight); a NaN airspeed is flown on the prediction in both, and the
+    disturbances the guard learns are the ones the step plans with."""
+    solo, staged, model, x, u, target = _guarded_pair()
+    guard = staged.guard
+    for k in range(6):
+        meas = x.copy()
+        if k == 3:
+            meas[0] = np.nan                        # the airspeed reads NaN
+        u1, d1 = solo.step(meas, u, target)
+        checked = guard.check(meas, u)
+        assert isinstance(checked, c.CheckedEstimate)
+        u2, d2 = staged.step(checked, u, target)
+        guard.planned(d2)
+        np.testing.assert_array_equal(u1, u2)
+        np.testing.assert_array_equal(d1.x_pred, d2.x_pred)
+        assert d1.sensor_flags == d2.sensor_flags == ({"vt": "nan"} if k == 3 else {})
+        np.testing.assert_array_equal(d2.disturbance, checked.disturbance)
+        assert d2.gamma.shape == (12, 7) and np.all(np.isfinite(d2.gamma))
+        # the state planned from: as checked, and the engine lag's from the controller
+        assert d2.x_planned.shape == (13,) and solo.nx == 13
+        np.testing.assert_array_equal(d2.x_planned[:12], checked.x)
+        if k == 3:
+            assert np.isfinite(checked.x[0]) and abs(checked.x[0] - x[0]) < 0.5
+        x = model.rollout(x, u2[None, :], 0.5, 3)[0][-1]
+        u = u2
+    assert np.any(guard.disturbance.d != 0.0)        # the model's own mismatch: none is
+    np.testing.assert_array_equal(solo.guard.disturbance.d, guard.disturbance.d)
+
+
+def test_after_a_step_without_a_plan_the_guard_takes_the_estimate_as_it_is():
+    """A fallback reports no state it planned from: the guard keeps no prediction, so
+    a jump it would have flown on the prediction is taken as given."""
+    _, staged, model, x, u, target = _guarded_pair()
+    guard = staged.guard
+    guard.planned(staged.step(guard.check(x, u), u, target)[1])
+    jumped = model.rollout(x, u[None, :], 0.5, 3)[0][-1]
+    jumped[11] += 50.0                               # 50 m in one period
+    assert guard.check(jumped.copy(), u).flags == {"h": "jump"}
+    u_f, diag = staged.fallback_step(u, target, "solver fault (injected)")
+    assert diag.fallback and diag.x_planned is None
+    guard.planned(diag)
+    checked = guard.check(jumped.copy(), u)
+    assert checked.flags == {} and checked.x[11] == jumped[11]

@@ -220,7 +220,7 @@ def test_an_announced_fault_really_resets_the_disturbance_estimate(tmp_path):
     flight = Flight(m, JSBSimPlant(), controller_for(m), None)
     flight.start()
     flight.log = FlightLog(tmp_path, m)
-    d = flight.controller.controller.disturbance
+    d = flight.controller.guard.disturbance   # the guard stage owns the disturbances
     seen = {}
     while (active := flight.sense()) is not None:
         seen[flight.t_s] = np.abs(d.d).max()   # after the announcements due now

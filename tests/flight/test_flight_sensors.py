@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from autopilot.control.mpc.disturbance import DISTURBANCE_COLUMNS
 from autopilot.core.states import wrap_180
 from autopilot.core.yamldoc import read_yaml
+from autopilot.estimation.disturbance import DISTURBANCE_COLUMNS
 from autopilot.flight import fly
 from autopilot.mission import parse_mission
 from autopilot.record.columns import (

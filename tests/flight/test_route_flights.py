@@ -16,6 +16,7 @@ from flown import Flown
 from autopilot.analysis.routejudge import judge
 from autopilot.analysis.routes import cross_track, leg_rows
 from autopilot.core import props as jp
+from autopilot.core.contracts import CheckedEstimate
 from autopilot.core.states import PSI, XN, YE
 from autopilot.core.units import FT_PER_M as M_TO_FT
 from autopilot.flight import make_controller, make_plant
@@ -55,7 +56,8 @@ class Recorder:
 
     def step(self, x, u, target):
         u_next, diag = self.inner.step(x, u, target)
-        self.steps.append((np.array(x), target, diag))
+        self.steps.append((np.array(x.x if isinstance(x, CheckedEstimate) else x), target,
+                           diag))
         return u_next, diag
 
 

@@ -152,11 +152,14 @@ CROSS_STAGE = {
     ("sensors", "autopilot.plant"), ("sensors", "autopilot.plant.truth"),
     ("estimation", "autopilot.sensors.config"), ("estimation", "autopilot.sensors.truth"),
     ("control", "autopilot.plant"), ("control", "autopilot.estimation.wind"),
+    # the offset-free model's derivative offset and gamma, and the guard INL-MPC
+    # builds when it is given none (used on its own)
+    ("control", "autopilot.estimation.disturbance"), ("control", "autopilot.estimation.guard"),
     ("mission", "autopilot.control.mpc.settings"), ("mission", "autopilot.sensors.config"),
     ("mission", "autopilot.sensors.faults"), ("mission", "autopilot.estimation.wind"),
 }
 #: the messages between the stages, defined once in autopilot.core.contracts
-MESSAGES = ("Target", "Estimate", "StepDiagnostics")
+MESSAGES = ("Target", "Estimate", "CheckedEstimate", "StepDiagnostics")
 
 
 def _package(module: str) -> str:

@@ -87,7 +87,7 @@ def test_compiled_jacobians_are_their_definition():
 
 def test_rollout_equals_rk4_on_f():
     """The compiled RK4 is the generic RK4 of autopilot.control.mpc.linearize on the model's f."""
-    from autopilot.control.mpc.linearize import rk4_rollout
+    from autopilot.model.rollout import rk4_rollout
 
     x0 = np.append(REF["x_trim"], REF["u_trim"][0])
     F = np.empty((20, 13))

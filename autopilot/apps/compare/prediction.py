@@ -14,10 +14,10 @@ import numpy as np
 
 from autopilot.apps.compare.derivatives import freeze_fuel
 from autopilot.apps.compare.names import SETTLE_S, STATE_KEYS
-from autopilot.control.mpc.linearize import rk4_rollout
 from autopilot.control.mpc.settings import MPCSettings
 from autopilot.core.errors import PlantHealthError
 from autopilot.core.states import NX, PSI, STATE_NAMES, to_user_units, wrap_pi
+from autopilot.model.rollout import rk4_rollout
 
 
 def rollout(model, x0, U, dt_s, substeps):

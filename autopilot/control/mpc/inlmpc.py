@@ -18,20 +18,20 @@ import time
 
 import numpy as np
 
-from autopilot.control.mpc.disturbance import (
-    DisturbanceObserver,
-    biased_rollout,
-    gamma_of,
-    xdot_bias,
-)
-from autopilot.control.mpc.estimator import StateEstimator
-from autopilot.control.mpc.linearize import affine_terms, discretize, free_response, rk4_rollout
+from autopilot.control.mpc.linearize import affine_terms, discretize, free_response
 from autopilot.control.mpc.pathcost import RouteCost, route_weights
 from autopilot.control.mpc.problem import Problem, eq41_weights, terminal_factors, widen_guards
 from autopilot.control.mpc.qp import FORMS
 from autopilot.control.mpc.qp_data import StageData, input_scale
 from autopilot.control.mpc.settings import MPCSettings
-from autopilot.core.contracts import FaultKind, FaultPhase, FaultReaction, StepDiagnostics, Target
+from autopilot.core.contracts import (
+    CheckedEstimate,
+    FaultKind,
+    FaultPhase,
+    FaultReaction,
+    StepDiagnostics,
+    Target,
+)
 from autopilot.core.errors import AutopilotError
 from autopilot.core.states import (
     ALPHA,
@@ -49,7 +49,10 @@ from autopilot.core.states import (
     H,
     wrap_pi,
 )
+from autopilot.estimation.disturbance import biased_rollout, gamma_of, xdot_bias
+from autopilot.estimation.guard import EstimateGuard
 from autopilot.estimation.wind import ExternalWind, WindEstimator
+from autopilot.model.rollout import rk4_rollout
 
 #: the states a path's outputs depend on (``autopilot.control.mpc.pathcost``): the ground
 #: velocity's and the position's
@@ -70,10 +73,15 @@ class INLMPC:
         and ``model.jacobians(X, U) -> (A, B)`` on batches (``AircraftModel``).
     settings : MPCSettings, optional
         Defaults are the paper's.
+    guard : autopilot.estimation.guard.EstimateGuard, optional
+        The estimate guard it plans behind (the checks on the state, the offset-free
+        disturbances); default: ``EstimateGuard.for_settings`` of its model.
 
     Notes
     -----
     It is an :class:`autopilot.core.contracts.Controller` (every member its own).
+    :meth:`step` plans from a :class:`autopilot.core.contracts.CheckedEstimate` (a
+    flight runs :attr:`guard`), or runs :attr:`guard` itself on a state array.
     ``step`` never raises for a numerical failure: when no QP of the step returns
     "solved", it applies the previous plan's next control (clipped to the bounds and
     rate bounds) and flags ``fallback`` in the diagnostics.
@@ -91,7 +99,8 @@ class INLMPC:
     #: its steps solve QPs (an injected solver fault fails them: :meth:`fallback_step`)
     solves_qps = True
 
-    def __init__(self, model, settings: MPCSettings | None = None):
+    def __init__(self, model, settings: MPCSettings | None = None,
+                 guard: EstimateGuard | None = None):
         self.s = settings if settings is not None else MPCSettings()
         self.s.validate()
         if self.s.engine_lag_s > 0 and getattr(model, "nx", NX) == NX:
@@ -108,15 +117,13 @@ class INLMPC:
         self._observe = getattr(model, "observe", None)
         self._obs = None
         self._fixed: dict[int, float] = {}  # inputs stuck at a value (announced jams)
-        #: the offset-free disturbance estimate (None: the paper's prediction model)
-        self.disturbance = (DisturbanceObserver(self.s.dt_s, self.s.disturbance_tau_s)
-                            if self.s.offset_free else None)
-        self.estimator = StateEstimator(model, self.s.dt_s, self.s.substeps,
-                                        air_data_gain=self.s.air_data_gain,
-                                        checks=self.s.sensor_checks,
-                                        disturbance=self.disturbance)
+        #: the estimate guard: the checks on the state and the disturbances
+        self.guard = guard or EstimateGuard.for_settings(model, self.s)
+        self.guard.use_model(model)
+        self._x_planned = None        # the model's state this step planned from
         self._wind_ne = np.zeros(2)   # the estimated horizontal wind (set_wind)
         self._bias = None             # this step's derivative offset (offset-free)
+        self._gusts = np.zeros(NX)    # the gusts the guard measured (the state guards)
         self._gt0 = None              # Gt of the last linearization's first stage
         self._qp = {}
         self.wind = WindEstimator(self.s.dt_s, self.s.wind_filter_s)
@@ -132,7 +139,7 @@ class INLMPC:
         self._same_instant = False
         self._bias = self._gt0 = None
         self._wind_ne = np.zeros(2)
-        self.estimator.reset()
+        self.guard.reset()
         self.wind.reset()
 
     def forget_plan(self) -> None:
@@ -186,10 +193,10 @@ class INLMPC:
         StepDiagnostics
             The diagnostics of the preparatory step (its control is not applied).
         """
-        plan, obs, est, wind = self.plan, self._obs, self.estimator.state(), self.wind.state()
+        plan, obs, est, wind = self.plan, self._obs, self.guard.state(), self.wind.state()
         _, diag = self.step(x0, u_prev, target)
         self.plan, self._obs = plan, obs
-        self.estimator.restore(est)
+        self.guard.restore(est)
         self.wind.restore(wind)
         self._same_instant = True  # the next step's duals are not shifted a stage
         return diag
@@ -241,7 +248,7 @@ class INLMPC:
             with_engine = getattr(self.model, "with_engine", None)
             if with_engine is not None:
                 self.model = with_engine(False)
-                self.estimator.model = self.model
+                self.guard.use_model(self.model)
             self._fixed[THTL] = 0.0
             return FaultReaction("model without engine thrust; throttle fixed at 0"
                                  + self._relearn())
@@ -258,18 +265,8 @@ class INLMPC:
         return None
 
     def _relearn(self) -> str:
-        """Forget the disturbances (an announced fault changed the model or an input).
-
-        Between a fault and its announcement the disturbances absorb what the fault
-        does (a jammed rudder's yaw, a stopped engine's drag); once the controller
-        plans with the fault they would count it twice.  Measured on
-        missions/faults/rudder-jam.yaml: kept, the heading change settled within 2 deg
-        8.5 s later than without the disturbances; forgotten, as without them.
-        """
-        if self.disturbance is None:
-            return ""
-        self.disturbance.reset()
-        return "; disturbances learnt again"
+        """The guard forgets the disturbances (``EstimateGuard.relearn``: why)."""
+        return "; disturbances learnt again" if self.guard.relearn() else ""
 
     def initial_plan(self, u0, u_min, u_max):
         """Candidate plan of iteration 1: the previous plan shifted, or u^0 held."""
@@ -286,8 +283,9 @@ class INLMPC:
 
         Parameters
         ----------
-        x0 : (12,) array
-            Current state (SI, radians; psi in any branch).
+        x0 : CheckedEstimate or (12,) array
+            The state (SI, radians; psi in any branch) as :attr:`guard` checked it, or
+            a state array it runs :attr:`guard` on (before the step and after).
         u_prev : (4,) array
             The control applied now (u^0), [thtl, de_deg, da_deg, dr_deg].
         target : Target
@@ -298,20 +296,26 @@ class INLMPC:
         u : (4,) array
             The control to apply for the next dT.
         diag : StepDiagnostics
+            With ``x_planned``, ``xdot_bias`` and ``gamma`` for the guard.
         """
         t_start = time.perf_counter()
-        x0 = np.asarray(x0, dtype=float)
         u_prev = np.asarray(u_prev, dtype=float)
-        flags = {}
-        if self.estimator.active and np.all(np.isfinite(u_prev)):
-            x0 = self.estimator.update(x0, u_prev)
-            flags = self.estimator.flags
-        if self.disturbance is not None:   # the prediction's offsets for this step
+        if isinstance(x0, CheckedEstimate):
+            return self._planned_step(x0, u_prev, target, t_start)
+        u, diag = self._planned_step(self.guard.check(x0, u_prev), u_prev, target, t_start)
+        self.guard.planned(diag)
+        return u, diag
+
+    def _planned_step(self, checked: CheckedEstimate, u_prev, target: Target, t_start):
+        """``step`` from the checked estimate: the plan, or a flagged fallback."""
+        x0, flags, d = checked.x, checked.flags, checked.disturbance
+        self._x_planned = self._bias = None
+        self._gusts = checked.gusts
+        if d is not None:   # the prediction's offsets for this step
             # a route leg predicts over the ground in the controller's own wind
             # estimate (RouteCost.ground): the disturbance then leaves the position rows
             wind = self._wind_ne if target.path is None else np.zeros(2)
-            self._bias = xdot_bias(self.disturbance.d, wind, self.nx)
-            self.estimator.bias = self._bias
+            self._bias = xdot_bias(d, wind, self.nx)
         if np.all(np.isfinite(x0)) and np.all(np.isfinite(u_prev)):
             self.wind.update(x0)
             try:
@@ -320,10 +324,11 @@ class INLMPC:
                 with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
                     u, diag = self._step(x0, u_prev, target, t_start)
                 diag.sensor_flags = flags
-                if self.disturbance is not None:
-                    diag.disturbance = self.disturbance.d.copy()
+                diag.x_planned, diag.xdot_bias = self._x_planned, self._bias
+                if d is not None:
+                    diag.disturbance = d
                     if self._gt0 is not None:
-                        self.estimator.gamma = gamma_of(self._gt0, self.nx)
+                        diag.gamma = gamma_of(self._gt0, self.nx)
                 return u, diag
             except Exception as exc:  # never raise in flight: a flagged fallback instead
                 status = f"error: {type(exc).__name__}: {exc}"
@@ -336,7 +341,8 @@ class INLMPC:
 
         What :meth:`step` does when no QP of a step is solved; the flight's guard calls
         it directly while an injected solver fault lasts
-        (:class:`autopilot.flight.stages.GuardedController`).
+        (:class:`autopilot.flight.stages.GuardedController`), then hands the
+        diagnostics to :attr:`guard` (``planned``), as any caller must.
 
         Parameters
         ----------
@@ -356,10 +362,9 @@ class INLMPC:
     def _fail_step(self, u_prev, target, status, t_start, flags=None):
         """Never raise in flight: the previous plan's next control, within the bounds.
 
-        The estimator forgets its estimate: a state the controller could not plan from
-        is no basis for predicting the next one.
+        No ``x_planned`` in the diagnostics: the guard forgets its estimate (a state
+        the controller could not plan from is no basis for predicting the next one).
         """
-        self.estimator.forget()
         self.wind.skip()
         diag = StepDiagnostics(qp_status=status, fallback=True, sensor_flags=flags or {})
         u_min, u_max, ud_min, ud_max, _, _ = self._bounds(target)
@@ -405,9 +410,9 @@ class INLMPC:
         u0 = np.clip(np.asarray(u_prev, dtype=float), u_min, u_max)
         if self._observe is not None:  # states the controller infers, e.g. engine lag
             x0, self._obs = self._observe(x0, u0, s.dt_s, self._obs)
-        self.estimator.accept(x0)
+        self._x_planned = x0.copy()   # the guard's next prediction starts here
         x_min, x_max = self._pad(x_min, -np.inf), self._pad(x_max, np.inf)
-        widen_guards(x_min, x_max, target, self.estimator.gusts)   # by the gusts measured
+        widen_guards(x_min, x_max, target, self._gusts)   # by the gusts measured
         # Heading: move the set point to the branch nearest the current heading
         # (docs/design.md, Table 1 step 5), so the linear-in-psi error term turns the short way.
         x_sp = self._pad(target.x_sp, 0.0).copy()

@@ -191,17 +191,17 @@ class MPCSettings:
     air_data_gain : float
         The state estimator's blending gain for vt, alpha and beta: the estimate is
         prediction + gain x (measurement - prediction), the prediction being the
-        model's over one period (``autopilot.control.mpc.estimator``); 1: the
+        model's over one period (``autopilot.estimation.checks``); 1: the
         measurement as is.  Project: 0.3; paper: 1.
     sensor_checks : bool
         Replace a non-finite, jumping or frozen measurement by the model's prediction
-        until it agrees again (``autopilot.control.mpc.estimator``).  Project: on;
+        until it agrees again (``autopilot.estimation.checks``).  Project: on;
         paper: none.
     offset_free : bool
         Predict with constant disturbances on the derivatives of vt, alpha, beta, p,
         q, r and h, estimated online from the model's one-period prediction errors,
         and with the estimated horizontal wind on the position
-        (``autopilot.control.mpc.disturbance``; Pannocchia & Rawlings 2003): a steady
+        (``autopilot.estimation.disturbance``; Pannocchia & Rawlings 2003): a steady
         force or moment the model gets wrong (a payload, a CG, a thrust error) or a
         steady vertical wind leaves no steady error on the held outputs
         (docs/offset-free.md).  Project: on; paper: the model as it is.

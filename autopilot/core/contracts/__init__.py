@@ -6,7 +6,9 @@ they name (docs/development.md, "The stage contracts").  One control period::
 
     Plant.state() -> truth -> Sensors.observe -> Estimator.update -> Estimate
     Sequencer.update(t, Estimate.x, wind) -> the leg's Target
-    Controller.step(Estimate.x, u, Target) -> (u, StepDiagnostics)
+    Guard.check(Estimate.x, u) -> CheckedEstimate    (a controller with a guard)
+    Controller.step(CheckedEstimate or Estimate.x, u, Target) -> (u, StepDiagnostics)
+    Guard.planned(StepDiagnostics)
     Actuators.command(u) -> Plant.apply -> Plant.advance(dT)
 
 The messages:
@@ -15,6 +17,8 @@ The messages:
   path);
 * :class:`Estimate`: what the estimator gives the sequencer and the controller for a
   period (the state, the wind, the estimator's flags);
+* :class:`CheckedEstimate`: what the estimate guard hands the controller (the
+  estimate as checked against the controller's model, the disturbances, the gusts);
 * :class:`StepDiagnostics`: the controller's report of one step (its solver's status,
   its plan, its timing), logged and judged.
 
@@ -22,7 +26,7 @@ The stages, as :class:`typing.Protocol` classes (structural: a stage satisfies o
 having its members; a controller may also subclass :class:`Controller` to take its
 defaults for what it does not do): :class:`Plant`, :class:`Sensors`,
 :class:`Estimator`, :class:`Sensing` (the two composed, as the flight drives them),
-:class:`Sequencer`, :class:`Controller` and :class:`Actuators`.
+:class:`Guard`, :class:`Sequencer`, :class:`Controller` and :class:`Actuators`.
 
 The messages (:mod:`~autopilot.core.contracts.messages`), the stages
 (:mod:`~autopilot.core.contracts.stages`) and the fault commands
@@ -39,18 +43,20 @@ from autopilot.core.contracts.faults import (
     SensorFailure,
     SolverFailure,
 )
-from autopilot.core.contracts.messages import Estimate, StepDiagnostics, Target
+from autopilot.core.contracts.messages import CheckedEstimate, Estimate, StepDiagnostics, Target
 from autopilot.core.contracts.stages import (
     Actuators,
     Controller,
     Estimator,
+    Guard,
     Plant,
     Sensing,
     Sensors,
     Sequencer,
 )
 
-__all__ = ["Actuators", "Controller", "EngineFailure", "Estimate", "Estimator", "FaultCommand",
-           "FaultKind", "FaultPhase", "FaultReaction", "InputJam", "Plant", "Sensing",
+__all__ = ["Actuators", "CheckedEstimate", "Controller", "EngineFailure", "Estimate",
+           "Estimator", "FaultCommand", "FaultKind", "FaultPhase", "FaultReaction", "Guard",
+           "InputJam", "Plant", "Sensing",
            "SensorFailure", "Sensors", "Sequencer", "SolverFailure", "StepDiagnostics",
            "Target"]

@@ -131,7 +131,19 @@ class StepDiagnostics:
         ``frozen``): they were flown on the model's prediction.
     disturbance : (7,) array or None
         The offset-free controller's disturbance estimate the step planned with
-        (``autopilot.control.mpc.disturbance.DISTURBED`` order, SI); None without.
+        (``autopilot.estimation.disturbance.DISTURBED`` order, SI); None without.
+    x_planned : array or None
+        The model's state the step planned from (12, or 13 with the engine-lag state):
+        the start of the estimate guard's next prediction; None for a step without a
+        plan (a fallback before or instead of the QPs: the guard takes the next
+        measurement as it is).
+    xdot_bias : array or None
+        The constant the step added to its model's derivative (the disturbances and
+        the wind, ``autopilot.estimation.disturbance.xdot_bias``); None without.
+    gamma : (12, 7) array or None
+        How a change of the disturbances moves their rows over one period, from the
+        step's first linearization (``autopilot.estimation.disturbance.gamma_of``):
+        the guard's disturbance fit of the next period; None: no new one.
     t_rollout_ms, t_linearize_ms, t_condense_ms, t_qp_ms, t_total_ms : float
         Wall time split; the total covers the whole step, all iterations.
     """
@@ -152,6 +164,9 @@ class StepDiagnostics:
     budget_stop: bool = False
     sensor_flags: dict = field(default_factory=dict)
     disturbance: np.ndarray | None = None
+    x_planned: np.ndarray | None = None
+    xdot_bias: np.ndarray | None = None
+    gamma: np.ndarray | None = None
     t_rollout_ms: float = 0.0
     t_linearize_ms: float = 0.0
     t_condense_ms: float = 0.0
@@ -203,3 +218,30 @@ class Estimate:
     gust_mps: float = 0.0
     flags: dict = field(default_factory=dict)
     flagged_since_s: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class CheckedEstimate:
+    """What the estimate guard hands the controller for one step: the estimate as
+    checked against the controller's model, and the disturbances learnt from it
+    (:class:`autopilot.estimation.guard.EstimateGuard`, docs/offset-free.md).
+
+    Attributes
+    ----------
+    x : numpy.ndarray, shape (12,)
+        The state to plan from: the estimate, a state that reads NaN, jumps or
+        freezes replaced by the model's prediction, the air data blended in gusts.
+    flags : dict of str to str
+        States not taken as given, and why (``nan``, ``jump``, ``frozen``).
+    disturbance : numpy.ndarray or None
+        The offset-free disturbance estimate after this period's update
+        (``autopilot.estimation.disturbance.DISTURBED`` order, SI); None without.
+    gusts : numpy.ndarray, shape (12,)
+        The gusts each state sees (the innovations' running RMS, state units): the
+        controller widens its state guards by them.
+    """
+
+    x: np.ndarray
+    flags: dict = field(default_factory=dict)
+    disturbance: np.ndarray | None = None
+    gusts: np.ndarray = field(default_factory=lambda: np.zeros(12))

@@ -8,7 +8,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from autopilot.core.contracts.faults import FaultCommand, FaultPhase, FaultReaction
-from autopilot.core.contracts.messages import Estimate, StepDiagnostics, Target
+from autopilot.core.contracts.messages import CheckedEstimate, Estimate, StepDiagnostics, Target
 
 
 @runtime_checkable
@@ -150,6 +150,26 @@ class Sensing(Protocol):
 
 
 @runtime_checkable
+class Guard(Protocol):
+    """The estimate guard: the stage between the estimator and the controller
+    (:class:`autopilot.estimation.guard.EstimateGuard`).
+
+    It checks the estimate against the controller's model and owns the offset-free
+    disturbances; the controller plans from what it hands over and reports back
+    through its diagnostics (``x_planned``, ``xdot_bias``, ``gamma``).
+    """
+
+    def reset(self) -> None:
+        """Forget the last estimate and the disturbances (a new flight)."""
+
+    def check(self, x, u_applied) -> CheckedEstimate:
+        """This step's estimate ``x`` checked, with the disturbances."""
+
+    def planned(self, diag: StepDiagnostics) -> None:
+        """The controller's report of the step it flew from the checked estimate."""
+
+
+@runtime_checkable
 class Sequencer(Protocol):
     """The mission stage (:class:`autopilot.mission.Sequencer`): legs, their ends, the
     reactions to announced faults.
@@ -229,15 +249,23 @@ class Controller(Protocol):
     solves_qps : bool
         Whether its steps solve QPs that an injected solver fault can fail
         (:meth:`fallback_step`), and the safe attitude hold then applies.
+    guard : Guard or None
+        The estimate guard it plans behind (INL-MPC's: its checks on the estimate and
+        its disturbances): the flight runs it between the estimator and the
+        controller, hands :meth:`step` its :class:`CheckedEstimate` and gives it the
+        step's diagnostics back (``Guard.planned``).  None: it takes the estimate as
+        it is.
     """
 
     model: object | None = None
     s: object | None = None
     follows_paths: bool = True
     solves_qps: bool = False
+    guard: Guard | None = None
 
     def step(self, x, u_prev, target: Target) -> tuple[np.ndarray, StepDiagnostics]:
-        """One control step from the estimate ``x`` and the control applied now."""
+        """One control step from the estimate ``x`` (the :class:`CheckedEstimate` of
+        its :attr:`guard` where it has one) and the control applied now."""
         raise NotImplementedError
 
     def fallback_step(self, u_prev, target: Target,

@@ -1,4 +1,5 @@
-"""The state estimator in front of INL-MPC (autopilot.control.mpc.estimator), on the C172 model.
+"""The checks on the estimate (autopilot.estimation.checks, the estimate guard's: NaN,
+jumps, frozen values, the air-data blend), on the C172 model.
 
 The "sensors" here are the model itself: a measurement is the model's own one-period
 prediction, so every innovation is exactly what the test puts in.
@@ -9,14 +10,14 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.control.mpc.estimator import (
+from autopilot.core.states import BETA, PHI, PSI, STATE_NAMES, VT, H
+from autopilot.estimation.checks import (
     CALM_GUSTS_MPS,
     GUSTY_MPS,
     JUMP_LIMIT,
     MAX_SUSPECT,
     StateEstimator,
 )
-from autopilot.core.states import BETA, PHI, PSI, STATE_NAMES, VT, H
 from autopilot.model import model_for
 
 MODEL = model_for("c172p")

@@ -1,4 +1,5 @@
-"""What the controller takes the state to be: the measurement, checked against its model.
+"""What the controller takes the state to be: the measurement, checked against its model
+(the checks of the estimate guard, :mod:`autopilot.estimation.guard`).
 
 Each control step the estimator predicts the state from its last estimate with the
 controller's own model under the control that was applied (one RK4 interval, the
@@ -23,9 +24,10 @@ The other states are used as measured.  A 13-state model (engine lag) has its 13
 state from the controller's own observer, not from here.
 
 With the offset-free controller the prediction includes its disturbances (``bias``,
-set by the controller each step) and the innovation of every period feeds their
-estimate (``disturbance``, :class:`autopilot.control.mpc.disturbance.DisturbanceObserver`),
-unless a disturbed state was flagged or missing.
+reported by the controller each step through the guard) and the innovation of every
+period feeds their estimate (``disturbance``,
+:class:`autopilot.estimation.disturbance.DisturbanceObserver`), unless a disturbed state
+was flagged or missing.
 
 Behind an estimator of real sensors (:mod:`autopilot.estimation`) the checks still
 run: its estimate neither reads NaN, freezes nor jumps (the sensors' faults are found
@@ -41,8 +43,8 @@ import math
 
 import numpy as np
 
-from autopilot.control.mpc.disturbance import DISTURBED, biased_rollout
 from autopilot.core.states import ALPHA, BETA, NX, PSI, STATE_NAMES, VT, wrap_pi
+from autopilot.estimation.disturbance import DISTURBED, biased_rollout
 
 #: largest difference between a measurement and the model's 0.5 s prediction that is
 #: still plausible, per state (SI, rad): several times what severity-3 turbulence and
@@ -96,7 +98,7 @@ class StateEstimator:
         period (its disturbances and the wind); the prediction uses it.
     gamma : (12, nd) array or None
         How a change of the disturbances moves their rows over one period, from the
-        controller's last linearization (``autopilot.control.mpc.disturbance.gamma_of``).
+        controller's last linearization (``autopilot.estimation.disturbance.gamma_of``).
     """
 
     def __init__(self, model, dt_s, substeps, air_data_gain=1.0, checks=True,

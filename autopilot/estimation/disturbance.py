@@ -15,7 +15,7 @@ kinematic rows (phi, theta, psi, xN, yE) are exact and get none.
 
 The estimate: every control period the controller predicts the state one period
 ahead from the state it used and the control it applied (its own model, the
-disturbances included; :class:`autopilot.control.mpc.estimator.StateEstimator`), and the
+disturbances included; :class:`autopilot.estimation.checks.StateEstimator`), and the
 innovation e = x_measured - x_predicted of the disturbed rows is what the current
 ``d`` failed to explain.  Over one period a change Delta d moves those rows by
 Gamma Delta d, Gamma = Gt Bd with Gt = int_0^dT expm(A s) ds from the controller's
@@ -44,8 +44,8 @@ import math
 
 import numpy as np
 
-from autopilot.control.mpc.linearize import rk4_rollout
 from autopilot.core.states import ALPHA, BETA, NX, VT, XN, YE, H, P, Q, R
+from autopilot.model.rollout import rk4_rollout
 
 #: the derivative rows that carry a disturbance, in the order of ``d``
 DISTURBED = (VT, ALPHA, BETA, P, Q, R, H)
