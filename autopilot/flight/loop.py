@@ -12,8 +12,10 @@ Every control period is one straight pass::
     controller.set_wind(estimate.wind_ned_mps)    the estimate's wind
     leg      = sequencer.update(t, estimate.x, wind)  legs, ends, fault reactions; route
                                                   turns in the controller's wind
-    u, diag  = controller.step(estimate.x, u, sequencer.target)   (a solver fault acts
-                                                  around it)
+    checked  = guard.check(estimate.x, u)         the estimate guard (a controller
+                                                  with one): checks, disturbances
+    u, diag  = controller.step(checked, u, sequencer.target)   (a solver fault acts
+                                                  around it); guard.planned(diag)
     flown    = actuators.command(u)               jams act here; -> plant.apply
     log.record(t, truth, flown, diag, target, estimate, ...)
     plant.advance(dT)                             (paced to wall time with --realtime)
@@ -22,7 +24,7 @@ Every control period is one straight pass::
 (plant to sequencer) and :meth:`Flight.act` (controller to log);
 :func:`fly` runs a flight to its end and writes the log, the summary and the plots.
 Each stage is what its contract in :mod:`autopilot.core.contracts` names (``Plant``,
-``Sensing``, ``Sequencer``, ``Controller``, ``Actuators``), and the flight calls
+``Sensing``, ``Guard``, ``Sequencer``, ``Controller``, ``Actuators``), and the flight calls
 nothing else on it: it asks no stage what it has.  The controller is injected: any
 ``Controller`` flies.  The plant never knows what controls it; the controller never
 touches JSBSim.
