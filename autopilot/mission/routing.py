@@ -325,9 +325,12 @@ class RouteLeg:
         if isinstance(self.route, Loiter):
             return self._replan_entry(x, wind_ne) or self._join_exit(p) or changed
         if self.entry and self._lost_entry(x, wind_ne, p):
+            bound = self.bank_bound_rad   # never lowered mid-leg: the turn flown so far
             self.entry, self._a = self._direct(x, wind_ne, p, self.route.point)
             self._entry_desc = [e.describe() for e in self.entry] or None
             self._plan(x, wind_ne)
+            if bound is not None and self.bank_bound_rad is not None:
+                self.bank_bound_rad = max(bound, self.bank_bound_rad)
             return True
         if self.corner is None:
             return changed

@@ -3,7 +3,8 @@ no flight).
 
 A goto leg's entry (here the S-turn onto a first track 60 deg to the right) left by
 more than ``LOST_ENTRY_RADII`` turn radii is replaced by the turn direct to the point
-from the aircraft's position and course; within that, the plan stands.  A loiter
+from the aircraft's position and course, its bank bound never lowered (the turn
+flown so far was allowed it); within that, the plan stands.  A loiter
 flown along its circle too far outside it (where its errors along the circle leave
 the controller nothing to turn by: a pa28 circled 3 km out) gets an entry from there;
 near the circle it keeps none.
@@ -48,7 +49,9 @@ def test_a_goto_entry_left_is_planned_again_direct_to_the_point():
         math.atan2(*(np.zeros(2) - first[0].center)[::-1]))
     assert leg.update(_x(*near, 0), np.zeros(2)) is False and leg.entry == first
     # 1.5 turn radii west of where it started, heading south: lost, direct to the point
+    leg.bank_bound_rad = bound = math.radians(40.0)    # as a tight first turn had it
     assert leg.update(_x(0.0, -1.5 * r, 180.0), np.zeros(2)) is True
+    assert leg.bank_bound_rad == bound                  # never lowered mid-leg
     assert leg.entry != first and leg.entry
     start = leg.path.primitives[0]
     assert float(start.gap(np.array([[0.0, -1.5 * r]]))[0]) < 1.0      # from here
