@@ -15,6 +15,8 @@ import dataclasses
 import sys
 from pathlib import Path
 
+from autopilot.record.columns import TIMING_COLUMNS
+
 ROOT = Path(__file__).resolve().parent.parent
 STORED = Path(__file__).resolve().parent / "data" / "reference"
 #: name -> (mission file, seconds flown): long enough for a set-point switch, a turn
@@ -24,8 +26,6 @@ FLIGHTS = {
     "square": ("missions/routes/square.yaml", 20.0),
     "aileron-jam": ("missions/faults/aileron-jam.yaml", 16.0),
 }
-#: wall-time columns: never the same twice
-TIMING_COLUMNS = ("mpc_ms", "ctrl_ms", "est_ms")
 
 
 def fly_reference(name: str, out_dir: Path) -> Path:

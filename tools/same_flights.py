@@ -20,8 +20,8 @@ import json
 import sys
 from pathlib import Path
 
-#: wall-time columns of flight.csv: never the same twice (older logs: mpc_ms)
-TIMING_COLUMNS = {"ctrl_ms", "est_ms", "mpc_ms"}
+from autopilot.record.columns import TIMING_COLUMNS
+
 #: summary keys that hold wall time, where the run was written, or when
 VOLATILE_KEYS = ("wall", "_ms", "real_time", "realtime", "written", "mission", "out", "dir",
                  "path", "plots", "command", "version", "started", "host")

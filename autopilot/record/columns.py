@@ -46,6 +46,8 @@ BASE_COLUMNS = ("t_s", "leg") + STATE_COLUMNS + INPUT_COLUMNS + (
     "ctrl_ms", "est_ms", "mpc_iters", "qp_status", "fallback")
 #: the controller's step time's name in a log written before ``ctrl_ms``
 OLD_CTRL_MS = "mpc_ms"
+#: the wall-time columns: never the same twice, left out when two flights are compared
+TIMING_COLUMNS = ("ctrl_ms", "est_ms", OLD_CTRL_MS)
 #: base columns a log written before them lacks (its readers do without)
 LATER_COLUMNS = ("est_ms",)
 #: the fault columns, after the base columns (a log written before them has none)

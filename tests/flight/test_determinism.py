@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pytest
 
+from autopilot.record.columns import TIMING_COLUMNS
+
 #: 36 s in wind and severity-3 turbulence: a climb and a heading change, enough for
 #: every part of the loop (set-point switch, settling checks, bounds) to run
 MISSION = """\
@@ -38,7 +40,7 @@ legs:
       duration_s: 18
       settled: {tolerances: {psi_deg: 3}, for_s: 5}
 """
-WALL_TIME_COLUMNS = ("ctrl_ms", "est_ms")
+WALL_TIME_COLUMNS = TIMING_COLUMNS
 
 
 def _fly(mission: Path, out: Path, *seed_args) -> subprocess.Popen:
