@@ -350,10 +350,11 @@ class RouteLeg:
         return float(self.path.primitives[0].gap(p[None, :])[0]) > LOST_ENTRY_RADII * r
 
     def _replan_entry(self, x, wind_ne) -> bool:
-        """The loiter's entry planned again from where the aircraft is, in a wind
-        estimate that moved by more than :data:`REPLAN_WIND_MPS` since its plan (the
-        first leg is planned in calm air at t = 0), keeping the first turn's sense;
-        until the capture, while an entry is still ahead of the circle."""
+        """The loiter's entry planned again from where the aircraft is, until the
+        capture: when the aircraft left it (or the circle) by :data:`LOST_ENTRY_RADII`,
+        or, while an entry is still ahead of the circle, in a wind estimate that moved
+        by more than :data:`REPLAN_WIND_MPS` since its plan (the first leg is planned
+        in calm air at t = 0); keeping the first turn's sense."""
         wind_ne = np.asarray(wind_ne, dtype=float)[:2]
         if self.reached_at_s is not None:
             return False
@@ -361,10 +362,11 @@ class RouteLeg:
         if not lost and (len(self.path.primitives) < 2 or np.hypot(
                 *(wind_ne - self.wind_planned)) <= REPLAN_WIND_MPS):
             return False
-        if lost and len(self.path.primitives) < 2 and not self._loiter_entry(x, wind_ne):
+        entry = self._loiter_entry(x, wind_ne, first_turn(self.entry, self.track))
+        if not entry and not self.entry:
             return False   # near enough for the circle's own errors to turn it on
         self.wind_planned = wind_ne.copy()
-        self.entry = self._loiter_entry(x, wind_ne, first_turn(self.entry, self.track))
+        self.entry = entry
         self.path = Path(self.entry + (self.track,), self.track)
         self._entry_desc = [e.describe() for e in self.entry] or None
         return True
